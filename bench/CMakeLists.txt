@@ -1,0 +1,1 @@
+# Google Benchmark programs; `./curbside bench` runs them.

@@ -1,0 +1,1 @@
+# curbside::client — client library, replay, planner, load generator, visualiser (issue 7).

@@ -1,0 +1,33 @@
+# Compiler settings shared by every Curbside target.
+#   curbside_project_target(tgt)  - warnings-as-errors and the chosen ISA, for code we write.
+# Sanitizers apply to the whole tree (including generated code) so instrumentation is consistent.
+
+set(_curbside_sanitizers "" address thread undefined)
+if(NOT CURBSIDE_SANITIZE IN_LIST _curbside_sanitizers)
+  message(FATAL_ERROR "CURBSIDE_SANITIZE='${CURBSIDE_SANITIZE}': expected one of address, thread, undefined")
+endif()
+if(CURBSIDE_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+elseif(CURBSIDE_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+elseif(CURBSIDE_SANITIZE STREQUAL "undefined")
+  add_compile_options(-fsanitize=undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=undefined)
+endif()
+if(CURBSIDE_SANITIZE)
+  add_compile_options(-g)
+endif()
+
+set(_curbside_arches native x86-64-v3 x86-64)
+if(NOT CURBSIDE_ARCH IN_LIST _curbside_arches)
+  message(FATAL_ERROR "CURBSIDE_ARCH='${CURBSIDE_ARCH}': expected one of ${_curbside_arches}")
+endif()
+
+function(curbside_project_target tgt)
+  target_compile_options(${tgt} PRIVATE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor
+                                        -Wcast-align -Wunused -Woverloaded-virtual -Werror
+                                        -march=${CURBSIDE_ARCH})
+  target_include_directories(${tgt} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
+endfunction()

@@ -1,0 +1,20 @@
+# Every external dependency is found here, once. docs/building.md says which Debian package
+# provides each and why it is used.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(OpenSSL REQUIRED)           # SHA-256 of model weights
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+if(CURBSIDE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(CURBSIDE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+if(CURBSIDE_BUILD_TRAINING)
+  find_package(Torch REQUIRED)
+endif()

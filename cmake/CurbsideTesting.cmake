@@ -1,0 +1,63 @@
+# Test registration helpers. Every test is a GoogleTest program labelled unit, integration or golden.
+#
+#   curbside_add_test(NAME n SOURCES a.cpp b.cpp LIBS curbside::model LABEL unit)
+#     Unit/golden tests: each GoogleTest case becomes its own CTest entry.
+#   curbside_add_dds_test(NAME n SOURCES ... LIBS ... [TIMEOUT s])
+#     Integration tests over real DDS: one CTest entry per program, with its own DDS domain id,
+#     SKIP_DEFAULT_XML=1 and the loopback profile, so parallel tests never share a domain and no
+#     participant can fall back to the library's default (multicast) transports.
+
+include(GoogleTest)
+
+set(CURBSIDE_LOOPBACK_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/loopback.xml")
+set(CURBSIDE_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/fixtures")
+set(CURBSIDE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+# Domain ids 100..230 are handed out one per DDS test program, in registration order.
+set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN 100)
+
+function(_curbside_test_executable name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  curbside_project_target(${name})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    CURBSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CURBSIDE_TEST_DATA_DIR="${CURBSIDE_TEST_DATA_DIR}"
+    CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}"
+    CURBSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endfunction()
+
+function(curbside_add_test)
+  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL MATCHES "^(unit|golden)$")
+    message(FATAL_ERROR "curbside_add_test(${T_NAME}): LABEL must be unit or golden")
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS})
+  gtest_discover_tests(${T_NAME}
+    TEST_PREFIX "${T_NAME}."
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+               ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+function(curbside_add_dds_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  get_property(domain GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN)
+  if(domain GREATER 230)
+    message(FATAL_ERROR "out of test domain ids")
+  endif()
+  math(EXPR next "${domain} + 1")
+  set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${next})
+  _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS} curbside::dds_test_support)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set_tests_properties(${T_NAME} PROPERTIES
+    LABELS integration TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1")
+endfunction()
+

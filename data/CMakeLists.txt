@@ -1,0 +1,1 @@
+# curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).

@@ -1,0 +1,1 @@
+# deploy/ holds DDS XML profiles and deployment files; nothing to compile.

@@ -1,0 +1,1 @@
+# curbside::idl — types generated from curbside.idl by fastddsgen at build time.

@@ -1,0 +1,1 @@
+# curbside::service — curbsided, the Fast DDS inference service (issue 6).

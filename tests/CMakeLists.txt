@@ -1,0 +1,1 @@
+# Cross-component tests: real DDS over loopback, end-to-end, golden outputs.
