@@ -2,6 +2,7 @@
 # No DDS and no LibTorch in here (docs/architecture.md).
 add_library(curbside_model
   status.cpp
+  feature_schema.cpp
 )
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)
@@ -9,6 +10,6 @@ target_link_libraries(curbside_model PUBLIC Eigen3::Eigen nlohmann_json::nlohman
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
-    SOURCES status_test.cpp
+    SOURCES status_test.cpp feature_schema_test.cpp
     LIBS curbside::model)
 endif()
