@@ -31,6 +31,7 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(model)
+add_subdirectory(dds)
 add_subdirectory(data)
 add_subdirectory(service)
 add_subdirectory(clients)

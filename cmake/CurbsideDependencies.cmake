@@ -7,6 +7,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(OpenSSL REQUIRED)           # SHA-256 of model weights
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CLI11 2.1 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 if(CURBSIDE_BUILD_TESTS)

@@ -12,6 +12,19 @@ include(GoogleTest)
 set(CURBSIDE_LOOPBACK_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/loopback.xml")
 set(CURBSIDE_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/fixtures")
 set(CURBSIDE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+# Sanitizer runtime options for every test process (children inherit them).
+set(CURBSIDE_SANITIZER_ENV "")
+if(CURBSIDE_SANITIZE STREQUAL "thread")
+  set(CURBSIDE_SANITIZER_ENV
+    "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan.supp halt_on_error=0 exitcode=66 second_deadlock_stack=1")
+elseif(CURBSIDE_SANITIZE STREQUAL "address")
+  set(CURBSIDE_SANITIZER_ENV
+    "ASAN_OPTIONS=detect_leaks=1 abort_on_error=0 exitcode=66"
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
+elseif(CURBSIDE_SANITIZE STREQUAL "undefined")
+  set(CURBSIDE_SANITIZER_ENV "UBSAN_OPTIONS=print_stacktrace=1 halt_on_error=1")
+endif()
+
 # Domain ids 100..230 are handed out one per DDS test program, in registration order.
 set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN 100)
 
@@ -36,10 +49,14 @@ function(curbside_add_test)
     set(T_TIMEOUT 300)
   endif()
   _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS})
+  # Unit tests that touch DDS at all share domain 99 and stay on loopback. The environment goes
+  # through a launcher because gtest_discover_tests (CMake 3.25) splits list-valued properties.
+  set_property(TARGET ${T_NAME} PROPERTY CROSSCOMPILING_EMULATOR
+    ${CMAKE_COMMAND} -E env SKIP_DEFAULT_XML=1 "CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE}"
+    CURBSIDE_DDS_DOMAIN=99 CURBSIDE_REQUIRE_LOOPBACK=1 ${CURBSIDE_SANITIZER_ENV})
   gtest_discover_tests(${T_NAME}
     TEST_PREFIX "${T_NAME}."
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
-               ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -58,6 +75,6 @@ function(curbside_add_dds_test)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   set_tests_properties(${T_NAME} PROPERTIES
     LABELS integration TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1")
+    ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1;${CURBSIDE_SANITIZER_ENV}")
 endfunction()
 

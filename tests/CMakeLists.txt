@@ -1,1 +1,3 @@
 # Cross-component tests: real DDS over loopback, end-to-end, golden outputs.
+add_subdirectory(support)
+add_subdirectory(dds)

@@ -1,0 +1,105 @@
+// Reader<PubSubType>: the owning handle of one typed DataReader (QoS from a named XML profile),
+// read on a thread the caller owns through a WaitSet, never on the transport's listener thread.
+//   auto r = Reader<msg::IntentFramePubSubType>::create(participant, "curbside/intent", "curbside_intent_reader");
+//   std::vector<msg::IntentFrame> got;
+//   while (running) if ((*r)->wait_for_data(100ms)) (*r)->take(got);
+// Thread safety: one thread calls wait_for_data()/take(); matched() from anywhere.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "dds/participant.hpp"
+#include "model/status.hpp"
+
+namespace curbside::dds {
+
+template <typename PubSubType>
+class Reader {
+ public:
+  using Sample = typename PubSubType::type;
+
+  [[nodiscard]] static Result<std::unique_ptr<Reader>> create(Participant& participant, const std::string& topic_name,
+                                                              const std::string& qos_profile) {
+    auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
+    if (!topic) return topic.status();
+    auto* reader = participant.subscriber()->create_datareader_with_profile(*topic, qos_profile);
+    if (!reader) {
+      return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" +
+                              qos_profile + "' (undefined profile or inconsistent QoS)");
+    }
+    return std::unique_ptr<Reader>(new Reader(participant, reader));
+  }
+
+  ~Reader() {
+    waitset_.detach_condition(reader_->get_statuscondition());
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // True when data may be available; false on timeout.
+  bool wait_for_data(std::chrono::milliseconds timeout) {
+    eprosima::fastdds::dds::ConditionSeq active;
+    eprosima::fastrtps::Duration_t d(static_cast<int32_t>(timeout.count() / 1000),
+                                     static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+    return waitset_.wait(active, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  // Appends every available valid sample to `out` (up to `max`); returns how many were added.
+  size_t take(std::vector<Sample>& out, size_t max = SIZE_MAX) {
+    size_t n = 0;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (n < max) {
+      out.emplace_back();
+      if (reader_->take_next_sample(&out.back(), &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        out.pop_back();
+        break;
+      }
+      if (!info.valid_data) {
+        out.pop_back();
+        continue;
+      }
+      ++n;
+    }
+    return n;
+  }
+
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+  [[nodiscard]] bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+  eprosima::fastdds::dds::DataReader* get() const noexcept { return reader_; }
+
+ private:
+  Reader(Participant& participant, eprosima::fastdds::dds::DataReader* reader)
+      : participant_(participant), reader_(reader) {
+    auto& condition = reader_->get_statuscondition();
+    condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+    waitset_.attach_condition(condition);
+  }
+  Participant& participant_;
+  eprosima::fastdds::dds::DataReader* reader_;
+  eprosima::fastdds::dds::WaitSet waitset_;
+};
+
+}  // namespace curbside::dds

@@ -1,0 +1,82 @@
+// Writer<PubSubType>: the owning handle of one typed DataWriter, its QoS taken from a named XML
+// profile (QoS lives only in deploy/profiles/*.xml).
+//   auto w = Writer<msg::FeatureFramePubSubType>::create(participant, "curbside/features", "curbside_features_writer");
+//   Status s = (*w)->write(frame);
+// Thread safety: write() may be called from any thread (Fast DDS serialises internally).
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+
+#include "dds/participant.hpp"
+#include "model/status.hpp"
+
+namespace curbside::dds {
+
+template <typename PubSubType>
+class Writer {
+ public:
+  using Sample = typename PubSubType::type;
+
+  [[nodiscard]] static Result<std::unique_ptr<Writer>> create(Participant& participant, const std::string& topic_name,
+                                                              const std::string& qos_profile) {
+    auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
+    if (!topic) return topic.status();
+    auto* writer = participant.publisher()->create_datawriter_with_profile(*topic, qos_profile);
+    if (!writer) {
+      return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" +
+                              qos_profile + "' (undefined profile or inconsistent QoS)");
+    }
+    return std::unique_ptr<Writer>(new Writer(participant, writer));
+  }
+
+  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // unavailable when the sample could not be queued (history full past max_blocking_time, or a
+  // sequence longer than its IDL bound, which Fast DDS 2.9 refuses silently).
+  [[nodiscard]] Status write(const Sample& sample) {
+    if (writer_->write(const_cast<Sample*>(&sample))) return Status::ok_status();
+    return unavailable("DataWriter::write refused the sample on '" +
+                       std::string(writer_->get_topic()->get_name()) + "'");
+  }
+
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+  // Waits until at least `n` readers are matched.
+  [[nodiscard]] bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+  // Waits until every written sample is acknowledged by all matched reliable readers.
+  [[nodiscard]] bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    eprosima::fastrtps::Duration_t d(static_cast<int32_t>(timeout.count() / 1000),
+                                     static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+    return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  eprosima::fastdds::dds::DataWriter* get() const noexcept { return writer_; }
+
+ private:
+  Writer(Participant& participant, eprosima::fastdds::dds::DataWriter* writer)
+      : participant_(participant), writer_(writer) {}
+  Participant& participant_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+};
+
+}  // namespace curbside::dds

@@ -1,0 +1,3 @@
+# Two real DDS participants in separate processes, over the loopback profile.
+curbside_add_dds_test(NAME dds_roundtrip_test SOURCES roundtrip_test.cpp TIMEOUT 180)
+add_dependencies(dds_roundtrip_test curbside-dds-probe)
