@@ -9,9 +9,25 @@ add_library(curbside_model
   sha256.cpp
   bundle.cpp
   random_bundle.cpp
+  aligned_buffer.cpp
+  packed_linear.cpp
+  gelu.cpp
+  layer_norm.cpp
+  multihead_attention.cpp
+  highway_encoder.cpp
+  transformer_layer.cpp
+  classification_head.cpp
+  uncertainty_head.cpp
+  inference_types.cpp
+  workspace.cpp
+  model.cpp
+  reference_forward.cpp
 )
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)
+# GCC 12 raises a false -Wmaybe-uninitialized inside avx512fintrin.h (the _mm512_undefined_ps
+# pass-through operand) whenever Eigen's AVX-512 exp/erf packet code is inlined.
+target_compile_options(curbside_model PRIVATE -Wno-maybe-uninitialized)
 target_link_libraries(curbside_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 
 add_subdirectory(cli)
@@ -19,6 +35,7 @@ add_subdirectory(cli)
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
     SOURCES status_test.cpp feature_schema_test.cpp tensor_names_test.cpp safetensors_test.cpp bundle_test.cpp
+            gelu_test.cpp packed_linear_test.cpp model_test.cpp
     LIBS curbside::model)
 endif()
 

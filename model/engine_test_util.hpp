@@ -1,0 +1,84 @@
+// Test helpers shared by the engine's tests: random raw inputs and an engine-vs-reference
+// comparison with the MODEL.md parity tolerances.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "model/inference_types.hpp"
+#include "model/reference_forward.hpp"
+
+namespace curbside::testing {
+
+struct RawRows {
+  std::vector<std::vector<float>> att, pos, sit;
+  std::vector<RawSample> samples() const {
+    std::vector<RawSample> s(att.size());
+    for (size_t i = 0; i < att.size(); ++i) {
+      s[i] = {att[i].data(), static_cast<int>(att[i].size()), pos[i].data(), static_cast<int>(pos[i].size()),
+              sit[i].data(), static_cast<int>(sit[i].size())};
+    }
+    return s;
+  }
+};
+
+inline RawRows random_rows(const ModelDims& dims, int n, unsigned seed, float scale = 2.0f) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<float> g(0.0f, scale);
+  RawRows r;
+  for (int i = 0; i < n; ++i) {
+    std::vector<float> a(dims.in[0]), p(dims.in[1]), s(dims.in[2]);
+    for (auto& v : a) v = g(gen);
+    for (auto& v : p) v = g(gen);
+    for (auto& v : s) v = g(gen);
+    r.att.push_back(a);
+    r.pos.push_back(p);
+    r.sit.push_back(s);
+  }
+  return r;
+}
+
+// |a - ref| <= tol, where a float result of +-inf matches a reference beyond the float range.
+inline ::testing::AssertionResult near_or_overflow(double a, double ref, double tol) {
+  const double fmax = 3.4028234663852886e38;
+  if (std::isinf(a) && std::abs(ref) > fmax && (a > 0) == (ref > 0)) return ::testing::AssertionSuccess();
+  if (std::abs(a - ref) <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " vs reference " << ref << " (tolerance " << tol << ")";
+}
+
+struct Tolerance {
+  double logit = 1e-4, p = 1e-5, attention = 1e-5, d2_rel = 1e-4;
+};
+
+inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceOutput& ref, const Calibration& cal,
+                                     const std::string& where, Tolerance tol = Tolerance()) {
+  ASSERT_EQ(o.status, ErrorCode::ok) << where << ": " << describe(o.error);
+  EXPECT_NEAR(o.logit, ref.logit, tol.logit) << where;
+  EXPECT_NEAR(o.p_raw, ref.p_raw, tol.p) << where;
+  EXPECT_NEAR(o.p_cal, ref.p_cal, tol.p) << where;
+  EXPECT_NEAR(o.confidence, ref.confidence, tol.p) << where;
+  if (std::abs(ref.p_cal - cal.threshold) > 1e-5) {
+    EXPECT_EQ(o.crossing, ref.crossing) << where;
+  }
+  EXPECT_TRUE(near_or_overflow(o.kl, ref.kl, tol.d2_rel * std::max(1.0, std::abs(ref.kl)))) << where << " kl";
+  EXPECT_NEAR(o.kl_score, ref.kl_score, tol.p) << where;
+  EXPECT_TRUE(near_or_overflow(o.d2, ref.d2, tol.d2_rel * std::max(1.0, std::abs(ref.d2)))) << where << " d2";
+  EXPECT_TRUE(near_or_overflow(o.d2_cc, ref.d2_cc, tol.d2_rel * std::max(1.0, std::abs(ref.d2_cc)))) << where << " d2_cc";
+  if (std::abs(ref.d2_cc - cal.abstain_threshold) > 1e-3 * std::max(1.0, ref.d2_cc)) {
+    EXPECT_EQ(o.abstain, ref.abstain) << where;
+  }
+  for (int t = 0; t < 4; ++t) {
+    double row = 0;
+    for (int u = 0; u < 4; ++u) {
+      EXPECT_NEAR(o.attention[t][u], ref.attention[t][u], tol.attention) << where << " A[" << t << "][" << u << "]";
+      row += o.attention[t][u];
+    }
+    EXPECT_NEAR(row, 1.0, 1e-5) << where << " attention row " << t;
+  }
+}
+
+}  // namespace curbside::testing
