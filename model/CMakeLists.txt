@@ -1,6 +1,6 @@
 # curbside::model — the plain C++ core: status values, feature schema, bundle, Eigen engine, metrics.
 # No DDS and no LibTorch in here (docs/architecture.md).
-add_library(curbside_model
+set(CURBSIDE_MODEL_SOURCES
   status.cpp
   feature_schema.cpp
   model_config.cpp
@@ -23,6 +23,7 @@ add_library(curbside_model
   model.cpp
   reference_forward.cpp
 )
+add_library(curbside_model ${CURBSIDE_MODEL_SOURCES})
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)
 # GCC 12 raises a false -Wmaybe-uninitialized inside avx512fintrin.h (the _mm512_undefined_ps
@@ -37,6 +38,20 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES status_test.cpp feature_schema_test.cpp tensor_names_test.cpp safetensors_test.cpp bundle_test.cpp
             gelu_test.cpp packed_linear_test.cpp model_test.cpp
     LIBS curbside::model)
+
+  # The no-malloc test links its own copy of the engine built with EIGEN_RUNTIME_NO_MALLOC and
+  # assertions on (Eigen's guard is an eigen_assert, compiled out under NDEBUG). It replaces
+  # malloc/operator new, which a sanitizer runtime also does: skipped under CURBSIDE_SANITIZE.
+  if(NOT CURBSIDE_SANITIZE)
+    add_library(curbside_model_checked STATIC ${CURBSIDE_MODEL_SOURCES})
+    curbside_project_target(curbside_model_checked)
+    target_compile_options(curbside_model_checked PRIVATE -Wno-maybe-uninitialized PUBLIC -UNDEBUG)
+    target_compile_definitions(curbside_model_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+    target_link_libraries(curbside_model_checked PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+    curbside_add_test(NAME model_no_malloc_test LABEL unit
+      SOURCES no_malloc_test.cpp
+      LIBS curbside_model_checked)
+  endif()
 endif()
 
 # Other components of model/ (metrics, trainer) add their subdirectories below.
