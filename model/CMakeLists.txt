@@ -22,6 +22,7 @@ set(CURBSIDE_MODEL_SOURCES
   workspace.cpp
   model.cpp
   reference_forward.cpp
+  sample_csv.cpp
 )
 add_library(curbside_model ${CURBSIDE_MODEL_SOURCES})
 add_library(curbside::model ALIAS curbside_model)
@@ -37,6 +38,9 @@ if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
     SOURCES status_test.cpp feature_schema_test.cpp tensor_names_test.cpp safetensors_test.cpp bundle_test.cpp
             gelu_test.cpp packed_linear_test.cpp model_test.cpp
+    LIBS curbside::model)
+  curbside_add_test(NAME model_golden_test LABEL golden
+    SOURCES golden_test.cpp
     LIBS curbside::model)
 
   # The no-malloc test links its own copy of the engine built with EIGEN_RUNTIME_NO_MALLOC and

@@ -1,15 +1,22 @@
 // curbside-make-model-fixtures: regenerates the checked-in model fixtures under
-// tests/fixtures/model/ (tiny bundle, corrupt bundle). Deterministic: running it again
-// must leave `git status` clean.
+// tests/fixtures/model/: tiny (valid bundle), corrupt_checksum (one weight byte flipped) and
+// golden/ (a small bundle, raw inputs, and expected outputs computed by reference_forward, the
+// independent double-precision implementation; never by the engine). Deterministic: running it
+// again must leave `git status` clean.
 //   curbside-make-model-fixtures --out tests/fixtures/model
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <random>
 #include <iostream>
 #include <string>
 
 #include "model/bundle.hpp"
 #include "model/random_bundle.hpp"
+#include "model/reference_forward.hpp"
 #include "model/safetensors.hpp"
+#include "model/sample_csv.hpp"
 
 namespace {
 
@@ -21,6 +28,94 @@ int usage_error(const std::string& what) {
 int fail(const curbside::Status& st) {
   std::cerr << "curbside-make-model-fixtures: " << st.to_string() << "\n";
   return 1;
+}
+
+std::string g17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+std::string g9(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.9g", static_cast<double>(v));
+  return buf;
+}
+
+// golden/: bundle d=16 h=4 L=2 ff=64 d_z=4; 24 input rows: 18 random, 3 extreme, 3 bad.
+curbside::Status write_golden(const std::string& dir) {
+  using namespace curbside;
+  RandomBundleOptions o;
+  o.d = 16; o.heads = 4; o.layers = 2; o.ff = 64; o.d_z = 4;
+  o.n_att = 4; o.n_pos = 3; o.n_sit = 6; o.n_int = 3; o.seed = 5;
+  const Bundle b = make_random_bundle(o);
+  CURBSIDE_RETURN_IF_ERROR(save_bundle(b, dir + "/bundle"));
+
+  std::mt19937 gen(2026);
+  auto uniform = [&gen]() { return static_cast<float>(gen() >> 8) * (1.0f / 16777216.0f); };
+  std::vector<std::string> names;  // CSV header in schema order, streams a, p, s
+  for (int s = 0; s < kNumRawStreams; ++s) {
+    for (int i = 0; i < b.schema.dim(static_cast<Stream>(s)); ++i) names.push_back(b.schema.feature(static_cast<Stream>(s), i).name);
+  }
+  const int n_rows = 24;
+  std::vector<std::vector<std::string>> cells(n_rows, std::vector<std::string>(names.size()));
+  std::vector<std::string> expected_error(n_rows);
+  for (int r = 0; r < n_rows; ++r) {
+    for (size_t c = 0; c < names.size(); ++c) {
+      float v = (2.0f * uniform() - 1.0f) * 4.0f;
+      if (r == 18) v = (c % 2 ? -1e4f : 1e4f);
+      if (r == 19) v = 1e-30f;
+      if (r == 20) v = 0.0f;
+      cells[r][c] = g9(v);
+    }
+  }
+  // Bad rows. sit_2 is situational[2]; pair 0 is att_0*pos_0 (make_random_schema).
+  cells[21][names.size() - 4] = "nan";
+  expected_error[21] = "sit_2 (situational[2]) is NaN";
+  cells[22][1] = "abc";
+  expected_error[22] = "row 23: field att_1: 'abc' is not a number";
+  cells[23][0] = "1e30";
+  cells[23][4] = "1e30";
+  expected_error[23] = "interaction[0] (att_0*pos_0) is infinite";
+
+  std::string csv = "id";
+  for (const auto& n : names) csv += "," + n;
+  csv += "\n";
+  for (int r = 0; r < n_rows; ++r) {
+    csv += "ped_" + std::to_string(r + 1);
+    for (const auto& c : cells[r]) csv += "," + c;
+    csv += "\n";
+  }
+  CURBSIDE_RETURN_IF_ERROR(write_file_bytes(dir + "/inputs.csv", csv));
+
+  // Expected outputs: reference_forward on exactly the floats the CSV holds.
+  auto table = parse_sample_csv(csv, b.schema, "inputs.csv");
+  if (!table) return table.status();
+  std::string out;
+  for (const auto& c : output_columns(0)) out += (out.empty() ? "" : ",") + c;
+  out += "\n";
+  for (int r = 0; r < n_rows; ++r) {
+    out += std::to_string(r + 1) + "," + table->ids[r] + ",";
+    const RawSample s = table->sample(r);
+    std::vector<float> a(s.attention, s.attention + s.n_attention), p(s.positional, s.positional + s.n_positional),
+        si(s.situational, s.situational + s.n_situational);
+    auto ref = reference_forward(b, a, p, si);
+    if (!expected_error[r].empty()) {
+      if (ref.ok() && r != 22) return internal_error("golden row " + std::to_string(r + 1) + " should be rejected");
+      out += "invalid_argument," + expected_error[r] + std::string(16 + 10, ',') + "\n";
+      continue;
+    }
+    if (!ref.ok()) return ref.status();
+    const ReferenceOutput& o = *ref;
+    out += "ok,";
+    for (double v : {o.logit, o.p_raw, o.p_cal}) out += "," + g17(v);
+    out += std::string(",") + (o.crossing ? "1" : "0");
+    for (double v : {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc}) out += "," + g17(v);
+    out += std::string(",") + (o.abstain ? "1" : "0");
+    for (int t = 0; t < 4; ++t) for (int u = 0; u < 4; ++u) out += "," + g17(o.attention[t][u]);
+    out += "\n";
+  }
+  return write_file_bytes(dir + "/expected.csv", out);
 }
 
 }  // namespace
@@ -58,6 +153,7 @@ int main(int argc, char** argv) {
   flipped[flipped.size() - 5] = static_cast<char>(flipped[flipped.size() - 5] ^ 0x10);
   if (auto st = curbside::write_file_bytes(corrupt + "/model.json", *json); !st.ok()) return fail(st);
   if (auto st = curbside::write_file_bytes(corrupt + "/model.safetensors", flipped); !st.ok()) return fail(st);
-  std::cout << "wrote " << out << "/tiny and " << corrupt << "\n";
+  if (auto st = write_golden(out + "/golden"); !st.ok()) return fail(st);
+  std::cout << "wrote " << out << "/tiny, " << corrupt << " and " << out << "/golden\n";
   return 0;
 }
