@@ -1,0 +1,89 @@
+// Golden: the official val prediction scored against the official val GT (FORMAT.md §9.1 [DATA]).
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "data/prediction_json.hpp"
+#include "data/psi_eval.hpp"
+
+namespace curbside::data {
+namespace {
+
+const std::string kData = std::string(CURBSIDE_SHARED_DIR) + "/psi/data/";
+
+TEST(OfficialValFiles, IntentScoresMatchTheOfficialScript) {
+  auto gt = read_intent_json(kData + "val_intent_gt.json");
+  ASSERT_TRUE(gt.ok()) << gt.status().to_string();
+  auto pred = read_intent_json(kData + "val_intent_prediction.json");
+  ASSERT_TRUE(pred.ok()) << pred.status().to_string();
+  auto s = evaluate_intent(*gt, *pred);
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  EXPECT_EQ(s->confusion.counts, (std::vector<std::vector<int64_t>>{{2629, 1053}, {5744, 5496}}));
+  EXPECT_EQ(s->confusion.n, 14922);
+  EXPECT_EQ(format_intent_score(*s),
+            "samples 14922\nAcc 0.544498\nmacro_F1 0.527039\nmAcc 0.601491\n"
+            "confusion [[2629,1053],[5744,5496]] (rows = GT 0,1; columns = predicted)\n");
+  EXPECT_EQ(gt->size(), 35u);
+  size_t segments = 0;
+  for (const auto& [video, tracks] : *gt) segments += tracks.size();
+  EXPECT_EQ(segments, 101u);
+}
+
+TEST(OfficialValFiles, DrivingPredictionIdenticalToGtScoresOne) {
+  auto gt = read_driving_json(kData + "val_driving_gt.json");
+  ASSERT_TRUE(gt.ok()) << gt.status().to_string();
+  auto pred = read_driving_json(kData + "val_driving_prediction.json");
+  ASSERT_TRUE(pred.ok()) << pred.status().to_string();
+  auto s = evaluate_driving(*gt, *pred);
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  EXPECT_EQ(s->speed.n, 12358);
+  // GT counts per FORMAT.md §9.2: speed 0: 4255, 1: 6578, 2: 1525 (a perfect prediction's diagonal).
+  EXPECT_EQ(s->speed.counts[0][0], 4255);
+  EXPECT_EQ(s->speed.counts[1][1], 6578);
+  EXPECT_EQ(s->speed.counts[2][2], 1525);
+  EXPECT_DOUBLE_EQ(s->score, 1.0);
+}
+
+std::string run(const std::string& command, int* exit_code) {
+  std::string out;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return out;
+  std::array<char, 512> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int rc = pclose(p);
+  *exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return out;
+}
+
+const std::string kTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval-psi";
+
+TEST(EvalPsiCli, PrintsTheOfficialNumbers) {
+  int rc = -1;
+  const std::string out = run(kTool + " --gt " + kData + "val_intent_gt.json --pred " + kData +
+                                  "val_intent_prediction.json",
+                              &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("macro_F1 0.527039\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("Acc 0.544498\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("mAcc 0.601491\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("confusion [[2629,1053],[5744,5496]]"), std::string::npos) << out;
+}
+
+TEST(EvalPsiCli, MissingArgumentExitsTwo) {
+  int rc = -1;
+  const std::string out = run(kTool + " --gt x.json", &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("missing --pred"), std::string::npos) << out;
+}
+
+TEST(EvalPsiCli, MissingFileExitsOneNamingIt) {
+  int rc = -1;
+  const std::string out = run(kTool + " --gt /nonexistent/gt.json --pred x.json", &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(out.find("/nonexistent/gt.json: cannot open file"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace curbside::data
