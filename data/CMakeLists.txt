@@ -3,11 +3,14 @@ add_library(curbside_data
   json_file.cpp
   prediction_json.cpp
   psi_eval.cpp
+  psi_extension.cpp
+  psi_reader.cpp
   psi_sample.cpp
+  psi_segments.cpp
 )
 add_library(curbside::data ALIAS curbside_data)
 curbside_project_target(curbside_data)
-target_link_libraries(curbside_data PUBLIC curbside::model nlohmann_json::nlohmann_json)
+target_link_libraries(curbside_data PUBLIC curbside::model nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(curbside-eval-psi cli/eval_psi_main.cpp)
 curbside_project_target(curbside-eval-psi)
@@ -16,10 +19,10 @@ set_target_properties(curbside-eval-psi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${P
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_psi_unit_tests LABEL unit
-    SOURCES psi_sample_test.cpp psi_eval_test.cpp
+    SOURCES psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_segments_test.cpp
     LIBS curbside::data)
   curbside_add_test(NAME data_psi_golden_tests LABEL golden
-    SOURCES psi_eval_golden_test.cpp
+    SOURCES psi_eval_golden_test.cpp psi_reader_golden_test.cpp
     LIBS curbside::data)
   add_dependencies(data_psi_golden_tests curbside-eval-psi)
 endif()

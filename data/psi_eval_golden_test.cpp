@@ -1,4 +1,5 @@
 // Golden: the official val prediction scored against the official val GT (FORMAT.md §9.1 [DATA]).
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string>
@@ -44,6 +45,34 @@ TEST(OfficialValFiles, DrivingPredictionIdenticalToGtScoresOne) {
   EXPECT_EQ(s->speed.counts[1][1], 6578);
   EXPECT_EQ(s->speed.counts[2][2], 1525);
   EXPECT_DOUBLE_EQ(s->score, 1.0);
+}
+
+// What the sample builder must reproduce (FORMAT.md §6.1 / §9.1): every GT segment is one
+// contiguous run of label frames f_first+15 … f_last, named track_N or track_N-k, labelled by the
+// mean rule intent = (intent_prob >= 0.5). The fixture test GoodTree.WindowsLabelTheSixteenthFrame
+// checks that our builder emits exactly such keys.
+TEST(OfficialValFiles, GtSegmentsAreContiguousRunsLabelledByTheMeanRule) {
+  auto gt = read_intent_json(kData + "val_intent_gt.json");
+  ASSERT_TRUE(gt.ok()) << gt.status().to_string();
+  size_t half = 0, ones = 0;
+  for (const auto& [video, tracks] : *gt) {
+    for (const auto& [track, frames] : tracks) {
+      ASSERT_EQ(track.rfind("track_", 0), 0u) << video << "." << track;
+      std::vector<int> ids;
+      for (const auto& [frame, r] : frames) {
+        ids.push_back(std::stoi(frame));
+        ASSERT_TRUE(r.intent_prob.has_value());
+        EXPECT_EQ(r.intent, *r.intent_prob >= 0.5 ? 1.0 : 0.0) << video << "." << track << "." << frame;
+        half += *r.intent_prob == 0.5 && r.disagreement == 1.0 ? 1 : 0;
+        ones += r.intent == 1 ? 1 : 0;
+      }
+      std::sort(ids.begin(), ids.end());
+      EXPECT_EQ(ids.back() - ids.front() + 1, static_cast<int>(ids.size())) << video << "." << track;
+      EXPECT_GE(ids.front(), 15) << video << "." << track;  // f_first + 15 with f_first >= 0
+    }
+  }
+  EXPECT_EQ(ones, 11240u);  // FORMAT.md §9.1
+  EXPECT_EQ(half, 1522u);   // FORMAT.md §6.1: 1,522 samples with prob 0.5 and disagreement 1
 }
 
 std::string run(const std::string& command, int* exit_code) {
