@@ -1,5 +1,6 @@
 # curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).
 add_library(curbside_data
+  feature_dataset.cpp
   json_file.cpp
   prediction_json.cpp
   psi_eval.cpp
@@ -19,7 +20,7 @@ set_target_properties(curbside-eval-psi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${P
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_psi_unit_tests LABEL unit
-    SOURCES psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_segments_test.cpp
+    SOURCES feature_dataset_test.cpp psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_segments_test.cpp
     LIBS curbside::data)
   curbside_add_test(NAME data_psi_golden_tests LABEL golden
     SOURCES psi_eval_golden_test.cpp psi_reader_golden_test.cpp
