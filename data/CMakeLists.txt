@@ -1,8 +1,10 @@
 # curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).
 add_library(curbside_data
+  dataset_report.cpp
   feature_dataset.cpp
   json_file.cpp
   prediction_json.cpp
+  progress_bar.cpp
   psi_eval.cpp
   psi_extension.cpp
   psi_reader.cpp
@@ -18,12 +20,17 @@ curbside_project_target(curbside-eval-psi)
 target_link_libraries(curbside-eval-psi PRIVATE curbside::data)
 set_target_properties(curbside-eval-psi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
+add_executable(curbside-data cli/data_main.cpp)
+curbside_project_target(curbside-data)
+target_link_libraries(curbside-data PRIVATE curbside::data)
+set_target_properties(curbside-data PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_psi_unit_tests LABEL unit
-    SOURCES feature_dataset_test.cpp psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_segments_test.cpp
+    SOURCES dataset_report_test.cpp feature_dataset_test.cpp psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_segments_test.cpp
     LIBS curbside::data)
   curbside_add_test(NAME data_psi_golden_tests LABEL golden
-    SOURCES psi_eval_golden_test.cpp psi_reader_golden_test.cpp
+    SOURCES data_cli_golden_test.cpp psi_eval_golden_test.cpp psi_reader_golden_test.cpp
     LIBS curbside::data)
-  add_dependencies(data_psi_golden_tests curbside-eval-psi)
+  add_dependencies(data_psi_golden_tests curbside-eval-psi curbside-data)
 endif()
