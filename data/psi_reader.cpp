@@ -88,14 +88,19 @@ Result<const J*> required(const J& obj, const char* key, const std::string& file
   return m;
 }
 
-// "frame_12" -> 12.
+// Frame ids index PsiVideo::frames, so a corrupt id must not allocate gigabytes. PSI clips have
+// at most ~450 frames; 200000 is an hour at 30 fps with room to spare.
+constexpr int kMaxFrameId = 200000;
+
+// "frame_12" -> 12 (at most kMaxFrameId).
 std::optional<int> frame_number(const std::string& key) {
-  if (key.rfind("frame_", 0) != 0 || key.size() == 6 || key.size() > 15) return std::nullopt;
+  if (key.rfind("frame_", 0) != 0 || key.size() == 6 || key.size() > 12) return std::nullopt;
   int v = 0;
   for (size_t i = 6; i < key.size(); ++i) {
     if (key[i] < '0' || key[i] > '9') return std::nullopt;
     v = v * 10 + (key[i] - '0');
   }
+  if (v > kMaxFrameId) return std::nullopt;
   return v;
 }
 
@@ -166,7 +171,7 @@ Status parse_cv(const json& root, const std::string& file, PsiVideo& video) {
   for (const auto& [key, entry] : fr.items()) {
     const std::string fpath = json_child("frames", key);
     const auto id = frame_number(key);
-    if (!id) return bad(file, fpath, "not a frame_<N> key");
+    if (!id) return bad(file, fpath, "not a frame_<N> key with N <= " + std::to_string(kMaxFrameId));
     ensure_frames(video, *id);
     if (entry.is_null()) continue;  // "annotation or None" (FORMAT.md §2)
     CURBSIDE_RETURN_IF_ERROR(want(entry, entry.is_object(), "an object", file, fpath));
@@ -228,7 +233,9 @@ Status parse_pedestrians(const ordered_json& root, const std::string& file, bool
                             (f.is_number_float() && f.get<double>() == std::floor(f.get<double>()));
       if (!integral) return bad(file, json_index(fpath, i), std::string("expected a frame id, got ") + type_name(f));
       const double d = f.get<double>();
-      if (d < 0 || d > 1e7) return bad(file, json_index(fpath, i), "frame id out of range");
+      if (d < 0 || d > kMaxFrameId) {
+        return bad(file, json_index(fpath, i), "frame id out of range 0.." + std::to_string(kMaxFrameId));
+      }
       p.observed_frames.push_back(static_cast<int>(d));
     }
     const size_t n = p.observed_frames.size();
@@ -334,7 +341,7 @@ Status parse_driving(const ordered_json& root, const std::string& file, bool ext
   for (const auto& [key, entry] : (*frames)->items()) {
     const std::string fpath = json_child("frames", key);
     const auto id = frame_number(key);
-    if (!id) return bad(file, fpath, "not a frame_<N> key");
+    if (!id) return bad(file, fpath, "not a frame_<N> key with N <= " + std::to_string(kMaxFrameId));
     CURBSIDE_RETURN_IF_ERROR(want(entry, entry.is_object(), "an object", file, fpath));
     auto cog = required(entry, "cognitive_annotation", file, fpath);
     if (!cog) return cog.status();
