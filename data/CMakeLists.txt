@@ -1,1 +1,2 @@
 # curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).
+add_subdirectory(synth)

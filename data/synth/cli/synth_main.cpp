@@ -1,0 +1,127 @@
+// curbside-synth: writes a synthetic PSI 2.0-style tree with known ground truth (docs/data.md).
+//   curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "data/synth/synth_tree.hpp"
+#include "data/synth/window_posterior.hpp"
+
+#ifndef CURBSIDE_SHARED_DIR
+#define CURBSIDE_SHARED_DIR ""
+#endif
+
+namespace {
+
+void usage(FILE* out) {
+  std::fprintf(out,
+               "usage: curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]\n"
+               "  Writes ROOT/PSI2.0_TrainVal/{annotations/...,splits/PSI2_split.json} in the PSI 2.0 layout\n"
+               "  (key-frame cognitive annotations) and ROOT/synthetic_truth.json (Bayes posterior per sample).\n"
+               "  --preset tiny   12 videos (7 train / 2 val / 3 test), for unit tests (default)\n"
+               "  --preset psi2   the 193 official video names of PSI2_split.json (108 / 35 / 50)\n"
+               "  --videos N      N videos video_0001..N in the official split proportions\n"
+               "  --seed S        random seed (default 1); the same seed gives byte-identical trees\n"
+               "  --ablation      print val Bayes AUC with each evidence source withheld; writes nothing\n"
+               "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
+}
+
+bool parse_int(const std::string& s, long long* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtoll(s.c_str(), &end, 10);
+  return end && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  curbside::data::synth::SynthConfig cfg;
+  cfg.shared_dir = CURBSIDE_SHARED_DIR;
+  std::string out;
+  bool ablation = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "curbside-synth: %s needs a value\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    long long n = 0;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--out") {
+      out = value("--out");
+    } else if (a == "--preset") {
+      cfg.preset = value("--preset");
+      if (cfg.preset != "tiny" && cfg.preset != "psi2") {
+        std::fprintf(stderr, "curbside-synth: --preset: unknown preset '%s' (expected tiny or psi2)\n", cfg.preset.c_str());
+        return 2;
+      }
+    } else if (a == "--videos") {
+      const char* v = value("--videos");
+      if (!parse_int(v, &n) || n < 3 || n > 9999) {
+        std::fprintf(stderr, "curbside-synth: --videos: expected an integer in 3..9999, got '%s'\n", v);
+        return 2;
+      }
+      cfg.n_videos = static_cast<int>(n);
+    } else if (a == "--seed") {
+      const char* v = value("--seed");
+      if (!parse_int(v, &n) || n < 0) {
+        std::fprintf(stderr, "curbside-synth: --seed: expected a non-negative integer, got '%s'\n", v);
+        return 2;
+      }
+      cfg.seed = static_cast<uint64_t>(n);
+    } else if (a == "--ablation") {
+      ablation = true;
+    } else if (a == "--shared") {
+      cfg.shared_dir = value("--shared");
+    } else {
+      std::fprintf(stderr, "curbside-synth: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (ablation) {
+    // Bayes AUC on val with one evidence source withheld at a time (no tree is written).
+    std::vector<curbside::data::synth::PlannedVideo> plan;
+    auto videos = curbside::data::synth::sample_videos(cfg, &plan);
+    if (!videos) {
+      std::fprintf(stderr, "curbside-synth: %s\n", videos.status().to_string().c_str());
+      return 1;
+    }
+    using curbside::data::synth::EvidenceMask;
+    const char* names[] = {"all", "-scene_prior", "-kinematics", "-speed", "-decisions", "-text", "text only", "kinematics only"};
+    for (int k = 0; k < 8; ++k) {
+      EvidenceMask m;
+      if (k == 1) m.scene_prior = false;
+      if (k == 2) m.kinematics = false;
+      if (k == 3) m.speed = false;
+      if (k == 4) m.decisions = false;
+      if (k == 5) m.text = false;
+      if (k == 6) m = EvidenceMask{false, false, false, false, true};
+      if (k == 7) m = EvidenceMask{false, true, false, false, false};
+      std::printf("val bayes_auc %-16s %.4f\n", names[k], curbside::data::synth::bayes_auc(*videos, plan, "val", m));
+    }
+    return 0;
+  }
+  if (out.empty()) {
+    std::fprintf(stderr, "curbside-synth: --out is required (see --help)\n");
+    return 2;
+  }
+  auto summary = curbside::data::synth::write_synthetic_tree(cfg, out);
+  if (!summary) {
+    std::fprintf(stderr, "curbside-synth: %s\n", summary.status().to_string().c_str());
+    return 1;
+  }
+  std::printf("wrote %s in %.2f s\n", out.c_str(), summary->seconds);
+  std::printf("%-6s %7s %9s %8s %9s %8s %9s\n", "split", "videos", "segments", "samples", "positive", "shifted", "bayes_auc");
+  for (size_t s = 0; s < summary->splits.size(); ++s) {
+    const auto& x = summary->splits[s];
+    std::printf("%-6s %7d %9d %8d %8.1f%% %8d %9.4f\n", summary->split_names[s].c_str(), x.videos, x.segments, x.samples,
+                x.samples ? 100.0 * x.positives / x.samples : 0.0, x.shifted_samples, x.bayes_auc);
+  }
+  return 0;
+}

@@ -1,0 +1,141 @@
+// The generative model of the synthetic PSI-format scenes (docs/data.md "Generative model"):
+// parameters per scene family, the sampled video (latent intent per key-frame phase, boxes,
+// ego speed, driving decisions, annotator votes and description cues) and its sampler.
+//   FamilyParams p = FamilyParams::normal();
+//   SyntheticVideo v = sample_video(p, VideoPlan{"video_0001", 0, false}, rng);
+// Thread safety: plain values; sample_video is reentrant (one Rng per call).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "data/synth/rng.hpp"
+
+namespace curbside::data::synth {
+
+inline constexpr int kPhaseFrames = 30;   // key moments every 30 frames (1 s at 30 fps)
+inline constexpr int kMaxVideoFrames = 451;  // frame ids 0..450, as in the real val GT
+inline constexpr double kImageWidth = 1280.0;
+inline constexpr double kMidline = 640.0;
+
+// Description cues. Each description carries one value per cue: 0 absent, 1 stated, 2 negated.
+enum class Cue : int {
+  gaze = 0,        // looking at / noticed the car (negated: has not noticed the car)
+  head_turn,       // turns the head toward the road / looks left and right
+  hesitation,      // waiting, hesitating, standing still (negated: does not hesitate)
+  step_back,       // steps back, backs up, returns to the curb
+  commitment,      // stepping off the curb, walking toward the road (negated: is not stepping off)
+  distraction,     // on the phone, looking elsewhere
+  gesture,         // raised hand, thank-you wave
+  ego_slowing,     // my car slows down (negated: my car keeps its speed)
+  crosswalk,       // a crosswalk is mentioned
+  letting_pass,    // letting the vehicle pass first
+  position,        // near the road / on the sidewalk (uninformative)
+  road_factor,     // turning lane, bike path, traffic signs (uninformative)
+  count
+};
+inline constexpr int kNumCues = static_cast<int>(Cue::count);
+using CueValues = std::array<uint8_t, kNumCues>;
+
+// Annotator votes.
+enum Vote : uint8_t { kCross = 0, kNotSure = 1, kNotCross = 2 };
+
+struct FamilyParams {
+  bool shifted = false;
+  // Scene: other road users present for the whole video.
+  int n_vehicles_min = 0, n_vehicles_max = 6;
+  int n_pedestrians_min = 0, n_pedestrians_max = 4;
+  // Stationary P(intent = 1) = sigmoid(prior_b0 + prior_b_vehicles (n_veh - 2) + prior_b_peds (n_ped - 2)).
+  double prior_b0 = 1.3, prior_b_vehicles = -0.4, prior_b_peds = 0.3;
+  // Two-state Markov chain over phases: P(switch 0->1) = rate*pi, P(1->0) = rate*(1-pi).
+  double switch_rate = 0.2;
+  // Lateral distance from the midline in body heights at each key moment: N(mean[z], sd).
+  std::array<double, 2> anchor_mean{2.0, 1.55};
+  double anchor_sd = 0.35;
+  double frame_sd = 0.02;  // per-frame jitter (body heights)
+  // Ego speed (km/h): video base N(mean, sd); anchor at each key moment base + offset[z] + N(0, sd).
+  double speed_base_mean = 32.0, speed_base_sd = 6.0;
+  std::array<double, 3> speed_offset{0.0, -4.0, 0.0};  // z = 0, z = 1, no target pedestrian
+  double speed_anchor_sd = 2.0, speed_frame_sd = 0.4;
+  double p_speed_missing = 0.06;  // whole video without speed(km/hr)
+  // Driving decision per driver annotator and phase: P(maintain, decrease, increase | z / none).
+  std::array<std::array<double, 3>, 3> decision{{{0.52, 0.22, 0.26}, {0.30, 0.58, 0.12}, {0.55, 0.20, 0.25}}};
+  int n_drivers = 3;
+  // Description cues: P(value | z) for value absent / stated / negated.
+  std::array<std::array<std::array<double, 3>, 2>, kNumCues> cue{};
+  bool unseen_wording = false;
+  // Votes: clarity per track (clear, mixed, ambiguous), vote probabilities (cross, not_sure,
+  // not_cross) per clarity and z.
+  std::array<double, 3> clarity_prior{0.45, 0.33, 0.22};
+  std::array<std::array<std::array<double, 3>, 2>, 3> vote{};
+  int n_annotators_min = 9, n_annotators_max = 16;
+  // Kinematics of the box: height grows by up to this fraction per frame (ego approaching).
+  double max_growth_per_frame = 0.001;
+
+  static FamilyParams normal();
+  static FamilyParams shifted_family();
+  double stationary_intent(int n_vehicles, int n_pedestrians) const;
+};
+
+struct Description {
+  CueValues cues{};
+  std::string text;
+};
+
+struct TargetTrack {
+  int track_id = 0;
+  int start_frame = 0;  // a key moment (multiple of kPhaseFrames)
+  int n_phases = 0;     // J: the track spans start .. start + J*kPhaseFrames; phases 0..J
+  int clarity = 0;
+  int side = 1;         // +1 right of the midline, -1 left
+  double h0 = 100, growth = 0;
+  std::vector<uint8_t> z;                      // latent intent per phase (J+1)
+  std::vector<double> anchor;                  // lateral distance (body heights) per key moment
+  std::vector<std::vector<uint8_t>> votes;     // [phase][annotator]
+  std::vector<std::vector<Description>> desc;  // [phase][annotator]
+  std::vector<int> frames;                     // observed frame ids (gaps removed)
+  std::vector<std::array<double, 4>> boxes;    // per observed frame, rounded to 0.01 px
+  int end_frame() const { return start_frame + n_phases * kPhaseFrames; }
+  int phase_of(int frame) const { return (frame - start_frame) / kPhaseFrames; }
+};
+
+struct OtherRoadUser {
+  std::string type;  // car, bus, semi-truck, motorcycle, bicycle, pedestrian
+  int track_id = 0;
+  int first_frame = 0;
+  std::vector<std::array<double, 4>> boxes;  // frames first_frame .. first_frame + size - 1
+};
+
+struct VideoPlan {
+  std::string name;  // "video_0001"
+  int index = 0;     // position in the preset's video list
+  bool shifted = false;
+};
+
+struct SyntheticVideo {
+  std::string name;
+  bool shifted = false;
+  int n_frames = 0;
+  int annotation_task = 1;                  // n in nlp_vid_<n>_uid_<m>
+  std::vector<std::string> annotators;      // pedestrian-intent annotator ids (key order = sorted)
+  std::vector<std::string> drivers;         // driving-decision annotator ids
+  bool speed_missing = false;
+  std::vector<double> speed_kmh;            // per frame, rounded to 0.01
+  std::vector<std::vector<uint8_t>> decision_speed;      // [driver][global phase] 0 maintain 1 decrease 2 increase
+  std::vector<std::vector<uint8_t>> decision_direction;  // [driver][global phase] 0 straight 1 left 2 right
+  std::vector<std::vector<std::string>> decision_explanation;  // [driver][global phase]
+  std::vector<OtherRoadUser> others;
+  int n_other_vehicles = 0, n_other_pedestrians = 0;
+  std::vector<TargetTrack> tracks;          // non-overlapping in time
+  // Global phase g covers frames g*P .. g*P+P-1; the target track active in it or -1.
+  int active_track(int global_phase) const;
+};
+
+SyntheticVideo sample_video(const FamilyParams& params, const VideoPlan& plan, uint64_t seed);
+
+// Binary label of the PSI mean rule for one annotator vote vector (FORMAT.md §6.1).
+double soft_label(const std::vector<uint8_t>& votes);
+
+}  // namespace curbside::data::synth

@@ -1,0 +1,115 @@
+#include "data/synth/scene_model.hpp"
+
+#include <cctype>
+
+#include <gtest/gtest.h>
+
+#include "data/synth/description_text.hpp"
+
+namespace curbside::data::synth {
+namespace {
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+SyntheticVideo sample(uint64_t seed, bool shifted = false) {
+  const FamilyParams p = shifted ? FamilyParams::shifted_family() : FamilyParams::normal();
+  return sample_video(p, VideoPlan{"video_0001", 0, shifted}, seed);
+}
+
+TEST(SoftLabel, CountsNotSureAsHalfAVote) {
+  EXPECT_DOUBLE_EQ(soft_label({kCross, kNotSure, kNotCross, kNotCross}), (1 + 0.5) / 4);
+  EXPECT_DOUBLE_EQ(soft_label({kNotSure, kNotSure}), 0.5);
+}
+
+TEST(StationaryIntent, IsTheLogisticOfTheSceneCounts) {
+  const FamilyParams p = FamilyParams::normal();
+  EXPECT_NEAR(p.stationary_intent(2, 2), 1 / (1 + std::exp(-p.prior_b0)), 1e-12);
+  EXPECT_NEAR(p.stationary_intent(4, 2), 1 / (1 + std::exp(-(p.prior_b0 + 2 * p.prior_b_vehicles))), 1e-12);
+}
+
+TEST(SampleVideo, TracksAreOnTheKeyGridAndDoNotOverlap) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const SyntheticVideo v = sample(seed);
+    ASSERT_FALSE(v.tracks.empty());
+    int prev_end = -1;
+    for (const auto& t : v.tracks) {
+      EXPECT_EQ(t.start_frame % kPhaseFrames, 0);
+      EXPECT_GT(t.start_frame, prev_end);
+      EXPECT_LE(t.end_frame(), kMaxVideoFrames - 1);
+      EXPECT_LT(t.end_frame(), v.n_frames);
+      prev_end = t.end_frame();
+      EXPECT_EQ(t.z.size(), static_cast<size_t>(t.n_phases + 1));
+      // Every key moment is observed (gaps never cover one), first and last frame included.
+      for (int j = 0; j <= t.n_phases; ++j) {
+        EXPECT_TRUE(std::binary_search(t.frames.begin(), t.frames.end(), t.start_frame + j * kPhaseFrames));
+      }
+      // The pedestrian stays on its side of the midline, so its crossing direction is observable.
+      for (const auto& b : t.boxes) EXPECT_GT(t.side * (0.5 * (b[0] + b[2]) - kMidline), 0.0);
+    }
+  }
+}
+
+TEST(SampleVideo, VotesOnlyChangeWhenTheIntentSwitches) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    for (const auto& t : sample(seed).tracks) {
+      for (size_t j = 1; j < t.z.size(); ++j) {
+        if (t.z[j] == t.z[j - 1]) {
+          EXPECT_EQ(t.votes[j], t.votes[j - 1]);
+        }
+      }
+    }
+  }
+}
+
+TEST(SampleVideo, SameSeedSameVideo) {
+  const SyntheticVideo a = sample(5), b = sample(5), c = sample(6);
+  ASSERT_EQ(a.tracks.size(), b.tracks.size());
+  EXPECT_EQ(a.tracks[0].boxes, b.tracks[0].boxes);
+  EXPECT_EQ(a.tracks[0].desc[0][0].text, b.tracks[0].desc[0][0].text);
+  EXPECT_NE(a.speed_kmh, c.speed_kmh);
+}
+
+// The text must determine the cue values (that is what makes the posterior exact): every stated
+// cue's phrase appears and no phrase of an unstated cue value does.
+TEST(Descriptions, CueValuesCanBeReadBackFromTheText) {
+  for (bool unseen : {false, true}) {
+    const SyntheticVideo v = sample(11, unseen);
+    int checked = 0;
+    for (const auto& t : v.tracks) {
+      for (const auto& phase : t.desc) {
+        for (const auto& d : phase) {
+          for (int c = 0; c < kNumCues; ++c) {
+            for (int value = 1; value <= 2; ++value) {
+              bool found = false;
+              for (std::string ph : cue_phrases(static_cast<Cue>(c), value, unseen)) {
+                if (!ph.empty() && ph[0] == '#') ph = ph.substr(1);
+                if (!ph.empty() && ph.back() == '.') ph.pop_back();
+                if (lower(d.text).find(lower(ph)) != std::string::npos) found = true;
+              }
+              if (static_cast<Cue>(c) == Cue::position && value == 1 && d.text.find(" from the road") != std::string::npos) found = true;
+              EXPECT_EQ(found, d.cues[static_cast<size_t>(c)] == value) << "cue " << c << " value " << value << ": " << d.text;
+            }
+          }
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 50);
+  }
+}
+
+TEST(Descriptions, NegatedGazeIsWorded) {
+  Rng rng(3);
+  CueValues cues{};
+  cues[static_cast<size_t>(Cue::gaze)] = 2;
+  const std::string s = render_description(cues, false, rng);
+  bool negated = s.find("hasn't noticed") != std::string::npos || s.find("doesn't see") != std::string::npos ||
+                 s.find("is not looking") != std::string::npos || s.find("has not seen") != std::string::npos;
+  EXPECT_TRUE(negated) << s;
+}
+
+}  // namespace
+}  // namespace curbside::data::synth

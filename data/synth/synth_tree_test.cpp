@@ -1,0 +1,170 @@
+#include "data/synth/synth_tree.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace curbside::data::synth {
+namespace {
+namespace fs = std::filesystem;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(SplitSegments, DropsTheFirstFrameAfterAGapAndNamesTheRuns) {
+  std::vector<int> frames;
+  for (int f = 0; f < 20; ++f) frames.push_back(f);     // run 0: 20 frames
+  for (int f = 25; f < 43; ++f) frames.push_back(f);    // run 1: 18 frames, 25 dropped -> 17
+  for (int f = 50; f < 60; ++f) frames.push_back(f);    // too short
+  const auto segs = split_segments(7, frames);
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(segs[0].name, "track_7-0");
+  EXPECT_EQ(segs[0].frames.size(), 20u);
+  EXPECT_EQ(segs[1].name, "track_7-1");
+  EXPECT_EQ(segs[1].frames.front(), 26);
+  EXPECT_EQ(segs[1].frames.size(), 17u);
+}
+
+TEST(SplitSegments, KeepsTheUnsplitNameForOneSurvivingRun) {
+  std::vector<int> frames;
+  for (int f = 0; f < 17; ++f) frames.push_back(f);
+  frames.push_back(30);  // a lone frame after a gap: dropped
+  const auto segs = split_segments(3, frames);
+  ASSERT_EQ(segs.size(), 1u);
+  EXPECT_EQ(segs[0].name, "track_3");
+  EXPECT_TRUE(split_segments(3, std::vector<int>(frames.begin(), frames.begin() + 16)).empty());  // length 16 is not > 16
+}
+
+TEST(RocAuc, MatchesHandComputedValues) {
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.4, 0.35, 0.8}, {0, 0, 1, 1}), 0.75);
+  EXPECT_DOUBLE_EQ(roc_auc({0.5, 0.5}, {0, 1}), 0.5);
+}
+
+TEST(PlanVideos, PresetsAndCounts) {
+  SynthConfig cfg;
+  cfg.preset = "tiny";
+  auto tiny = plan_videos(cfg);
+  ASSERT_TRUE(tiny.ok());
+  EXPECT_EQ(tiny->size(), 12u);
+  cfg.preset = "psi2";
+  cfg.shared_dir = CURBSIDE_SHARED_DIR;
+  auto psi2 = plan_videos(cfg);
+  ASSERT_TRUE(psi2.ok()) << psi2.status().to_string();
+  EXPECT_EQ(psi2->size(), 193u);
+  EXPECT_EQ(psi2->front().plan.name, "video_0001");
+  int n_shifted = 0, n_val = 0;
+  for (const auto& v : *psi2) {
+    n_shifted += v.plan.shifted;
+    n_val += v.split == "val";
+    if (v.plan.shifted) {
+      EXPECT_EQ(v.split, "test");
+    }
+  }
+  EXPECT_EQ(n_val, 35);
+  EXPECT_EQ(n_shifted, 10);
+  cfg.preset = "nope";
+  auto bad = plan_videos(cfg);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), ErrorCode::invalid_argument);
+  EXPECT_NE(bad.status().message().find("--preset"), std::string::npos);
+  cfg.n_videos = 20;
+  auto custom = plan_videos(cfg);
+  ASSERT_TRUE(custom.ok());
+  EXPECT_EQ(custom->size(), 20u);
+}
+
+TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
+  SynthConfig cfg;
+  cfg.preset = "tiny";
+  cfg.seed = 42;
+  const fs::path a = temp_dir("synth_a"), b = temp_dir("synth_b"), c = temp_dir("synth_c");
+  ASSERT_TRUE(write_synthetic_tree(cfg, a.string()).ok());
+  ASSERT_TRUE(write_synthetic_tree(cfg, b.string()).ok());
+  cfg.seed = 43;
+  ASSERT_TRUE(write_synthetic_tree(cfg, c.string()).ok());
+  int n_files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), a);
+    EXPECT_EQ(read_all(e.path()), read_all(b / rel)) << rel;
+    ++n_files;
+  }
+  EXPECT_EQ(n_files, 12 * 3 + 2);  // 3 files per video, the split, the sidecar
+  EXPECT_NE(read_all(a / "synthetic_truth.json"), read_all(c / "synthetic_truth.json"));
+}
+
+TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
+  SynthConfig cfg;
+  cfg.preset = "tiny";
+  const fs::path root = temp_dir("synth_layout");
+  auto s = write_synthetic_tree(cfg, root.string());
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  const fs::path ann = root / "PSI2.0_TrainVal" / "annotations";
+  const auto split = nlohmann::json::parse(read_all(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json"));
+  EXPECT_EQ(split["train"].size(), 7u);
+  const auto cv = nlohmann::json::parse(read_all(ann / "cv_annotation" / "video_0001" / "cv_annotation.json"));
+  EXPECT_EQ(cv["video_name"], "video_0001");
+  ASSERT_TRUE(cv["frames"].contains("frame_0"));
+  const auto pi = nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "pedestrian_intent.json"));
+  const auto& peds = pi["pedestrians"];
+  ASSERT_FALSE(peds.empty());
+  const auto& track = peds.begin().value();
+  const size_t n = track["observed_frames"].size();
+  EXPECT_EQ(track["cv_annotations"]["bboxes"].size(), n);
+  const std::string tid = peds.begin().key();
+  int annotators = 0;
+  for (const auto& [name, a] : track["cognitive_annotations"].items()) {
+    EXPECT_EQ(name.rfind("nlp_vid_", 0), 0u);
+    EXPECT_NE(name.find("_uid_"), std::string::npos);
+    EXPECT_EQ(a["intent"].size(), n);
+    EXPECT_EQ(a["description"].size(), n);
+    EXPECT_EQ(a["key_frame"].size(), n);
+    for (size_t i = 0; i < n; ++i) {
+      const std::string intent = a["intent"][i];
+      EXPECT_TRUE(intent.empty() || intent == "cross" || intent == "not_cross" || intent == "not_sure");
+      EXPECT_EQ(intent.empty(), a["key_frame"][i] == 0);
+    }
+    ++annotators;
+  }
+  EXPECT_GE(annotators, 9);
+  // The pedestrian appears in cv_annotation under pedestrian_<track id> with the same box.
+  const int f = track["observed_frames"][3];
+  const auto& obj = cv["frames"]["frame_" + std::to_string(f)]["cv_annotation"]["pedestrian_" + tid];
+  EXPECT_EQ(obj["bbox"], track["cv_annotations"]["bboxes"][3]);
+  const auto dd = nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "driving_decision.json"));
+  EXPECT_EQ(dd["frames"].size(), cv["frames"].size());
+  // Sidecar: every sample has a probability in [0, 1]; shifted videos only in test.
+  const auto truth = nlohmann::json::parse(read_all(root / "synthetic_truth.json"));
+  EXPECT_EQ(truth["format"], kTruthFormat);
+  int samples = 0;
+  for (const auto& [vname, vt] : truth["videos"].items()) {
+    if (vt["shifted"].get<bool>()) {
+      EXPECT_EQ(vt["split"], "test");
+    }
+    for (const auto& [seg, frames] : vt["samples"].items()) {
+      for (const auto& [fr, x] : frames.items()) {
+        EXPECT_GE(x["p_label"].get<double>(), 0.0);
+        EXPECT_LE(x["p_label"].get<double>(), 1.0);
+        ++samples;
+      }
+    }
+  }
+  EXPECT_GT(samples, 1000);
+}
+
+}  // namespace
+}  // namespace curbside::data::synth

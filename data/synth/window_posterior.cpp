@@ -1,0 +1,153 @@
+#include "data/synth/window_posterior.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace curbside::data::synth {
+namespace {
+
+constexpr int kObs = 15;
+
+// log N(y; m, C) up to the constant, which is the same for every latent combination:
+// -0.5 (y-m)^T C^-1 (y-m).
+struct GaussianTerm {
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  double quad(const Eigen::VectorXd& r) const { return -0.5 * r.dot(llt.solve(r)); }
+};
+
+}  // namespace
+
+double p_label_given_intent(const FamilyParams& p, int z, int n) {
+  double total = 0;
+  for (int c = 0; c < 3; ++c) {
+    const auto& q = p.vote[static_cast<size_t>(c)][static_cast<size_t>(z)];
+    // Distribution of S = sum over annotators of 2*[cross] + 1*[not_sure]; label = 1 iff the
+    // mean vote (cross 1, not_sure 0.5) >= 0.5, i.e. S >= n.
+    std::vector<double> dist(static_cast<size_t>(2 * n + 1), 0.0);
+    dist[0] = 1.0;
+    for (int a = 0; a < n; ++a) {
+      std::vector<double> next(dist.size(), 0.0);
+      for (size_t s = 0; s < dist.size(); ++s) {
+        if (dist[s] == 0) continue;
+        if (s + 2 < next.size()) next[s + 2] += dist[s] * q[kCross];
+        if (s + 1 < next.size()) next[s + 1] += dist[s] * q[kNotSure];
+        next[s] += dist[s] * q[kNotCross];
+      }
+      dist.swap(next);
+    }
+    double pl = 0;
+    for (int s = n; s <= 2 * n; ++s) pl += dist[static_cast<size_t>(s)];
+    total += p.clarity_prior[static_cast<size_t>(c)] * pl;
+  }
+  double norm = p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2];
+  return total / norm;
+}
+
+WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const TargetTrack& t, int f0, const EvidenceMask& mask) {
+  const int f14 = f0 + kObs - 1, f15 = f0 + kObs;
+  const int lo = t.phase_of(f0);
+  const int jstar = t.phase_of(f15);
+  auto text_phase = [&](int f) { return (f - t.start_frame) % kPhaseFrames == 0 ? t.phase_of(f) : t.phase_of(f) + 1; };
+  const int hi = std::max({text_phase(f14), jstar, t.phase_of(f14) + 1});
+  const int n_states = hi - lo + 1;  // <= 3 because the window spans 15 < 30 frames
+  const int n_annot = static_cast<int>(v.annotators.size());
+
+  // Observed box path and speeds, as written (rounded) in the tree.
+  std::vector<int> index_of_frame;  // window position -> index into t.frames
+  {
+    auto it = std::lower_bound(t.frames.begin(), t.frames.end(), f0);
+    for (int k = 0; k < kObs; ++k) index_of_frame.push_back(static_cast<int>(it - t.frames.begin()) + k);
+  }
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(kObs, n_states);  // interpolation weights on anchors lo..hi
+  Eigen::VectorXd rho(kObs), speed(kObs);
+  for (int k = 0; k < kObs; ++k) {
+    const int f = f0 + k;
+    const int j = t.phase_of(f);
+    const double w = static_cast<double>(f - t.start_frame - j * kPhaseFrames) / kPhaseFrames;
+    A(k, j - lo) += 1.0 - w;
+    A(k, j + 1 - lo) += w;
+    const auto& b = t.boxes[static_cast<size_t>(index_of_frame[static_cast<size_t>(k)])];
+    const double cx = 0.5 * (b[0] + b[2]), h = b[3] - b[1];
+    rho(k) = t.side * (cx - kMidline) / h;
+    speed(k) = v.speed_kmh[static_cast<size_t>(f)];
+  }
+  GaussianTerm kin, spd;
+  const Eigen::MatrixXd AAt = A * A.transpose();
+  kin.llt.compute(p.anchor_sd * p.anchor_sd * AAt + p.frame_sd * p.frame_sd * Eigen::MatrixXd::Identity(kObs, kObs));
+  const bool use_speed = mask.speed && !v.speed_missing;
+  spd.llt.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
+                  p.speed_frame_sd * p.speed_frame_sd * Eigen::MatrixXd::Identity(kObs, kObs));
+
+  std::set<int> decision_phases, text_phases;
+  for (int f = f0; f <= f14; ++f) {
+    decision_phases.insert(t.phase_of(f));
+    text_phases.insert(text_phase(f));
+  }
+  const double pi = mask.scene_prior ? p.stationary_intent(v.n_other_vehicles, v.n_other_pedestrians)
+                                     : p.stationary_intent(p.n_vehicles_min + (p.n_vehicles_max - p.n_vehicles_min) / 2,
+                                                           p.n_pedestrians_min + (p.n_pedestrians_max - p.n_pedestrians_min) / 2);
+  const double p01 = p.switch_rate * pi, p10 = p.switch_rate * (1 - pi);
+
+  std::vector<double> logw(static_cast<size_t>(1 << n_states));
+  for (int combo = 0; combo < (1 << n_states); ++combo) {
+    auto z = [&](int j) { return (combo >> (j - lo)) & 1; };
+    double lw = std::log(z(lo) ? pi : 1 - pi);
+    for (int j = lo + 1; j <= hi; ++j) {
+      const int a = z(j - 1), b = z(j);
+      const double tr = a == 0 ? (b ? p01 : 1 - p01) : (b ? 1 - p10 : p10);
+      lw += std::log(tr);
+    }
+    Eigen::VectorXd mu_anchor(n_states), off_anchor(n_states);
+    for (int j = lo; j <= hi; ++j) {
+      mu_anchor(j - lo) = p.anchor_mean[static_cast<size_t>(z(j))];
+      off_anchor(j - lo) = p.speed_offset[static_cast<size_t>(z(j))];
+    }
+    if (mask.kinematics) lw += kin.quad(rho - A * mu_anchor);
+    if (use_speed) lw += spd.quad(speed - (Eigen::VectorXd::Constant(kObs, p.speed_base_mean) + A * off_anchor));
+    if (mask.decisions) {
+      for (int j : decision_phases) {
+        const int g = t.start_frame / kPhaseFrames + j;
+        for (size_t d = 0; d < v.drivers.size(); ++d) {
+          lw += std::log(p.decision[static_cast<size_t>(z(j))][v.decision_speed[d][static_cast<size_t>(g)]]);
+        }
+      }
+    }
+    if (mask.text) {
+      for (int j : text_phases) {
+        for (const auto& desc : t.desc[static_cast<size_t>(j)]) {
+          for (int c = 0; c < kNumCues; ++c) {
+            lw += std::log(p.cue[static_cast<size_t>(c)][static_cast<size_t>(z(j))][desc.cues[static_cast<size_t>(c)]]);
+          }
+        }
+      }
+    }
+    logw[static_cast<size_t>(combo)] = lw;
+  }
+  const double mx = *std::max_element(logw.begin(), logw.end());
+  double total = 0, latent = 0;
+  std::vector<double> post(logw.size());
+  for (size_t c = 0; c < logw.size(); ++c) {
+    post[c] = std::exp(logw[c] - mx);
+    total += post[c];
+  }
+  const double pl1 = p_label_given_intent(p, 1, n_annot), pl0 = p_label_given_intent(p, 0, n_annot);
+  WindowTruth out;
+  double plabel = 0;
+  for (size_t c = 0; c < post.size(); ++c) {
+    const int zs = (static_cast<int>(c) >> (jstar - lo)) & 1;
+    latent += zs * post[c];
+    plabel += post[c] * (zs ? pl1 : pl0);
+  }
+  out.p_latent = latent / total;
+  out.p_label = plabel / total;
+  out.z = t.z[static_cast<size_t>(jstar)];
+  out.soft_label = soft_label(t.votes[static_cast<size_t>(jstar)]);
+  out.label = out.soft_label >= 0.5 ? 1 : 0;
+  return out;
+}
+
+}  // namespace curbside::data::synth

@@ -1,0 +1,141 @@
+#include "data/synth/window_posterior.hpp"
+
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "data/synth/rng.hpp"
+#include "data/synth/synth_tree.hpp"
+
+namespace curbside::data::synth {
+namespace {
+
+// Brute force over all 3^n vote vectors.
+double brute_force_p_label(const FamilyParams& p, int z, int n) {
+  double total = 0;
+  for (int c = 0; c < 3; ++c) {
+    int combos = 1;
+    for (int i = 0; i < n; ++i) combos *= 3;
+    for (int code = 0; code < combos; ++code) {
+      std::vector<uint8_t> votes;
+      double pr = 1;
+      for (int i = 0, x = code; i < n; ++i, x /= 3) {
+        votes.push_back(static_cast<uint8_t>(x % 3));
+        pr *= p.vote[static_cast<size_t>(c)][static_cast<size_t>(z)][static_cast<size_t>(x % 3)];
+      }
+      if (soft_label(votes) >= 0.5) total += p.clarity_prior[static_cast<size_t>(c)] * pr;
+    }
+  }
+  return total;
+}
+
+TEST(PLabelGivenIntent, MatchesBruteForceEnumeration) {
+  const FamilyParams p = FamilyParams::normal();
+  for (int n : {1, 2, 3, 4, 7}) {
+    for (int z : {0, 1}) EXPECT_NEAR(p_label_given_intent(p, z, n), brute_force_p_label(p, z, n), 1e-12) << n << " " << z;
+  }
+}
+
+struct Draw {
+  double p_label, p_latent;
+  int label, z, track;
+};
+
+std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
+  std::vector<Draw> out;
+  int track_no = 0;
+  for (int i = 0; i < n_videos; ++i) {
+    const SyntheticVideo v = sample_video(p, VideoPlan{"video_mc", i, p.shifted}, derive_seed(99, "mc", static_cast<uint64_t>(i)));
+    for (const auto& t : v.tracks) {
+      for (const auto& seg : split_segments(t.track_id, t.frames)) {
+        for (size_t w = static_cast<size_t>(i % stride); w + 16 <= seg.frames.size(); w += static_cast<size_t>(stride)) {
+          const WindowTruth wt = window_truth(p, v, t, seg.frames[w]);
+          out.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+        }
+      }
+      ++track_no;
+    }
+  }
+  return out;
+}
+
+// Calibration is what exactness implies: among windows with posterior near q, the label is 1 a
+// fraction q of the time. Residuals are summed per track (windows of one track are dependent)
+// and tested with a z-score; per-bin means are compared too.
+struct Calibration {
+  double z_score = 0, max_bin_error = 0;
+};
+
+Calibration calibration(const std::vector<Draw>& d, bool latent) {
+  std::vector<double> bin_p(5, 0), bin_y(5, 0), bin_n(5, 0);
+  std::map<int, double> per_track;
+  for (const auto& x : d) {
+    const double q = latent ? x.p_latent : x.p_label;
+    const int y = latent ? x.z : x.label;
+    const int b = std::min(4, static_cast<int>(q * 5));
+    bin_p[static_cast<size_t>(b)] += q;
+    bin_y[static_cast<size_t>(b)] += y;
+    bin_n[static_cast<size_t>(b)] += 1;
+    per_track[x.track] += y - q;
+  }
+  double sum = 0, sq = 0;
+  for (const auto& [k, r] : per_track) {
+    sum += r;
+    sq += r * r;
+  }
+  Calibration c;
+  c.z_score = sum / std::sqrt(sq);
+  for (int b = 0; b < 5; ++b) {
+    if (bin_n[static_cast<size_t>(b)] < 300) continue;
+    const double mp = bin_p[static_cast<size_t>(b)] / bin_n[static_cast<size_t>(b)];
+    const double my = bin_y[static_cast<size_t>(b)] / bin_n[static_cast<size_t>(b)];
+    c.max_bin_error = std::max(c.max_bin_error, std::abs(my - mp));
+  }
+  return c;
+}
+
+void expect_calibrated(const std::vector<Draw>& d, bool latent) {
+  ASSERT_GT(d.size(), 2000u);
+  const Calibration c = calibration(d, latent);
+  EXPECT_LT(std::abs(c.z_score), 3.5) << "latent=" << latent;
+  EXPECT_LT(c.max_bin_error, 0.05) << "latent=" << latent;
+}
+
+TEST(WindowPosterior, IsCalibratedAgainstTheGeneratorItself) {
+  const auto d = monte_carlo(FamilyParams::normal(), 500, 9);
+  expect_calibrated(d, false);
+  expect_calibrated(d, true);
+}
+
+TEST(WindowPosterior, IsCalibratedOnTheShiftedFamily) {
+  const auto d = monte_carlo(FamilyParams::shifted_family(), 300, 9);
+  expect_calibrated(d, false);
+}
+
+// The check has power: a posterior that forgets the annotators' label noise (all tracks
+// "clear") is detected as miscalibrated.
+TEST(WindowPosterior, AWrongModelIsDetectedAsMiscalibrated) {
+  FamilyParams gen = FamilyParams::normal();
+  FamilyParams wrong = gen;
+  wrong.clarity_prior = {1.0, 0.0, 0.0};
+  std::vector<Draw> d;
+  int track_no = 0;
+  for (int i = 0; i < 300; ++i) {
+    const SyntheticVideo v = sample_video(gen, VideoPlan{"video_mc", i, false}, derive_seed(5, "mc", static_cast<uint64_t>(i)));
+    for (const auto& t : v.tracks) {
+      for (const auto& seg : split_segments(t.track_id, t.frames)) {
+        for (size_t w = 0; w + 16 <= seg.frames.size(); w += 9) {
+          const WindowTruth wt = window_truth(wrong, v, t, seg.frames[w]);
+          d.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+        }
+      }
+      ++track_no;
+    }
+  }
+  const Calibration c = calibration(d, false);
+  EXPECT_TRUE(std::abs(c.z_score) > 3.5 || c.max_bin_error > 0.05) << c.z_score << " " << c.max_bin_error;
+}
+
+}  // namespace
+}  // namespace curbside::data::synth
