@@ -23,3 +23,8 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES scene_model_test.cpp window_posterior_test.cpp synth_tree_test.cpp
     LIBS curbside::synth)
 endif()
+if(CURBSIDE_BUILD_TESTS AND TARGET curbside::data)
+  curbside_add_test(NAME synth_reader_tests LABEL unit
+    SOURCES synth_reader_test.cpp
+    LIBS curbside::synth curbside::data)
+endif()
