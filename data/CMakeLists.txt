@@ -10,6 +10,7 @@ add_library(curbside_data
   psi_reader.cpp
   psi_sample.cpp
   psi_segments.cpp
+  synthetic_truth.cpp
 )
 add_library(curbside::data ALIAS curbside_data)
 curbside_project_target(curbside_data)
@@ -28,6 +29,7 @@ set_target_properties(curbside-data PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJE
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_psi_unit_tests LABEL unit
     SOURCES dataset_report_test.cpp feature_dataset_test.cpp psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_reader_test.cpp psi_segments_test.cpp
+            synthetic_truth_test.cpp
     LIBS curbside::data)
   curbside_add_test(NAME data_psi_golden_tests LABEL golden
     SOURCES data_cli_golden_test.cpp psi_eval_golden_test.cpp psi_reader_golden_test.cpp
