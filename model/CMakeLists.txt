@@ -13,3 +13,4 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES status_test.cpp feature_schema_test.cpp
     LIBS curbside::model)
 endif()
+add_subdirectory(metrics)

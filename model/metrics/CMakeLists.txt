@@ -1,0 +1,21 @@
+# curbside::metrics — evaluation metrics, calibration, Ledoit–Wolf / Mahalanobis statistics.
+# Plain C++/Eigen (no LibTorch): used by the trainer, the report and any evaluation tool.
+add_library(curbside_metrics
+  classification.cpp
+  calibration.cpp
+  ledoit_wolf.cpp
+  selective.cpp
+)
+add_library(curbside::metrics ALIAS curbside_metrics)
+curbside_project_target(curbside_metrics)
+# GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (predux of
+# _mm256_undefined_pd) with -march=native; it is in Eigen's headers, not in this code.
+target_compile_options(curbside_metrics PRIVATE -Wno-maybe-uninitialized)
+target_link_libraries(curbside_metrics PUBLIC curbside::model Eigen3::Eigen)
+
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME metrics_unit_tests LABEL unit
+    SOURCES classification_test.cpp calibration_test.cpp ledoit_wolf_test.cpp selective_test.cpp
+    LIBS curbside::metrics)
+  target_compile_options(metrics_unit_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
