@@ -1,0 +1,14 @@
+# curbside::trainer — the LibTorch model (MODEL.md §2–§6), the §7 training recipe and
+# `curbside-train`. Built only with CURBSIDE_BUILD_TRAINING (LibTorch appears nowhere else).
+add_library(curbside_trainer
+  intent_module.cpp
+)
+add_library(curbside::trainer ALIAS curbside_trainer)
+curbside_project_target(curbside_trainer)
+target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics ${TORCH_LIBRARIES})
+
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME trainer_unit_tests LABEL unit
+    SOURCES intent_module_test.cpp
+    LIBS curbside::trainer)
+endif()
