@@ -2,6 +2,10 @@
 # `curbside-train`. Built only with CURBSIDE_BUILD_TRAINING (LibTorch appears nowhere else).
 add_library(curbside_trainer
   intent_module.cpp
+  training_data.cpp
+  trainer.cpp
+  toy_dataset.cpp
+  bundle_export.cpp
 )
 add_library(curbside::trainer ALIAS curbside_trainer)
 curbside_project_target(curbside_trainer)
@@ -9,6 +13,6 @@ target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics 
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit
-    SOURCES intent_module_test.cpp
+    SOURCES intent_module_test.cpp trainer_test.cpp
     LIBS curbside::trainer)
 endif()

@@ -1,7 +1,8 @@
 // The crossing-intent model of MODEL.md §2–§6 as a LibTorch module (training side). Parameter
 // names are the §8 tensor names: named_parameters() yields "enc.att.t1.weight",
 // "layers.0.attn.in_proj_weight", "xattn.in_proj_weight", "head.l0.weight", "vae.mu.weight", ...
-//   IntentModule m(IntentConfig{.in_dim = {12, 20, 40, 8}});
+//   IntentConfig c; c.in_dim = {12, 20, 40, 8};
+//   IntentModule m(c);
 //   IntentOutput o = m->forward({att, pos, sit, inter});   // scaled streams, each [B, n_s]
 // Thread safety: a module is used by one thread at a time (training mutates it); forward in
 // eval mode on a const-shared module from several threads is safe as in LibTorch generally.

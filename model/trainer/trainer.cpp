@@ -1,0 +1,426 @@
+#include "model/trainer/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <cstring>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include "model/metrics/calibration.hpp"
+#include "model/metrics/classification.hpp"
+#include "model/metrics/selective.hpp"
+
+namespace curbside::train {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+torch::Tensor to_tensor(const std::vector<float>& v, int64_t n, int cols) {
+  return torch::from_blob(const_cast<float*>(v.data()), {n, cols}, torch::kFloat32).clone();
+}
+
+std::array<torch::Tensor, 4> split_tensors(const ScaledSplit& s) {
+  std::array<torch::Tensor, 4> t;
+  for (int j = 0; j < 4; ++j) t[j] = to_tensor(s.x[j], s.n, s.dim[j]);
+  return t;
+}
+
+double beta_sample(std::mt19937_64& rng, double alpha) {
+  std::gamma_distribution<double> g(alpha, 1.0);
+  const double x = g(rng), y = g(rng);
+  return x + y > 0 ? x / (x + y) : 0.5;
+}
+
+// Learning rate at optimiser step `step` (0-based) of `total`: linear warm-up to lr over
+// `warm` steps, then cosine decay to 0 at the last step.
+double lr_at(int64_t step, int64_t warm, int64_t total, double lr) {
+  if (step < warm) return lr * static_cast<double>(step + 1) / static_cast<double>(warm);
+  const double span = static_cast<double>(std::max<int64_t>(1, total - warm));
+  const double t = static_cast<double>(step - warm) / span;
+  return 0.5 * lr * (1.0 + std::cos(M_PI * t));
+}
+
+std::string fmt_duration(double s) {
+  char buf[32];
+  const int sec = static_cast<int>(s + 0.5);
+  if (sec >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", sec / 3600, (sec / 60) % 60);
+  else std::snprintf(buf, sizeof buf, "%dm%02ds", sec / 60, sec % 60);
+  return buf;
+}
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    std::vector<double> row(static_cast<size_t>(m.cols()));
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<size_t>(c)] = m(r, c);
+    j.push_back(row);
+  }
+  return j;
+}
+
+Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
+  const Eigen::Index rows = static_cast<Eigen::Index>(j.size());
+  const Eigen::Index cols = rows > 0 ? static_cast<Eigen::Index>(j[0].size()) : 0;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    for (Eigen::Index c = 0; c < cols; ++c) m(r, c) = j[static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
+  }
+  return m;
+}
+
+nlohmann::json predictions_json(const Predictions& p) {
+  return {{"logit", p.logit}, {"p_raw", p.p_raw}, {"p_cal", p.p_cal}, {"kl_score", p.kl_score},
+          {"d2", p.d2}, {"d2_cc", p.d2_cc}, {"abstain", p.abstain}, {"attn", p.attn}};
+}
+
+Predictions predictions_from_json(const nlohmann::json& j) {
+  Predictions p;
+  j.at("logit").get_to(p.logit);
+  j.at("p_raw").get_to(p.p_raw);
+  j.at("p_cal").get_to(p.p_cal);
+  j.at("kl_score").get_to(p.kl_score);
+  j.at("d2").get_to(p.d2);
+  j.at("d2_cc").get_to(p.d2_cc);
+  j.at("abstain").get_to(p.abstain);
+  j.at("attn").get_to(p.attn);
+  return p;
+}
+
+// The checkpoint is a directory `ckpt` holding module.pt, optim.pt, rng.pt and state.json;
+// a new one is written as `ckpt.next` and swapped in, so a kill never leaves a torn checkpoint.
+struct Checkpoint {
+  fs::path dir;
+  fs::path current() const { return dir / "ckpt"; }
+  fs::path next() const { return dir / "ckpt.next"; }
+  fs::path old() const { return dir / "ckpt.old"; }
+};
+
+std::string fingerprint(const TrainOptions& opt, const TrainingData& data) {
+  nlohmann::json j = opt.to_json();
+  j.erase("checkpoint_dir");
+  j.erase("progress");
+  j.erase("label");
+  j["n_train"] = data.train.n;
+  j["schema_hash"] = data.schema.hash();
+  j["ablated_stream"] = data.ablated_stream;
+  return j.dump();
+}
+
+}  // namespace
+
+nlohmann::json TrainOptions::to_json() const {
+  return {{"preset", preset}, {"d", model.d}, {"heads", model.heads}, {"layers", model.layers},
+          {"ff", model.ff}, {"d_z", model.d_z}, {"dropout", model.dropout}, {"epochs", epochs},
+          {"warmup_epochs", warmup_epochs}, {"batch", batch}, {"lr", lr},
+          {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
+          {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
+          {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
+          {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
+          {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
+}
+
+Result<TrainOptions> preset_options(const std::string& name) {
+  TrainOptions o;
+  o.preset = name;
+  if (name == "paper") return o;  // MODEL.md defaults
+  if (name == "quick") {
+    // A small model for tests and smoke runs: same recipe, fewer and smaller everything.
+    o.model.d = 32;
+    o.model.heads = 4;
+    o.model.layers = 1;
+    o.model.ff = 128;
+    o.model.d_z = 8;
+    o.epochs = 30;
+    o.warmup_epochs = 3;
+    o.checkpoint_every = 10;
+    return o;
+  }
+  return invalid_argument("--preset: unknown preset '" + name + "' (expected quick or paper)");
+}
+
+IntentConfig model_config(const TrainOptions& opt, const TrainingData& data) {
+  IntentConfig c = opt.model;
+  for (int j = 0; j < 4; ++j) c.in_dim[j] = data.train.dim[j];
+  return c;
+}
+
+Predictions predict(IntentModule& module, const ScaledSplit& split) {
+  Predictions p;
+  const int64_t n = split.n;
+  p.logit.resize(static_cast<size_t>(n));
+  p.p_raw.resize(static_cast<size_t>(n));
+  p.kl_score.resize(static_cast<size_t>(n));
+  p.attn.resize(static_cast<size_t>(n) * 16);
+  p.mu.resize(n, module->config().d_z);
+  if (n == 0) return p;
+  module->eval();
+  torch::NoGradGuard ng;
+  const auto x = split_tensors(split);
+  constexpr int64_t kChunk = 1024;
+  for (int64_t b = 0; b < n; b += kChunk) {
+    const int64_t e = std::min(n, b + kChunk);
+    const IntentOutput o = module->forward({x[0].slice(0, b, e), x[1].slice(0, b, e),
+                                            x[2].slice(0, b, e), x[3].slice(0, b, e)});
+    const torch::Tensor kl = kl_divergence(o.mu.to(torch::kFloat64), o.logvar.to(torch::kFloat64));
+    const auto logit = o.logit.to(torch::kFloat64).contiguous();
+    const auto mu = o.mu.to(torch::kFloat64).contiguous();
+    const auto attn = o.attn.contiguous();
+    const auto klc = kl.contiguous();
+    const double* lp = logit.data_ptr<double>();
+    const double* kp = klc.data_ptr<double>();
+    for (int64_t i = b; i < e; ++i) {
+      const double l = lp[i - b];
+      p.logit[static_cast<size_t>(i)] = l;
+      p.p_raw[static_cast<size_t>(i)] = 1.0 / (1.0 + std::exp(-l));
+      p.kl_score[static_cast<size_t>(i)] = 1.0 / (1.0 + std::exp(-kp[i - b]));
+    }
+    std::memcpy(p.attn.data() + b * 16, attn.data_ptr<float>(), sizeof(float) * static_cast<size_t>((e - b) * 16));
+    const double* mp = mu.data_ptr<double>();
+    for (int64_t i = b; i < e; ++i) {
+      for (int c = 0; c < module->config().d_z; ++c) p.mu(i, c) = mp[(i - b) * module->config().d_z + c];
+    }
+  }
+  return p;
+}
+
+void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& maha,
+                double abstain_threshold) {
+  const size_t n = p.logit.size();
+  p.p_cal.resize(n);
+  p.d2.resize(n);
+  p.d2_cc.resize(n);
+  p.abstain.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    p.p_cal[i] = 1.0 / (1.0 + std::exp(-p.logit[i] / tau));
+    const Eigen::VectorXd mu = p.mu.row(static_cast<Eigen::Index>(i)).transpose();
+    p.d2[i] = maha.d2(mu);
+    p.d2_cc[i] = maha.d2_cc(mu);
+    p.abstain[i] = p.d2_cc[i] > abstain_threshold ? 1 : 0;
+  }
+}
+
+nlohmann::json SeedResult::to_json() const {
+  return {{"seed", seed}, {"tau", tau}, {"threshold", threshold},
+          {"abstain_threshold", abstain_threshold},
+          {"maha", {{"mean", std::vector<double>(maha.mean.data(), maha.mean.data() + maha.mean.size())},
+                    {"precision", matrix_json(maha.precision)},
+                    {"class_means", matrix_json(maha.class_means)},
+                    {"class_precision", matrix_json(maha.class_precision)},
+                    {"shrinkage", maha.shrinkage}, {"class_shrinkage", maha.class_shrinkage},
+                    {"lambda", maha.lambda}, {"class_lambda", maha.class_lambda}}},
+          {"val_f1", val_f1}, {"val_mcc", val_mcc}, {"val_auc", val_auc},
+          {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s},
+          {"epochs_run", epochs_run}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
+}
+
+Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
+  try {
+    SeedResult r;
+    r.seed = j.at("seed").get<uint64_t>();
+    r.tau = j.at("tau").get<double>();
+    r.threshold = j.at("threshold").get<double>();
+    r.abstain_threshold = j.at("abstain_threshold").get<double>();
+    const auto& m = j.at("maha");
+    const auto mean = m.at("mean").get<std::vector<double>>();
+    r.maha.mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<Eigen::Index>(mean.size()));
+    r.maha.precision = matrix_from_json(m.at("precision"));
+    r.maha.class_means = matrix_from_json(m.at("class_means"));
+    r.maha.class_precision = matrix_from_json(m.at("class_precision"));
+    r.maha.shrinkage = m.at("shrinkage").get<double>();
+    r.maha.class_shrinkage = m.at("class_shrinkage").get<double>();
+    r.maha.lambda = m.at("lambda").get<double>();
+    r.maha.class_lambda = m.at("class_lambda").get<double>();
+    r.val_f1 = j.at("val_f1").get<double>();
+    r.val_mcc = j.at("val_mcc").get<double>();
+    r.val_auc = j.at("val_auc").get<double>();
+    r.train_seconds = j.at("train_seconds").get<double>();
+    r.samples_per_s = j.at("samples_per_s").get<double>();
+    r.epochs_run = j.at("epochs_run").get<int>();
+    r.val = predictions_from_json(j.at("val"));
+    r.test = predictions_from_json(j.at("test"));
+    return r;
+  } catch (const std::exception& e) {
+    return invalid_argument(std::string("seed result: ") + e.what());
+  }
+}
+
+Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt) {
+  at::set_num_threads(1);
+  if (data.train.n < 2) return invalid_argument("train split: needs at least 2 samples");
+  std::vector<int64_t> by_class[2];
+  for (int64_t i = 0; i < data.train.n; ++i) by_class[data.train.label[static_cast<size_t>(i)]].push_back(i);
+  if (by_class[0].empty() || by_class[1].empty()) {
+    return invalid_argument("train split: label: both classes are needed for class-balanced sampling");
+  }
+  module->train();
+  torch::optim::AdamW optim(module->parameters(),
+                            torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
+  std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ULL + 1);
+  int start_epoch = 0;
+
+  const Checkpoint ck{opt.checkpoint_dir};
+  const std::string fp = fingerprint(opt, data);
+  if (!opt.checkpoint_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(ck.dir, ec);
+    fs::path use = fs::exists(ck.current() / "state.json") ? ck.current()
+                   : fs::exists(ck.old() / "state.json") ? ck.old() : fs::path();
+    if (!use.empty()) {
+      try {
+        std::ifstream in(use / "state.json");
+        const nlohmann::json st = nlohmann::json::parse(in);
+        if (st.at("fingerprint").get<std::string>() != fp) {
+          return invalid_argument((use / "state.json").string() +
+                                  ": fingerprint: checkpoint was written with other options or data; "
+                                  "delete the directory to start afresh");
+        }
+        torch::load(module, (use / "module.pt").string());
+        torch::load(optim, (use / "optim.pt").string());
+        torch::Tensor rng_state;
+        torch::load(rng_state, (use / "rng.pt").string());
+        at::Generator gen = at::detail::getDefaultCPUGenerator();  // a handle sharing the default
+        gen.set_state(rng_state);
+        std::istringstream rs(st.at("mt19937_64").get<std::string>());
+        rs >> rng;
+        start_epoch = st.at("epoch").get<int>();
+        if (opt.progress) std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(), start_epoch);
+      } catch (const std::exception& e) {
+        return invalid_argument((use / "state.json").string() + ": cannot resume: " + e.what());
+      }
+    }
+  }
+
+  const auto x = split_tensors(data.train);
+  const torch::Tensor y = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
+  const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
+  const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
+  const int64_t total_steps = steps_per_epoch * opt.epochs;
+  const int64_t warm_steps = steps_per_epoch * opt.warmup_epochs;
+  std::uniform_int_distribution<int> coin(0, 1);
+
+  const auto t0 = Clock::now();
+  auto last_print = t0 - std::chrono::seconds(60);
+  double last_loss = 0;
+  int epochs_run = 0;
+  for (int epoch = start_epoch; epoch < opt.epochs; ++epoch) {
+    module->train();
+    double loss_sum = 0;
+    for (int64_t s = 0; s < steps_per_epoch; ++s) {
+      const int64_t step = static_cast<int64_t>(epoch) * steps_per_epoch + s;
+      // Class-balanced sampling with replacement: each draw picks a class with probability 1/2,
+      // then a sample of that class uniformly (= weights 1 / n_class).
+      std::vector<int64_t> idx(static_cast<size_t>(opt.batch));
+      for (auto& i : idx) {
+        const auto& pool = by_class[coin(rng)];
+        i = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)];
+      }
+      std::vector<int64_t> perm(idx.size());
+      std::iota(perm.begin(), perm.end(), int64_t{0});
+      std::shuffle(perm.begin(), perm.end(), rng);
+      const double lam = beta_sample(rng, opt.mixup_alpha);
+      const torch::Tensor it = torch::tensor(idx);
+      const torch::Tensor pt = torch::tensor(perm);
+      std::array<torch::Tensor, 4> xb;
+      for (int j = 0; j < 4; ++j) {
+        const torch::Tensor a = x[j].index_select(0, it);
+        xb[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
+      }
+      const torch::Tensor yb = y.index_select(0, it);
+      const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
+      const torch::Tensor target = (1.0 - opt.label_smoothing) * ymix + opt.label_smoothing / 2;
+
+      const double frac = total_steps > 1 ? static_cast<double>(step) / static_cast<double>(total_steps - 1) : 1.0;
+      const double lambda_kl = opt.kl_start + (opt.kl_end - opt.kl_start) * frac;
+      const double lambda_div = opt.div_start + (opt.div_end - opt.div_start) * frac;
+      const double lr = lr_at(step, warm_steps, total_steps, opt.lr);
+      for (auto& g : optim.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+
+      const IntentOutput o = module->forward(xb);
+      const torch::Tensor bce = torch::binary_cross_entropy_with_logits(o.logit, target);
+      const torch::Tensor kl = kl_divergence(o.mu, o.logvar).mean();
+      const torch::Tensor div = -o.z0.std(/*dim=*/0, /*unbiased=*/false).mean();
+      const torch::Tensor loss = bce + lambda_kl * kl + lambda_div * div;
+      optim.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(module->parameters(), opt.clip_norm);
+      optim.step();
+      loss_sum += loss.item<double>();
+    }
+    last_loss = loss_sum / static_cast<double>(steps_per_epoch);
+    ++epochs_run;
+    const bool last = epoch + 1 == opt.epochs ||
+                      (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
+    if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
+      std::error_code ec;
+      fs::remove_all(ck.next(), ec);
+      fs::create_directories(ck.next());
+      torch::save(module, (ck.next() / "module.pt").string());
+      torch::save(optim, (ck.next() / "optim.pt").string());
+      torch::save(at::detail::getDefaultCPUGenerator().get_state(), (ck.next() / "rng.pt").string());
+      std::ostringstream rs;
+      rs << rng;
+      {
+        std::ofstream out(ck.next() / "state.json");
+        out << nlohmann::json{{"fingerprint", fp}, {"epoch", epoch + 1}, {"mt19937_64", rs.str()}}.dump();
+      }
+      fs::remove_all(ck.old(), ec);
+      if (fs::exists(ck.current())) fs::rename(ck.current(), ck.old());
+      fs::rename(ck.next(), ck.current());
+      fs::remove_all(ck.old(), ec);
+    }
+    const auto now = Clock::now();
+    const bool stop = opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs;
+    if (opt.progress && (last || now - last_print >= std::chrono::seconds(5))) {
+      last_print = now;
+      const Predictions pv = predict(module, data.val);
+      const double vf1 = metrics::search_threshold(pv.p_raw, data.val.label).f1;
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double eta = el / epochs_run * (opt.epochs - epoch - 1);
+      const double sps = static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / el;
+      std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n",
+                   opt.label.c_str(), epoch + 1, opt.epochs, last_loss, vf1,
+                   lr_at(std::min(total_steps - 1, (epoch + 1) * steps_per_epoch), warm_steps, total_steps, opt.lr),
+                   sps, fmt_duration(eta).c_str());
+    }
+    if (stop) break;
+  }
+  SeedResult r;
+  r.seed = opt.seed;
+  r.epochs_run = epochs_run;
+  r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.samples_per_s = r.train_seconds > 0
+                        ? static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / r.train_seconds
+                        : 0.0;
+
+  // Post-training fits (MODEL.md §5–§7): tau on val NLL, threshold on val p_cal, Mahalanobis on
+  // train mu, abstain threshold = val quantile of D2_cc at the target coverage.
+  Predictions ptr = predict(module, data.train);
+  r.val = predict(module, data.val);
+  r.test = predict(module, data.test);
+  r.tau = metrics::fit_temperature(r.val.logit, data.val.label);
+  auto maha = metrics::fit_mahalanobis(ptr.mu, data.train.label);
+  if (!maha) return maha.status();
+  r.maha = std::move(maha.value());
+  apply_fits(r.val, r.tau, r.maha, 0.0);
+  r.abstain_threshold = metrics::quantile(r.val.d2_cc, opt.target_coverage);
+  apply_fits(r.val, r.tau, r.maha, r.abstain_threshold);
+  apply_fits(r.test, r.tau, r.maha, r.abstain_threshold);
+  const metrics::ThresholdChoice th = metrics::search_threshold(r.val.p_cal, data.val.label);
+  r.threshold = th.threshold;
+  r.val_f1 = th.f1;
+  r.val_mcc = th.mcc;
+  r.val_auc = metrics::auc_roc(r.val.p_cal, data.val.label);
+  r.val.mu.resize(0, 0);
+  r.test.mu.resize(0, 0);
+  return r;
+}
+
+}  // namespace curbside::train

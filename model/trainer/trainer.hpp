@@ -1,0 +1,81 @@
+// The MODEL.md §7 training recipe for one seed, and the post-training fits of §5–§6 (threshold,
+// temperature, Mahalanobis statistics, abstain threshold) on the trained module.
+//   auto opt = preset_options("quick");  opt->seed = 3;
+//   IntentModule m(model_config(*opt, data));
+//   Result<SeedResult> r = train_seed(m, data, *opt);       // resumes from opt->checkpoint_dir
+// Thread safety: train_seed uses LibTorch's process-global RNG and thread settings; run one
+// seed per process (curbside-train spawns worker processes for parallel seeds).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "model/metrics/ledoit_wolf.hpp"
+#include "model/status.hpp"
+#include "model/trainer/intent_module.hpp"
+#include "model/trainer/training_data.hpp"
+
+namespace curbside::train {
+
+struct TrainOptions {
+  std::string preset = "paper";
+  IntentConfig model;            // in_dim is filled from the data by model_config()
+  int epochs = 220;              // total, warm-up included
+  int warmup_epochs = 15;
+  int batch = 128;
+  double lr = 1e-3, weight_decay = 1e-2, clip_norm = 1.0;
+  double mixup_alpha = 0.2, label_smoothing = 0.1;
+  double kl_start = 1e-4, kl_end = 1e-3, div_start = 1e-4, div_end = 1e-3;
+  double target_coverage = 0.9;
+  int64_t samples_per_epoch = 0;  // 0: the training split size
+  uint64_t seed = 0;
+  std::string checkpoint_dir;     // empty: no checkpoints
+  int checkpoint_every = 5;       // epochs
+  bool progress = true;           // progress lines on stderr
+  std::string label;              // prefix of progress lines, e.g. "seed 2"
+  int stop_after_epochs = 0;      // >0: return after this many epochs in this call (tests of resume)
+
+  nlohmann::json to_json() const;
+};
+
+// "paper": MODEL.md defaults (d 128, 220 epochs). "quick": d 32, 1 layer... see trainer.cpp.
+Result<TrainOptions> preset_options(const std::string& name);
+IntentConfig model_config(const TrainOptions& opt, const TrainingData& data);
+
+// Per-sample outputs on one split (after the post-training fits).
+struct Predictions {
+  std::vector<double> logit, p_raw, p_cal, kl_score, d2, d2_cc;
+  std::vector<uint8_t> abstain;
+  std::vector<float> attn;  // n × 16, row-major 4 × 4 per sample
+  Eigen::MatrixXd mu;       // n × d_z (kept for train only)
+};
+
+struct SeedResult {
+  uint64_t seed = 0;
+  double tau = 1.0, threshold = 0.5, abstain_threshold = 0.0;
+  metrics::MahalanobisStats maha;
+  double val_f1 = 0, val_mcc = 0, val_auc = 0;
+  double train_seconds = 0, samples_per_s = 0;
+  int epochs_run = 0;          // epochs trained in this process (less than total after resume)
+  Predictions val, test;
+
+  nlohmann::json to_json() const;
+  static Result<SeedResult> from_json(const nlohmann::json& j);
+};
+
+// Runs eval-mode inference over a split in chunks; fills logit, p_raw, kl_score, mu, attn.
+Predictions predict(IntentModule& module, const ScaledSplit& split);
+// Fills p_cal, d2, d2_cc and abstain from the fitted quantities.
+void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& maha,
+                double abstain_threshold);
+
+// Trains `module` (freshly constructed after torch::manual_seed(opt.seed), or restored from a
+// checkpoint in opt.checkpoint_dir), then fits tau, threshold, Mahalanobis statistics and the
+// abstain threshold. Sets LibTorch to 1 intra-op thread.
+Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt);
+
+}  // namespace curbside::train

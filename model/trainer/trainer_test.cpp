@@ -1,0 +1,207 @@
+#include "model/trainer/trainer.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "model/bundle.hpp"
+#include "model/metrics/calibration.hpp"
+#include "model/metrics/classification.hpp"
+#include "model/trainer/bundle_export.hpp"
+#include "model/trainer/toy_dataset.hpp"
+
+namespace curbside::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+data::FeatureDataset toy(int64_t n_train, int64_t n_val, int64_t n_test, uint64_t seed = 1) {
+  ToyDatasetOptions o;
+  o.n_train = n_train;
+  o.n_val = n_val;
+  o.n_test = n_test;
+  o.seed = seed;
+  return make_toy_dataset(o);
+}
+
+TEST(RobustScaler, UsesLinearQuantilesAndReplacesZeroIqrByOne) {
+  // Column 0: 1,2,3,4,100 -> q25 = 2, median 3, q75 = 4, iqr 2. Column 1 constant -> iqr 1.
+  const std::vector<float> rows = {1, 7, 2, 7, 3, 7, 4, 7, 100, 7};
+  const RobustScaler s = RobustScaler::fit(rows, 5, 2);
+  EXPECT_FLOAT_EQ(s.median[0], 3.0f);
+  EXPECT_FLOAT_EQ(s.iqr[0], 2.0f);
+  EXPECT_FLOAT_EQ(s.median[1], 7.0f);
+  EXPECT_FLOAT_EQ(s.iqr[1], 1.0f);
+  std::vector<float> x = {5, 8};
+  s.apply(x);
+  EXPECT_FLOAT_EQ(x[0], 1.0f);
+  EXPECT_FLOAT_EQ(x[1], 1.0f);
+}
+
+TEST(TrainingData, InteractionsAreProductsOfRawValues) {
+  const data::FeatureDataset ds = toy(10, 5, 5);
+  const auto& tr = ds.splits[0];
+  const auto inter = compute_interactions(tr, ds.schema);
+  // Pair 0 is attention[1] * positional[0] (toy_dataset.cpp).
+  EXPECT_FLOAT_EQ(inter[3 * 6 + 0], tr.attention[3 * 6 + 1] * tr.positional[3 * 10 + 0]);
+}
+
+TEST(TrainingData, AblationZeroesTheStreamAndInteractionsBuiltFromIt) {
+  const data::FeatureDataset ds = toy(20, 5, 5);
+  auto td = prepare_training_data(ds, static_cast<int>(Stream::positional));
+  ASSERT_TRUE(td.ok()) << td.status().to_string();
+  for (float v : td->train.x[1]) ASSERT_EQ(v, 0.0f);
+  // Pairs 0, 2, 3, 4 use positional; 1 and 5 do not.
+  for (int64_t i = 0; i < td->train.n; ++i) {
+    EXPECT_EQ(td->train.x[3][static_cast<size_t>(i * 6 + 0)], 0.0f);
+    EXPECT_EQ(td->train.x[3][static_cast<size_t>(i * 6 + 4)], 0.0f);
+  }
+  double s1 = 0;
+  for (int64_t i = 0; i < td->train.n; ++i) s1 += std::abs(td->train.x[3][static_cast<size_t>(i * 6 + 1)]);
+  EXPECT_GT(s1, 0.0);
+}
+
+TEST(TrainingData, RejectsNonFiniteRawValueNamingSplitStreamAndFeature) {
+  data::FeatureDataset ds = toy(10, 5, 5);
+  ds.splits[1].situational[2 * 24 + 3] = std::nanf("");
+  auto td = prepare_training_data(ds, -1);
+  ASSERT_FALSE(td.ok());
+  EXPECT_EQ(td.status().code(), ErrorCode::invalid_argument);
+  EXPECT_EQ(td.status().message(), "split val: situational[3] (sit_f3) of sample 2 is not finite");
+}
+
+TEST(TrainingData, ParsesAblationNames) {
+  EXPECT_EQ(parse_stream_name("pos").value(), 1);
+  EXPECT_EQ(parse_stream_name("interaction").value(), 3);
+  EXPECT_EQ(parse_stream_name("none").value(), -1);
+  auto bad = parse_stream_name("posx");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("--ablate: unknown stream 'posx'"), std::string::npos);
+}
+
+TrainOptions tiny_options(uint64_t seed) {
+  TrainOptions o = preset_options("quick").value();
+  o.model.d = 16;
+  o.model.ff = 32;
+  o.model.d_z = 4;
+  o.epochs = 4;
+  o.warmup_epochs = 1;
+  o.batch = 32;
+  o.seed = seed;
+  o.progress = false;
+  return o;
+}
+
+TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
+  const data::FeatureDataset ds = toy(200, 50, 50);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  auto run = [&](const TrainOptions& o) {
+    torch::manual_seed(static_cast<uint64_t>(o.seed));
+    IntentModule m(model_config(o, td));
+    return train_seed(m, td, o).value();
+  };
+  TrainOptions o = tiny_options(5);
+  const SeedResult a = run(o);
+  const SeedResult b = run(o);
+  EXPECT_EQ(a.test.logit, b.test.logit);
+  // A different seed gives different weights.
+  EXPECT_NE(run(tiny_options(6)).test.logit, a.test.logit);
+  // Interrupted after 2 of 4 epochs (checkpoint every epoch), then resumed.
+  TrainOptions c = o;
+  c.checkpoint_dir = temp_dir("resume").string();
+  c.checkpoint_every = 1;
+  c.stop_after_epochs = 2;
+  EXPECT_EQ(run(c).epochs_run, 2);
+  c.stop_after_epochs = 0;
+  const SeedResult resumed = run(c);
+  EXPECT_EQ(resumed.epochs_run, 2);
+  ASSERT_EQ(resumed.test.logit.size(), a.test.logit.size());
+  for (size_t i = 0; i < a.test.logit.size(); ++i) EXPECT_EQ(resumed.test.logit[i], a.test.logit[i]) << i;
+}
+
+TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {
+  const data::FeatureDataset ds = toy(100, 40, 20);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  TrainOptions o = tiny_options(1);
+  o.epochs = 1;
+  o.checkpoint_dir = temp_dir("refuse").string();
+  {
+    IntentModule m(model_config(o, td));
+    ASSERT_TRUE(train_seed(m, td, o).ok());
+  }
+  o.lr = 5e-4;
+  IntentModule m(model_config(o, td));
+  auto r = train_seed(m, td, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
+  EXPECT_NE(r.status().message().find("state.json: fingerprint"), std::string::npos);
+}
+
+// The recipe end to end on data with a known posterior: a broken recipe (wrong labels, no
+// learning, broken scaling or calibration) misses these floors.
+TEST(Trainer, QuickRecipeLearnsTheToySignalAndExportsALoadableBundle) {
+  const data::FeatureDataset ds = toy(3000, 800, 800, 4);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  TrainOptions o = preset_options("quick").value();
+  o.epochs = 12;
+  o.warmup_epochs = 2;
+  o.seed = 0;
+  o.progress = false;
+  torch::manual_seed(0);
+  IntentModule m(model_config(o, td));
+  const SeedResult r = train_seed(m, td, o).value();
+  // Bayes-optimal AUC of the generator's posterior on the in-distribution test samples.
+  std::vector<double> post, p_cal, shifted_score;
+  std::vector<int> y, shifted;
+  for (int64_t i = 0; i < td.test.n; ++i) {
+    shifted.push_back(td.test.shifted[static_cast<size_t>(i)]);
+    shifted_score.push_back(r.test.d2[static_cast<size_t>(i)]);
+    if (td.test.shifted[static_cast<size_t>(i)]) continue;
+    post.push_back(td.test.bayes_posterior[static_cast<size_t>(i)]);
+    p_cal.push_back(r.test.p_cal[static_cast<size_t>(i)]);
+    y.push_back(td.test.label[static_cast<size_t>(i)]);
+  }
+  const double bayes_auc = metrics::auc_roc(post, y);
+  const double auc = metrics::auc_roc(p_cal, y);
+  EXPECT_GT(bayes_auc, 0.85);
+  EXPECT_GT(auc, bayes_auc - 0.06) << "bayes " << bayes_auc;
+  EXPECT_LT(metrics::ece_class1(p_cal, y), 0.08);
+  EXPECT_GT(r.tau, 0.2);
+  EXPECT_LT(r.tau, 5.0);
+  EXPECT_GT(r.val_f1, 0.7);
+  // D2 flags the shifted (N(4, 1)) test scenes.
+  EXPECT_GT(metrics::auc_roc(shifted_score, shifted), 0.9);
+  // About 90 % of validation samples are kept at the abstain threshold.
+  double kept = 0;
+  for (uint8_t a : r.val.abstain) kept += a == 0;
+  EXPECT_NEAR(kept / static_cast<double>(r.val.abstain.size()), 0.9, 0.01);
+
+  ExportStats st;
+  st.scalers = td.scalers;
+  st.maha = r.maha;
+  st.calibration.tau = static_cast<float>(r.tau);
+  st.calibration.threshold = static_cast<float>(r.threshold);
+  st.calibration.abstain_threshold = static_cast<float>(r.abstain_threshold);
+  st.calibration.target_coverage = 0.9f;
+  st.calibration.maha_lambda = r.maha.lambda;
+  st.calibration.maha_class_lambda = r.maha.class_lambda;
+  auto b = make_bundle(m, td.schema, st);
+  ASSERT_TRUE(b.ok()) << b.status().to_string();
+  const fs::path dir = temp_dir("bundle");
+  ASSERT_TRUE(save_bundle(*b, dir.string()).ok());
+  auto loaded = load_bundle(dir.string());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().to_string();
+  EXPECT_FLOAT_EQ(loaded->config.calibration.tau, static_cast<float>(r.tau));
+  EXPECT_EQ(loaded->tensors.at("head.c2.weight").data.size(), static_cast<size_t>(o.model.d / 4));
+}
+
+}  // namespace
+}  // namespace curbside::train
