@@ -1,1 +1,39 @@
 # curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).
+add_library(curbside_data
+  dataset_report.cpp
+  feature_dataset.cpp
+  json_file.cpp
+  prediction_json.cpp
+  progress_bar.cpp
+  psi_eval.cpp
+  psi_extension.cpp
+  psi_reader.cpp
+  psi_sample.cpp
+  psi_segments.cpp
+  synthetic_truth.cpp
+)
+add_library(curbside::data ALIAS curbside_data)
+curbside_project_target(curbside_data)
+target_link_libraries(curbside_data PUBLIC curbside::model nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(curbside-eval-psi cli/eval_psi_main.cpp)
+curbside_project_target(curbside-eval-psi)
+target_link_libraries(curbside-eval-psi PRIVATE curbside::data)
+set_target_properties(curbside-eval-psi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+add_executable(curbside-data cli/data_main.cpp)
+curbside_project_target(curbside-data)
+target_link_libraries(curbside-data PRIVATE curbside::data)
+set_target_properties(curbside-data PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME data_psi_unit_tests LABEL unit
+    SOURCES dataset_report_test.cpp feature_dataset_test.cpp psi_sample_test.cpp psi_eval_test.cpp psi_extension_test.cpp psi_reader_test.cpp psi_segments_test.cpp
+            synthetic_truth_test.cpp
+    LIBS curbside::data)
+  curbside_add_test(NAME data_psi_golden_tests LABEL golden
+    SOURCES data_cli_golden_test.cpp psi_eval_golden_test.cpp psi_reader_golden_test.cpp
+    LIBS curbside::data)
+  add_dependencies(data_psi_golden_tests curbside-eval-psi curbside-data)
+endif()
+add_subdirectory(synth)
