@@ -19,7 +19,10 @@ if(CURBSIDE_SANITIZE STREQUAL "thread")
     "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan.supp halt_on_error=0 exitcode=66 second_deadlock_stack=1")
 elseif(CURBSIDE_SANITIZE STREQUAL "address")
   set(CURBSIDE_SANITIZER_ENV
-    "ASAN_OPTIONS=detect_leaks=1 abort_on_error=0 exitcode=66"
+    # new_delete_type_mismatch=0: Debian's Fast DDS 2.9.1 deletes its StatisticsReaderImpl
+    # through a base pointer of a smaller type (seen on every participant destruction, inside
+    # the library). ASan cannot scope this check to one library, so it is off for the process.
+    "ASAN_OPTIONS=detect_leaks=1 abort_on_error=0 exitcode=66 new_delete_type_mismatch=0"
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 elseif(CURBSIDE_SANITIZE STREQUAL "undefined")
   set(CURBSIDE_SANITIZER_ENV "UBSAN_OPTIONS=print_stacktrace=1 halt_on_error=1")
