@@ -1,5 +1,6 @@
 # curbside::data — PSI reader, official evaluation, feature streams, synthetic scenes (issue 3).
 add_library(curbside_data
+  description_cues.cpp feature_extraction.cpp feature_extractor.cpp feature_table.cpp synthetic_truth.cpp text_embedding.cpp
   feature_dataset.cpp
   json_file.cpp
   prediction_json.cpp
@@ -26,5 +27,9 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES psi_eval_golden_test.cpp psi_reader_golden_test.cpp
     LIBS curbside::data)
   add_dependencies(data_psi_golden_tests curbside-eval-psi)
+endif()
+set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 avx512 intrinsics false positive under Eigen
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp text_embedding_test.cpp LIBS curbside::data)
 endif()
 add_subdirectory(synth)

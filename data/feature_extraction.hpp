@@ -1,0 +1,42 @@
+// Glue from a read PSI tree to the feature dataset: fits the extractor on the training split,
+// extracts every window of every split (in parallel over videos) and, for synthetic trees,
+// attaches the sidecar's Bayes posterior and `shifted` flags.
+//   auto ds = read_psi_tree(root);
+//   ExtractionOptions opt; opt.synthetic_truth = root + "/synthetic_truth.json";
+//   Result<FeatureDataset> fd = extract_feature_dataset(*ds, opt);
+//   save_feature_dataset(*fd, out_dir);
+// Thread safety: reentrant; uses opt.threads worker threads internally.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "data/feature_dataset.hpp"
+#include "data/feature_extractor.hpp"
+#include "data/psi_sample.hpp"
+#include "data/synthetic_truth.hpp"
+
+namespace curbside::data {
+
+struct ExtractionOptions {
+  FeatureExtractorOptions extractor;
+  int threads = 2;
+  // Path of a curbside-synth sidecar; empty: none (real PSI). Every window must then have an
+  // entry, else the extraction fails naming the missing key.
+  std::string synthetic_truth;
+  // Called as windows finish (serialised): done, total.
+  std::function<void(size_t, size_t)> progress;
+};
+
+// The sidecar path of a tree if the file exists, else "".
+std::string find_synthetic_truth(const std::string& root);
+
+// The windows of one split with an already fitted extractor.
+[[nodiscard]] Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor& fx, Split split,
+                                                 const SyntheticTruth* truth, int threads,
+                                                 const std::function<void(size_t, size_t)>& progress = {});
+
+// Fits on train, extracts train, val and test (splits without windows are left out).
+[[nodiscard]] Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& options);
+
+}  // namespace curbside::data
