@@ -1,17 +1,10 @@
 #include "data/feature_extraction.hpp"
 
 #include <atomic>
-#include <filesystem>
 #include <mutex>
 #include <thread>
 
 namespace curbside::data {
-
-std::string find_synthetic_truth(const std::string& root) {
-  const std::filesystem::path p = std::filesystem::path(root) / "synthetic_truth.json";
-  std::error_code ec;
-  return std::filesystem::is_regular_file(p, ec) ? p.string() : std::string();
-}
 
 Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor& fx, Split split, const SyntheticTruth* truth,
                                    int threads, const std::function<void(size_t, size_t)>& progress) {
@@ -63,17 +56,15 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
         out.disagreement[k] = w.disagreement;
         out.keys[k] = SampleKey{video.name, view.segment().name, w.label_frame};
         if (truth) {
-          const SyntheticSample* s = truth->find(video.name, view.segment().name, w.label_frame);
-          if (!s) {
+          const auto p = truth->p_label(video.name, view.segment().name, w.label_frame);
+          const auto shifted = truth->shifted(video.name);
+          if (!p.ok() || !shifted.ok()) {
             std::lock_guard<std::mutex> lock(mu);
-            if (first_error.ok()) {
-              first_error = not_found("synthetic truth has no entry for " + video.name + " " + view.segment().name + " frame " +
-                                      std::to_string(w.label_frame));
-            }
+            if (first_error.ok()) first_error = !p.ok() ? p.status() : shifted.status();
             continue;
           }
-          out.bayes_posterior[k] = s->p_label;
-          out.shifted[k] = s->shifted ? 1 : 0;
+          out.bayes_posterior[k] = static_cast<float>(*p);
+          out.shifted[k] = *shifted ? 1 : 0;
         }
       }
       const size_t d = done.fetch_add(e - b) + (e - b);
@@ -94,12 +85,6 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
 Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& opt) {
   auto fx = FeatureExtractor::fit(ds, Split::train, opt.extractor);
   if (!fx) return fx.status();
-  std::optional<SyntheticTruth> truth;
-  if (!opt.synthetic_truth.empty()) {
-    auto t = load_synthetic_truth(opt.synthetic_truth);
-    if (!t) return t.status();
-    truth = std::move(*t);
-  }
   FeatureDataset out;
   out.schema = fx->schema();
   out.extractor_state = fx->state();
@@ -109,7 +94,7 @@ Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const Extra
     auto progress = [&](size_t d, size_t) {
       if (opt.progress) opt.progress(base + d, total);
     };
-    auto split = extract_split(ds, *fx, s, truth ? &*truth : nullptr, opt.threads, progress);
+    auto split = extract_split(ds, *fx, s, opt.synthetic_truth, opt.threads, progress);
     if (!split) return split.status();
     base += static_cast<size_t>(split->n);
     if (split->n > 0) out.splits.push_back(std::move(*split));

@@ -2,7 +2,8 @@
 // extracts every window of every split (in parallel over videos) and, for synthetic trees,
 // attaches the sidecar's Bayes posterior and `shifted` flags.
 //   auto ds = read_psi_tree(root);
-//   ExtractionOptions opt; opt.synthetic_truth = root + "/synthetic_truth.json";
+//   auto truth = read_synthetic_truth(root);               // nullopt for real PSI
+//   ExtractionOptions opt; opt.synthetic_truth = truth->has_value() ? &**truth : nullptr;
 //   Result<FeatureDataset> fd = extract_feature_dataset(*ds, opt);
 //   save_feature_dataset(*fd, out_dir);
 // Thread safety: reentrant; uses opt.threads worker threads internally.
@@ -21,15 +22,12 @@ namespace curbside::data {
 struct ExtractionOptions {
   FeatureExtractorOptions extractor;
   int threads = 2;
-  // Path of a curbside-synth sidecar; empty: none (real PSI). Every window must then have an
-  // entry, else the extraction fails naming the missing key.
-  std::string synthetic_truth;
+  // The curbside-synth sidecar, or nullptr (real PSI). Every window must then have an entry,
+  // else the extraction fails naming the missing key.
+  const SyntheticTruth* synthetic_truth = nullptr;
   // Called as windows finish (serialised): done, total.
   std::function<void(size_t, size_t)> progress;
 };
-
-// The sidecar path of a tree if the file exists, else "".
-std::string find_synthetic_truth(const std::string& root);
 
 // The windows of one split with an already fitted extractor.
 [[nodiscard]] Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor& fx, Split split,
