@@ -23,8 +23,24 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES scene_model_test.cpp window_posterior_test.cpp synth_tree_test.cpp
     LIBS curbside::synth)
 endif()
-if(CURBSIDE_BUILD_TESTS AND TARGET curbside::data)
+# The baseline and the end-to-end pieces need the PSI reader and the extractor (curbside::data).
+add_library(curbside_synth_baseline logistic_baseline.cpp)
+add_library(curbside::synth_baseline ALIAS curbside_synth_baseline)
+curbside_project_target(curbside_synth_baseline)
+target_link_libraries(curbside_synth_baseline PUBLIC curbside::data Eigen3::Eigen)
+target_compile_options(curbside_synth_baseline PRIVATE -Wno-maybe-uninitialized)
+
+add_executable(curbside-synth-bench cli/synth_bench_main.cpp)
+curbside_project_target(curbside-synth-bench)
+target_link_libraries(curbside-synth-bench PRIVATE curbside::synth curbside::synth_baseline curbside::data)
+target_compile_definitions(curbside-synth-bench PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
+set_target_properties(curbside-synth-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME synth_reader_tests LABEL unit
     SOURCES synth_reader_test.cpp
     LIBS curbside::synth curbside::data)
+  curbside_add_test(NAME synth_end_to_end_tests LABEL golden TIMEOUT 120
+    SOURCES synth_end_to_end_test.cpp
+    LIBS curbside::synth curbside::synth_baseline curbside::data)
 endif()

@@ -1,0 +1,113 @@
+// curbside-synth-bench: reads a (synthetic) PSI tree, extracts the feature streams, times both,
+// and fits the logistic sanity baseline with every stream and with each stream left out, next to
+// the Bayes posterior's AUC from the sidecar (docs/data.md).
+//   curbside-synth-bench ROOT [--threads N] [--l2 X]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "data/feature_extraction.hpp"
+#include "data/psi_reader.hpp"
+#include "data/synth/logistic_baseline.hpp"
+#include "data/synth/synth_tree.hpp"
+
+using namespace curbside;
+using namespace curbside::data;
+
+namespace {
+
+std::vector<int> labels_of(const FeatureSplit& s, bool skip_shifted, std::vector<size_t>* keep) {
+  std::vector<int> y;
+  for (size_t i = 0; i < s.label.size(); ++i) {
+    if (skip_shifted && !s.shifted.empty() && s.shifted[i]) continue;
+    y.push_back(s.label[i] > 0.5f ? 1 : 0);
+    if (keep) keep->push_back(i);
+  }
+  return y;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string root;
+  int threads = 2;
+  double l2 = 10.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: curbside-synth-bench ROOT [--threads N] [--l2 X]\n");
+      return 0;
+    } else if (a == "--threads" && i + 1 < argc) {
+      threads = std::atoi(argv[++i]);
+      if (threads < 1 || threads > 64) {
+        std::fprintf(stderr, "curbside-synth-bench: --threads: expected 1..64\n");
+        return 2;
+      }
+    } else if (a == "--l2" && i + 1 < argc) {
+      l2 = std::atof(argv[++i]);
+    } else if (!a.empty() && a[0] != '-' && root.empty()) {
+      root = a;
+    } else {
+      std::fprintf(stderr, "curbside-synth-bench: unknown argument '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (root.empty()) {
+    std::fprintf(stderr, "curbside-synth-bench: missing ROOT\n");
+    return 2;
+  }
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  ReaderOptions ropt;
+  ropt.threads = threads;
+  auto ds = read_psi_tree(root, ropt);
+  if (!ds) {
+    std::fprintf(stderr, "curbside-synth-bench: %s\n", ds.status().to_string().c_str());
+    return 1;
+  }
+  const auto t1 = clock::now();
+  auto truth = read_synthetic_truth(root);
+  if (!truth) {
+    std::fprintf(stderr, "curbside-synth-bench: %s\n", truth.status().to_string().c_str());
+    return 1;
+  }
+  ExtractionOptions opt;
+  opt.threads = threads;
+  opt.synthetic_truth = truth->has_value() ? &**truth : nullptr;
+  auto fd = extract_feature_dataset(*ds, opt);
+  if (!fd) {
+    std::fprintf(stderr, "curbside-synth-bench: %s\n", fd.status().to_string().c_str());
+    return 1;
+  }
+  const auto t2 = clock::now();
+  std::printf("read %.2f s, extract %.2f s (threads %d), windows %zu\n", std::chrono::duration<double>(t1 - t0).count(),
+              std::chrono::duration<double>(t2 - t1).count(), threads, ds->windows.size());
+  const FeatureSplit& train = fd->split("train");
+  const struct {
+    const char* name;
+    data::synth::StreamSelection use;
+  } configs[] = {{"all streams", {true, true, true, true}},   {"-attention", {false, true, true, true}},
+                 {"-positional", {true, false, true, true}},  {"-situational", {true, true, false, true}},
+                 {"-interaction", {true, true, true, false}}, {"attention only", {true, false, false, false}},
+                 {"positional only", {false, true, false, false}}, {"situational only", {false, false, true, false}}};
+  for (const char* split_name : {"val", "test"}) {
+    const FeatureSplit& s = fd->split(split_name);
+    if (s.n == 0) continue;
+    std::vector<size_t> keep;
+    const std::vector<int> y = labels_of(s, true, &keep);
+    if (!s.bayes_posterior.empty()) {
+      std::vector<double> b;
+      for (size_t i : keep) b.push_back(s.bayes_posterior[i]);
+      std::printf("%s (normal family, n=%zu): Bayes posterior AUC %.4f\n", split_name, keep.size(), data::synth::roc_auc(b, y));
+    }
+    for (const auto& c : configs) {
+      const auto lr = data::synth::fit_logistic(train, fd->schema, c.use, l2);
+      const auto p = lr.predict(s, fd->schema);
+      std::vector<double> q;
+      for (size_t i : keep) q.push_back(p[i]);
+      std::printf("  logistic %-17s AUC %.4f\n", c.name, data::synth::roc_auc(q, y));
+    }
+  }
+  return 0;
+}

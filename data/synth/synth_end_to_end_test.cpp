@@ -1,0 +1,61 @@
+// curbside-synth tiny -> PSI reader -> feature extraction -> logistic-regression sanity baseline.
+// The baseline must beat chance clearly on val; the Bayes posterior's AUC is the ceiling.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "data/feature_extraction.hpp"
+#include "data/psi_reader.hpp"
+#include "data/synth/logistic_baseline.hpp"
+#include "data/synth/synth_tree.hpp"
+
+namespace curbside::data::synth {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<int> labels_of(const FeatureSplit& s) {
+  std::vector<int> y;
+  for (float v : s.label) y.push_back(v > 0.5f ? 1 : 0);
+  return y;
+}
+
+TEST(SynthEndToEnd, LogisticBaselineOnTinyBeatsChanceBelowTheBayesCeiling) {
+  const fs::path root = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "synth_e2e";
+  fs::remove_all(root);
+  SynthConfig cfg;
+  cfg.preset = "tiny";
+  cfg.seed = 11;
+  ASSERT_TRUE(write_synthetic_tree(cfg, root.string()).ok());
+  ReaderOptions ropt;
+  ropt.threads = 2;
+  auto ds = read_psi_tree(root.string(), ropt);
+  ASSERT_TRUE(ds.ok()) << ds.status().to_string();
+  auto truth = read_synthetic_truth(root.string());
+  ASSERT_TRUE(truth.ok()) << truth.status().to_string();
+  ASSERT_TRUE(truth->has_value());
+  ExtractionOptions opt;
+  opt.synthetic_truth = &**truth;
+  auto fd = extract_feature_dataset(*ds, opt);
+  ASSERT_TRUE(fd.ok()) << fd.status().to_string();
+  const FeatureSplit& train = fd->split("train");
+  const FeatureSplit& val = fd->split("val");
+  ASSERT_GT(train.n, 1000);
+  ASSERT_GT(val.n, 200);
+  for (const auto* v : {&train.attention, &train.positional, &train.situational}) {
+    for (float x : *v) ASSERT_TRUE(std::isfinite(x));
+  }
+  const LogisticBaseline lr = fit_logistic(train, fd->schema, {true, true, true, true}, 10.0);
+  const double auc_lr = roc_auc(lr.predict(val, fd->schema), labels_of(val));
+  std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
+  const double auc_bayes = roc_auc(bayes, labels_of(val));
+  std::printf("tiny val: logistic AUC %.4f, Bayes AUC %.4f (n_train %lld, n_val %lld)\n", auc_lr, auc_bayes,
+              static_cast<long long>(train.n), static_cast<long long>(val.n));
+  EXPECT_GT(auc_lr, 0.65);
+  EXPECT_GT(auc_bayes, 0.8);
+  EXPECT_LT(auc_lr, auc_bayes + 0.02);
+}
+
+}  // namespace
+}  // namespace curbside::data::synth
