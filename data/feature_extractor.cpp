@@ -164,6 +164,10 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
   if (toward > 1e-9) ttm = std::min<double>(kTimeToMidlineCapS, std::abs(offset) / toward / 30.0);
   pos[kPosTimeToMidline] = static_cast<float>(ttm);
   pos[kPosHeightGrowth] = static_cast<float>(slope(h, T) / h_mean);
+  const auto& seg = w.segment();
+  pos[kPosTrackAge] = std::min(kTrackAgeCapS, static_cast<float>(w.frame_id(T - 1) - seg.frame_ids.front()) / 30.0f);
+  const size_t dash = seg.name.rfind('-');
+  pos[kPosLaterSegment] = dash != std::string::npos && seg.name.substr(dash + 1) != "0" ? 1.0f : 0.0f;
 
   // ---- situational: ego speed, driving decisions, road users, text embedding.
   const int n_sit = schema_.dim(Stream::situational);

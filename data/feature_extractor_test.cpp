@@ -107,6 +107,16 @@ TEST(FeatureExtractor, PositionalFeaturesMatchHandComputedValues) {
   EXPECT_NEAR(f.pos[kPosTowardPathVelocityH], 0.02, 1e-6);
   EXPECT_NEAR(f.pos[kPosTimeToMidline], 232.0 / 2.0 / 30.0, 1e-4);  // 3.8667 s
   EXPECT_NEAR(f.pos[kPosHeightGrowth], 0.0, 1e-7);
+  EXPECT_NEAR(f.pos[kPosTrackAge], 14.0 / 30.0, 1e-6);  // frame 24 - first frame 10
+  EXPECT_EQ(f.pos[kPosLaterSegment], 0.0f);
+}
+
+TEST(FeatureExtractor, LaterSegmentIsFlaggedByName) {
+  PsiDataset ds = hand_dataset(true, true);
+  ds.videos[0].segments[0].name = "track_5-1";
+  EXPECT_EQ(run(fitted(), ds).pos[kPosLaterSegment], 1.0f);
+  ds.videos[0].segments[0].name = "track_5-0";
+  EXPECT_EQ(run(fitted(), ds).pos[kPosLaterSegment], 0.0f);
 }
 
 TEST(FeatureExtractor, TimeToMidlineIsBoundedWhenMovingAway) {

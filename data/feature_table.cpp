@@ -33,6 +33,8 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
       {"toward_path_velocity_h", P, "body heights/frame", "toward_path_velocity_px / mean box height over the window"},
       {"time_to_midline_s", P, "s", "|centre x - 640| / toward_path_velocity_px / 30 fps when approaching, bounded at 10 s; 10 when not approaching"},
       {"height_growth", P, "1/frame", "least-squares slope of the box height / mean height (looming)"},
+      {"track_age_s", P, "s", "time from the segment's first frame to t = 14 (how long the target has been tracked), bounded at 10 s"},
+      {"later_segment", P, "1", "1 if the segment follows a gap in the track (name track_N-k with k >= 1)"},
       // Situational: ego vehicle, other road users, text embedding.
       {"ego_speed_kmh", S, "km/h", "speed(km/hr) at the last observed frame that has one; 0 when missing"},
       {"ego_accel_kmh_s", S, "km/h/s", "least-squares slope of speed(km/hr) over the observed frames that have one, times 30 fps; 0 with < 2 values"},

@@ -21,8 +21,8 @@ enum AttentionFeature : int {
 // Positional stream indices.
 enum PositionalFeature : int {
   kPosMidlineOffset = 0, kPosMidlineDistanceH, kPosBottomY, kPosHeight, kPosLateralVelocity, kPosVerticalVelocity,
-  kPosTowardPathVelocity, kPosTowardPathVelocityH, kPosTimeToMidline, kPosHeightGrowth,
-  kNumPositionalFeatures
+  kPosTowardPathVelocity, kPosTowardPathVelocityH, kPosTimeToMidline, kPosHeightGrowth, kPosTrackAge,
+  kPosLaterSegment, kNumPositionalFeatures
 };
 // Situational stream indices; the text embedding follows at kSitTextFirst.
 enum SituationalFeature : int {
@@ -32,6 +32,7 @@ enum SituationalFeature : int {
 };
 
 inline constexpr float kTimeToMidlineCapS = 10.0f;  // bound of time_to_midline_s
+inline constexpr float kTrackAgeCapS = 10.0f;       // bound of track_age_s
 
 [[nodiscard]] Result<FeatureSchema> build_feature_schema(int text_dims);
 

@@ -4,6 +4,7 @@ add_library(curbside_synth
   description_text.cpp
   window_posterior.cpp
   synth_tree.cpp
+  label_statistics.cpp
 )
 add_library(curbside::synth ALIAS curbside_synth)
 curbside_project_target(curbside_synth)
@@ -18,9 +19,14 @@ target_link_libraries(curbside-synth PRIVATE curbside::synth)
 target_compile_definitions(curbside-synth PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
 set_target_properties(curbside-synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
+add_executable(curbside-synth-stats cli/synth_stats_main.cpp)
+curbside_project_target(curbside-synth-stats)
+target_link_libraries(curbside-synth-stats PRIVATE curbside::synth)
+set_target_properties(curbside-synth-stats PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME synth_unit_tests LABEL unit
-    SOURCES scene_model_test.cpp window_posterior_test.cpp synth_tree_test.cpp
+    SOURCES scene_model_test.cpp window_posterior_test.cpp synth_tree_test.cpp label_statistics_test.cpp
     LIBS curbside::synth)
 endif()
 # The baseline and the end-to-end pieces need the PSI reader and the extractor (curbside::data).

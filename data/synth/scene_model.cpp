@@ -23,16 +23,16 @@ FamilyParams FamilyParams::normal() {
   FamilyParams p;
   auto& c = p.cue;
   //                                           z = 0 (absent, stated, negated)  z = 1
-  c[static_cast<int>(Cue::gaze)] = cue_row(0.55, 0.27, 0.18, 0.52, 0.33, 0.15);
-  c[static_cast<int>(Cue::head_turn)] = cue_row(0.85, 0.15, 0.0, 0.81, 0.19, 0.0);
-  c[static_cast<int>(Cue::hesitation)] = cue_row(0.74, 0.23, 0.03, 0.82, 0.14, 0.04);
-  c[static_cast<int>(Cue::step_back)] = cue_row(0.90, 0.10, 0.0, 0.96, 0.04, 0.0);
-  c[static_cast<int>(Cue::commitment)] = cue_row(0.80, 0.11, 0.09, 0.70, 0.25, 0.05);
-  c[static_cast<int>(Cue::distraction)] = cue_row(0.89, 0.11, 0.0, 0.93, 0.07, 0.0);
-  c[static_cast<int>(Cue::gesture)] = cue_row(0.97, 0.03, 0.0, 0.95, 0.05, 0.0);
-  c[static_cast<int>(Cue::ego_slowing)] = cue_row(0.78, 0.13, 0.09, 0.74, 0.20, 0.06);
-  c[static_cast<int>(Cue::crosswalk)] = cue_row(0.80, 0.20, 0.0, 0.74, 0.26, 0.0);
-  c[static_cast<int>(Cue::letting_pass)] = cue_row(0.87, 0.13, 0.0, 0.95, 0.05, 0.0);
+  c[static_cast<int>(Cue::gaze)] = cue_row(0.55, 0.28, 0.17, 0.53, 0.32, 0.15);
+  c[static_cast<int>(Cue::head_turn)] = cue_row(0.84, 0.16, 0.0, 0.81, 0.19, 0.0);
+  c[static_cast<int>(Cue::hesitation)] = cue_row(0.76, 0.21, 0.03, 0.82, 0.14, 0.04);
+  c[static_cast<int>(Cue::step_back)] = cue_row(0.91, 0.09, 0.0, 0.95, 0.05, 0.0);
+  c[static_cast<int>(Cue::commitment)] = cue_row(0.78, 0.13, 0.09, 0.71, 0.23, 0.06);
+  c[static_cast<int>(Cue::distraction)] = cue_row(0.90, 0.10, 0.0, 0.93, 0.07, 0.0);
+  c[static_cast<int>(Cue::gesture)] = cue_row(0.97, 0.03, 0.0, 0.955, 0.045, 0.0);
+  c[static_cast<int>(Cue::ego_slowing)] = cue_row(0.78, 0.14, 0.08, 0.75, 0.19, 0.06);
+  c[static_cast<int>(Cue::crosswalk)] = cue_row(0.79, 0.21, 0.0, 0.75, 0.25, 0.0);
+  c[static_cast<int>(Cue::letting_pass)] = cue_row(0.88, 0.12, 0.0, 0.94, 0.06, 0.0);
   c[static_cast<int>(Cue::position)] = cue_row(0.45, 0.55, 0.0, 0.45, 0.55, 0.0);
   c[static_cast<int>(Cue::road_factor)] = cue_row(0.6, 0.4, 0.0, 0.6, 0.4, 0.0);
   // Votes (cross, not_sure, not_cross) per clarity (clear, mixed, ambiguous) and z.
@@ -67,6 +67,11 @@ int SyntheticVideo::active_track(int global_phase) const {
     if (global_phase >= g0 && global_phase <= g0 + tracks[i].n_phases) return static_cast<int>(i);
   }
   return -1;
+}
+
+double TargetTrack::soft_label_at(int frame) const {
+  const int j = phase_of(frame);
+  return j < first_annotated ? 0.5 : soft_label(votes[static_cast<size_t>(j)]);
 }
 
 double soft_label(const std::vector<uint8_t>& votes) {
@@ -108,6 +113,7 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
     t.start_frame = cursor * kPhaseFrames;
     t.n_phases = J;
     t.clarity = rng.categorical(p.clarity_prior);
+    t.first_annotated = rng.categorical(p.first_annotated_prior);
     t.side = rng.bernoulli(0.5) ? 1 : -1;
     t.h0 = rng.uniform(50.0, 140.0);
     t.growth = rng.uniform(0.0, p.max_growth_per_frame);
@@ -138,11 +144,12 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
       }
       t.desc.push_back(std::move(descs));
     }
-    // Missing boxes: up to two gaps, strictly inside a phase (never on a key moment).
+    // Missing boxes: up to two gaps, strictly inside a phase (never on a key moment) and never
+    // in phases 0-1, so the first segment always starts at the track's first frame.
     std::set<int> missing;
     const int n_gaps = rng.categorical(std::array<double, 3>{0.55, 0.30, 0.15});
     for (int g = 0; g < n_gaps; ++g) {
-      const int ph = rng.uniform_int(0, J - 1);
+      const int ph = rng.uniform_int(2, J - 1);
       const int len = rng.uniform_int(1, 8);
       const int off = rng.uniform_int(2, kPhaseFrames - 1 - len);
       for (int k = 0; k < len; ++k) missing.insert(t.start_frame + ph * kPhaseFrames + off + k);

@@ -56,21 +56,24 @@ struct FamilyParams {
   double anchor_sd = 0.35;
   double frame_sd = 0.02;  // per-frame jitter (body heights)
   // Ego speed (km/h): video base N(mean, sd); anchor at each key moment base + offset[z] + N(0, sd).
-  double speed_base_mean = 32.0, speed_base_sd = 6.0;
-  std::array<double, 3> speed_offset{0.0, -4.0, 0.0};  // z = 0, z = 1, no target pedestrian
+  double speed_base_mean = 32.0, speed_base_sd = 3.0;
+  std::array<double, 3> speed_offset{0.0, -5.0, 0.0};  // z = 0, z = 1, no target pedestrian
   double speed_anchor_sd = 2.0, speed_frame_sd = 0.4;
   double p_speed_missing = 0.06;  // whole video without speed(km/hr)
   // Driving decision per driver annotator and phase: P(maintain, decrease, increase | z / none).
-  std::array<std::array<double, 3>, 3> decision{{{0.52, 0.22, 0.26}, {0.30, 0.58, 0.12}, {0.55, 0.20, 0.25}}};
+  std::array<std::array<double, 3>, 3> decision{{{0.52, 0.20, 0.28}, {0.28, 0.60, 0.12}, {0.55, 0.20, 0.25}}};
   int n_drivers = 3;
   // Description cues: P(value | z) for value absent / stated / negated.
   std::array<std::array<std::array<double, 3>, 2>, kNumCues> cue{};
   bool unseen_wording = false;
   // Votes: clarity per track (clear, mixed, ambiguous), vote probabilities (cross, not_sure,
   // not_cross) per clarity and z.
-  std::array<double, 3> clarity_prior{0.45, 0.33, 0.22};
+  std::array<double, 3> clarity_prior{0.40, 0.34, 0.26};
   std::array<std::array<std::array<double, 3>, 2>, 3> vote{};
   int n_annotators_min = 9, n_annotators_max = 16;
+  // The first key moment anyone annotates (0, 1 or 2): before it every annotator counts as
+  // not_sure (the extension's forward fill starts at not_sure), so those labels are 0.5 -> 1.
+  std::array<double, 3> first_annotated_prior{0.25, 0.45, 0.30};
   // Kinematics of the box: height grows by up to this fraction per frame (ego approaching).
   double max_growth_per_frame = 0.001;
 
@@ -89,6 +92,7 @@ struct TargetTrack {
   int start_frame = 0;  // a key moment (multiple of kPhaseFrames)
   int n_phases = 0;     // J: the track spans start .. start + J*kPhaseFrames; phases 0..J
   int clarity = 0;
+  int first_annotated = 0;  // first annotated phase; earlier key moments have no annotation
   int side = 1;         // +1 right of the midline, -1 left
   double h0 = 100, growth = 0;
   std::vector<uint8_t> z;                      // latent intent per phase (J+1)
@@ -99,6 +103,8 @@ struct TargetTrack {
   std::vector<std::array<double, 4>> boxes;    // per observed frame, rounded to 0.01 px
   int end_frame() const { return start_frame + n_phases * kPhaseFrames; }
   int phase_of(int frame) const { return (frame - start_frame) / kPhaseFrames; }
+  // Soft label (mean vote) at a frame of the track.
+  double soft_label_at(int frame) const;
 };
 
 struct OtherRoadUser {

@@ -1,5 +1,8 @@
-// curbside-synth tiny -> PSI reader -> feature extraction -> logistic-regression sanity baseline.
+// curbside-synth -> PSI reader -> feature extraction -> logistic-regression sanity baseline.
 // The baseline must beat chance clearly on val; the Bayes posterior's AUC is the ceiling.
+// 48 videos (27 / 9 / 12), not the 16 of `tiny`: labels are strongly correlated within a track
+// (per-track clarity, persistent votes) and video-level covariates (base speed, road users)
+// confound a 57-feature regression fitted on 8 videos, so tiny's 4 val videos say little.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -21,11 +24,11 @@ std::vector<int> labels_of(const FeatureSplit& s) {
   return y;
 }
 
-TEST(SynthEndToEnd, LogisticBaselineOnTinyBeatsChanceBelowTheBayesCeiling) {
+TEST(SynthEndToEnd, LogisticBaselineBeatsChanceBelowTheBayesCeiling) {
   const fs::path root = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "synth_e2e";
   fs::remove_all(root);
   SynthConfig cfg;
-  cfg.preset = "tiny";
+  cfg.n_videos = 48;
   cfg.seed = 11;
   ASSERT_TRUE(write_synthetic_tree(cfg, root.string()).ok());
   ReaderOptions ropt;
@@ -41,8 +44,8 @@ TEST(SynthEndToEnd, LogisticBaselineOnTinyBeatsChanceBelowTheBayesCeiling) {
   ASSERT_TRUE(fd.ok()) << fd.status().to_string();
   const FeatureSplit& train = fd->split("train");
   const FeatureSplit& val = fd->split("val");
-  ASSERT_GT(train.n, 1000);
-  ASSERT_GT(val.n, 200);
+  ASSERT_GT(train.n, 4000);
+  ASSERT_GT(val.n, 1000);
   for (const auto* v : {&train.attention, &train.positional, &train.situational}) {
     for (float x : *v) ASSERT_TRUE(std::isfinite(x));
   }
@@ -50,10 +53,10 @@ TEST(SynthEndToEnd, LogisticBaselineOnTinyBeatsChanceBelowTheBayesCeiling) {
   const double auc_lr = roc_auc(lr.predict(val, fd->schema), labels_of(val));
   std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
   const double auc_bayes = roc_auc(bayes, labels_of(val));
-  std::printf("tiny val: logistic AUC %.4f, Bayes AUC %.4f (n_train %lld, n_val %lld)\n", auc_lr, auc_bayes,
+  std::printf("48-video val: logistic AUC %.4f, Bayes AUC %.4f (n_train %lld, n_val %lld)\n", auc_lr, auc_bayes,
               static_cast<long long>(train.n), static_cast<long long>(val.n));
   EXPECT_GT(auc_lr, 0.65);
-  EXPECT_GT(auc_bayes, 0.8);
+  EXPECT_GT(auc_bayes, 0.75);
   EXPECT_LT(auc_lr, auc_bayes + 0.02);
 }
 

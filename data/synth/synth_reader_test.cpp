@@ -25,7 +25,7 @@ TEST(SynthTreeReadByPsiReader, KeysAndLabelsMatchTheSidecar) {
   auto ds = read_psi_tree(root.string());
   ASSERT_TRUE(ds.ok()) << ds.status().to_string();
   EXPECT_TRUE(ds->skipped.empty());
-  EXPECT_EQ(ds->videos.size(), 12u);
+  EXPECT_EQ(ds->videos.size(), 16u);
 
   std::ifstream in(root / "synthetic_truth.json");
   const auto truth = nlohmann::json::parse(in);
@@ -47,7 +47,7 @@ TEST(SynthTreeReadByPsiReader, KeysAndLabelsMatchTheSidecar) {
   // Missing speed is read as missing, present speed as a number.
   int with_speed = 0;
   for (const auto& v : ds->videos) with_speed += v.frames[0].speed_kmh.has_value();
-  EXPECT_GT(with_speed, 6);
+  EXPECT_GT(with_speed, 8);
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ ojson pedestrian_intent_json(const SyntheticVideo& v) {
     for (size_t a = 0; a < v.annotators.size(); ++a) {
       ojson intent = ojson::array(), desc = ojson::array(), key = ojson::array(), promts = ojson::array(), sel = ojson::array();
       for (int f : t.frames) {
-        const bool is_key = (f - t.start_frame) % kPhaseFrames == 0;
+        const bool is_key = (f - t.start_frame) % kPhaseFrames == 0 && t.phase_of(f) >= t.first_annotated;
         if (is_key) {
           const int j = t.phase_of(f);
           intent.push_back(kIntentNames[t.votes[static_cast<size_t>(j)][a]]);
@@ -195,7 +195,7 @@ Result<std::vector<PlannedVideo>> plan_videos(const SynthConfig& cfg) {
     if (n_train + n_val >= n) n_train = n - n_val - 1;
     for (int i = 1; i <= n; ++i) (i <= n_train ? train : (i <= n_train + n_val ? val : test)).push_back(video_name(i));
   } else if (cfg.preset == "tiny") {
-    for (int i = 1; i <= 12; ++i) (i <= 7 ? train : (i <= 9 ? val : test)).push_back(video_name(i));
+    for (int i = 1; i <= 16; ++i) (i <= 8 ? train : (i <= 12 ? val : test)).push_back(video_name(i));
   } else if (cfg.preset == "psi2") {
     const fs::path split = fs::path(cfg.shared_dir) / "psi" / "data" / "PSI2_split.json";
     std::ifstream in(split);

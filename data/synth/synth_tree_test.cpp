@@ -59,7 +59,7 @@ TEST(PlanVideos, PresetsAndCounts) {
   cfg.preset = "tiny";
   auto tiny = plan_videos(cfg);
   ASSERT_TRUE(tiny.ok());
-  EXPECT_EQ(tiny->size(), 12u);
+  EXPECT_EQ(tiny->size(), 16u);
   cfg.preset = "psi2";
   cfg.shared_dir = CURBSIDE_SHARED_DIR;
   auto psi2 = plan_videos(cfg);
@@ -103,7 +103,7 @@ TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
     EXPECT_EQ(read_all(e.path()), read_all(b / rel)) << rel;
     ++n_files;
   }
-  EXPECT_EQ(n_files, 12 * 3 + 2);  // 3 files per video, the split, the sidecar
+  EXPECT_EQ(n_files, 16 * 3 + 2);  // 3 files per video, the split, the sidecar
   EXPECT_NE(read_all(a / "synthetic_truth.json"), read_all(c / "synthetic_truth.json"));
 }
 
@@ -115,7 +115,7 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
   ASSERT_TRUE(s.ok()) << s.status().to_string();
   const fs::path ann = root / "PSI2.0_TrainVal" / "annotations";
   const auto split = nlohmann::json::parse(read_all(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json"));
-  EXPECT_EQ(split["train"].size(), 7u);
+  EXPECT_EQ(split["train"].size(), 8u);
   const auto cv = nlohmann::json::parse(read_all(ann / "cv_annotation" / "video_0001" / "cv_annotation.json"));
   EXPECT_EQ(cv["video_name"], "video_0001");
   ASSERT_TRUE(cv["frames"].contains("frame_0"));

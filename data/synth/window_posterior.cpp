@@ -51,8 +51,12 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   const int f14 = f0 + kObs - 1, f15 = f0 + kObs;
   const int lo = t.phase_of(f0);
   const int jstar = t.phase_of(f15);
-  auto text_phase = [&](int f) { return (f - t.start_frame) % kPhaseFrames == 0 ? t.phase_of(f) : t.phase_of(f) + 1; };
-  const int hi = std::max({text_phase(f14), jstar, t.phase_of(f14) + 1});
+  auto is_key = [&](int f) { return (f - t.start_frame) % kPhaseFrames == 0; };
+  auto text_phase = [&](int f) { return is_key(f) ? t.phase_of(f) : t.phase_of(f) + 1; };
+  constexpr int kMaxFirst = 2;  // first_annotated is 0, 1 or 2
+  // A description shown at a frame belongs to the next *annotated* key moment, which depends on
+  // the (unobserved unless a key moment is in the window) first annotated phase u.
+  const int hi = std::max({text_phase(f14), jstar, t.phase_of(f14) + 1, lo <= kMaxFirst - 1 ? kMaxFirst : 0});
   const int n_states = hi - lo + 1;  // <= 3 because the window spans 15 < 30 frames
   const int n_annot = static_cast<int>(v.annotators.size());
 
@@ -82,20 +86,32 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   spd.llt.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
                   p.speed_frame_sd * p.speed_frame_sd * Eigen::MatrixXd::Identity(kObs, kObs));
 
-  std::set<int> decision_phases, text_phases;
+  std::set<int> decision_phases;
+  std::vector<int> window_keys;  // phases of the key moments inside the window
   for (int f = f0; f <= f14; ++f) {
     decision_phases.insert(t.phase_of(f));
-    text_phases.insert(text_phase(f));
+    if (is_key(f)) window_keys.push_back(t.phase_of(f));
   }
   const double pi = mask.scene_prior ? p.stationary_intent(v.n_other_vehicles, v.n_other_pedestrians)
                                      : p.stationary_intent(p.n_vehicles_min + (p.n_vehicles_max - p.n_vehicles_min) / 2,
                                                            p.n_pedestrians_min + (p.n_pedestrians_max - p.n_pedestrians_min) / 2);
   const double p01 = p.switch_rate * pi, p10 = p.switch_rate * (1 - pi);
 
-  std::vector<double> logw(static_cast<size_t>(1 << n_states));
-  for (int combo = 0; combo < (1 << n_states); ++combo) {
+  // Hypotheses: (u, latent combination over phases lo..hi).
+  const int n_combo = 1 << n_states;
+  std::vector<double> logw(static_cast<size_t>((kMaxFirst + 1) * n_combo), -INFINITY);
+  for (int h = 0; h < (kMaxFirst + 1) * n_combo; ++h) {
+    const int u = h / n_combo, combo = h % n_combo;
+    const double pu = p.first_annotated_prior[static_cast<size_t>(u)];
+    if (pu <= 0) continue;
+    // The key_frame flags of key moments in the window reveal whether they were annotated.
+    bool consistent = true;
+    for (int j : window_keys) consistent = consistent && ((j >= u) == (j >= t.first_annotated));
+    if (!consistent) continue;
+    std::set<int> text_phases;
+    for (int f = f0; f <= f14; ++f) text_phases.insert(std::max(u, text_phase(f)));
     auto z = [&](int j) { return (combo >> (j - lo)) & 1; };
-    double lw = std::log(z(lo) ? pi : 1 - pi);
+    double lw = std::log(pu) + std::log(z(lo) ? pi : 1 - pi);
     for (int j = lo + 1; j <= hi; ++j) {
       const int a = z(j - 1), b = z(j);
       const double tr = a == 0 ? (b ? p01 : 1 - p01) : (b ? 1 - p10 : p10);
@@ -125,7 +141,7 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
         }
       }
     }
-    logw[static_cast<size_t>(combo)] = lw;
+    logw[static_cast<size_t>(h)] = lw;
   }
   const double mx = *std::max_element(logw.begin(), logw.end());
   double total = 0, latent = 0;
@@ -138,14 +154,16 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   WindowTruth out;
   double plabel = 0;
   for (size_t c = 0; c < post.size(); ++c) {
-    const int zs = (static_cast<int>(c) >> (jstar - lo)) & 1;
+    const int u = static_cast<int>(c) / n_combo, combo = static_cast<int>(c) % n_combo;
+    const int zs = (combo >> (jstar - lo)) & 1;
     latent += zs * post[c];
-    plabel += post[c] * (zs ? pl1 : pl0);
+    // Before the first annotation everyone is not_sure: mean 0.5, label 1.
+    plabel += post[c] * (jstar < u ? 1.0 : (zs ? pl1 : pl0));
   }
   out.p_latent = latent / total;
   out.p_label = plabel / total;
   out.z = t.z[static_cast<size_t>(jstar)];
-  out.soft_label = soft_label(t.votes[static_cast<size_t>(jstar)]);
+  out.soft_label = t.soft_label_at(f15);
   out.label = out.soft_label >= 0.5 ? 1 : 0;
   return out;
 }

@@ -84,6 +84,22 @@ int main(int argc, char** argv) {
   std::printf("read %.2f s, extract %.2f s (threads %d), windows %zu\n", std::chrono::duration<double>(t1 - t0).count(),
               std::chrono::duration<double>(t2 - t1).count(), threads, ds->windows.size());
   const FeatureSplit& train = fd->split("train");
+  if (std::getenv("CURBSIDE_BENCH_FEATURE_AUC")) {
+    // Diagnostic: AUC of each raw feature on train and val.
+    for (Stream st : {Stream::attention, Stream::positional, Stream::situational}) {
+      const int d = fd->schema.dim(st);
+      for (int j = 0; j < d; ++j) {
+        std::printf("%-28s", fd->schema.feature(st, j).name.c_str());
+        for (const char* sn : {"train", "val"}) {
+          const FeatureSplit& s = fd->split(sn);
+          std::vector<double> x;
+          for (int64_t i = 0; i < s.n; ++i) x.push_back(s.stream(st)[static_cast<size_t>(i * d + j)]);
+          std::printf(" %s %.3f", sn, data::synth::roc_auc(x, labels_of(s, false, nullptr)));
+        }
+        std::printf("\n");
+      }
+    }
+  }
   const struct {
     const char* name;
     data::synth::StreamSelection use;

@@ -18,7 +18,7 @@ void usage(FILE* out) {
                "usage: curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]\n"
                "  Writes ROOT/PSI2.0_TrainVal/{annotations/...,splits/PSI2_split.json} in the PSI 2.0 layout\n"
                "  (key-frame cognitive annotations) and ROOT/synthetic_truth.json (Bayes posterior per sample).\n"
-               "  --preset tiny   12 videos (7 train / 2 val / 3 test), for unit tests (default)\n"
+               "  --preset tiny   16 videos (8 train / 4 val / 4 test), for unit tests (default)\n"
                "  --preset psi2   the 193 official video names of PSI2_split.json (108 / 35 / 50)\n"
                "  --videos N      N videos video_0001..N in the official split proportions\n"
                "  --seed S        random seed (default 1); the same seed gives byte-identical trees\n"
