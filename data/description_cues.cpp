@@ -27,7 +27,7 @@ const std::vector<CuePatterns>& patterns() {
         {"over", "the", "shoulder"}, {"check", "the", "traffic"}, {"checks", "the", "traffic"}, {"checking", "traffic"}}},
       {kCueHesitation,
        {{"waiting"}, {"waits"}, {"wait"}, {"hesitat*"}, {"standing", "still"}, {"stands", "still"}, {"pauses"}, {"paused"},
-        {"stopped"}, {"stop", "walking"}, {"unsure"}, {"stands"}, {"standing"}}},
+        {"stopped"}, {"stop"}, {"stops"}, {"unsure"}, {"stands"}, {"standing"}}},
       {kCueSteppingBack,
        {{"steps", "back"}, {"stepped", "back"}, {"step", "back"}, {"stepping", "back"}, {"backing", "up"}, {"backs", "up"},
         {"back", "to", "the", "sidewalk"}, {"back", "to", "the", "curb"}, {"back", "onto"}, {"went", "back"}, {"gone", "back"},
@@ -93,7 +93,11 @@ std::vector<std::string> cue_tokens(const std::string& text) {
 
 CueFlags detect_cues(const std::string& text) {
   CueFlags f;
-  const std::vector<std::string> tok = cue_tokens(text);
+  std::vector<std::string> tok = cue_tokens(text);
+  // "stop sign" / "stop light" are road factors, not a pedestrian stopping.
+  for (size_t i = 0; i + 1 < tok.size(); ++i) {
+    if (tok[i] == "stop" && (tok[i + 1] == "sign" || tok[i + 1] == "signs" || tok[i + 1] == "light")) tok[i] = "stop-" + tok[i + 1];
+  }
   for (const auto& cp : patterns()) {
     for (const auto& pat : cp.patterns) {
       for (size_t i = 0; i + pat.size() <= tok.size(); ++i) {

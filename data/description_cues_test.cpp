@@ -52,7 +52,7 @@ TEST(DetectCues, OtherCues) {
   EXPECT_EQ(detect_cues("They waved thank you to the driver").stated[kCueGesture], 1);
   EXPECT_EQ(detect_cues("He is letting the vehicle pass").stated[kCueLettingPass], 1);
   EXPECT_EQ(detect_cues("The target retreats to the curb").stated[kCueSteppingBack], 1);
-  const CueFlags none = detect_cues("Someone is walking normally. Turning lane.");
+  const CueFlags none = detect_cues("Someone is walking normally. Turning lane, stop sign at the corner.");
   for (int c = 0; c < kNumDescriptionCues; ++c) {
     EXPECT_EQ(none.stated[static_cast<size_t>(c)], 0) << c;
     EXPECT_EQ(none.negated[static_cast<size_t>(c)], 0) << c;

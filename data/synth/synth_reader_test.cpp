@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "data/description_cues.hpp"
 #include "data/psi_reader.hpp"
+#include "data/synth/description_text.hpp"
 #include "data/synth/synth_tree.hpp"
 
 namespace curbside::data::synth {
@@ -48,6 +50,32 @@ TEST(SynthTreeReadByPsiReader, KeysAndLabelsMatchTheSidecar) {
   int with_speed = 0;
   for (const auto& v : ds->videos) with_speed += v.frames[0].speed_kmh.has_value();
   EXPECT_GT(with_speed, 8);
+}
+
+// The attention stream's cue detector reads the generator's (common) wording as intended:
+// every stated phrase is detected as stated and every negated phrase as negated.
+TEST(SynthWordingAndCueDetector, AgreeOnEveryPhrase) {
+  const std::pair<Cue, DescriptionCue> map[] = {
+      {Cue::gaze, kCueGaze},         {Cue::head_turn, kCueHeadTurn},     {Cue::hesitation, kCueHesitation},
+      {Cue::step_back, kCueSteppingBack}, {Cue::commitment, kCueCommitment}, {Cue::distraction, kCueDistraction},
+      {Cue::gesture, kCueGesture},   {Cue::letting_pass, kCueLettingPass}};
+  int checked = 0;
+  for (const auto& [cue, detected] : map) {
+    for (int value = 1; value <= 2; ++value) {
+      for (const std::string& phrase : cue_phrases(cue, value, false)) {
+        const CueFlags f = detect_cues("The pedestrian " + phrase + ".");
+        if (value == 1) {
+          EXPECT_EQ(f.stated[static_cast<size_t>(detected)], 1) << phrase;
+          EXPECT_EQ(f.negated[static_cast<size_t>(detected)], 0) << phrase;
+        } else {
+          EXPECT_EQ(f.negated[static_cast<size_t>(detected)], 1) << phrase;
+          EXPECT_EQ(f.stated[static_cast<size_t>(detected)], 0) << phrase;
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 40);
 }
 
 }  // namespace
