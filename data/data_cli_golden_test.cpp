@@ -1,5 +1,6 @@
 // Golden: curbside-data on the fixture trees and on a saved feature dataset.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -63,6 +64,73 @@ TEST(CurbsideDataScan, DamagedTreeWithoutSkipBadExitsOne) {
   const std::string text = run(kTool + " scan " + kFixtures + "bad", &rc);
   EXPECT_EQ(rc, 1);
   EXPECT_NE(text.find("video_0101/pedestrian_intent.json: cannot open file"), std::string::npos) << text;
+}
+
+TEST(CurbsideDataExtract, FixtureTreeGivesOneRowPerWindowWithItsKeyAndLabel) {
+  const fs::path out = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "extract_fixture";
+  fs::remove_all(out);
+  int rc = -1;
+  const std::string text = run(kTool + " extract " + kFixtures + "good --out " + out.string() + " --threads 2", &rc);
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("wrote train: 25 samples\n"), std::string::npos) << text;  // no sidecar: no posterior
+  auto ds = load_feature_dataset(out.string());
+  ASSERT_TRUE(ds.ok()) << ds.status().to_string();
+  const FeatureSplit& val = ds->split("val");
+  ASSERT_EQ(val.n, 6);  // video_0003 track_2, frames 75..80
+  EXPECT_TRUE(val.bayes_posterior.empty());
+  EXPECT_TRUE(val.shifted.empty());
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(val.keys[i].video, "video_0003");
+    EXPECT_EQ(val.keys[i].track, "track_2");
+    EXPECT_EQ(val.keys[i].frame, 75 + i);
+    EXPECT_EQ(val.label[i], 1.0f);
+    // 75, 76: one of two annotators still not_cross -> 0.5 / 0.5; 77..80: 1 / 0.
+    EXPECT_EQ(val.soft_label[i], i < 2 ? 0.5f : 1.0f);
+    EXPECT_EQ(val.disagreement[i], i < 2 ? 0.5f : 0.0f);
+  }
+  const FeatureSplit& train = ds->split("train");
+  ASSERT_EQ(train.n, 25);
+  for (float v : train.situational) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_FALSE(ds->extractor_state.is_null());
+  // inspect reads what extract wrote.
+  const std::string report = run(kTool + " inspect " + out.string(), &rc);
+  EXPECT_EQ(rc, 0) << report;
+  EXPECT_NE(report.find("split val: 6 samples, 6 cross (100.0 %)"), std::string::npos) << report;
+  fs::remove_all(out);
+}
+
+TEST(CurbsideDataExtract, SyntheticTreeCarriesTheBayesPosterior) {
+  const fs::path root = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "extract_synth_tree";
+  const fs::path out = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "extract_synth_features";
+  fs::remove_all(root);
+  fs::remove_all(out);
+  int rc = -1;
+  const std::string synth = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth";
+  const std::string made = run(synth + " --out " + root.string() + " --preset tiny --seed 3", &rc);
+  ASSERT_EQ(rc, 0) << made;
+  const std::string text = run(kTool + " extract " + root.string() + " --out " + out.string(), &rc);
+  ASSERT_EQ(rc, 0) << text;
+  auto ds = load_feature_dataset(out.string());
+  ASSERT_TRUE(ds.ok()) << ds.status().to_string();
+  int64_t total = 0, shifted = 0;
+  for (const FeatureSplit& s : ds->splits) {
+    ASSERT_EQ(s.bayes_posterior.size(), static_cast<size_t>(s.n)) << s.name;
+    ASSERT_EQ(s.shifted.size(), static_cast<size_t>(s.n)) << s.name;
+    for (float p : s.bayes_posterior) ASSERT_TRUE(p >= 0 && p <= 1);
+    for (uint8_t f : s.shifted) shifted += f;
+    total += s.n;
+  }
+  EXPECT_GT(total, 0);
+  EXPECT_GT(shifted, 0);  // the tiny preset's last test video is of the shifted family
+  EXPECT_EQ(ds->split("train").n > 0 && ds->split("val").n > 0 && ds->split("test").n > 0, true);
+  fs::remove_all(root);
+  fs::remove_all(out);
+}
+
+TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
+  int rc = -1;
+  EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("extract needs --out DIR"), std::string::npos);
+  EXPECT_EQ(rc, 2);
 }
 
 TEST(CurbsideDataCli, BadArgumentsExitTwo) {

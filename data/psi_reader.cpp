@@ -415,6 +415,27 @@ Result<ordered_json> read_ordered(const fs::path& path, const std::string& shown
   }
 }
 
+// cv_annotation.json repeats each object's whole observed_frames list in every frame entry and
+// carries pose and GPS we do not use; the parser callback drops those members while parsing
+// instead of building them (about half the file by size).
+Result<json> read_cv_json(const fs::path& path, const std::string& shown) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return not_found(shown + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const json::parser_callback_t skip_unused = [](int depth, json::parse_event_t event, json& parsed) {
+    if (event != json::parse_event_t::key || depth < 3) return true;
+    const std::string& k = parsed.get_ref<const std::string&>();
+    return !(k == "observed_frames" || k == "skeleton" || k == "joints" || k == "gps" || k == "time" ||
+             k == "groupId" || k == "groupID");
+  };
+  try {
+    return json::parse(buffer.str(), skip_unused);
+  } catch (const nlohmann::json::exception& e) {
+    return invalid_argument(shown + ": malformed JSON: " + e.what());
+  }
+}
+
 bool is_file(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec);
@@ -433,7 +454,7 @@ Result<PsiVideo> read_psi_video(const std::string& annotations_dir, const std::s
   // cv_annotation.json
   const std::string cv_rel = "cv_annotation/" + video_name + "/cv_annotation.json";
   {
-    auto cv = read_json_file((dir / cv_rel).string(), shown(cv_rel));
+    auto cv = read_cv_json(dir / cv_rel, shown(cv_rel));
     if (!cv) return cv.status();
     CURBSIDE_RETURN_IF_ERROR(parse_cv(*cv, shown(cv_rel), video));
   }

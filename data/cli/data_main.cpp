@@ -1,15 +1,19 @@
 // curbside-data: PSI trees and feature datasets from the command line.
 //   curbside-data scan ROOT [--split FILE] [--skip-bad] [--threads N] [--gt-out DIR]
+//   curbside-data extract ROOT --out DIR [--split FILE] [--skip-bad] [--threads N]
 //   curbside-data inspect DIR
 // Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.
+#include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "data/dataset_report.hpp"
 #include "data/feature_dataset.hpp"
+#include "data/feature_extraction.hpp"
 #include "data/prediction_json.hpp"
 #include "data/progress_bar.hpp"
 #include "data/psi_reader.hpp"
@@ -25,6 +29,11 @@ constexpr const char* kUsage =
     "      Read a PSI 1.0/2.0 tree (key-frame files are extended as the official scripts do) and\n"
     "      print videos, segments, samples and class balance per split. --skip-bad skips damaged\n"
     "      videos and lists them; --gt-out writes DIR/<split>_intent_gt.json in the official format.\n"
+    "  extract ROOT --out DIR [--split FILE] [--skip-bad] [--threads N]\n"
+    "      Read the tree as scan does, fit the feature extractor (text embedding) on the train\n"
+    "      split, compute the feature streams of every window of every split and write the\n"
+    "      feature dataset to DIR (docs/data.md). A synthetic tree's ROOT/synthetic_truth.json adds\n"
+    "      the Bayes posterior and shifted flag per sample.\n"
     "  inspect DIR\n"
     "      Print a feature dataset's counts, class balance and per-feature statistics.\n";
 
@@ -115,6 +124,49 @@ int scan(int argc, char** argv) {
   return 0;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int extract(int argc, char** argv) {
+  TreeArgs a;
+  if (int rc = parse_tree_args(argc, argv, 2, a, "--out")) return rc;
+  if (a.out.empty()) return usage_error("extract needs --out DIR");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto ds = read_tree(a);
+  if (!ds) return fail(ds.status());
+  const double t_read_s = seconds_since(t0);
+  std::cout << format_psi_report(*ds);
+
+  ExtractionOptions opt;
+  opt.threads = a.threads;
+  opt.synthetic_truth = find_synthetic_truth(a.root);
+  std::unique_ptr<ProgressBar> bar;
+  opt.progress = [&](size_t done, size_t total) {
+    if (!bar) bar = std::make_unique<ProgressBar>("extracting", total);
+    bar->update(done);
+  };
+  const auto t1 = std::chrono::steady_clock::now();
+  auto features = extract_feature_dataset(*ds, opt);
+  if (bar) bar->finish();
+  if (!features) return fail(features.status());
+  const double t_extract_s = seconds_since(t1);
+  const auto t2 = std::chrono::steady_clock::now();
+  const Status saved = save_feature_dataset(*features, a.out);
+  if (!saved.ok()) return fail(saved);
+  const double t_write_s = seconds_since(t2);
+
+  for (const FeatureSplit& s : features->splits) {
+    std::cout << "wrote " << s.name << ": " << s.n << " samples"
+              << (s.bayes_posterior.empty() ? "" : " with Bayes posterior") << "\n";
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "time: read %.2f s, extract %.2f s, write %.2f s, total %.2f s (%d threads)\n",
+                t_read_s, t_extract_s, t_write_s, seconds_since(t0), a.threads);
+  std::cout << line << "feature dataset: " << a.out << "\n";
+  return 0;
+}
+
 int inspect(int argc, char** argv) {
   if (argc < 3) return usage_error("inspect needs a feature dataset directory");
   if (argc > 3) return usage_error("unexpected argument '" + std::string(argv[3]) + "'");
@@ -140,6 +192,7 @@ int main(int argc, char** argv) {
     }
   }
   if (cmd == "scan") return scan(argc, argv);
+  if (cmd == "extract") return extract(argc, argv);
   if (cmd == "inspect") return inspect(argc, argv);
   return usage_error("unknown command '" + cmd + "'");
 }
