@@ -1,36 +1,40 @@
-// Reads the sidecar ROOT/synthetic_truth.json that curbside-synth writes (format
-// curbside-synthetic-truth-1, docs/data.md): per sample key the exact Bayes posterior
-// P(label = 1 | window), the latent-intent posterior and the `shifted` flag of its video.
-//   auto truth = load_synthetic_truth(root + "/synthetic_truth.json");
-//   if (const SyntheticSample* s = truth->find("video_0001", "track_3-0", 153)) use(s->p_label);
-// Thread safety: immutable after loading; share const.
+// Reader of the synthetic generator's sidecar ROOT/synthetic_truth.json (written by
+// data/synth/synth_tree.hpp): per sample the Bayes posterior p_label, per video the `shifted`
+// (out-of-distribution) flag. Real PSI trees have no sidecar.
+//   auto t = read_synthetic_truth(root);            // Result<std::optional<SyntheticTruth>>
+//   if (t.ok() && *t) auto p = (*t)->p_label("video_0001", "track_1", 15);   // Result<double>
+// Thread safety: immutable after reading; share const.
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
-#include <tuple>
 
 #include "model/status.hpp"
 
 namespace curbside::data {
 
-struct SyntheticSample {
-  float p_label = 0;   // P(PSI label = 1 | the 15 observed frames)
-  float p_latent = 0;  // P(latent intent = 1 at the label frame | the 15 observed frames)
-  int label = 0;       // the generator's PSI label (the reader computes the same)
-  bool shifted = false;
-};
-
 class SyntheticTruth {
  public:
-  const SyntheticSample* find(const std::string& video, const std::string& track, int frame) const;
-  size_t size() const noexcept { return samples_.size(); }
+  struct Video {
+    std::string split;
+    bool shifted = false;
+    std::map<std::string, std::map<int, double>> p_label;  // track -> label frame -> p
+  };
+
+  // not_found naming the missing video/track/frame: the sidecar must cover every sample.
+  [[nodiscard]] Result<double> p_label(const std::string& video, const std::string& track, int frame) const;
+  [[nodiscard]] Result<bool> shifted(const std::string& video) const;
+  const std::map<std::string, Video>& videos() const noexcept { return videos_; }
+
+  static Result<SyntheticTruth> parse(const std::string& path, const std::string& shown);
 
  private:
-  friend Result<SyntheticTruth> load_synthetic_truth(const std::string& path);
-  std::map<std::tuple<std::string, std::string, int>, SyntheticSample> samples_;
+  std::string shown_;
+  std::map<std::string, Video> videos_;
 };
 
-[[nodiscard]] Result<SyntheticTruth> load_synthetic_truth(const std::string& path);
+// nullopt when ROOT/synthetic_truth.json does not exist; an error when it exists but is bad.
+[[nodiscard]] Result<std::optional<SyntheticTruth>> read_synthetic_truth(const std::string& root);
 
 }  // namespace curbside::data

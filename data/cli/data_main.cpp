@@ -14,6 +14,7 @@
 #include "data/dataset_report.hpp"
 #include "data/feature_dataset.hpp"
 #include "data/feature_extraction.hpp"
+#include "data/synthetic_truth.hpp"
 #include "data/prediction_json.hpp"
 #include "data/progress_bar.hpp"
 #include "data/psi_reader.hpp"
@@ -138,9 +139,11 @@ int extract(int argc, char** argv) {
   const double t_read_s = seconds_since(t0);
   std::cout << format_psi_report(*ds);
 
+  auto truth = read_synthetic_truth(a.root);  // nullopt for real PSI
+  if (!truth) return fail(truth.status());
   ExtractionOptions opt;
   opt.threads = a.threads;
-  opt.synthetic_truth = find_synthetic_truth(a.root);
+  opt.synthetic_truth = truth->has_value() ? &**truth : nullptr;
   std::unique_ptr<ProgressBar> bar;
   opt.progress = [&](size_t done, size_t total) {
     if (!bar) bar = std::make_unique<ProgressBar>("extracting", total);
