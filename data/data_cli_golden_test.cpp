@@ -48,6 +48,12 @@ TEST(CurbsideDataScan, ReportsTheFixtureTreeAndWritesOfficialGt) {
   EXPECT_EQ(frames.rbegin()->first, "80");
   EXPECT_EQ(*frames.at("75").intent_prob, 0.5);
   EXPECT_EQ(*frames.at("75").disagreement, 0.5);
+  // The exported GT is a valid competition file: scored against itself it is perfect.
+  const std::string eval = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval-psi";
+  const std::string gt_file = (out / "train_intent_gt.json").string();
+  const std::string score = run(eval + " --gt " + gt_file + " --pred " + gt_file, &rc);
+  EXPECT_EQ(rc, 0) << score;
+  EXPECT_NE(score.find("samples 25\nAcc 1.000000\nmacro_F1 1.000000\nmAcc 1.000000\n"), std::string::npos) << score;
   fs::remove_all(out);
 }
 
@@ -130,6 +136,20 @@ TEST(CurbsideDataExtract, SyntheticTreeCarriesTheBayesPosterior) {
 TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
   int rc = -1;
   EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("extract needs --out DIR"), std::string::npos);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(run(kTool + " extract " + kFixtures + "good --out x --splits val", &rc).find("needs the train split"),
+            std::string::npos);
+  EXPECT_EQ(rc, 2);
+}
+
+TEST(CurbsideDataScan, SplitsOptionReadsOnlyThoseLists) {
+  int rc = -1;
+  const std::string text = run(kTool + " scan " + kFixtures + "good --splits val", &rc);
+  EXPECT_EQ(rc, 0) << text;
+  EXPECT_EQ(text.find("train:"), std::string::npos) << text;
+  EXPECT_NE(text.find("val: 1 videos"), std::string::npos) << text;
+  EXPECT_NE(run(kTool + " scan " + kFixtures + "good --splits val,dev", &rc).find("unknown split 'dev'"),
+            std::string::npos);
   EXPECT_EQ(rc, 2);
 }
 

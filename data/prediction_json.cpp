@@ -115,6 +115,30 @@ Status write_intent_json(const IntentTable& table, const std::string& path) {
   return write_json_file(intent_to_json(table), path);
 }
 
+Result<IntentTable> intent_table_from_probabilities(const std::vector<std::string>& videos,
+                                                    const std::vector<std::string>& tracks, const std::vector<int>& frames,
+                                                    const std::vector<float>& probs) {
+  const size_t n = probs.size();
+  if (videos.size() != n || tracks.size() != n || frames.size() != n) {
+    return invalid_argument("predictions: videos/tracks/frames/probs lengths differ");
+  }
+  IntentTable t;
+  for (size_t i = 0; i < n; ++i) {
+    const double p = probs[i];
+    if (!std::isfinite(p)) {
+      return invalid_argument("predictions[" + std::to_string(i) + "]: probability is not finite");
+    }
+    // Python round(): half to even under the default rounding mode.
+    const IntentRecord r{std::nearbyint(p), p, std::nullopt};
+    const bool inserted = t[videos[i]][tracks[i]].emplace(std::to_string(frames[i]), r).second;
+    if (!inserted) {
+      return invalid_argument("predictions[" + std::to_string(i) + "]: " + videos[i] + "." + tracks[i] + "." +
+                              std::to_string(frames[i]) + " repeats");
+    }
+  }
+  return t;
+}
+
 Result<DrivingTable> parse_driving_json(const json& j, const std::string& name) {
   DrivingTable table;
   CURBSIDE_RETURN_IF_ERROR(expect_object(j, name, ""));

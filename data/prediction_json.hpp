@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -37,6 +38,14 @@ using DrivingTable = std::map<std::string, std::map<std::string, DrivingRecord>>
 [[nodiscard]] Result<IntentTable> read_intent_json(const std::string& path);
 [[nodiscard]] nlohmann::json intent_to_json(const IntentTable& table);
 [[nodiscard]] Status write_intent_json(const IntentTable& table, const std::string& path);
+
+// A submission from per-sample probabilities, as the baseline writes it: intent = round(p) (half
+// to even, so 0.5 -> 0) and intent_prob = p. `videos`, `tracks`, `frames` and `probs` are aligned.
+// invalid_argument if the lengths differ or a key repeats.
+[[nodiscard]] Result<IntentTable> intent_table_from_probabilities(const std::vector<std::string>& videos,
+                                                                  const std::vector<std::string>& tracks,
+                                                                  const std::vector<int>& frames,
+                                                                  const std::vector<float>& probs);
 
 [[nodiscard]] Result<DrivingTable> parse_driving_json(const nlohmann::json& j, const std::string& name);
 [[nodiscard]] Result<DrivingTable> read_driving_json(const std::string& path);

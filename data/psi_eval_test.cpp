@@ -130,6 +130,24 @@ TEST(PredictionJson, IntentTableRoundTripsThroughJson) {
   EXPECT_EQ(back->at("video_0003").at("track_2-1").at("121").disagreement, 0.5);
 }
 
+TEST(PredictionJson, TableFromProbabilitiesRoundsHalfToEvenAndScores) {
+  // p = 0.5 -> intent 0 (half to even), 0.7 -> 1, 0.2 -> 0.
+  auto pred = intent_table_from_probabilities({"v", "v", "v"}, {"t", "t", "t-1"}, {15, 16, 30}, {0.5f, 0.7f, 0.2f});
+  ASSERT_TRUE(pred.ok()) << pred.status().to_string();
+  EXPECT_EQ(pred->at("v").at("t").at("15").intent, 0.0);
+  EXPECT_EQ(*pred->at("v").at("t").at("15").intent_prob, 0.5);
+  EXPECT_EQ(pred->at("v").at("t").at("16").intent, 1.0);
+  EXPECT_EQ(pred->at("v").at("t-1").at("30").intent, 0.0);
+  // Against GT 1, 1, 0: confusion [[1,0],[1,1]] -> Acc 2/3.
+  json gt = {{"v", {{"t", {{"15", {{"intent", 1}}}, {"16", {{"intent", 1}}}}}, {"t-1", {{"30", {{"intent", 0}}}}}}}};
+  auto s = evaluate_intent(table_of(gt), *pred);
+  ASSERT_TRUE(s.ok());
+  EXPECT_DOUBLE_EQ(s->accuracy, 2.0 / 3.0);
+  auto dup = intent_table_from_probabilities({"v", "v"}, {"t", "t"}, {15, 15}, {0.1f, 0.2f});
+  ASSERT_FALSE(dup.ok());
+  EXPECT_EQ(dup.status().message(), "predictions[1]: v.t.15 repeats");
+}
+
 TEST(EvaluateDriving, LoopsOverPredictionKeysAndPenalisesClassesAbsentFromGt) {
   auto gt = parse_driving_json(json{{"v", {{"10", {{"speed", 1}, {"direction", 0}}},
                                            {"11", {{"speed", 0}, {"direction", 0}}},

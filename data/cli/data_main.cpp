@@ -1,23 +1,24 @@
 // curbside-data: PSI trees and feature datasets from the command line.
-//   curbside-data scan ROOT [--split FILE] [--skip-bad] [--threads N] [--gt-out DIR]
-//   curbside-data extract ROOT --out DIR [--split FILE] [--skip-bad] [--threads N]
+//   curbside-data scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]
+//   curbside-data extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N]
 //   curbside-data inspect DIR
 // Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.
+#include <algorithm>
 #include <chrono>
-#include <cstdlib>
-#include <memory>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "data/dataset_report.hpp"
 #include "data/feature_dataset.hpp"
 #include "data/feature_extraction.hpp"
-#include "data/synthetic_truth.hpp"
 #include "data/prediction_json.hpp"
 #include "data/progress_bar.hpp"
 #include "data/psi_reader.hpp"
+#include "data/synthetic_truth.hpp"
 
 namespace {
 
@@ -26,11 +27,13 @@ using namespace curbside::data;
 
 constexpr const char* kUsage =
     "usage: curbside-data <command> ...\n"
-    "  scan ROOT [--split FILE] [--skip-bad] [--threads N] [--gt-out DIR]\n"
+    "  scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]\n"
     "      Read a PSI 1.0/2.0 tree (key-frame files are extended as the official scripts do) and\n"
     "      print videos, segments, samples and class balance per split. --skip-bad skips damaged\n"
-    "      videos and lists them; --gt-out writes DIR/<split>_intent_gt.json in the official format.\n"
-    "  extract ROOT --out DIR [--split FILE] [--skip-bad] [--threads N]\n"
+    "      videos and lists them; --splits train,val reads only those split lists (e.g. when the test\n"
+    "      release has no cognitive annotations); --gt-out writes DIR/<split>_intent_gt.json in the\n"
+    "      official format. --threads defaults to 2.\n"
+    "  extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N]\n"
     "      Read the tree as scan does, fit the feature extractor (text embedding) on the train\n"
     "      split, compute the feature streams of every window of every split and write the\n"
     "      feature dataset to DIR (docs/data.md). A synthetic tree's ROOT/synthetic_truth.json adds\n"
@@ -50,6 +53,7 @@ int fail(const Status& s) {
 
 struct TreeArgs {
   std::string root, split_file, out;
+  std::vector<Split> splits = {Split::train, Split::val, Split::test};
   bool skip_bad = false;
   int threads = 2;
 };
@@ -69,6 +73,20 @@ int parse_tree_args(int argc, char** argv, int first, TreeArgs& a, const char* o
       const char* v = value("FILE");
       if (v == nullptr) return usage_error("--split needs a file");
       a.split_file = v;
+    } else if (arg == "--splits") {
+      const char* v = value("LIST");
+      if (v == nullptr) return usage_error("--splits needs a list such as train,val");
+      a.splits.clear();
+      std::string list = v;
+      for (size_t b = 0; b <= list.size();) {
+        const size_t e = std::min(list.find(',', b), list.size());
+        const std::string name = list.substr(b, e - b);
+        if (name == "train") a.splits.push_back(Split::train);
+        else if (name == "val") a.splits.push_back(Split::val);
+        else if (name == "test") a.splits.push_back(Split::test);
+        else return usage_error("--splits: unknown split '" + name + "' (train, val, test)");
+        b = e + 1;
+      }
     } else if (arg == "--threads") {
       const char* v = value("N");
       char* end = nullptr;
@@ -96,6 +114,7 @@ Result<PsiDataset> read_tree(const TreeArgs& a) {
   opt.split_file = a.split_file;
   opt.skip_bad = a.skip_bad;
   opt.threads = a.threads;
+  opt.splits = a.splits;
   std::unique_ptr<ProgressBar> bar;
   opt.progress = [&](size_t done, size_t total, const std::string& video) {
     if (!bar) bar = std::make_unique<ProgressBar>("reading", total);
@@ -133,6 +152,9 @@ int extract(int argc, char** argv) {
   TreeArgs a;
   if (int rc = parse_tree_args(argc, argv, 2, a, "--out")) return rc;
   if (a.out.empty()) return usage_error("extract needs --out DIR");
+  if (std::find(a.splits.begin(), a.splits.end(), Split::train) == a.splits.end()) {
+    return usage_error("extract needs the train split in --splits (the text embedding is fitted on it)");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   auto ds = read_tree(a);
   if (!ds) return fail(ds.status());
