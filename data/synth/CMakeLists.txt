@@ -21,7 +21,7 @@ set_target_properties(curbside-synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJ
 
 add_executable(curbside-synth-stats cli/synth_stats_main.cpp)
 curbside_project_target(curbside-synth-stats)
-target_link_libraries(curbside-synth-stats PRIVATE curbside::synth)
+target_link_libraries(curbside-synth-stats PRIVATE curbside::synth curbside::data)
 set_target_properties(curbside-synth-stats PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 if(CURBSIDE_BUILD_TESTS)

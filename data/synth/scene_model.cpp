@@ -36,9 +36,9 @@ FamilyParams FamilyParams::normal() {
   c[static_cast<int>(Cue::position)] = cue_row(0.45, 0.55, 0.0, 0.45, 0.55, 0.0);
   c[static_cast<int>(Cue::road_factor)] = cue_row(0.6, 0.4, 0.0, 0.6, 0.4, 0.0);
   // Votes (cross, not_sure, not_cross) per clarity (clear, mixed, ambiguous) and z.
-  p.vote[0] = {{{0.10, 0.12, 0.78}, {0.82, 0.10, 0.08}}};
-  p.vote[1] = {{{0.22, 0.22, 0.56}, {0.62, 0.20, 0.18}}};
-  p.vote[2] = {{{0.33, 0.32, 0.35}, {0.45, 0.30, 0.25}}};
+  p.vote[0] = {{{0.05, 0.07, 0.88}, {0.92, 0.05, 0.03}}};
+  p.vote[1] = {{{0.25, 0.22, 0.53}, {0.58, 0.22, 0.20}}};
+  p.vote[2] = {{{0.36, 0.30, 0.34}, {0.42, 0.30, 0.28}}};
   return p;
 }
 
@@ -106,8 +106,8 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   const int max_phase = (kMaxVideoFrames - 1) / kPhaseFrames;  // 15: frame 450
   int cursor = rng.uniform_int(0, 1);
   int next_id = rng.uniform_int(0, 20);
-  while (max_phase - cursor >= 3) {
-    const int J = rng.uniform_int(3, std::min(14, max_phase - cursor));
+  while (max_phase - cursor >= 4) {
+    const int J = rng.uniform_int(4, max_phase - cursor);
     TargetTrack t;
     t.track_id = next_id++;
     t.start_frame = cursor * kPhaseFrames;
@@ -147,7 +147,7 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
     // Missing boxes: up to two gaps, strictly inside a phase (never on a key moment) and never
     // in phases 0-1, so the first segment always starts at the track's first frame.
     std::set<int> missing;
-    const int n_gaps = rng.categorical(std::array<double, 3>{0.55, 0.30, 0.15});
+    const int n_gaps = rng.categorical(std::array<double, 3>{0.35, 0.35, 0.30});
     for (int g = 0; g < n_gaps; ++g) {
       const int ph = rng.uniform_int(2, J - 1);
       const int len = rng.uniform_int(1, 8);

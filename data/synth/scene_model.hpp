@@ -50,7 +50,7 @@ struct FamilyParams {
   // Stationary P(intent = 1) = sigmoid(prior_b0 + prior_b_vehicles (n_veh - 2) + prior_b_peds (n_ped - 2)).
   double prior_b0 = 1.3, prior_b_vehicles = -0.4, prior_b_peds = 0.3;
   // Two-state Markov chain over phases: P(switch 0->1) = rate*pi, P(1->0) = rate*(1-pi).
-  double switch_rate = 0.2;
+  double switch_rate = 0.1;
   // Lateral distance from the midline in body heights at each key moment: N(mean[z], sd).
   std::array<double, 2> anchor_mean{2.0, 1.55};
   double anchor_sd = 0.35;
@@ -68,12 +68,12 @@ struct FamilyParams {
   bool unseen_wording = false;
   // Votes: clarity per track (clear, mixed, ambiguous), vote probabilities (cross, not_sure,
   // not_cross) per clarity and z.
-  std::array<double, 3> clarity_prior{0.40, 0.34, 0.26};
+  std::array<double, 3> clarity_prior{0.45, 0.30, 0.25};
   std::array<std::array<std::array<double, 3>, 2>, 3> vote{};
   int n_annotators_min = 9, n_annotators_max = 16;
   // The first key moment anyone annotates (0, 1 or 2): before it every annotator counts as
   // not_sure (the extension's forward fill starts at not_sure), so those labels are 0.5 -> 1.
-  std::array<double, 3> first_annotated_prior{0.25, 0.45, 0.30};
+  std::array<double, 3> first_annotated_prior{0.35, 0.45, 0.20};
   // Kinematics of the box: height grows by up to this fraction per frame (ego approaching).
   double max_growth_per_frame = 0.001;
 

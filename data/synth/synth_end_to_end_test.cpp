@@ -49,7 +49,7 @@ TEST(SynthEndToEnd, LogisticBaselineBeatsChanceBelowTheBayesCeiling) {
   for (const auto* v : {&train.attention, &train.positional, &train.situational}) {
     for (float x : *v) ASSERT_TRUE(std::isfinite(x));
   }
-  const LogisticBaseline lr = fit_logistic(train, fd->schema, {true, true, true, true}, 10.0);
+  const LogisticBaseline lr = fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
   const double auc_lr = roc_auc(lr.predict(val, fd->schema), labels_of(val));
   std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
   const double auc_bayes = roc_auc(bayes, labels_of(val));

@@ -64,11 +64,14 @@ std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
 // fraction q of the time. Residuals are summed per track (windows of one track are dependent)
 // and tested with a z-score; per-bin means are compared too.
 struct Calibration {
-  double z_score = 0, max_bin_error = 0;
+  double z_score = 0;      // overall, track-clustered
+  double max_bin_z = 0;    // largest |z| over the 5 posterior bins, track-clustered
+  double max_bin_error = 0;
 };
 
 Calibration calibration(const std::vector<Draw>& d, bool latent) {
   std::vector<double> bin_p(5, 0), bin_y(5, 0), bin_n(5, 0);
+  std::vector<std::map<int, double>> bin_track(5);
   std::map<int, double> per_track;
   for (const auto& x : d) {
     const double q = latent ? x.p_latent : x.p_label;
@@ -77,17 +80,22 @@ Calibration calibration(const std::vector<Draw>& d, bool latent) {
     bin_p[static_cast<size_t>(b)] += q;
     bin_y[static_cast<size_t>(b)] += y;
     bin_n[static_cast<size_t>(b)] += 1;
+    bin_track[static_cast<size_t>(b)][x.track] += y - q;
     per_track[x.track] += y - q;
   }
-  double sum = 0, sq = 0;
-  for (const auto& [k, r] : per_track) {
-    sum += r;
-    sq += r * r;
-  }
+  auto clustered_z = [](const std::map<int, double>& m) {
+    double sum = 0, sq = 0;
+    for (const auto& [k, r] : m) {
+      sum += r;
+      sq += r * r;
+    }
+    return sq > 0 ? sum / std::sqrt(sq) : 0.0;
+  };
   Calibration c;
-  c.z_score = sum / std::sqrt(sq);
+  c.z_score = clustered_z(per_track);
   for (int b = 0; b < 5; ++b) {
     if (bin_n[static_cast<size_t>(b)] < 300) continue;
+    c.max_bin_z = std::max(c.max_bin_z, std::abs(clustered_z(bin_track[static_cast<size_t>(b)])));
     const double mp = bin_p[static_cast<size_t>(b)] / bin_n[static_cast<size_t>(b)];
     const double my = bin_y[static_cast<size_t>(b)] / bin_n[static_cast<size_t>(b)];
     c.max_bin_error = std::max(c.max_bin_error, std::abs(my - mp));
@@ -98,8 +106,10 @@ Calibration calibration(const std::vector<Draw>& d, bool latent) {
 void expect_calibrated(const std::vector<Draw>& d, bool latent) {
   ASSERT_GT(d.size(), 2000u);
   const Calibration c = calibration(d, latent);
+  std::printf("calibration latent=%d: overall z %.2f, max bin |z| %.2f, max bin error %.3f\n", latent, c.z_score, c.max_bin_z,
+              c.max_bin_error);
   EXPECT_LT(std::abs(c.z_score), 3.5) << "latent=" << latent;
-  EXPECT_LT(c.max_bin_error, 0.05) << "latent=" << latent;
+  EXPECT_LT(c.max_bin_z, 3.5) << "latent=" << latent;
 }
 
 TEST(WindowPosterior, IsCalibratedAgainstTheGeneratorItself) {
@@ -134,7 +144,7 @@ TEST(WindowPosterior, AWrongModelIsDetectedAsMiscalibrated) {
     }
   }
   const Calibration c = calibration(d, false);
-  EXPECT_TRUE(std::abs(c.z_score) > 3.5 || c.max_bin_error > 0.05) << c.z_score << " " << c.max_bin_error;
+  EXPECT_TRUE(std::abs(c.z_score) > 3.5 || c.max_bin_z > 3.5) << c.z_score << " " << c.max_bin_z;
 }
 
 }  // namespace
