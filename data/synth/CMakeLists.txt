@@ -43,7 +43,7 @@ target_compile_definitions(curbside-synth-bench PRIVATE CURBSIDE_SHARED_DIR="${C
 set_target_properties(curbside-synth-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 if(CURBSIDE_BUILD_TESTS)
-  curbside_add_test(NAME synth_reader_tests LABEL unit
+  curbside_add_test(NAME synth_reader_tests LABEL golden
     SOURCES synth_reader_test.cpp
     LIBS curbside::synth curbside::data)
   curbside_add_test(NAME synth_end_to_end_tests LABEL golden TIMEOUT 120

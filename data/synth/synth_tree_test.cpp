@@ -89,7 +89,7 @@ TEST(PlanVideos, PresetsAndCounts) {
 
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
   SynthConfig cfg;
-  cfg.preset = "tiny";
+  cfg.n_videos = 5;  // 3 train / 1 val / 1 test (shifted): every kind of file, kept small
   cfg.seed = 42;
   const fs::path a = temp_dir("synth_a"), b = temp_dir("synth_b"), c = temp_dir("synth_c");
   ASSERT_TRUE(write_synthetic_tree(cfg, a.string()).ok());
@@ -103,7 +103,7 @@ TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
     EXPECT_EQ(read_all(e.path()), read_all(b / rel)) << rel;
     ++n_files;
   }
-  EXPECT_EQ(n_files, 16 * 3 + 2);  // 3 files per video, the split, the sidecar
+  EXPECT_EQ(n_files, 5 * 3 + 2);  // 3 files per video, the split, the sidecar
   EXPECT_NE(read_all(a / "synthetic_truth.json"), read_all(c / "synthetic_truth.json"));
 }
 
