@@ -1,5 +1,8 @@
 #include "data/synth/synth_tree.hpp"
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -164,6 +167,27 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
     }
   }
   EXPECT_GT(samples, 1000);
+}
+
+}  // namespace
+}  // namespace curbside::data::synth
+
+namespace curbside::data::synth {
+namespace {
+
+int run_cli(const std::string& args) {
+  const std::string cmd = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(SynthCli, BadArgumentsExitWithTwoAndUnwritableOutputWithOne) {
+  EXPECT_EQ(run_cli("--help"), 0);
+  EXPECT_EQ(run_cli(""), 2);                                   // --out missing
+  EXPECT_EQ(run_cli("--out x --preset huge"), 2);              // unknown preset
+  EXPECT_EQ(run_cli("--out x --videos two"), 2);               // not a number
+  EXPECT_EQ(run_cli("--out x --seed"), 2);                     // missing value
+  EXPECT_EQ(run_cli("--out /proc/curbside_synth_test --videos 3"), 1);  // cannot create the tree
 }
 
 }  // namespace
