@@ -142,6 +142,19 @@ TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
   EXPECT_EQ(rc, 2);
 }
 
+TEST(CurbsideDataScan, FromKeyFramesIgnoresExtendedFiles) {
+  // video_0003 ships only an extended pedestrian_intent.json: forcing the key-frame files makes
+  // it a missing file (named), which --skip-bad reports.
+  int rc = -1;
+  const std::string text = run(kTool + " scan " + kFixtures + "good --from-key-frames --skip-bad", &rc);
+  EXPECT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("video_0003: not_found: PSI2.0_TrainVal/annotations/cognitive_annotation_key_frame/video_0003/"
+                      "pedestrian_intent.json: cannot open file"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("train: 2 videos, 6 segments, 25 samples"), std::string::npos) << text;
+}
+
 TEST(CurbsideDataScan, SplitsOptionReadsOnlyThoseLists) {
   int rc = -1;
   const std::string text = run(kTool + " scan " + kFixtures + "good --splits val", &rc);

@@ -27,13 +27,17 @@ using namespace curbside::data;
 
 constexpr const char* kUsage =
     "usage: curbside-data <command> ...\n"
-    "  scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]\n"
+    "  scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--from-key-frames] [--threads N]\n"
+    "       [--gt-out DIR]\n"
     "      Read a PSI 1.0/2.0 tree (key-frame files are extended as the official scripts do) and\n"
     "      print videos, segments, samples and class balance per split. --skip-bad skips damaged\n"
     "      videos and lists them; --splits train,val reads only those split lists (e.g. when the test\n"
     "      release has no cognitive annotations); --gt-out writes DIR/<split>_intent_gt.json in the\n"
-    "      official format. --threads defaults to 2.\n"
-    "  extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N]\n"
+    "      official format. --from-key-frames re-runs the official extension from\n"
+    "      cognitive_annotation_key_frame even where extended files exist (to check one against the\n"
+    "      other). --threads defaults to 2.\n"
+    "  extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--from-key-frames]\n"
+    "          [--threads N]\n"
     "      Read the tree as scan does, fit the feature extractor (text embedding) on the train\n"
     "      split, compute the feature streams of every window of every split and write the\n"
     "      feature dataset to DIR (docs/data.md). A synthetic tree's ROOT/synthetic_truth.json adds\n"
@@ -55,6 +59,7 @@ struct TreeArgs {
   std::string root, split_file, out;
   std::vector<Split> splits = {Split::train, Split::val, Split::test};
   bool skip_bad = false;
+  bool from_key_frames = false;
   int threads = 2;
 };
 
@@ -69,6 +74,8 @@ int parse_tree_args(int argc, char** argv, int first, TreeArgs& a, const char* o
     };
     if (arg == "--skip-bad") {
       a.skip_bad = true;
+    } else if (arg == "--from-key-frames") {
+      a.from_key_frames = true;
     } else if (arg == "--split") {
       const char* v = value("FILE");
       if (v == nullptr) return usage_error("--split needs a file");
@@ -115,6 +122,7 @@ Result<PsiDataset> read_tree(const TreeArgs& a) {
   opt.skip_bad = a.skip_bad;
   opt.threads = a.threads;
   opt.splits = a.splits;
+  opt.force_key_frame_extension = a.from_key_frames;
   std::unique_ptr<ProgressBar> bar;
   opt.progress = [&](size_t done, size_t total, const std::string& video) {
     if (!bar) bar = std::make_unique<ProgressBar>("reading", total);
