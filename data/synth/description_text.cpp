@@ -50,7 +50,7 @@ const std::array<std::array<Phrases, 2>, kNumCues>& unseen_phrases() {
   return p;
 }
 
-const Phrases kSubjects{"The pedestrian", "The target", "The person", "He", "She", "They", "the pedestrian", "The man", "The woman"};
+const Phrases kSubjects{"The pedestrian", "The target", "The person", "He", "She", "The boy", "the pedestrian", "The man", "The woman"};
 const Phrases kUnseenSubjects{"The walker", "Our subject", "This individual"};
 const Phrases kRemarks{"", "", "", "", "It is a sunny day.", "Nothing unusual.", "Looks like a student.", "Moving cars nearby.",
                        "another vehicle passing.", "teh road is busy.", "cars parked on the left."};
@@ -95,15 +95,21 @@ std::string render_description(const CueValues& cues, bool unseen_wording, Rng& 
     clauses = rotated;
   }
   std::string text;
+  bool after_subject_clause = false;  // "and ..." may only continue a clause about the person
   for (const auto& pred : clauses) {
-    // Later clauses about the person start with "and" half of the time.
-    const bool join = !text.empty() && pred[0] != '#' && rng.bernoulli(0.35);
-    if (join) {
+    // Later clauses about the person continue the previous one with "and" some of the time.
+    const bool coin = !text.empty() && pred[0] != '#' && rng.bernoulli(0.35);
+    if (coin && after_subject_clause) {
       if (text.back() == '.') text.pop_back();
       text += " and " + pred;
       continue;
     }
-    if (!text.empty()) {
+    after_subject_clause = pred[0] != '#';
+    if (coin) {
+      // Same number of draws as a join (keeps the random stream): a plain sentence break.
+      if (text.back() != '.') text += '.';
+      text += " ";
+    } else if (!text.empty()) {
       if (rng.bernoulli(0.3)) {
         if (text.back() == '.') text.pop_back();
         text += "; ";
