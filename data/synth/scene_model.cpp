@@ -36,7 +36,7 @@ FamilyParams FamilyParams::normal() {
   c[static_cast<int>(Cue::position)] = cue_row(0.45, 0.55, 0.0, 0.45, 0.55, 0.0);
   c[static_cast<int>(Cue::road_factor)] = cue_row(0.6, 0.4, 0.0, 0.6, 0.4, 0.0);
   // Votes (cross, not_sure, not_cross) per clarity (clear, mixed, ambiguous) and z.
-  p.vote[0] = {{{0.05, 0.07, 0.88}, {0.92, 0.05, 0.03}}};
+  p.vote[0] = {{{0.04, 0.05, 0.91}, {0.94, 0.04, 0.02}}};
   p.vote[1] = {{{0.25, 0.22, 0.53}, {0.58, 0.22, 0.20}}};
   p.vote[2] = {{{0.36, 0.30, 0.34}, {0.42, 0.30, 0.28}}};
   return p;
