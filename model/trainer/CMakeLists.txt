@@ -4,12 +4,15 @@ add_library(curbside_trainer
   intent_module.cpp
   training_data.cpp
   trainer.cpp
+  seed_result.cpp
   toy_dataset.cpp
   bundle_export.cpp
+  report.cpp
 )
 add_library(curbside::trainer ALIAS curbside_trainer)
 curbside_project_target(curbside_trainer)
-target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics ${TORCH_LIBRARIES})
+target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics ${TORCH_LIBRARIES}
+                                        PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit

@@ -17,6 +17,7 @@
 #include "model/metrics/ledoit_wolf.hpp"
 #include "model/status.hpp"
 #include "model/trainer/intent_module.hpp"
+#include "model/trainer/seed_result.hpp"
 #include "model/trainer/training_data.hpp"
 
 namespace curbside::train {
@@ -46,32 +47,8 @@ struct TrainOptions {
 Result<TrainOptions> preset_options(const std::string& name);
 IntentConfig model_config(const TrainOptions& opt, const TrainingData& data);
 
-// Per-sample outputs on one split (after the post-training fits).
-struct Predictions {
-  std::vector<double> logit, p_raw, p_cal, kl_score, d2, d2_cc;
-  std::vector<uint8_t> abstain;
-  std::vector<float> attn;  // n × 16, row-major 4 × 4 per sample
-  Eigen::MatrixXd mu;       // n × d_z (kept for train only)
-};
-
-struct SeedResult {
-  uint64_t seed = 0;
-  double tau = 1.0, threshold = 0.5, abstain_threshold = 0.0;
-  metrics::MahalanobisStats maha;
-  double val_f1 = 0, val_mcc = 0, val_auc = 0;
-  double train_seconds = 0, samples_per_s = 0;
-  int epochs_run = 0;          // epochs trained in this process (less than total after resume)
-  Predictions val, test;
-
-  nlohmann::json to_json() const;
-  static Result<SeedResult> from_json(const nlohmann::json& j);
-};
-
 // Runs eval-mode inference over a split in chunks; fills logit, p_raw, kl_score, mu, attn.
 Predictions predict(IntentModule& module, const ScaledSplit& split);
-// Fills p_cal, d2, d2_cc and abstain from the fitted quantities.
-void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& maha,
-                double abstain_threshold);
 
 // Trains `module` (freshly constructed after torch::manual_seed(opt.seed), or restored from a
 // checkpoint in opt.checkpoint_dir), then fits tau, threshold, Mahalanobis statistics and the

@@ -1,0 +1,44 @@
+// The outcome of training one seed: fitted calibration and Mahalanobis statistics and the
+// per-sample validation/test outputs, serialisable as JSON so seed worker processes can hand
+// their results to the parent. Plain C++ (no LibTorch).
+//   SeedResult r = SeedResult::from_json(j).value();   double t = r.threshold;
+// Thread safety: plain values.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "model/metrics/ledoit_wolf.hpp"
+#include "model/status.hpp"
+
+namespace curbside::train {
+
+// Per-sample outputs on one split (after the post-training fits).
+struct Predictions {
+  std::vector<double> logit, p_raw, p_cal, kl_score, d2, d2_cc;
+  std::vector<uint8_t> abstain;
+  std::vector<float> attn;  // n × 16, row-major 4 × 4 per sample
+  Eigen::MatrixXd mu;       // n × d_z (kept for train only)
+};
+
+struct SeedResult {
+  uint64_t seed = 0;
+  double tau = 1.0, threshold = 0.5, abstain_threshold = 0.0;
+  metrics::MahalanobisStats maha;
+  double val_f1 = 0, val_mcc = 0, val_auc = 0;
+  double train_seconds = 0, samples_per_s = 0;
+  int epochs_run = 0;          // epochs trained in this process (less than total after resume)
+  Predictions val, test;
+
+  nlohmann::json to_json() const;
+  static Result<SeedResult> from_json(const nlohmann::json& j);
+};
+
+// Fills p_cal, d2, d2_cc and abstain from the fitted quantities (needs p.mu).
+void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& maha,
+                double abstain_threshold);
+
+}  // namespace curbside::train
