@@ -59,3 +59,7 @@ if(CURBSIDE_BUILD_TESTS)
 endif()
 
 # Other components of model/ (metrics, trainer) add their subdirectories below.
+add_subdirectory(metrics)
+if(CURBSIDE_BUILD_TRAINING)
+  add_subdirectory(trainer)
+endif()
