@@ -1,5 +1,16 @@
 # Google Benchmark programs; `./curbside bench` runs them. Executables go to ${PROJECT_BINARY_DIR}/bin.
+#   curbside-bench-engine           the Eigen engine alone (always built)
+#   curbside-bench-engine-vs-torch  engine + the trainer's LibTorch module on the same weights,
+#                                   in one run (CURBSIDE_BUILD_TRAINING only)
 add_executable(curbside-bench-engine engine_benchmark.cpp)
 curbside_project_target(curbside-bench-engine)
-target_link_libraries(curbside-bench-engine PRIVATE curbside::model benchmark::benchmark Threads::Threads)
+target_link_libraries(curbside-bench-engine PRIVATE curbside::model benchmark::benchmark_main Threads::Threads)
 set_target_properties(curbside-bench-engine PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+if(CURBSIDE_BUILD_TRAINING)
+  add_executable(curbside-bench-engine-vs-torch engine_benchmark.cpp torch_benchmark.cpp)
+  curbside_project_target(curbside-bench-engine-vs-torch)
+  target_link_libraries(curbside-bench-engine-vs-torch PRIVATE curbside::model curbside::trainer
+                        benchmark::benchmark_main Threads::Threads)
+  set_target_properties(curbside-bench-engine-vs-torch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+endif()
