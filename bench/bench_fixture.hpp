@@ -4,6 +4,7 @@
 // Thread safety: built once (function-local static), then read-only.
 #pragma once
 
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -15,6 +16,13 @@ namespace curbside::bench {
 // One core's FP32 FMA peak assumed here: 2 x 512-bit FMA pipes x 16 lanes x 2 flops x ~3.6 GHz
 // (this host: AMD EPYC family 26, AVX-512F in lscpu; the clock is an assumption).
 inline constexpr double kPeakGflopsPerCore = 230.0;
+
+// CPU time of the calling thread in microseconds (CLOCK_THREAD_CPUTIME_ID).
+inline double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 struct Fixture {
   Bundle bundle;

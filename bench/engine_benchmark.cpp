@@ -6,6 +6,7 @@
 // GFLOPs / (kPeakGflopsPerCore x threads).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -25,22 +26,32 @@ void BM_EngineInfer(benchmark::State& state) {
   const int batch = static_cast<int>(state.range(0));
   auto ws = Workspace::create(*f.model, batch);  // per thread
   std::vector<PedestrianOutput> out(static_cast<size_t>(batch));
-  std::vector<double> us;
+  std::vector<double> us, cpu_us;  // per call: wall clock and this thread's CPU time
   us.reserve(1 << 20);
+  cpu_us.reserve(1 << 20);
   for (auto _ : state) {
+    const double c0 = bench::thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     const ErrorCode e = f.model->infer(f.samples.data(), batch, *ws, out.data());
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(e);
     benchmark::DoNotOptimize(out.data());
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const double c1 = bench::thread_cpu_us();
+    if (us.size() < us.capacity()) {
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      cpu_us.push_back(c1 - c0);
+    }
   }
   state.SetItemsProcessed(state.iterations() * batch);
   std::sort(us.begin(), us.end());
+  std::sort(cpu_us.begin(), cpu_us.end());
   if (!us.empty()) {  // averaged over threads (each thread's own percentile)
     state.counters["p50_us"] = benchmark::Counter(us[us.size() / 2], benchmark::Counter::kAvgThreads);
     state.counters["p99_us"] =
         benchmark::Counter(us[std::min(us.size() - 1, us.size() * 99 / 100)], benchmark::Counter::kAvgThreads);
+    state.counters["p50_cpu_us"] = benchmark::Counter(cpu_us[cpu_us.size() / 2], benchmark::Counter::kAvgThreads);
+    state.counters["p99_cpu_us"] =
+        benchmark::Counter(cpu_us[std::min(cpu_us.size() - 1, cpu_us.size() * 99 / 100)], benchmark::Counter::kAvgThreads);
   }
   state.counters["GFLOPs"] = benchmark::Counter(f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()),
                                                 benchmark::Counter::kIsRate);
@@ -51,7 +62,9 @@ void BM_EngineInfer(benchmark::State& state) {
   state.counters["ws_KiB"] = benchmark::Counter(static_cast<double>(ws->bytes()) / 1024.0, benchmark::Counter::kAvgThreads);
 }
 
-BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->UseRealTime();
+// Single-thread series: rates over this process's CPU time (robust when the shared machine is
+// loaded); the two-thread series uses wall time, the only meaningful clock for scaling.
+BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256);
 BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(64)->Arg(128)->Threads(2)->UseRealTime();
 
 }  // namespace

@@ -6,6 +6,7 @@
 // timed loop); the engine's timings include them.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstring>
 #include <vector>
 
@@ -70,9 +71,11 @@ void BM_TorchInfer(benchmark::State& state) {
   torch::InferenceMode guard;
   std::array<torch::Tensor, 4> in;
   for (int s = 0; s < 4; ++s) in[s] = t.scaled[s].narrow(0, 0, batch).contiguous();
-  std::vector<double> us;
+  std::vector<double> us, cpu_us;  // per call: wall clock and this thread's CPU time
   us.reserve(1 << 20);
+  cpu_us.reserve(1 << 20);
   for (auto _ : state) {
+    const double c0 = bench::thread_cpu_us();
     const auto t0 = std::chrono::steady_clock::now();
     auto out = t.module->forward(in);
     // Everything the engine returns: probabilities, KL and the Mahalanobis distances.
@@ -85,18 +88,25 @@ void BM_TorchInfer(benchmark::State& state) {
     benchmark::DoNotOptimize(kl.data_ptr<float>());
     benchmark::DoNotOptimize(d2.data_ptr<float>());
     const auto t1 = std::chrono::steady_clock::now();
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const double c1 = bench::thread_cpu_us();
+    if (us.size() < us.capacity()) {
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      cpu_us.push_back(c1 - c0);
+    }
   }
   state.SetItemsProcessed(state.iterations() * batch);
   std::sort(us.begin(), us.end());
+  std::sort(cpu_us.begin(), cpu_us.end());
   if (!us.empty()) {
     state.counters["p50_us"] = us[us.size() / 2];
     state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+    state.counters["p50_cpu_us"] = cpu_us[cpu_us.size() / 2];
+    state.counters["p99_cpu_us"] = cpu_us[std::min(cpu_us.size() - 1, cpu_us.size() * 99 / 100)];
   }
   state.counters["GFLOPs"] = benchmark::Counter(f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()),
                                                 benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_TorchInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->UseRealTime();
+BENCHMARK(BM_TorchInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256);
 
 }  // namespace
