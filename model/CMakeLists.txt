@@ -24,6 +24,8 @@ set(CURBSIDE_MODEL_SOURCES
   reference_forward.cpp
   sample_csv.cpp
 )
+# The fixture generator must give the same bytes for every CURBSIDE_ARCH: no FMA contraction.
+set_source_files_properties(random_bundle.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(curbside_model ${CURBSIDE_MODEL_SOURCES})
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)

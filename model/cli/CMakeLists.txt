@@ -7,6 +7,7 @@ function(curbside_model_tool name source)
 endfunction()
 
 curbside_model_tool(curbside-make-model-fixtures make_model_fixtures.cpp)
+target_compile_options(curbside-make-model-fixtures PRIVATE -ffp-contract=off)  # arch-independent inputs
 curbside_model_tool(curbside-model model_main.cpp)
 # Reads feature datasets through data/ (defined after model/; resolved at generate time).
 curbside_model_tool(curbside-infer infer_main.cpp curbside::data)
