@@ -1,5 +1,8 @@
 #include "data/synth/synth_tree.hpp"
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -59,7 +62,7 @@ TEST(PlanVideos, PresetsAndCounts) {
   cfg.preset = "tiny";
   auto tiny = plan_videos(cfg);
   ASSERT_TRUE(tiny.ok());
-  EXPECT_EQ(tiny->size(), 12u);
+  EXPECT_EQ(tiny->size(), 16u);
   cfg.preset = "psi2";
   cfg.shared_dir = CURBSIDE_SHARED_DIR;
   auto psi2 = plan_videos(cfg);
@@ -89,7 +92,7 @@ TEST(PlanVideos, PresetsAndCounts) {
 
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
   SynthConfig cfg;
-  cfg.preset = "tiny";
+  cfg.n_videos = 5;  // 3 train / 1 val / 1 test (shifted): every kind of file, kept small
   cfg.seed = 42;
   const fs::path a = temp_dir("synth_a"), b = temp_dir("synth_b"), c = temp_dir("synth_c");
   ASSERT_TRUE(write_synthetic_tree(cfg, a.string()).ok());
@@ -103,7 +106,7 @@ TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
     EXPECT_EQ(read_all(e.path()), read_all(b / rel)) << rel;
     ++n_files;
   }
-  EXPECT_EQ(n_files, 12 * 3 + 2);  // 3 files per video, the split, the sidecar
+  EXPECT_EQ(n_files, 5 * 3 + 2);  // 3 files per video, the split, the sidecar
   EXPECT_NE(read_all(a / "synthetic_truth.json"), read_all(c / "synthetic_truth.json"));
 }
 
@@ -115,7 +118,7 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
   ASSERT_TRUE(s.ok()) << s.status().to_string();
   const fs::path ann = root / "PSI2.0_TrainVal" / "annotations";
   const auto split = nlohmann::json::parse(read_all(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json"));
-  EXPECT_EQ(split["train"].size(), 7u);
+  EXPECT_EQ(split["train"].size(), 8u);
   const auto cv = nlohmann::json::parse(read_all(ann / "cv_annotation" / "video_0001" / "cv_annotation.json"));
   EXPECT_EQ(cv["video_name"], "video_0001");
   ASSERT_TRUE(cv["frames"].contains("frame_0"));
@@ -164,6 +167,27 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
     }
   }
   EXPECT_GT(samples, 1000);
+}
+
+}  // namespace
+}  // namespace curbside::data::synth
+
+namespace curbside::data::synth {
+namespace {
+
+int run_cli(const std::string& args) {
+  const std::string cmd = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(SynthCli, BadArgumentsExitWithTwoAndUnwritableOutputWithOne) {
+  EXPECT_EQ(run_cli("--help"), 0);
+  EXPECT_EQ(run_cli(""), 2);                                   // --out missing
+  EXPECT_EQ(run_cli("--out x --preset huge"), 2);              // unknown preset
+  EXPECT_EQ(run_cli("--out x --videos two"), 2);               // not a number
+  EXPECT_EQ(run_cli("--out x --seed"), 2);                     // missing value
+  EXPECT_EQ(run_cli("--out /proc/curbside_synth_test --videos 3"), 1);  // cannot create the tree
 }
 
 }  // namespace
