@@ -19,3 +19,8 @@ if(CURBSIDE_BUILD_TESTS)
     SOURCES intent_module_test.cpp trainer_test.cpp
     LIBS curbside::trainer)
 endif()
+
+add_executable(curbside-train cli/train_main.cpp)
+curbside_project_target(curbside-train)
+target_link_libraries(curbside-train PRIVATE curbside::trainer curbside::data)
+set_target_properties(curbside-train PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
