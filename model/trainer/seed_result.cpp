@@ -71,7 +71,7 @@ nlohmann::json SeedResult::to_json() const {
                     {"shrinkage", maha.shrinkage}, {"class_shrinkage", maha.class_shrinkage},
                     {"lambda", maha.lambda}, {"class_lambda", maha.class_lambda}}},
           {"val_f1", val_f1}, {"val_mcc", val_mcc}, {"val_auc", val_auc},
-          {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s},
+          {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s}, {"samples_per_cpu_s", samples_per_cpu_s},
           {"epochs_run", epochs_run}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
 }
 
@@ -97,6 +97,7 @@ Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
     r.val_auc = j.at("val_auc").get<double>();
     r.train_seconds = j.at("train_seconds").get<double>();
     r.samples_per_s = j.at("samples_per_s").get<double>();
+    r.samples_per_cpu_s = j.value("samples_per_cpu_s", 0.0);
     r.epochs_run = j.at("epochs_run").get<int>();
     r.val = predictions_from_json(j.at("val"));
     r.test = predictions_from_json(j.at("test"));

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <cstring>
+#include <ctime>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -74,6 +75,24 @@ std::string fingerprint(const TrainOptions& opt, const TrainingData& data) {
   j["schema_hash"] = data.schema.hash();
   j["ablated_stream"] = data.ablated_stream;
   return j.dump();
+}
+
+// Every k-th sample so that at most `max_n` remain (deterministic, keeps the class mix).
+ScaledSplit stride_subset(const ScaledSplit& s, int64_t max_n) {
+  if (s.n <= max_n) return s;
+  const int64_t stride = (s.n + max_n - 1) / max_n;
+  ScaledSplit o;
+  o.name = s.name;
+  o.dim = s.dim;
+  for (int64_t i = 0; i < s.n; i += stride) {
+    for (int j = 0; j < 4; ++j) {
+      const auto* row = s.x[j].data() + i * s.dim[j];
+      o.x[j].insert(o.x[j].end(), row, row + s.dim[j]);
+    }
+    o.label.push_back(s.label[static_cast<size_t>(i)]);
+    ++o.n;
+  }
+  return o;
 }
 
 }  // namespace
@@ -207,12 +226,19 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   const int64_t warm_steps = steps_per_epoch * opt.warmup_epochs;
   std::uniform_int_distribution<int> coin(0, 1);
 
+  // Progress F1 is measured on a fixed stride subset of at most 2048 validation samples, at most
+  // every 30 s, so monitoring costs little; the post-training fits use the full split.
+  const ScaledSplit val_probe = stride_subset(data.val, 2048);
   const auto t0 = Clock::now();
   auto last_print = t0 - std::chrono::seconds(60);
-  double last_loss = 0;
+  auto last_eval = last_print;
+  double last_loss = 0, last_val_f1 = 0;
+  double step_seconds = 0, step_cpu_seconds = 0;  // optimiser steps only (no eval, no checkpoint)
   int epochs_run = 0;
   for (int epoch = start_epoch; epoch < opt.epochs; ++epoch) {
     module->train();
+    const auto e0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     double loss_sum = 0;
     for (int64_t s = 0; s < steps_per_epoch; ++s) {
       const int64_t step = static_cast<int64_t>(epoch) * steps_per_epoch + s;
@@ -256,6 +282,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       loss_sum += loss.item<double>();
     }
     last_loss = loss_sum / static_cast<double>(steps_per_epoch);
+    step_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
+    step_cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     ++epochs_run;
     const bool last = epoch + 1 == opt.epochs ||
                       (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
@@ -281,11 +309,15 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     const bool stop = opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs;
     if (opt.progress && (last || now - last_print >= std::chrono::seconds(5))) {
       last_print = now;
-      const Predictions pv = predict(module, data.val);
-      const double vf1 = metrics::search_threshold(pv.p_raw, data.val.label).f1;
-      const double el = std::chrono::duration<double>(now - t0).count();
+      if (last || now - last_eval >= std::chrono::seconds(30)) {
+        last_eval = now;
+        const Predictions pv = predict(module, val_probe);
+        last_val_f1 = metrics::search_threshold(pv.p_raw, val_probe.label).f1;
+      }
+      const double vf1 = last_val_f1;
+      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
       const double eta = el / epochs_run * (opt.epochs - epoch - 1);
-      const double sps = static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / el;
+      const double sps = static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / step_seconds;
       std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n",
                    opt.label.c_str(), epoch + 1, opt.epochs, last_loss, vf1,
                    lr_at(std::min(total_steps - 1, (epoch + 1) * steps_per_epoch), warm_steps, total_steps, opt.lr),
@@ -297,9 +329,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   r.seed = opt.seed;
   r.epochs_run = epochs_run;
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  r.samples_per_s = r.train_seconds > 0
-                        ? static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / r.train_seconds
-                        : 0.0;
+  const double draws = static_cast<double>(epochs_run * steps_per_epoch * opt.batch);
+  r.samples_per_s = step_seconds > 0 ? draws / step_seconds : 0.0;
+  r.samples_per_cpu_s = step_cpu_seconds > 0 ? draws / step_cpu_seconds : 0.0;
 
   // Post-training fits (MODEL.md §5–§7): tau on val NLL, threshold on val p_cal, Mahalanobis on
   // train mu, abstain threshold = val quantile of D2_cc at the target coverage.

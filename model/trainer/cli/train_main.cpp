@@ -292,7 +292,7 @@ int main(int argc, char** argv) {
   for (const auto& r : results) {
     seeds_info.push_back({{"seed", r.seed}, {"val_f1", r.val_f1}, {"val_auc", r.val_auc}, {"tau", r.tau},
                           {"threshold", r.threshold}, {"train_seconds", r.train_seconds},
-                          {"samples_per_s", r.samples_per_s}});
+                          {"samples_per_s", r.samples_per_s}, {"samples_per_cpu_s", r.samples_per_cpu_s}});
   }
   nlohmann::json run = {{"tool", "curbside-train"}, {"preset", a.preset}, {"data", a.toy > 0 ? "toy:" + std::to_string(a.toy) : a.data},
                         {"ablate", a.ablate.empty() ? "none" : a.ablate}, {"options", opt.to_json()},
