@@ -1,0 +1,86 @@
+// End to end on the `tiny` synthetic preset: curbside-synth -> curbside-data extract ->
+// curbside-train --preset quick -> the Eigen engine loads the bundle, reproduces the trainer's
+// test predictions and scores above floors that a broken recipe would miss.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "data/feature_dataset.hpp"
+#include "model/metrics/classification.hpp"
+#include "model/model.hpp"
+#include "model/workspace.hpp"
+
+namespace curbside {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& cmd) {
+  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors) {
+  const fs::path bin = fs::path(CURBSIDE_BINARY_DIR) / "bin";
+  const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "train_tiny";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --seed 1"), 0);
+  ASSERT_EQ(run((bin / "curbside-data").string() + " extract " + (tmp / "tree").string() + " --out " +
+                (tmp / "features").string()), 0);
+  ASSERT_EQ(run((bin / "curbside-train").string() + " --data " + (tmp / "features").string() + " --out " +
+                (tmp / "bundle").string() + " --preset quick --seeds 1 --threads 1 --no-progress"), 0);
+
+  auto model = Model::load((tmp / "bundle").string());
+  ASSERT_TRUE(model.ok()) << model.status().to_string();
+  auto ds = data::load_feature_dataset((tmp / "features").string());
+  ASSERT_TRUE(ds.ok()) << ds.status().to_string();
+  const data::FeatureSplit& test = ds->split("test");
+  ASSERT_GT(test.n, 100);
+  const int na = ds->schema.dim(Stream::attention), np = ds->schema.dim(Stream::positional);
+  const int ns = ds->schema.dim(Stream::situational);
+  const int n = static_cast<int>(test.n);
+  std::vector<RawSample> samples(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    samples[static_cast<size_t>(i)] = {test.attention.data() + i * na, na, test.positional.data() + i * np, np,
+                                       test.situational.data() + i * ns, ns};
+  }
+  auto ws = Workspace::create(**model, n);
+  ASSERT_TRUE(ws.ok());
+  std::vector<PedestrianOutput> out(static_cast<size_t>(n));
+  ASSERT_EQ((*model)->infer(samples.data(), n, *ws, out.data()), ErrorCode::ok);
+
+  // The engine reproduces the trainer's per-sample test predictions (column p_cal of the CSV).
+  std::ifstream csv(tmp / "bundle" / "report" / "predictions_test.csv");
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line.rfind("video,track,frame,label,soft_label,p_raw,p_cal,", 0), 0u) << line;
+  std::vector<double> p_cal;
+  std::vector<int> y, shifted;
+  std::vector<double> d2;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_TRUE(std::getline(csv, line)) << "row " << i;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 13u);
+    EXPECT_NEAR(std::stod(cells[6]), out[static_cast<size_t>(i)].p_cal, 1e-5) << "row " << i;
+    p_cal.push_back(out[static_cast<size_t>(i)].p_cal);
+    d2.push_back(out[static_cast<size_t>(i)].d2);
+    y.push_back(test.label[static_cast<size_t>(i)] != 0.0f);
+    shifted.push_back(test.shifted[static_cast<size_t>(i)]);
+  }
+  // Floors (observed with this preset and seed: AUC 0.85, MCC 0.18, shifted-scene AUROC 0.96).
+  // A recipe that does not learn scores AUC ~0.5 and MCC ~0; inverted labels score below 0.5.
+  EXPECT_GT(metrics::auc_roc(p_cal, y), 0.70);
+  const auto c = metrics::confusion_at(p_cal, y, (*model)->config().calibration.threshold);
+  EXPECT_GT(metrics::mcc(c), 0.08);
+  EXPECT_GT(metrics::auc_roc(d2, shifted), 0.80);
+}
+
+}  // namespace
+}  // namespace curbside
