@@ -122,6 +122,17 @@ int parse_args(int argc, char** argv, Args& a) {
 
 fs::path seed_dir(const Args& a, int k) { return fs::path(a.work) / ("seed_" + std::to_string(k)); }
 
+// What a finished seed's result.json must have been trained with to be reused.
+nlohmann::json run_identity(const TrainOptions& opt, const TrainingData& td) {
+  nlohmann::json j = opt.to_json();
+  for (const char* k : {"seed", "checkpoint_dir", "label", "progress"}) j.erase(k);
+  j["n_train"] = td.train.n;
+  j["n_val"] = td.val.n;
+  j["schema_hash"] = td.schema.hash();
+  j["ablated_stream"] = td.ablated_stream;
+  return j;
+}
+
 Status write_text_atomic(const fs::path& p, const std::string& text) {
   const fs::path tmp = p.string() + ".tmp";
   {
@@ -153,7 +164,9 @@ int run_worker(const Args& a, const TrainingData& td, TrainOptions opt) {
   torch::save(module, (dir / "module.pt.tmp").string());
   fs::rename(dir / "module.pt.tmp", dir / "module.pt", ec);
   if (ec) { std::fprintf(stderr, "curbside-train: %s: %s\n", (dir / "module.pt").c_str(), ec.message().c_str()); return 1; }
-  const Status st = write_text_atomic(dir / "result.json", r->to_json().dump());
+  nlohmann::json j = r->to_json();
+  j["identity"] = run_identity(opt, td);
+  const Status st = write_text_atomic(dir / "result.json", j.dump());
   if (!st.ok()) { std::fprintf(stderr, "curbside-train: %s\n", st.to_string().c_str()); return 1; }
   return 0;
 }
@@ -255,6 +268,11 @@ int main(int argc, char** argv) {
       j = nlohmann::json::parse(in);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "curbside-train: %s: %s\n", p.c_str(), e.what());
+      return 1;
+    }
+    if (!j.contains("identity") || j["identity"] != run_identity(opt, *td)) {
+      std::fprintf(stderr, "curbside-train: %s: identity: this seed was trained with other options or data; "
+                   "delete %s or use another --work\n", p.c_str(), a.work.c_str());
       return 1;
     }
     auto r = SeedResult::from_json(j);
