@@ -23,6 +23,36 @@ int run(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// Runs `cmd`, returns its exit code and puts its stderr in *err.
+int run_capture(const std::string& cmd, std::string* err) {
+  const fs::path f = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "cli_stderr.txt";
+  fs::create_directories(f.parent_path());
+  const int rc = std::system((cmd + " > /dev/null 2> " + f.string()).c_str());
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *err = ss.str();
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
+  const std::string train = (fs::path(CURBSIDE_BINARY_DIR) / "bin" / "curbside-train").string();
+  std::string err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --preset slow", &err), 2);
+  EXPECT_NE(err.find("--preset: unknown preset 'slow'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --ablate head", &err), 2);
+  EXPECT_NE(err.find("--ablate: unknown stream 'head'"), std::string::npos) << err;
+}
+
+TEST(TrainCli, MissingDatasetExitsOneNamingTheDirectory) {
+  const fs::path dir = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "no_such_features";
+  fs::remove_all(dir);
+  std::string err;
+  const std::string train = (fs::path(CURBSIDE_BINARY_DIR) / "bin" / "curbside-train").string();
+  EXPECT_EQ(run_capture(train + " --data " + dir.string() + " --out " + dir.string() + "_out", &err), 1);
+  EXPECT_NE(err.find("no_such_features"), std::string::npos) << err;
+}
+
 TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors) {
   const fs::path bin = fs::path(CURBSIDE_BINARY_DIR) / "bin";
   const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "train_tiny";
