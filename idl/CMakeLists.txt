@@ -1,19 +1,22 @@
-# curbside::idl — C++ types generated from curbside.idl by fastddsgen at build time.
-# Outputs live in the build tree only (never committed); include them as "idl/curbside.h" and
-# "idl/curbsidePubSubTypes.h".
+# curbside::idl — C++ types generated from curbside.idl (and the ROS 2 mirror curbside_ros2.idl)
+# by fastddsgen at build time. Outputs live in the build tree only (never committed); include
+# them as "idl/curbside.h", "idl/curbsidePubSubTypes.h", "idl/curbside_ros2PubSubTypes.h".
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/idl")
-set(idl_file "${CMAKE_CURRENT_SOURCE_DIR}/curbside.idl")
-set(gen_sources
-  "${gen_dir}/curbside.cxx" "${gen_dir}/curbside.h"
-  "${gen_dir}/curbsidePubSubTypes.cxx" "${gen_dir}/curbsidePubSubTypes.h")
-
-add_custom_command(
-  OUTPUT ${gen_sources}
-  COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}"
-  COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" "${idl_file}"
-  DEPENDS "${idl_file}"
-  COMMENT "fastddsgen curbside.idl"
-  VERBATIM)
+set(gen_sources "")
+foreach(idl curbside curbside_ros2)
+  set(idl_file "${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl")
+  set(outputs
+    "${gen_dir}/${idl}.cxx" "${gen_dir}/${idl}.h"
+    "${gen_dir}/${idl}PubSubTypes.cxx" "${gen_dir}/${idl}PubSubTypes.h")
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${gen_dir}"
+    COMMAND ${FASTDDSGEN} -replace -d "${gen_dir}" "${idl_file}"
+    DEPENDS "${idl_file}"
+    COMMENT "fastddsgen ${idl}.idl"
+    VERBATIM)
+  list(APPEND gen_sources ${outputs})
+endforeach()
 
 add_library(curbside_idl ${gen_sources})
 add_library(curbside::idl ALIAS curbside_idl)

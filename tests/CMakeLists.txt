@@ -1,3 +1,4 @@
 # Cross-component tests: real DDS over loopback, end-to-end, golden outputs.
 add_subdirectory(support)
 add_subdirectory(dds)
+add_subdirectory(service)

@@ -49,5 +49,213 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
+    <!-- ===================== curbsided (service/README.md, docs/idl.md) =====================
+         Sizing: up to 2048 vehicles (keyed instances; the library default max_instances = 10
+         would refuse the 11th) and max_samples = max_instances x depth exactly (Fast DDS refuses
+         an entity with less). Histories grow on demand from a small allocated_samples, so an
+         idle service is small while the bound stays finite. The service's features reader and
+         intent writer use DYNAMIC_REUSABLE: payloads are sized to the samples actually seen and
+         reused; PREALLOCATED_WITH_REALLOC sizes every payload for the IDL maximum (75 KB for a
+         FeatureFrame), which made the resident set grow by ~30 MB under overload here. -->
+
+    <!-- features, client side: RELIABLE so a healthy link loses nothing; VOLATILE because a
+         stale frame replayed to a late-joining service is worthless; KEEP_LAST 4 per vehicle
+         so a slow service makes the client drop its OWN oldest frames instead of blocking. -->
+    <data_writer profile_name="curbside_features_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>2048</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>10000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- features, service side: KEEP_LAST 4 per vehicle is the first shedding stage: when the
+         receive thread is backed off (every slot of a worker queued), newer frames replace the
+         oldest of the same vehicle here; the service counts the frame_seq gaps as `skipped`. -->
+    <data_reader profile_name="curbside_features_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>2048</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- intent, service side: RELIABLE VOLATILE (an old answer is worthless to a late joiner);
+         KEEP_LAST 16 per vehicle so a slow planner never blocks a worker (its oldest unacked
+         answers are replaced instead). deadline 100 ms per vehicle is what we offer at >= 10 Hz
+         input (a reader may request >= 100 ms). Liveliness MANUAL_BY_TOPIC, lease 1 s: the
+         service asserts it every 250 ms only while all workers make progress, so a planner
+         detects a hung service as well as a dead one within a lease. -->
+    <data_writer profile_name="curbside_intent_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32768</max_samples>
+          <max_instances>2048</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- intent, client side (planner): matches the writer; requests liveliness with the same
+         1 s lease (MANUAL_BY_TOPIC) and a 1 s deadline per vehicle (any reader deadline >= the
+         offered 100 ms matches). -->
+    <data_reader profile_name="curbside_intent_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32768</max_samples>
+          <max_instances>2048</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>1</sec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- intent, test side: keeps up to 2000 answers per vehicle so a test that reads after a
+         burst, slowed by a sanitizer, still sees every answer the writer kept. -->
+    <data_reader profile_name="curbside_intent_test_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256000</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- ROS 2 mirror (unkeyed, one instance): RELIABLE VOLATILE KEEP_LAST 64 is compatible with
+         a ROS 2 subscription's default QoS (reliable, volatile, keep last 10). -->
+    <data_writer profile_name="curbside_intent_ros2_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="curbside_intent_ros2_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- status: TRANSIENT_LOCAL KEEP_LAST 1 per instance, so a planner that starts later gets
+         the current state at once (tells "no pedestrians" from "service down"). -->
+    <data_writer profile_name="curbside_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="curbside_status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2048</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- control (operator commands): RELIABLE VOLATILE, a short history; a command sent
+         before the service exists is not replayed. -->
+    <data_writer profile_name="curbside_control_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="curbside_control_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- features, test side: like curbside_features_writer but with room for 2000 frames per
+         vehicle, so a test burst is never thinned on the client side before the service saw it. -->
+    <data_writer profile_name="curbside_features_test_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256000</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
   </profiles>
 </dds>

@@ -1,0 +1,19 @@
+# Matches curbside_msgs::msg::dds_::IntentFrame_ (idl/curbside_ros2.idl), ROS 2 topic /curbside/intent.
+uint8 STATUS_OK=0
+uint8 STATUS_INVALID_ARGUMENT=1
+uint8 STATUS_NOT_FOUND=2
+uint8 STATUS_UNAVAILABLE=3
+uint8 STATUS_EXPIRED=4
+uint8 STATUS_INTERNAL=5
+uint8 STATUS_OVERLOADED=6
+uint32 vehicle_id
+uint64 frame_seq
+uint64 source_stamp_ns
+uint64 receive_stamp_ns
+uint64 infer_stamp_ns
+uint64 publish_stamp_ns
+string<=63 model_name
+string<=64 model_weights_sha256
+uint8 status
+string<=255 status_message
+PedestrianIntent[<=64] pedestrians

@@ -1,0 +1,68 @@
+// FrameSlot: one preallocated, fixed-size copy of a received FeatureFrame plus the intake verdict.
+// Slots are created once per worker at start-up and cycle receive thread -> worker -> receive
+// thread through lock-free queues, so taking a frame never allocates.
+//   FrameSlot* s = pool.acquire();  translate_frame(sample, model, *s);  worker.push(s);
+// Thread safety: owned by exactly one thread at a time (the queue hand-off orders the accesses).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "idl/curbside.h"
+
+namespace curbside::service {
+
+inline constexpr int kMaxPedestrians = static_cast<int>(msg::MAX_PEDESTRIANS);
+inline constexpr int kMaxStreamFeatures = static_cast<int>(msg::MAX_STREAM_FEATURES);
+inline constexpr int kPedestrianFloats = 3 * kMaxStreamFeatures;  // att | pos | sit, each padded
+
+// Which field of a FeatureFrame was wrong (intake or inference). Turned into text by
+// describe_frame_error() without heap allocation.
+enum class FrameField : uint8_t {
+  none = 0,
+  schema_hash,      // got / expected hold the two hashes
+  pedestrians,      // got = count (0 = empty frame, > MAX_PEDESTRIANS = oversize)
+  stream_size,      // pedestrian, stream, got = size, expected = model dim
+  non_finite,       // pedestrian, stream, index; value_bits = the float's bits
+  duplicate_track,  // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
+};
+
+struct FrameError {
+  FrameField field = FrameField::none;
+  int pedestrian = -1;
+  int stream = 0;     // 0 attention, 1 positional, 2 situational, 3 interaction (computed)
+  int index = -1;
+  uint64_t got = 0;
+  uint64_t expected = 0;
+  float value = 0.0f;
+};
+
+struct VehicleState;
+
+struct FrameSlot {
+  uint32_t vehicle_id = 0;
+  uint64_t frame_seq = 0;
+  uint64_t source_stamp_ns = 0;
+  uint64_t receive_stamp_ns = 0;
+  uint64_t schema_hash = 0;
+  VehicleState* vehicle = nullptr;  // for shedding; null if the vehicle table is full
+  FrameError error;                 // field != none: answer INVALID_ARGUMENT, no inference
+  int n_pedestrians = 0;
+  int dims[3] = {0, 0, 0};          // values per stream (equal to the model's when valid)
+  uint32_t track_id[kMaxPedestrians] = {};
+  float values[kMaxPedestrians * kPedestrianFloats] = {};  // [ped][stream][feature]
+
+  const float* stream(int ped, int s) const noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
+  float* stream(int ped, int s) noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
+};
+
+// Per-vehicle intake state. `newest_seq` is written by the receive thread and read by workers.
+struct VehicleState {
+  uint32_t vehicle_id = 0;
+  bool used = false;
+  bool seen = false;
+  uint64_t last_seq = 0;                  // receive thread only
+  std::atomic<uint64_t> newest_seq{0};    // newest frame_seq accepted into a queue
+};
+
+}  // namespace curbside::service

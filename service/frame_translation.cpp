@@ -1,0 +1,206 @@
+#include "service/frame_translation.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace curbside::service {
+namespace {
+
+const char* stream_name(int s) noexcept {
+  switch (s) {
+    case 0: return "attention";
+    case 1: return "positional";
+    case 2: return "situational";
+    default: return "interaction";
+  }
+}
+
+const std::vector<float>& stream_of(const msg::PedestrianFeatures& p, int s) noexcept {
+  return s == 0 ? p.attention() : (s == 1 ? p.positional() : p.situational());
+}
+
+}  // namespace
+
+void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, uint64_t receive_stamp_ns,
+                     FrameSlot& slot) noexcept {
+  slot.vehicle_id = in.vehicle_id();
+  slot.frame_seq = in.frame_seq();
+  slot.source_stamp_ns = in.source_stamp_ns();
+  slot.receive_stamp_ns = receive_stamp_ns;
+  slot.schema_hash = in.schema_hash();
+  slot.vehicle = nullptr;
+  slot.error = FrameError{};
+  slot.n_pedestrians = 0;
+  for (int s = 0; s < 3; ++s) slot.dims[s] = model.dims[s];
+
+  if (in.schema_hash() != model.schema_hash) {
+    slot.error.field = FrameField::schema_hash;
+    slot.error.got = in.schema_hash();
+    slot.error.expected = model.schema_hash;
+    return;
+  }
+  const auto& peds = in.pedestrians();
+  if (peds.empty() || peds.size() > static_cast<size_t>(kMaxPedestrians)) {
+    slot.error.field = FrameField::pedestrians;
+    slot.error.got = peds.size();
+    slot.error.expected = static_cast<uint64_t>(kMaxPedestrians);
+    return;
+  }
+  const int n = static_cast<int>(peds.size());
+  for (int p = 0; p < n; ++p) {
+    for (int s = 0; s < 3; ++s) {
+      const auto& v = stream_of(peds[static_cast<size_t>(p)], s);
+      if (v.size() != static_cast<size_t>(model.dims[s])) {
+        slot.error = FrameError{FrameField::stream_size, p, s, -1, v.size(), static_cast<uint64_t>(model.dims[s]), 0.0f};
+        return;
+      }
+      float* dst = slot.stream(p, s);
+      for (int i = 0; i < model.dims[s]; ++i) {
+        const float x = v[static_cast<size_t>(i)];
+        if (!std::isfinite(x)) {
+          slot.error = FrameError{FrameField::non_finite, p, s, i, 0, 0, x};
+          return;
+        }
+        dst[i] = x;
+      }
+    }
+    const uint32_t id = peds[static_cast<size_t>(p)].track_id();
+    for (int q = 0; q < p; ++q) {
+      if (slot.track_id[q] == id) {
+        slot.error = FrameError{FrameField::duplicate_track, p, 0, q, id, 0, 0.0f};
+        return;
+      }
+    }
+    slot.track_id[p] = id;
+  }
+  slot.n_pedestrians = n;
+}
+
+FrameError frame_error_from(const InputError& e, int ped) noexcept {
+  FrameError f;
+  f.pedestrian = ped;
+  f.stream = static_cast<int>(e.stream);
+  if (e.problem == InputProblem::wrong_size) {
+    f.field = FrameField::stream_size;
+    f.got = static_cast<uint64_t>(e.got);
+    f.expected = static_cast<uint64_t>(e.expected);
+  } else {
+    f.field = FrameField::non_finite;
+    f.index = e.index;
+    f.value = e.value;
+  }
+  return f;
+}
+
+void describe_frame_error(const FrameError& e, ErrorText& t) noexcept {
+  t.clear();
+  switch (e.field) {
+    case FrameField::none:
+      t.append("ok");
+      return;
+    case FrameField::schema_hash:
+      t.append("schema_hash: ").append_hex(e.got).append(" does not match the model's ").append_hex(e.expected);
+      return;
+    case FrameField::pedestrians:
+      if (e.got == 0) {
+        t.append("pedestrians: empty (a frame needs 1..").append_uint(e.expected).append(")");
+      } else {
+        t.append("pedestrians: ").append_uint(e.got).append(" entries, more than MAX_PEDESTRIANS = ").append_uint(e.expected);
+      }
+      return;
+    case FrameField::stream_size:
+      t.append("pedestrians[").append_int(e.pedestrian).append("].").append(stream_name(e.stream)).append(": ");
+      t.append_uint(e.got).append(" values, the model expects ").append_uint(e.expected);
+      return;
+    case FrameField::non_finite:
+      t.append("pedestrians[").append_int(e.pedestrian).append("].").append(stream_name(e.stream)).append("[");
+      t.append_int(e.index).append("]: ");
+      t.append(std::isnan(e.value) ? "NaN" : (e.value > 0 ? "+inf" : "-inf"));
+      if (e.stream == 3) t.append(" (product of two raw features overflowed)");
+      return;
+    case FrameField::duplicate_track:
+      t.append("pedestrians[").append_int(e.pedestrian).append("].track_id: ").append_uint(e.got);
+      t.append(" repeats pedestrians[").append_int(e.index).append("]");
+      return;
+  }
+}
+
+void prepare_intent(msg::IntentFrame& intent) { intent.pedestrians().reserve(msg::MAX_PEDESTRIANS); }
+void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent) { intent.pedestrians().reserve(msg::MAX_PEDESTRIANS); }
+
+void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
+  intent.vehicle_id(slot.vehicle_id);
+  intent.frame_seq(slot.frame_seq);
+  intent.source_stamp_ns(slot.source_stamp_ns);
+  intent.receive_stamp_ns(slot.receive_stamp_ns);
+  intent.infer_stamp_ns(0);
+  intent.publish_stamp_ns(0);
+  intent.model().name() = model.name.c_str();
+  intent.model().weights_sha256() = model.weights_sha256.c_str();
+  intent.status(msg::STATUS_OK);
+  intent.status_message() = "";
+  intent.pedestrians().clear();
+}
+
+void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentFrame& intent) noexcept {
+  intent.status(code);
+  intent.status_message() = message;
+  intent.pedestrians().clear();
+}
+
+void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept {
+  auto& peds = intent.pedestrians();
+  peds.resize(static_cast<size_t>(slot.n_pedestrians));  // within the reserved capacity
+  for (int p = 0; p < slot.n_pedestrians; ++p) {
+    const PedestrianOutput& o = out[p];
+    msg::PedestrianIntent& d = peds[static_cast<size_t>(p)];
+    d.track_id(slot.track_id[p]);
+    d.p_raw(o.p_raw);
+    d.p_cal(o.p_cal);
+    d.confidence(o.confidence);
+    if (o.abstain) {
+      d.decision(msg::DECISION_ABSTAIN);
+      d.reason(msg::REASON_OUT_OF_DISTRIBUTION);
+    } else {
+      d.decision(o.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS);
+      d.reason(msg::REASON_CONFIDENT);
+    }
+    d.kl_score(o.kl_score);
+    d.d2(o.d2);
+    d.d2_class(o.d2_cc);
+    for (int t = 0; t < 4; ++t) {
+      for (int u = 0; u < 4; ++u) d.attention()[static_cast<size_t>(t * 4 + u)] = o.attention[t][u];
+    }
+  }
+}
+
+void mirror_intent(const msg::IntentFrame& in, curbside_msgs::msg::dds_::IntentFrame_& out) noexcept {
+  out.vehicle_id(in.vehicle_id());
+  out.frame_seq(in.frame_seq());
+  out.source_stamp_ns(in.source_stamp_ns());
+  out.receive_stamp_ns(in.receive_stamp_ns());
+  out.infer_stamp_ns(in.infer_stamp_ns());
+  out.publish_stamp_ns(in.publish_stamp_ns());
+  out.model_name() = in.model().name();
+  out.model_weights_sha256() = in.model().weights_sha256();
+  out.status(static_cast<uint8_t>(in.status()));
+  out.status_message() = in.status_message();
+  auto& dst = out.pedestrians();
+  dst.resize(in.pedestrians().size());
+  for (size_t p = 0; p < dst.size(); ++p) {
+    const auto& s = in.pedestrians()[p];
+    auto& d = dst[p];
+    d.track_id(s.track_id());
+    d.p_raw(s.p_raw());
+    d.p_cal(s.p_cal());
+    d.confidence(s.confidence());
+    d.decision(static_cast<uint8_t>(s.decision()));
+    d.reason(static_cast<uint8_t>(s.reason()));
+    d.kl_score(s.kl_score());
+    d.d2(s.d2());
+    d.d2_class(s.d2_class());
+    d.attention() = s.attention();
+  }
+}
+
+}  // namespace curbside::service

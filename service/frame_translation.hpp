@@ -1,0 +1,50 @@
+// The one place that converts between the IDL types (idl/curbside.idl, idl/curbside_ros2.idl)
+// and the service's/engine's types: intake validation + copy into a FrameSlot, IntentFrame and
+// its ROS 2 mirror from engine outputs, and error text. Nothing here allocates once the IDL
+// objects were prepared with prepare_intent() (bounded strings are fixed_string, sequences are
+// reserved to their bound).
+//   translate_frame(sample, *generation, now_ns, *slot);   // slot->error says what was wrong
+//   fill_intent(*slot, *generation, outputs, intent);
+// Thread safety: pure functions over their arguments.
+#pragma once
+
+#include <cstdint>
+
+#include "idl/curbside.h"
+#include "idl/curbside_ros2.h"
+#include "model/inference_types.hpp"
+#include "service/fixed_text.hpp"
+#include "service/frame_slot.hpp"
+#include "service/model_registry.hpp"
+
+namespace curbside::service {
+
+using ErrorText = FixedText<msg::MAX_MESSAGE_CHARS>;
+
+// Checks, in this order, and records the first problem in slot.error: schema_hash equal to the
+// model's; 1..MAX_PEDESTRIANS pedestrians; each stream's size equal to the model's; every value
+// finite; track ids unique within the frame. Copies the header always and the values when valid.
+void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, uint64_t receive_stamp_ns,
+                     FrameSlot& slot) noexcept;
+
+// The engine row error of pedestrian `ped` as a FrameError (wrong_size / non_finite).
+FrameError frame_error_from(const InputError& e, int ped) noexcept;
+
+// "pedestrians[3].situational[2]: NaN", "schema_hash: 0x12 does not match the model's 0x34", ...
+void describe_frame_error(const FrameError& e, ErrorText& text) noexcept;
+
+// Reserves every sequence of `intent` to its IDL bound (call once per reused object).
+void prepare_intent(msg::IntentFrame& intent);
+void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent);
+
+// Header of an answer: vehicle, frame, stamps, model id; status OK, empty message, no pedestrians.
+void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept;
+// A non-OK answer: status and message, no pedestrians.
+void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentFrame& intent) noexcept;
+// An OK answer: one PedestrianIntent per slot pedestrian from out[0..slot.n_pedestrians).
+void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept;
+
+// The unkeyed ROS 2 mirror of an answer.
+void mirror_intent(const msg::IntentFrame& in, curbside_msgs::msg::dds_::IntentFrame_& out) noexcept;
+
+}  // namespace curbside::service

@@ -1,0 +1,63 @@
+// ModelRegistry: the model currently served, swapped atomically on reload (RCU style). A reload
+// loads and checks the bundle, runs it on built-in golden inputs (self_test), then publishes a
+// new immutable ModelGeneration; threads pick it up between batches with refresh(), which costs
+// one atomic load when nothing changed. Frames already in a batch finish on the generation they
+// started with (the shared_ptr keeps it alive).
+//   auto reg = ModelRegistry::create("models/curbside-v1");   // Result<unique_ptr<ModelRegistry>>
+//   std::shared_ptr<const ModelGeneration> g;  reg->refresh(g);   // per thread, per batch
+//   Status s = reg->reload("models/curbside-v2");            // any thread; old model kept on error
+// Thread safety: refresh() from any number of threads (lock-free unless a swap happened);
+// reload() serialised internally.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "model/model.hpp"
+#include "model/status.hpp"
+
+namespace curbside::service {
+
+struct ModelGeneration {
+  uint64_t generation = 0;                 // 1, 2, ... in load order
+  std::shared_ptr<const Model> model;
+  std::string dir;                         // where it was loaded from
+  std::string name;                        // provenance.name, else the directory's base name (<= 63 chars)
+  std::string weights_sha256;
+  uint64_t schema_hash = 0;
+  int dims[3] = {0, 0, 0};                 // raw stream sizes att, pos, sit
+};
+
+// Loads a bundle into a generation (not yet published) and runs self_test on it.
+[[nodiscard]] Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string& dir, uint64_t generation);
+
+// Runs the model on built-in inputs (zeros, and a deterministic pattern spanning +-4 in every
+// feature, batch sizes 1 and 32): every row must come back ok with p in [0, 1], finite scores
+// and attention rows summing to 1 (1e-3). The message names what failed.
+[[nodiscard]] Status self_test(const Model& model);
+
+class ModelRegistry {
+ public:
+  [[nodiscard]] static Result<std::unique_ptr<ModelRegistry>> create(const std::string& dir);
+
+  // Replaces `local` with the current generation if it is not already the current one.
+  // Returns true if it changed.
+  bool refresh(std::shared_ptr<const ModelGeneration>& local) const;
+  std::shared_ptr<const ModelGeneration> current() const;
+  uint64_t generation() const noexcept { return generation_.load(std::memory_order_acquire); }
+
+  // Loads `dir` (empty: the directory of the current generation), self-tests, swaps.
+  [[nodiscard]] Status reload(const std::string& dir);
+
+ private:
+  ModelRegistry() = default;
+  mutable std::mutex mutex_;                  // guards current_; taken only when generation_ changed
+  std::shared_ptr<const ModelGeneration> current_;
+  std::atomic<uint64_t> generation_{0};
+  std::mutex reload_mutex_;
+};
+
+}  // namespace curbside::service

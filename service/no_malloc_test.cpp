@@ -1,0 +1,146 @@
+// Hot-path rule, tested: the service's own path from a received FeatureFrame to a published
+// IntentFrame — translate_frame (validate + copy into a preallocated slot), the lock-free
+// hand-off to the worker, dynamic batching, Model::infer, fill_intent_* and the sink — performs
+// no heap allocation in the steady state. malloc/calloc/realloc and every operator new are
+// replaced in this binary and counted on the test thread while counting is on.
+// Not covered: Fast DDS itself (deserialising a sample into std::vector members, DataWriter::write),
+// measured separately in docs (service/README.md, "Allocation").
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "service/service_test_util.hpp"
+#include "service/worker.hpp"
+
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+void __libc_free(void*);
+}
+
+namespace {
+thread_local bool t_counting = false;
+std::atomic<long> g_allocations{0};
+inline void count() {
+  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(size_t n) { count(); return __libc_malloc(n); }
+void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
+void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
+void* aligned_alloc(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
+void* memalign(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
+int posix_memalign(void** out, size_t al, size_t n) {
+  count();
+  *out = __libc_memalign(al, n);
+  return *out ? 0 : 12;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+void* operator new(size_t n) {
+  count();
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](size_t n) { return operator new(n); }
+void* operator new(size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
+void* operator new[](size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
+void* operator new(size_t n, std::align_val_t al) {
+  count();
+  if (void* p = __libc_memalign(static_cast<size_t>(al), n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](size_t n, std::align_val_t al) { return operator new(n, al); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace curbside::service {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(ServiceNoMalloc, CounterSeesAnAllocation) {
+  t_counting = true;
+  const long before = g_allocations.load();
+  void* volatile p = std::malloc(16);
+  t_counting = false;
+  std::free(p);
+  EXPECT_EQ(g_allocations.load() - before, 1);
+}
+
+TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
+  auto registry = ModelRegistry::create(testing::golden_bundle());
+  ASSERT_TRUE(registry.ok()) << registry.status().to_string();
+  const auto model = (*registry)->current();
+  auto table = read_sample_csv(testing::golden_inputs(), model->model->schema());
+  ASSERT_TRUE(table.ok());
+  testing::MemorySink sink;
+  sink.set_recording(false);
+  WorkerOptions o;
+  o.max_batch = 128;
+  o.max_delay_us = 0;
+  o.queue_capacity = 16;
+  o.deadline_ms = 100;
+  Worker worker(o, **registry, sink);
+  VehicleState vehicle;
+
+  // Inputs of every kind the hot path meets: valid frames of 1..64 pedestrians, a NaN frame,
+  // a wrong schema hash, an expired frame.
+  std::vector<msg::FeatureFrame> frames;
+  for (int n : {1, 7, 20, 64}) frames.push_back(testing::frame_from_table(*table, model->schema_hash, 3, 0, n, n));
+  auto nan = testing::frame_from_table(*table, model->schema_hash, 4, 0, 0, 3);
+  nan.pedestrians()[1].attention()[0] = std::nanf("");
+  frames.push_back(nan);
+  auto hash = testing::frame_from_table(*table, model->schema_hash, 5, 0, 0, 2);
+  hash.schema_hash(1);
+  frames.push_back(hash);
+  auto expired = testing::frame_from_table(*table, model->schema_hash, 6, 0, 0, 2);
+  frames.push_back(expired);
+
+  auto run_round = [&](uint64_t seq) {
+    int submitted = 0;
+    for (auto& f : frames) {
+      f.frame_seq(seq);
+      f.source_stamp_ns(&f == &frames.back() ? realtime_ns() - 1'000'000'000ULL : realtime_ns());
+      FrameSlot* s = worker.acquire();
+      if (!s) return false;
+      translate_frame(f, *model, realtime_ns(), *s);
+      s->vehicle = &vehicle;
+      vehicle.newest_seq.store(seq);
+      worker.submit(s);
+      ++submitted;
+    }
+    int answered = 0;
+    while (answered < submitted) answered += worker.step(10ms);
+    return true;
+  };
+  ASSERT_TRUE(run_round(0));  // warm-up
+  t_counting = true;
+  const long before = g_allocations.load();
+  bool ok = true;
+  for (uint64_t seq = 1; seq <= 50 && ok; ++seq) ok = run_round(seq);
+  const long allocations = g_allocations.load() - before;
+  t_counting = false;
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(allocations, 0);
+  const auto& st = worker.stats();
+  EXPECT_EQ(st.ok.load(), 51u * 4u);
+  EXPECT_EQ(st.invalid.load(), 51u * 2u);
+  EXPECT_EQ(st.expired.load(), 51u);
+}
+
+}  // namespace
+}  // namespace curbside::service

@@ -1,0 +1,65 @@
+// ServiceConfig: every setting of curbsided in one struct, filled by ONE loader from (in order)
+// the built-in defaults below, the CURBSIDE_DDS_* environment, a JSON config file and the
+// command line. service/README.md documents the file format; every key has the name of its field.
+//   auto cfg = load_service_config(argc, argv);   // Result<ServiceConfig>; errors name the key
+//   if (!cfg) { fprintf(stderr, "%s\n", cfg.status().message().c_str()); return exit_code(cfg.status()); }
+// Thread safety: plain values.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/status.hpp"
+
+namespace curbside::service {
+
+struct ServiceConfig {
+  std::string config_file;            // where the file settings came from ("" = none)
+  std::string model;                  // model bundle directory (required)
+  std::string profile;                // DDS participant/transport XML (default: $CURBSIDE_DDS_PROFILE)
+  std::string qos;                    // QoS XML (default: qos.xml beside `profile`)
+  std::string participant_profile = "curbside_loopback";
+  int domain = 0;                     // DDS domain id (default: $CURBSIDE_DDS_DOMAIN or 0)
+  bool require_loopback = false;      // refuse a non-loopback participant ($CURBSIDE_REQUIRE_LOOPBACK=1)
+  std::string instance_id;            // key of the status topic (default: "curbsided-<pid>")
+  std::vector<std::string> partitions;  // DDS partitions (sharding, deploy issue)
+
+  int workers = 0;                    // inference threads; 0 = one per core (clamped to 1..MAX_WORKERS)
+  int max_batch = 64;                 // pedestrians per engine call; >= MAX_PEDESTRIANS so any frame fits
+  int max_delay_us = 200;             // how long a worker waits for more frames before running a batch
+  int queue_capacity = 64;            // frames queued per worker (preallocated slots)
+  int deadline_ms = 100;              // older than this (source stamp) at dequeue -> EXPIRED; 0 = off
+  int drain_timeout_ms = 2000;        // SIGTERM: longest time spent answering queued frames
+  int status_period_ms = 1000;        // status sample period
+  int max_vehicles = 2048;            // vehicles tracked for shedding; keep = QoS max_instances
+  bool ros2_mirror = true;            // also publish the unkeyed ROS 2 mirror of intent
+
+  std::string features_topic = "curbside/features";
+  std::string intent_topic = "curbside/intent";
+  std::string status_topic = "curbside/status";
+  std::string control_topic = "curbside/control";
+  std::string ros2_intent_topic = "rt/curbside/intent";
+};
+
+// Exit code for a loader error: 0 for --help (status code ok is never returned as an error, so
+// --help comes back as not_found with the help text as message), 2 for a bad argument or value,
+// 1 for an unreadable or unparsable file.
+struct LoadOutcome {
+  int exit_code = 0;      // meaningful when !config
+  std::string message;    // help text or the error line
+};
+
+// Parses argv (CLI11): --config FILE --model DIR --profile FILE --qos FILE --domain N --workers N
+// --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
+// --status-period-ms N --instance-id S --no-ros2-mirror --help. On failure returns the exit code
+// and the message to print.
+[[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
+
+// Applies a parsed JSON config file over `cfg` (unknown keys and wrong types are errors naming the
+// key, prefixed with `where`).
+[[nodiscard]] Status apply_config_json(const std::string& text, const std::string& where, ServiceConfig& cfg);
+
+// Range and consistency checks; the message names the key ("workers: 40 is outside 1..16").
+[[nodiscard]] Status validate(const ServiceConfig& cfg);
+
+}  // namespace curbside::service

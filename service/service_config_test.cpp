@@ -1,0 +1,106 @@
+// The config loader: defaults, file, command line precedence; every error names its key.
+#include "service/service_config.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace curbside::service {
+namespace {
+
+Result<ServiceConfig> load(std::vector<std::string> args, LoadOutcome* outcome) {
+  args.insert(args.begin(), "curbsided");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  return load_service_config(static_cast<int>(argv.size()), argv.data(), outcome);
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ServiceConfig, CommandLineOverridesTheFile) {
+  const auto file = write_file("cfg_ok.json", R"({"model": "from-file", "workers": 3, "deadline_ms": 50,
+      "partitions": ["east"], "ros2_mirror": false})");
+  LoadOutcome o;
+  auto c = load({"--config", file, "--model", "from-cli", "--profile", "p.xml", "--max-batch", "128"}, &o);
+  ASSERT_TRUE(c.ok()) << o.message;
+  EXPECT_EQ(c->model, "from-cli");
+  EXPECT_EQ(c->workers, 3);
+  EXPECT_EQ(c->deadline_ms, 50);
+  EXPECT_EQ(c->max_batch, 128);
+  EXPECT_EQ(c->profile, "p.xml");
+  EXPECT_EQ(c->qos, "qos.xml");  // beside the profile
+  EXPECT_FALSE(c->ros2_mirror);
+  ASSERT_EQ(c->partitions.size(), 1u);
+  EXPECT_EQ(c->partitions[0], "east");
+}
+
+TEST(ServiceConfig, UnknownKeyIsRefusedByName) {
+  const auto file = write_file("cfg_typo.json", R"({"model": "m", "wrokers": 2})");
+  LoadOutcome o;
+  auto c = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.message.find("cfg_typo.json: unknown key 'wrokers'"), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, WrongTypeIsRefusedByName) {
+  const auto file = write_file("cfg_type.json", R"({"model": "m", "max_delay_us": "fast"})");
+  LoadOutcome o;
+  auto c = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(o.message.find("max_delay_us: expected an integer"), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, OutOfRangeValueNamesKeyAndRange) {
+  LoadOutcome o;
+  auto c = load({"--model", "m", "--profile", "p.xml", "--workers", "40"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.message.find("workers: 40 is outside 1..16"), std::string::npos) << o.message;
+  auto d = load({"--model", "m", "--profile", "p.xml", "--max-batch", "8"}, &o);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(o.message.find("max_batch: 8 is outside 64..4096"), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, MissingModelIsRefused) {
+  LoadOutcome o;
+  auto c = load({"--profile", "p.xml"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.message.find("model: required"), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, UnknownOptionExitsWithTwo) {
+  LoadOutcome o;
+  auto c = load({"--model", "m", "--wrkers", "2"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.message.find("--wrkers"), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, HelpExitsWithZeroAndListsTheOverrides) {
+  LoadOutcome o;
+  auto c = load({"--help"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 0);
+  for (const char* opt : {"--model", "--profile", "--domain", "--workers", "--max-batch", "--max-delay-us",
+                          "--queue-capacity", "--deadline-ms"}) {
+    EXPECT_NE(o.message.find(opt), std::string::npos) << opt;
+  }
+}
+
+TEST(ServiceConfig, WorkersDefaultToOnePerCore) {
+  LoadOutcome o;
+  auto c = load({"--model", "m", "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(c.ok()) << o.message;
+  EXPECT_GE(c->workers, 1);
+  EXPECT_LE(c->workers, 16);
+}
+
+}  // namespace
+}  // namespace curbside::service

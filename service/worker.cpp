@@ -1,0 +1,228 @@
+#include "service/worker.hpp"
+
+#include <algorithm>
+
+namespace curbside::service {
+
+uint64_t realtime_ns() noexcept {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+int64_t steady_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+namespace {
+
+// Queue storage for `capacity` items with one explicit producer and no implicit ones, so
+// try_enqueue never needs a new block (moodycamel's sizing rule for explicit producers).
+size_t queue_size_for(int capacity) { return static_cast<size_t>(capacity) + 2 * moodycamel::ConcurrentQueueDefaultTraits::BLOCK_SIZE; }
+
+}  // namespace
+
+Worker::Worker(const WorkerOptions& options, const ModelRegistry& registry, IntentSink& sink)
+    : options_(options),
+      registry_(registry),
+      sink_(sink),
+      slots_(std::make_unique<FrameSlot[]>(static_cast<size_t>(options.queue_capacity))),
+      work_(queue_size_for(options.queue_capacity), 1, 0),
+      free_(queue_size_for(options.queue_capacity), 1, 0),
+      work_producer_(work_),
+      free_consumer_(free_),
+      work_consumer_(work_),
+      free_producer_(free_) {
+  for (int i = 0; i < options.queue_capacity; ++i) {
+    // Touch every slot once so its pages are resident before the first frame (no page faults
+    // counted as latency later).
+    std::fill(std::begin(slots_[i].values), std::end(slots_[i].values), 0.0f);
+    free_.enqueue(free_producer_, &slots_[i]);
+  }
+  batch_.resize(static_cast<size_t>(options.queue_capacity));
+  row_of_.resize(static_cast<size_t>(options.queue_capacity));
+  samples_.resize(static_cast<size_t>(options.max_batch));
+  outputs_.resize(static_cast<size_t>(options.max_batch));
+  prepare_intent(intent_);
+  registry_.refresh(model_);
+  auto ws = Workspace::create(*model_->model, options_.max_batch);
+  if (ws) workspace_.emplace(std::move(*ws));  // create() only fails for max_batch < 1
+}
+
+Worker::~Worker() {
+  if (thread_.joinable()) {
+    stop(std::chrono::steady_clock::now());
+    join();
+  }
+}
+
+FrameSlot* Worker::acquire() noexcept {
+  FrameSlot* s = nullptr;
+  if (!free_.try_dequeue(free_consumer_, s)) return nullptr;
+  in_use_.fetch_add(1, std::memory_order_relaxed);
+  return s;
+}
+
+void Worker::submit(FrameSlot* slot) noexcept {
+  // Cannot fail: at most queue_capacity slots exist and the queue has room for all of them.
+  if (!work_.try_enqueue(work_producer_, slot)) work_.enqueue(work_producer_, slot);
+}
+
+void Worker::release(FrameSlot* slot) noexcept {
+  if (!free_.try_enqueue(free_producer_, slot)) free_.enqueue(free_producer_, slot);
+  in_use_.fetch_sub(1, std::memory_order_relaxed);
+}
+
+void Worker::start() { thread_ = std::thread([this] { run(); }); }
+
+void Worker::stop(std::chrono::steady_clock::time_point drain_until) {
+  drain_until_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(drain_until.time_since_epoch()).count());
+  stopping_.store(true, std::memory_order_release);
+}
+
+void Worker::join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void Worker::run() {
+  while (true) {
+    stats_.heartbeat.fetch_add(1, std::memory_order_relaxed);
+    const int n = gather(std::chrono::milliseconds(20));
+    if (n > 0) {
+      process(n);
+      continue;
+    }
+    if (stopping_.load(std::memory_order_acquire) && queued() == 0) break;
+  }
+}
+
+int Worker::step(std::chrono::microseconds wait) {
+  const int n = gather(wait);
+  if (n > 0) process(n);
+  return n;
+}
+
+int Worker::gather(std::chrono::microseconds first_wait) {
+  int n = 0;
+  int peds = 0;
+  FrameSlot* s = carry_;
+  carry_ = nullptr;
+  if (!s && !work_.wait_dequeue_timed(work_consumer_, s, first_wait)) return 0;
+  batch_[static_cast<size_t>(n++)] = s;
+  peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;
+  const int64_t until = steady_ns() + static_cast<int64_t>(options_.max_delay_us) * 1000;
+  while (peds < options_.max_batch && n < options_.queue_capacity) {
+    FrameSlot* next = nullptr;
+    if (!work_.try_dequeue(work_consumer_, next)) {
+      if (stopping_.load(std::memory_order_relaxed)) break;  // draining: no waiting for company
+      const int64_t remaining_ns = until - steady_ns();
+      if (remaining_ns <= 0) break;
+      if (!work_.wait_dequeue_timed(work_consumer_, next, remaining_ns / 1000 + 1)) break;
+    }
+    const int p = next->error.field == FrameField::none ? next->n_pedestrians : 0;
+    if (peds + p > options_.max_batch) {
+      carry_ = next;
+      break;
+    }
+    batch_[static_cast<size_t>(n++)] = next;
+    peds += p;
+  }
+  return n;
+}
+
+void Worker::process(int n_frames) {
+  const int64_t t_start = steady_ns();
+  // Between batches only: pick up a reloaded model. Frames of this batch were validated against
+  // the old one; a changed schema hash is caught below. Building the new Workspace allocates
+  // (once per reload, never in the steady state).
+  if (registry_.refresh(model_)) {
+    auto ws = Workspace::create(*model_->model, options_.max_batch);
+    if (ws) workspace_.emplace(std::move(*ws));
+  }
+  const uint64_t now = realtime_ns();
+  const bool draining = stopping_.load(std::memory_order_acquire);
+  const bool past_drain = draining && steady_ns() > drain_until_ns_.load(std::memory_order_relaxed);
+  const bool overloaded = queued() >= std::max(2, options_.queue_capacity / 2);
+  const uint64_t deadline_ns = static_cast<uint64_t>(options_.deadline_ms) * 1000000ULL;
+
+  int rows = 0;
+  for (int f = 0; f < n_frames; ++f) {
+    FrameSlot* s = batch_[static_cast<size_t>(f)];
+    row_of_[static_cast<size_t>(f)] = -1;
+    stats_.queue_latency.record_us(now > s->receive_stamp_ns ? static_cast<double>(now - s->receive_stamp_ns) / 1e3 : 0.0);
+    if (s->error.field != FrameField::none || past_drain) continue;
+    if (s->schema_hash != model_->schema_hash) {  // the model changed since intake
+      s->error = FrameError{FrameField::schema_hash, -1, 0, -1, s->schema_hash, model_->schema_hash, 0.0f};
+      continue;
+    }
+    if (deadline_ns > 0 && s->source_stamp_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) continue;
+    if (overloaded && !draining && s->vehicle &&
+        s->frame_seq < s->vehicle->newest_seq.load(std::memory_order_relaxed)) {
+      continue;  // shed: a newer frame of this vehicle is queued
+    }
+    row_of_[static_cast<size_t>(f)] = rows;
+    for (int p = 0; p < s->n_pedestrians; ++p) {
+      samples_[static_cast<size_t>(rows++)] = RawSample{s->stream(p, 0), s->dims[0], s->stream(p, 1), s->dims[1],
+                                                       s->stream(p, 2), s->dims[2]};
+    }
+  }
+  bool infer_ok = true;
+  if (rows > 0) {
+    const int64_t t0 = steady_ns();
+    infer_ok = workspace_ && model_->model->infer(samples_.data(), rows, *workspace_, outputs_.data()) == ErrorCode::ok;
+    const double infer_us = static_cast<double>(steady_ns() - t0) / 1e3;
+    for (int f = 0; f < n_frames; ++f) {
+      if (row_of_[static_cast<size_t>(f)] >= 0) stats_.inference_latency.record_us(infer_us);
+    }
+  }
+  const uint64_t infer_stamp = realtime_ns();
+
+  for (int f = 0; f < n_frames; ++f) {
+    FrameSlot* s = batch_[static_cast<size_t>(f)];
+    fill_intent_header(*s, *model_, intent_);
+    const int row = row_of_[static_cast<size_t>(f)];
+    if (row >= 0 && infer_ok) {
+      intent_.infer_stamp_ns(infer_stamp);
+      const PedestrianOutput* out = outputs_.data() + row;
+      int bad = -1;
+      for (int p = 0; p < s->n_pedestrians && bad < 0; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
+      if (bad < 0) {
+        fill_intent_pedestrians(*s, out, intent_);
+        stats_.ok.fetch_add(1, std::memory_order_relaxed);
+      } else {
+        describe_frame_error(frame_error_from(out[bad].error, bad), text_);
+        fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+        stats_.invalid.fetch_add(1, std::memory_order_relaxed);
+      }
+    } else if (row >= 0) {
+      fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
+      stats_.unavailable.fetch_add(1, std::memory_order_relaxed);
+    } else if (s->error.field != FrameField::none) {
+      describe_frame_error(s->error, text_);
+      fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+      stats_.invalid.fetch_add(1, std::memory_order_relaxed);
+    } else if (past_drain) {
+      fill_intent_failure(msg::STATUS_UNAVAILABLE, "service stopping: drain timeout reached", intent_);
+      stats_.unavailable.fetch_add(1, std::memory_order_relaxed);
+    } else if (deadline_ns > 0 && s->source_stamp_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) {
+      fill_intent_failure(msg::STATUS_EXPIRED, "older than deadline_ms at dequeue", intent_);
+      stats_.expired.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      fill_intent_failure(msg::STATUS_OVERLOADED, "shed: a newer frame of this vehicle was queued", intent_);
+      stats_.shed.fetch_add(1, std::memory_order_relaxed);
+    }
+    const uint64_t publish_stamp = realtime_ns();
+    intent_.publish_stamp_ns(publish_stamp);
+    if (!sink_.publish(intent_)) stats_.publish_failures.fetch_add(1, std::memory_order_relaxed);
+    if (s->source_stamp_ns > 0 && publish_stamp >= s->source_stamp_ns) {
+      stats_.end_to_end_latency.record_us(static_cast<double>(publish_stamp - s->source_stamp_ns) / 1e3);
+    }
+    release(s);
+  }
+  stats_.frames.fetch_add(static_cast<uint64_t>(n_frames), std::memory_order_relaxed);
+  stats_.batches.fetch_add(1, std::memory_order_relaxed);
+  stats_.busy_ns.fetch_add(static_cast<uint64_t>(steady_ns() - t_start), std::memory_order_relaxed);
+}
+
+}  // namespace curbside::service

@@ -1,0 +1,114 @@
+// Worker: one inference thread with its own Workspace and its own pool of preallocated
+// FrameSlots. The receive thread acquire()s a free slot, fills it and submit()s it; the worker
+// gathers queued frames up to max_batch pedestrians or max_delay_us (dynamic batching), runs ONE
+// engine call, and publishes one IntentFrame per frame, in queue order (so per-vehicle order
+// holds: a vehicle always maps to the same worker). Both queues are moodycamel lock-free queues
+// preallocated at start-up; the steady state allocates nothing.
+//   Worker w(options, registry, sink);  w.start();
+//   FrameSlot* s = w.acquire();  /* fill */  w.submit(s);
+//   w.stop(drain_until);  w.join();
+// Thread safety: acquire()/submit() from ONE producer thread; stats readable from any thread.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <concurrentqueue/blockingconcurrentqueue.h>
+
+#include "idl/curbside.h"
+#include "model/workspace.hpp"
+#include "service/frame_slot.hpp"
+#include "service/frame_translation.hpp"
+#include "service/intent_sink.hpp"
+#include "service/latency_histogram.hpp"
+#include "service/model_registry.hpp"
+
+namespace curbside::service {
+
+struct WorkerOptions {
+  int index = 0;
+  int max_batch = 64;       // pedestrians per engine call (>= MAX_PEDESTRIANS)
+  int max_delay_us = 200;
+  int queue_capacity = 64;  // slots in this worker's pool
+  int deadline_ms = 100;    // 0 = off
+};
+
+struct WorkerStats {
+  std::atomic<uint64_t> ok{0}, invalid{0}, expired{0}, shed{0}, unavailable{0};
+  std::atomic<uint64_t> frames{0}, batches{0}, busy_ns{0}, publish_failures{0};
+  std::atomic<uint64_t> heartbeat{0};  // advances every loop iteration (idle or busy)
+  LatencyHistogram queue_latency, inference_latency, end_to_end_latency;
+  uint64_t answered() const noexcept { return ok + invalid + expired + shed + unavailable; }
+};
+
+class Worker {
+ public:
+  Worker(const WorkerOptions& options, const ModelRegistry& registry, IntentSink& sink);
+  ~Worker();
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  // Producer side (one thread). acquire() returns nullptr when every slot is in use (the caller
+  // backs off: the DDS reader's KEEP_LAST history then sheds the oldest frames per vehicle).
+  FrameSlot* acquire() noexcept;
+  void submit(FrameSlot* slot) noexcept;
+
+  void start();
+  // Stop after answering everything queued; frames still queued after `drain_until` are answered
+  // UNAVAILABLE without inference.
+  void stop(std::chrono::steady_clock::time_point drain_until);
+  void join();
+
+  // Runs one gather + process step on the calling thread (tests; do not mix with start()).
+  // Returns the number of frames answered.
+  int step(std::chrono::microseconds wait);
+
+  int queued() const noexcept { return in_use_.load(std::memory_order_relaxed); }
+  const WorkerStats& stats() const noexcept { return stats_; }
+  int index() const noexcept { return options_.index; }
+
+ private:
+  void run();
+  int gather(std::chrono::microseconds first_wait);
+  void process(int n_frames);
+  void release(FrameSlot* slot) noexcept;
+
+  WorkerOptions options_;
+  const ModelRegistry& registry_;
+  IntentSink& sink_;
+
+  std::unique_ptr<FrameSlot[]> slots_;
+  moodycamel::BlockingConcurrentQueue<FrameSlot*> work_;
+  moodycamel::ConcurrentQueue<FrameSlot*> free_;
+  moodycamel::ProducerToken work_producer_;   // receive thread
+  moodycamel::ConsumerToken free_consumer_;   // receive thread
+  moodycamel::ConsumerToken work_consumer_;   // worker
+  moodycamel::ProducerToken free_producer_;   // worker
+  std::atomic<int> in_use_{0};
+
+  // Worker-thread state, sized at construction.
+  std::shared_ptr<const ModelGeneration> model_;
+  std::optional<Workspace> workspace_;
+  std::vector<FrameSlot*> batch_;
+  std::vector<int> row_of_;                 // first engine row of each frame in batch_, -1 = not inferred
+  std::vector<RawSample> samples_;
+  std::vector<PedestrianOutput> outputs_;
+  FrameSlot* carry_ = nullptr;              // dequeued but did not fit the previous batch
+  msg::IntentFrame intent_;
+  ErrorText text_;
+
+  std::atomic<bool> stopping_{false};
+  std::atomic<int64_t> drain_until_ns_{0};  // steady clock
+  WorkerStats stats_;
+  std::thread thread_;
+};
+
+uint64_t realtime_ns() noexcept;
+int64_t steady_ns() noexcept;
+
+}  // namespace curbside::service

@@ -1,0 +1,200 @@
+// The worker without DDS: answers equal a direct Model::infer on the same rows, one answer per
+// frame in submission order, EXPIRED past the deadline, INVALID_ARGUMENT from intake, shedding
+// of older frames of a vehicle under overload, reload between batches.
+#include "service/worker.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "service/service_test_util.hpp"
+
+namespace curbside::service {
+namespace {
+
+using namespace std::chrono_literals;
+
+class WorkerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto r = ModelRegistry::create(testing::golden_bundle());
+    ASSERT_TRUE(r.ok()) << r.status().to_string();
+    registry_ = std::move(*r);
+    model_ = registry_->current();
+    auto t = read_sample_csv(testing::golden_inputs(), model_->model->schema());
+    ASSERT_TRUE(t.ok()) << t.status().to_string();
+    table_ = std::move(*t);
+  }
+  WorkerOptions options(int capacity = 16, int deadline_ms = 0) {
+    WorkerOptions o;
+    o.max_batch = 64;
+    o.max_delay_us = 0;
+    o.queue_capacity = capacity;
+    o.deadline_ms = deadline_ms;
+    return o;
+  }
+  void submit(Worker& w, const msg::FeatureFrame& f, VehicleState* v = nullptr) {
+    FrameSlot* s = w.acquire();
+    ASSERT_NE(s, nullptr);
+    translate_frame(f, *model_, realtime_ns(), *s);
+    s->vehicle = v;
+    w.submit(s);
+  }
+  msg::FeatureFrame frame(uint32_t vehicle, uint64_t seq, int first_row, int n) {
+    return testing::frame_from_table(table_, model_->schema_hash, vehicle, seq, first_row, n);
+  }
+
+  std::unique_ptr<ModelRegistry> registry_;
+  std::shared_ptr<const ModelGeneration> model_;
+  SampleTable table_;
+  testing::MemorySink sink_;
+};
+
+TEST_F(WorkerTest, AnswersEqualTheEngineOnTheSameRows) {
+  Worker w(options(), *registry_, sink_);
+  // Three frames of 5, 1 and 7 pedestrians go into ONE batch of 13 rows.
+  submit(w, frame(1, 0, 0, 5));
+  submit(w, frame(2, 0, 5, 1));
+  submit(w, frame(3, 0, 6, 7));
+  EXPECT_EQ(w.step(100ms), 3);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 3u);
+
+  // Reference: the engine alone, one pedestrian at a time.
+  auto ws = Workspace::create(*model_->model, 1);
+  ASSERT_TRUE(ws.ok());
+  const int firsts[3] = {0, 5, 6};
+  for (int f = 0; f < 3; ++f) {
+    const auto& a = got[static_cast<size_t>(f)];
+    EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
+    EXPECT_EQ(a.vehicle_id(), static_cast<uint32_t>(f + 1));
+    EXPECT_EQ(a.model().weights_sha256().to_string(), model_->weights_sha256);
+    for (size_t p = 0; p < a.pedestrians().size(); ++p) {
+      const RawSample s = table_.sample(testing::golden_row(table_, firsts[f] + static_cast<int>(p)));
+      PedestrianOutput ref;
+      ASSERT_EQ(model_->model->infer(&s, 1, *ws, &ref), ErrorCode::ok);
+      const auto& d = a.pedestrians()[p];
+      EXPECT_EQ(d.track_id(), 1000u + p);
+      EXPECT_NEAR(d.p_raw(), ref.p_raw, 1e-6);
+      EXPECT_NEAR(d.p_cal(), ref.p_cal, 1e-6);
+      EXPECT_NEAR(d.kl_score(), ref.kl_score, 1e-6);
+      EXPECT_NEAR(d.d2(), ref.d2, 1e-5 * std::max(1.0f, std::fabs(ref.d2)));
+      EXPECT_NEAR(d.d2_class(), ref.d2_cc, 1e-5 * std::max(1.0f, std::fabs(ref.d2_cc)));
+      EXPECT_EQ(d.decision(), ref.abstain ? msg::DECISION_ABSTAIN : (ref.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], ref.attention[c / 4][c % 4], 1e-6);
+    }
+  }
+  EXPECT_EQ(w.stats().ok.load(), 3u);
+  EXPECT_EQ(w.stats().batches.load(), 1u);
+}
+
+TEST_F(WorkerTest, BatchesStopAtMaxBatchPedestriansAndKeepOrder) {
+  Worker w(options(), *registry_, sink_);
+  for (uint64_t seq = 0; seq < 6; ++seq) submit(w, frame(9, seq, 0, 30));  // 30 peds each: 2 per batch
+  int answered = 0;
+  while (answered < 6) answered += w.step(100ms);
+  EXPECT_EQ(w.stats().batches.load(), 3u);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 6u);
+  for (uint64_t seq = 0; seq < 6; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);
+}
+
+TEST_F(WorkerTest, InvalidFramesAreAnsweredInOrderWithoutDisturbingOthers) {
+  Worker w(options(), *registry_, sink_);
+  auto bad = frame(5, 1, 0, 2);
+  bad.pedestrians()[1].positional()[0] = std::nanf("");
+  submit(w, frame(5, 0, 0, 2));
+  submit(w, bad);
+  submit(w, frame(6, 0, 0, 2));
+  EXPECT_EQ(w.step(100ms), 3);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[1].status(), msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_EQ(got[1].status_message().to_string(), "pedestrians[1].positional[0]: NaN");
+  EXPECT_TRUE(got[1].pedestrians().empty());
+  EXPECT_EQ(got[2].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[2].pedestrians().size(), 2u);
+  EXPECT_EQ(w.stats().invalid.load(), 1u);
+}
+
+TEST_F(WorkerTest, FramesOlderThanTheDeadlineExpire) {
+  Worker w(options(16, 50), *registry_, sink_);
+  auto old = frame(1, 0, 0, 3);
+  old.source_stamp_ns(realtime_ns() - 200'000'000ULL);  // 200 ms old, deadline 50 ms
+  auto fresh = frame(1, 1, 0, 3);
+  fresh.source_stamp_ns(realtime_ns());
+  submit(w, old);
+  submit(w, fresh);
+  EXPECT_EQ(w.step(100ms), 2);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].status(), msg::STATUS_EXPIRED);
+  EXPECT_TRUE(got[0].pedestrians().empty());
+  EXPECT_EQ(got[1].status(), msg::STATUS_OK);
+  EXPECT_EQ(w.stats().expired.load(), 1u);
+}
+
+TEST_F(WorkerTest, UnderOverloadOlderFramesOfAVehicleAreShedNewestServed) {
+  Worker w(options(8), *registry_, sink_);
+  VehicleState v;
+  // 8 frames of vehicle 4 fill the queue (overloaded: >= half); seq 7 is the newest.
+  for (uint64_t seq = 0; seq < 8; ++seq) {
+    submit(w, frame(4, seq, 0, 1), &v);
+    v.newest_seq.store(seq);
+  }
+  int answered = 0;
+  while (answered < 8) answered += w.step(100ms);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 8u);
+  for (uint64_t seq = 0; seq < 8; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);  // still in order
+  EXPECT_EQ(got[7].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[0].status(), msg::STATUS_OVERLOADED);
+  EXPECT_GE(w.stats().shed.load(), 1u);
+  EXPECT_EQ(w.stats().shed.load() + w.stats().ok.load(), 8u);
+}
+
+TEST_F(WorkerTest, AReloadIsPickedUpBetweenBatches) {
+  Worker w(options(), *registry_, sink_);
+  submit(w, frame(1, 0, 0, 1));
+  EXPECT_EQ(w.step(100ms), 1);
+  ASSERT_TRUE(registry_->reload("").ok());
+  EXPECT_EQ(registry_->generation(), 2u);
+  submit(w, frame(1, 1, 0, 1));
+  EXPECT_EQ(w.step(100ms), 1);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[0].pedestrians()[0].p_cal(), got[1].pedestrians()[0].p_cal());  // same bundle reloaded
+}
+
+TEST_F(WorkerTest, ABadBundleLeavesTheOldModelServing) {
+  const Status s = registry_->reload(std::string(CURBSIDE_TEST_DATA_DIR) + "/model/corrupt_checksum");
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("corrupt_checksum"), std::string::npos) << s.message();
+  EXPECT_EQ(registry_->generation(), 1u);
+  EXPECT_EQ(registry_->current()->dir, testing::golden_bundle());
+}
+
+TEST_F(WorkerTest, ThreadedWorkerDrainsEverythingOnStop) {
+  Worker w(options(32), *registry_, sink_);
+  w.start();
+  for (uint64_t seq = 0; seq < 20; ++seq) {
+    FrameSlot* s = nullptr;
+    while (!(s = w.acquire())) std::this_thread::sleep_for(100us);
+    translate_frame(frame(2, seq, 0, 4), *model_, realtime_ns(), *s);
+    w.submit(s);
+  }
+  w.stop(std::chrono::steady_clock::now() + 5s);
+  w.join();
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 20u);
+  for (uint64_t seq = 0; seq < 20; ++seq) {
+    EXPECT_EQ(got[seq].frame_seq(), seq);
+    EXPECT_EQ(got[seq].status(), msg::STATUS_OK);
+  }
+}
+
+}  // namespace
+}  // namespace curbside::service

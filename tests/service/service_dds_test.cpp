@@ -1,0 +1,176 @@
+// curbsided as a separate process over real DDS (loopback profile): answers equal the offline
+// engine, per-vehicle order with 2 workers and 50 vehicles, nothing lost under sustainable load,
+// every kind of malformed frame answered correctly among valid ones, the ROS 2 mirror.
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "tests/service/service_harness.hpp"
+
+namespace curbside {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ServiceHarness;
+
+TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
+  // 12 frames from 6 vehicles with 1..12 pedestrians, cycling through the golden input rows.
+  struct Sent { uint32_t vehicle; uint64_t seq; int first; int n; };
+  std::vector<Sent> sent;
+  for (int i = 0; i < 12; ++i) sent.push_back({static_cast<uint32_t>(i % 6), static_cast<uint64_t>(i / 6), i * 3, i + 1});
+  for (const auto& s : sent) ASSERT_TRUE(h.write(h.frame(s.vehicle, s.seq, s.first, s.n)));
+  ASSERT_TRUE(h.wait_for_answers(sent.size(), 30s)) << h.service().output();
+
+  // Offline reference: the engine in this process on the same bundle and rows (what
+  // curbside-infer computes), one batch of every row.
+  auto ws = Workspace::create(h.model(), 64);
+  ASSERT_TRUE(ws.ok());
+  std::map<std::pair<uint32_t, uint64_t>, msg::IntentFrame> by_key;
+  for (const auto& a : h.answers()) by_key[{a.vehicle_id(), a.frame_seq()}] = a;
+  ASSERT_EQ(by_key.size(), sent.size());
+  for (const auto& s : sent) {
+    const auto& a = by_key[{s.vehicle, s.seq}];
+    ASSERT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
+    ASSERT_EQ(a.pedestrians().size(), static_cast<size_t>(s.n));
+    std::vector<RawSample> rows;
+    for (int k = 0; k < s.n; ++k) rows.push_back(h.table().sample(h.row(s.first + k)));
+    std::vector<PedestrianOutput> ref(rows.size());
+    ASSERT_EQ(h.model().infer(rows.data(), s.n, *ws, ref.data()), ErrorCode::ok);
+    for (int k = 0; k < s.n; ++k) {
+      const auto& d = a.pedestrians()[static_cast<size_t>(k)];
+      const auto& r = ref[static_cast<size_t>(k)];
+      EXPECT_EQ(d.track_id(), static_cast<uint32_t>(1000 + k));
+      EXPECT_NEAR(d.p_raw(), r.p_raw, 1e-6);
+      EXPECT_NEAR(d.p_cal(), r.p_cal, 1e-6);
+      EXPECT_NEAR(d.confidence(), r.confidence, 1e-6);
+      EXPECT_NEAR(d.kl_score(), r.kl_score, 1e-6);
+      EXPECT_NEAR(d.d2(), r.d2, 1e-6 * std::max(1.0f, std::fabs(r.d2)));
+      EXPECT_NEAR(d.d2_class(), r.d2_cc, 1e-6 * std::max(1.0f, std::fabs(r.d2_cc)));
+      EXPECT_EQ(d.decision(), r.abstain ? msg::DECISION_ABSTAIN : (r.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[c / 4][c % 4], 1e-6);
+    }
+    EXPECT_GE(a.receive_stamp_ns(), a.source_stamp_ns());
+    EXPECT_GE(a.infer_stamp_ns(), a.receive_stamp_ns());
+    EXPECT_GE(a.publish_stamp_ns(), a.infer_stamp_ns());
+    EXPECT_EQ(a.model().name().to_string(), "bundle");
+  }
+  // The unkeyed ROS 2 mirror carries the same answers.
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (h.mirror_count() < sent.size() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  const auto mirrored = h.mirror_answers();
+  ASSERT_EQ(mirrored.size(), sent.size());
+  for (const auto& m : mirrored) {
+    const auto& a = by_key[{m.vehicle_id(), m.frame_seq()}];
+    ASSERT_EQ(m.pedestrians().size(), a.pedestrians().size());
+    EXPECT_EQ(m.status(), static_cast<uint8_t>(msg::STATUS_OK));
+    EXPECT_EQ(m.pedestrians()[0].p_cal(), a.pedestrians()[0].p_cal());
+  }
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
+TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsLost) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "2", "--queue-capacity", "1024", "--deadline-ms", "0"}));
+  constexpr int kVehicles = 50, kFrames = 40;
+  for (int seq = 0; seq < kFrames; ++seq) {
+    for (int v = 0; v < kVehicles; ++v) ASSERT_TRUE(h.write(h.frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), v + seq, 1 + (v + seq) % 5)));
+    std::this_thread::sleep_for(5ms);  // 50 frames per 5 ms: well within capacity
+  }
+  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 50s)) << "got " << h.answer_count() << "\n" << h.service().output();
+  std::map<uint32_t, uint64_t> next;
+  for (const auto& a : h.answers()) {
+    EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
+    EXPECT_EQ(a.frame_seq(), next[a.vehicle_id()]) << "vehicle " << a.vehicle_id();
+    next[a.vehicle_id()] = a.frame_seq() + 1;
+  }
+  EXPECT_EQ(next.size(), static_cast<size_t>(kVehicles));
+  EXPECT_EQ(h.answer_count(), static_cast<size_t>(kVehicles * kFrames));
+  // Both workers served: key affinity spreads 50 vehicles over 2 workers.
+  msg::ServiceStatus st;
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.answered() >= 2000; }, 10s, &st));
+  ASSERT_EQ(st.workers().size(), 2u);
+  EXPECT_GT(st.workers()[0].frames(), 0u);
+  EXPECT_GT(st.workers()[1].frames(), 0u);
+  EXPECT_EQ(st.workers()[0].frames() + st.workers()[1].frames(), 2000u);
+  EXPECT_EQ(st.received(), 2000u);
+  EXPECT_EQ(st.shed(), 0u);
+  EXPECT_EQ(st.skipped(), 0u);
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
+TEST(ServiceDds, MalformedFramesAreEachAnsweredWithTheFieldAndOthersAreUnaffected) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
+  struct Case { const char* what; msg::FeatureFrame frame; std::string expected; };
+  std::vector<Case> cases;
+  auto bad_hash = h.frame(1, 1, 0, 2);
+  bad_hash.schema_hash(0xdeadbeef);
+  char hash_text[64];
+  std::snprintf(hash_text, sizeof(hash_text), "%llx", static_cast<unsigned long long>(h.model().schema().hash()));
+  cases.push_back({"schema hash", bad_hash, std::string("schema_hash: 0xdeadbeef does not match the model's 0x") + hash_text});
+  cases.push_back({"empty", h.frame(1, 3, 0, 0), "pedestrians: empty (a frame needs 1..64)"});
+  auto nan = h.frame(1, 5, 0, 3);
+  nan.pedestrians()[2].attention()[1] = std::numeric_limits<float>::quiet_NaN();
+  cases.push_back({"NaN", nan, "pedestrians[2].attention[1]: NaN"});
+  auto inf = h.frame(1, 7, 0, 3);
+  inf.pedestrians()[0].situational()[5] = std::numeric_limits<float>::infinity();
+  cases.push_back({"Inf", inf, "pedestrians[0].situational[5]: +inf"});
+  auto size = h.frame(1, 9, 0, 2);
+  size.pedestrians()[1].positional().pop_back();
+  cases.push_back({"stream size", size, "pedestrians[1].positional: 2 values, the model expects 3"});
+  auto dup = h.frame(1, 11, 0, 4);
+  dup.pedestrians()[3].track_id(1000);
+  cases.push_back({"duplicate track", dup, "pedestrians[3].track_id: 1000 repeats pedestrians[0]"});
+  auto big_stream = h.frame(1, 13, 0, 1);
+  big_stream.pedestrians()[0].attention().resize(97, 0.5f);  // beyond MAX_STREAM_FEATURES
+  cases.push_back({"oversize stream", big_stream, "pedestrians[0].attention: 97 values, the model expects 4"});
+  cases.push_back({"oversize frame", h.frame(1, 15, 0, 65), "pedestrians: 65 entries, more than MAX_PEDESTRIANS = 64"});
+
+  // Vehicle 1 alternates valid (even seq) and malformed (odd seq) frames; vehicle 2 sends valid
+  // frames throughout.
+  uint64_t seq2 = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    ASSERT_TRUE(h.write(h.frame(1, 2 * i, static_cast<int>(i), 2)));
+    ASSERT_TRUE(h.write(cases[i].frame)) << cases[i].what;
+    ASSERT_TRUE(h.write(h.frame(2, seq2++, static_cast<int>(i), 3)));
+    std::this_thread::sleep_for(5ms);  // a sustainable pace: the reader keeps 4 frames per vehicle
+  }
+  const size_t total = 3 * cases.size();
+  const bool all = h.wait_for_answers(total, 30s);
+  std::map<std::pair<uint32_t, uint64_t>, msg::IntentFrame> by_key;
+  std::string got_keys;
+  for (const auto& a : h.answers()) {
+    by_key[{a.vehicle_id(), a.frame_seq()}] = a;
+    got_keys += " " + std::to_string(a.vehicle_id()) + "/" + std::to_string(a.frame_seq());
+  }
+  ASSERT_TRUE(all) << "got" << got_keys << "\n" << h.service().output();
+  ASSERT_EQ(by_key.size(), total);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const auto& good = by_key[{1u, 2 * i}];
+    EXPECT_EQ(good.status(), msg::STATUS_OK) << good.status_message().to_string();
+    EXPECT_EQ(good.pedestrians().size(), 2u);
+    const auto& bad = by_key[{1u, cases[i].frame.frame_seq()}];
+    EXPECT_EQ(bad.status(), msg::STATUS_INVALID_ARGUMENT) << cases[i].what;
+    EXPECT_EQ(bad.status_message().to_string(), cases[i].expected) << cases[i].what;
+    EXPECT_TRUE(bad.pedestrians().empty()) << cases[i].what;
+  }
+  for (uint64_t s = 0; s < seq2; ++s) {
+    EXPECT_EQ((by_key[{2u, s}].status()), msg::STATUS_OK);
+    EXPECT_EQ((by_key[{2u, s}].pedestrians().size()), 3u);
+  }
+  msg::ServiceStatus st;
+  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.answered() >= total; }, 10s, &st));
+  EXPECT_EQ(st.invalid(), cases.size());
+  EXPECT_EQ(st.received(), total);
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
+}  // namespace
+}  // namespace curbside

@@ -1,0 +1,133 @@
+// curbsided lifecycle under load: SIGTERM answers every accepted frame and ends with a STOPPED
+// status; hot reload (SIGHUP and the control topic) fails no frame, and a bad bundle is reported
+// on status while the old model keeps serving.
+#include <signal.h>
+
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/service/service_harness.hpp"
+
+namespace curbside {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ServiceHarness;
+
+// Writes frames for `vehicles` vehicles in rounds until `stop`; returns the frames written.
+class Load {
+ public:
+  Load(ServiceHarness& h, int vehicles, std::chrono::microseconds round_gap) : h_(h) {
+    thread_ = std::thread([this, vehicles, round_gap] {
+      for (uint64_t seq = 0; !stop_; ++seq) {
+        for (int v = 0; v < vehicles; ++v) {
+          if (!h_.write(h_.frame(static_cast<uint32_t>(v), seq, static_cast<int>(seq) + v, 1 + v % 4))) {
+            ++failed_writes_;
+          } else {
+            ++written_;
+          }
+        }
+        std::this_thread::sleep_for(round_gap);
+      }
+    });
+  }
+  ~Load() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  long written() const { return written_; }
+  long failed_writes() const { return failed_writes_; }
+
+ private:
+  ServiceHarness& h_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> written_{0}, failed_writes_{0};
+  std::thread thread_;
+};
+
+void expect_per_vehicle_order_and_no_duplicates(const std::vector<msg::IntentFrame>& answers) {
+  std::map<uint32_t, uint64_t> last;
+  std::set<std::pair<uint32_t, uint64_t>> seen;
+  for (const auto& a : answers) {
+    EXPECT_TRUE(seen.insert({a.vehicle_id(), a.frame_seq()}).second) << "duplicate " << a.vehicle_id() << "/" << a.frame_seq();
+    auto it = last.find(a.vehicle_id());
+    if (it != last.end()) {
+      EXPECT_GT(a.frame_seq(), it->second) << "vehicle " << a.vehicle_id();
+    }
+    last[a.vehicle_id()] = a.frame_seq();
+  }
+}
+
+TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesStopped) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--queue-capacity", "256"}));
+  Load load(h, 10, 2ms);
+  ASSERT_TRUE(h.wait_for_answers(200, 30s)) << h.service().output();
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  std::this_thread::sleep_for(300ms);  // keep writing while it drains
+  load.stop();
+  ASSERT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+
+  msg::ServiceStatus final_status;
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s, &final_status))
+      << h.service().output();
+  EXPECT_TRUE(h.wait_for_state(msg::STATE_DRAINING, 1s));
+  // Every frame the service took in was answered, and we received each answer exactly once.
+  EXPECT_GT(final_status.received(), 200u);
+  EXPECT_EQ(final_status.answered(), final_status.received());
+  std::this_thread::sleep_for(200ms);
+  const auto answers = h.answers();
+  EXPECT_EQ(answers.size(), final_status.answered());
+  size_t ok = 0;
+  for (const auto& a : answers) ok += a.status() == msg::STATUS_OK ? 1 : 0;
+  EXPECT_EQ(ok, answers.size()) << "a frame was answered with a failure during the drain";
+  expect_per_vehicle_order_and_no_duplicates(answers);
+  EXPECT_LE(final_status.received(), static_cast<uint64_t>(load.written()));
+}
+
+TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--queue-capacity", "256"}));
+  Load load(h, 8, 2ms);
+  ASSERT_TRUE(h.wait_for_answers(100, 30s)) << h.service().output();
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(h.service().send_signal(SIGHUP));
+    ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.reloads() >= static_cast<uint64_t>(i + 1); }, 20s))
+        << h.service().output();
+  }
+  // A corrupt bundle through the control topic: rejected, reported, the old model keeps serving.
+  msg::ControlRequest req;
+  req.command(msg::CONTROL_RELOAD);
+  req.instance_id("svc-test");
+  req.model_path(testing::fixture("model/corrupt_checksum").c_str());
+  ASSERT_TRUE(h.control().write(req).ok());
+  msg::ServiceStatus rejected;
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.reload_failures() >= 1; }, 20s, &rejected))
+      << h.service().output();
+  EXPECT_NE(rejected.message().to_string().find("reload rejected, previous model kept"), std::string::npos)
+      << rejected.message().to_string();
+  EXPECT_NE(rejected.message().to_string().find("corrupt_checksum"), std::string::npos) << rejected.message().to_string();
+  EXPECT_EQ(rejected.reloads(), 3u);
+  EXPECT_EQ(rejected.model().name().to_string(), "bundle");
+  const size_t before = h.answer_count();
+  ASSERT_TRUE(h.wait_for_answers(before + 100, 30s));  // still serving
+  load.stop();
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  ASSERT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+  msg::ServiceStatus final_status;
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s, &final_status));
+  std::this_thread::sleep_for(200ms);
+  const auto answers = h.answers();
+  size_t failed = 0;
+  for (const auto& a : answers) failed += a.status() == msg::STATUS_OK ? 0 : 1;
+  EXPECT_EQ(failed, 0u);
+  EXPECT_EQ(answers.size(), final_status.answered());
+  EXPECT_EQ(final_status.answered(), final_status.received());
+  expect_per_vehicle_order_and_no_duplicates(answers);
+}
+
+}  // namespace
+}  // namespace curbside
