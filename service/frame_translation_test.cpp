@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "idl/curbsidePubSubTypes.h"
+#include "idl/curbside_ros2PubSubTypes.h"
+
 #include "service/service_test_util.hpp"
 
 namespace curbside::service {
@@ -129,6 +132,14 @@ TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {
   ASSERT_EQ(ros.pedestrians().size(), 2u);
   EXPECT_EQ(ros.pedestrians()[1].decision(), static_cast<uint8_t>(msg::DECISION_ABSTAIN));
   EXPECT_EQ(ros.pedestrians()[0].d2_class(), 2.0f);
+}
+
+TEST(Ros2Mirror, TypeNameFollowsTheRos2Convention) {
+  curbside_msgs::msg::dds_::IntentFrame_PubSubType type;
+  EXPECT_STREQ(type.getName(), "curbside_msgs::msg::dds_::IntentFrame_");
+  EXPECT_FALSE(type.m_isGetKeyDefined);  // unkeyed, so ROS 2 readers match
+  msg::IntentFramePubSubType keyed;
+  EXPECT_TRUE(keyed.m_isGetKeyDefined);
 }
 
 }  // namespace

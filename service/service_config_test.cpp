@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -100,6 +101,25 @@ TEST(ServiceConfig, WorkersDefaultToOnePerCore) {
   ASSERT_TRUE(c.ok()) << o.message;
   EXPECT_GE(c->workers, 1);
   EXPECT_LE(c->workers, 16);
+}
+
+}  // namespace
+}  // namespace curbside::service
+
+namespace curbside::service {
+namespace {
+
+TEST(ServiceConfig, TheShippedExampleConfigIsValid) {
+  std::ifstream in(std::string(CURBSIDE_SOURCE_DIR) + "/deploy/curbsided.example.json");
+  ASSERT_TRUE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  ServiceConfig c;
+  c.instance_id = "example";
+  ASSERT_TRUE(apply_config_json(text.str(), "curbsided.example.json", c).ok());
+  EXPECT_EQ(c.workers, 2);
+  EXPECT_EQ(c.max_batch, 128);
+  EXPECT_TRUE(validate(c).ok()) << validate(c).message();
 }
 
 }  // namespace
