@@ -193,6 +193,7 @@ class ServiceHarness {
   // holds deliberately bad rows), wrapping.
   int row(int i) const { return good_rows_[static_cast<size_t>(i) % good_rows_.size()]; }
   ChildProcess& service() { return *service_; }
+  dds::Participant& participant() { return *participant_; }
   const Model& model() const { return *model_; }
   const SampleTable& table() const { return table_; }
   dds::Writer<msg::ControlRequestPubSubType>& control() { return *control_; }

@@ -129,5 +129,36 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   expect_per_vehicle_order_and_no_duplicates(answers);
 }
 
+// A planner's intent reader (profile curbside_intent_reader: MANUAL_BY_TOPIC, 1 s lease) sees
+// the service alive while it runs, not alive within about a lease once the process is frozen
+// (SIGSTOP: no crash, no goodbye), and alive again when it resumes.
+TEST(ServiceLifecycle, PlannerSeesLivelinessLostWhenTheServiceHangsAndRegainedWhenItResumes) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "1"}));
+  auto planner = dds::Reader<msg::IntentFramePubSubType>::create(h.participant(), "curbside/intent", "curbside_intent_reader");
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  auto alive_count = [&] {
+    eprosima::fastdds::dds::LivelinessChangedStatus st;
+    (*planner)->get()->get_liveliness_changed_status(st);
+    return st.alive_count;
+  };
+  auto wait_alive = [&](bool alive, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if ((alive_count() > 0) == alive) return true;
+      std::this_thread::sleep_for(20ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE((*planner)->wait_for_matched(1, 20s));
+  ASSERT_TRUE(wait_alive(true, 10s)) << "liveliness never asserted\n" << h.service().output();
+  ASSERT_TRUE(h.service().send_signal(SIGSTOP));
+  EXPECT_TRUE(wait_alive(false, 10s)) << "liveliness not lost after the service froze";
+  ASSERT_TRUE(h.service().send_signal(SIGCONT));
+  EXPECT_TRUE(wait_alive(true, 10s)) << "liveliness not regained";
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
 }  // namespace
 }  // namespace curbside
