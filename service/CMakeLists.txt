@@ -21,7 +21,7 @@ set_target_properties(curbsided PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_B
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME service_unit_tests LABEL unit
-    SOURCES service_config_test.cpp frame_translation_test.cpp latency_histogram_test.cpp worker_test.cpp
+    SOURCES service_config_test.cpp frame_translation_test.cpp latency_histogram_test.cpp spsc_ring_test.cpp worker_test.cpp
     LIBS curbside::service)
 endif()
 

@@ -15,30 +15,18 @@ int64_t steady_ns() noexcept {
       .count();
 }
 
-namespace {
-
-// Queue storage for `capacity` items with one explicit producer and no implicit ones, so
-// try_enqueue never needs a new block (moodycamel's sizing rule for explicit producers).
-size_t queue_size_for(int capacity) { return static_cast<size_t>(capacity) + 2 * moodycamel::ConcurrentQueueDefaultTraits::BLOCK_SIZE; }
-
-}  // namespace
-
 Worker::Worker(const WorkerOptions& options, const ModelRegistry& registry, IntentSink& sink)
     : options_(options),
       registry_(registry),
       sink_(sink),
       slots_(std::make_unique<FrameSlot[]>(static_cast<size_t>(options.queue_capacity))),
-      work_(queue_size_for(options.queue_capacity), 1, 0),
-      free_(queue_size_for(options.queue_capacity), 1, 0),
-      work_producer_(work_),
-      free_consumer_(free_),
-      work_consumer_(work_),
-      free_producer_(free_) {
+      work_(static_cast<size_t>(options.queue_capacity)),
+      free_(static_cast<size_t>(options.queue_capacity)) {
   for (int i = 0; i < options.queue_capacity; ++i) {
     // Touch every slot once so its pages are resident before the first frame (no page faults
     // counted as latency later).
     std::fill(std::begin(slots_[i].values), std::end(slots_[i].values), 0.0f);
-    free_.enqueue(free_producer_, &slots_[i]);
+    (void)free_.push(&slots_[i]);  // capacity >= queue_capacity: cannot fail
   }
   batch_.resize(static_cast<size_t>(options.queue_capacity));
   row_of_.resize(static_cast<size_t>(options.queue_capacity));
@@ -59,18 +47,24 @@ Worker::~Worker() {
 
 FrameSlot* Worker::acquire() noexcept {
   FrameSlot* s = nullptr;
-  if (!free_.try_dequeue(free_consumer_, s)) return nullptr;
+  if (!free_.pop(s)) return nullptr;
   in_use_.fetch_add(1, std::memory_order_relaxed);
   return s;
 }
 
 void Worker::submit(FrameSlot* slot) noexcept {
-  // Cannot fail: at most queue_capacity slots exist and the queue has room for all of them.
-  if (!work_.try_enqueue(work_producer_, slot)) work_.enqueue(work_producer_, slot);
+  // Cannot fail: at most queue_capacity slots exist and the ring has room for all of them.
+  (void)work_.push(slot);
+  ready_.signal();
+}
+
+bool Worker::next_frame(FrameSlot*& out, int64_t wait_us) noexcept {
+  const bool counted = wait_us < 0 ? ready_.tryWait() : ready_.wait(wait_us);
+  return counted && work_.pop(out);  // a count is only ever signalled after its push
 }
 
 void Worker::release(FrameSlot* slot) noexcept {
-  if (!free_.try_enqueue(free_producer_, slot)) free_.enqueue(free_producer_, slot);
+  (void)free_.push(slot);  // capacity >= queue_capacity: cannot fail
   in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
 
@@ -108,17 +102,17 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   int peds = 0;
   FrameSlot* s = carry_;
   carry_ = nullptr;
-  if (!s && !work_.wait_dequeue_timed(work_consumer_, s, first_wait)) return 0;
+  if (!s && !next_frame(s, first_wait.count())) return 0;
   batch_[static_cast<size_t>(n++)] = s;
   peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;
   const int64_t until = steady_ns() + static_cast<int64_t>(options_.max_delay_us) * 1000;
   while (peds < options_.max_batch && n < options_.queue_capacity) {
     FrameSlot* next = nullptr;
-    if (!work_.try_dequeue(work_consumer_, next)) {
+    if (!next_frame(next, -1)) {
       if (stopping_.load(std::memory_order_relaxed)) break;  // draining: no waiting for company
       const int64_t remaining_ns = until - steady_ns();
       if (remaining_ns <= 0) break;
-      if (!work_.wait_dequeue_timed(work_consumer_, next, remaining_ns / 1000 + 1)) break;
+      if (!next_frame(next, remaining_ns / 1000 + 1)) break;
     }
     const int p = next->error.field == FrameField::none ? next->n_pedestrians : 0;
     if (peds + p > options_.max_batch) {

@@ -2,8 +2,10 @@
 // FrameSlots. The receive thread acquire()s a free slot, fills it and submit()s it; the worker
 // gathers queued frames up to max_batch pedestrians or max_delay_us (dynamic batching), runs ONE
 // engine call, and publishes one IntentFrame per frame, in queue order (so per-vehicle order
-// holds: a vehicle always maps to the same worker). Both queues are moodycamel lock-free queues
-// preallocated at start-up; the steady state allocates nothing.
+// holds: a vehicle always maps to the same worker). Both queues are single-producer /
+// single-consumer lock-free rings (SpscRing) preallocated at start-up, and the worker sleeps on
+// moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev) when idle; the steady state
+// allocates nothing and takes no lock.
 //   Worker w(options, registry, sink);  w.start();
 //   FrameSlot* s = w.acquire();  /* fill */  w.submit(s);
 //   w.stop(drain_until);  w.join();
@@ -18,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include <concurrentqueue/blockingconcurrentqueue.h>
+#include "service/lightweight_semaphore.hpp"
 
 #include "idl/curbside.h"
 #include "model/workspace.hpp"
@@ -27,6 +29,7 @@
 #include "service/intent_sink.hpp"
 #include "service/latency_histogram.hpp"
 #include "service/model_registry.hpp"
+#include "service/spsc_ring.hpp"
 
 namespace curbside::service {
 
@@ -77,18 +80,16 @@ class Worker {
   int gather(std::chrono::microseconds first_wait);
   void process(int n_frames);
   void release(FrameSlot* slot) noexcept;
+  bool next_frame(FrameSlot*& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
 
   WorkerOptions options_;
   const ModelRegistry& registry_;
   IntentSink& sink_;
 
   std::unique_ptr<FrameSlot[]> slots_;
-  moodycamel::BlockingConcurrentQueue<FrameSlot*> work_;
-  moodycamel::ConcurrentQueue<FrameSlot*> free_;
-  moodycamel::ProducerToken work_producer_;   // receive thread
-  moodycamel::ConsumerToken free_consumer_;   // receive thread
-  moodycamel::ConsumerToken work_consumer_;   // worker
-  moodycamel::ProducerToken free_producer_;   // worker
+  SpscRing<FrameSlot*> work_;               // receive thread -> worker
+  SpscRing<FrameSlot*> free_;               // worker -> receive thread
+  moodycamel::LightweightSemaphore ready_;  // one count per frame in work_
   std::atomic<int> in_use_{0};
 
   // Worker-thread state, sized at construction.
