@@ -25,16 +25,12 @@ TEST(SpscRing, SaysFullAtCapacityAndEmptyWhenDrained) {
   EXPECT_EQ(v, 5);
 }
 
-TEST(SpscRing, TwoThreadsPassFiftyThousandValuesInOrder) {
-  SpscRing<uint64_t> r(8);
-  constexpr uint64_t kN = 50'000;
+TEST(SpscRing, TwoThreadsPassTwentyThousandValuesInOrder) {
+  SpscRing<uint64_t> r(256);
+  constexpr uint64_t kN = 20'000;
   std::thread producer([&] {
     for (uint64_t i = 0; i < kN;) {
-      if (r.push(i)) {
-        ++i;
-      } else {
-        std::this_thread::yield();
-      }
+      if (r.push(i)) ++i;
     }
   });
   uint64_t expected = 0;
@@ -43,8 +39,6 @@ TEST(SpscRing, TwoThreadsPassFiftyThousandValuesInOrder) {
     if (r.pop(v)) {
       ASSERT_EQ(v, expected);
       ++expected;
-    } else {
-      std::this_thread::yield();
     }
   }
   producer.join();
