@@ -75,13 +75,21 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
 
 TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsLost) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--queue-capacity", "1024", "--deadline-ms", "0"}));
-  constexpr int kVehicles = 50, kFrames = 40;
+  ASSERT_TRUE(h.start({"--workers", "2", "--queue-capacity", "256", "--deadline-ms", "0"}));
+  constexpr int kVehicles = 50, kFrames = 12;
+  // Sustainable by construction at any speed (also under a sanitizer's slowdown): a round of one
+  // frame per vehicle is written only when the round before the previous one is answered, so
+  // at most 2 frames per vehicle are in flight (the reader keeps 4 per vehicle).
   for (int seq = 0; seq < kFrames; ++seq) {
-    for (int v = 0; v < kVehicles; ++v) ASSERT_TRUE(h.write(h.frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), v + seq, 1 + (v + seq) % 5)));
-    std::this_thread::sleep_for(5ms);  // 50 frames per 5 ms: well within capacity
+    for (int v = 0; v < kVehicles; ++v) {
+      ASSERT_TRUE(h.write(h.frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), v + seq, 1 + (v + seq) % 5)));
+    }
+    if (seq >= 1) {
+      ASSERT_TRUE(h.wait_for_answers(static_cast<size_t>(kVehicles * seq), 30s))
+          << "round " << seq - 1 << ": got " << h.answer_count() << "\n" << h.service().output();
+    }
   }
-  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 50s)) << "got " << h.answer_count() << "\n" << h.service().output();
+  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 30s)) << "got " << h.answer_count() << "\n" << h.service().output();
   std::map<uint32_t, uint64_t> next;
   for (const auto& a : h.answers()) {
     EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
@@ -92,12 +100,13 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
   EXPECT_EQ(h.answer_count(), static_cast<size_t>(kVehicles * kFrames));
   // Both workers served: key affinity spreads 50 vehicles over 2 workers.
   msg::ServiceStatus st;
-  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.answered() >= 2000; }, 10s, &st));
+  constexpr uint64_t kTotal = kVehicles * kFrames;
+  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.answered() >= kTotal; }, 10s, &st));
   ASSERT_EQ(st.workers().size(), 2u);
   EXPECT_GT(st.workers()[0].frames(), 0u);
   EXPECT_GT(st.workers()[1].frames(), 0u);
-  EXPECT_EQ(st.workers()[0].frames() + st.workers()[1].frames(), 2000u);
-  EXPECT_EQ(st.received(), 2000u);
+  EXPECT_EQ(st.workers()[0].frames() + st.workers()[1].frames(), kTotal);
+  EXPECT_EQ(st.received(), kTotal);
   EXPECT_EQ(st.shed(), 0u);
   EXPECT_EQ(st.skipped(), 0u);
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
@@ -139,7 +148,9 @@ TEST(ServiceDds, MalformedFramesAreEachAnsweredWithTheFieldAndOthersAreUnaffecte
     ASSERT_TRUE(h.write(h.frame(1, 2 * i, static_cast<int>(i), 2)));
     ASSERT_TRUE(h.write(cases[i].frame)) << cases[i].what;
     ASSERT_TRUE(h.write(h.frame(2, seq2++, static_cast<int>(i), 3)));
-    std::this_thread::sleep_for(5ms);  // a sustainable pace: the reader keeps 4 frames per vehicle
+    // Sustainable at any speed: the next case goes out once this one is answered (the reader
+    // keeps 4 frames per vehicle; a faster burst would be thinned, see docs/idl.md).
+    ASSERT_TRUE(h.wait_for_answers(3 * (i + 1), 30s)) << "case " << cases[i].what << "\n" << h.service().output();
   }
   const size_t total = 3 * cases.size();
   const bool all = h.wait_for_answers(total, 30s);

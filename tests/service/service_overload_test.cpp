@@ -17,10 +17,12 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ServiceHarness;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAsan = true;   // ASan's quarantine keeps freed memory resident: RSS is not bounded
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// ASan's quarantine keeps freed memory resident and TSan's shadow memory and history grow with
+// every access: the RSS plateau is asserted in uninstrumented builds only.
+constexpr bool kSanitized = true;
 #else
-constexpr bool kAsan = false;
+constexpr bool kSanitized = false;
 #endif
 
 TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemory) {
@@ -93,7 +95,7 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   std::string trace;
   for (long r : rss) trace += " " + std::to_string(r / 1024);
   std::printf("service RSS (MiB, every 0.5 s):%s\n", trace.c_str());
-  if (!kAsan) {
+  if (!kSanitized) {
     EXPECT_LT(last - middle, 8 * 1024) << "RSS kept growing under overload:" << trace;
   }
 }
