@@ -107,7 +107,7 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   s->status_sample_.instance_id() = config.instance_id.c_str();
 
   // The features reader is created last: no sample can arrive before the workers exist.
-  auto features = dds::Reader<msg::FeatureFramePubSubType>::create(*s->participant_, config.features_topic, "curbside_features_reader");
+  auto features = dds::Reader<msg::FeatureFramePubSubType>::create(*s->participant_, config.features_topic, config.features_reader_profile);
   if (!features) return features.status();
   s->features_ = std::move(*features);
 

@@ -72,6 +72,7 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "status_period_ms") s = read_int(v, where, k, cfg.status_period_ms);
     else if (k == "max_vehicles") s = read_int(v, where, k, cfg.max_vehicles);
     else if (k == "features_topic") s = read_string(v, where, k, cfg.features_topic);
+    else if (k == "features_reader_profile") s = read_string(v, where, k, cfg.features_reader_profile);
     else if (k == "intent_topic") s = read_string(v, where, k, cfg.intent_topic);
     else if (k == "status_topic") s = read_string(v, where, k, cfg.status_topic);
     else if (k == "control_topic") s = read_string(v, where, k, cfg.control_topic);
@@ -139,7 +140,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
 
   // 2. Command line, parsed first so --config is known; its values are applied after the file.
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
-  std::string config_file, model, profile, qos, instance_id;
+  std::string config_file, model, profile, qos, instance_id, features_reader_profile;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1;
   bool no_mirror = false;
@@ -157,6 +158,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--drain-timeout-ms", drain_timeout_ms, "longest drain on SIGTERM");
   app.add_option("--status-period-ms", status_period_ms, "status sample period");
   app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
+  app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -192,6 +194,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (drain_timeout_ms >= 0) cfg.drain_timeout_ms = drain_timeout_ms;
   if (status_period_ms >= 0) cfg.status_period_ms = status_period_ms;
   if (no_mirror) cfg.ros2_mirror = false;
+  if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
 
   // A profile given without a QoS file gets the qos.xml beside it.
   if (!cfg.profile.empty() && (cfg.qos.empty() || (!profile.empty() && qos.empty() && cfg.qos == env_qos))) {

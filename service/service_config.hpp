@@ -34,6 +34,8 @@ struct ServiceConfig {
   int max_vehicles = 2048;            // vehicles tracked for shedding; keep = QoS max_instances
   bool ros2_mirror = true;            // also publish the unkeyed ROS 2 mirror of intent
 
+  // QoS profile names in `qos` (the bounds of the DDS histories, i.e. the service's memory).
+  std::string features_reader_profile = "curbside_features_reader";
   std::string features_topic = "curbside/features";
   std::string intent_topic = "curbside/intent";
   std::string status_topic = "curbside/status";

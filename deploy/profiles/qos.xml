@@ -257,5 +257,24 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
+    <!-- features, service side, small bounds for the overload test: the same policy as
+         curbside_features_reader with 16 vehicles x 4 frames, so the history reaches its bound
+         (and the resident set its plateau) within seconds. -->
+    <data_reader profile_name="curbside_features_reader_small">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>16</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>

@@ -27,7 +27,11 @@ constexpr bool kSanitized = false;
 
 TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemory) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0"}));
+  // The features reader's bound decides the memory: the production profile allows 8192 frames
+  // (2048 vehicles x 4), more than 6 s here can fill; the small profile has the same policy with
+  // 64, so the plateau is reached and checked within the run.
+  ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0",
+                       "--features-reader-profile", "curbside_features_reader_small"}));
   constexpr int kVehicles = 10;
   constexpr auto kDuration = 6s;
   std::vector<msg::FeatureFrame> frames;
