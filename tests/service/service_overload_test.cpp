@@ -78,10 +78,13 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   EXPECT_GE(offered_hz, 5.0 * served_hz) << "the load did not reach 5x the service's capacity";
   // Overload was handled by shedding, and counted.
   EXPECT_GT(st.shed() + st.skipped(), 0u);
-  EXPECT_EQ(st.shed(), shed);
+  // The test process is itself overloaded (it writes as fast as it can), and the intent writer
+  // keeps 16 answers per vehicle so that a slow reader never blocks a worker: this reader may
+  // miss answers, never see more than were written.
+  EXPECT_GE(st.shed(), shed);
   // Every accepted frame was answered; frames never taken in are the skipped ones.
   EXPECT_EQ(st.answered(), st.received());
-  EXPECT_EQ(answers.size(), st.answered());
+  EXPECT_LE(answers.size(), st.answered());
   EXPECT_LE(st.received(), static_cast<uint64_t>(written));
   // Still answering with predictions to the end: the newest frame of most vehicles came back OK.
   std::map<uint32_t, uint64_t> newest_ok;
