@@ -1,1 +1,37 @@
 # curbside::client — client library, replay, planner, load generator, visualiser (issue 7).
+# The library is the typed DDS edge every client uses; the tools in cli/ are thin shells over it.
+add_library(curbside_client
+  client_participant.cpp
+  feature_publisher.cpp
+  feature_sampler.cpp
+  frame_builder.cpp
+  frame_validation.cpp
+  planner_policy.cpp
+  replay_plan.cpp
+)
+add_library(curbside::client ALIAS curbside_client)
+curbside_project_target(curbside_client)
+target_link_libraries(curbside_client PUBLIC curbside::dds curbside::data curbside::model curbside::idl Threads::Threads)
+
+function(curbside_client_tool name source)
+  add_executable(${name} ${source})
+  curbside_project_target(${name})
+  target_link_libraries(${name} PRIVATE curbside::client CLI11::CLI11 ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+endfunction()
+
+curbside_client_tool(curbside-replay cli/replay_main.cpp)
+curbside_client_tool(curbside-planner cli/planner_main.cpp)
+curbside_client_tool(curbside-load cli/load_main.cpp)
+curbside_client_tool(curbside-demo-bundle cli/demo_bundle_main.cpp)
+curbside_client_tool(curbside-viz cli/viz_main.cpp opencv_core opencv_imgproc opencv_imgcodecs)
+
+# The example of docs/clients.md (included there verbatim): built in CI so it stays true.
+curbside_client_tool(curbside-example-publish-and-listen examples/publish_and_listen.cpp)
+
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME client_unit_tests LABEL unit
+    SOURCES planner_policy_test.cpp frame_validation_test.cpp frame_builder_test.cpp
+            latency_stats_test.cpp
+    LIBS curbside::client curbside::synth)
+endif()

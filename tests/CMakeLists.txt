@@ -2,3 +2,4 @@
 add_subdirectory(support)
 add_subdirectory(dds)
 add_subdirectory(service)
+add_subdirectory(clients)

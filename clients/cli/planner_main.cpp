@@ -1,0 +1,292 @@
+// curbside-planner: subscribes to curbside/intent and curbside/status and applies the risk-aware
+// policy (clients/planner_policy.hpp, docs/clients.md) per pedestrian and per vehicle. Stale
+// answers, lost liveliness of the intent writer, or a DEGRADED/DRAINING/STOPPED (or silent)
+// service force YIELD. Live table on a TTY, JSON lines otherwise; a summary on exit.
+//   curbside-planner --model BUNDLE --duration-s 30
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/client_participant.hpp"
+#include "clients/frame_dedup.hpp"
+#include "clients/latency_stats.hpp"
+#include "clients/planner_policy.hpp"
+#include "clients/subscription.hpp"
+#include "dds/probe_frames.hpp"
+#include "model/bundle.hpp"
+
+namespace {
+
+using namespace curbside;
+using namespace curbside::client;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+const char* status_name(msg::StatusCode c) {
+  switch (c) {
+    case msg::STATUS_OK: return "OK";
+    case msg::STATUS_INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case msg::STATUS_NOT_FOUND: return "NOT_FOUND";
+    case msg::STATUS_UNAVAILABLE: return "UNAVAILABLE";
+    case msg::STATUS_EXPIRED: return "EXPIRED";
+    case msg::STATUS_INTERNAL: return "INTERNAL";
+    case msg::STATUS_OVERLOADED: return "OVERLOADED";
+  }
+  return "?";
+}
+const char* decision_name(msg::Decision d) {
+  return d == msg::DECISION_CROSS ? "CROSS" : d == msg::DECISION_NO_CROSS ? "NO_CROSS" : "ABSTAIN";
+}
+const char* state_name(msg::ServiceState s) {
+  switch (s) {
+    case msg::STATE_STARTING: return "STARTING";
+    case msg::STATE_READY: return "READY";
+    case msg::STATE_DEGRADED: return "DEGRADED";
+    case msg::STATE_DRAINING: return "DRAINING";
+    case msg::STATE_STOPPED: return "STOPPED";
+  }
+  return "?";
+}
+
+int64_t steady_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct VehicleState {
+  uint64_t frame_seq = 0;
+  int64_t received_ms = -1;
+  std::string status;
+  PedestrianVerdict verdict;
+  size_t pedestrians = 0;
+  double latency_us = 0;
+  Rule fallback = Rule::clear;  // the fallback in force, clear if none
+};
+
+struct Planner {
+  PolicyThresholds th;
+  bool json = true;
+  int64_t status_stale_ms = 3000;
+  std::mutex mu;
+  FrameDedup dedup;
+  LatencyStats latency_us;
+  std::map<uint32_t, VehicleState> vehicles;
+  bool status_seen = false;
+  msg::ServiceState state = msg::STATE_STARTING;
+  int64_t status_received_ms = -1;
+  std::string instance;
+  uint64_t svc_received = 0, svc_answered = 0, svc_expired = 0, svc_shed = 0;
+  uint64_t frames = 0, non_ok = 0, pedestrians = 0, abstentions = 0, fallbacks = 0, fallback_decisions = 0;
+  std::map<std::string, uint64_t> actions, rules, fallback_rules;
+  int64_t t0_ms = steady_ms();
+
+  ServiceView view(bool alive, int64_t now) const {
+    ServiceView v;
+    v.writer_alive = alive;
+    v.status_seen = status_seen && now - status_received_ms <= status_stale_ms;
+    v.state = state;
+    return v;
+  }
+
+  void on_status(const msg::ServiceStatus& s) {
+    std::lock_guard<std::mutex> lock(mu);
+    status_seen = true;
+    state = s.state();
+    status_received_ms = steady_ms();
+    instance = s.instance_id();
+    svc_received = s.received();
+    svc_answered = s.answered();
+    svc_expired = s.expired();
+    svc_shed = s.shed();
+  }
+
+  void on_intent(const msg::IntentFrame& f, bool alive) {
+    const uint64_t now_ns = curbside::dds::now_ns();
+    std::lock_guard<std::mutex> lock(mu);
+    if (!dedup.accept(f.vehicle_id(), f.frame_seq())) return;
+    const int64_t now = steady_ms();
+    const double lat = now_ns >= f.source_stamp_ns() ? static_cast<double>(now_ns - f.source_stamp_ns()) / 1e3 : 0.0;
+    latency_us.add(lat);
+    ++frames;
+    if (f.status() != msg::STATUS_OK) ++non_ok;
+    VehicleState& v = vehicles[f.vehicle_id()];
+    v.frame_seq = f.frame_seq();
+    v.received_ms = now;
+    v.status = status_name(f.status());
+    v.pedestrians = f.pedestrians().size();
+    v.latency_us = lat;
+    v.verdict = vehicle_action(f, th);
+    const Rule fb = fallback_rule(view(alive, now), 0, th);
+    if (is_fallback(fb)) ++fallback_decisions;
+    nlohmann::json peds = nlohmann::json::array();
+    for (const auto& p : f.pedestrians()) {
+      const PedestrianVerdict pv = decide_pedestrian(p, th);
+      ++pedestrians;
+      if (p.decision() == msg::DECISION_ABSTAIN) ++abstentions;
+      const Action effective = is_fallback(fb) ? Action::yield : pv.action;
+      ++actions[to_string(effective)];
+      ++rules[to_string(is_fallback(fb) ? fb : pv.rule)];
+      if (json) {
+        peds.push_back({{"track", p.track_id()}, {"policy", to_string(pv.action)}, {"rule", to_string(pv.rule)},
+                        {"action", to_string(effective)}, {"decision", decision_name(p.decision())},
+                        {"p_cal", p.p_cal()}, {"kl_score", p.kl_score()}, {"d2_class", p.d2_class()}});
+      }
+    }
+    if (json) {
+      nlohmann::json j = {{"type", "decision"}, {"vehicle", f.vehicle_id()}, {"frame_seq", f.frame_seq()},
+                          {"status", v.status}, {"latency_us", lat}, {"t_ms", now - t0_ms},
+                          {"action", to_string(is_fallback(fb) ? Action::yield : v.verdict.action)},
+                          {"rule", to_string(is_fallback(fb) ? fb : v.verdict.rule)}, {"pedestrians", peds}};
+      std::printf("%s\n", j.dump().c_str());
+      std::fflush(stdout);
+    }
+  }
+
+  // Periodic: applies the fallbacks to every known vehicle, reports transitions.
+  void tick(bool alive) {
+    std::lock_guard<std::mutex> lock(mu);
+    const int64_t now = steady_ms();
+    for (auto& [id, v] : vehicles) {
+      const Rule fb = fallback_rule(view(alive, now), v.received_ms < 0 ? -1 : now - v.received_ms, th);
+      if (fb == v.fallback) continue;
+      if (is_fallback(fb)) {
+        ++fallbacks;
+        ++fallback_rules[to_string(fb)];
+      }
+      if (json) {
+        nlohmann::json j = {{"type", is_fallback(fb) ? "fallback" : "recovered"}, {"vehicle", id},
+                            {"rule", to_string(is_fallback(fb) ? fb : Rule::clear)},
+                            {"action", is_fallback(fb) ? "YIELD" : to_string(v.verdict.action)},
+                            {"t_ms", now - t0_ms}, {"service_alive", alive},
+                            {"service_state", status_seen ? state_name(state) : "NONE"}};
+        std::printf("%s\n", j.dump().c_str());
+        std::fflush(stdout);
+      }
+      v.fallback = fb;
+    }
+  }
+
+  void draw(bool alive) {
+    std::lock_guard<std::mutex> lock(mu);
+    const int64_t now = steady_ms();
+    std::printf("\033[H\033[2J");
+    std::printf("curbside-planner  service %s (%s)  liveliness %s  frames %llu  p50 %.0f us  p99 %.0f us\n\n",
+                instance.empty() ? "-" : instance.c_str(), status_seen ? state_name(state) : "NONE",
+                alive ? "alive" : "LOST", static_cast<unsigned long long>(frames), latency_us.percentile(0.5),
+                latency_us.percentile(0.99));
+    std::printf("%-8s %-10s %-17s %-5s %-8s %-15s %10s\n", "vehicle", "frame", "status", "peds", "ACTION", "rule", "latency_us");
+    for (const auto& [id, v] : vehicles) {
+      const bool fb = is_fallback(v.fallback);
+      std::printf("%-8u %-10llu %-17s %-5zu %-8s %-15s %10.0f\n", id, static_cast<unsigned long long>(v.frame_seq),
+                  v.status.c_str(), v.pedestrians, fb ? "YIELD" : to_string(v.verdict.action),
+                  fb ? to_string(v.fallback) : to_string(v.verdict.rule), v.latency_us);
+      (void)now;
+    }
+    std::fflush(stdout);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"curbside-planner: risk-aware GO / CAUTION / YIELD per pedestrian from curbside/intent"};
+  std::string model, profile, format = "auto";
+  int domain = -1;
+  double duration_s = 0;
+  Planner planner;
+  app.add_option("--model", model, "model bundle (its abstain threshold scales the D2 caution rule)");
+  app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+  app.add_option("--format", format, "auto (table on a TTY, else JSON lines), table or json")
+      ->check(CLI::IsMember({"auto", "table", "json"}));
+  app.add_option("--stale-ms", planner.th.stale_ms, "answers older than this force YIELD");
+  app.add_option("--caution-p-cal", planner.th.caution_p_cal, "NO_CROSS with p_cal >= this is CAUTION");
+  app.add_option("--caution-kl-score", planner.th.caution_kl_score, "kl_score >= this is CAUTION");
+  app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction, "d2_class >= this x abstain threshold is CAUTION");
+  app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
+  app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "curbside-planner: %s (see --help)\n", e.what());
+    return 2;
+  }
+  if (!model.empty()) {
+    auto b = load_bundle(model);
+    if (!b) return std::fprintf(stderr, "curbside-planner: %s\n", b.status().to_string().c_str()), 1;
+    planner.th.abstain_threshold = b->config.calibration.abstain_threshold;
+  }
+  planner.json = format == "json" || (format == "auto" && isatty(STDOUT_FILENO) == 0);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  auto participant = make_client_participant({"curbside-planner", profile, domain});
+  if (!participant) return std::fprintf(stderr, "curbside-planner: %s\n", participant.status().to_string().c_str()), 1;
+  auto status_sub = StatusSubscriber::create(**participant, [&](const msg::ServiceStatus& s) { planner.on_status(s); });
+  if (!status_sub) return std::fprintf(stderr, "curbside-planner: %s\n", status_sub.status().to_string().c_str()), 1;
+  IntentSubscriber::Handle* intent_raw = nullptr;
+  std::atomic<bool> intent_ready{false};
+  auto intent_sub = IntentSubscriber::create(**participant, [&](const msg::IntentFrame& f) {
+    planner.on_intent(f, intent_ready && intent_raw->alive_writers() > 0);
+  });
+  if (!intent_sub) return std::fprintf(stderr, "curbside-planner: %s\n", intent_sub.status().to_string().c_str()), 1;
+  intent_raw = intent_sub->get();
+  intent_ready = true;
+  std::fprintf(stderr, "curbside-planner: listening\n");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_draw = t0;
+  bool announced = false;
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const bool alive = intent_raw->alive_writers() > 0;
+    if (!announced && intent_raw->matched() > 0) {
+      announced = true;
+      std::fprintf(stderr, "curbside-planner: service matched\n");
+    }
+    planner.tick(alive);
+    const auto now = std::chrono::steady_clock::now();
+    if (!planner.json && now - last_draw > std::chrono::milliseconds(250)) {
+      planner.draw(alive);
+      last_draw = now;
+    }
+    if (duration_s > 0 && now - t0 >= std::chrono::duration<double>(duration_s)) break;
+  }
+  intent_sub->reset();
+  status_sub->reset();
+
+  std::lock_guard<std::mutex> lock(planner.mu);
+  auto& L = planner.latency_us;
+  nlohmann::json summary = {
+      {"type", "summary"}, {"frames", planner.frames}, {"non_ok_frames", planner.non_ok},
+      {"duplicates", planner.dedup.rejected()}, {"vehicles", planner.vehicles.size()},
+      {"pedestrian_decisions", planner.pedestrians}, {"actions", planner.actions}, {"rules", planner.rules},
+      {"abstentions", planner.abstentions}, {"fallbacks", planner.fallbacks}, {"fallback_rules", planner.fallback_rules},
+      {"decisions_under_fallback", planner.fallback_decisions},
+      {"latency_us", {{"p50", L.percentile(0.5)}, {"p99", L.percentile(0.99)}, {"max", L.max()}}},
+      {"service", {{"instance", planner.instance}, {"received", planner.svc_received}, {"answered", planner.svc_answered},
+                   {"expired", planner.svc_expired}, {"shed", planner.svc_shed}}}};
+  if (planner.json) std::printf("%s\n", summary.dump().c_str());
+  FILE* human = planner.json ? stderr : stdout;
+  std::fprintf(human,
+               "planner summary: %llu frames (%llu not OK, %llu duplicates) from %zu vehicles; %llu pedestrian decisions "
+               "(GO %llu, CAUTION %llu, YIELD %llu); %llu abstentions; %llu fallbacks; latency source->planner "
+               "p50 %.0f us, p99 %.0f us, max %.0f us\n",
+               static_cast<unsigned long long>(planner.frames), static_cast<unsigned long long>(planner.non_ok),
+               static_cast<unsigned long long>(planner.dedup.rejected()), planner.vehicles.size(),
+               static_cast<unsigned long long>(planner.pedestrians),
+               static_cast<unsigned long long>(planner.actions["GO"]), static_cast<unsigned long long>(planner.actions["CAUTION"]),
+               static_cast<unsigned long long>(planner.actions["YIELD"]), static_cast<unsigned long long>(planner.abstentions),
+               static_cast<unsigned long long>(planner.fallbacks), L.percentile(0.5), L.percentile(0.99), L.max());
+  return 0;
+}

@@ -1,0 +1,197 @@
+// curbside-replay: replays a PSI-format tree (real or synthetic) as live vehicles. Features are
+// computed with the bundle's extractor state; one frame per vehicle per tick at the dataset's
+// 30 fps (x --speed, or --as-fast-as-possible). Progress on stderr, a summary on stdout.
+//   curbside-replay --model BUNDLE --data TREE --vehicles 2 --speed 1 --duration-s 20
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "clients/client_participant.hpp"
+#include "clients/feature_publisher.hpp"
+#include "clients/frame_builder.hpp"
+#include "clients/replay_plan.hpp"
+#include "data/psi_reader.hpp"
+#include "dds/probe_frames.hpp"
+#include "model/bundle.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+int fail(const curbside::Status& s) {
+  std::fprintf(stderr, "curbside-replay: %s\n", s.to_string().c_str());
+  return 1;
+}
+
+curbside::Result<curbside::data::Split> parse_split(const std::string& s) {
+  using curbside::data::Split;
+  if (s == "train") return Split::train;
+  if (s == "val") return Split::val;
+  if (s == "test") return Split::test;
+  return curbside::invalid_argument("--split: unknown split '" + s + "' (train, val, test or all)");
+}
+
+void write_csv_header(std::ofstream& out, const curbside::FeatureSchema& schema) {
+  out << "id";
+  for (int s = 0; s < curbside::kNumRawStreams; ++s) {
+    const auto stream = static_cast<curbside::Stream>(s);
+    for (int i = 0; i < schema.dim(stream); ++i) out << ',' << schema.feature(stream, i).name;
+  }
+  out << '\n';
+}
+
+void write_csv_rows(std::ofstream& out, const curbside::msg::FeatureFrame& f) {
+  char buf[32];
+  for (const auto& p : f.pedestrians()) {
+    out << f.vehicle_id() << ':' << f.frame_seq() << ':' << p.track_id();
+    for (const auto* v : {&p.attention(), &p.positional(), &p.situational()}) {
+      for (float x : *v) {
+        std::snprintf(buf, sizeof buf, ",%.9g", static_cast<double>(x));
+        out << buf;
+      }
+    }
+    out << '\n';
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"curbside-replay: replay a PSI-format tree as vehicles publishing curbside/features"};
+  std::string model, data_root, split = "all", dump_csv, profile;
+  int vehicles = 1, domain = -1;
+  double speed = 1.0, duration_s = 0.0, wait_match_s = 15.0;
+  bool afap = false, loop = false, quiet = false;
+  long max_frames = 0;
+  app.add_option("--model", model, "model bundle (extractor state and schema hash)")->required();
+  app.add_option("--data", data_root, "PSI-format tree (curbside-synth output or real PSI)")->required();
+  app.add_option("--split", split, "train, val, test or all");
+  app.add_option("--vehicles", vehicles, "simulated vehicles; videos are mapped onto them round-robin")
+      ->check(CLI::Range(1, 2048));
+  app.add_option("--speed", speed, "playback speed: x times the dataset's 30 fps")->check(CLI::PositiveNumber);
+  app.add_flag("--as-fast-as-possible", afap, "no pacing");
+  app.add_flag("--loop", loop, "start over at the end of each vehicle's timeline");
+  app.add_option("--max-frames", max_frames, "stop after this many frames in total (0: no limit)");
+  app.add_option("--duration-s", duration_s, "stop after this many seconds (0: no limit)");
+  app.add_option("--dump-csv", dump_csv, "also write every published pedestrian's raw features (curbside-infer input)");
+  app.add_option("--wait-match-s", wait_match_s, "wait this long for a service to match before publishing");
+  app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
+  app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  app.add_flag("--quiet", quiet, "no progress line");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "curbside-replay: %s (see --help)\n", e.what());
+    return 2;
+  }
+  curbside::data::ReaderOptions ro;
+  if (split != "all") {
+    auto s = parse_split(split);
+    if (!s) return std::fprintf(stderr, "curbside-replay: %s (see --help)\n", s.status().message().c_str()), 2;
+    ro.splits = {*s};
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  auto bundle = curbside::load_bundle(model);
+  if (!bundle) return fail(bundle.status());
+  auto builder = curbside::client::FrameBuilder::from_bundle(*bundle);
+  if (!builder) return fail(builder.status());
+  auto ds = curbside::data::read_psi_tree(data_root, ro);
+  if (!ds) return fail(ds.status());
+  const auto plan = curbside::client::make_replay_plan(*ds, vehicles);
+  if (plan.scene_frames == 0) return fail(curbside::invalid_argument(data_root + ": no 15-frame window in the selected splits"));
+  std::vector<curbside::data::FeatureExtractor::VideoCache> caches;
+  caches.reserve(ds->videos.size());
+  for (const auto& v : ds->videos) caches.push_back(builder->extractor().prepare(v));
+
+  std::ofstream csv;
+  if (!dump_csv.empty()) {
+    csv.open(dump_csv);
+    if (!csv) return fail(curbside::not_found(dump_csv + ": cannot open for writing"));
+    write_csv_header(csv, builder->schema());
+  }
+
+  auto participant = curbside::client::make_client_participant({"curbside-replay", profile, domain});
+  if (!participant) return fail(participant.status());
+  auto pub = curbside::client::FeaturePublisher::create(**participant, &builder->schema());
+  if (!pub) return fail(pub.status());
+  if (!(*pub)->wait_for_matched(1, std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000)))) {
+    return fail(curbside::unavailable("no service matched curbside/features within " + std::to_string(wait_match_s) + " s"));
+  }
+  // The writer can see the match before the service's reader has matched it back; a VOLATILE
+  // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::vector<size_t> pos(plan.timelines.size(), 0);
+  std::vector<uint64_t> seq(plan.timelines.size(), 0);
+  long frames = 0, pedestrians = 0, refused = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0;
+  const auto period = std::chrono::duration<double>(1.0 / (30.0 * speed));
+  long tick = 0;
+  bool done = false;
+  while (!done && !g_stop) {
+    done = true;
+    for (size_t v = 0; v < plan.timelines.size() && !g_stop; ++v) {
+      const auto& tl = plan.timelines[v];
+      if (tl.empty()) continue;
+      if (pos[v] >= tl.size()) {
+        if (!loop) continue;
+        pos[v] = 0;
+      }
+      done = false;
+      const auto& sf = tl[pos[v]++];
+      builder->begin(static_cast<uint32_t>(v), seq[v]++, curbside::dds::now_ns());
+      for (int32_t wi : sf.windows) {
+        const auto& w = ds->windows[static_cast<size_t>(wi)];
+        if (auto s = builder->add(curbside::client::replay_track_id(*ds, w), curbside::data::WindowView(*ds, w),
+                                  caches[static_cast<size_t>(sf.video)]);
+            !s.ok()) {
+          std::fprintf(stderr, "curbside-replay: %s/frame %d: %s (pedestrian left out)\n",
+                       ds->videos[static_cast<size_t>(sf.video)].name.c_str(), sf.frame_id, s.message().c_str());
+        }
+      }
+      if (auto s = (*pub)->publish(builder->frame()); !s.ok()) {
+        ++refused;
+        --seq[v];
+        std::fprintf(stderr, "curbside-replay: vehicle %zu: %s\n", v, s.to_string().c_str());
+        continue;
+      }
+      if (csv.is_open()) write_csv_rows(csv, builder->frame());
+      ++frames;
+      pedestrians += static_cast<long>(builder->frame().pedestrians().size());
+      if (max_frames > 0 && frames >= max_frames) { done = true; break; }
+    }
+    ++tick;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - t0).count();
+    if (duration_s > 0 && elapsed >= duration_s) break;
+    if (!quiet && now - last_progress > std::chrono::seconds(1)) {
+      last_progress = now;
+      std::fprintf(stderr, "%sreplay: %ld frames, %ld pedestrians, %zu vehicles, %.1f frames/s per vehicle, %.0f s%s",
+                   tty ? "\r" : "", frames, pedestrians, plan.timelines.size(),
+                   static_cast<double>(tick) / elapsed, elapsed, tty ? "   " : "\n");
+    }
+    if (!afap && !done) {
+      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * tick));
+    }
+  }
+  if (!quiet && tty) std::fprintf(stderr, "\n");
+  if (!(*pub)->wait_for_acknowledgments(std::chrono::milliseconds(5000))) {
+    std::fprintf(stderr, "curbside-replay: not every frame was acknowledged within 5 s\n");
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("replay: %ld frames, %ld pedestrians, %zu vehicles, %.1f s, %ld refused\n", frames, pedestrians,
+              plan.timelines.size(), elapsed, refused);
+  return refused > 0 ? 1 : 0;
+}

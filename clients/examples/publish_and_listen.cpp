@@ -1,0 +1,36 @@
+// Publish one vehicle frame of PSI observations and print the service's answer.
+//   publish_and_listen BUNDLE PSI_TREE      (with curbsided running on the same domain)
+#include <cstdio>
+#include <thread>
+
+#include "clients/client_participant.hpp"
+#include "clients/feature_publisher.hpp"
+#include "clients/frame_builder.hpp"
+#include "clients/replay_plan.hpp"
+#include "clients/subscription.hpp"
+#include "data/psi_reader.hpp"
+#include "dds/probe_frames.hpp"
+
+using namespace curbside;
+
+int main(int argc, char** argv) {
+  if (argc != 3) return std::fprintf(stderr, "usage: publish_and_listen BUNDLE PSI_TREE\n"), 2;
+  auto bundle = load_bundle(argv[1]);
+  auto ds = data::read_psi_tree(argv[2]);
+  if (!bundle || !ds || ds->windows.empty()) return std::fprintf(stderr, "cannot read the bundle or the tree\n"), 1;
+  auto builder = client::FrameBuilder::from_bundle(*bundle);
+  auto net = client::make_client_participant({"example", "", -1});
+  if (!builder || !net) return std::fprintf(stderr, "%s\n", (builder ? net.status() : builder.status()).to_string().c_str()), 1;
+  auto intent = client::IntentSubscriber::create(**net, [](const msg::IntentFrame& f) {
+    for (const auto& p : f.pedestrians()) std::printf("track %u: p_cal %.3f decision %d\n", p.track_id(), p.p_cal(), p.decision());
+  });
+  auto pub = client::FeaturePublisher::create(**net, &builder->schema());
+  if (!intent || !pub || !(*pub)->wait_for_matched(1, std::chrono::seconds(10))) return std::fprintf(stderr, "no service\n"), 1;
+  const data::SampleWindow& w = ds->windows[0];                    // one pedestrian, 15 observed frames
+  builder->begin(/*vehicle_id=*/7, /*frame_seq=*/0, curbside::dds::now_ns());
+  Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
+  if (s.ok()) s = (*pub)->publish(builder->frame());                // validated: sizes, bounds, schema hash
+  if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
+  std::this_thread::sleep_for(std::chrono::seconds(1));            // the answer prints on the subscription's thread
+  return (*intent)->delivered() == 1 ? 0 : 1;
+}

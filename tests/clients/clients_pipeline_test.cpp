@@ -1,0 +1,107 @@
+// replay -> curbsided -> planner over loopback: every pedestrian the planner decides on gets the
+// action the policy gives to curbside-infer's offline outputs for the same features (the replay
+// dumps what it published).
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "clients/planner_policy.hpp"
+#include "model/bundle.hpp"
+#include "tests/clients/clients_harness.hpp"
+
+namespace curbside::testing {
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
+  const auto& f = fixtures();
+  auto bundle = load_bundle(f.bundle);
+  ASSERT_TRUE(bundle.ok()) << bundle.status().to_string();
+  auto service = start_service(f.bundle, {"--deadline-ms", "0"});  // correctness, not timing: no expiry
+  ASSERT_TRUE(service);
+
+  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--model", f.bundle, "--format", "json"});
+  ASSERT_TRUE(planner.ok());
+  ASSERT_TRUE(wait_for_output(**planner, "service matched", std::chrono::seconds(30))) << (*planner)->output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the service's writer matches the planner too
+
+  const std::string dump = f.dir + "/published.csv";
+  std::string replay_out;
+  ASSERT_EQ(run_tool({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree, "--vehicles", "2", "--speed",
+                      "4", "--max-frames", "240", "--dump-csv", dump, "--quiet"},
+                     &replay_out),
+            0)
+      << replay_out;
+  EXPECT_NE(replay_out.find("replay: 240 frames"), std::string::npos) << replay_out;
+  // Let the last answers arrive, then stop the planner (SIGTERM: it prints its summary).
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_TRUE((*planner)->send_signal(SIGTERM));
+  ASSERT_EQ((*planner)->wait_for_exit(std::chrono::seconds(20)), 0) << (*planner)->output();
+
+  const std::string infer_out = f.dir + "/infer.csv";
+  std::string out;
+  ASSERT_EQ(run_tool({build_binary("curbside-infer"), "--model", f.bundle, "--input", dump, "--output", infer_out}, &out), 0)
+      << out;
+
+  // Expected per (vehicle:seq:track): the policy on curbside-infer's outputs.
+  client::PolicyThresholds th;
+  th.abstain_threshold = bundle->config.calibration.abstain_threshold;
+  std::map<std::string, std::string> expected;
+  std::ifstream in(infer_out);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const auto header = split_csv(line);
+  auto col = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  while (std::getline(in, line)) {
+    const auto c = split_csv(line);
+    ASSERT_EQ(c[col("status")], "ok") << line;
+    msg::PedestrianIntent p;
+    p.p_cal(std::stof(c[col("p_cal")]));
+    p.kl_score(std::stof(c[col("kl_score")]));
+    p.d2_class(std::stof(c[col("d2_cc")]));
+    p.decision(c[col("abstain")] == "1" ? msg::DECISION_ABSTAIN
+                                        : c[col("crossing")] == "1" ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS);
+    expected[c[col("id")]] = client::to_string(client::decide_pedestrian(p, th).action);
+  }
+  ASSERT_GE(expected.size(), 240u);  // at least one pedestrian per frame
+
+  size_t compared = 0, frames_ok = 0;
+  std::map<std::string, int> per_action;
+  nlohmann::json summary;
+  for (const auto& j : json_lines((*planner)->output())) {
+    if (j["type"] == "summary") summary = j;
+    if (j["type"] != "decision" || j["status"] != "OK") continue;
+    ++frames_ok;
+    for (const auto& p : j["pedestrians"]) {
+      const std::string id = std::to_string(j["vehicle"].get<int>()) + ":" + std::to_string(j["frame_seq"].get<uint64_t>()) +
+                             ":" + std::to_string(p["track"].get<uint32_t>());
+      ASSERT_EQ(expected.count(id), 1u) << id;
+      EXPECT_EQ(p["policy"], expected[id]) << id << " p_cal " << p["p_cal"];
+      ++per_action[p["policy"].get<std::string>()];
+      ++compared;
+    }
+  }
+  // Paced at 120 frames/s on a 2-worker service: every frame answered OK and decided once.
+  EXPECT_EQ(frames_ok, 240u);
+  EXPECT_EQ(compared, expected.size());
+  ASSERT_TRUE(summary.is_object()) << (*planner)->output();
+  EXPECT_EQ(summary["frames"], frames_ok);
+  EXPECT_EQ(summary["duplicates"], 0);
+  EXPECT_EQ(summary["pedestrian_decisions"], compared);
+  std::printf("compared %zu pedestrian decisions: GO %d, CAUTION %d, YIELD %d\n", compared, per_action["GO"],
+              per_action["CAUTION"], per_action["YIELD"]);
+  service->send_signal(SIGTERM);
+  EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
+}
+
+}  // namespace
+}  // namespace curbside::testing
