@@ -2,7 +2,8 @@
 // (curbside-features-1) and a feature extractor fitted on a PSI tree's training split. It lets
 // the clients, tests and the demo run end to end before a trained bundle exists; its predictions
 // mean nothing, and model.json's provenance says so.
-//   curbside-demo-bundle --data SYNTH_TREE --out DIR [--seed 1] [--d 32]
+//   curbside-demo-bundle --data SYNTH_TREE --out DIR [--seed 1] [--d 32 --heads 2 --layers 1]
+//   (--d 128 --heads 4 --layers 2: the MODEL.md default dims, for benchmarks)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -35,11 +36,13 @@ int main(int argc, char** argv) {
   CLI::App app{"curbside-demo-bundle: random-weights bundle with the real feature schema and a fitted extractor"};
   std::string data, out;
   uint32_t seed = 1;
-  int d = 32;
+  int d = 32, heads = 2, layers = 1;
   app.add_option("--data", data, "PSI-format tree whose training split fits the text embedding")->required();
   app.add_option("--out", out, "output bundle directory")->required();
   app.add_option("--seed", seed, "weight seed");
   app.add_option("--d", d, "hidden size (multiple of 4)")->check(CLI::Range(8, 256));
+  app.add_option("--heads", heads, "attention heads (divide d)")->check(CLI::Range(1, 16));
+  app.add_option("--layers", layers, "transformer layers")->check(CLI::Range(0, 8));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -54,10 +57,10 @@ int main(int argc, char** argv) {
   const curbside::FeatureSchema& schema = fx->schema();
   curbside::RandomBundleOptions o;
   o.d = d;
-  o.heads = 2;
-  o.layers = 1;
-  o.ff = 2 * d;
-  o.d_z = 8;
+  o.heads = heads;
+  o.layers = layers;
+  o.ff = d == 128 ? 4 * d : 2 * d;  // --d 128 --heads 4 --layers 2 gives MODEL.md's default dims
+  o.d_z = d == 128 ? 32 : 8;
   o.n_att = schema.dim(curbside::Stream::attention);
   o.n_pos = schema.dim(curbside::Stream::positional);
   o.n_sit = schema.dim(curbside::Stream::situational);

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -71,6 +72,8 @@ struct VehicleState {
   size_t pedestrians = 0;
   double latency_us = 0;
   Rule fallback = Rule::clear;  // the fallback in force, clear if none
+  struct Ped { uint32_t track; const char* decision; float p_cal, kl_score, d2_class; PedestrianVerdict v; };
+  std::vector<Ped> peds;        // of the newest answer (table view)
 };
 
 struct Planner {
@@ -129,8 +132,10 @@ struct Planner {
     const Rule fb = fallback_rule(view(alive, now), 0, th);
     if (is_fallback(fb)) ++fallback_decisions;
     nlohmann::json peds = nlohmann::json::array();
+    v.peds.clear();
     for (const auto& p : f.pedestrians()) {
       const PedestrianVerdict pv = decide_pedestrian(p, th);
+      if (!json) v.peds.push_back({p.track_id(), decision_name(p.decision()), p.p_cal(), p.kl_score(), p.d2_class(), pv});
       ++pedestrians;
       if (p.decision() == msg::DECISION_ABSTAIN) ++abstentions;
       const Action effective = is_fallback(fb) ? Action::yield : pv.action;
@@ -190,8 +195,15 @@ struct Planner {
       std::printf("%-8u %-10llu %-17s %-5zu %-8s %-15s %10.0f\n", id, static_cast<unsigned long long>(v.frame_seq),
                   v.status.c_str(), v.pedestrians, fb ? "YIELD" : to_string(v.verdict.action),
                   fb ? to_string(v.fallback) : to_string(v.verdict.rule), v.latency_us);
-      (void)now;
+      size_t shown = 0;
+      for (const auto& p : v.peds) {
+        if (++shown > 6) { std::printf("           ... %zu more\n", v.peds.size() - 6); break; }
+        std::printf("  track %-6u %-8s p_cal %.3f  kl_score %.3f  d2_class %7.2f  -> %s (%s)\n", p.track, p.decision,
+                    static_cast<double>(p.p_cal), static_cast<double>(p.kl_score), static_cast<double>(p.d2_class),
+                    fb ? "YIELD" : to_string(p.v.action), fb ? to_string(v.fallback) : to_string(p.v.rule));
+      }
     }
+    (void)now;
     std::fflush(stdout);
   }
 };
