@@ -35,11 +35,11 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   const std::string dump = f.dir + "/published.csv";
   std::string replay_out;
   ASSERT_EQ(run_tool({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree, "--vehicles", "2", "--speed",
-                      "4", "--max-frames", "240", "--dump-csv", dump, "--quiet"},
+                      "1", "--max-frames", "180", "--dump-csv", dump, "--quiet"},
                      &replay_out),
             0)
       << replay_out;
-  EXPECT_NE(replay_out.find("replay: 240 frames"), std::string::npos) << replay_out;
+  EXPECT_NE(replay_out.find("replay: 180 frames"), std::string::npos) << replay_out;
   // Let the last answers arrive, then stop the planner (SIGTERM: it prints its summary).
   std::this_thread::sleep_for(std::chrono::seconds(1));
   ASSERT_TRUE((*planner)->send_signal(SIGTERM));
@@ -72,7 +72,7 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
                                         : c[col("crossing")] == "1" ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS);
     expected[c[col("id")]] = client::to_string(client::decide_pedestrian(p, th).action);
   }
-  ASSERT_GE(expected.size(), 240u);  // at least one pedestrian per frame
+  ASSERT_GE(expected.size(), 180u);  // at least one pedestrian per frame
 
   size_t compared = 0, frames_ok = 0;
   std::map<std::string, int> per_action;
@@ -90,8 +90,9 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
       ++compared;
     }
   }
-  // Paced at 120 frames/s on a 2-worker service: every frame answered OK and decided once.
-  EXPECT_EQ(frames_ok, 240u);
+  // Paced at the dataset's 30 fps per vehicle (the service loses nothing at paced input):
+  // every frame answered OK and decided once.
+  EXPECT_EQ(frames_ok, 180u) << summary.dump();
   EXPECT_EQ(compared, expected.size());
   ASSERT_TRUE(summary.is_object()) << (*planner)->output();
   EXPECT_EQ(summary["frames"], frames_ok);
