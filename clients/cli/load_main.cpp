@@ -1,7 +1,7 @@
 // curbside-load: the multi-vehicle load generator. V vehicles x P pedestrians x R Hz for T
 // seconds against curbsided (or, with --echo, against `curbside-dds-probe echo`, a bare DDS echo
 // with no inference). Features are drawn from the bundle's training distribution
-// (clients/feature_sampler.hpp). Measures end-to-end latency (source stamp -> answer receipt),
+// (clients/feature_sampler.hpp), or with --replay TREE computed from a PSI-format tree's windows. Measures end-to-end latency (source stamp -> answer receipt),
 // loss, non-OK answers, client and service CPU, and the service's own status counters over the
 // same interval. --find-max ramps the rate until p99 exceeds a bound.
 //   curbside-load --model BUNDLE --vehicles 10 --pedestrians 20 --rate-hz 30 --duration-s 10 --csv out.csv
@@ -22,6 +22,8 @@
 #include "clients/client_participant.hpp"
 #include "clients/feature_publisher.hpp"
 #include "clients/feature_sampler.hpp"
+#include "clients/frame_builder.hpp"
+#include "data/psi_reader.hpp"
 #include "clients/latency_stats.hpp"
 #include "clients/subscription.hpp"
 #include "dds/probe_frames.hpp"
@@ -103,7 +105,7 @@ struct Step {
 
 int main(int argc, char** argv) {
   CLI::App app{"curbside-load: V vehicles x P pedestrians x R Hz against curbsided (or a bare DDS echo)"};
-  std::string model, profile, csv_path;
+  std::string model, profile, csv_path, replay_tree;
   int vehicles = 10, pedestrians = 20, domain = -1, service_pid = 0, max_steps = 8;
   double rate_hz = 30, duration_s = 10, p99_bound_us = 3000, ramp = 1.5, wait_match_s = 15;
   bool find_max = false, echo = false;
@@ -121,6 +123,7 @@ int main(int argc, char** argv) {
   app.add_option("--service-pid", service_pid, "pid of curbsided (or the echo) for its CPU use");
   app.add_option("--csv", csv_path, "append one row per step");
   app.add_option("--seed", seed, "feature sampler seed");
+  app.add_option("--replay", replay_tree, "take the features from this PSI-format tree's windows (bundle extractor) instead");
   app.add_option("--wait-match-s", wait_match_s, "wait this long for the peer");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
@@ -189,14 +192,34 @@ int main(int argc, char** argv) {
   // One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
   // per vehicle: the service's cost does not depend on the values).
   std::vector<msg::FeatureFrame> frames(static_cast<size_t>(vehicles));
+  // With --replay, pedestrian k of vehicle v is window (v * P + k) mod |windows| of the tree.
+  std::vector<msg::PedestrianFeatures> replayed;
+  if (!replay_tree.empty()) {
+    auto builder = FrameBuilder::from_bundle(*bundle);
+    if (!builder) return fail(builder.status());
+    auto ds = data::read_psi_tree(replay_tree);
+    if (!ds) return fail(ds.status());
+    if (ds->windows.empty()) return fail(invalid_argument(replay_tree + ": no 15-frame window"));
+    const size_t want = std::min(ds->windows.size(), static_cast<size_t>(vehicles) * static_cast<size_t>(pedestrians));
+    std::vector<data::FeatureExtractor::VideoCache> caches;
+    for (const auto& v : ds->videos) caches.push_back(builder->extractor().prepare(v));
+    for (size_t i = 0; i < want; ++i) {
+      const auto& w = ds->windows[i];
+      builder->begin(0, 0, 0);
+      if (auto st = builder->add(0, data::WindowView(*ds, w), caches[static_cast<size_t>(w.video)]); !st.ok()) return fail(st);
+      replayed.push_back(builder->frame().pedestrians()[0]);
+    }
+  }
   for (int v = 0; v < vehicles; ++v) {
     auto& f = frames[static_cast<size_t>(v)];
     f.vehicle_id(static_cast<uint32_t>(v));
     f.schema_hash(bundle->schema.hash());
     f.pedestrians().resize(static_cast<size_t>(pedestrians));
     for (int p = 0; p < pedestrians; ++p) {
-      f.pedestrians()[static_cast<size_t>(p)].track_id(static_cast<uint32_t>(p + 1));
-      sampler->fill(f.pedestrians()[static_cast<size_t>(p)]);
+      auto& ped = f.pedestrians()[static_cast<size_t>(p)];
+      if (!replayed.empty()) ped = replayed[static_cast<size_t>(v * pedestrians + p) % replayed.size()];
+      else sampler->fill(ped);
+      ped.track_id(static_cast<uint32_t>(p + 1));
     }
   }
   std::vector<uint64_t> seq(static_cast<size_t>(vehicles), 0);
