@@ -3,7 +3,7 @@
 # model, two simulated vehicles replaying synthetic PSI-format scenes, and the planner's live view
 # (a table on a TTY, JSON lines otherwise), then a summary. Loopback only; stops everything it
 # started (about 30 s) and exits 0 on success.
-#   scripts/demo.sh [BUNDLE_DIR]        (or CURBSIDE_MODEL=BUNDLE_DIR; default models/curbside-v1)
+#   scripts/demo.sh [BUNDLE_DIR]        (or CURBSIDE_MODEL=BUNDLE_DIR; default model/default)
 # Environment: CURBSIDE_BUILD_DIR (default ./build), CURBSIDE_DDS_DOMAIN (default 42),
 # CURBSIDE_DEMO_SECONDS (replay length, default 15).
 set -euo pipefail
@@ -46,7 +46,7 @@ wait_for() {  # wait_for FILE TEXT SECONDS
 say "synthetic PSI-format scenes (curbside-synth --preset tiny) into $WORK/scenes"
 "$BIN/curbside-synth" --preset tiny --seed 11 --out "$WORK/scenes" >"$WORK/synth.log" 2>&1 || { cat "$WORK/synth.log" >&2; exit 1; }
 
-MODEL="${1:-${CURBSIDE_MODEL:-$ROOT/models/curbside-v1}}"
+MODEL="${1:-${CURBSIDE_MODEL:-$ROOT/model/default}}"
 if [[ ! -f "$MODEL/model.json" ]]; then
   loud "no trained bundle at $MODEL: using a RANDOM-WEIGHTS demo bundle (curbside-demo-bundle),"
   loud "with the real feature schema and an extractor fitted on these scenes. Its predictions are"
