@@ -2,7 +2,7 @@
 // `model.json` (format version, dims, feature schema + hash, extractor state, calibration,
 // Mahalanobis ridge, provenance, metrics, SHA-256 of the weights file). docs/model.md has the
 // model.json reference.
-//   auto b = load_bundle("models/curbside-v1");      // Result<Bundle>; checks everything
+//   auto b = load_bundle("model/default");      // Result<Bundle>; checks everything
 //   if (!b) { std::cerr << b.status().to_string(); return 1; }
 //   Status st = save_bundle(*b, "out/copy");
 // Thread safety: free functions over values; a loaded Bundle is immutable data.

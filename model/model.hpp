@@ -1,7 +1,7 @@
 // The serving engine's model: immutable weights packed for the kernels, loaded from a checked
 // bundle, shared const by every worker thread. infer() runs MODEL.md §1-§6 for a batch of
 // pedestrians using only the caller's Workspace: no heap allocation, no exceptions, no locks.
-//   auto model = Model::load("models/curbside-v1");          // Result<std::shared_ptr<const Model>>
+//   auto model = Model::load("model/default");          // Result<std::shared_ptr<const Model>>
 //   auto ws = Workspace::create(**model, 64);                 // per thread, at start-up
 //   std::vector<PedestrianOutput> out(n);                     // preallocated by the caller
 //   ErrorCode e = (*model)->infer(samples, n, *ws, out.data());

@@ -3,7 +3,7 @@
 // new immutable ModelGeneration; threads pick it up between batches with refresh(), which costs
 // one atomic load when nothing changed. Frames already in a batch finish on the generation they
 // started with (the shared_ptr keeps it alive).
-//   auto reg = ModelRegistry::create("models/curbside-v1");   // Result<unique_ptr<ModelRegistry>>
+//   auto reg = ModelRegistry::create("model/default");   // Result<unique_ptr<ModelRegistry>>
 //   std::shared_ptr<const ModelGeneration> g;  reg->refresh(g);   // per thread, per batch
 //   Status s = reg->reload("models/curbside-v2");            // any thread; old model kept on error
 // Thread safety: refresh() from any number of threads (lock-free unless a swap happened);

@@ -1,5 +1,5 @@
 // curbsided: the Curbside inference service (service/README.md).
-//   curbsided --model models/curbside-v1 --profile deploy/profiles/loopback.xml
+//   curbsided --model model/default --profile deploy/profiles/loopback.xml
 // Signals: SIGTERM/SIGINT drain and stop (exit 0); SIGHUP reloads the configured model
 // directory. Control topic `curbside/control` (ControlRequest RELOAD) reloads any directory.
 #include <pthread.h>
