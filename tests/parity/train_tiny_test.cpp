@@ -1,6 +1,8 @@
 // End to end on the `tiny` synthetic preset: curbside-synth -> curbside-data extract ->
 // curbside-train --preset quick -> the Eigen engine loads the bundle, reproduces the trainer's
 // test predictions and scores above floors that a broken recipe would miss.
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +27,8 @@ int run(const std::string& cmd) {
 
 // Runs `cmd`, returns its exit code and puts its stderr in *err.
 int run_capture(const std::string& cmd, std::string* err) {
-  const fs::path f = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "cli_stderr.txt";
+  // One file per process: CTest runs these cases in parallel processes.
+  const fs::path f = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / ("cli_stderr_" + std::to_string(getpid()) + ".txt");
   fs::create_directories(f.parent_path());
   const int rc = std::system((cmd + " > /dev/null 2> " + f.string()).c_str());
   std::ifstream in(f);
