@@ -186,8 +186,9 @@ int main(int argc, char** argv) {
     }
   }
   // The writer can see the match before the service's reader has matched it back; a VOLATILE
-  // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment (500 ms
+  // was seen to be too short under ThreadSanitizer: 3 of 120 frames lost at start-up).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   // One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
   // per vehicle: the service's cost does not depend on the values).
