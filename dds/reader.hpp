@@ -88,6 +88,17 @@ class Reader {
     return true;
   }
 
+  // Samples the middleware reports lost (gaps it gave up on) and rejected (history full), for
+  // diagnostics when a reliable stream has a hole.
+  std::string loss_report() const {
+    eprosima::fastdds::dds::SampleLostStatus lost;
+    eprosima::fastdds::dds::SampleRejectedStatus rejected;
+    reader_->get_sample_lost_status(lost);
+    reader_->get_sample_rejected_status(rejected);
+    return "middleware reports " + std::to_string(lost.total_count) + " lost, " +
+           std::to_string(rejected.total_count) + " rejected samples";
+  }
+
   eprosima::fastdds::dds::DataReader* get() const noexcept { return reader_; }
 
  private:

@@ -78,7 +78,10 @@ int run_echo(const Options& o) {
     got.clear();
     (*reader)->take(got);
     for (const auto& f : got) {
-      if (auto s = order.observe(f.vehicle_id(), f.frame_seq()); !s.ok()) return fail(s);
+      if (auto s = order.observe(f.vehicle_id(), f.frame_seq()); !s.ok()) {
+        std::fprintf(stderr, "curbside-dds-probe echo: %s\n", (*reader)->loss_report().c_str());
+        return fail(s);
+      }
       if (auto s = (*writer)->write(f); !s.ok()) return fail(s);
       ++echoed;
     }

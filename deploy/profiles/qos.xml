@@ -13,7 +13,11 @@
          frames were lost whenever a writer or reader reached its per-instance resource limit
          (200), VOLATILE or TRANSIENT_LOCAL alike. So the histories are sized above any burst the
          probe sends (10,000 per vehicle) and grow on demand (DYNAMIC_REUSABLE), and the writer
-         is TRANSIENT_LOCAL, which the library documents as blocking rather than discarding. -->
+         is TRANSIENT_LOCAL, which the library documents as blocking rather than discarding.
+         The reader is TRANSIENT_LOCAL too: a VOLATILE reader that matches the writer after the
+         writer has matched it (discovery is asymmetric) or re-matches it after a lease hiccup
+         starts at the writer's newest sample, and the samples before it are gone (seen in CI
+         under TSan: frames 0..16 of one vehicle, and one frame mid-burst). -->
     <data_writer profile_name="curbside_probe_reliable_writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -45,7 +49,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>

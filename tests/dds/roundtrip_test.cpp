@@ -60,7 +60,8 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteAndInOrder) {
   rx.join();
   stop = true;
 
-  ASSERT_EQ(static_cast<int>(received.size()), kTotal) << "echo output:\n" << (*echo)->output();
+  ASSERT_EQ(static_cast<int>(received.size()), kTotal) << "here: " << (*reader)->loss_report() << "\necho output:\n"
+                                                      << (*echo)->output();
   dds::OrderChecker order;
   int intact = 0;
   for (const auto& f : received) {
