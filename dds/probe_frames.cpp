@@ -57,14 +57,31 @@ bool probe_frame_is_intact(const msg::FeatureFrame& f, int n_pedestrians) {
   return true;
 }
 
-Status OrderChecker::observe(uint32_t vehicle_id, uint64_t frame_seq) {
-  auto [it, inserted] = next_.try_emplace(vehicle_id, 0);
-  if (frame_seq != it->second) {
-    return internal_error("vehicle " + std::to_string(vehicle_id) + ": expected frame " + std::to_string(it->second) +
-                          ", got " + std::to_string(frame_seq));
+Status FrameLedger::observe(uint32_t vehicle_id, uint64_t frame_seq) {
+  auto& seen = seen_[vehicle_id];
+  if (frame_seq >= seen.size()) seen.resize(static_cast<size_t>(frame_seq) + 1, false);
+  if (seen[static_cast<size_t>(frame_seq)]) {
+    return internal_error("vehicle " + std::to_string(vehicle_id) + ": frame " + std::to_string(frame_seq) +
+                          " arrived twice");
   }
-  it->second = frame_seq + 1;
+  seen[static_cast<size_t>(frame_seq)] = true;
+  auto [newest, first] = newest_.try_emplace(vehicle_id, frame_seq);
+  if (!first) {
+    if (frame_seq < newest->second) ++reordered_;
+    else newest->second = frame_seq;
+  }
   return Status::ok_status();
+}
+
+long FrameLedger::missing(uint32_t vehicles, uint64_t frames_per_vehicle) const {
+  long missing = 0;
+  for (uint32_t v = 0; v < vehicles; ++v) {
+    auto it = seen_.find(v);
+    for (uint64_t f = 0; f < frames_per_vehicle; ++f) {
+      if (it == seen_.end() || f >= it->second.size() || !it->second[static_cast<size_t>(f)]) ++missing;
+    }
+  }
+  return missing;
 }
 
 }  // namespace curbside::dds

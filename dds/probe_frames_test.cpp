@@ -19,23 +19,26 @@ TEST(ProbeFrames, AnyChangedValueIsDetected) {
   EXPECT_FALSE(probe_frame_is_intact(g, 3));
 }
 
-TEST(OrderChecker, AcceptsConsecutiveFramesPerVehicle) {
-  OrderChecker c;
-  EXPECT_TRUE(c.observe(1, 0).ok());
-  EXPECT_TRUE(c.observe(2, 0).ok());
-  EXPECT_TRUE(c.observe(1, 1).ok());
-  EXPECT_EQ(c.vehicles(), 2u);
+TEST(FrameLedger, BooksConsecutiveFramesPerVehicle) {
+  FrameLedger ledger;
+  EXPECT_TRUE(ledger.observe(1, 0).ok());
+  EXPECT_TRUE(ledger.observe(2, 0).ok());
+  EXPECT_TRUE(ledger.observe(1, 1).ok());
+  EXPECT_EQ(ledger.vehicles(), 2u);
+  EXPECT_EQ(ledger.reordered(), 0);
+  EXPECT_EQ(ledger.missing(3, 2), 1 + 2);  // vehicle 2 frame 1, vehicle 0 frames 0 and 1
 }
 
-TEST(OrderChecker, ReportsGapsAndRepeats) {
-  OrderChecker c;
-  ASSERT_TRUE(c.observe(1, 0).ok());
-  Status gap = c.observe(1, 2);
-  EXPECT_EQ(gap.code(), ErrorCode::internal);
-  EXPECT_EQ(gap.message(), "vehicle 1: expected frame 1, got 2");
-  OrderChecker d;
-  ASSERT_TRUE(d.observe(3, 0).ok());
-  EXPECT_FALSE(d.observe(3, 0).ok());
+TEST(FrameLedger, RefusesRepeatsAndCountsLateFramesAsReordered) {
+  FrameLedger ledger;
+  ASSERT_TRUE(ledger.observe(1, 0).ok());
+  ASSERT_TRUE(ledger.observe(1, 2).ok());
+  EXPECT_EQ(ledger.missing(2, 3), 1 + 3);
+  ASSERT_TRUE(ledger.observe(1, 1).ok());
+  EXPECT_EQ(ledger.reordered(), 1);
+  Status repeat = ledger.observe(1, 2);
+  EXPECT_EQ(repeat.code(), ErrorCode::internal);
+  EXPECT_EQ(repeat.message(), "vehicle 1: frame 2 arrived twice");
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // curbside-dds-probe: a real two-process DDS round trip over the Curbside IDL types.
 //   curbside-dds-probe echo --count 600          # answers every FeatureFrame on the echo topic
 //   curbside-dds-probe ping --vehicles 2 --rate-hz 30 --duration-s 10
-// `ping` prints round-trip latency percentiles and losses; both exit non-zero on any loss or
-// reordering. Used by the integration tests and, until the service exists, by the demo.
+// `ping` prints round-trip latency percentiles, losses and reorderings; both exit non-zero on
+// any loss or repeat (reordering is reported: Fast DDS 2.9.1 can reorder after a repair). Used by the integration tests and, until the service exists, by the demo.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -69,7 +69,7 @@ int run_echo(const Options& o) {
   auto writer = Writer<FramePubSub>::create(**participant, curbside::dds::kProbeEchoTopic, o.qos + "_writer");
   if (!writer) return fail(writer.status());
 
-  curbside::dds::OrderChecker order;
+  curbside::dds::FrameLedger ledger;
   std::vector<FeatureFrame> got;
   long echoed = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
@@ -78,7 +78,7 @@ int run_echo(const Options& o) {
     got.clear();
     (*reader)->take(got);
     for (const auto& f : got) {
-      if (auto s = order.observe(f.vehicle_id(), f.frame_seq()); !s.ok()) {
+      if (auto s = ledger.observe(f.vehicle_id(), f.frame_seq()); !s.ok()) {
         std::fprintf(stderr, "curbside-dds-probe echo: %s\n", (*reader)->loss_report().c_str());
         return fail(s);
       }
@@ -90,7 +90,8 @@ int run_echo(const Options& o) {
   if (!(*writer)->wait_for_acknowledgments(std::chrono::milliseconds(5000))) {
     std::fprintf(stderr, "curbside-dds-probe echo: echoes not acknowledged in 5 s\n");
   }
-  std::printf("echo: %ld frames echoed, order per vehicle intact\n", echoed);
+  std::printf("echo: %ld frames echoed, none repeated, %ld reordered (%s)\n", echoed, ledger.reordered(),
+              (*reader)->loss_report().c_str());
   if (o.count > 0 && echoed < o.count) {
     std::fprintf(stderr, "curbside-dds-probe echo: expected %d frames, got %ld\n", o.count, echoed);
     return 1;
@@ -114,7 +115,7 @@ int run_ping(const Options& o) {
   const long total = static_cast<long>(frames_per_vehicle) * o.vehicles;
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<size_t>(total));
-  curbside::dds::OrderChecker order;
+  curbside::dds::FrameLedger ledger;
   std::vector<FeatureFrame> got;
   long received = 0, corrupt = 0;
 
@@ -123,7 +124,7 @@ int run_ping(const Options& o) {
     (*reader)->take(got);
     const uint64_t now = curbside::dds::now_ns();
     for (const auto& f : got) {
-      if (!order.observe(f.vehicle_id(), f.frame_seq()).ok()) ++corrupt;
+      if (!ledger.observe(f.vehicle_id(), f.frame_seq()).ok()) ++corrupt;
       if (!curbside::dds::probe_frame_is_intact(f, o.pedestrians)) ++corrupt;
       rtt_us.push_back(static_cast<double>(now - f.source_stamp_ns()) / 1e3);
       ++received;
@@ -151,8 +152,8 @@ int run_ping(const Options& o) {
   }
   std::sort(rtt_us.begin(), rtt_us.end());
   auto q = [&](double p) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))]; };
-  std::printf("ping: vehicles=%d frames=%ld received=%ld lost=%ld corrupt_or_reordered=%ld\n", o.vehicles, total,
-              received, total - received, corrupt);
+  std::printf("ping: vehicles=%d frames=%ld received=%ld lost=%ld corrupt_or_repeated=%ld reordered=%ld\n",
+              o.vehicles, total, received, total - received, corrupt, ledger.reordered());
   std::printf("ping: round trip us p50=%.1f p99=%.1f max=%.1f (loopback profile, %s)\n", q(0.5), q(0.99),
               rtt_us.empty() ? 0.0 : rtt_us.back(), o.rate_hz > 0 ? "paced" : "burst");
   return (received == total && corrupt == 0) ? 0 : 1;
