@@ -91,7 +91,10 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
 TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--queue-capacity", "256"}));
-  Load load(h, 8, 2ms);
+  // A load the service carries even under ThreadSanitizer on two shared cores (at 2 ms rounds a
+  // TSan run shed 25 frames as overloaded: the service's right answer to overload, not this
+  // test's subject).
+  Load load(h, 8, 5ms);
   ASSERT_TRUE(h.wait_for_answers(100, 30s)) << h.service().output();
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(h.service().send_signal(SIGHUP));
@@ -122,8 +125,13 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   std::this_thread::sleep_for(200ms);
   const auto answers = h.answers();
   size_t failed = 0;
-  for (const auto& a : answers) failed += a.status() == msg::STATUS_OK ? 0 : 1;
-  EXPECT_EQ(failed, 0u);
+  std::string why;
+  for (const auto& a : answers) {
+    if (a.status() == msg::STATUS_OK) continue;
+    if (++failed <= 5) why += "\n  vehicle " + std::to_string(a.vehicle_id()) + " frame " + std::to_string(a.frame_seq()) +
+                              ": status " + std::to_string(a.status()) + " " + a.status_message().to_string();
+  }
+  EXPECT_EQ(failed, 0u) << "first failures:" << why;
   EXPECT_EQ(answers.size(), final_status.answered());
   EXPECT_EQ(final_status.answered(), final_status.received());
   expect_per_vehicle_order_and_no_duplicates(answers);
