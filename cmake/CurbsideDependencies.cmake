@@ -9,6 +9,10 @@ find_package(OpenSSL REQUIRED)           # SHA-256 of model weights
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CLI11 2.1 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+# cpp-httplib (curbsided's optional /metrics and /healthz): Debian ships it as a shared library
+# whose pkg-config file carries the feature macros the library was built with.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 if(CURBSIDE_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -3,6 +3,8 @@
 add_library(curbside_service
   frame_translation.cpp
   latency_histogram.cpp
+  metrics_endpoint.cpp
+  metrics_text.cpp
   model_registry.cpp
   service.cpp
   service_config.cpp
@@ -12,7 +14,7 @@ add_library(curbside_service
 add_library(curbside::service ALIAS curbside_service)
 curbside_project_target(curbside_service)
 target_link_libraries(curbside_service PUBLIC curbside::dds curbside::model curbside::idl Threads::Threads
-                      PRIVATE CLI11::CLI11)
+                      PRIVATE CLI11::CLI11 PkgConfig::HTTPLIB)
 
 add_executable(curbsided cli/curbsided_main.cpp)
 curbside_project_target(curbsided)
@@ -22,7 +24,8 @@ set_target_properties(curbsided PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_B
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME service_unit_tests LABEL unit
     SOURCES service_config_test.cpp frame_translation_test.cpp latency_histogram_test.cpp spsc_ring_test.cpp worker_test.cpp
-    LIBS curbside::service)
+            metrics_text_test.cpp metrics_endpoint_test.cpp
+    LIBS curbside::service PkgConfig::HTTPLIB)
 endif()
 
 # The allocation counter replaces malloc/operator new, which a sanitizer runtime also does.

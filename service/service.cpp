@@ -106,6 +106,14 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   s->status_sample_.workers().reserve(msg::MAX_WORKERS);
   s->status_sample_.instance_id() = config.instance_id.c_str();
 
+  if (!config.metrics_listen.empty()) {
+    auto metrics = MetricsEndpoint::start(config.metrics_listen, config.require_loopback);
+    if (!metrics) return metrics.status();
+    s->metrics_ = std::move(*metrics);
+    std::fprintf(stderr, "curbsided: metrics on http://%s:%d/metrics and /healthz\n", s->metrics_->host().c_str(),
+                 s->metrics_->port());
+  }
+
   // The features reader is created last: no sample can arrive before the workers exist.
   auto features = dds::Reader<msg::FeatureFramePubSubType>::create(*s->participant_, config.features_topic, config.features_reader_profile);
   if (!features) return features.status();
@@ -258,6 +266,7 @@ void Service::publish_status(msg::ServiceState state) {
   }
   s.message() = last_event_.substr(0, msg::MAX_MESSAGE_CHARS).c_str();
   if (!status_->get()->write(&s)) std::fprintf(stderr, "curbsided: status write refused\n");
+  if (metrics_) metrics_->update(s);
 }
 
 Status Service::request_reload(const std::string& dir) {

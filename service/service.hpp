@@ -21,6 +21,7 @@
 #include "idl/curbside_ros2PubSubTypes.h"
 #include "model/status.hpp"
 #include "service/intent_sink.hpp"
+#include "service/metrics_endpoint.hpp"
 #include "service/model_registry.hpp"
 #include "service/service_config.hpp"
 #include "service/vehicle_table.hpp"
@@ -65,6 +66,7 @@ class Service {
   std::unique_ptr<dds::Writer<msg::ServiceStatusPubSubType>> status_;
   std::unique_ptr<dds::Reader<msg::ControlRequestPubSubType>> control_;
   std::unique_ptr<DdsIntentSink> sink_;
+  std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
   std::vector<std::unique_ptr<Worker>> workers_;
   VehicleTable vehicles_{1};
 

@@ -11,6 +11,7 @@
 
 #include "dds/dds_environment.hpp"
 #include "idl/curbside.h"
+#include "service/metrics_endpoint.hpp"
 
 namespace curbside::service {
 namespace {
@@ -77,6 +78,7 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "status_topic") s = read_string(v, where, k, cfg.status_topic);
     else if (k == "control_topic") s = read_string(v, where, k, cfg.control_topic);
     else if (k == "ros2_intent_topic") s = read_string(v, where, k, cfg.ros2_intent_topic);
+    else if (k == "metrics_listen") s = read_string(v, where, k, cfg.metrics_listen);
     else if (k == "ros2_mirror") {
       if (!v.is_boolean()) return type_error(where, k, "true or false");
       cfg.ros2_mirror = v.get<bool>();
@@ -118,6 +120,10 @@ Status validate(const ServiceConfig& c) {
   for (const auto& [key, value] : topics) {
     if (value->empty()) return invalid_argument(std::string(key) + ": must not be empty");
   }
+  if (!c.metrics_listen.empty()) {
+    auto address = parse_listen_address(c.metrics_listen);
+    if (!address) return address.status();
+  }
   return Status::ok_status();
 }
 
@@ -140,7 +146,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
 
   // 2. Command line, parsed first so --config is known; its values are applied after the file.
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
-  std::string config_file, model, profile, qos, instance_id, features_reader_profile;
+  std::string config_file, model, profile, qos, instance_id, features_reader_profile, metrics_listen;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1;
   bool no_mirror = false;
@@ -158,6 +164,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--drain-timeout-ms", drain_timeout_ms, "longest drain on SIGTERM");
   app.add_option("--status-period-ms", status_period_ms, "status sample period");
   app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
+  app.add_option("--metrics-listen", metrics_listen, "serve /metrics and /healthz on HOST:PORT (port 0: any free)");
   app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
   try {
     app.parse(argc, argv);
@@ -194,6 +201,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (drain_timeout_ms >= 0) cfg.drain_timeout_ms = drain_timeout_ms;
   if (status_period_ms >= 0) cfg.status_period_ms = status_period_ms;
   if (no_mirror) cfg.ros2_mirror = false;
+  if (!metrics_listen.empty()) cfg.metrics_listen = metrics_listen;
   if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
 
   // A profile given without a QoS file gets the qos.xml beside it.

@@ -40,6 +40,21 @@ TEST(ServiceConfig, CommandLineOverridesTheFile) {
   EXPECT_EQ(c->partitions[0], "east");
 }
 
+TEST(ServiceConfig, MetricsListenComesFromFileOrCommandLineAndIsChecked) {
+  const auto file = write_file("cfg_metrics.json", R"({"model": "m", "metrics_listen": "127.0.0.1:9464"})");
+  LoadOutcome o;
+  auto c = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(c.ok()) << o.message;
+  EXPECT_EQ(c->metrics_listen, "127.0.0.1:9464");
+  auto cli = load({"--config", file, "--profile", "p.xml", "--metrics-listen", "127.0.0.1:0"}, &o);
+  ASSERT_TRUE(cli.ok()) << o.message;
+  EXPECT_EQ(cli->metrics_listen, "127.0.0.1:0");
+  auto bad = load({"--model", "m", "--profile", "p.xml", "--metrics-listen", "localhost:9464"}, &o);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.message.find("metrics_listen: host 'localhost' is not a dotted IPv4 address"), std::string::npos) << o.message;
+}
+
 TEST(ServiceConfig, UnknownKeyIsRefusedByName) {
   const auto file = write_file("cfg_typo.json", R"({"model": "m", "wrokers": 2})");
   LoadOutcome o;

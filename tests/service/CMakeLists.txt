@@ -2,7 +2,7 @@
 set(service_test_libs curbside::service curbside::model)
 curbside_add_dds_test(NAME service_dds_test SOURCES service_dds_test.cpp LIBS ${service_test_libs} TIMEOUT 120)
 add_dependencies(service_dds_test curbsided)
-curbside_add_dds_test(NAME service_lifecycle_test SOURCES service_lifecycle_test.cpp LIBS ${service_test_libs} TIMEOUT 120)
+curbside_add_dds_test(NAME service_lifecycle_test SOURCES service_lifecycle_test.cpp LIBS ${service_test_libs} PkgConfig::HTTPLIB TIMEOUT 120)
 add_dependencies(service_lifecycle_test curbsided)
 curbside_add_dds_test(NAME service_overload_test SOURCES service_overload_test.cpp LIBS ${service_test_libs} TIMEOUT 120)
 add_dependencies(service_overload_test curbsided)

@@ -1,12 +1,16 @@
 // curbsided lifecycle under load: SIGTERM answers every accepted frame and ends with a STOPPED
 // status; hot reload (SIGHUP and the control topic) fails no frame, and a bad bundle is reported
-// on status while the old model keeps serving.
+// on status while the old model keeps serving; the /metrics endpoint reports what the status
+// topic reports, in a format promtool accepts.
 #include <signal.h>
 
+#include <cstdio>
 #include <map>
+#include <regex>
 #include <set>
 
 #include <gtest/gtest.h>
+#include <httplib.h>
 
 #include "tests/service/service_harness.hpp"
 
@@ -164,6 +168,62 @@ TEST(ServiceLifecycle, PlannerSeesLivelinessLostWhenTheServiceHangsAndRegainedWh
   EXPECT_TRUE(wait_alive(false, 10s)) << "liveliness not lost after the service froze";
   ASSERT_TRUE(h.service().send_signal(SIGCONT));
   EXPECT_TRUE(wait_alive(true, 10s)) << "liveliness not regained";
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
+// The port comes from curbsided's own start-up line (it binds an ephemeral port on loopback).
+int metrics_port_from(const std::string& output) {
+  std::smatch m;
+  static const std::regex line("metrics on http://127\\.0\\.0\\.1:([0-9]+)/metrics");
+  return std::regex_search(output, m, line) ? std::stoi(m[1]) : -1;
+}
+
+double metric_value(const std::string& body, const std::string& name) {
+  std::smatch m;
+  const std::regex line("\n" + name + " ([0-9.e+-]+)\n");
+  return std::regex_search(body, m, line) ? std::stod(m[1]) : -1.0;
+}
+
+TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServing) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0", "--metrics-listen", "127.0.0.1:0"}));
+  const int port = metrics_port_from(h.service().output());
+  ASSERT_GT(port, 0) << h.service().output();
+  for (uint64_t seq = 0; seq < 10; ++seq) {
+    for (uint32_t v = 0; v < 3; ++v) ASSERT_TRUE(h.write(h.frame(v, seq, static_cast<int>(seq + v), 2)));
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_TRUE(h.wait_for_answers(30, 30s)) << h.service().output();
+
+  httplib::Client client("127.0.0.1", port);
+  std::string body;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;  // the endpoint follows the ~200 ms status
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto r = client.Get("/metrics");
+    ASSERT_TRUE(r) << "no HTTP answer on port " << port;
+    body = r->body;
+    if (r->status == 200 && metric_value(body, "curbside_frames_answered_total") == 30) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), 30) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_answered_total"), 30) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_invalid_total"), 0) << body;
+  EXPECT_NE(body.find("curbside_state{state=\"READY\"} 1"), std::string::npos) << body;
+  EXPECT_NE(body.find("instance_id=\"svc-test\""), std::string::npos) << body;
+  auto health = client.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  EXPECT_EQ(health->body, "READY\n");
+
+  // The live exposition passes promtool (format and lint).
+  const std::string path = ::testing::TempDir() + "curbsided_live_metrics.txt";
+  FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(body.data(), 1, body.size(), f);
+  std::fclose(f);
+  EXPECT_EQ(std::system(("promtool check metrics < '" + path + "'").c_str()), 0) << body;
+
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 }
