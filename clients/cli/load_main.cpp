@@ -74,11 +74,18 @@ struct Shared {
   std::vector<std::vector<uint8_t>> got;  // per vehicle, per frame_seq: answers received
   uint64_t answers = 0, duplicates = 0, ok = 0, expired = 0, overloaded = 0, invalid = 0, other = 0;
   Counters status;
+  // Frames below measured_from[v] were warm-up frames: their answers only mark the vehicle warm.
+  std::vector<uint64_t> measured_from;
+  std::vector<uint8_t> warm;
 
   void on_answer(uint32_t vehicle, uint64_t seq, uint64_t source_ns, int status) {
     const uint64_t now = curbside::dds::now_ns();
     std::lock_guard<std::mutex> lock(mu);
     if (vehicle >= got.size()) return;
+    if (seq < measured_from[vehicle]) {
+      warm[vehicle] = 1;
+      return;
+    }
     auto& g = got[vehicle];
     if (seq >= g.size()) g.resize(seq + 1024, 0);
     if (g[seq]++) { ++duplicates; return; }
@@ -147,6 +154,8 @@ int main(int argc, char** argv) {
 
   Shared shared;
   shared.got.resize(static_cast<size_t>(vehicles));
+  shared.measured_from.assign(static_cast<size_t>(vehicles), UINT64_MAX);  // everything is warm-up until measured
+  shared.warm.assign(static_cast<size_t>(vehicles), 0);
   std::unique_ptr<FeaturePublisher> pub;
   std::unique_ptr<curbside::dds::Writer<msg::FeatureFramePubSubType>> echo_writer;
   std::unique_ptr<IntentSubscriber::Handle> intent_sub;
@@ -185,11 +194,6 @@ int main(int argc, char** argv) {
       return fail(unavailable("no curbsided matched curbside/features and curbside/intent"));
     }
   }
-  // The writer can see the match before the service's reader has matched it back; a VOLATILE
-  // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment (500 ms
-  // was seen to be too short under ThreadSanitizer: 3 of 120 frames lost at start-up).
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-
   // One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
   // per vehicle: the service's cost does not depend on the values).
   std::vector<msg::FeatureFrame> frames(static_cast<size_t>(vehicles));
@@ -224,6 +228,44 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<uint64_t> seq(static_cast<size_t>(vehicles), 0);
+  auto send = [&](int v) {
+    auto& f = frames[static_cast<size_t>(v)];
+    f.frame_seq(seq[static_cast<size_t>(v)]++);
+    f.source_stamp_ns(curbside::dds::now_ns());
+    const Status s = echo ? echo_writer->write(f) : pub->publish(f);
+    if (!s.ok()) --seq[static_cast<size_t>(v)];
+    return s.ok();
+  };
+
+  // Start-up handshake. Discovery is asymmetric: our writer can see the match before the
+  // service's reader has matched it back, and a VOLATILE frame written in that window is lost
+  // (shared/dds/NOTES.md). So every vehicle sends warm-up frames, every 100 ms, until one is
+  // answered: then both directions are known to work for it. Warm-up answers are never counted.
+  {
+    const auto until = std::chrono::steady_clock::now() + wait;
+    int cold = vehicles;
+    while (cold > 0 && !g_stop) {
+      if (std::chrono::steady_clock::now() > until) {
+        return fail(unavailable(std::to_string(cold) + " of " + std::to_string(vehicles) +
+                                " vehicles got no answer to a warm-up frame within --wait-match-s"));
+      }
+      std::vector<uint8_t> warm;
+      {
+        std::lock_guard<std::mutex> lock(shared.mu);
+        warm = shared.warm;
+      }
+      cold = 0;
+      for (int v = 0; v < vehicles; ++v) {
+        if (warm[static_cast<size_t>(v)]) continue;
+        ++cold;
+        (void)send(v);
+      }
+      if (cold > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    std::lock_guard<std::mutex> lock(shared.mu);
+    for (int v = 0; v < vehicles; ++v) shared.measured_from[static_cast<size_t>(v)] = seq[static_cast<size_t>(v)];
+  }
+  const uint64_t warm_ns = curbside::dds::now_ns();
 
   auto snapshot_status = [&](uint64_t after_ns, std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
@@ -254,7 +296,7 @@ int main(int argc, char** argv) {
     Step r;
     r.rate_hz = hz;
     Counters before;
-    if (!echo) before = snapshot_status(0, std::chrono::milliseconds(3000));
+    if (!echo) before = snapshot_status(warm_ns, std::chrono::milliseconds(3000));  // a status after the warm-up
     {
       std::lock_guard<std::mutex> lock(shared.mu);
       shared.latency_us.clear();
@@ -266,14 +308,7 @@ int main(int argc, char** argv) {
     const long ticks = std::max(1L, static_cast<long>(hz * duration_s));
     for (long k = 0; k < ticks && !g_stop; ++k) {
       std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * k));
-      for (int v = 0; v < vehicles; ++v) {
-        auto& f = frames[static_cast<size_t>(v)];
-        f.frame_seq(seq[static_cast<size_t>(v)]++);
-        f.source_stamp_ns(curbside::dds::now_ns());
-        const Status s = echo ? echo_writer->write(f) : pub->publish(f);
-        if (!s.ok()) { --seq[static_cast<size_t>(v)]; continue; }
-        ++r.sent;
-      }
+      for (int v = 0; v < vehicles; ++v) r.sent += send(v) ? 1 : 0;
     }
     const auto t_end = std::chrono::steady_clock::now();
     const uint64_t end_ns = curbside::dds::now_ns();
