@@ -56,7 +56,7 @@ if(CURBSIDE_BUILD_TESTS)
     target_link_libraries(curbside_model_checked PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
     curbside_add_test(NAME model_no_malloc_test LABEL unit
       SOURCES no_malloc_test.cpp
-      LIBS curbside_model_checked)
+      LIBS curbside_model_checked curbside::malloc_counter)
   endif()
 endif()
 

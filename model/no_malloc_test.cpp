@@ -3,8 +3,8 @@
 //  1. Eigen's EIGEN_RUNTIME_NO_MALLOC: this binary links a copy of the engine compiled with it
 //     and with assertions on (curbside_model_checked); set_is_malloc_allowed(false) makes any
 //     Eigen allocation abort.
-//  2. A global allocation counter: malloc/calloc/realloc/aligned allocation and every operator
-//     new are replaced in this binary and counted while `g_counting` is set.
+//  2. An allocation counter (tests/support/malloc_counter.hpp): every allocator entry point is
+//     replaced in this binary and counted on the test thread while a Guard lives.
 #include <Eigen/Core>
 
 #include <atomic>
@@ -16,77 +16,32 @@
 #include "model/engine_test_util.hpp"
 #include "model/model.hpp"
 #include "model/random_bundle.hpp"
+#include "tests/support/malloc_counter.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "no_malloc_test must be compiled with EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(size_t n) { count(); return __libc_malloc(n); }
-void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
-void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
-void* aligned_alloc(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
-void* memalign(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
-int posix_memalign(void** out, size_t al, size_t n) {
-  count();
-  *out = __libc_memalign(al, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(size_t n) {
-  count();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) { return operator new(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
-void* operator new(size_t n, std::align_val_t al) {
-  count();
-  if (void* p = __libc_memalign(static_cast<size_t>(al), n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
-
 namespace curbside {
 namespace {
 
+// Both guards on for its lifetime; allocations() ends the count.
 struct Guard {
   Guard() {
-    g_allocations = 0;
     Eigen::internal::set_is_malloc_allowed(false);
-    g_counting = true;
+    testing::begin_counting_allocations();
+  }
+  long allocations() {
+    counted_ = testing::end_counting_allocations();
+    return counted_;
   }
   ~Guard() {
-    g_counting = false;
+    if (counted_ < 0) (void)testing::end_counting_allocations();
     Eigen::internal::set_is_malloc_allowed(true);
   }
+
+ private:
+  long counted_ = -1;
 };
 
 TEST(NoMalloc, TheCounterSeesAllocations) {
@@ -97,7 +52,7 @@ TEST(NoMalloc, TheCounterSeesAllocations) {
     std::free(p);
     int* volatile q = new int(3);
     delete q;
-    seen = g_allocations.load();
+    seen = g.allocations();
   }
   EXPECT_EQ(seen, 2);
 }
@@ -132,7 +87,7 @@ void run_all_batch_sizes(const RandomBundleOptions& o, int max_batch, int step) 
       Guard g;
       e1 = (*model)->infer(samples.data(), n, *ws, out.data());
       e2 = (*model)->infer(samples.data(), n, *ws, out.data(), with_mu);
-      allocations = g_allocations.load();
+      allocations = g.allocations();
     }
     ASSERT_EQ(e1, ErrorCode::ok);
     ASSERT_EQ(e2, ErrorCode::ok);

@@ -30,5 +30,5 @@ endif()
 
 # The allocation counter replaces malloc/operator new, which a sanitizer runtime also does.
 if(CURBSIDE_BUILD_TESTS AND NOT CURBSIDE_SANITIZE)
-  curbside_add_test(NAME service_no_malloc_test LABEL unit SOURCES no_malloc_test.cpp LIBS curbside::service)
+  curbside_add_test(NAME service_no_malloc_test LABEL unit SOURCES no_malloc_test.cpp LIBS curbside::service curbside::malloc_counter)
 endif()

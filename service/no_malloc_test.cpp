@@ -1,8 +1,8 @@
 // Hot-path rule, tested: the service's own path from a received FeatureFrame to a published
 // IntentFrame — translate_frame (validate + copy into a preallocated slot), the lock-free
 // hand-off to the worker, dynamic batching, Model::infer, fill_intent_* and the sink — performs
-// no heap allocation in the steady state. malloc/calloc/realloc and every operator new are
-// replaced in this binary and counted on the test thread while counting is on.
+// no heap allocation in the steady state, counted on the test thread by
+// tests/support/malloc_counter.hpp (every allocator entry point replaced in this binary).
 // Not covered: Fast DDS itself (deserialising a sample into std::vector members, DataWriter::write),
 // measured separately in docs (service/README.md, "Allocation").
 #include <atomic>
@@ -13,59 +13,7 @@
 
 #include "service/service_test_util.hpp"
 #include "service/worker.hpp"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
-
-namespace {
-thread_local bool t_counting = false;
-std::atomic<long> g_allocations{0};
-inline void count() {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(size_t n) { count(); return __libc_malloc(n); }
-void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
-void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
-void* aligned_alloc(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
-void* memalign(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
-int posix_memalign(void** out, size_t al, size_t n) {
-  count();
-  *out = __libc_memalign(al, n);
-  return *out ? 0 : 12;
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(size_t n) {
-  count();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) { return operator new(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
-void* operator new(size_t n, std::align_val_t al) {
-  count();
-  if (void* p = __libc_memalign(static_cast<size_t>(al), n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { __libc_free(p); }
+#include "tests/support/malloc_counter.hpp"
 
 namespace curbside::service {
 namespace {
@@ -73,12 +21,11 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(ServiceNoMalloc, CounterSeesAnAllocation) {
-  t_counting = true;
-  const long before = g_allocations.load();
+  curbside::testing::begin_counting_allocations();
   void* volatile p = std::malloc(16);
-  t_counting = false;
+  const long counted = curbside::testing::end_counting_allocations();
   std::free(p);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(counted, 1);
 }
 
 TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
@@ -128,12 +75,10 @@ TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
     return true;
   };
   ASSERT_TRUE(run_round(0));  // warm-up
-  t_counting = true;
-  const long before = g_allocations.load();
+  curbside::testing::begin_counting_allocations();
   bool ok = true;
   for (uint64_t seq = 1; seq <= 50 && ok; ++seq) ok = run_round(seq);
-  const long allocations = g_allocations.load() - before;
-  t_counting = false;
+  const long allocations = curbside::testing::end_counting_allocations();
   ASSERT_TRUE(ok);
   EXPECT_EQ(allocations, 0);
   const auto& st = worker.stats();
