@@ -80,7 +80,7 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
       << h.service().output();
   EXPECT_TRUE(h.wait_for_state(msg::STATE_DRAINING, 1s));
   // Every frame the service took in was answered, and we received each answer exactly once.
-  EXPECT_GT(final_status.received(), 200u);
+  EXPECT_GE(final_status.received(), 200u);  // intake may close right after the 200th answer
   EXPECT_EQ(final_status.answered(), final_status.received());
   std::this_thread::sleep_for(200ms);
   const auto answers = h.answers();
@@ -194,7 +194,15 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
     for (uint32_t v = 0; v < 3; ++v) ASSERT_TRUE(h.write(h.frame(v, seq, static_cast<int>(seq + v), 2)));
     std::this_thread::sleep_for(5ms);
   }
-  ASSERT_TRUE(h.wait_for_answers(30, 30s)) << h.service().output();
+  // The claim is "/metrics says what the status topic says": compare with a status sample once
+  // every received frame is answered (under TSan a frame written during discovery may never
+  // arrive, so the count itself is not the point here).
+  ASSERT_TRUE(h.wait_for_answers(20, 30s)) << h.service().output();
+  msg::ServiceStatus settled;
+  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& st) {
+    return st.received() >= 20 && st.answered() == st.received();
+  }, 30s, &settled)) << h.service().output();
+  ASSERT_TRUE(h.wait_for_answers(settled.answered(), 10s));
 
   httplib::Client client("127.0.0.1", port);
   std::string body;
@@ -203,11 +211,11 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
     auto r = client.Get("/metrics");
     ASSERT_TRUE(r) << "no HTTP answer on port " << port;
     body = r->body;
-    if (r->status == 200 && metric_value(body, "curbside_frames_answered_total") == 30) break;
+    if (r->status == 200 && metric_value(body, "curbside_frames_answered_total") == static_cast<double>(settled.answered())) break;
     std::this_thread::sleep_for(50ms);
   }
-  EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), 30) << body;
-  EXPECT_EQ(metric_value(body, "curbside_frames_answered_total"), 30) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), static_cast<double>(settled.received())) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_answered_total"), static_cast<double>(settled.answered())) << body;
   EXPECT_EQ(metric_value(body, "curbside_frames_invalid_total"), 0) << body;
   EXPECT_NE(body.find("curbside_state{state=\"READY\"} 1"), std::string::npos) << body;
   EXPECT_NE(body.find("instance_id=\"svc-test\""), std::string::npos) << body;
