@@ -1,7 +1,7 @@
 # curbsided over real DDS (loopback): each program spawns the service as a child process.
 set(service_test_libs curbside::service curbside::model)
 curbside_add_dds_test(NAME service_dds_test SOURCES service_dds_test.cpp LIBS ${service_test_libs} TIMEOUT 120)
-add_dependencies(service_dds_test curbsided)
+add_dependencies(service_dds_test curbsided curbside-infer)
 curbside_add_dds_test(NAME service_lifecycle_test SOURCES service_lifecycle_test.cpp LIBS ${service_test_libs} PkgConfig::HTTPLIB TIMEOUT 120)
 add_dependencies(service_lifecycle_test curbsided)
 curbside_add_dds_test(NAME service_overload_test SOURCES service_overload_test.cpp LIBS ${service_test_libs} TIMEOUT 120)

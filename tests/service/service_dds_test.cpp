@@ -1,7 +1,9 @@
-// curbsided as a separate process over real DDS (loopback profile): answers equal the offline
-// engine, per-vehicle order with 2 workers and 50 vehicles, nothing lost under sustainable load,
+// curbsided as a separate process over real DDS (loopback profile): answers equal what the
+// offline CLI curbside-infer computes for the same rows, per-vehicle order with 2 workers and 50 vehicles, nothing lost under sustainable load,
 // every kind of malformed frame answered correctly among valid ones, the ROS 2 mirror.
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <map>
 
@@ -15,6 +17,61 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ServiceHarness;
 
+// One output row of curbside-infer (model/cli/infer_main.cpp; columns named in its header).
+struct InferRow {
+  std::string status;
+  double p_raw = 0, p_cal = 0, confidence = 0, kl_score = 0, d2 = 0, d2_cc = 0;
+  bool crossing = false, abstain = false;
+  std::vector<double> attention;  // A_att_att .. A_int_int, row-major
+};
+
+// Runs the offline CLI on the harness's input CSV and model; returns its rows by row number.
+std::map<int, InferRow> run_curbside_infer(const ServiceHarness& h) {
+  const std::string out = ::testing::TempDir() + "service_dds_infer.csv";
+  auto child = testing::ChildProcess::spawn({testing::build_binary("curbside-infer"), "--model", h.model_dir(), "--input",
+                                             testing::fixture("model/golden/inputs.csv"), "--output", out});
+  if (!child.ok() || (*child)->wait_for_exit(60s) != 0) {
+    ADD_FAILURE() << "curbside-infer failed: " << (child.ok() ? (*child)->output() : child.status().to_string());
+    return {};
+  }
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, size_t> col;
+  {
+    std::stringstream header(line);
+    std::string name;
+    for (size_t i = 0; std::getline(header, name, ','); ++i) col[name] = i;
+  }
+  std::map<int, InferRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(cell);
+    f.resize(col.size());
+    auto num = [&](const char* name) { return f[col.at(name)].empty() ? 0.0 : std::stod(f[col.at(name)]); };
+    InferRow r;
+    r.status = f[col.at("status")];
+    if (r.status == "ok") {
+      r.p_raw = num("p_raw");
+      r.p_cal = num("p_cal");
+      r.confidence = num("confidence");
+      r.kl_score = num("kl_score");
+      r.d2 = num("d2");
+      r.d2_cc = num("d2_cc");
+      r.crossing = f[col.at("crossing")] == "1";
+      r.abstain = f[col.at("abstain")] == "1";
+      const char* streams[] = {"att", "pos", "sit", "int"};
+      for (const char* t : streams) {
+        for (const char* u : streams) r.attention.push_back(num((std::string("A_") + t + "_" + u).c_str()));
+      }
+    }
+    rows[std::stoi(f[col.at("row")])] = r;
+  }
+  return rows;
+}
+
 TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
@@ -25,10 +82,9 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   for (const auto& s : sent) ASSERT_TRUE(h.write(h.frame(s.vehicle, s.seq, s.first, s.n)));
   ASSERT_TRUE(h.wait_for_answers(sent.size(), 30s)) << h.service().output();
 
-  // Offline reference: the engine in this process on the same bundle and rows (what
-  // curbside-infer computes), one batch of every row.
-  auto ws = Workspace::create(h.model(), 64);
-  ASSERT_TRUE(ws.ok());
+  // Offline reference: the curbside-infer binary on the same bundle and the same CSV rows.
+  const auto reference = run_curbside_infer(h);
+  ASSERT_FALSE(reference.empty());
   std::map<std::pair<uint32_t, uint64_t>, msg::IntentFrame> by_key;
   for (const auto& a : h.answers()) by_key[{a.vehicle_id(), a.frame_seq()}] = a;
   ASSERT_EQ(by_key.size(), sent.size());
@@ -36,22 +92,21 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
     const auto& a = by_key[{s.vehicle, s.seq}];
     ASSERT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
     ASSERT_EQ(a.pedestrians().size(), static_cast<size_t>(s.n));
-    std::vector<RawSample> rows;
-    for (int k = 0; k < s.n; ++k) rows.push_back(h.table().sample(h.row(s.first + k)));
-    std::vector<PedestrianOutput> ref(rows.size());
-    ASSERT_EQ(h.model().infer(rows.data(), s.n, *ws, ref.data()), ErrorCode::ok);
     for (int k = 0; k < s.n; ++k) {
       const auto& d = a.pedestrians()[static_cast<size_t>(k)];
-      const auto& r = ref[static_cast<size_t>(k)];
+      const auto it = reference.find(h.row(s.first + k) + 1);  // curbside-infer numbers rows from 1
+      ASSERT_NE(it, reference.end()) << "row " << h.row(s.first + k);
+      const InferRow& r = it->second;
+      ASSERT_EQ(r.status, "ok");
       EXPECT_EQ(d.track_id(), static_cast<uint32_t>(1000 + k));
       EXPECT_NEAR(d.p_raw(), r.p_raw, 1e-6);
       EXPECT_NEAR(d.p_cal(), r.p_cal, 1e-6);
       EXPECT_NEAR(d.confidence(), r.confidence, 1e-6);
       EXPECT_NEAR(d.kl_score(), r.kl_score, 1e-6);
-      EXPECT_NEAR(d.d2(), r.d2, 1e-6 * std::max(1.0f, std::fabs(r.d2)));
-      EXPECT_NEAR(d.d2_class(), r.d2_cc, 1e-6 * std::max(1.0f, std::fabs(r.d2_cc)));
+      EXPECT_NEAR(d.d2(), r.d2, 1e-6 * std::max(1.0, std::fabs(r.d2)));
+      EXPECT_NEAR(d.d2_class(), r.d2_cc, 1e-6 * std::max(1.0, std::fabs(r.d2_cc)));
       EXPECT_EQ(d.decision(), r.abstain ? msg::DECISION_ABSTAIN : (r.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
-      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[c / 4][c % 4], 1e-6);
+      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[static_cast<size_t>(c)], 1e-6);
     }
     EXPECT_GE(a.receive_stamp_ns(), a.source_stamp_ns());
     EXPECT_GE(a.infer_stamp_ns(), a.receive_stamp_ns());

@@ -196,6 +196,7 @@ class ServiceHarness {
   dds::Participant& participant() { return *participant_; }
   const Model& model() const { return *model_; }
   const SampleTable& table() const { return table_; }
+  const std::string& model_dir() const { return model_dir_; }
   dds::Writer<msg::ControlRequestPubSubType>& control() { return *control_; }
   void stop_readers() {
     running_ = false;
