@@ -24,7 +24,10 @@ curbside_client_tool(curbside-replay cli/replay_main.cpp)
 curbside_client_tool(curbside-planner cli/planner_main.cpp)
 curbside_client_tool(curbside-load cli/load_main.cpp)
 curbside_client_tool(curbside-demo-bundle cli/demo_bundle_main.cpp)
-curbside_client_tool(curbside-viz cli/viz_main.cpp opencv_core opencv_imgproc opencv_imgcodecs)
+add_library(curbside_window_figure window_figure.cpp)
+curbside_project_target(curbside_window_figure)
+target_link_libraries(curbside_window_figure PUBLIC curbside::data curbside::model opencv_core opencv_imgproc)
+curbside_client_tool(curbside-viz cli/viz_main.cpp curbside_window_figure opencv_imgcodecs opencv_videoio)
 
 # The example of docs/clients.md (included there verbatim): built in CI so it stays true.
 curbside_client_tool(curbside-example-publish-and-listen examples/publish_and_listen.cpp)

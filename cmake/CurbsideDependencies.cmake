@@ -6,7 +6,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(OpenSSL REQUIRED)           # SHA-256 of model weights
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 2.1 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 # cpp-httplib (curbsided's optional /metrics and /healthz): Debian ships it as a shared library

@@ -1,16 +1,20 @@
-// curbside-viz: what the model saw and how it weighed it, for one pedestrian window. Draws a
-// schematic of the scene at the last observed frame (every PSI box; the target's 15-frame track),
-// the 4x4 cross-stream attention heatmap (rows attend to columns: att, pos, sit, int), p_cal, the
-// decision, KL and D2, to a PNG. Runs the engine in-process on features from the bundle's extractor.
+// curbside-viz: what the model saw and how it weighed it (clients/window_figure.hpp), for one
+// pedestrian window to a PNG, or for every window of that pedestrian's track to an MP4. Runs the
+// engine in-process on features from the bundle's extractor; draws the real frame image under the
+// boxes when PSI frames exist (FRAMES/VIDEO/NNN.jpg), a schematic otherwise.
 //   curbside-viz --model BUNDLE --data TREE [--video video_0001] [--track 3] [--frame 120] --out fig.png
+//   curbside-viz --model BUNDLE --data TREE --track 3 --mp4 track3.mp4 [--fps 10] [--frames DIR]
 #include <CLI/CLI.hpp>
+
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "clients/frame_builder.hpp"
 #include "clients/replay_plan.hpp"
+#include "clients/window_figure.hpp"
 #include "data/psi_reader.hpp"
 #include "model/model.hpp"
 #include "model/workspace.hpp"
@@ -19,28 +23,27 @@ namespace {
 
 using namespace curbside;
 
-cv::Scalar heat(float v) {  // 0 -> dark blue, 1 -> yellow (a short viridis-like ramp)
-  v = std::min(1.0f, std::max(0.0f, v));
-  const float r = 255.0f * std::min(1.0f, 2.0f * v), g = 255.0f * std::min(1.0f, 0.2f + v), b = 255.0f * (1.0f - v) * 0.6f;
-  return cv::Scalar(b, g, r);
-}
-
-void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.55, cv::Scalar c = {20, 20, 20}, int th = 1) {
-  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, c, th, cv::LINE_AA);
+bool is_dir(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-viz: scene schematic + cross-stream attention + uncertainty for one window, to PNG"};
-  std::string model_dir, data_root, video, out;
+  CLI::App app{"curbside-viz: scene + cross-stream attention + uncertainty for one window (PNG) or a track (MP4)"};
+  std::string model_dir, data_root, video, out, mp4, frames_dir;
   int track = -1, frame = -1;
+  double fps = 10;
   app.add_option("--model", model_dir, "model bundle")->required();
   app.add_option("--data", data_root, "PSI-format tree")->required();
   app.add_option("--video", video, "video name (default: the first with a window)");
   app.add_option("--track", track, "PSI track number (default: the first window's)");
   app.add_option("--frame", frame, "last observed frame id (default: the track's first window)");
-  app.add_option("--out", out, "output PNG")->required();
+  app.add_option("--out", out, "output PNG of the chosen window");
+  app.add_option("--mp4", mp4, "output MP4: every window of the chosen window's track, in order");
+  app.add_option("--fps", fps, "MP4 frame rate (one video frame per window)")->check(CLI::Range(0.1, 120.0));
+  app.add_option("--frames", frames_dir, "PSI frame images FRAMES/VIDEO/NNN.jpg (default: TREE/frames or TREE/../frames)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,7 +51,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-viz: %s (see --help)\n", e.what());
     return 2;
   }
+  if (out.empty() && mp4.empty()) {
+    std::fprintf(stderr, "curbside-viz: --out or --mp4 is required (see --help)\n");
+    return 2;
+  }
   auto fail = [](const Status& s) { std::fprintf(stderr, "curbside-viz: %s\n", s.to_string().c_str()); return 1; };
+  if (frames_dir.empty()) {
+    if (is_dir(data_root + "/frames")) frames_dir = data_root + "/frames";
+    else if (is_dir(data_root + "/../frames")) frames_dir = data_root + "/../frames";
+  } else if (!is_dir(frames_dir)) {
+    return fail(not_found("--frames " + frames_dir + ": not a directory"));
+  }
   auto bundle = load_bundle(model_dir);
   if (!bundle) return fail(bundle.status());
   auto builder = client::FrameBuilder::from_bundle(*bundle);
@@ -72,90 +85,61 @@ int main(int argc, char** argv) {
     return fail(not_found(data_root + ": no window for video '" + video + "' track " + std::to_string(track) +
                           " frame " + std::to_string(frame)));
   }
-  const data::WindowView wv(*ds, *pick);
-  builder->begin(0, 0, 0);
-  if (auto s = builder->add(client::replay_track_id(*ds, *pick), wv, builder->extractor().prepare(wv.video())); !s.ok()) return fail(s);
-  const auto& p = builder->frame().pedestrians()[0];
-  RawSample rs{p.attention().data(), static_cast<int>(p.attention().size()), p.positional().data(),
-               static_cast<int>(p.positional().size()), p.situational().data(), static_cast<int>(p.situational().size())};
   auto ws = Workspace::create(**model, 1);
   if (!ws) return fail(ws.status());
-  PedestrianOutput o;
-  if ((*model)->infer(&rs, 1, *ws, &o) != ErrorCode::ok || o.status != ErrorCode::ok) {
-    return fail(internal_error("engine refused the window: " + describe(o.error)));
-  }
-
-  // Canvas: scene (640x360) left, heatmap right, numbers below.
-  cv::Mat img(590, 1040, CV_8UC3, cv::Scalar(250, 250, 250));
-  const double k = 0.5;
-  cv::Rect scene(10, 40, 640, 360);
-  cv::rectangle(img, scene, cv::Scalar(215, 215, 215), cv::FILLED);
-  cv::line(img, {scene.x + 320, scene.y}, {scene.x + 320, scene.y + 360}, cv::Scalar(160, 160, 160), 1);
-  auto to_px = [&](float x, float y) { return cv::Point(scene.x + static_cast<int>(x * k), scene.y + static_cast<int>(y * k)); };
-  const auto& last_frame = wv.frame(data::kObservedFrames - 1);
-  for (const auto& u : last_frame.objects) {
-    const bool target = u.type == data::ObjectType::pedestrian && u.track_id == wv.segment().track_id;
-    if (target) continue;
-    const cv::Scalar c = u.type == data::ObjectType::pedestrian ? cv::Scalar(40, 140, 255)
-                         : data::is_vehicle(u.type)             ? cv::Scalar(200, 110, 30)
-                                                                : cv::Scalar(120, 120, 120);
-    cv::rectangle(img, to_px(u.box.x1, u.box.y1), to_px(u.box.x2, u.box.y2), c, 2);
-  }
-  for (int t = 0; t + 1 < data::kObservedFrames; ++t) {
-    const auto& a = wv.box(t);
-    const auto& b = wv.box(t + 1);
-    cv::line(img, to_px(a.cx(), a.y2), to_px(b.cx(), b.y2), cv::Scalar(0, 0, 200), 2, cv::LINE_AA);
-  }
-  const auto& tb = wv.box(data::kObservedFrames - 1);
-  cv::rectangle(img, to_px(tb.x1, tb.y1), to_px(tb.x2, tb.y2), cv::Scalar(0, 0, 230), 3);
-  text(img, wv.video().name + "  " + wv.segment().name + "  frames " + std::to_string(wv.frame_id(0)) + "-" +
-                std::to_string(wv.frame_id(data::kObservedFrames - 1)),
-       {10, 28}, 0.6, {20, 20, 20}, 1);
-  text(img, "red: target + 15-frame foot track; orange: pedestrians; blue: vehicles; grey line: image midline",
-       {10, 420}, 0.45);
-
-  // Heatmap.
-  const char* names[4] = {"att", "pos", "sit", "int"};
-  const int hx = 730, hy = 80, cell = 64;
-  text(img, "cross-stream attention", {hx - 40, 28}, 0.55);
-  text(img, "(row attends to column; colour spans min..max)", {hx - 40, 48}, 0.4);
-  float amin = 1, amax = 0;
-  for (auto& row : o.attention) for (float v : row) { amax = std::max(amax, v); amin = std::min(amin, v); }
-  const float span = amax > amin ? amax - amin : 1.0f;
-  for (int r = 0; r < 4; ++r) {
-    text(img, names[r], {hx - 40, hy + r * cell + 38}, 0.55);
-    text(img, names[r], {hx + r * cell + 18, hy - 8}, 0.55);
-    for (int c = 0; c < 4; ++c) {
-      const float v = o.attention[r][c];
-      cv::Rect cr(hx + c * cell, hy + r * cell, cell - 2, cell - 2);
-      cv::rectangle(img, cr, heat((v - amin) / span), cv::FILLED);
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%.2f", static_cast<double>(v));
-      text(img, buf, {cr.x + 10, cr.y + 38}, 0.5, (v - amin) / span > 0.6f ? cv::Scalar(20, 20, 20) : cv::Scalar(255, 255, 255));
+  // Runs the engine on one window and draws it (with the frame image if there is one).
+  struct Rendered {
+    cv::Mat image;
+    PedestrianOutput output;
+    bool frame_image = false;
+  };
+  auto render = [&](const data::SampleWindow& w) -> Result<Rendered> {
+    const data::WindowView wv(*ds, w);
+    builder->begin(0, 0, 0);
+    CURBSIDE_RETURN_IF_ERROR(builder->add(client::replay_track_id(*ds, w), wv, builder->extractor().prepare(wv.video())));
+    const auto& p = builder->frame().pedestrians()[0];
+    RawSample rs{p.attention().data(), static_cast<int>(p.attention().size()), p.positional().data(),
+                 static_cast<int>(p.positional().size()), p.situational().data(), static_cast<int>(p.situational().size())};
+    Rendered r;
+    if ((*model)->infer(&rs, 1, *ws, &r.output) != ErrorCode::ok || r.output.status != ErrorCode::ok) {
+      return internal_error("engine refused the window: " + describe(r.output.error));
     }
-  }
+    cv::Mat frame_image;
+    if (!frames_dir.empty()) {
+      frame_image = cv::imread(client::psi_frame_image_path(frames_dir, wv.video().name, wv.frame_id(data::kObservedFrames - 1)));
+    }
+    r.frame_image = !frame_image.empty();
+    r.image = client::draw_window_figure({wv, r.output, bundle->config.calibration, w, r.frame_image ? &frame_image : nullptr});
+    return r;
+  };
+  const data::WindowView wv(*ds, *pick);
+  const char* decision = nullptr;
+  auto describe_decision = [](const PedestrianOutput& o) { return o.abstain ? "ABSTAIN" : o.crossing ? "CROSS" : "NO_CROSS"; };
 
-  // Numbers and a p_cal bar.
-  const auto& cal = bundle->config.calibration;
-  const char* decision = o.abstain ? "ABSTAIN (out of distribution)" : o.crossing ? "CROSS" : "NO_CROSS";
-  char line[256];
-  int y = 470;
-  std::snprintf(line, sizeof line, "p_cal %.3f  (p_raw %.3f, tau %.2f, threshold %.2f)  decision %s",
-                static_cast<double>(o.p_cal), static_cast<double>(o.p_raw), static_cast<double>(cal.tau),
-                static_cast<double>(cal.threshold), decision);
-  text(img, line, {10, y}, 0.6, {20, 20, 20}, 1);
-  cv::rectangle(img, cv::Rect(10, y + 12, 400, 16), cv::Scalar(220, 220, 220), cv::FILLED);
-  cv::rectangle(img, cv::Rect(10, y + 12, static_cast<int>(400 * o.p_cal), 16), cv::Scalar(0, 0, 210), cv::FILLED);
-  cv::line(img, {10 + static_cast<int>(400 * cal.threshold), y + 8}, {10 + static_cast<int>(400 * cal.threshold), y + 32},
-           cv::Scalar(0, 0, 0), 2);
-  std::snprintf(line, sizeof line, "KL %.3f (score %.3f)   D2 %.2f   class-conditional D2 %.2f  (abstain above %.2f)",
-                static_cast<double>(o.kl), static_cast<double>(o.kl_score), static_cast<double>(o.d2),
-                static_cast<double>(o.d2_cc), static_cast<double>(cal.abstain_threshold));
-  text(img, line, {10, y + 60}, 0.55);
-  text(img, "label at f15: " + std::to_string(pick->label) + " (soft " + std::to_string(pick->soft_label).substr(0, 4) + ")",
-       {10, y + 90}, 0.55);
-  if (!cv::imwrite(out, img)) return fail(not_found(out + ": cannot write the PNG"));
-  std::printf("wrote %s (%s %s frame %d): p_cal %.3f %s\n", out.c_str(), wv.video().name.c_str(), wv.segment().name.c_str(),
-              wv.frame_id(data::kObservedFrames - 1), static_cast<double>(o.p_cal), decision);
+  if (!out.empty()) {
+    auto r = render(*pick);
+    if (!r) return fail(r.status());
+    if (!cv::imwrite(out, r->image)) return fail(not_found(out + ": cannot write the PNG"));
+    decision = describe_decision(r->output);
+    std::printf("wrote %s (%s %s frame %d, %s): p_cal %.3f %s\n", out.c_str(), wv.video().name.c_str(),
+                wv.segment().name.c_str(), wv.frame_id(data::kObservedFrames - 1),
+                r->frame_image ? "frame image" : "schematic", static_cast<double>(r->output.p_cal), decision);
+  }
+  if (!mp4.empty()) {
+    cv::VideoWriter writer(mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(client::kFigureWidth, client::kFigureHeight));
+    if (!writer.isOpened()) return fail(not_found(mp4 + ": cannot open an MP4 writer (mp4v) for it"));
+    int written = 0, with_images = 0;
+    for (const auto& w : ds->windows) {
+      if (w.video != pick->video || w.segment != pick->segment) continue;  // same pedestrian track, in order
+      auto r = render(w);
+      if (!r) return fail(r.status());
+      writer.write(r->image);
+      ++written;
+      with_images += r->frame_image ? 1 : 0;
+    }
+    writer.release();
+    std::printf("wrote %s (%s %s): %d windows at %.1f fps, %d with frame images\n", mp4.c_str(), wv.video().name.c_str(),
+                wv.segment().name.c_str(), written, fps, with_images);
+  }
   return 0;
 }

@@ -4,5 +4,5 @@ curbside_add_dds_test(NAME clients_pipeline_test SOURCES clients_pipeline_test.c
 add_dependencies(clients_pipeline_test ${clients_tools})
 curbside_add_dds_test(NAME clients_fallback_test SOURCES clients_fallback_test.cpp LIBS curbside::client TIMEOUT 120)
 add_dependencies(clients_fallback_test ${clients_tools})
-curbside_add_dds_test(NAME clients_load_test SOURCES clients_load_test.cpp LIBS curbside::client TIMEOUT 120)
+curbside_add_dds_test(NAME clients_load_test SOURCES clients_load_test.cpp LIBS curbside::client opencv_imgcodecs opencv_videoio TIMEOUT 120)
 add_dependencies(clients_load_test ${clients_tools})

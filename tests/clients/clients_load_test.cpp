@@ -1,7 +1,13 @@
 // curbside-load's numbers agree with the service's own status counters over the same interval
 // (light load: nothing lost, shed or expired, so every count must match exactly).
 #include <fstream>
+#include <regex>
 #include <sstream>
+
+#include <sys/stat.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "tests/clients/clients_harness.hpp"
 
@@ -71,6 +77,62 @@ TEST(ClientsLoad, VizWritesAPngOfAWindow) {
                      &out),
             1);
   EXPECT_NE(out.find("no window for video 'video_9999'"), std::string::npos) << out;
+}
+
+// With PSI frame images present (FRAMES/VIDEO/NNN.jpg) the scene is drawn on the frame image; a
+// track renders to an MP4 with one video frame per window, readable back with the same size.
+TEST(ClientsLoad, VizDrawsOnFrameImagesAndWritesAnMp4OfTheTrack) {
+  const auto& f = fixtures();
+  const std::string frames = f.dir + "/frames";
+  ::mkdir(frames.c_str(), 0755);
+  ::mkdir((frames + "/video_0001").c_str(), 0755);
+  const cv::Mat green(180, 320, CV_8UC3, cv::Scalar(0, 200, 0));  // BGR; any size is scaled to the panel
+  for (int id = 0; id < 120; ++id) {  // covers the first windows of the tiny tree, not all of them
+    char name[16];
+    std::snprintf(name, sizeof name, "/%03d.jpg", id);
+    ASSERT_TRUE(cv::imwrite(frames + "/video_0001" + name, green));
+  }
+  const std::string png = f.dir + "/window_on_image.png";
+  std::string out;
+  ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_0001",
+                      "--frames", frames, "--out", png},
+                     &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("frame image"), std::string::npos) << out;
+  const cv::Mat img = cv::imread(png);
+  ASSERT_FALSE(img.empty());
+  const cv::Vec3b corner = img.at<cv::Vec3b>(45, 15);  // inside the scene panel, clear of the boxes
+  EXPECT_GT(corner[1], 150) << "scene is not the frame image: " << corner;
+  EXPECT_LT(corner[2], 80) << corner;
+
+  const std::string mp4 = f.dir + "/track.mp4";
+  ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_0001",
+                      "--frames", frames, "--mp4", mp4, "--fps", "5"},
+                     &out),
+            0)
+      << out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("([0-9]+) windows at [0-9.]+ fps, ([0-9]+) with frame images"))) << out;
+  const int windows = std::stoi(m[1]), with_images = std::stoi(m[2]);
+  EXPECT_GT(windows, 1);
+  EXPECT_GE(with_images, 1);
+  EXPECT_LT(with_images, windows + 1);
+  cv::VideoCapture cap(mp4);
+  ASSERT_TRUE(cap.isOpened()) << mp4;
+  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH)), 1040);
+  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT)), 590);
+  int decoded = 0;
+  for (cv::Mat frame; cap.read(frame);) ++decoded;
+  EXPECT_EQ(decoded, windows);
+
+  EXPECT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree}, &out), 2);
+  EXPECT_NE(out.find("--out or --mp4 is required"), std::string::npos) << out;
+  EXPECT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--frames", f.dir + "/nope",
+                      "--out", png},
+                     &out),
+            1);
+  EXPECT_NE(out.find("--frames " + f.dir + "/nope: not a directory"), std::string::npos) << out;
 }
 
 }  // namespace
