@@ -6,6 +6,7 @@ add_library(curbside_dds
   participant.cpp
   probe_frames.cpp
   profile_loader.cpp
+  security_settings.cpp
 )
 add_library(curbside::dds ALIAS curbside_dds)
 curbside_project_target(curbside_dds)
@@ -18,6 +19,6 @@ set_target_properties(curbside-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME dds_unit_tests LABEL unit
-    SOURCES idl_bounds_test.cpp loopback_policy_test.cpp probe_frames_test.cpp
+    SOURCES idl_bounds_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
     LIBS curbside::dds)
 endif()

@@ -9,6 +9,7 @@
 
 #include "dds/loopback_policy.hpp"
 #include "dds/profile_loader.hpp"
+#include "dds/security_settings.hpp"
 
 namespace curbside::dds {
 
@@ -28,13 +29,23 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantOption
   const char* env = std::getenv("CURBSIDE_REQUIRE_LOOPBACK");
   const bool require_loopback = options.require_loopback || (env && std::string(env) == "1");
   if (require_loopback) CURBSIDE_RETURN_IF_ERROR(check_loopback_only(qos));
+  SecuritySettings security{options.security_dir, options.security_identity};
+  if (!security.enabled()) {
+    auto from_env = SecuritySettings::from_env();
+    if (!from_env) return from_env.status();
+    security = *from_env;
+  }
+  CURBSIDE_RETURN_IF_ERROR(security.apply(qos));
 
   std::unique_ptr<Participant> self(new Participant());
   self->domain_id_ = options.domain_id;
   // The exact QoS that was checked is the one used: no second lookup of the profile.
   self->participant_ = factory->create_participant(options.domain_id, qos);
   if (!self->participant_) {
-    return unavailable("could not create a DDS participant on domain " + std::to_string(options.domain_id));
+    return unavailable("could not create a DDS participant on domain " + std::to_string(options.domain_id) +
+                       (security.enabled() ? " with DDS security identity '" + security.identity + "' from " +
+                                                 security.dir + " (see the Fast DDS security log above)"
+                                           : std::string()));
   }
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;

@@ -33,6 +33,11 @@ struct ParticipantOptions {
   // environment forces this on for every participant of the process.
   bool require_loopback = false;
   std::vector<std::string> partitions;             // publisher and subscriber partitions (sharding)
+  // DDS Security (dds/security_settings.hpp): a scripts/make-pki folder and the identity to run
+  // as. Empty security_dir: taken from CURBSIDE_DDS_SECURITY_DIR / CURBSIDE_DDS_IDENTITY, so any
+  // program runs secure through its environment alone; both empty: security off.
+  std::string security_dir;
+  std::string security_identity;
 };
 
 class Participant {

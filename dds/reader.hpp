@@ -34,7 +34,7 @@ class Reader {
     auto* reader = participant.subscriber()->create_datareader_with_profile(*topic, qos_profile);
     if (!reader) {
       return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (undefined profile or inconsistent QoS)");
+                              qos_profile + "' (undefined profile, inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Reader>(new Reader(participant, reader));
   }

@@ -30,7 +30,7 @@ class Writer {
     auto* writer = participant.publisher()->create_datawriter_with_profile(*topic, qos_profile);
     if (!writer) {
       return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (undefined profile or inconsistent QoS)");
+                              qos_profile + "' (undefined profile, inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Writer>(new Writer(participant, writer));
   }
