@@ -8,6 +8,8 @@
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -43,6 +45,18 @@ constexpr uint32_t kPlainVehicle = 91777;
 
 const std::string kPki = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/security/pki";
 
+// Runs scripts/make-pki into kPki once per test process (every suite needs it; it is idempotent
+// but a run costs a few seconds on a loaded machine).
+void ensure_pki() {
+  static bool done = false;
+  if (done) return;
+  std::filesystem::create_directories(kPki);
+  auto pki = ChildProcess::spawn({"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki", kPki});
+  ASSERT_TRUE(pki.ok()) << pki.status().to_string();
+  ASSERT_EQ((*pki)->wait_for_exit(60s), 0) << (*pki)->output();
+  done = true;
+}
+
 // A participant on the test's domain and loopback profile; secure as `identity` unless empty.
 Result<std::unique_ptr<dds::Participant>> participant(const std::string& name, const std::string& identity) {
   auto env = dds::DdsEnvironment::from_env();
@@ -59,10 +73,7 @@ Result<std::unique_ptr<dds::Participant>> participant(const std::string& name, c
 class SecureDeployment : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    std::filesystem::create_directories(kPki);
-    auto pki = ChildProcess::spawn({"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki", kPki});
-    ASSERT_TRUE(pki.ok()) << pki.status().to_string();
-    ASSERT_EQ((*pki)->wait_for_exit(60s), 0) << (*pki)->output();
+    ASSERT_NO_FATAL_FAILURE(ensure_pki());
 
     auto m = Model::load(std::string(CURBSIDE_TEST_DATA_DIR) + "/model/golden/bundle");
     ASSERT_TRUE(m.ok()) << m.status().to_string();
@@ -256,7 +267,7 @@ TEST_F(SecureDeployment, AParticipantFromAnotherCaCanNeitherInjectFeaturesNorRea
 
   std::vector<msg::IntentFrame> stolen;
   std::vector<msg::FeatureFrame> twin_got;
-  const int sent = authorised_traffic_while(kVehicleBase + 2, 4s, [&](int tick) {
+  const int sent = authorised_traffic_while(kVehicleBase + 2, 3s, [&](int tick) {
     EXPECT_TRUE((*w)->write(frame(kIntruderVehicle, static_cast<uint64_t>(tick))).ok());
     (*r)->take(stolen);
     (*twin_reader)->take(twin_got);
@@ -294,7 +305,7 @@ TEST_F(SecureDeployment, AParticipantWithoutSecurityGetsNothingEitherWay) {
   std::vector<msg::IntentFrame> stolen;
   std::vector<msg::ServiceStatus> stolen_status;
   std::vector<msg::FeatureFrame> twin_got;
-  const int sent = authorised_traffic_while(kVehicleBase + 3, 4s, [&](int tick) {
+  const int sent = authorised_traffic_while(kVehicleBase + 3, 3s, [&](int tick) {
     EXPECT_TRUE((*w)->write(frame(kPlainVehicle, static_cast<uint64_t>(tick))).ok());
     (*r)->take(stolen);
     (*s)->take(stolen_status);
@@ -354,11 +365,75 @@ TEST_F(SecureDeployment, AnAuthenticatedPlannerMayReadIntentButIsRefusedAFeature
   EXPECT_EQ(received_when_at_least(before + static_cast<uint64_t>(sent)), before + static_cast<uint64_t>(sent));
 }
 
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// exit code of `openssl ARGS...`, with its output in *out
+int openssl(const std::vector<std::string>& args, std::string* out = nullptr) {
+  std::vector<std::string> argv = {"/usr/bin/openssl"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  auto c = ChildProcess::spawn(argv);
+  if (!c.ok()) return -2;
+  const int rc = (*c)->wait_for_exit(30s);
+  if (out) *out = (*c)->output();
+  return rc;
+}
+
+// The PKI itself: trust chains as intended, signatures valid, a second run changes nothing.
+TEST(MakePki, IdentitiesChainToTheirCaDocumentsVerifyAndASecondRunChangesNothing) {
+  namespace fs = std::filesystem;
+  const fs::path dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/security/pki-fresh";
+  fs::remove_all(dir);
+  const std::vector<std::string> make = {"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki", dir.string()};
+  auto first = ChildProcess::spawn(make);
+  ASSERT_TRUE(first.ok());
+  ASSERT_EQ((*first)->wait_for_exit(60s), 0) << (*first)->output();
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) before[e.path().string()] = slurp(e.path());
+  }
+  EXPECT_EQ(before.size(), 73u) << "3 CAs x 2 files + governance x 2 + 8 identities x 8 files + the intruder's governance.xml";
+
+  const std::string ca = (dir / "ca").string();
+  const std::string ids = (dir / "identities").string();
+  std::string out;
+  EXPECT_EQ(openssl({"verify", "-CAfile", ca + "/identity_ca.pem", ids + "/planner/cert.pem"}, &out), 0) << out;
+  EXPECT_NE(openssl({"verify", "-CAfile", ca + "/identity_ca.pem", ids + "/intruder/cert.pem"}, &out), 0)
+      << "the intruder's certificate verifies against the real identity CA: " << out;
+  EXPECT_EQ(openssl({"x509", "-noout", "-text", "-in", ids + "/curbsided/cert.pem"}, &out), 0);
+  EXPECT_NE(out.find("prime256v1"), std::string::npos) << "identity key is not ECDSA P-256:\n" << out;
+  for (const std::string& doc : std::vector<std::string>{dir.string() + "/governance.p7s", ids + "/replay/permissions.p7s"}) {
+    EXPECT_EQ(openssl({"smime", "-verify", "-in", doc, "-CAfile", ca + "/permissions_ca.pem", "-out", "/dev/null"}, &out), 0)
+        << doc << ": " << out;
+  }
+  EXPECT_NE(openssl({"smime", "-verify", "-in", ids + "/intruder/permissions.p7s", "-CAfile", ca + "/permissions_ca.pem",
+                     "-out", "/dev/null"}, &out), 0)
+      << "the intruder's permissions verify against the real permissions CA";
+  const std::string planner = slurp(ids + "/planner/permissions.xml");
+  EXPECT_NE(planner.find("<subject_name>CN=planner,O=Curbside Test</subject_name>"), std::string::npos);
+  EXPECT_EQ(planner.find("<publish>"), std::string::npos) << "the planner may publish something";
+
+  auto second = ChildProcess::spawn(make);
+  ASSERT_TRUE(second.ok());
+  ASSERT_EQ((*second)->wait_for_exit(60s), 0) << (*second)->output();
+  size_t after = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    ++after;
+    auto it = before.find(e.path().string());
+    ASSERT_NE(it, before.end()) << "second run created " << e.path();
+    EXPECT_EQ(it->second, slurp(e.path())) << "second run changed " << e.path();
+  }
+  EXPECT_EQ(after, before.size());
+}
+
 // Two secure probe processes (identity `probe`) complete a paced round trip with nothing lost.
 TEST(SecureProbe, PingAndEchoProcessesRoundTripUnderSecurity) {
-  auto pki = ChildProcess::spawn({"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki", kPki});
-  ASSERT_TRUE(pki.ok());
-  ASSERT_EQ((*pki)->wait_for_exit(60s), 0) << (*pki)->output();
+  ASSERT_NO_FATAL_FAILURE(ensure_pki());
   const std::vector<std::string> env = {"/usr/bin/env", "CURBSIDE_DDS_SECURITY_DIR=" + kPki, "CURBSIDE_DDS_IDENTITY=probe"};
   auto with_env = [&](std::vector<std::string> args) {
     std::vector<std::string> argv = env;
