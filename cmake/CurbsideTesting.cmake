@@ -28,8 +28,12 @@ elseif(CURBSIDE_SANITIZE STREQUAL "undefined")
   set(CURBSIDE_SANITIZER_ENV "UBSAN_OPTIONS=print_stacktrace=1 halt_on_error=1")
 endif()
 
-# Domain ids 100..230 are handed out one per DDS test program, in registration order.
-set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN 100)
+# Domain ids are handed out one per DDS test program, in registration order, from
+# CURBSIDE_TEST_DOMAIN_BASE up to 230. Two build trees testing at the same time on one host must
+# use bases far enough apart, or their tests share domains and see each other's samples (seen:
+# a lifecycle test counting 1143 answers for 30 frames).
+set(CURBSIDE_TEST_DOMAIN_BASE 100 CACHE STRING "first DDS domain id of this tree's integration tests")
+set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${CURBSIDE_TEST_DOMAIN_BASE})
 
 function(_curbside_test_executable name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
