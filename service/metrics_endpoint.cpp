@@ -3,6 +3,8 @@
 #include <arpa/inet.h>
 #include <sys/socket.h>
 
+#include <chrono>
+
 #include <httplib.h>
 
 #include "service/metrics_text.hpp"
@@ -65,12 +67,23 @@ Result<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::start(const std::strin
   if (port < 0) return unavailable("metrics_listen: cannot listen on " + listen + " (address in use or not local)");
   m->host_ = address->host;
   m->port_ = port;
-  m->thread_ = std::thread([self] { self->server_->listen_after_bind(); });
+  m->thread_ = std::thread([self] {
+    self->server_->listen_after_bind();
+    self->loop_exited_.store(true);
+  });
   return m;
 }
 
 MetricsEndpoint::~MetricsEndpoint() {
-  server_->stop();
+  // httplib's stop() acts only once the accept loop runs: wait for that (or for the loop to have
+  // ended), so a destructor right after start() cannot leave the loop and the join hanging.
+  while (thread_.joinable() && !loop_exited_.load()) {
+    if (server_->is_running()) {
+      server_->stop();  // once: the library asserts the socket is still open on a second call
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   if (thread_.joinable()) thread_.join();
 }
 

@@ -7,6 +7,7 @@
 // Thread safety: update() from any thread; the server threads read under a mutex.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -46,6 +47,7 @@ class MetricsEndpoint {
   MetricsEndpoint();
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
+  std::atomic<bool> loop_exited_{false};  // the accept loop has returned
   std::string host_;
   int port_ = 0;
   std::mutex mutex_;

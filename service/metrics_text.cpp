@@ -115,6 +115,8 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
   w.single("curbside_model_reload_failures_total", "counter", "Rejected model bundles (the old model kept serving).",
            static_cast<double>(s.reload_failures()));
   w.single("curbside_queue_depth_frames", "gauge", "Frames queued across all workers.", static_cast<double>(s.queue_depth()));
+  w.single("curbside_features_publishers", "gauge", "Feature publishers (DataWriters) the service's reader has matched.",
+           static_cast<double>(s.features_publishers()));
   w.family("curbside_worker_utilisation_ratio", "gauge", "Busy fraction of each worker over the last status period.");
   for (size_t i = 0; i < s.workers().size(); ++i) {
     w.sample("curbside_worker_utilisation_ratio", "worker=\"" + std::to_string(i) + "\"", s.workers()[i].utilisation());

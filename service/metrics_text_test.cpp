@@ -26,6 +26,7 @@ msg::ServiceStatus sample_status() {
   s.reloads(1);
   s.reload_failures(4);
   s.queue_depth(5);
+  s.features_publishers(3);
   s.workers().resize(2);
   s.workers()[0].utilisation(0.25f);
   s.workers()[0].frames(600);
@@ -51,6 +52,7 @@ TEST(MetricsText, CountersGaugesAndQuantilesCarryTheStatusNumbers) {
   EXPECT_TRUE(has_line(m, "curbside_model_reloads_total 1"));
   EXPECT_TRUE(has_line(m, "curbside_model_reload_failures_total 4"));
   EXPECT_TRUE(has_line(m, "curbside_queue_depth_frames 5"));
+  EXPECT_TRUE(has_line(m, "curbside_features_publishers 3"));
   EXPECT_TRUE(has_line(m, "curbside_status_timestamp_seconds 1700000000.5"));
   EXPECT_TRUE(has_line(m, "curbside_state{state=\"DEGRADED\"} 1"));
   EXPECT_TRUE(has_line(m, "curbside_state{state=\"READY\"} 0"));

@@ -257,6 +257,7 @@ void Service::publish_status(msg::ServiceState state) {
   s.reloads(reloads_.load());
   s.reload_failures(reload_failures_.load());
   s.queue_depth(static_cast<uint32_t>(queued));
+  s.features_publishers(features_ ? static_cast<uint32_t>(std::max(0, features_->matched())) : 0u);
   fill_quantiles(summarize(qc, qmax), s.queue_latency());
   fill_quantiles(summarize(ic, imax), s.inference_latency());
   fill_quantiles(summarize(ec, emax), s.end_to_end_latency());

@@ -118,6 +118,13 @@ class SecureDeployment : public ::testing::Test {
                 status_->wait_for_matched(1, 30s))
         << "secure curbsided never matched the secure tester:\n"
         << service_->output();
+    // The other half of discovery: the service's reader has matched our writer (its status says
+    // so). Until then a frame is lost; the security handshake makes this window long.
+    const auto until = std::chrono::steady_clock::now() + 30s;
+    while (status_after(0, 1s).features_publishers() < 1) {
+      ASSERT_LT(std::chrono::steady_clock::now(), until) << "secure curbsided's features reader never matched the tester:\n"
+                                                        << service_->output();
+    }
   }
 
   static void TearDownTestSuite() {

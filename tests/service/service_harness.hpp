@@ -99,6 +99,12 @@ class ServiceHarness {
       return ::testing::AssertionFailure() << "curbsided never matched:\n" << service_->output();
     }
     if (!wait_for_state(msg::STATE_READY, 30s)) return ::testing::AssertionFailure() << "never READY:\n" << service_->output();
+    // Our writer seeing the service's reader is half of discovery; frames written before the
+    // reader has matched our writer are lost (shared/dds/NOTES.md). The service's status says
+    // when its reader has.
+    if (!wait_for_status([](const msg::ServiceStatus& st) { return st.features_publishers() >= 1; }, 30s)) {
+      return ::testing::AssertionFailure() << "the service's features reader never matched our writer:\n" << service_->output();
+    }
     return ::testing::AssertionSuccess();
   }
 
