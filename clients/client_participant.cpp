@@ -12,6 +12,7 @@ Result<std::unique_ptr<dds::Participant>> make_client_participant(const ClientDd
     p.profile_files = {options.profile_file, dds::DdsEnvironment::default_qos_file(options.profile_file)};
   }
   if (options.domain_id >= 0) p.domain_id = options.domain_id;
+  p.partitions = options.partitions;
   if (p.profile_files.empty()) {
     return invalid_argument("no DDS profile: pass --profile or set CURBSIDE_DDS_PROFILE");
   }

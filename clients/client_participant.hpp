@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dds/participant.hpp"
 #include "model/status.hpp"
@@ -17,6 +18,9 @@ struct ClientDdsOptions {
   std::string name;          // participant name shown in discovery
   std::string profile_file;  // empty: $CURBSIDE_DDS_PROFILE
   int domain_id = -1;        // < 0: $CURBSIDE_DDS_DOMAIN (or 0)
+  // DDS partitions (sharding: the shard's vehicle group); empty: none. The "= {}" keeps 3-field
+  // aggregate initialisers free of -Wmissing-field-initializers.
+  std::vector<std::string> partitions = {};
 };
 
 [[nodiscard]] Result<std::unique_ptr<dds::Participant>> make_client_participant(const ClientDdsOptions& options);

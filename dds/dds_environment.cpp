@@ -13,6 +13,7 @@ Result<DdsEnvironment> DdsEnvironment::from_env() {
   } else if (!env.profile_file.empty()) {
     env.qos_file = default_qos_file(env.profile_file);
   }
+  if (const char* n = std::getenv("CURBSIDE_DDS_PARTICIPANT_PROFILE"); n && *n) env.participant_profile = n;
   if (const char* d = std::getenv("CURBSIDE_DDS_DOMAIN"); d && *d) {
     char* end = nullptr;
     const long v = std::strtol(d, &end, 10);
@@ -35,6 +36,7 @@ ParticipantOptions DdsEnvironment::participant_options(const std::string& name) 
   if (!profile_file.empty()) o.profile_files.push_back(profile_file);
   if (!qos_file.empty()) o.profile_files.push_back(qos_file);
   o.name = name;
+  if (!participant_profile.empty()) o.participant_profile = participant_profile;
   o.require_loopback = require_loopback;
   return o;
 }

@@ -3,6 +3,7 @@
 //   CURBSIDE_DDS_PROFILE       participant/transport XML profile file (e.g. deploy/profiles/loopback.xml)
 //   CURBSIDE_DDS_QOS           topic QoS XML file (default: qos.xml beside the profile file)
 //   CURBSIDE_DDS_DOMAIN        domain id (default 0)
+//   CURBSIDE_DDS_PARTICIPANT_PROFILE  participant profile name in that file (default curbside_loopback)
 //   CURBSIDE_REQUIRE_LOOPBACK  "1": refuse any participant the loopback policy rejects
 //   auto env = DdsEnvironment::from_env();   // Result<DdsEnvironment>, invalid values are errors
 // Thread safety: reads the environment; call at start-up.
@@ -18,6 +19,7 @@ namespace curbside::dds {
 struct DdsEnvironment {
   std::string profile_file;
   std::string qos_file;
+  std::string participant_profile;  // empty: ParticipantOptions' default (curbside_loopback)
   int domain_id = 0;
   bool require_loopback = false;
 

@@ -77,7 +77,17 @@ Status check_loopback_only(const eprosima::fastdds::dds::DomainParticipantQos& q
   }
   CURBSIDE_RETURN_IF_ERROR(check_list(builtin.metatrafficUnicastLocatorList,
                                       where + "builtin.metatrafficUnicastLocatorList", false));
-  if (builtin.initialPeersList.empty()) {
+  // A Discovery Server client talks to its servers only, and a server waits for clients: neither
+  // needs initial peers. Every other protocol (SIMPLE) must have them, or it falls back to multicast.
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  const auto protocol = builtin.discovery_config.discoveryProtocol;
+  const bool is_client = protocol == DiscoveryProtocol_t::CLIENT || protocol == DiscoveryProtocol_t::SUPER_CLIENT;
+  const bool is_server = protocol == DiscoveryProtocol_t::SERVER || protocol == DiscoveryProtocol_t::BACKUP;
+  if (is_client && builtin.discovery_config.m_DiscoveryServers.empty()) {
+    return invalid_argument(where + "builtin.discovery_config is a Discovery Server CLIENT with no "
+                            "discoveryServersList");
+  }
+  if (builtin.initialPeersList.empty() && !is_client && !is_server) {
     return invalid_argument(where + "builtin.initialPeersList is empty (discovery would fall back "
                             "to multicast)");
   }

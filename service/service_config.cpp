@@ -136,6 +136,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   cfg.profile = env->profile_file;
   cfg.qos = env->qos_file;
   cfg.domain = env->domain_id;
+  if (!env->participant_profile.empty()) cfg.participant_profile = env->participant_profile;
   cfg.require_loopback = env->require_loopback;
 
   // 2. Command line, parsed first so --config is known; its values are applied after the file.

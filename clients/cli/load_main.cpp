@@ -127,6 +127,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-match-s", wait_match_s, "wait this long for the peer");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  std::vector<std::string> partitions;
+  app.add_option("--partition", partitions, "DDS partition of this client's shard (repeatable; default: none)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -142,7 +144,7 @@ int main(int argc, char** argv) {
   if (!bundle) return fail(bundle.status());
   auto sampler = FeatureSampler::from_bundle(*bundle, seed);
   if (!sampler) return fail(sampler.status());
-  auto participant = make_client_participant({"curbside-load", profile, domain});
+  auto participant = make_client_participant({"curbside-load", profile, domain, partitions});
   if (!participant) return fail(participant.status());
 
   Shared shared;

@@ -226,6 +226,8 @@ int main(int argc, char** argv) {
   app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction, "d2_class >= this x abstain threshold is CAUTION");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  std::vector<std::string> partitions;
+  app.add_option("--partition", partitions, "DDS partition of this client's shard (repeatable; default: none)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -242,7 +244,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  auto participant = make_client_participant({"curbside-planner", profile, domain});
+  auto participant = make_client_participant({"curbside-planner", profile, domain, partitions});
   if (!participant) return std::fprintf(stderr, "curbside-planner: %s\n", participant.status().to_string().c_str()), 1;
   auto status_sub = StatusSubscriber::create(**participant, [&](const msg::ServiceStatus& s) { planner.on_status(s); });
   if (!status_sub) return std::fprintf(stderr, "curbside-planner: %s\n", status_sub.status().to_string().c_str()), 1;

@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-match-s", wait_match_s, "wait this long for a service to match before publishing");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  std::vector<std::string> partitions;
+  app.add_option("--partition", partitions, "DDS partition of this client's shard (repeatable; default: none)");
   app.add_flag("--quiet", quiet, "no progress line");
   try {
     app.parse(argc, argv);
@@ -120,7 +122,7 @@ int main(int argc, char** argv) {
     write_csv_header(csv, builder->schema());
   }
 
-  auto participant = curbside::client::make_client_participant({"curbside-replay", profile, domain});
+  auto participant = curbside::client::make_client_participant({"curbside-replay", profile, domain, partitions});
   if (!participant) return fail(participant.status());
   auto pub = curbside::client::FeaturePublisher::create(**participant, &builder->schema());
   if (!pub) return fail(pub.status());

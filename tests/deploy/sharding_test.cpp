@@ -1,0 +1,121 @@
+// Sharding by DDS partition on loopback: two curbsided instances, shard-a and shard-b (config
+// key "partitions"), and 40 vehicles in two groups of 20, each group's client publishing in its
+// shard's partition. Every frame is answered exactly once across both instances, each instance
+// answers only its own vehicles, and the load splits 20/20 (also in each instance's status).
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "tests/deploy/deploy_fleet.hpp"
+
+namespace curbside::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Shard {
+  std::string name;             // instance id and partition
+  uint32_t first_vehicle = 0;   // vehicles [first_vehicle, first_vehicle + kVehiclesPerShard)
+};
+constexpr uint32_t kVehiclesPerShard = 20;
+constexpr uint64_t kFrames = 15;  // frames per vehicle
+
+std::string write_config(const std::string& dir, const std::string& partition) {
+  const std::string path = dir + "/" + partition + ".json";
+  std::ofstream(path) << "{ \"partitions\": [\"" << partition << "\"] }\n";
+  return path;
+}
+
+TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) {
+  use_profile("loopback.xml", "curbside_loopback");
+  FrameSource frames;
+  ASSERT_TRUE(frames.open());
+  const std::string dir = ::testing::TempDir() + "curbside-sharding-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+
+  const std::vector<Shard> shards = {{"shard-a", 0}, {"shard-b", kVehiclesPerShard}};
+  std::vector<std::unique_ptr<ChildProcess>> services;
+  std::vector<std::unique_ptr<FleetClient>> clients;
+  for (const auto& s : shards) {
+    services.push_back(spawn_service(s.name, {"--config", write_config(dir, s.name)}));
+    ASSERT_TRUE(services.back());
+  }
+  for (const auto& s : shards) {
+    clients.push_back(std::make_unique<FleetClient>());
+    ASSERT_TRUE(clients.back()->open(s.name + "-vehicles", {s.name}));
+  }
+  for (size_t i = 0; i < shards.size(); ++i) {
+    ASSERT_GE(clients[i]->wait_for_match(1, 30s), 0) << shards[i].name << " never matched\n" << services[i]->output();
+  }
+  // Partition isolation at the discovery level: each group's writer and reader see only their
+  // own instance (after the other instance has had time to be discovered, were it visible).
+  std::this_thread::sleep_for(1s);
+  for (size_t i = 0; i < shards.size(); ++i) {
+    EXPECT_EQ(clients[i]->features_matched(), 1) << shards[i].name;
+    EXPECT_EQ(clients[i]->intent_matched(), 1) << shards[i].name;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  for (uint64_t seq = 0; seq < kFrames; ++seq) {
+    for (size_t i = 0; i < shards.size(); ++i) {
+      for (uint32_t k = 0; k < kVehiclesPerShard; ++k) {
+        ASSERT_TRUE(clients[i]->write(frames.make(shards[i].first_vehicle + k, seq)));
+      }
+    }
+    std::this_thread::sleep_for(20ms);  // ~50 Hz per vehicle, 2000 frames/s in all
+  }
+  const size_t per_shard = kVehiclesPerShard * kFrames;
+  for (size_t i = 0; i < shards.size(); ++i) {
+    EXPECT_TRUE(clients[i]->wait_for_answers(per_shard, 20s))
+        << shards[i].name << ": " << clients[i]->answers().size() << " answers\n" << services[i]->output();
+  }
+  std::this_thread::sleep_for(300ms);  // anything answered twice would arrive by now
+  const long ms = static_cast<long>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count());
+
+  // Every frame of every vehicle answered exactly once across both instances; each instance
+  // (seen through its own partition) answered only its own group.
+  std::map<std::pair<uint32_t, uint64_t>, int> answered;
+  for (size_t i = 0; i < shards.size(); ++i) {
+    std::set<uint32_t> vehicles;
+    size_t ok = 0;
+    for (const auto& a : clients[i]->answers()) {
+      ++answered[{a.vehicle_id(), a.frame_seq()}];
+      vehicles.insert(a.vehicle_id());
+      if (a.status() == msg::STATUS_OK) ++ok;
+      EXPECT_GE(a.vehicle_id(), shards[i].first_vehicle) << shards[i].name << " answered a vehicle of another shard";
+      EXPECT_LT(a.vehicle_id(), shards[i].first_vehicle + kVehiclesPerShard)
+          << shards[i].name << " answered a vehicle of another shard";
+    }
+    EXPECT_EQ(vehicles.size(), kVehiclesPerShard) << shards[i].name;
+    EXPECT_EQ(clients[i]->answers().size(), per_shard) << shards[i].name;
+    EXPECT_EQ(ok, per_shard) << shards[i].name << ": answers not OK";
+    std::printf("[sharding] %s: %zu answers for %zu vehicles (%zu OK)\n", shards[i].name.c_str(),
+                clients[i]->answers().size(), vehicles.size(), ok);
+  }
+  EXPECT_EQ(answered.size(), 2 * per_shard);
+  for (uint32_t v = 0; v < 2 * kVehiclesPerShard; ++v) {
+    for (uint64_t seq = 0; seq < kFrames; ++seq) {
+      EXPECT_EQ((answered[{v, seq}]), 1) << "vehicle " << v << " frame " << seq;
+    }
+  }
+  std::printf("[sharding] 2 instances, %u vehicles x %llu frames: all answered once in %ld ms\n",
+              2 * kVehiclesPerShard, static_cast<unsigned long long>(kFrames), ms);
+
+  for (auto& s : services) {
+    s->send_signal(SIGTERM);
+    EXPECT_EQ(s->wait_for_exit(10s), 0) << s->output();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace curbside::testing
