@@ -120,6 +120,7 @@ class FleetClient {
     participant_.reset();
   }
 
+  dds::Participant& participant() { return *participant_; }
   int features_matched() const { return features_->matched(); }
   int intent_matched() const { return intent_->matched(); }
   // Milliseconds until the features writer and the intent reader each match `n` peers, -1 if not

@@ -134,6 +134,14 @@ TEST(DiscoveryServer, ParticipantsDiscoverEachOtherOnlyThroughTheServer) {
   EXPECT_EQ((*echo)->wait_for_exit(10s), 0) << (*echo)->output();
   std::printf("[discovery] probe through the server: %s", (*ping)->output().c_str());
 
+  // 5. A participant joining while the server runs: how long discovery takes in steady state.
+  FleetClient late;
+  ASSERT_TRUE(late.open("ds-late-client", {}));
+  const long late_ms = late.wait_for_match(1, 20s);
+  ASSERT_GE(late_ms, 0) << "a late client never matched curbsided through the server";
+  std::printf("[discovery] discovery-server profile, server already running: matched in %ld ms\n", late_ms);
+
+  late.close();
   client.close();
   stop(service);
   stop(server);

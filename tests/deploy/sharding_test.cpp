@@ -110,6 +110,34 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
   std::printf("[sharding] 2 instances, %u vehicles x %llu frames: all answered once in %ld ms\n",
               2 * kVehiclesPerShard, static_cast<unsigned long long>(kFrames), ms);
 
+  // Each instance's own count (its status sample, in its partition only): it received and
+  // answered exactly its group's frames, not the other group's.
+  for (size_t i = 0; i < shards.size(); ++i) {
+    auto reader = dds::Reader<msg::ServiceStatusPubSubType>::create(clients[i]->participant(), "curbside/status",
+                                                                    "curbside_status_reader");
+    ASSERT_TRUE(reader.ok()) << reader.status().to_string();
+    std::vector<msg::ServiceStatus> got;
+    msg::ServiceStatus last;
+    bool seen_final = false;
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (!seen_final && std::chrono::steady_clock::now() < until) {
+      (*reader)->wait_for_data(100ms);
+      got.clear();
+      (*reader)->take(got);
+      for (const auto& s : got) {
+        EXPECT_EQ(s.instance_id().to_string(), shards[i].name) << "a status of another shard is visible in " << shards[i].name;
+        last = s;
+        if (s.answered() >= per_shard) seen_final = true;
+      }
+    }
+    ASSERT_TRUE(seen_final) << shards[i].name << ": no status with answered >= " << per_shard << "; last answered "
+                            << last.answered();
+    EXPECT_EQ(last.received(), per_shard) << shards[i].name;
+    EXPECT_EQ(last.answered(), per_shard) << shards[i].name;
+    std::printf("[sharding] %s status: received=%llu answered=%llu\n", shards[i].name.c_str(),
+                static_cast<unsigned long long>(last.received()), static_cast<unsigned long long>(last.answered()));
+  }
+
   for (auto& s : services) {
     s->send_signal(SIGTERM);
     EXPECT_EQ(s->wait_for_exit(10s), 0) << s->output();
