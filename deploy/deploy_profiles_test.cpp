@@ -8,6 +8,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
@@ -63,6 +64,15 @@ TEST(DeployProfiles, HostProfileIsLoopbackOnlyAndCreatesAParticipant) {
   o.require_loopback = true;
   auto p = Participant::create(o);
   EXPECT_TRUE(p.ok()) << p.status().to_string();
+}
+
+TEST(DeployProfiles, HostUdpProfileIsLoopbackOnlyWithoutSharedMemory) {
+  auto qos = qos_of("host.xml", "curbside_host_udp");
+  Status s = check_loopback_only(qos);
+  EXPECT_TRUE(s.ok()) << s.to_string();
+  ASSERT_EQ(qos.transport().user_transports.size(), 1u);  // UDPv4 only: usable across user accounts
+  EXPECT_TRUE(std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+      qos.transport().user_transports.front()));
 }
 
 TEST(DeployProfiles, LanProfileIsRefusedByTheLoopbackPolicy) {

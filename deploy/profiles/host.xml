@@ -47,5 +47,29 @@
         </builtin>
       </rtps>
     </participant>
+
+    <!-- The same without shared memory, for a client that runs as ANOTHER user than curbsided
+         (e.g. the planner under its own account while the systemd unit runs as `curbside`).
+         Fast DDS 2.9's SHM segments and port files are per user: across users, discovery works
+         (UDP) but no data arrives, silently (seen here with curbside-dds-probe as root and as
+         nobody: 0 of 40 frames). A participant without SHM makes both ends use UDP on
+         127.0.0.1. Only the cross-user client needs this profile. -->
+    <participant profile_name="curbside_host_udp">
+      <rtps>
+        <name>curbside</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>curbside_host_udp</transport_id>
+        </userTransports>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
   </profiles>
 </dds>
