@@ -44,7 +44,8 @@ TEST(DeployProfiles, EveryFileInTheFolderParses) {
     Status s = load_profiles_file(entry.path().string());
     EXPECT_TRUE(s.ok()) << s.to_string();
   }
-  // The set docs/deploy.md documents; a new file must be added here (and documented) on purpose.
+  // The files docs/deploy.md documents must be there (other files, e.g. a security profile, are
+  // parsed above too).
   const std::set<std::string> expected = {"discovery-server-client.xml", "discovery-server-server.xml", "host.xml",
                                           "lan.xml", "loopback.xml", "qos.xml"};
   for (const auto& name : expected) EXPECT_TRUE(seen.count(name)) << name << " is missing";

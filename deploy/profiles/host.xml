@@ -5,7 +5,7 @@
   127.0.0.1 carries discovery. Decision: no multicast at all, discovery through unicast initial
   peers on 127.0.0.1, so the deployment cannot leak onto the plant network even if a NIC is up
   (it passes the loopback policy, dds::check_loopback_only). Compared with loopback.xml (tests):
-  16 MiB shared-memory segments (bursts of 2048 vehicles x 75 KB frames do not fill the segment)
+  16 MiB shared-memory segments (about 220 IDL-maximum 75 KB frames in flight, against 55)
   and room for 64 participants on the host. Cost: nothing off-host can join; use lan.xml or
   the discovery-server profiles for that. docs/deploy.md ("host").
   Fast DDS 2.9.1 quirk: inside <userTransports> the parser accepts <transport_id>, not <id>.

@@ -7,7 +7,7 @@
   >>> EDIT BEFORE USE: replace 192.0.2.10 (a documentation-only address, RFC 5737, that no
   >>> machine has) with the IPv4 address of THIS host's interface on the fleet network, one
   >>> <address> per interface. Fast DDS 2.9 takes IP addresses here, not interface names.
-  >>> With the placeholder left in, UDP binds nothing usable and nothing is discovered.
+  >>> With the placeholder left in, no interface matches, so the profile cannot work.
 
   Shared memory stays on for peers on the same host. Discovery is Fast DDS's default SIMPLE
   protocol: SPDP multicast to 239.255.0.1 on the whitelisted interface(s), so every participant

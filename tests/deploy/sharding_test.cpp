@@ -63,14 +63,17 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
     EXPECT_EQ(clients[i]->intent_matched(), 1) << shards[i].name;
   }
 
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();  // answered-by time includes the 1.5 s of sending
   for (uint64_t seq = 0; seq < kFrames; ++seq) {
     for (size_t i = 0; i < shards.size(); ++i) {
       for (uint32_t k = 0; k < kVehiclesPerShard; ++k) {
         ASSERT_TRUE(clients[i]->write(frames.make(shards[i].first_vehicle + k, seq)));
       }
     }
-    std::this_thread::sleep_for(20ms);  // ~50 Hz per vehicle, 2000 frames/s in all
+    // 10 Hz per vehicle (a camera-rate vehicle), 400 frames/s in all: well inside what one
+    // worker answers even under a sanitizer, so the service's KEEP_LAST 4 features history never
+    // replaces a frame and "exactly once" is about sharding, not shedding.
+    std::this_thread::sleep_for(100ms);
   }
   const size_t per_shard = kVehiclesPerShard * kFrames;
   for (size_t i = 0; i < shards.size(); ++i) {
