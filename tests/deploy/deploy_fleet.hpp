@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
@@ -136,6 +137,32 @@ class FleetClient {
     if (!s.ok()) return ::testing::AssertionFailure() << s.to_string();
     return ::testing::AssertionSuccess();
   }
+  // Writes frames of `vehicle` (one every 200 ms) until curbsided answers one. That proves its
+  // features reader has matched this writer: a match seen on the writer's side alone does not,
+  // and a VOLATILE frame written then can be lost (shared/dds/NOTES.md; seen under TSan: 29 of 40
+  // answered). Answers for the warm-up vehicle are kept out of answers().
+  ::testing::AssertionResult warm_up(FrameSource& frames, uint32_t vehicle, std::chrono::milliseconds timeout) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      warmup_vehicle_ = vehicle;
+      warmup_answered_ = false;
+    }
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (uint64_t seq = 0; std::chrono::steady_clock::now() < until; ++seq) {
+      if (features_->write(frames.make(vehicle, seq)).ok()) ++warmup_written_;
+      for (int i = 0; i < 20; ++i) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (warmup_answered_) return ::testing::AssertionSuccess();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    return ::testing::AssertionFailure() << "no answer to " << warmup_written_ << " warm-up frames of vehicle " << vehicle;
+  }
+  // Warm-up frames written (the service counts them as received and answered).
+  uint64_t warmup_written() const { return warmup_written_; }
+
   bool wait_for_answers(size_t n, std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until && answers().size() < n) {
@@ -156,7 +183,13 @@ class FleetClient {
       got.clear();
       intent_->take(got);
       std::lock_guard<std::mutex> lock(mutex_);
-      answers_.insert(answers_.end(), got.begin(), got.end());
+      for (const auto& a : got) {
+        if (a.vehicle_id() == warmup_vehicle_) {
+          warmup_answered_ = true;
+        } else {
+          answers_.push_back(a);
+        }
+      }
     }
   }
 
@@ -167,6 +200,9 @@ class FleetClient {
   std::thread thread_;
   std::mutex mutex_;
   std::vector<msg::IntentFrame> answers_;
+  uint32_t warmup_vehicle_ = UINT32_MAX;  // none
+  bool warmup_answered_ = false;
+  uint64_t warmup_written_ = 0;            // written by the test thread only
 };
 
 }  // namespace curbside::testing

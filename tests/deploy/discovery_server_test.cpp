@@ -105,7 +105,9 @@ TEST(DiscoveryServer, ParticipantsDiscoverEachOtherOnlyThroughTheServer) {
   std::printf("[discovery] discovery-server profile: matched %ld ms after the server was started\n",
               ms_since(t_server));
 
-  // 3. Data flows directly between the clients: 4 vehicles x 10 frames, each answered once.
+  // 3. Data flows directly between the clients: 4 vehicles x 10 frames, each answered once
+  //    (after a warm-up vehicle's frame is answered: the match is then known both ways).
+  ASSERT_TRUE(client.warm_up(frames, 900, 20s)) << service->output();
   constexpr uint32_t kVehicles = 4;
   constexpr uint64_t kFrames = 10;
   for (uint64_t seq = 0; seq < kFrames; ++seq) {

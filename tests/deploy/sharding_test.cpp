@@ -63,6 +63,12 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
     EXPECT_EQ(clients[i]->intent_matched(), 1) << shards[i].name;
   }
 
+  // A warm-up vehicle per shard (ids 900+, outside both groups, kept out of the answers checked
+  // below) until its instance answers: both directions of the match are then established.
+  for (size_t i = 0; i < shards.size(); ++i) {
+    ASSERT_TRUE(clients[i]->warm_up(frames, 900 + static_cast<uint32_t>(i), 20s)) << services[i]->output();
+  }
+
   const auto t0 = std::chrono::steady_clock::now();  // answered-by time includes the 1.5 s of sending
   for (uint64_t seq = 0; seq < kFrames; ++seq) {
     for (size_t i = 0; i < shards.size(); ++i) {
@@ -89,20 +95,23 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
   std::map<std::pair<uint32_t, uint64_t>, int> answered;
   for (size_t i = 0; i < shards.size(); ++i) {
     std::set<uint32_t> vehicles;
-    size_t ok = 0;
+    size_t ok = 0, overloaded = 0;
     for (const auto& a : clients[i]->answers()) {
       ++answered[{a.vehicle_id(), a.frame_seq()}];
       vehicles.insert(a.vehicle_id());
+      // OVERLOADED (shed: a newer frame of the vehicle was queued) is an answer too; seen only
+      // under ThreadSanitizer's slowdown. Anything else is a failure.
       if (a.status() == msg::STATUS_OK) ++ok;
+      if (a.status() == msg::STATUS_OVERLOADED) ++overloaded;
       EXPECT_GE(a.vehicle_id(), shards[i].first_vehicle) << shards[i].name << " answered a vehicle of another shard";
       EXPECT_LT(a.vehicle_id(), shards[i].first_vehicle + kVehiclesPerShard)
           << shards[i].name << " answered a vehicle of another shard";
     }
     EXPECT_EQ(vehicles.size(), kVehiclesPerShard) << shards[i].name;
     EXPECT_EQ(clients[i]->answers().size(), per_shard) << shards[i].name;
-    EXPECT_EQ(ok, per_shard) << shards[i].name << ": answers not OK";
-    std::printf("[sharding] %s: %zu answers for %zu vehicles (%zu OK)\n", shards[i].name.c_str(),
-                clients[i]->answers().size(), vehicles.size(), ok);
+    EXPECT_EQ(ok + overloaded, per_shard) << shards[i].name << ": answers neither OK nor OVERLOADED";
+    std::printf("[sharding] %s: %zu answers for %zu vehicles (%zu OK, %zu OVERLOADED)\n", shards[i].name.c_str(),
+                clients[i]->answers().size(), vehicles.size(), ok, overloaded);
   }
   EXPECT_EQ(answered.size(), 2 * per_shard);
   for (uint32_t v = 0; v < 2 * kVehiclesPerShard; ++v) {
@@ -130,15 +139,19 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
       for (const auto& s : got) {
         EXPECT_EQ(s.instance_id().to_string(), shards[i].name) << "a status of another shard is visible in " << shards[i].name;
         last = s;
-        if (s.answered() >= per_shard) seen_final = true;
+        if (s.answered() >= per_shard + clients[i]->warmup_written()) seen_final = true;
       }
     }
-    ASSERT_TRUE(seen_final) << shards[i].name << ": no status with answered >= " << per_shard << "; last answered "
+    ASSERT_TRUE(seen_final) << shards[i].name << ": no status with answered >= " << per_shard << " + warm-up; last answered "
                             << last.answered();
-    EXPECT_EQ(last.received(), per_shard) << shards[i].name;
-    EXPECT_EQ(last.answered(), per_shard) << shards[i].name;
-    std::printf("[sharding] %s status: received=%llu answered=%llu\n", shards[i].name.c_str(),
-                static_cast<unsigned long long>(last.received()), static_cast<unsigned long long>(last.answered()));
+    // Its group's frames plus its own warm-up frames; none of the other group's.
+    const uint64_t expected = per_shard + clients[i]->warmup_written();
+    EXPECT_EQ(last.received(), expected) << shards[i].name;
+    EXPECT_EQ(last.answered(), expected) << shards[i].name;
+    std::printf("[sharding] %s status: received=%llu answered=%llu (%zu frames + %llu warm-up)\n",
+                shards[i].name.c_str(), static_cast<unsigned long long>(last.received()),
+                static_cast<unsigned long long>(last.answered()), per_shard,
+                static_cast<unsigned long long>(clients[i]->warmup_written()));
   }
 
   for (auto& s : services) {
