@@ -97,11 +97,21 @@ inline constexpr const char* kFeaturesTopic = "curbside/features";
 inline constexpr const char* kIntentTopic = "curbside/intent";
 inline constexpr const char* kStatusTopic = "curbside/status";
 
+// OWNERSHIP kind of the intent reader; it must equal the service's (DDS matches only equal
+// kinds): shared for a service without ownership_strength, exclusive for a primary/standby shard
+// (docs/deploy-ha.md).
+enum class IntentOwnership { shared, exclusive };
+
+inline const char* intent_reader_profile(IntentOwnership o) {
+  return o == IntentOwnership::exclusive ? "curbside_intent_reader_exclusive" : "curbside_intent_reader";
+}
+
 // The two subscriptions with the service's topic names and QoS profiles (service/README.md).
 struct IntentSubscriber {
   using Handle = Subscription<msg::IntentFramePubSubType>;
-  [[nodiscard]] static Result<std::unique_ptr<Handle>> create(dds::Participant& p, Handle::Callback cb = {}) {
-    return Handle::create(p, kIntentTopic, "curbside_intent_reader", std::move(cb));
+  [[nodiscard]] static Result<std::unique_ptr<Handle>> create(dds::Participant& p, Handle::Callback cb = {},
+                                                              IntentOwnership ownership = IntentOwnership::shared) {
+    return Handle::create(p, kIntentTopic, intent_reader_profile(ownership), std::move(cb));
   }
 };
 struct StatusSubscriber {

@@ -1,5 +1,6 @@
-// Reader<PubSubType>: the owning handle of one typed DataReader (QoS from a named XML profile),
-// read on a thread the caller owns through a WaitSet, never on the transport's listener thread.
+// Reader<PubSubType>: the owning handle of one typed DataReader (QoS from a named XML profile,
+// optionally edited by a QosOverride before creation, like Writer's), read on a thread the caller
+// owns through a WaitSet, never on the transport's listener thread.
 //   auto r = Reader<msg::IntentFramePubSubType>::create(participant, "curbside/intent", "curbside_intent_reader");
 //   std::vector<msg::IntentFrame> got;
 //   while (running) if ((*r)->wait_for_data(100ms)) (*r)->take(got);
@@ -7,6 +8,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -26,12 +28,26 @@ template <typename PubSubType>
 class Reader {
  public:
   using Sample = typename PubSubType::type;
+  // Edits the QoS read from the profile (empty: the profile as is).
+  using QosOverride = std::function<void(eprosima::fastdds::dds::DataReaderQos&)>;
 
   [[nodiscard]] static Result<std::unique_ptr<Reader>> create(Participant& participant, const std::string& topic_name,
-                                                              const std::string& qos_profile) {
+                                                              const std::string& qos_profile,
+                                                              const QosOverride& qos_override = {}) {
     auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
     if (!topic) return topic.status();
-    auto* reader = participant.subscriber()->create_datareader_with_profile(*topic, qos_profile);
+    eprosima::fastdds::dds::DataReader* reader = nullptr;
+    if (qos_override) {
+      eprosima::fastdds::dds::DataReaderQos qos;
+      if (participant.subscriber()->get_datareader_qos_from_profile(qos_profile, qos) !=
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        return invalid_argument("no DataReader QoS profile '" + qos_profile + "' for '" + topic_name + "'");
+      }
+      qos_override(qos);
+      reader = participant.subscriber()->create_datareader(*topic, qos);
+    } else {
+      reader = participant.subscriber()->create_datareader_with_profile(*topic, qos_profile);
+    }
     if (!reader) {
       return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" +
                               qos_profile + "' (undefined profile or inconsistent QoS)");
@@ -54,8 +70,10 @@ class Reader {
     return waitset_.wait(active, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
-  // Appends every available valid sample to `out` (up to `max`); returns how many were added.
-  size_t take(std::vector<Sample>& out, size_t max = SIZE_MAX) {
+  // Appends every available valid sample to `out` (up to `max`), and its SampleInfo to `infos`
+  // if given (which writer sent it: publication_handle); returns how many were added.
+  size_t take(std::vector<Sample>& out, size_t max = SIZE_MAX,
+              std::vector<eprosima::fastdds::dds::SampleInfo>* infos = nullptr) {
     size_t n = 0;
     eprosima::fastdds::dds::SampleInfo info;
     while (n < max) {
@@ -68,6 +86,7 @@ class Reader {
         out.pop_back();
         continue;
       }
+      if (infos) infos->push_back(info);
       ++n;
     }
     return n;

@@ -1,11 +1,14 @@
 // Writer<PubSubType>: the owning handle of one typed DataWriter, its QoS taken from a named XML
-// profile (QoS lives only in deploy/profiles/*.xml).
+// profile (QoS lives only in deploy/profiles/*.xml). A per-writer setting the XML cannot hold
+// for every instance (OWNERSHIP strength of one service replica) is applied on top by an optional
+// override that edits the profile's QoS before the writer is created.
 //   auto w = Writer<msg::FeatureFramePubSubType>::create(participant, "curbside/features", "curbside_features_writer");
 //   Status s = (*w)->write(frame);
 // Thread safety: write() may be called from any thread (Fast DDS serialises internally).
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -22,12 +25,26 @@ template <typename PubSubType>
 class Writer {
  public:
   using Sample = typename PubSubType::type;
+  // Edits the QoS read from the profile (empty: the profile as is).
+  using QosOverride = std::function<void(eprosima::fastdds::dds::DataWriterQos&)>;
 
   [[nodiscard]] static Result<std::unique_ptr<Writer>> create(Participant& participant, const std::string& topic_name,
-                                                              const std::string& qos_profile) {
+                                                              const std::string& qos_profile,
+                                                              const QosOverride& qos_override = {}) {
     auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
     if (!topic) return topic.status();
-    auto* writer = participant.publisher()->create_datawriter_with_profile(*topic, qos_profile);
+    eprosima::fastdds::dds::DataWriter* writer = nullptr;
+    if (qos_override) {
+      eprosima::fastdds::dds::DataWriterQos qos;
+      if (participant.publisher()->get_datawriter_qos_from_profile(qos_profile, qos) !=
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        return invalid_argument("no DataWriter QoS profile '" + qos_profile + "' for '" + topic_name + "'");
+      }
+      qos_override(qos);
+      writer = participant.publisher()->create_datawriter(*topic, qos);
+    } else {
+      writer = participant.publisher()->create_datawriter_with_profile(*topic, qos_profile);
+    }
     if (!writer) {
       return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" +
                               qos_profile + "' (undefined profile or inconsistent QoS)");

@@ -77,7 +77,17 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   auto status = dds::Writer<msg::ServiceStatusPubSubType>::create(*s->participant_, config.status_topic, "curbside_status_writer");
   if (!status) return status.status();
   s->status_ = std::move(*status);
-  auto intent = dds::Writer<msg::IntentFramePubSubType>::create(*s->participant_, config.intent_topic, "curbside_intent_writer");
+  // OWNERSHIP is per writer (each replica of a shard has its own strength), so it is set here on
+  // top of the profile; without ownership_strength the profile's SHARED default is kept.
+  dds::Writer<msg::IntentFramePubSubType>::QosOverride ownership;
+  if (config.ownership_strength >= 0) {
+    ownership = [strength = static_cast<uint32_t>(config.ownership_strength)](eprosima::fastdds::dds::DataWriterQos& q) {
+      q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+      q.ownership_strength().value = strength;
+    };
+  }
+  auto intent = dds::Writer<msg::IntentFramePubSubType>::create(*s->participant_, config.intent_topic,
+                                                               "curbside_intent_writer", ownership);
   if (!intent) return intent.status();
   s->intent_ = std::move(*intent);
   if (config.ros2_mirror) {
@@ -115,9 +125,10 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   const size_t slot_bytes = sizeof(FrameSlot) * static_cast<size_t>(config.queue_capacity) * static_cast<size_t>(config.workers);
   std::fprintf(stderr,
                "curbsided: instance %s, model %s (sha256 %.12s..., %zu weight bytes), %d workers, max_batch %d, "
-               "queue %d frames/worker (%zu KiB of frame slots), domain %d\n",
+               "queue %d frames/worker (%zu KiB of frame slots), domain %d, intent ownership %s\n",
                config.instance_id.c_str(), g->name.c_str(), g->weights_sha256.c_str(), g->model->weight_bytes(),
-               config.workers, config.max_batch, config.queue_capacity, slot_bytes / 1024, config.domain);
+               config.workers, config.max_batch, config.queue_capacity, slot_bytes / 1024, config.domain,
+               config.ownership_strength < 0 ? "SHARED" : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
   return s;
 }
 

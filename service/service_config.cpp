@@ -71,6 +71,7 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "drain_timeout_ms") s = read_int(v, where, k, cfg.drain_timeout_ms);
     else if (k == "status_period_ms") s = read_int(v, where, k, cfg.status_period_ms);
     else if (k == "max_vehicles") s = read_int(v, where, k, cfg.max_vehicles);
+    else if (k == "ownership_strength") s = read_int(v, where, k, cfg.ownership_strength);
     else if (k == "features_topic") s = read_string(v, where, k, cfg.features_topic);
     else if (k == "features_reader_profile") s = read_string(v, where, k, cfg.features_reader_profile);
     else if (k == "intent_topic") s = read_string(v, where, k, cfg.intent_topic);
@@ -109,6 +110,10 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("drain_timeout_ms", c.drain_timeout_ms, 0, 600000));
   CURBSIDE_RETURN_IF_ERROR(check_range("status_period_ms", c.status_period_ms, 10, 60000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
+  if (c.ownership_strength < -1) {
+    return invalid_argument("ownership_strength: " + std::to_string(c.ownership_strength) +
+                            " is outside 0..2147483647 (-1 or absent: SHARED ownership)");
+  }
   if (c.instance_id.empty() || c.instance_id.size() > msg::MAX_NAME_CHARS) {
     return invalid_argument("instance_id: must be 1.." + std::to_string(msg::MAX_NAME_CHARS) + " characters");
   }
@@ -142,7 +147,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
   std::string config_file, model, profile, qos, instance_id, features_reader_profile;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
-  int drain_timeout_ms = -1, status_period_ms = -1;
+  int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   bool no_mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
   app.add_option("--model", model, "model bundle directory (required, here or in the config)");
@@ -157,6 +162,8 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--deadline-ms", deadline_ms, "frames older than this at dequeue are EXPIRED (0: off)");
   app.add_option("--drain-timeout-ms", drain_timeout_ms, "longest drain on SIGTERM");
   app.add_option("--status-period-ms", status_period_ms, "status sample period");
+  auto* strength_opt = app.add_option("--ownership-strength", ownership_strength,
+                                      "EXCLUSIVE ownership of curbside/intent with this strength (HA; default SHARED)");
   app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
   app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
   try {
@@ -193,6 +200,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (deadline_ms >= 0) cfg.deadline_ms = deadline_ms;
   if (drain_timeout_ms >= 0) cfg.drain_timeout_ms = drain_timeout_ms;
   if (status_period_ms >= 0) cfg.status_period_ms = status_period_ms;
+  if (strength_opt->count() > 0) cfg.ownership_strength = ownership_strength;
   if (no_mirror) cfg.ros2_mirror = false;
   if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
 

@@ -33,6 +33,12 @@ struct ServiceConfig {
   int status_period_ms = 1000;        // status sample period
   int max_vehicles = 2048;            // vehicles tracked for shedding; keep = QoS max_instances
   bool ros2_mirror = true;            // also publish the unkeyed ROS 2 mirror of intent
+  // High availability (docs/deploy-ha.md): -1 = SHARED ownership of curbside/intent (one instance
+  // per shard; every reader matches). >= 0 = EXCLUSIVE ownership with this strength: replicas of
+  // a shard (primary high, standby low) all answer, a reader keeps only the strongest live
+  // writer's answers per vehicle, and only EXCLUSIVE readers (curbside_intent_reader_exclusive)
+  // match. The mirror stays SHARED.
+  int ownership_strength = -1;
 
   // QoS profile names in `qos` (the bounds of the DDS histories, i.e. the service's memory).
   std::string features_reader_profile = "curbside_features_reader";
@@ -53,7 +59,7 @@ struct LoadOutcome {
 
 // Parses argv (CLI11): --config FILE --model DIR --profile FILE --qos FILE --domain N --workers N
 // --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
-// --status-period-ms N --instance-id S --no-ros2-mirror --help. On failure returns the exit code
+// --status-period-ms N --instance-id S --ownership-strength N --no-ros2-mirror --help. On failure returns the exit code
 // and the message to print.
 [[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
 

@@ -68,6 +68,33 @@ TEST(ServiceConfig, OutOfRangeValueNamesKeyAndRange) {
   EXPECT_NE(o.message.find("max_batch: 8 is outside 64..4096"), std::string::npos) << o.message;
 }
 
+TEST(ServiceConfig, OwnershipStrengthIsSharedUnlessGiven) {
+  LoadOutcome o;
+  auto plain = load({"--model", "m", "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(plain.ok()) << o.message;
+  EXPECT_EQ(plain->ownership_strength, -1);  // SHARED: every existing reader keeps matching
+  const auto file = write_file("cfg_ha.json", R"({"model": "m", "ownership_strength": 10})");
+  auto from_file = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(from_file.ok()) << o.message;
+  EXPECT_EQ(from_file->ownership_strength, 10);
+  auto cli = load({"--config", file, "--profile", "p.xml", "--ownership-strength", "0"}, &o);
+  ASSERT_TRUE(cli.ok()) << o.message;
+  EXPECT_EQ(cli->ownership_strength, 0);  // 0 is a valid (weakest) EXCLUSIVE strength
+}
+
+TEST(ServiceConfig, BadOwnershipStrengthIsRefusedByName) {
+  LoadOutcome o;
+  auto c = load({"--model", "m", "--profile", "p.xml", "--ownership-strength", "-5"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.message.find("ownership_strength: -5 is outside 0..2147483647"), std::string::npos) << o.message;
+  const auto file = write_file("cfg_ha_type.json", R"({"model": "m", "ownership_strength": "high"})");
+  auto d = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.message.find("cfg_ha_type.json: ownership_strength: expected an integer"), std::string::npos) << o.message;
+}
+
 TEST(ServiceConfig, MissingModelIsRefused) {
   LoadOutcome o;
   auto c = load({"--profile", "p.xml"}, &o);

@@ -212,7 +212,7 @@ struct Planner {
 
 int main(int argc, char** argv) {
   CLI::App app{"curbside-planner: risk-aware GO / CAUTION / YIELD per pedestrian from curbside/intent"};
-  std::string model, profile, format = "auto";
+  std::string model, profile, format = "auto", ownership = "shared";
   int domain = -1;
   double duration_s = 0;
   Planner planner;
@@ -226,6 +226,10 @@ int main(int argc, char** argv) {
   app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction, "d2_class >= this x abstain threshold is CAUTION");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  app.add_option("--ownership", ownership,
+                 "intent reader OWNERSHIP: shared, or exclusive for a primary/standby shard (curbsided "
+                 "--ownership-strength); it must match the service's")
+      ->check(CLI::IsMember({"shared", "exclusive"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -250,7 +254,7 @@ int main(int argc, char** argv) {
   std::atomic<bool> intent_ready{false};
   auto intent_sub = IntentSubscriber::create(**participant, [&](const msg::IntentFrame& f) {
     planner.on_intent(f, intent_ready && intent_raw->alive_writers() > 0);
-  });
+  }, ownership == "exclusive" ? IntentOwnership::exclusive : IntentOwnership::shared);
   if (!intent_sub) return std::fprintf(stderr, "curbside-planner: %s\n", intent_sub.status().to_string().c_str()), 1;
   intent_raw = intent_sub->get();
   intent_ready = true;

@@ -155,6 +155,35 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- intent, client side, high availability (docs/deploy.md): curbside_intent_reader with
+         EXCLUSIVE ownership, for a shard served by a primary and standbys started with
+         ownership_strength. OWNERSHIP kinds must be equal to match, so this reader matches only
+         EXCLUSIVE intent writers and curbside_intent_reader only SHARED ones. Per vehicle the
+         reader keeps the strongest writer whose 1 s MANUAL_BY_TOPIC lease is alive; when it
+         expires (primary dead or hung), the next strongest takes over. -->
+    <data_reader profile_name="curbside_intent_reader_exclusive">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32768</max_samples>
+          <max_instances>2048</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>1</sec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- intent, test side: keeps up to 2000 answers per vehicle so a test that reads after a
          burst, slowed by a sanitizer, still sees every answer the writer kept. -->
     <data_reader profile_name="curbside_intent_test_reader">

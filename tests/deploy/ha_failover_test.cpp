@@ -1,0 +1,371 @@
+// High availability: a primary curbsided (ownership strength 100) and a standby (strength 10) on
+// the same features topic both answer every frame; an EXCLUSIVE intent reader (in this test) and
+// the planner process (--ownership exclusive) see only the strongest live writer. The primary is
+// killed with SIGKILL under a steady 30 Hz load of 6 vehicles: intent must keep coming from the
+// standby after a gap of about one liveliness lease, with no frame lost outside that gap and no
+// (vehicle, frame_seq) used twice by the planner. docs/deploy-ha.md explains it.
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "clients/feature_sampler.hpp"
+#include "dds/reader.hpp"
+#include "dds/writer.hpp"
+#include "idl/curbsidePubSubTypes.h"
+#include "model/bundle.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/test_participant.hpp"
+
+namespace curbside {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::build_binary;
+using testing::ChildProcess;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kVehicles = 6;
+constexpr int kPedestrians = 2;
+constexpr auto kPeriod = std::chrono::microseconds(33333);  // 30 Hz per vehicle
+// The intent writer's liveliness lease (deploy/profiles/qos.xml, curbside_intent_writer:
+// MANUAL_BY_TOPIC, 1 s). After SIGKILL the reader keeps the primary as owner until the lease that
+// began with its last write expires; then the standby's next answer (<= one 33 ms period later)
+// takes the instance. So the expected gap is ~1.0-1.1 s. The bound adds 750 ms for scheduling
+// delays of the lease timer and the reading threads on a loaded 2-core machine; a failover that
+// waited for the participant lease or never happened would be far above it.
+constexpr auto kLease = 1000ms;
+constexpr auto kGapBound = kLease + 750ms;
+
+int64_t ms_since(Clock::time_point t0, Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(t - t0).count();
+}
+
+struct Received {
+  int writer;  // 0 = the first writer seen (the standby, started alone), 1 = the second (primary)
+  uint32_t vehicle;
+  uint64_t seq;
+  Clock::time_point at;
+};
+
+// Frames at a steady rate, one per vehicle per period, from the bundle's feature distribution.
+class Feeder {
+ public:
+  Feeder(dds::Writer<msg::FeatureFramePubSubType>& w, const Bundle& b, client::FeatureSampler sampler)
+      : writer_(w), schema_hash_(b.schema.hash()), sampler_(std::move(sampler)) {}
+  ~Feeder() { stop(); }
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  uint64_t next_seq() const { return next_seq_; }
+  long failed_writes() const { return failed_; }
+
+ private:
+  void run() {
+    msg::FeatureFrame f;
+    f.schema_hash(schema_hash_);
+    f.pedestrians().resize(kPedestrians);
+    auto next = Clock::now();
+    while (!stop_) {
+      const uint64_t seq = next_seq_;
+      for (uint32_t v = 0; v < kVehicles; ++v) {
+        f.vehicle_id(v);
+        f.frame_seq(seq);
+        for (int p = 0; p < kPedestrians; ++p) {
+          auto& ped = f.pedestrians()[static_cast<size_t>(p)];
+          sampler_.fill(ped);
+          ped.track_id(static_cast<uint32_t>(p + 1));
+        }
+        f.source_stamp_ns(static_cast<uint64_t>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+        if (!writer_.write(f).ok()) ++failed_;
+      }
+      next_seq_ = seq + 1;
+      next += kPeriod;
+      std::this_thread::sleep_until(next);
+    }
+  }
+  dds::Writer<msg::FeatureFramePubSubType>& writer_;
+  uint64_t schema_hash_;
+  client::FeatureSampler sampler_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> next_seq_{0};
+  std::atomic<long> failed_{0};
+  std::thread thread_;
+};
+
+// Every intent sample with the writer that sent it (SampleInfo::publication_handle; IntentFrame
+// carries no instance id). Writers are numbered in the order they are first seen.
+class IntentLog {
+ public:
+  explicit IntentLog(dds::Reader<msg::IntentFramePubSubType>& r) : reader_(r) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~IntentLog() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  std::vector<Received> snapshot() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return got_;
+  }
+  int writers() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return static_cast<int>(handles_.size());
+  }
+  // Vehicles that have had at least one sample from `writer`.
+  int vehicles_from(int writer) {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::set<uint32_t> v;
+    for (const auto& r : got_) {
+      if (r.writer == writer) v.insert(r.vehicle);
+    }
+    return static_cast<int>(v.size());
+  }
+
+ private:
+  void run() {
+    std::vector<msg::IntentFrame> frames;
+    std::vector<eprosima::fastdds::dds::SampleInfo> infos;
+    while (!stop_) {
+      if (!reader_.wait_for_data(20ms)) continue;
+      frames.clear();
+      infos.clear();
+      reader_.take(frames, SIZE_MAX, &infos);
+      const auto now = Clock::now();
+      std::lock_guard<std::mutex> lock(mu_);
+      for (size_t i = 0; i < frames.size(); ++i) {
+        const auto& h = infos[i].publication_handle;
+        auto it = std::find(handles_.begin(), handles_.end(), h);
+        int w = static_cast<int>(it - handles_.begin());
+        if (it == handles_.end()) handles_.push_back(h);
+        got_.push_back({w, frames[i].vehicle_id(), frames[i].frame_seq(), now});
+      }
+    }
+  }
+  dds::Reader<msg::IntentFramePubSubType>& reader_;
+  std::atomic<bool> stop_{false};
+  std::mutex mu_;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> handles_;
+  std::vector<Received> got_;
+  std::thread thread_;
+};
+
+template <typename Pred>
+bool wait_until(Pred pred, std::chrono::milliseconds timeout) {
+  const auto until = Clock::now() + timeout;
+  while (Clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return pred();
+}
+
+std::vector<std::string> service_argv(const std::string& model, const std::string& id, int strength) {
+  return {build_binary("curbsided"), "--model", model, "--instance-id", id, "--ownership-strength",
+          std::to_string(strength), "--workers", "1", "--status-period-ms", "200", "--no-ros2-mirror"};
+}
+
+TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
+  const std::string model = std::string(CURBSIDE_SOURCE_DIR) + "/model/default";
+  auto bundle = load_bundle(model);
+  ASSERT_TRUE(bundle.ok()) << bundle.status().to_string();
+  auto sampler = client::FeatureSampler::from_bundle(*bundle, 7);
+  ASSERT_TRUE(sampler.ok()) << sampler.status().to_string();
+
+  auto participant = testing::make_test_participant("ha-test");
+  ASSERT_TRUE(participant);
+  auto features = dds::Writer<msg::FeatureFramePubSubType>::create(*participant, "curbside/features",
+                                                                   "curbside_features_test_writer");
+  ASSERT_TRUE(features.ok()) << features.status().to_string();
+  // The test reader keeps 2000 answers per vehicle (a stalled test thread loses nothing) and asks
+  // for EXCLUSIVE ownership, the only kind that matches the services' intent writers.
+  auto intent = dds::Reader<msg::IntentFramePubSubType>::create(
+      *participant, "curbside/intent", "curbside_intent_test_reader", [](eprosima::fastdds::dds::DataReaderQos& q) {
+        q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+        q.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+        q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
+      });
+  ASSERT_TRUE(intent.ok()) << intent.status().to_string();
+  // A SHARED reader (the default profile of every other client) must not match an EXCLUSIVE writer.
+  auto shared = dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
+  ASSERT_TRUE(shared.ok()) << shared.status().to_string();
+
+  // 1. The standby alone: it owns every vehicle.
+  auto standby = ChildProcess::spawn(service_argv(model, "ha-standby", 10));
+  ASSERT_TRUE(standby.ok()) << standby.status().to_string();
+  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--format", "json", "--ownership", "exclusive"});
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  ASSERT_TRUE((*features)->wait_for_matched(1, 30s)) << (*standby)->output();
+  ASSERT_TRUE((*intent)->wait_for_matched(1, 30s)) << (*standby)->output();
+
+  IntentLog log(**intent);
+  Feeder feeder(**features, *bundle, std::move(*sampler));
+  feeder.start();
+  ASSERT_TRUE(wait_until([&] { return log.vehicles_from(0) == kVehicles; }, 30s)) << (*standby)->output();
+  ASSERT_TRUE(wait_until([&] { return (*planner)->output().find("service matched") != std::string::npos; }, 30s))
+      << (*planner)->output();
+
+  // 2. The primary joins; per vehicle, its first answer takes the instance (higher strength).
+  auto primary = ChildProcess::spawn(service_argv(model, "ha-primary", 100));
+  ASSERT_TRUE(primary.ok()) << primary.status().to_string();
+  ASSERT_TRUE(wait_until([&] { return log.vehicles_from(1) == kVehicles; }, 30s)) << (*primary)->output();
+  ASSERT_EQ(log.writers(), 2);
+  std::this_thread::sleep_for(4s);  // the primary serves alone
+
+  // 3. SIGKILL: no goodbye, no unmatch message; only the lease tells the readers.
+  const auto t_kill = Clock::now();
+  ASSERT_TRUE((*primary)->send_signal(SIGKILL));
+  std::this_thread::sleep_for(5s);
+  feeder.stop();
+  const uint64_t published = feeder.next_seq();  // seqs 0..published-1 for every vehicle
+  // Wait for the standby's answers to the last frames, then stop everything.
+  wait_until([&] {
+    auto s = log.snapshot();
+    int done = 0;
+    for (uint32_t v = 0; v < kVehicles; ++v) {
+      done += std::any_of(s.begin(), s.end(), [&](const Received& r) { return r.vehicle == v && r.seq + 1 == published; });
+    }
+    return done == kVehicles;
+  }, 5s);
+  log.stop();
+  EXPECT_EQ((*primary)->wait_for_exit(5s), 128 + SIGKILL);
+  ASSERT_TRUE((*planner)->send_signal(SIGTERM));
+  EXPECT_EQ((*planner)->wait_for_exit(10s), 0) << (*planner)->output();
+  ASSERT_TRUE((*standby)->send_signal(SIGTERM));
+  EXPECT_EQ((*standby)->wait_for_exit(10s), 0) << (*standby)->output();
+  EXPECT_EQ((*shared)->matched(), 0) << "a SHARED reader matched an EXCLUSIVE intent writer";
+  EXPECT_EQ(feeder.failed_writes(), 0);
+  EXPECT_EQ(log.writers(), 2);
+
+  const auto got = log.snapshot();
+  const auto t0 = got.front().at;
+  int64_t max_gap_ms = 0, max_kill_to_standby_ms = 0;
+  size_t lost_total = 0;
+  for (uint32_t v = 0; v < kVehicles; ++v) {
+    std::vector<Received> mine;
+    for (const auto& r : got) {
+      if (r.vehicle == v) mine.push_back(r);
+    }
+    SCOPED_TRACE("vehicle " + std::to_string(v));
+    const auto first_p = std::find_if(mine.begin(), mine.end(), [](const Received& r) { return r.writer == 1; });
+    ASSERT_NE(first_p, mine.end());
+    // Before the kill, from the primary's first answer on: only the primary.
+    size_t from_primary = 0, from_standby_before_kill = 0;
+    const Received* last_p = nullptr;
+    const Received* first_s_after = nullptr;
+    for (auto it = first_p; it != mine.end(); ++it) {
+      if (it->writer == 1) {
+        EXPECT_EQ(first_s_after, nullptr) << "primary sample seq " << it->seq << " after the standby took over";
+        ++from_primary;
+        last_p = &*it;
+      } else if (it->at < t_kill) {
+        // A standby answer taken in the same take() as the primary's first one is the takeover
+        // itself (the history orders an instance by source time), not a leak.
+        if (it->at > first_p->at) ++from_standby_before_kill;
+      } else if (!first_s_after) {
+        first_s_after = &*it;
+      }
+    }
+    EXPECT_EQ(from_standby_before_kill, 0u) << "the standby's answers reached an EXCLUSIVE reader while the primary was alive";
+    // ~4 s alone at 30 Hz is ~120 answers; 60 means the primary really served.
+    EXPECT_GE(from_primary, 60u);
+    ASSERT_NE(last_p, nullptr);
+    ASSERT_NE(first_s_after, nullptr) << "no intent from the standby after the primary was killed";
+    const int64_t gap = ms_since(last_p->at, first_s_after->at);
+    max_gap_ms = std::max(max_gap_ms, gap);
+    max_kill_to_standby_ms = std::max(max_kill_to_standby_ms, ms_since(t_kill, first_s_after->at));
+    EXPECT_LE(gap, std::chrono::milliseconds(kGapBound).count())
+        << "last primary answer at " << ms_since(t0, last_p->at) << " ms, first standby answer at "
+        << ms_since(t0, first_s_after->at) << " ms (kill at " << ms_since(t0, t_kill) << " ms)";
+    // After the takeover the standby keeps answering at the input rate: no second gap.
+    int64_t worst_after = 0;
+    size_t from_standby_after = 0;
+    for (size_t i = static_cast<size_t>(first_s_after - mine.data()) + 1; i < mine.size(); ++i) {
+      worst_after = std::max(worst_after, ms_since(mine[i - 1].at, mine[i].at));
+      ++from_standby_after;
+    }
+    EXPECT_LE(worst_after, 500) << "intent stalled again after the takeover";
+    EXPECT_GE(from_standby_after, 90u);  // ~4 s at 30 Hz after the takeover is ~120
+    // No loss outside the failover gap: from the primary's first answer to the last frame, every
+    // seq arrived except those between the primary's last answer and the standby's first.
+    std::set<uint64_t> seqs;
+    for (const auto& r : mine) seqs.insert(r.seq);
+    size_t lost = 0;
+    for (uint64_t s = first_p->seq; s < published; ++s) {
+      if (seqs.count(s)) continue;
+      ++lost;
+      EXPECT_TRUE(s > last_p->seq && s < first_s_after->seq)
+          << "frame " << s << " lost outside the failover gap (" << last_p->seq << ", " << first_s_after->seq << ")";
+    }
+    // The frames lost are those the gap spans: gap / period, plus the one in flight.
+    EXPECT_LE(lost, static_cast<size_t>(gap / 33 + 3));
+    lost_total += lost;
+  }
+  std::printf("[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
+              "%lld ms (bound %lld ms); SIGKILL to the standby's first answer: <= %lld ms; %zu frames lost in the "
+              "gaps of %d vehicles at 30 Hz\n",
+              static_cast<long long>(ms_since(t0, t_kill)), static_cast<long long>(max_gap_ms),
+              static_cast<long long>(std::chrono::milliseconds(kGapBound).count()),
+              static_cast<long long>(max_kill_to_standby_ms), lost_total, kVehicles);
+
+  // The planner's de-duplicated stream: each (vehicle, frame_seq) used once, in order, and the
+  // same bounded gap.
+  std::istringstream lines((*planner)->output());
+  std::string line;
+  std::set<std::pair<uint32_t, uint64_t>> used;
+  std::map<uint32_t, std::pair<uint64_t, int64_t>> last;  // vehicle -> (seq, t_ms)
+  int64_t planner_gap = 0;
+  size_t decisions = 0;
+  bool summary = false;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;
+    if (j.value("type", "") == "summary") {
+      summary = true;
+      EXPECT_EQ(j["vehicles"].get<int>(), kVehicles) << line;
+      continue;
+    }
+    if (j.value("type", "") != "decision") continue;
+    ++decisions;
+    const auto v = j["vehicle"].get<uint32_t>();
+    EXPECT_LT(v, static_cast<uint32_t>(kVehicles)) << line;
+    const auto s = j["frame_seq"].get<uint64_t>();
+    const auto t = j["t_ms"].get<int64_t>();
+    EXPECT_TRUE(used.insert({v, s}).second) << "planner used vehicle " << v << " frame " << s << " twice";
+    auto it = last.find(v);
+    if (it != last.end()) {
+      EXPECT_GT(s, it->second.first) << "vehicle " << v;
+      planner_gap = std::max(planner_gap, t - it->second.second);
+    }
+    last[v] = {s, t};
+  }
+  EXPECT_TRUE(summary) << (*planner)->output().substr(0, 2000);
+  EXPECT_GE(decisions, static_cast<size_t>(kVehicles) * 200u);  // ~9 s of answers were delivered
+  EXPECT_LE(planner_gap, std::chrono::milliseconds(kGapBound).count());
+  std::printf("[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms\n", decisions,
+              static_cast<long long>(planner_gap));
+}
+
+}  // namespace
+}  // namespace curbside
