@@ -310,9 +310,10 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
     // the last frame, every seq arrived except those between the primary's last answer and the
     // standby's first. The first second is left out: while the joining primary's VOLATILE
     // endpoints finish discovery (shared/dds/NOTES.md: a writer can see a match before the reader
-    // does) it can miss a frame or an answer while the standby's is already refused; seen here
-    // once in about 15 runs, frame 104 of 5 of the 6 vehicles (the primary's first answers were
-    // ~100). Counted and printed.
+    // does) it can miss a frame or an answer while the standby's is already refused. Seen once
+    // in about 15 runs, frame 104 of 5 of the 6 vehicles (the primary's first answers were ~100);
+    // the cause is not proven (another worktree's test was running on the same domain id at the
+    // time). Counted and printed.
     std::set<uint64_t> seqs;
     for (const auto& r : mine) seqs.insert(r.seq);
     const uint64_t check_from = first_p->seq + 30;
