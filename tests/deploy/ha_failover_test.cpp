@@ -3,7 +3,9 @@
 // the planner process (--ownership exclusive) see only the strongest live writer. The primary is
 // killed with SIGKILL under a steady 30 Hz load of 6 vehicles: intent must keep coming from the
 // standby after a gap of about one liveliness lease, with no frame lost outside that gap and no
-// (vehicle, frame_seq) used twice by the planner. docs/deploy-ha.md explains it.
+// (vehicle, frame_seq) used twice by the planner. A second case freezes the primary (SIGSTOP)
+// and resumes it: the standby takes over as from a dead one, the primary takes every vehicle
+// back, and its backlog of duplicate answers is refused by the planner. docs/deploy-ha.md.
 #include <signal.h>
 
 #include <algorithm>
@@ -185,75 +187,169 @@ std::vector<std::string> service_argv(const std::string& model, const std::strin
           std::to_string(strength), "--workers", "1", "--status-period-ms", "200", "--no-ros2-mirror"};
 }
 
+// The planner's JSON-lines stream (decision lines and the final summary).
+struct PlannerStream {
+  size_t decisions = 0;
+  size_t used_twice = 0;       // (vehicle, frame_seq) pairs that appear in two decision lines
+  size_t out_of_order = 0;     // a decision not newer than the vehicle's previous one
+  size_t unknown_vehicle = 0;  // a vehicle the feeder never published
+  int64_t max_gap_ms = 0;      // largest per-vehicle time between consecutive decisions
+  bool summary = false;
+  int summary_vehicles = -1;
+  long summary_duplicates = -1;  // answers the planner's FrameDedup refused
+  std::string first_problem;
+};
+
+PlannerStream parse_planner(const std::string& output) {
+  PlannerStream p;
+  std::istringstream lines(output);
+  std::string line;
+  std::set<std::pair<uint32_t, uint64_t>> used;
+  std::map<uint32_t, std::pair<uint64_t, int64_t>> last;  // vehicle -> (seq, t_ms)
+  auto problem = [&](size_t& counter) {
+    ++counter;
+    if (p.first_problem.empty()) p.first_problem = line;
+  };
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;
+    if (j.value("type", "") == "summary") {
+      p.summary = true;
+      p.summary_vehicles = j["vehicles"].get<int>();
+      p.summary_duplicates = j["duplicates"].get<long>();
+      continue;
+    }
+    if (j.value("type", "") != "decision") continue;
+    ++p.decisions;
+    const auto v = j["vehicle"].get<uint32_t>();
+    const auto s = j["frame_seq"].get<uint64_t>();
+    const auto t = j["t_ms"].get<int64_t>();
+    if (v >= static_cast<uint32_t>(kVehicles)) problem(p.unknown_vehicle);
+    if (!used.insert({v, s}).second) problem(p.used_twice);
+    auto it = last.find(v);
+    if (it != last.end()) {
+      if (s <= it->second.first) problem(p.out_of_order);
+      p.max_gap_ms = std::max(p.max_gap_ms, t - it->second.second);
+    }
+    last[v] = {s, t};
+  }
+  return p;
+}
+
+// A shard on the test's domain: the standby (strength 10) starts alone and serves, the planner
+// (--ownership exclusive) and an EXCLUSIVE test reader listen, the feeder runs at 30 Hz; then the
+// primary (strength 100) joins and has taken every vehicle when start() returns.
+class Rig {
+ public:
+  ~Rig() {
+    if (feeder) feeder->stop();
+    if (log) log->stop();
+  }
+
+  ::testing::AssertionResult start() {
+    const std::string model = std::string(CURBSIDE_SOURCE_DIR) + "/model/default";
+    auto b = load_bundle(model);
+    if (!b) return ::testing::AssertionFailure() << b.status().to_string();
+    auto sampler = client::FeatureSampler::from_bundle(*b, 7);
+    if (!sampler) return ::testing::AssertionFailure() << sampler.status().to_string();
+    participant = testing::make_test_participant("ha-test");
+    if (!participant) return ::testing::AssertionFailure() << "no participant";
+    auto w = dds::Writer<msg::FeatureFramePubSubType>::create(*participant, "curbside/features",
+                                                              "curbside_features_test_writer");
+    if (!w) return ::testing::AssertionFailure() << w.status().to_string();
+    features = std::move(*w);
+    // The test reader keeps 2000 answers per vehicle (a stalled test thread loses nothing) and
+    // asks for EXCLUSIVE ownership, the only kind that matches the services' intent writers.
+    auto r = dds::Reader<msg::IntentFramePubSubType>::create(
+        *participant, "curbside/intent", "curbside_intent_test_reader", [](eprosima::fastdds::dds::DataReaderQos& q) {
+          q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+          q.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+          q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
+        });
+    if (!r) return ::testing::AssertionFailure() << r.status().to_string();
+    intent = std::move(*r);
+    // A SHARED reader (the default profile of every other client) must not match an EXCLUSIVE writer.
+    auto sh = dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
+    if (!sh) return ::testing::AssertionFailure() << sh.status().to_string();
+    shared = std::move(*sh);
+
+    // 1. The standby alone: it owns every vehicle.
+    auto sb = ChildProcess::spawn(service_argv(model, "ha-standby", 10));
+    if (!sb) return ::testing::AssertionFailure() << sb.status().to_string();
+    standby = std::move(*sb);
+    auto pl = ChildProcess::spawn({build_binary("curbside-planner"), "--format", "json", "--ownership", "exclusive"});
+    if (!pl) return ::testing::AssertionFailure() << pl.status().to_string();
+    planner = std::move(*pl);
+    if (!features->wait_for_matched(1, 30s) || !intent->wait_for_matched(1, 30s)) {
+      return ::testing::AssertionFailure() << "standby never matched:\n" << standby->output();
+    }
+    log = std::make_unique<IntentLog>(*intent);
+    feeder = std::make_unique<Feeder>(*features, *b, std::move(*sampler));
+    feeder->start();
+    if (!wait_until([&] { return log->vehicles_from(0) == kVehicles; }, 30s)) {
+      return ::testing::AssertionFailure() << "no intent from the standby:\n" << standby->output();
+    }
+    if (!wait_until([&] { return planner->output().find("service matched") != std::string::npos; }, 30s)) {
+      return ::testing::AssertionFailure() << "planner never matched:\n" << planner->output();
+    }
+
+    // 2. The primary joins; per vehicle, its first answer takes the instance (higher strength).
+    auto pr = ChildProcess::spawn(service_argv(model, "ha-primary", 100));
+    if (!pr) return ::testing::AssertionFailure() << pr.status().to_string();
+    primary = std::move(*pr);
+    if (!wait_until([&] { return log->vehicles_from(1) == kVehicles; }, 30s)) {
+      return ::testing::AssertionFailure() << "the primary never took over:\n" << primary->output();
+    }
+    if (log->writers() != 2) return ::testing::AssertionFailure() << log->writers() << " intent writers";
+    return ::testing::AssertionSuccess();
+  }
+
+  // Stops the feeder, waits for the answers to its last frames (or `timeout`), stops the log.
+  uint64_t finish_feeding(std::chrono::milliseconds timeout) {
+    feeder->stop();
+    const uint64_t published = feeder->next_seq();  // seqs 0..published-1 for every vehicle
+    wait_until([&] {
+      auto s = log->snapshot();
+      int done = 0;
+      for (uint32_t v = 0; v < kVehicles; ++v) {
+        done += std::any_of(s.begin(), s.end(), [&](const Received& r) { return r.vehicle == v && r.seq + 1 == published; });
+      }
+      return done == kVehicles;
+    }, timeout);
+    log->stop();
+    return published;
+  }
+
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Writer<msg::FeatureFramePubSubType>> features;
+  std::unique_ptr<dds::Reader<msg::IntentFramePubSubType>> intent, shared;
+  std::unique_ptr<ChildProcess> standby, planner, primary;
+  std::unique_ptr<IntentLog> log;  // last two: stopped (destroyed) first
+  std::unique_ptr<Feeder> feeder;
+};
+
 TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
-  const std::string model = std::string(CURBSIDE_SOURCE_DIR) + "/model/default";
-  auto bundle = load_bundle(model);
-  ASSERT_TRUE(bundle.ok()) << bundle.status().to_string();
-  auto sampler = client::FeatureSampler::from_bundle(*bundle, 7);
-  ASSERT_TRUE(sampler.ok()) << sampler.status().to_string();
-
-  auto participant = testing::make_test_participant("ha-test");
-  ASSERT_TRUE(participant);
-  auto features = dds::Writer<msg::FeatureFramePubSubType>::create(*participant, "curbside/features",
-                                                                   "curbside_features_test_writer");
-  ASSERT_TRUE(features.ok()) << features.status().to_string();
-  // The test reader keeps 2000 answers per vehicle (a stalled test thread loses nothing) and asks
-  // for EXCLUSIVE ownership, the only kind that matches the services' intent writers.
-  auto intent = dds::Reader<msg::IntentFramePubSubType>::create(
-      *participant, "curbside/intent", "curbside_intent_test_reader", [](eprosima::fastdds::dds::DataReaderQos& q) {
-        q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
-        q.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-        q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(1, 0);
-      });
-  ASSERT_TRUE(intent.ok()) << intent.status().to_string();
-  // A SHARED reader (the default profile of every other client) must not match an EXCLUSIVE writer.
-  auto shared = dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
-  ASSERT_TRUE(shared.ok()) << shared.status().to_string();
-
-  // 1. The standby alone: it owns every vehicle.
-  auto standby = ChildProcess::spawn(service_argv(model, "ha-standby", 10));
-  ASSERT_TRUE(standby.ok()) << standby.status().to_string();
-  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--format", "json", "--ownership", "exclusive"});
-  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
-  ASSERT_TRUE((*features)->wait_for_matched(1, 30s)) << (*standby)->output();
-  ASSERT_TRUE((*intent)->wait_for_matched(1, 30s)) << (*standby)->output();
-
-  IntentLog log(**intent);
-  Feeder feeder(**features, *bundle, std::move(*sampler));
-  feeder.start();
-  ASSERT_TRUE(wait_until([&] { return log.vehicles_from(0) == kVehicles; }, 30s)) << (*standby)->output();
-  ASSERT_TRUE(wait_until([&] { return (*planner)->output().find("service matched") != std::string::npos; }, 30s))
-      << (*planner)->output();
-
-  // 2. The primary joins; per vehicle, its first answer takes the instance (higher strength).
-  auto primary = ChildProcess::spawn(service_argv(model, "ha-primary", 100));
-  ASSERT_TRUE(primary.ok()) << primary.status().to_string();
-  ASSERT_TRUE(wait_until([&] { return log.vehicles_from(1) == kVehicles; }, 30s)) << (*primary)->output();
-  ASSERT_EQ(log.writers(), 2);
+  Rig rig;
+  ASSERT_TRUE(rig.start());
+  auto& primary = rig.primary;
+  auto& standby = rig.standby;
+  auto& planner = rig.planner;
+  auto& log = *rig.log;
+  auto& feeder = *rig.feeder;
   std::this_thread::sleep_for(4s);  // the primary serves alone
 
   // 3. SIGKILL: no goodbye, no unmatch message; only the lease tells the readers.
   const auto t_kill = Clock::now();
-  ASSERT_TRUE((*primary)->send_signal(SIGKILL));
+  ASSERT_TRUE(primary->send_signal(SIGKILL));
   std::this_thread::sleep_for(5s);
-  feeder.stop();
-  const uint64_t published = feeder.next_seq();  // seqs 0..published-1 for every vehicle
-  // Wait for the standby's answers to the last frames, then stop everything.
-  wait_until([&] {
-    auto s = log.snapshot();
-    int done = 0;
-    for (uint32_t v = 0; v < kVehicles; ++v) {
-      done += std::any_of(s.begin(), s.end(), [&](const Received& r) { return r.vehicle == v && r.seq + 1 == published; });
-    }
-    return done == kVehicles;
-  }, 5s);
-  log.stop();
-  EXPECT_EQ((*primary)->wait_for_exit(5s), 128 + SIGKILL);
-  ASSERT_TRUE((*planner)->send_signal(SIGTERM));
-  EXPECT_EQ((*planner)->wait_for_exit(10s), 0) << (*planner)->output();
-  ASSERT_TRUE((*standby)->send_signal(SIGTERM));
-  EXPECT_EQ((*standby)->wait_for_exit(10s), 0) << (*standby)->output();
-  EXPECT_EQ((*shared)->matched(), 0) << "a SHARED reader matched an EXCLUSIVE intent writer";
+  const uint64_t published = rig.finish_feeding(5s);
+  EXPECT_EQ(primary->wait_for_exit(5s), 128 + SIGKILL);
+  ASSERT_TRUE(planner->send_signal(SIGTERM));
+  EXPECT_EQ(planner->wait_for_exit(10s), 0) << planner->output();
+  ASSERT_TRUE(standby->send_signal(SIGTERM));
+  EXPECT_EQ(standby->wait_for_exit(10s), 0) << standby->output();
+  EXPECT_EQ(rig.shared->matched(), 0) << "a SHARED reader matched an EXCLUSIVE intent writer";
   EXPECT_EQ(feeder.failed_writes(), 0);
   EXPECT_EQ(log.writers(), 2);
 
@@ -338,41 +434,90 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
 
   // The planner's de-duplicated stream: each (vehicle, frame_seq) used once, in order, and the
   // same bounded gap.
-  std::istringstream lines((*planner)->output());
-  std::string line;
-  std::set<std::pair<uint32_t, uint64_t>> used;
-  std::map<uint32_t, std::pair<uint64_t, int64_t>> last;  // vehicle -> (seq, t_ms)
-  int64_t planner_gap = 0;
-  size_t decisions = 0;
-  bool summary = false;
-  while (std::getline(lines, line)) {
-    if (line.empty() || line[0] != '{') continue;
-    const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded()) continue;
-    if (j.value("type", "") == "summary") {
-      summary = true;
-      EXPECT_EQ(j["vehicles"].get<int>(), kVehicles) << line;
-      continue;
+  const PlannerStream ps = parse_planner(planner->output());
+  EXPECT_TRUE(ps.summary) << planner->output().substr(0, 2000);
+  EXPECT_EQ(ps.summary_vehicles, kVehicles);
+  EXPECT_EQ(ps.used_twice, 0u) << ps.first_problem;
+  EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
+  EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
+  EXPECT_GE(ps.decisions, static_cast<size_t>(kVehicles) * 200u);  // ~9 s of answers were delivered
+  EXPECT_LE(ps.max_gap_ms, std::chrono::milliseconds(kGapBound).count());
+  std::printf("[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms; "
+              "%ld answers refused as duplicates\n",
+              ps.decisions, static_cast<long long>(ps.max_gap_ms), ps.summary_duplicates);
+}
+
+// A hung primary (SIGSTOP: the process is up, its sockets open, but nothing runs) loses ownership
+// like a dead one, one lease after its last write. On SIGCONT its first answers take every vehicle
+// back at once (higher strength), and they start with its backlog: answers to frames the standby
+// already answered. The EXCLUSIVE reader receives those (the primary owns the instances again), so
+// they are real duplicates on the wire; the planner's FrameDedup must refuse every one.
+TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
+  Rig rig;
+  ASSERT_TRUE(rig.start());
+  std::this_thread::sleep_for(2s);
+  const auto t_stop = Clock::now();
+  ASSERT_TRUE(rig.primary->send_signal(SIGSTOP));
+  std::this_thread::sleep_for(3s);
+  const auto t_cont = Clock::now();
+  ASSERT_TRUE(rig.primary->send_signal(SIGCONT));
+  std::this_thread::sleep_for(3s);
+  rig.finish_feeding(5s);
+  ASSERT_TRUE(rig.planner->send_signal(SIGTERM));
+  EXPECT_EQ(rig.planner->wait_for_exit(10s), 0) << rig.planner->output();
+  ASSERT_TRUE(rig.primary->send_signal(SIGTERM));
+  EXPECT_EQ(rig.primary->wait_for_exit(10s), 0) << rig.primary->output();
+  ASSERT_TRUE(rig.standby->send_signal(SIGTERM));
+  EXPECT_EQ(rig.standby->wait_for_exit(10s), 0) << rig.standby->output();
+  EXPECT_EQ(rig.log->writers(), 2);
+
+  const auto got = rig.log->snapshot();
+  int64_t max_gap_ms = 0, max_takeback_ms = 0;
+  size_t wire_duplicates = 0;
+  std::set<std::pair<uint32_t, uint64_t>> seen;
+  for (const auto& r : got) wire_duplicates += !seen.insert({r.vehicle, r.seq}).second;
+  for (uint32_t v = 0; v < kVehicles; ++v) {
+    SCOPED_TRACE("vehicle " + std::to_string(v));
+    std::vector<Received> mine;
+    for (const auto& r : got) {
+      if (r.vehicle == v) mine.push_back(r);
     }
-    if (j.value("type", "") != "decision") continue;
-    ++decisions;
-    const auto v = j["vehicle"].get<uint32_t>();
-    EXPECT_LT(v, static_cast<uint32_t>(kVehicles)) << line;
-    const auto s = j["frame_seq"].get<uint64_t>();
-    const auto t = j["t_ms"].get<int64_t>();
-    EXPECT_TRUE(used.insert({v, s}).second) << "planner used vehicle " << v << " frame " << s << " twice";
-    auto it = last.find(v);
-    if (it != last.end()) {
-      EXPECT_GT(s, it->second.first) << "vehicle " << v;
-      planner_gap = std::max(planner_gap, t - it->second.second);
+    const Received* last_p = nullptr;      // the primary's last answer before the stop
+    const Received* first_s = nullptr;     // the standby's first answer after the stop
+    const Received* back_p = nullptr;      // the primary's first answer after SIGCONT
+    size_t standby_after_back = 0;
+    for (const auto& r : mine) {
+      if (r.writer == 1 && r.at < t_stop) last_p = &r;
+      if (r.writer == 0 && r.at >= t_stop && r.at < t_cont && !first_s) first_s = &r;
+      if (r.writer == 1 && r.at >= t_cont && !back_p) back_p = &r;
+      if (r.writer == 0 && back_p && r.at > back_p->at) ++standby_after_back;
     }
-    last[v] = {s, t};
+    ASSERT_NE(last_p, nullptr);
+    ASSERT_NE(first_s, nullptr) << "the standby never took over from the hung primary";
+    ASSERT_NE(back_p, nullptr) << "the resumed primary never took ownership back";
+    const int64_t gap = ms_since(last_p->at, first_s->at);
+    max_gap_ms = std::max(max_gap_ms, gap);
+    EXPECT_LE(gap, std::chrono::milliseconds(kGapBound).count());
+    max_takeback_ms = std::max(max_takeback_ms, ms_since(t_cont, back_p->at));
+    EXPECT_EQ(standby_after_back, 0u) << "the standby's answers reached the reader after the primary was back";
   }
-  EXPECT_TRUE(summary) << (*planner)->output().substr(0, 2000);
-  EXPECT_GE(decisions, static_cast<size_t>(kVehicles) * 200u);  // ~9 s of answers were delivered
-  EXPECT_LE(planner_gap, std::chrono::milliseconds(kGapBound).count());
-  std::printf("[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms\n", decisions,
-              static_cast<long long>(planner_gap));
+  EXPECT_LE(max_takeback_ms, 2000) << "ownership came back late";
+
+  const PlannerStream ps = parse_planner(rig.planner->output());
+  EXPECT_TRUE(ps.summary) << rig.planner->output().substr(0, 2000);
+  EXPECT_EQ(ps.used_twice, 0u) << ps.first_problem;
+  EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
+  EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
+  EXPECT_LE(ps.max_gap_ms, std::chrono::milliseconds(kGapBound).count());
+  // The resumed primary's backlog reached the planner too and was refused.
+  EXPECT_GT(wire_duplicates, 0u);
+  EXPECT_GT(ps.summary_duplicates, 0);
+  std::printf("[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms); SIGCONT to the primary's first answer <= %lld ms; "
+              "%zu answers received twice (the primary's backlog); planner refused %ld, used each (vehicle, frame_seq) "
+              "once in %zu decisions, largest gap %lld ms\n",
+              static_cast<long long>(max_gap_ms), static_cast<long long>(std::chrono::milliseconds(kGapBound).count()),
+              static_cast<long long>(max_takeback_ms), wire_duplicates, ps.summary_duplicates, ps.decisions,
+              static_cast<long long>(ps.max_gap_ms));
 }
 
 }  // namespace
