@@ -39,6 +39,7 @@ struct ServiceConfig {
   // writer's answers per vehicle, and only EXCLUSIVE readers (curbside_intent_reader_exclusive)
   // match. The mirror stays SHARED.
   int ownership_strength = -1;
+  std::string metrics_listen;         // "HOST:PORT" of the /metrics + /healthz server; "" = off
 
   // QoS profile names in `qos` (the bounds of the DDS histories, i.e. the service's memory).
   std::string features_reader_profile = "curbside_features_reader";
@@ -59,7 +60,7 @@ struct LoadOutcome {
 
 // Parses argv (CLI11): --config FILE --model DIR --profile FILE --qos FILE --domain N --workers N
 // --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
-// --status-period-ms N --instance-id S --ownership-strength N --no-ros2-mirror --help. On failure returns the exit code
+// --status-period-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N --no-ros2-mirror --help. On failure returns the exit code
 // and the message to print.
 [[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
 

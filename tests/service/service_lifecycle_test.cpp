@@ -1,12 +1,16 @@
 // curbsided lifecycle under load: SIGTERM answers every accepted frame and ends with a STOPPED
 // status; hot reload (SIGHUP and the control topic) fails no frame, and a bad bundle is reported
-// on status while the old model keeps serving.
+// on status while the old model keeps serving; the /metrics endpoint reports what the status
+// topic reports, in a format promtool accepts.
 #include <signal.h>
 
+#include <cstdio>
 #include <map>
+#include <regex>
 #include <set>
 
 #include <gtest/gtest.h>
+#include <httplib.h>
 
 #include "tests/service/service_harness.hpp"
 
@@ -76,7 +80,7 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
       << h.service().output();
   EXPECT_TRUE(h.wait_for_state(msg::STATE_DRAINING, 1s));
   // Every frame the service took in was answered, and we received each answer exactly once.
-  EXPECT_GT(final_status.received(), 200u);
+  EXPECT_GE(final_status.received(), 200u);  // intake may close right after the 200th answer
   EXPECT_EQ(final_status.answered(), final_status.received());
   std::this_thread::sleep_for(200ms);
   const auto answers = h.answers();
@@ -91,7 +95,10 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
 TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--queue-capacity", "256"}));
-  Load load(h, 8, 2ms);
+  // A load the service carries even under ThreadSanitizer on two shared cores (at 2 ms rounds a
+  // TSan run shed 25 frames as overloaded: the service's right answer to overload, not this
+  // test's subject).
+  Load load(h, 8, 5ms);
   ASSERT_TRUE(h.wait_for_answers(100, 30s)) << h.service().output();
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(h.service().send_signal(SIGHUP));
@@ -122,8 +129,13 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   std::this_thread::sleep_for(200ms);
   const auto answers = h.answers();
   size_t failed = 0;
-  for (const auto& a : answers) failed += a.status() == msg::STATUS_OK ? 0 : 1;
-  EXPECT_EQ(failed, 0u);
+  std::string why;
+  for (const auto& a : answers) {
+    if (a.status() == msg::STATUS_OK) continue;
+    if (++failed <= 5) why += "\n  vehicle " + std::to_string(a.vehicle_id()) + " frame " + std::to_string(a.frame_seq()) +
+                              ": status " + std::to_string(a.status()) + " " + a.status_message().to_string();
+  }
+  EXPECT_EQ(failed, 0u) << "first failures:" << why;
   EXPECT_EQ(answers.size(), final_status.answered());
   EXPECT_EQ(final_status.answered(), final_status.received());
   expect_per_vehicle_order_and_no_duplicates(answers);
@@ -156,6 +168,70 @@ TEST(ServiceLifecycle, PlannerSeesLivelinessLostWhenTheServiceHangsAndRegainedWh
   EXPECT_TRUE(wait_alive(false, 10s)) << "liveliness not lost after the service froze";
   ASSERT_TRUE(h.service().send_signal(SIGCONT));
   EXPECT_TRUE(wait_alive(true, 10s)) << "liveliness not regained";
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
+
+// The port comes from curbsided's own start-up line (it binds an ephemeral port on loopback).
+int metrics_port_from(const std::string& output) {
+  std::smatch m;
+  static const std::regex line("metrics on http://127\\.0\\.0\\.1:([0-9]+)/metrics");
+  return std::regex_search(output, m, line) ? std::stoi(m[1]) : -1;
+}
+
+double metric_value(const std::string& body, const std::string& name) {
+  std::smatch m;
+  const std::regex line("\n" + name + " ([0-9.e+-]+)\n");
+  return std::regex_search(body, m, line) ? std::stod(m[1]) : -1.0;
+}
+
+TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServing) {
+  ServiceHarness h;
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0", "--metrics-listen", "127.0.0.1:0"}));
+  const int port = metrics_port_from(h.service().output());
+  ASSERT_GT(port, 0) << h.service().output();
+  for (uint64_t seq = 0; seq < 10; ++seq) {
+    for (uint32_t v = 0; v < 3; ++v) ASSERT_TRUE(h.write(h.frame(v, seq, static_cast<int>(seq + v), 2)));
+    std::this_thread::sleep_for(5ms);
+  }
+  // The claim is "/metrics says what the status topic says": compare with a status sample once
+  // every received frame is answered (under TSan a frame written during discovery may never
+  // arrive, so the count itself is not the point here).
+  ASSERT_TRUE(h.wait_for_answers(20, 30s)) << h.service().output();
+  msg::ServiceStatus settled;
+  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& st) {
+    return st.received() >= 20 && st.answered() == st.received();
+  }, 30s, &settled)) << h.service().output();
+  ASSERT_TRUE(h.wait_for_answers(settled.answered(), 10s));
+
+  httplib::Client client("127.0.0.1", port);
+  std::string body;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;  // the endpoint follows the ~200 ms status
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto r = client.Get("/metrics");
+    ASSERT_TRUE(r) << "no HTTP answer on port " << port;
+    body = r->body;
+    if (r->status == 200 && metric_value(body, "curbside_frames_answered_total") == static_cast<double>(settled.answered())) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), static_cast<double>(settled.received())) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_answered_total"), static_cast<double>(settled.answered())) << body;
+  EXPECT_EQ(metric_value(body, "curbside_frames_invalid_total"), 0) << body;
+  EXPECT_NE(body.find("curbside_state{state=\"READY\"} 1"), std::string::npos) << body;
+  EXPECT_NE(body.find("instance_id=\"svc-test\""), std::string::npos) << body;
+  auto health = client.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  EXPECT_EQ(health->body, "READY\n");
+
+  // The live exposition passes promtool (format and lint).
+  const std::string path = ::testing::TempDir() + "curbsided_live_metrics.txt";
+  FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(body.data(), 1, body.size(), f);
+  std::fclose(f);
+  EXPECT_EQ(std::system(("promtool check metrics < '" + path + "'").c_str()), 0) << body;
+
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 }
