@@ -1,7 +1,10 @@
 # Deploy scenarios over real DDS on loopback (docs/deploy.md): a Fast DDS Discovery Server with
-# several clients and no multicast, and two curbsided instances sharding 40 vehicles by partition.
+# several clients and no multicast, two curbsided instances sharding 40 vehicles by partition, and
+# high availability (primary/standby curbsided with EXCLUSIVE ownership).
 set(deploy_test_libs curbside::client curbside::model curbside::dds)
 curbside_add_dds_test(NAME deploy_discovery_server_test SOURCES discovery_server_test.cpp LIBS ${deploy_test_libs} TIMEOUT 120)
 add_dependencies(deploy_discovery_server_test curbsided curbside-dds-probe)
 curbside_add_dds_test(NAME deploy_sharding_test SOURCES sharding_test.cpp LIBS ${deploy_test_libs} TIMEOUT 120)
 add_dependencies(deploy_sharding_test curbsided)
+curbside_add_dds_test(NAME ha_failover_test SOURCES ha_failover_test.cpp LIBS ${deploy_test_libs} TIMEOUT 120)
+add_dependencies(ha_failover_test curbsided curbside-planner)
