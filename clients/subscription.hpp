@@ -99,7 +99,7 @@ inline constexpr const char* kStatusTopic = "curbside/status";
 
 // OWNERSHIP kind of the intent reader; it must equal the service's (DDS matches only equal
 // kinds): shared for a service without ownership_strength, exclusive for a primary/standby shard
-// (docs/deploy-ha.md).
+// (docs/deploy.md (High availability)).
 enum class IntentOwnership { shared, exclusive };
 
 inline const char* intent_reader_profile(IntentOwnership o) {

@@ -33,7 +33,7 @@ struct ServiceConfig {
   int status_period_ms = 1000;        // status sample period
   int max_vehicles = 2048;            // vehicles tracked for shedding; keep = QoS max_instances
   bool ros2_mirror = true;            // also publish the unkeyed ROS 2 mirror of intent
-  // High availability (docs/deploy-ha.md): -1 = SHARED ownership of curbside/intent (one instance
+  // High availability (docs/deploy.md (High availability)): -1 = SHARED ownership of curbside/intent (one instance
   // per shard; every reader matches). >= 0 = EXCLUSIVE ownership with this strength: replicas of
   // a shard (primary high, standby low) all answer, a reader keeps only the strongest live
   // writer's answers per vehicle, and only EXCLUSIVE readers (curbside_intent_reader_exclusive)

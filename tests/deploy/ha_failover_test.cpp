@@ -5,7 +5,7 @@
 // standby after a gap of about one liveliness lease, with no frame lost outside that gap and no
 // (vehicle, frame_seq) used twice by the planner. A second case freezes the primary (SIGSTOP)
 // and resumes it: the standby takes over as from a dead one, the primary takes every vehicle
-// back, and its backlog of duplicate answers is refused by the planner. docs/deploy-ha.md.
+// back, and its backlog of duplicate answers is refused by the planner. docs/deploy.md (High availability).
 #include <signal.h>
 
 #include <algorithm>
