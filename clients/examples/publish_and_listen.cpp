@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   auto pub = client::FeaturePublisher::create(**net, &builder->schema());
   if (!intent || !pub || !(*pub)->wait_for_matched(1, std::chrono::seconds(10))) return std::fprintf(stderr, "no service\n"), 1;
   const data::SampleWindow& w = ds->windows[0];                    // one pedestrian, 15 observed frames
-  builder->begin(/*vehicle_id=*/7, /*frame_seq=*/0, dds::now_ns());
+  builder->begin(/*vehicle_id=*/7, /*frame_seq=*/0, curbside::dds::now_ns());
   Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
   if (s.ok()) s = (*pub)->publish(builder->frame());                // validated: sizes, bounds, schema hash
   if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
