@@ -21,10 +21,12 @@ int main(int argc, char** argv) {
   auto pub = client::FeaturePublisher::create(**net, &builder->schema());
   if (!intent || !pub || !(*pub)->wait_for_matched(1, std::chrono::seconds(10))) return std::fprintf(stderr, "no service\n"), 1;
   const data::SampleWindow& w = ds->windows[0];                    // one pedestrian, 15 observed frames
-  builder->begin(/*vehicle_id=*/7, /*frame_seq=*/0, curbside::dds::now_ns());
-  Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
-  if (s.ok()) s = (*pub)->publish(builder->frame());                // validated: sizes, bounds, schema hash
-  if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
-  std::this_thread::sleep_for(std::chrono::seconds(1));            // the answer prints on the subscription's thread
-  return (*intent)->delivered() == 1 ? 0 : 1;
+  for (uint64_t seq = 0; seq < 50 && (*intent)->delivered() == 0; ++seq) {  // re-sent until answered: a frame
+    builder->begin(/*vehicle_id=*/7, seq, curbside::dds::now_ns());        // written during discovery is lost
+    Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
+    if (s.ok()) s = (*pub)->publish(builder->frame());              // validated: sizes, bounds, schema hash
+    if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));   // answers print on the subscription's thread
+  }
+  return (*intent)->delivered() >= 1 ? 0 : 1;
 }

@@ -104,5 +104,19 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
 }
 
+// The example of docs/clients.md, run for real: one frame of PSI observations in, the answer out.
+TEST(ClientsPipeline, TheDocumentedExamplePublishesAFrameAndPrintsTheAnswer) {
+  const auto& f = fixtures();
+  auto service = start_service(f.bundle);
+  ASSERT_TRUE(service);
+  std::string out;
+  EXPECT_EQ(run_tool({build_binary("curbside-example-publish-and-listen"), f.bundle, f.tree}, &out), 0) << out;
+  EXPECT_NE(out.find("track "), std::string::npos) << out;
+  EXPECT_NE(out.find(": p_cal 0."), std::string::npos) << out;
+  EXPECT_EQ(run_tool({build_binary("curbside-example-publish-and-listen"), f.bundle}, &out), 2) << out;
+  service->send_signal(SIGTERM);
+  EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
+}
+
 }  // namespace
 }  // namespace curbside::testing
