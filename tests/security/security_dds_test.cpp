@@ -245,7 +245,9 @@ TEST_F(SecureDeployment, AnAuthorisedPublisherGetsEveryFrameAnsweredBySecureCurb
   constexpr int kFrames = 20;
   for (int seq = 0; seq < kFrames; ++seq) {
     ASSERT_TRUE(features_->write(frame(kVehicleBase + 1, static_cast<uint64_t>(seq))).ok());
-    std::this_thread::sleep_for(20ms);
+    // One vehicle at 10 Hz: faster, a receive path slowed by TSan and AES-GCM falls behind and the
+    // reader's KEEP_LAST 4 thins the backlog (seen: 13 of 20 at 50 Hz), a documented limit.
+    std::this_thread::sleep_for(100ms);
   }
   ASSERT_TRUE(wait_for_answers(kVehicleBase + 1, kFrames, 15s)) << answers_for(kVehicleBase + 1) << " of " << kFrames << " answered\n"
                                                  << service_->output();

@@ -190,17 +190,18 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
   ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0", "--metrics-listen", "127.0.0.1:0"}));
   const int port = metrics_port_from(h.service().output());
   ASSERT_GT(port, 0) << h.service().output();
+  // Paced per vehicle (50 ms): faster rounds are thinned by the reader's KEEP_LAST 4 when the
+  // receive thread is slow (seen under TSan: fewer than 20 of 30 taken), a documented limit.
   for (uint64_t seq = 0; seq < 10; ++seq) {
     for (uint32_t v = 0; v < 3; ++v) ASSERT_TRUE(h.write(h.frame(v, seq, static_cast<int>(seq + v), 2)));
-    std::this_thread::sleep_for(5ms);
+    std::this_thread::sleep_for(50ms);
   }
   // The claim is "/metrics says what the status topic says": compare with a status sample once
-  // every received frame is answered (under TSan a frame written during discovery may never
-  // arrive, so the count itself is not the point here).
-  ASSERT_TRUE(h.wait_for_answers(20, 30s)) << h.service().output();
+  // every received frame is answered, whatever that count is.
+  ASSERT_TRUE(h.wait_for_answers(10, 30s)) << h.service().output();
   msg::ServiceStatus settled;
   ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& st) {
-    return st.received() >= 20 && st.answered() == st.received();
+    return st.received() >= 10 && st.answered() == st.received();
   }, 30s, &settled)) << h.service().output();
   ASSERT_TRUE(h.wait_for_answers(settled.answered(), 10s));
 
