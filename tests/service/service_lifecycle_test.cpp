@@ -68,7 +68,7 @@ void expect_per_vehicle_order_and_no_duplicates(const std::vector<msg::IntentFra
 TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesStopped) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--queue-capacity", "256"}));
-  Load load(h, 10, 2ms);
+  Load load(h, 8, 5ms);  // a load it carries under TSan too: overload sheds, which is not this test's subject
   ASSERT_TRUE(h.wait_for_answers(200, 30s)) << h.service().output();
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   std::this_thread::sleep_for(300ms);  // keep writing while it drains
@@ -86,8 +86,14 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
   const auto answers = h.answers();
   EXPECT_EQ(answers.size(), final_status.answered());
   size_t ok = 0;
-  for (const auto& a : answers) ok += a.status() == msg::STATUS_OK ? 1 : 0;
-  EXPECT_EQ(ok, answers.size()) << "a frame was answered with a failure during the drain";
+  std::map<int, size_t> by_status;
+  for (const auto& a : answers) {
+    ok += a.status() == msg::STATUS_OK ? 1 : 0;
+    ++by_status[static_cast<int>(a.status())];
+  }
+  std::string counts;
+  for (const auto& [code, n] : by_status) counts += " status " + std::to_string(code) + ": " + std::to_string(n);
+  EXPECT_EQ(ok, answers.size()) << "a frame was answered with a failure during the drain;" << counts;
   expect_per_vehicle_order_and_no_duplicates(answers);
   EXPECT_LE(final_status.received(), static_cast<uint64_t>(load.written()));
 }
