@@ -1,7 +1,8 @@
 // curbside-load's numbers agree with the service's own status counters over the same interval
 // (light load: nothing lost, shed or expired, so every count must match exactly).
+#include <cctype>
+#include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <sys/stat.h>
@@ -112,9 +113,15 @@ TEST(ClientsLoad, VizDrawsOnFrameImagesAndWritesAnMp4OfTheTrack) {
                      &out),
             0)
       << out;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("([0-9]+) windows at [0-9.]+ fps, ([0-9]+) with frame images"))) << out;
-  const int windows = std::stoi(m[1]), with_images = std::stoi(m[2]);
+  // "...): N windows at F fps, M with frame images"
+  const auto at = out.find(" windows at ");
+  ASSERT_NE(at, std::string::npos) << out;
+  auto start = at;
+  while (start > 0 && std::isdigit(static_cast<unsigned char>(out[start - 1]))) --start;
+  const int windows = std::atoi(out.c_str() + start);
+  const auto comma = out.find(", ", at);
+  ASSERT_NE(comma, std::string::npos) << out;
+  const int with_images = std::atoi(out.c_str() + comma + 2);
   EXPECT_GT(windows, 1);
   EXPECT_GE(with_images, 1);
   EXPECT_LT(with_images, windows + 1);

@@ -6,7 +6,7 @@
 
 #include <cstdio>
 #include <map>
-#include <regex>
+#include <cstdlib>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -180,15 +180,17 @@ TEST(ServiceLifecycle, PlannerSeesLivelinessLostWhenTheServiceHangsAndRegainedWh
 
 // The port comes from curbsided's own start-up line (it binds an ephemeral port on loopback).
 int metrics_port_from(const std::string& output) {
-  std::smatch m;
-  static const std::regex line("metrics on http://127\\.0\\.0\\.1:([0-9]+)/metrics");
-  return std::regex_search(output, m, line) ? std::stoi(m[1]) : -1;
+  const std::string key = "metrics on http://127.0.0.1:";
+  const auto at = output.find(key);
+  return at == std::string::npos ? -1 : std::atoi(output.c_str() + at + key.size());
 }
 
+// The value of an unlabelled sample line "NAME VALUE"; -1 if absent. (No std::regex: GCC 12
+// warns inside <regex> under ASan, and warnings are errors.)
 double metric_value(const std::string& body, const std::string& name) {
-  std::smatch m;
-  const std::regex line("\n" + name + " ([0-9.e+-]+)\n");
-  return std::regex_search(body, m, line) ? std::stod(m[1]) : -1.0;
+  const std::string key = "\n" + name + " ";
+  const auto at = body.find(key);
+  return at == std::string::npos ? -1.0 : std::atof(body.c_str() + at + key.size());
 }
 
 TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServing) {
