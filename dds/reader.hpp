@@ -11,7 +11,6 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -20,6 +19,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "dds/participant.hpp"
+#include "dds/poll_until.hpp"
 #include "model/status.hpp"
 
 namespace curbside::dds {
@@ -36,21 +36,17 @@ class Reader {
                                                               const QosOverride& qos_override = {}) {
     auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
     if (!topic) return topic.status();
-    eprosima::fastdds::dds::DataReader* reader = nullptr;
-    if (qos_override) {
-      eprosima::fastdds::dds::DataReaderQos qos;
-      if (participant.subscriber()->get_datareader_qos_from_profile(qos_profile, qos) !=
-          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        return invalid_argument("no DataReader QoS profile '" + qos_profile + "' for '" + topic_name + "'");
-      }
-      qos_override(qos);
-      reader = participant.subscriber()->create_datareader(*topic, qos);
-    } else {
-      reader = participant.subscriber()->create_datareader_with_profile(*topic, qos_profile);
+    // Always through the profile's QoS, so the override (if any) edits exactly what the profile says.
+    eprosima::fastdds::dds::DataReaderQos qos;
+    if (participant.subscriber()->get_datareader_qos_from_profile(qos_profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      return invalid_argument("no DataReader QoS profile '" + qos_profile + "' for '" + topic_name + "'");
     }
+    if (qos_override) qos_override(qos);
+    auto* reader = participant.subscriber()->create_datareader(*topic, qos);
     if (!reader) {
       return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (undefined profile, inconsistent QoS, or not permitted by DDS security)");
+                              qos_profile + "' (inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Reader>(new Reader(participant, reader));
   }
@@ -99,12 +95,7 @@ class Reader {
   }
 
   [[nodiscard]] bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (matched() < n) {
-      if (std::chrono::steady_clock::now() > until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return poll_until([&] { return matched() >= n; }, timeout);
   }
 
   // Samples the middleware reports lost (gaps it gave up on) and rejected (history full), for

@@ -11,12 +11,12 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
 #include "dds/participant.hpp"
+#include "dds/poll_until.hpp"
 #include "model/status.hpp"
 
 namespace curbside::dds {
@@ -33,21 +33,17 @@ class Writer {
                                                               const QosOverride& qos_override = {}) {
     auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
     if (!topic) return topic.status();
-    eprosima::fastdds::dds::DataWriter* writer = nullptr;
-    if (qos_override) {
-      eprosima::fastdds::dds::DataWriterQos qos;
-      if (participant.publisher()->get_datawriter_qos_from_profile(qos_profile, qos) !=
-          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        return invalid_argument("no DataWriter QoS profile '" + qos_profile + "' for '" + topic_name + "'");
-      }
-      qos_override(qos);
-      writer = participant.publisher()->create_datawriter(*topic, qos);
-    } else {
-      writer = participant.publisher()->create_datawriter_with_profile(*topic, qos_profile);
+    // Always through the profile's QoS, so the override (if any) edits exactly what the profile says.
+    eprosima::fastdds::dds::DataWriterQos qos;
+    if (participant.publisher()->get_datawriter_qos_from_profile(qos_profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      return invalid_argument("no DataWriter QoS profile '" + qos_profile + "' for '" + topic_name + "'");
     }
+    if (qos_override) qos_override(qos);
+    auto* writer = participant.publisher()->create_datawriter(*topic, qos);
     if (!writer) {
       return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (undefined profile, inconsistent QoS, or not permitted by DDS security)");
+                              qos_profile + "' (inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Writer>(new Writer(participant, writer));
   }
@@ -72,12 +68,7 @@ class Writer {
 
   // Waits until at least `n` readers are matched.
   [[nodiscard]] bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (matched() < n) {
-      if (std::chrono::steady_clock::now() > until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return poll_until([&] { return matched() >= n; }, timeout);
   }
 
   // Waits until every written sample is acknowledged by all matched reliable readers.

@@ -7,6 +7,7 @@
 
 #include <httplib.h>
 
+#include "dds/enum_names.hpp"
 #include "service/metrics_text.hpp"
 
 namespace curbside::service {
@@ -60,7 +61,7 @@ Result<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::start(const std::strin
     std::lock_guard<std::mutex> lock(self->mutex_);
     const auto state = self->have_status_ ? self->latest_.state() : msg::STATE_STARTING;
     res.status = health_http_code(state);
-    res.set_content(std::string(state_name(state)) + "\n", "text/plain");
+    res.set_content(std::string(dds::service_state_name(state)) + "\n", "text/plain");
   });
   const int port = address->port == 0 ? m->server_->bind_to_any_port(address->host)
                                       : (m->server_->bind_to_port(address->host, address->port) ? address->port : -1);

@@ -1,5 +1,7 @@
 #include "service/metrics_text.hpp"
 
+#include "dds/enum_names.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -75,17 +77,6 @@ void percentiles(Writer& w, const char* stage, const msg::LatencyQuantiles& q) {
 
 }  // namespace
 
-const char* state_name(msg::ServiceState state) {
-  switch (state) {
-    case msg::STATE_STARTING: return "STARTING";
-    case msg::STATE_READY: return "READY";
-    case msg::STATE_DEGRADED: return "DEGRADED";
-    case msg::STATE_DRAINING: return "DRAINING";
-    case msg::STATE_STOPPED: return "STOPPED";
-  }
-  return "UNKNOWN";
-}
-
 int health_http_code(msg::ServiceState state) {
   return state == msg::STATE_READY || state == msg::STATE_DEGRADED ? 200 : 503;
 }
@@ -99,7 +90,7 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
                escape_label(s.model().weights_sha256().to_string()) + "\"",
            1);
   w.family("curbside_state", "gauge", "1 for the service's current state, 0 for the others.");
-  for (auto st : kStates) w.sample("curbside_state", std::string("state=\"") + state_name(st) + "\"", st == s.state() ? 1 : 0);
+  for (auto st : kStates) w.sample("curbside_state", std::string("state=\"") + dds::service_state_name(st) + "\"", st == s.state() ? 1 : 0);
   w.single("curbside_status_timestamp_seconds", "gauge", "Wall-clock time of the status these numbers come from.",
            static_cast<double>(s.stamp_ns()) / 1e9);
   w.single("curbside_frames_received_total", "counter", "Feature frames taken from DDS.", static_cast<double>(s.received()));

@@ -16,6 +16,5 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& status);
 // 200 while the service answers frames (READY, DEGRADED), 503 otherwise (STARTING, DRAINING,
 // STOPPED): a load balancer or orchestrator stops sending to an instance that is going away.
 int health_http_code(msg::ServiceState state);
-const char* state_name(msg::ServiceState state);
 
 }  // namespace curbside::service

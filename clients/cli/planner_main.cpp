@@ -23,6 +23,7 @@
 #include "clients/latency_stats.hpp"
 #include "clients/planner_policy.hpp"
 #include "clients/subscription.hpp"
+#include "dds/enum_names.hpp"
 #include "dds/probe_frames.hpp"
 #include "model/bundle.hpp"
 
@@ -48,16 +49,6 @@ const char* status_name(msg::StatusCode c) {
 }
 const char* decision_name(msg::Decision d) {
   return d == msg::DECISION_CROSS ? "CROSS" : d == msg::DECISION_NO_CROSS ? "NO_CROSS" : "ABSTAIN";
-}
-const char* state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::STATE_STARTING: return "STARTING";
-    case msg::STATE_READY: return "READY";
-    case msg::STATE_DEGRADED: return "DEGRADED";
-    case msg::STATE_DRAINING: return "DRAINING";
-    case msg::STATE_STOPPED: return "STOPPED";
-  }
-  return "?";
 }
 
 int64_t steady_ms() {
@@ -173,7 +164,7 @@ struct Planner {
                             {"rule", to_string(is_fallback(fb) ? fb : Rule::clear)},
                             {"action", is_fallback(fb) ? "YIELD" : to_string(v.verdict.action)},
                             {"t_ms", now - t0_ms}, {"service_alive", alive},
-                            {"service_state", status_seen ? state_name(state) : "NONE"}};
+                            {"service_state", status_seen ? curbside::dds::service_state_name(state) : "NONE"}};
         std::printf("%s\n", j.dump().c_str());
         std::fflush(stdout);
       }
@@ -186,7 +177,7 @@ struct Planner {
     const int64_t now = steady_ms();
     std::printf("\033[H\033[2J");
     std::printf("curbside-planner  service %s (%s)  liveliness %s  frames %llu  p50 %.0f us  p99 %.0f us\n\n",
-                instance.empty() ? "-" : instance.c_str(), status_seen ? state_name(state) : "NONE",
+                instance.empty() ? "-" : instance.c_str(), status_seen ? curbside::dds::service_state_name(state) : "NONE",
                 alive ? "alive" : "LOST", static_cast<unsigned long long>(frames), latency_us.percentile(0.5),
                 latency_us.percentile(0.99));
     std::printf("%-8s %-10s %-17s %-5s %-8s %-15s %10s\n", "vehicle", "frame", "status", "peds", "ACTION", "rule", "latency_us");

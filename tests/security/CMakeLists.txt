@@ -3,8 +3,5 @@
 # time into the build tree by scripts/make-pki.
 curbside_add_dds_test(NAME security_dds_test SOURCES security_dds_test.cpp LIBS curbside::model TIMEOUT 120)
 add_dependencies(security_dds_test curbsided curbside-dds-probe)
-# This is the one test that deliberately publishes UNSECURED traffic (the "no security" case). The
-# per-tree allocation (100..230) repeats in every build tree on the host, so on a shared machine
-# another tree's test can run on the same domain id at the same time and would receive it: run on
-# domain 231, outside that range (DdsEnvironment accepts 0..232).
-set_property(TEST security_dds_test APPEND PROPERTY ENVIRONMENT_MODIFICATION "CURBSIDE_DDS_DOMAIN=set:231")
+# It gets its domain like every DDS test (CURBSIDE_TEST_DOMAIN_BASE): it is the one test that
+# publishes unsecured traffic on purpose, so concurrent build trees must keep their bases apart.
