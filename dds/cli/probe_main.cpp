@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <thread>
 #include <vector>
@@ -154,8 +155,12 @@ int run_ping(const Options& o) {
   auto q = [&](double p) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))]; };
   std::printf("ping: vehicles=%d frames=%ld received=%ld lost=%ld corrupt_or_repeated=%ld reordered=%ld\n",
               o.vehicles, total, received, total - received, corrupt, ledger.reordered());
-  std::printf("ping: round trip us p50=%.1f p99=%.1f max=%.1f (loopback profile, %s)\n", q(0.5), q(0.99),
-              rtt_us.empty() ? 0.0 : rtt_us.back(), o.rate_hz > 0 ? "paced" : "burst");
+  const char* env_profile = std::getenv("CURBSIDE_DDS_PROFILE");
+  const std::string profile = !o.profile.empty() ? o.profile : env_profile ? env_profile : "?";
+  const bool secure = std::getenv("CURBSIDE_DDS_SECURITY_DIR") && *std::getenv("CURBSIDE_DDS_SECURITY_DIR");
+  std::printf("ping: round trip us p50=%.1f p99=%.1f max=%.1f (%s%s, %s)\n", q(0.5), q(0.99),
+              rtt_us.empty() ? 0.0 : rtt_us.back(), profile.substr(profile.find_last_of('/') + 1).c_str(),
+              secure ? " + DDS Security" : "", o.rate_hz > 0 ? "paced" : "burst");
   return (received == total && corrupt == 0) ? 0 : 1;
 }
 
