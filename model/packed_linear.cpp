@@ -7,39 +7,48 @@
 namespace curbside {
 namespace {
 
-// 16 floats; with AVX-512 one zmm register, with AVX2 two ymm halves (GCC vector extension, so
-// the same code builds for every CURBSIDE_ARCH).
-typedef float v16 __attribute__((vector_size(64)));
+// One native SIMD register (GCC vector extension, no intrinsics, so the same code builds for every
+// CURBSIDE_ARCH). It must be the native width: a 64-byte vector type on AVX2 is lowered through
+// the stack and made the x86-64-v3 build 13× slower.
+#if defined(__AVX512F__)
+typedef float vn __attribute__((vector_size(64)));
+#elif defined(__AVX__)
+typedef float vn __attribute__((vector_size(32)));
+#else
+typedef float vn __attribute__((vector_size(16)));
+#endif
+constexpr int kLanes = static_cast<int>(sizeof(vn) / sizeof(float));
+static_assert(16 % kLanes == 0, "a 16-float block is a whole number of registers");
 
 constexpr int kPanel = kPanelVecs * 16;
 
 inline int panel_width(int out_pad, int p) noexcept { return std::min(kPanel, out_pad - p * kPanel); }
 
-// One R × (16·NV) tile of y over the full k range: R·NV accumulators stay in registers; each k
-// step loads NV weight vectors and broadcasts R inputs.
-template <int R, int NV>
+// One R × (16·NB) tile of y over the full k range: R·NV accumulators stay in registers; each k
+// step loads NV weight registers and broadcasts R inputs.
+template <int R, int NB>
 inline void tile(const float* __restrict x, int ldx, int in, const float* __restrict wp, int width,
                  const float* __restrict b, float* __restrict y, int ldy, Epilogue epilogue) noexcept {
-  v16 acc[R][NV];
+  constexpr int NV = NB * 16 / kLanes;
+  vn acc[R][NV];
   for (int v = 0; v < NV; ++v) {
-    const v16 bv = *reinterpret_cast<const v16*>(b + 16 * v);
+    const vn bv = *reinterpret_cast<const vn*>(b + kLanes * v);
     for (int r = 0; r < R; ++r) {
       acc[r][v] = bv;
-      if (epilogue == Epilogue::accumulate) acc[r][v] += *reinterpret_cast<const v16*>(y + r * ldy + 16 * v);
+      if (epilogue == Epilogue::accumulate) acc[r][v] += *reinterpret_cast<const vn*>(y + r * ldy + kLanes * v);
     }
   }
   for (int k = 0; k < in; ++k) {
     const float* wk = wp + static_cast<std::ptrdiff_t>(k) * width;
-    v16 w[NV];
-    for (int v = 0; v < NV; ++v) w[v] = *reinterpret_cast<const v16*>(wk + 16 * v);
+    vn w[NV];
+    for (int v = 0; v < NV; ++v) w[v] = *reinterpret_cast<const vn*>(wk + kLanes * v);
     for (int r = 0; r < R; ++r) {
       const float xs = x[r * ldx + k];
-      const v16 xb = {xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs, xs};
-      for (int v = 0; v < NV; ++v) acc[r][v] += xb * w[v];
+      for (int v = 0; v < NV; ++v) acc[r][v] += xs * w[v];
     }
   }
   for (int r = 0; r < R; ++r) {
-    for (int v = 0; v < NV; ++v) *reinterpret_cast<v16*>(y + r * ldy + 16 * v) = acc[r][v];
+    for (int v = 0; v < NV; ++v) *reinterpret_cast<vn*>(y + r * ldy + kLanes * v) = acc[r][v];
   }
 }
 
@@ -52,15 +61,13 @@ void panel_rows(const float* x, int ldx, int in, int rows, const float* wp, int 
   }
   const float* xr = x + r * ldx;
   float* yr = y + r * ldy;
-  switch (rows - r) {
+  switch (rows - r) {  // the remainder, < kTileRows
     case 0: break;
     case 1: tile<1, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
     case 2: tile<2, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
     case 3: tile<3, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-#if defined(__AVX512F__)
     case 4: tile<4, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
     case 5: tile<5, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-#endif
     default: break;  // unreachable: rows - r < kTileRows
   }
 }

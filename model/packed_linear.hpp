@@ -12,13 +12,18 @@
 
 namespace curbside {
 
-// Panel width in floats: 4 AVX-512 registers with AVX-512, 1 (two AVX2 halves) otherwise.
+// Panel width in 16-float blocks and rows per register tile. AVX-512: 4 zmm wide × 6 rows
+// (24 accumulators of 32 registers). AVX2: 16 floats = 2 ymm × 6 rows (12 of 16). Baseline x86-64
+// (SSE2): 16 floats = 4 xmm × 2 rows (8 of 16).
 #if defined(__AVX512F__)
 inline constexpr int kPanelVecs = 4;
 inline constexpr int kTileRows = 6;
+#elif defined(__AVX__)
+inline constexpr int kPanelVecs = 1;
+inline constexpr int kTileRows = 6;
 #else
 inline constexpr int kPanelVecs = 1;
-inline constexpr int kTileRows = 4;
+inline constexpr int kTileRows = 2;
 #endif
 
 struct PackedLinear {

@@ -116,12 +116,17 @@ int main(int argc, char** argv) {
   int vehicles = 10, pedestrians = 20, domain = -1, service_pid = 0, max_steps = 8;
   double rate_hz = 30, duration_s = 10, p99_bound_us = 3000, ramp = 1.5, wait_match_s = 15;
   bool find_max = false, echo = false;
+  std::string schedule = "spread";
   uint32_t seed = 1;
   app.add_option("--model", model, "model bundle (schema hash and the training distribution)")->required();
   app.add_option("--vehicles", vehicles, "vehicles (keyed instances)")->check(CLI::Range(1, 2048));
   app.add_option("--pedestrians", pedestrians, "pedestrians per frame")->check(CLI::Range(1, 64));
   app.add_option("--rate-hz", rate_hz, "frames per second per vehicle (start rate with --find-max)")->check(CLI::PositiveNumber);
   app.add_option("--duration-s", duration_s, "seconds per step")->check(CLI::PositiveNumber);
+  app.add_option("--schedule", schedule,
+                 "spread: vehicle v sends at phase v/V of each period, as unsynchronised cameras do; "
+                 "burst: every vehicle on the same tick (the worst case)")
+      ->check(CLI::IsMember({"spread", "burst"}));
   app.add_flag("--find-max", find_max, "ramp the rate by --ramp until p99 exceeds --p99-bound-us or answers are lost");
   app.add_option("--p99-bound-us", p99_bound_us, "p99 bound for --find-max");
   app.add_option("--ramp", ramp, "rate factor between --find-max steps")->check(CLI::Range(1.05, 10.0));
@@ -288,7 +293,7 @@ int main(int argc, char** argv) {
     csv.open(csv_path, std::ios::app);
     if (!csv) return fail(not_found(csv_path + ": cannot open for writing"));
     if (fresh) {
-      csv << "mode,vehicles,pedestrians,rate_hz,seconds,sent,answers,lost,ok,expired,overloaded,invalid,other,"
+      csv << "mode,schedule,vehicles,pedestrians,rate_hz,seconds,sent,answers,lost,ok,expired,overloaded,invalid,other,"
              "p50_us,p90_us,p99_us,p999_us,max_us,client_cpu_pct,service_cpu_pct,svc_received,svc_answered,"
              "svc_expired,svc_shed,svc_skipped\n";
     }
@@ -308,9 +313,14 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration<double>(1.0 / hz);
     const long ticks = std::max(1L, static_cast<long>(hz * duration_s));
+    const bool spread = schedule == "spread";
+    auto at = [&](double periods) { return t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * periods); };
     for (long k = 0; k < ticks && !g_stop; ++k) {
-      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * k));
-      for (int v = 0; v < vehicles; ++v) r.sent += send(v) ? 1 : 0;
+      std::this_thread::sleep_until(at(static_cast<double>(k)));
+      for (int v = 0; v < vehicles; ++v) {
+        if (spread && v > 0) std::this_thread::sleep_until(at(static_cast<double>(k) + static_cast<double>(v) / vehicles));
+        r.sent += send(v) ? 1 : 0;
+      }
     }
     const auto t_end = std::chrono::steady_clock::now();
     const uint64_t end_ns = curbside::dds::now_ns();
@@ -353,10 +363,10 @@ int main(int argc, char** argv) {
 
   auto report = [&](const Step& r) {
     const uint64_t lost = r.sent > r.answers ? r.sent - r.answers : 0;
-    std::printf("%s %d veh x %d ped @ %.1f Hz, %.1f s: sent %llu, answered %llu, lost %llu, OK %llu, expired %llu, "
+    std::printf("%s %d veh x %d ped @ %.1f Hz (%s), %.1f s: sent %llu, answered %llu, lost %llu, OK %llu, expired %llu, "
                 "overloaded %llu, invalid %llu; latency p50 %.0f p90 %.0f p99 %.0f p99.9 %.0f max %.0f us; "
                 "cpu client %.0f%%",
-                echo ? "echo" : "service", vehicles, pedestrians, r.rate_hz, r.seconds,
+                echo ? "echo" : "service", vehicles, pedestrians, r.rate_hz, schedule.c_str(), r.seconds,
                 static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(r.answers),
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(r.ok),
                 static_cast<unsigned long long>(r.expired), static_cast<unsigned long long>(r.overloaded),
@@ -371,7 +381,7 @@ int main(int argc, char** argv) {
     std::printf("\n");
     std::fflush(stdout);
     if (csv.is_open()) {
-      csv << (echo ? "echo" : "service") << ',' << vehicles << ',' << pedestrians << ',' << r.rate_hz << ',' << r.seconds
+      csv << (echo ? "echo" : "service") << ',' << schedule << ',' << vehicles << ',' << pedestrians << ',' << r.rate_hz << ',' << r.seconds
           << ',' << r.sent << ',' << r.answers << ',' << lost << ',' << r.ok << ',' << r.expired << ',' << r.overloaded
           << ',' << r.invalid << ',' << r.other << ',' << r.p50 << ',' << r.p90 << ',' << r.p99 << ',' << r.p999 << ','
           << r.max << ',' << r.client_cpu_pct << ',' << r.service_cpu_pct << ',' << r.svc.received << ','

@@ -42,6 +42,7 @@ TEST(ClientsLoad, CountsMatchTheServiceStatusCounters) {
   ASSERT_FALSE(row.empty()) << out;
   const long sent = std::stol(row["sent"]);
   EXPECT_EQ(sent, 3 * 40);  // 3 vehicles x 20 Hz x 2 s
+  EXPECT_EQ(row["schedule"], "spread");  // the default: vehicles at phases 0, 1/3, 2/3 of a period
   EXPECT_EQ(row["answers"], row["sent"]) << out;
   EXPECT_EQ(row["lost"], "0");
   EXPECT_EQ(row["ok"], row["sent"]);
