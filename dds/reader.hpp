@@ -59,11 +59,12 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   // True when data may be available; false on timeout.
+  // Reuses one ConditionSeq: a fresh one per call was a heap allocation per wake-up of the
+  // service's receive thread.
   bool wait_for_data(std::chrono::milliseconds timeout) {
-    eprosima::fastdds::dds::ConditionSeq active;
     eprosima::fastrtps::Duration_t d(static_cast<int32_t>(timeout.count() / 1000),
                                      static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
-    return waitset_.wait(active, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    return waitset_.wait(active_, d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
   // Appends every available valid sample to `out` (up to `max`), and its SampleInfo to `infos`
@@ -117,10 +118,12 @@ class Reader {
     auto& condition = reader_->get_statuscondition();
     condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
     waitset_.attach_condition(condition);
+    active_.reserve(1);  // the one condition attached
   }
   Participant& participant_;
   eprosima::fastdds::dds::DataReader* reader_;
   eprosima::fastdds::dds::WaitSet waitset_;
+  eprosima::fastdds::dds::ConditionSeq active_;
 };
 
 }  // namespace curbside::dds
