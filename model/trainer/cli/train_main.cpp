@@ -48,10 +48,11 @@ constexpr const char* kUsage =
     "  --work DIR            checkpoints and per-seed results (default BUNDLE.work); a rerun\n"
     "                        resumes killed seeds from their last checkpoint\n"
     "  --report DIR          report directory (default BUNDLE/report)\n"
+    "  --data-label TEXT     how provenance and the report name the data (default: the --data path)\n"
     "  --show-config         print LibTorch's build configuration (BLAS in use) and exit\n";
 
 struct Args {
-  std::string data, out, work, report, preset = "paper", ablate;
+  std::string data, data_label, out, work, report, preset = "paper", ablate;
   int64_t toy = 0;
   int seeds = -1, threads = 2, epochs = 0, worker = -1;
   int64_t samples_per_epoch = 0;
@@ -91,13 +92,14 @@ int parse_args(int argc, char** argv, Args& a) {
     }
     const bool known = k == "--data" || k == "--toy" || k == "--out" || k == "--seeds" || k == "--preset" ||
                        k == "--ablate" || k == "--threads" || k == "--epochs" || k == "--samples-per-epoch" ||
-                       k == "--work" || k == "--report" || k == "--worker";
+                       k == "--work" || k == "--report" || k == "--worker" || k == "--data-label";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
     int64_t n = 0;
     auto need_int = [&](int64_t lo) { return parse_int(v, n) && n >= lo; };
     if (k == "--data") a.data = v;
+    else if (k == "--data-label") a.data_label = v;
     else if (k == "--out") a.out = v;
     else if (k == "--work") a.work = v;
     else if (k == "--report") a.report = v;
@@ -312,7 +314,7 @@ int main(int argc, char** argv) {
                           {"threshold", r.threshold}, {"train_seconds", r.train_seconds},
                           {"samples_per_s", r.samples_per_s}, {"samples_per_cpu_s", r.samples_per_cpu_s}});
   }
-  nlohmann::json run = {{"tool", "curbside-train"}, {"preset", a.preset}, {"data", a.toy > 0 ? "toy:" + std::to_string(a.toy) : a.data},
+  nlohmann::json run = {{"tool", "curbside-train"}, {"preset", a.preset}, {"data", a.toy > 0 ? "toy:" + std::to_string(a.toy) : (a.data_label.empty() ? a.data : a.data_label)},
                         {"ablate", a.ablate.empty() ? "none" : a.ablate}, {"options", opt.to_json()},
                         {"seeds", seeds_info}, {"best_seed", br.seed}, {"wall_seconds_this_run", wall_s},
                         {"workers", a.threads}, {"n_train", td->train.n}, {"n_val", td->val.n}, {"n_test", td->test.n}};
