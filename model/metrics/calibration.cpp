@@ -132,4 +132,52 @@ double fit_temperature(const std::vector<double>& logit, const std::vector<int>&
   return std::exp(0.5 * (a + b));
 }
 
+BiasTemperature fit_bias_temperature(const std::vector<double>& logit, const std::vector<int>& label,
+                                     double tau_min, double tau_max) {
+  assert(logit.size() == label.size());
+  // p = sigmoid(a * logit + c): a = 1 / tau, c = bias / tau. Start from tau alone.
+  const double tau0 = fit_temperature(logit, label, tau_min, tau_max);
+  double a = 1.0 / tau0, c = 0.0;
+  auto nll_at = [&](double aa, double cc) {
+    double s = 0;
+    for (size_t i = 0; i < logit.size(); ++i) {
+      const double z = aa * logit[i] + cc;
+      s += softplus(z) - (label[i] != 0 ? z : 0.0);
+    }
+    return s;
+  };
+  double f = nll_at(a, c);
+  for (int it = 0; it < 100 && !logit.empty(); ++it) {
+    double ga = 0, gc = 0, haa = 0, hac = 0, hcc = 0;
+    for (size_t i = 0; i < logit.size(); ++i) {
+      const double x = logit[i], z = a * x + c;
+      const double p = 1.0 / (1.0 + std::exp(-z)), r = p - (label[i] != 0 ? 1.0 : 0.0), w = p * (1 - p);
+      ga += r * x;
+      gc += r;
+      haa += w * x * x;
+      hac += w * x;
+      hcc += w;
+    }
+    const double det = haa * hcc - hac * hac;
+    if (!(det > 0)) break;
+    const double da = (hcc * ga - hac * gc) / det, dc = (haa * gc - hac * ga) / det;
+    double step = 1.0, fn = f;
+    for (int h = 0; h < 30; ++h, step /= 2) {
+      fn = nll_at(a - step * da, c - step * dc);
+      if (fn <= f) break;
+    }
+    if (fn > f) break;
+    a -= step * da;
+    c -= step * dc;
+    const bool done = f - fn <= 1e-12 * std::max(1.0, f);
+    f = fn;
+    if (done) break;
+  }
+  BiasTemperature r;
+  r.tau = std::clamp(1.0 / a, tau_min, tau_max);
+  if (!(a > 0)) r.tau = tau_max;  // logits anti-correlated with labels: flatten them
+  r.bias = a > 0 ? c / a : 0.0;
+  return r;
+}
+
 }  // namespace curbside::metrics

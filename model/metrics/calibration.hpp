@@ -47,4 +47,14 @@ double nll_logits(const std::vector<double>& logit, const std::vector<int>& labe
 double fit_temperature(const std::vector<double>& logit, const std::vector<int>& label,
                        double tau_min = 0.05, double tau_max = 20.0);
 
+// Temperature plus an intercept: (bias, tau) minimising the NLL of sigmoid((logit + bias) / tau)
+// (Platt scaling written in MODEL.md §5's form; the trainer folds bias into the logit's own bias
+// so the engine's p_cal = sigmoid(logit / tau) is unchanged). Newton's method on the convex
+// logistic NLL in (1/tau, bias/tau), with step halving; tau is clamped to [tau_min, tau_max].
+struct BiasTemperature {
+  double bias = 0.0, tau = 1.0;
+};
+BiasTemperature fit_bias_temperature(const std::vector<double>& logit, const std::vector<int>& label,
+                                     double tau_min = 0.05, double tau_max = 20.0);
+
 }  // namespace curbside::metrics

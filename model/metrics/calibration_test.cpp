@@ -69,5 +69,37 @@ TEST(Calibration, FitTemperatureRecoversOverconfidenceAndZeroesTheGradient) {
   EXPECT_LT(nll_logits(logit, y, tau), nll_logits(logit, y, tau / 1.01));
 }
 
+TEST(Calibration, FitBiasTemperatureRecoversAShiftedOverconfidentLogit) {
+  // True P(y = 1) = sigmoid(l); the model reports 2 * l - 1.5 (over-confident, biased toward 0).
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> logit;
+  std::vector<int> y;
+  for (int i = 0; i < 40000; ++i) {
+    const double l = n(rng);
+    y.push_back(u(rng) < sigmoid(l) ? 1 : 0);
+    logit.push_back(2.0 * l - 1.5);
+  }
+  const BiasTemperature bt = fit_bias_temperature(logit, y);
+  // sigmoid((2 l - 1.5 + bias) / tau) = sigmoid(l)  <=>  tau = 2, bias = 1.5.
+  EXPECT_NEAR(bt.tau, 2.0, 0.1);
+  EXPECT_NEAR(bt.bias, 1.5, 0.1);
+  // Both first-order conditions hold at the optimum.
+  double g_scale = 0, g_bias = 0;
+  for (size_t i = 0; i < logit.size(); ++i) {
+    const double r = sigmoid((logit[i] + bt.bias) / bt.tau) - y[i];
+    g_scale += r * logit[i];
+    g_bias += r;
+  }
+  EXPECT_NEAR(g_scale / static_cast<double>(logit.size()), 0.0, 1e-6);
+  EXPECT_NEAR(g_bias / static_cast<double>(logit.size()), 0.0, 1e-6);
+  // And it beats temperature alone, which cannot remove the bias.
+  const double tau_only = fit_temperature(logit, y);
+  std::vector<double> shifted(logit);
+  for (auto& v : shifted) v += bt.bias;
+  EXPECT_LT(nll_logits(shifted, y, bt.tau), nll_logits(logit, y, tau_only) - 0.01);
+}
+
 }  // namespace
 }  // namespace curbside::metrics

@@ -220,6 +220,7 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   j["nll_raw"] = num(metrics::nll_logits(r.test.logit, y, 1.0));
   j["nll_cal"] = num(metrics::nll_logits(r.test.logit, y, r.tau));
   j["tau"] = r.tau;
+  j["logit_bias"] = r.logit_bias;
   j["threshold"] = r.threshold;
   j["abstain_threshold"] = r.abstain_threshold;
   j["val_f1"] = r.val_f1;
@@ -380,6 +381,12 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   md << "| ECE (confidence) | " << pm(ms, "ece_conf_raw") << " | " << pm(ms, "ece_conf_cal") << " |\n";
   md << "| NLL | " << pm(ms, "nll_raw") << " | " << pm(ms, "nll_cal") << " |\n";
   md << "\ntau = " << pm(ms, "tau") << ". ![reliability](reliability.png)\n\n";
+  if (ms.contains("logit_bias") && ms["logit_bias"]["mean"].is_number() &&
+      ms["logit_bias"]["mean"].get<double>() != 0.0) {
+    md << "Trained with `--fit-bias`: an intercept (" << pm(ms, "logit_bias")
+       << ") was fitted with tau on validation and folded into the logit layer, so *raw* here is "
+          "the exported logit with that intercept, before tau.\n\n";
+  }
   md << "## Error detection and selective prediction\n\n";
   md << "| score | AUROC (flags wrong predictions) | AUPRC |\n|---|---|---|\n";
   for (const char* k : {"kl_score", "d2", "d2_cc"}) {

@@ -62,7 +62,7 @@ void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& mah
 }
 
 nlohmann::json SeedResult::to_json() const {
-  return {{"seed", seed}, {"tau", tau}, {"threshold", threshold},
+  return {{"seed", seed}, {"tau", tau}, {"logit_bias", logit_bias}, {"threshold", threshold},
           {"abstain_threshold", abstain_threshold},
           {"maha", {{"mean", std::vector<double>(maha.mean.data(), maha.mean.data() + maha.mean.size())},
                     {"precision", matrix_json(maha.precision)},
@@ -72,7 +72,7 @@ nlohmann::json SeedResult::to_json() const {
                     {"lambda", maha.lambda}, {"class_lambda", maha.class_lambda}}},
           {"val_f1", val_f1}, {"val_mcc", val_mcc}, {"val_auc", val_auc},
           {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s}, {"samples_per_cpu_s", samples_per_cpu_s},
-          {"epochs_run", epochs_run}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
+          {"epochs_run", epochs_run}, {"best_epoch", best_epoch}, {"best_epoch_val_auc", best_epoch_val_auc}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
 }
 
 Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
@@ -80,6 +80,7 @@ Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
     SeedResult r;
     r.seed = j.at("seed").get<uint64_t>();
     r.tau = j.at("tau").get<double>();
+    r.logit_bias = j.value("logit_bias", 0.0);
     r.threshold = j.at("threshold").get<double>();
     r.abstain_threshold = j.at("abstain_threshold").get<double>();
     const auto& m = j.at("maha");
@@ -99,6 +100,8 @@ Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
     r.samples_per_s = j.at("samples_per_s").get<double>();
     r.samples_per_cpu_s = j.value("samples_per_cpu_s", 0.0);
     r.epochs_run = j.at("epochs_run").get<int>();
+    r.best_epoch = j.value("best_epoch", 0);
+    r.best_epoch_val_auc = j.value("best_epoch_val_auc", 0.0);
     r.val = predictions_from_json(j.at("val"));
     r.test = predictions_from_json(j.at("test"));
     return r;

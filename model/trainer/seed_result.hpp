@@ -27,11 +27,14 @@ struct Predictions {
 struct SeedResult {
   uint64_t seed = 0;
   double tau = 1.0, threshold = 0.5, abstain_threshold = 0.0;
+  double logit_bias = 0.0;  // intercept folded into the logit layer's bias (--fit-bias), else 0
   metrics::MahalanobisStats maha;
   double val_f1 = 0, val_mcc = 0, val_auc = 0;
   double train_seconds = 0;      // wall time of the training loop in this process
   double samples_per_s = 0;      // class-balanced draws per wall second of optimiser steps
   double samples_per_cpu_s = 0;  // the same per CPU second (independent of machine load)
+  int best_epoch = 0;           // epoch whose weights were kept (select_every > 0), else the last
+  double best_epoch_val_auc = 0;  // validation AUC of those weights at selection time
   int epochs_run = 0;          // epochs trained in this process (less than total after resume)
   Predictions val, test;
 

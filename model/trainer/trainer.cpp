@@ -8,6 +8,7 @@
 #include <fstream>
 #include <cstring>
 #include <ctime>
+#include <iterator>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -104,6 +105,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
+          {"input_noise", input_noise}, {"fit_bias", fit_bias}, {"select_every", select_every},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -185,6 +187,11 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
                             torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
   std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ULL + 1);
   int start_epoch = 0;
+  // Best weights so far by validation AUC (select_every > 0), serialised in memory; checkpoints
+  // carry them so a resumed run selects exactly as an uninterrupted one.
+  std::string best_blob;
+  int best_epoch = 0;
+  double best_auc = -1;
 
   const Checkpoint ck{opt.checkpoint_dir};
   const std::string fp = fingerprint(opt, data);
@@ -211,6 +218,13 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         std::istringstream rs(st.at("mt19937_64").get<std::string>());
         rs >> rng;
         start_epoch = st.at("epoch").get<int>();
+        if (st.contains("best_epoch")) {
+          best_epoch = st.at("best_epoch").get<int>();
+          best_auc = st.at("best_val_auc").get<double>();
+          std::ifstream bin(use / "best.pt", std::ios::binary);
+          best_blob.assign(std::istreambuf_iterator<char>(bin), std::istreambuf_iterator<char>());
+          if (best_blob.empty()) throw std::runtime_error("best.pt: missing or empty");
+        }
         if (opt.progress) std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(), start_epoch);
       } catch (const std::exception& e) {
         return invalid_argument((use / "state.json").string() + ": cannot resume: " + e.what());
@@ -259,6 +273,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       for (int j = 0; j < 4; ++j) {
         const torch::Tensor a = x[j].index_select(0, it);
         xb[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
+        const double sd = opt.input_noise[static_cast<size_t>(j)];
+        if (sd > 0) xb[j] = xb[j] + sd * torch::randn_like(xb[j]);
       }
       const torch::Tensor yb = y.index_select(0, it);
       const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
@@ -287,6 +303,17 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     ++epochs_run;
     const bool last = epoch + 1 == opt.epochs ||
                       (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
+    if (opt.select_every > 0 && ((epoch + 1) % opt.select_every == 0 || epoch + 1 == opt.epochs)) {
+      const Predictions pv = predict(module, data.val);
+      const double auc = metrics::auc_roc(pv.p_raw, data.val.label);
+      if (auc > best_auc) {
+        best_auc = auc;
+        best_epoch = epoch + 1;
+        std::ostringstream bs;
+        torch::save(module, bs);
+        best_blob = bs.str();
+      }
+    }
     if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
       std::error_code ec;
       fs::remove_all(ck.next(), ec);
@@ -298,7 +325,13 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       rs << rng;
       {
         std::ofstream out(ck.next() / "state.json");
-        out << nlohmann::json{{"fingerprint", fp}, {"epoch", epoch + 1}, {"mt19937_64", rs.str()}}.dump();
+        nlohmann::json st{{"fingerprint", fp}, {"epoch", epoch + 1}, {"mt19937_64", rs.str()}};
+        if (!best_blob.empty()) {
+          st["best_epoch"] = best_epoch;
+          st["best_val_auc"] = best_auc;
+          std::ofstream(ck.next() / "best.pt", std::ios::binary) << best_blob;
+        }
+        out << st.dump();
       }
       fs::remove_all(ck.old(), ec);
       if (fs::exists(ck.current())) fs::rename(ck.current(), ck.old());
@@ -328,6 +361,15 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   SeedResult r;
   r.seed = opt.seed;
   r.epochs_run = epochs_run;
+  r.best_epoch = start_epoch + epochs_run;
+  const bool finished = r.best_epoch == opt.epochs;
+  if (opt.select_every > 0 && finished && !best_blob.empty()) {
+    std::istringstream bs(best_blob);
+    torch::load(module, bs);
+    r.best_epoch = best_epoch;
+    r.best_epoch_val_auc = best_auc;
+    if (opt.progress) std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f)\n", opt.label.c_str(), best_epoch, best_auc);
+  }
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double draws = static_cast<double>(epochs_run * steps_per_epoch * opt.batch);
   r.samples_per_s = step_seconds > 0 ? draws / step_seconds : 0.0;
@@ -338,7 +380,24 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   Predictions ptr = predict(module, data.train);
   r.val = predict(module, data.val);
   r.test = predict(module, data.test);
-  r.tau = metrics::fit_temperature(r.val.logit, data.val.label);
+  if (opt.fit_bias) {
+    // The class-balanced sampler trains at a 50 % prior; tau alone cannot move the intercept.
+    const metrics::BiasTemperature bt = metrics::fit_bias_temperature(r.val.logit, data.val.label);
+    {
+      torch::NoGradGuard no_grad;
+      module->head->c2->bias.add_(bt.bias);
+    }
+    for (Predictions* p : {&ptr, &r.val, &r.test}) {
+      for (size_t i = 0; i < p->logit.size(); ++i) {
+        p->logit[i] += bt.bias;
+        p->p_raw[i] = 1.0 / (1.0 + std::exp(-p->logit[i]));
+      }
+    }
+    r.logit_bias = bt.bias;
+    r.tau = bt.tau;
+  } else {
+    r.tau = metrics::fit_temperature(r.val.logit, data.val.label);
+  }
   auto maha = metrics::fit_mahalanobis(ptr.mu, data.train.label);
   if (!maha) return maha.status();
   r.maha = std::move(maha.value());

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,16 @@ struct TrainOptions {
   double mixup_alpha = 0.2, label_smoothing = 0.1;
   double kl_start = 1e-4, kl_end = 1e-3, div_start = 1e-4, div_end = 1e-3;
   double target_coverage = 0.9;
+  // Std of Gaussian noise added to every scaled input feature of a training batch (after MixUp),
+  // in IQR units, per stream a, p, s, i; 0 = MODEL.md's recipe exactly. See docs/training.md
+  // ("Input noise").
+  std::array<double, 4> input_noise{0.0, 0.0, 0.0, 0.0};
+  // Fit an intercept with tau on validation NLL and fold it into the logit layer's bias (Platt
+  // scaling in MODEL.md §5's form); false = tau alone, as MODEL.md §5 says.
+  bool fit_bias = false;
+  // >0: every this many epochs (and at the last) score the full validation split by AUC and keep
+  // the best weights; training ends on them. 0: the last epoch's weights, as MODEL.md §7 implies.
+  int select_every = 0;
   int64_t samples_per_epoch = 0;  // 0: the training split size
   uint64_t seed = 0;
   std::string checkpoint_dir;     // empty: no checkpoints

@@ -127,6 +127,45 @@ TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   for (size_t i = 0; i < a.test.logit.size(); ++i) EXPECT_EQ(resumed.test.logit[i], a.test.logit[i]) << i;
 }
 
+TEST(Trainer, SelectionNoiseAndBiasFitResumeExactlyAndKeepTheBestValidationEpoch) {
+  const data::FeatureDataset ds = toy(200, 50, 50);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  auto run = [&](const TrainOptions& o, IntentModule* keep = nullptr) {
+    torch::manual_seed(static_cast<uint64_t>(o.seed));
+    IntentModule m(model_config(o, td));
+    SeedResult r = train_seed(m, td, o).value();
+    if (keep != nullptr) *keep = m;
+    return r;
+  };
+  TrainOptions o = tiny_options(5);
+  o.epochs = 6;
+  o.select_every = 1;
+  o.input_noise = {0.5, 0.5, 0.5, 0.5};
+  o.fit_bias = true;
+  IntentModule kept{nullptr};
+  const SeedResult a = run(o, &kept);
+  // The kept epoch is one of the scored ones, and its weights are the ones returned: their
+  // validation AUC equals the AUC recorded when that epoch was selected.
+  EXPECT_GE(a.best_epoch, 1);
+  EXPECT_LE(a.best_epoch, 6);
+  const Predictions pv = predict(kept, td.val);
+  EXPECT_NEAR(metrics::auc_roc(pv.p_raw, td.val.label), a.best_epoch_val_auc, 1e-9);
+  // The fitted intercept is folded into the module: its logits already include it.
+  EXPECT_NE(a.logit_bias, 0.0);
+  for (size_t i = 0; i < pv.logit.size(); ++i) EXPECT_NEAR(pv.logit[i], a.val.logit[i], 1e-4) << i;
+  // Interrupted after 3 of 6 epochs, then resumed: the same selection and the same outputs.
+  TrainOptions c = o;
+  c.checkpoint_dir = temp_dir("resume_select").string();
+  c.checkpoint_every = 1;
+  c.stop_after_epochs = 3;
+  run(c);
+  c.stop_after_epochs = 0;
+  const SeedResult resumed = run(c);
+  EXPECT_EQ(resumed.best_epoch, a.best_epoch);
+  EXPECT_EQ(resumed.logit_bias, a.logit_bias);
+  EXPECT_EQ(resumed.test.logit, a.test.logit);
+}
+
 TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {
   const data::FeatureDataset ds = toy(100, 40, 20);
   const TrainingData td = prepare_training_data(ds, -1).value();

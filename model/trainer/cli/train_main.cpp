@@ -8,7 +8,11 @@
 #include <ATen/Parallel.h>
 #include <ATen/Version.h>
 
+#include <optional>
+#include <sstream>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -35,7 +39,8 @@ using namespace curbside::train;
 constexpr const char* kUsage =
     "usage: curbside-train (--data DIR | --toy N) --out BUNDLE [--seeds S] [--preset quick|paper]\n"
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
-    "                      [--samples-per-epoch K] [--work DIR] [--report DIR] [--no-progress]\n"
+    "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
+    "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
     "  --out BUNDLE          bundle directory to write (model.safetensors + model.json)\n"
@@ -45,6 +50,12 @@ constexpr const char* kUsage =
     "  --threads N           seed worker processes run in parallel (default 2; 1 thread each)\n"
     "  --epochs E            override the preset's epoch count (warm-up scaled to 15/220)\n"
     "  --samples-per-epoch K class-balanced draws per epoch (default: training split size)\n"
+    "  --dropout P           override the preset's dropout (0 <= P < 1; default 0.1)\n"
+    "  --weight-decay W      override the preset's AdamW weight decay (W >= 0; default 0.01)\n"
+    "  --input-noise S       Gaussian noise of std S (IQR units) on scaled training inputs, one value\n"
+    "                        for all streams or four (a,p,s,i) separated by commas (default 0)\n"
+    "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
+    "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
     "  --work DIR            checkpoints and per-seed results (default BUNDLE.work); a rerun\n"
     "                        resumes killed seeds from their last checkpoint\n"
     "  --report DIR          report directory (default BUNDLE/report)\n"
@@ -54,14 +65,39 @@ constexpr const char* kUsage =
 struct Args {
   std::string data, data_label, out, work, report, preset = "paper", ablate;
   int64_t toy = 0;
-  int seeds = -1, threads = 2, epochs = 0, worker = -1;
+  int seeds = -1, threads = 2, epochs = 0, worker = -1, select_every = -1;
   int64_t samples_per_epoch = 0;
-  bool progress = true;
+  double dropout = -1, weight_decay = -1;
+  std::string input_noise;  // empty: the preset's (none)  // < 0: the preset's value
+  bool progress = true, fit_bias = false;
 };
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "curbside-train: %s (see --help)\n", msg.c_str());
   return 2;
+}
+
+bool parse_double(const char* s, double& v) {
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(s, &end);
+  if (errno != 0 || end == s || *end != '\0' || !std::isfinite(x)) return false;
+  v = x;
+  return true;
+}
+
+// "S" -> {S, S, S, S}; "A,P,S,I" -> per stream; every value finite and >= 0.
+std::optional<std::array<double, 4>> parse_noise(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    double x = 0;
+    if (!parse_double(item.c_str(), x) || x < 0) return std::nullopt;
+    v.push_back(x);
+  }
+  if (v.size() == 1) return std::array<double, 4>{v[0], v[0], v[0], v[0]};
+  if (v.size() == 4) return std::array<double, 4>{v[0], v[1], v[2], v[3]};
+  return std::nullopt;
 }
 
 bool parse_int(const char* s, int64_t& v) {
@@ -90,9 +126,15 @@ int parse_args(int argc, char** argv, Args& a) {
       a.progress = false;
       continue;
     }
+    if (k == "--fit-bias") {
+      a.fit_bias = true;
+      continue;
+    }
     const bool known = k == "--data" || k == "--toy" || k == "--out" || k == "--seeds" || k == "--preset" ||
                        k == "--ablate" || k == "--threads" || k == "--epochs" || k == "--samples-per-epoch" ||
-                       k == "--work" || k == "--report" || k == "--worker" || k == "--data-label";
+                       k == "--work" || k == "--report" || k == "--worker" || k == "--data-label" ||
+                       k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
+                       k == "--select-every";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -110,6 +152,10 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--threads") { if (!need_int(1)) return usage_error("--threads: expected an integer >= 1, got '" + std::string(v) + "'"); a.threads = static_cast<int>(n); }
     else if (k == "--epochs") { if (!need_int(1)) return usage_error("--epochs: expected an integer >= 1, got '" + std::string(v) + "'"); a.epochs = static_cast<int>(n); }
     else if (k == "--samples-per-epoch") { if (!need_int(1)) return usage_error("--samples-per-epoch: expected an integer >= 1, got '" + std::string(v) + "'"); a.samples_per_epoch = n; }
+    else if (k == "--dropout") { if (double x = 0; !parse_double(v, x) || x < 0 || x >= 1) return usage_error("--dropout: expected a number in [0, 1), got '" + std::string(v) + "'"); else a.dropout = x; }
+    else if (k == "--weight-decay") { if (double x = 0; !parse_double(v, x) || x < 0) return usage_error("--weight-decay: expected a number >= 0, got '" + std::string(v) + "'"); else a.weight_decay = x; }
+    else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
+    else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--worker") { if (!need_int(0)) return usage_error("--worker: expected a seed index"); a.worker = static_cast<int>(n); }
   }
   if (a.data.empty() == (a.toy == 0)) return usage_error("exactly one of --data DIR or --toy N is required");
@@ -247,6 +293,11 @@ int main(int argc, char** argv) {
     opt.epochs = a.epochs;
   }
   opt.samples_per_epoch = a.samples_per_epoch;
+  if (a.dropout >= 0) opt.model.dropout = a.dropout;
+  if (a.weight_decay >= 0) opt.weight_decay = a.weight_decay;
+  if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
+  opt.fit_bias = a.fit_bias;
+  if (a.select_every >= 0) opt.select_every = a.select_every;
   if (a.worker >= 0) return run_worker(a, *td, opt);
 
   std::error_code ec;
@@ -310,7 +361,8 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json seeds_info = nlohmann::json::array();
   for (const auto& r : results) {
-    seeds_info.push_back({{"seed", r.seed}, {"val_f1", r.val_f1}, {"val_auc", r.val_auc}, {"tau", r.tau},
+    seeds_info.push_back({{"seed", r.seed}, {"val_f1", r.val_f1}, {"val_auc", r.val_auc}, {"tau", r.tau}, {"logit_bias", r.logit_bias},
+                          {"best_epoch", r.best_epoch}, {"best_epoch_val_auc", r.best_epoch_val_auc},
                           {"threshold", r.threshold}, {"train_seconds", r.train_seconds},
                           {"samples_per_s", r.samples_per_s}, {"samples_per_cpu_s", r.samples_per_cpu_s}});
   }
