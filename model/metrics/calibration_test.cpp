@@ -1,7 +1,9 @@
 #include "model/metrics/calibration.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +11,25 @@ namespace curbside::metrics {
 namespace {
 
 double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+// n labels drawn from sigmoid(l), l ~ N(0, 1.5^2), and the logits a model reports for them:
+// scale * l + shift.
+struct Scored {
+  std::vector<double> logit;
+  std::vector<int> y;
+};
+Scored draw_scored(int n, uint64_t seed, double scale, double shift) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scored s;
+  for (int i = 0; i < n; ++i) {
+    const double l = g(rng);
+    s.y.push_back(u(rng) < sigmoid(l) ? 1 : 0);
+    s.logit.push_back(scale * l + shift);
+  }
+  return s;
+}
 
 TEST(Calibration, BrierMatchesHandValue) {
   EXPECT_DOUBLE_EQ(brier({0.2, 0.7}, {0, 1}), (0.04 + 0.09) / 2);
@@ -48,17 +69,8 @@ TEST(Calibration, NllLogitsIsStableForHugeLogits) {
 }
 
 TEST(Calibration, FitTemperatureRecoversOverconfidenceAndZeroesTheGradient) {
-  // Labels drawn from sigmoid(l); the model reports 3 l, so the optimal tau is about 3.
-  std::mt19937 rng(11);
-  std::normal_distribution<double> g(0.0, 1.5);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> logit;
-  std::vector<int> y;
-  for (int i = 0; i < 20000; ++i) {
-    const double l = g(rng);
-    y.push_back(u(rng) < sigmoid(l) ? 1 : 0);
-    logit.push_back(3.0 * l);
-  }
+  // The model reports 3 l, so the optimal tau is about 3.
+  const auto [logit, y] = draw_scored(20000, 11, 3.0, 0.0);
   const double tau = fit_temperature(logit, y);
   EXPECT_NEAR(tau, 3.0, 0.15);
   // First-order condition of the NLL in s = 1/tau: sum (sigmoid(l / tau) - y) l = 0.
@@ -70,17 +82,8 @@ TEST(Calibration, FitTemperatureRecoversOverconfidenceAndZeroesTheGradient) {
 }
 
 TEST(Calibration, FitBiasTemperatureRecoversAShiftedOverconfidentLogit) {
-  // True P(y = 1) = sigmoid(l); the model reports 2 * l - 1.5 (over-confident, biased toward 0).
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, 1.5);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> logit;
-  std::vector<int> y;
-  for (int i = 0; i < 40000; ++i) {
-    const double l = n(rng);
-    y.push_back(u(rng) < sigmoid(l) ? 1 : 0);
-    logit.push_back(2.0 * l - 1.5);
-  }
+  // The model reports 2 l - 1.5 (over-confident, biased toward 0).
+  const auto [logit, y] = draw_scored(40000, 7, 2.0, -1.5);
   const BiasTemperature bt = fit_bias_temperature(logit, y);
   // sigmoid((2 l - 1.5 + bias) / tau) = sigmoid(l)  <=>  tau = 2, bias = 1.5.
   EXPECT_NEAR(bt.tau, 2.0, 0.1);
