@@ -361,8 +361,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   SeedResult r;
   r.seed = opt.seed;
   r.epochs_run = epochs_run;
-  r.best_epoch = start_epoch + epochs_run;
-  const bool finished = r.best_epoch == opt.epochs;
+  r.best_epoch = start_epoch + epochs_run;  // the last epoch, unless selection keeps another
+  const bool finished = start_epoch + epochs_run == opt.epochs;
   if (opt.select_every > 0 && finished && !best_blob.empty()) {
     std::istringstream bs(best_blob);
     torch::load(module, bs);
@@ -387,7 +387,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       torch::NoGradGuard no_grad;
       module->head->c2->bias.add_(bt.bias);
     }
-    for (Predictions* p : {&ptr, &r.val, &r.test}) {
+    for (Predictions* p : {&r.val, &r.test}) {  // train predictions are used for mu only
       for (size_t i = 0; i < p->logit.size(); ++i) {
         p->logit[i] += bt.bias;
         p->p_raw[i] = 1.0 / (1.0 + std::exp(-p->logit[i]));

@@ -144,10 +144,38 @@ TEST(Trainer, SelectionNoiseAndBiasFitResumeExactlyAndKeepTheBestValidationEpoch
   o.fit_bias = true;
   IntentModule kept{nullptr};
   const SeedResult a = run(o, &kept);
-  // The kept epoch is one of the scored ones, and its weights are the ones returned: their
-  // validation AUC equals the AUC recorded when that epoch was selected.
-  EXPECT_GE(a.best_epoch, 1);
-  EXPECT_LE(a.best_epoch, 6);
+  // Every epoch's weights, from runs stopped after k epochs of the same 6-epoch schedule (no
+  // selection happens in an unfinished run): returns the best epoch and its validation AUC.
+  auto best_of_epochs = [&](const TrainingData& d, const TrainOptions& opt) {
+    std::pair<int, double> best{0, -1.0};
+    for (int k = 1; k <= opt.epochs; ++k) {
+      TrainOptions partial = opt;
+      partial.stop_after_epochs = k;
+      torch::manual_seed(static_cast<uint64_t>(partial.seed));
+      IntentModule mk(model_config(partial, d));
+      (void)train_seed(mk, d, partial).value();
+      const double auc = metrics::auc_roc(predict(mk, d.val).p_raw, d.val.label);
+      if (auc > best.second) best = {k, auc};
+    }
+    return best;
+  };
+  const auto [best_k, best_auc] = best_of_epochs(td, o);
+  EXPECT_EQ(a.best_epoch, best_k);
+  EXPECT_NEAR(a.best_epoch_val_auc, best_auc, 1e-9);
+  // Here the last epoch may well be the best; with the validation labels inverted, learning makes
+  // validation worse, so selection must keep an earlier epoch than the last.
+  TrainingData inverted = td;
+  for (auto& l : inverted.val.label) l = 1 - l;
+  TrainOptions no_bias = o;
+  no_bias.fit_bias = false;  // an intercept for anti-correlated logits is meaningless
+  torch::manual_seed(static_cast<uint64_t>(no_bias.seed));
+  IntentModule mi(model_config(no_bias, inverted));
+  const SeedResult b = train_seed(mi, inverted, no_bias).value();
+  const auto [best_inv, best_inv_auc] = best_of_epochs(inverted, no_bias);
+  EXPECT_EQ(b.best_epoch, best_inv);
+  EXPECT_NEAR(b.best_epoch_val_auc, best_inv_auc, 1e-9);
+  EXPECT_LT(b.best_epoch, no_bias.epochs);
+  // And the kept weights are the ones returned.
   const Predictions pv = predict(kept, td.val);
   EXPECT_NEAR(metrics::auc_roc(pv.p_raw, td.val.label), a.best_epoch_val_auc, 1e-9);
   // The fitted intercept is folded into the module: its logits already include it.

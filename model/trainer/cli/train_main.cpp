@@ -8,8 +8,6 @@
 #include <ATen/Parallel.h>
 #include <ATen/Version.h>
 
-#include <optional>
-#include <sstream>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -17,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -40,6 +40,7 @@ constexpr const char* kUsage =
     "usage: curbside-train (--data DIR | --toy N) --out BUNDLE [--seeds S] [--preset quick|paper]\n"
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
+    "                      [--input-noise S|A,P,S,I] [--select-every E] [--fit-bias]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
@@ -67,8 +68,8 @@ struct Args {
   int64_t toy = 0;
   int seeds = -1, threads = 2, epochs = 0, worker = -1, select_every = -1;
   int64_t samples_per_epoch = 0;
-  double dropout = -1, weight_decay = -1;
-  std::string input_noise;  // empty: the preset's (none)  // < 0: the preset's value
+  double dropout = -1, weight_decay = -1;  // < 0: the preset's value
+  std::string input_noise;  // empty: the preset's (none)
   bool progress = true, fit_bias = false;
 };
 
