@@ -226,11 +226,18 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
   EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), static_cast<double>(settled.received())) << body;
   EXPECT_EQ(metric_value(body, "curbside_frames_answered_total"), static_cast<double>(settled.answered())) << body;
   EXPECT_EQ(metric_value(body, "curbside_frames_invalid_total"), 0) << body;
-  // Serving means READY or DEGRADED: under ThreadSanitizer the worker heartbeat check can report
-  // DEGRADED for a while (seen in CI), and the endpoint must mirror whichever the status says.
-  const bool serving = body.find("curbside_state{state=\"READY\"} 1") != std::string::npos ||
-                       body.find("curbside_state{state=\"DEGRADED\"} 1") != std::string::npos;
-  EXPECT_TRUE(serving) << body;
+  // Serving means READY or DEGRADED. The status turns DEGRADED only while frames are shed, expire
+  // or are skipped (seen under ThreadSanitizer, where the receive thread falls behind and KEEP_LAST
+  // thins a vehicle's frames), so DEGRADED must come with one of those counters above zero.
+  const bool ready = body.find("curbside_state{state=\"READY\"} 1") != std::string::npos;
+  const bool degraded = body.find("curbside_state{state=\"DEGRADED\"} 1") != std::string::npos;
+  EXPECT_TRUE(ready || degraded) << body;
+  if (degraded) {
+    EXPECT_GT(metric_value(body, "curbside_frames_shed_total") + metric_value(body, "curbside_frames_expired_total") +
+                  metric_value(body, "curbside_frames_skipped_total"),
+              0)
+        << body;
+  }
   EXPECT_NE(body.find("instance_id=\"svc-test\""), std::string::npos) << body;
   auto health = client.Get("/healthz");
   ASSERT_TRUE(health);
