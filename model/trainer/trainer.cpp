@@ -105,7 +105,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"fit_bias", fit_bias}, {"select_every", select_every},
+          {"input_noise", input_noise}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -177,6 +177,9 @@ Predictions predict(IntentModule& module, const ScaledSplit& split) {
 Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt) {
   at::set_num_threads(1);
   if (data.train.n < 2) return invalid_argument("train split: needs at least 2 samples");
+  if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
+    return invalid_argument("--soft-targets: the training split has no soft_label values");
+  }
   std::vector<int64_t> by_class[2];
   for (int64_t i = 0; i < data.train.n; ++i) by_class[data.train.label[static_cast<size_t>(i)]].push_back(i);
   if (by_class[0].empty() || by_class[1].empty()) {
@@ -233,7 +236,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   }
 
   const auto x = split_tensors(data.train);
-  const torch::Tensor y = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
+  const torch::Tensor y = opt.soft_targets
+                              ? torch::tensor(data.train.soft_label)
+                              : torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
   const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
   const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
   const int64_t total_steps = steps_per_epoch * opt.epochs;

@@ -78,6 +78,16 @@ TEST(TrainingData, RejectsNonFiniteRawValueNamingSplitStreamAndFeature) {
   EXPECT_EQ(td.status().message(), "split val: situational[3] (sit_f3) of sample 2 is not finite");
 }
 
+TEST(TrainingData, RejectsASoftLabelOutsideTheUnitIntervalNamingSplitAndSample) {
+  data::FeatureDataset ds = toy(10, 5, 5);
+  ds.splits[0].soft_label[4] = std::nanf("");
+  auto td = prepare_training_data(ds, -1);
+  ASSERT_FALSE(td.ok());
+  EXPECT_EQ(td.status().message(), "split train: soft_label[4] = nan, expected a value in [0, 1]");
+  ds.splits[0].soft_label[4] = 1.5f;
+  EXPECT_FALSE(prepare_training_data(ds, -1).ok());
+}
+
 TEST(TrainingData, ParsesAblationNames) {
   EXPECT_EQ(parse_stream_name("pos").value(), 1);
   EXPECT_EQ(parse_stream_name("interaction").value(), 3);
@@ -192,6 +202,33 @@ TEST(Trainer, SelectionNoiseAndBiasFitResumeExactlyAndKeepTheBestValidationEpoch
   EXPECT_EQ(resumed.best_epoch, a.best_epoch);
   EXPECT_EQ(resumed.logit_bias, a.logit_bias);
   EXPECT_EQ(resumed.test.logit, a.test.logit);
+}
+
+TEST(Trainer, SoftTargetsReplaceTheLabelInTheLoss) {
+  // Soft labels that say the opposite of the 0/1 labels: with --soft-targets the model must learn
+  // the inverse of the toy signal, without it the signal itself.
+  const data::FeatureDataset ds = toy(600, 50, 300);
+  TrainingData td = prepare_training_data(ds, -1).value();
+  for (size_t i = 0; i < td.train.soft_label.size(); ++i) td.train.soft_label[i] = td.train.label[i] != 0 ? 0.0f : 1.0f;
+  auto test_auc = [&](bool soft) {
+    TrainOptions o = tiny_options(3);
+    o.soft_targets = soft;
+    torch::manual_seed(static_cast<uint64_t>(o.seed));
+    IntentModule m(model_config(o, td));
+    const SeedResult r = train_seed(m, td, o).value();
+    return metrics::auc_roc(r.test.p_raw, td.test.label);
+  };
+  EXPECT_GT(test_auc(false), 0.65);
+  EXPECT_LT(test_auc(true), 0.35);
+  // Without soft labels the option is refused, naming it.
+  TrainingData none = td;
+  none.train.soft_label.clear();
+  TrainOptions o = tiny_options(3);
+  o.soft_targets = true;
+  IntentModule m(model_config(o, none));
+  auto r = train_seed(m, none, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("--soft-targets"), std::string::npos) << r.status().message();
 }
 
 TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {

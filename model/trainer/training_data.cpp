@@ -58,6 +58,17 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
     }
     out.label[i] = in.label[i] != 0.0f ? 1 : 0;
   }
+  if (!in.soft_label.empty() && in.soft_label.size() != static_cast<size_t>(in.n)) {
+    return invalid_argument("split " + in.name + ": soft_label has " + std::to_string(in.soft_label.size()) +
+                            " values, expected " + std::to_string(in.n));
+  }
+  for (size_t i = 0; i < in.soft_label.size(); ++i) {
+    const float v = in.soft_label[i];
+    if (!(v >= 0.0f && v <= 1.0f)) {  // also refuses NaN
+      return invalid_argument("split " + in.name + ": soft_label[" + std::to_string(i) + "] = " +
+                              std::to_string(v) + ", expected a value in [0, 1]");
+    }
+  }
   out.soft_label = in.soft_label;
   out.bayes_posterior = in.bayes_posterior;
   out.shifted = in.shifted;

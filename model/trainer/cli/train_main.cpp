@@ -40,7 +40,7 @@ constexpr const char* kUsage =
     "usage: curbside-train (--data DIR | --toy N) --out BUNDLE [--seeds S] [--preset quick|paper]\n"
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
-    "                      [--input-noise S|A,P,S,I] [--select-every E] [--fit-bias]\n"
+    "                      [--input-noise S|A,P,S,I] [--select-every E] [--fit-bias] [--soft-targets]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
@@ -57,6 +57,7 @@ constexpr const char* kUsage =
     "                        for all streams or four (a,p,s,i) separated by commas (default 0)\n"
     "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
     "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
+    "  --soft-targets        train on the soft label (mean annotator vote) instead of the 0/1 label\n"
     "  --work DIR            checkpoints and per-seed results (default BUNDLE.work); a rerun\n"
     "                        resumes killed seeds from their last checkpoint\n"
     "  --report DIR          report directory (default BUNDLE/report)\n"
@@ -70,7 +71,7 @@ struct Args {
   int64_t samples_per_epoch = 0;
   double dropout = -1, weight_decay = -1;  // < 0: the preset's value
   std::string input_noise;  // empty: the preset's (none)
-  bool progress = true, fit_bias = false;
+  bool progress = true, fit_bias = false, soft_targets = false;
 };
 
 int usage_error(const std::string& msg) {
@@ -129,6 +130,10 @@ int parse_args(int argc, char** argv, Args& a) {
     }
     if (k == "--fit-bias") {
       a.fit_bias = true;
+      continue;
+    }
+    if (k == "--soft-targets") {
+      a.soft_targets = true;
       continue;
     }
     const bool known = k == "--data" || k == "--toy" || k == "--out" || k == "--seeds" || k == "--preset" ||
@@ -298,6 +303,7 @@ int main(int argc, char** argv) {
   if (a.weight_decay >= 0) opt.weight_decay = a.weight_decay;
   if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
   opt.fit_bias = a.fit_bias;
+  opt.soft_targets = a.soft_targets;
   if (a.select_every >= 0) opt.select_every = a.select_every;
   if (a.worker >= 0) return run_worker(a, *td, opt);
 
