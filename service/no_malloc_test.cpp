@@ -38,7 +38,7 @@ TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
   sink.set_recording(false);
   WorkerOptions o;
   o.max_batch = 128;
-  o.max_delay_us = 0;
+  o.max_delay_us = 50;  // not 0: the gather's sleep for company is on the counted path
   o.queue_capacity = 16;
   o.deadline_ms = 100;
   Worker worker(o, **registry, sink);

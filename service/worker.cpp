@@ -105,24 +105,34 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   if (!s && !next_frame(s, first_wait.count())) return 0;
   batch_[static_cast<size_t>(n++)] = s;
   peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;
-  const int64_t until = steady_ns() + static_cast<int64_t>(options_.max_delay_us) * 1000;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(options_.max_delay_us);
+  // Waiting for company: ONE sleep to the deadline, not a semaphore wait per arriving frame.
+  // While asleep the worker is not blocked on ready_, so submit()'s signal() is an atomic add
+  // with no futex post. Latency: a lone frame waits max_delay_us, as before; a batch that fills
+  // during the sleep no longer closes early but waits out the same bound. No sleep when the
+  // queue already fills the batch, or while stopping (no waiting for company when draining).
+  if (take_queued(n, peds) && options_.max_delay_us > 0 && !stopping_.load(std::memory_order_relaxed)) {
+    std::this_thread::sleep_until(until);
+    (void)take_queued(n, peds);
+  }
+  return n;
+}
+
+// One tryWait per frame (inside next_frame), not one tryWaitMany: a frame that does not fit
+// stays as carry_, and counts taken for frames left in work_ would break "one count per queued frame".
+bool Worker::take_queued(int& n, int& peds) noexcept {
   while (peds < options_.max_batch && n < options_.queue_capacity) {
     FrameSlot* next = nullptr;
-    if (!next_frame(next, -1)) {
-      if (stopping_.load(std::memory_order_relaxed)) break;  // draining: no waiting for company
-      const int64_t remaining_ns = until - steady_ns();
-      if (remaining_ns <= 0) break;
-      if (!next_frame(next, remaining_ns / 1000 + 1)) break;
-    }
+    if (!next_frame(next, -1)) return true;  // queue empty, room left
     const int p = next->error.field == FrameField::none ? next->n_pedestrians : 0;
     if (peds + p > options_.max_batch) {
-      carry_ = next;
-      break;
+      carry_ = next;  // runs first in the next batch: per-vehicle order holds
+      return false;
     }
     batch_[static_cast<size_t>(n++)] = next;
     peds += p;
   }
-  return n;
+  return false;
 }
 
 void Worker::process(int n_frames) {

@@ -1,11 +1,13 @@
 // Worker: one inference thread with its own Workspace and its own pool of preallocated
 // FrameSlots. The receive thread acquire()s a free slot, fills it and submit()s it; the worker
-// gathers queued frames up to max_batch pedestrians or max_delay_us (dynamic batching), runs ONE
-// engine call, and publishes one IntentFrame per frame, in queue order (so per-vehicle order
-// holds: a vehicle always maps to the same worker). Both queues are single-producer /
-// single-consumer lock-free rings (SpscRing) preallocated at start-up, and the worker sleeps on
-// moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev) when idle; the steady state
-// allocates nothing and takes no lock.
+// takes the first frame and whatever else is queued, and if the batch still has room sleeps ONCE
+// until max_delay_us after the first frame and takes what arrived meanwhile (dynamic batching,
+// up to max_batch pedestrians, without a wake-up per arriving frame); then it runs ONE engine
+// call and publishes one IntentFrame per frame, in queue order (so per-vehicle order holds: a
+// vehicle always maps to the same worker). Both queues are single-producer / single-consumer
+// lock-free rings (SpscRing) preallocated at start-up, and the worker waits for a first frame on
+// moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev), one count per queued frame;
+// the steady state allocates nothing and takes no lock.
 //   Worker w(options, registry, sink);  w.start();
 //   FrameSlot* s = w.acquire();  /* fill */  w.submit(s);
 //   w.stop(drain_until);  w.join();
@@ -81,6 +83,8 @@ class Worker {
   void process(int n_frames);
   void release(FrameSlot* slot) noexcept;
   bool next_frame(FrameSlot*& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
+  // Adds queued frames to batch_ without waiting; true while the batch still has room (no carry_).
+  bool take_queued(int& n, int& peds) noexcept;
 
   WorkerOptions options_;
   const ModelRegistry& registry_;

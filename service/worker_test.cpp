@@ -1,10 +1,12 @@
 // The worker without DDS: answers equal a direct Model::infer on the same rows, one answer per
 // frame in submission order, EXPIRED past the deadline, INVALID_ARGUMENT from intake, shedding
-// of older frames of a vehicle under overload, reload between batches.
+// of older frames of a vehicle under overload, reload between batches, the gather's one sleep
+// for company (skipped when the queue fills the batch or the worker is stopping).
 #include "service/worker.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -26,10 +28,10 @@ class WorkerTest : public ::testing::Test {
     ASSERT_TRUE(t.ok()) << t.status().to_string();
     table_ = std::move(*t);
   }
-  WorkerOptions options(int capacity = 16, int deadline_ms = 0) {
+  WorkerOptions options(int capacity = 16, int deadline_ms = 0, int max_delay_us = 0) {
     WorkerOptions o;
     o.max_batch = 64;
-    o.max_delay_us = 0;
+    o.max_delay_us = max_delay_us;
     o.queue_capacity = capacity;
     o.deadline_ms = deadline_ms;
     return o;
@@ -98,6 +100,50 @@ TEST_F(WorkerTest, BatchesStopAtMaxBatchPedestriansAndKeepOrder) {
   const auto got = sink_.got();
   ASSERT_EQ(got.size(), 6u);
   for (uint64_t seq = 0; seq < 6; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);
+}
+
+// The gather sleeps once until max_delay_us after the first frame, then takes what arrived.
+TEST_F(WorkerTest, ALoneFrameWaitsMaxDelayForCompanyThenRunsAlone) {
+  Worker w(options(16, 0, 20'000), *registry_, sink_);
+  submit(w, frame(1, 0, 0, 1));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(w.step(100ms), 1);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 20ms);
+  EXPECT_EQ(w.stats().batches.load(), 1u);
+}
+
+TEST_F(WorkerTest, AFrameArrivingDuringTheGatherSleepJoinsTheBatch) {
+  Worker w(options(16, 0, 300'000), *registry_, sink_);
+  submit(w, frame(1, 0, 0, 2));
+  // The producer role moves to this thread (thread creation orders it after the first submit).
+  std::thread late([&] {
+    std::this_thread::sleep_for(30ms);
+    submit(w, frame(2, 0, 2, 3));
+  });
+  const int answered = w.step(100ms);
+  late.join();
+  EXPECT_EQ(answered, 2);
+  EXPECT_EQ(w.stats().batches.load(), 1u);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].vehicle_id(), 1u);
+  EXPECT_EQ(got[1].vehicle_id(), 2u);
+}
+
+TEST_F(WorkerTest, ABatchTheQueueFillsRunsWithoutSleeping) {
+  Worker w(options(16, 0, 10'000'000), *registry_, sink_);  // a sleep would take 10 s
+  for (uint64_t seq = 0; seq < 3; ++seq) submit(w, frame(9, seq, 0, 30));  // 30 + 30 fill 64; the third is carried
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(w.step(100ms), 2);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  // The carried frame alone would wait for company, but not while stopping.
+  w.stop(std::chrono::steady_clock::now() + 5s);
+  EXPECT_EQ(w.step(100ms), 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 3u);
+  for (uint64_t seq = 0; seq < 3; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);
+  EXPECT_EQ(w.stats().ok.load(), 3u);
 }
 
 TEST_F(WorkerTest, InvalidFramesAreAnsweredInOrderWithoutDisturbingOthers) {
