@@ -35,14 +35,14 @@ struct TrainOptions {
   double target_coverage = 0.9;
   // Std of Gaussian noise added to every scaled input feature of a training batch (after MixUp),
   // in IQR units, per stream a, p, s, i; 0 = MODEL.md's recipe exactly. See docs/training.md
-  // ("Input noise").
+  // ("Beyond MODEL.md §7").
   std::array<double, 4> input_noise{0.0, 0.0, 0.0, 0.0};
   // Fit an intercept with tau on validation NLL and fold it into the logit layer's bias (Platt
   // scaling in MODEL.md §5's form); false = tau alone, as MODEL.md §5 says.
   bool fit_bias = false;
   // Train on the soft label (mean annotator vote, not_sure = 0.5) instead of the 0/1 label; MixUp
   // and label smoothing apply to it alike. false = the label, as MODEL.md §7 says. Sampling stays
-  // class-balanced on the 0/1 label. See docs/training.md ("Soft targets").
+  // class-balanced on the 0/1 label. See docs/training.md ("Beyond MODEL.md §7").
   bool soft_targets = false;
   // >0: every this many epochs (and at the last) score the full validation split by AUC and keep
   // the best weights; training ends on them. 0: the last epoch's weights, as MODEL.md §7 implies.

@@ -1,0 +1,29 @@
+# Sourced by the service benchmarks (bench/service-end-to-end, bench/service-ab; security-latency
+# for the profile only): the pieces they must run identically, so their numbers stay comparable
+# (same profile, same service options, same engine reference, same find-max ramp).
+#   source "$HERE/bench/service-common.sh"
+#   bench_loopback_env "$HERE" 185; bench_engine_alone "$BIN"
+#   bench_start_curbsided "$BIN/curbsided" "$MODEL" "$OUT/curbsided.log"   # sets BENCH_SVC_PID
+#   "$BIN/curbside-load" ... "${BENCH_FIND_MAX[@]}" --schedule spread
+
+# Loopback only: the project's loopback profile, and a refusal of any other address.
+bench_loopback_env() {
+  export SKIP_DEFAULT_XML=1 CURBSIDE_DDS_PROFILE="$1/deploy/profiles/loopback.xml" CURBSIDE_REQUIRE_LOOPBACK=1
+  export CURBSIDE_DDS_DOMAIN=$2
+}
+
+# The engine alone on the same 2 cores: the reference of issue 6's throughput target.
+bench_engine_alone() {
+  "$1/curbside-bench-engine" --benchmark_filter='BM_EngineInfer/(64|128)/real_time/threads:2$' --benchmark_min_time=2 2>/dev/null |
+    grep -E '^BM_'
+}
+
+# curbsided as every service benchmark runs it: 2 workers, max_batch 128, no deadline.
+bench_start_curbsided() {
+  "$1" --model "$2" --workers 2 --max-batch 128 --deadline-ms 0 --status-period-ms 500 2>"$3" &
+  BENCH_SVC_PID=$!
+}
+
+# Maximum sustainable throughput: 10 x 20 from 100 Hz, +8 % per step, until p99 > 50 ms or a frame
+# is not OK.
+BENCH_FIND_MAX=(--vehicles 10 --pedestrians 20 --rate-hz 100 --duration-s 3 --find-max --ramp 1.08 --max-steps 16 --p99-bound-us 50000)
