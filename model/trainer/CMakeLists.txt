@@ -4,6 +4,7 @@ add_library(curbside_trainer
   intent_module.cpp
   training_data.cpp
   trainer.cpp
+  input_augmentation.cpp
   seed_result.cpp
   toy_dataset.cpp
   bundle_export.cpp
@@ -16,7 +17,7 @@ target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics 
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit
-    SOURCES intent_module_test.cpp trainer_test.cpp
+    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp
     LIBS curbside::trainer)
 endif()
 

@@ -18,6 +18,7 @@
 #include "model/metrics/calibration.hpp"
 #include "model/metrics/classification.hpp"
 #include "model/metrics/selective.hpp"
+#include "model/trainer/input_augmentation.hpp"
 
 namespace curbside::train {
 namespace {
@@ -105,7 +106,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every},
+          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -244,6 +245,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   const int64_t total_steps = steps_per_epoch * opt.epochs;
   const int64_t warm_steps = steps_per_epoch * opt.warmup_epochs;
   std::uniform_int_distribution<int> coin(0, 1);
+  const InputAugmentation augment = InputAugmentation::from(opt, data.schema);
 
   // Progress F1 is measured on a fixed stride subset of at most 2048 validation samples, at most
   // every 30 s, so monitoring costs little; the post-training fits use the full split.
@@ -278,9 +280,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       for (int j = 0; j < 4; ++j) {
         const torch::Tensor a = x[j].index_select(0, it);
         xb[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
-        const double sd = opt.input_noise[static_cast<size_t>(j)];
-        if (sd > 0) xb[j] = xb[j] + sd * torch::randn_like(xb[j]);
       }
+      augment.apply(xb);
       const torch::Tensor yb = y.index_select(0, it);
       const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
       const torch::Tensor target = (1.0 - opt.label_smoothing) * ymix + opt.label_smoothing / 2;

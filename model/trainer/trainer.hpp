@@ -37,6 +37,13 @@ struct TrainOptions {
   // in IQR units, per stream a, p, s, i; 0 = MODEL.md's recipe exactly. See docs/training.md
   // ("Beyond MODEL.md §7").
   std::array<double, 4> input_noise{0.0, 0.0, 0.0, 0.0};
+  // Noise std for the situational stream's text embedding columns (text_lsa_*) alone, in IQR
+  // units; < 0: the situational stream's input_noise. The embedding is the part of a window
+  // that fingerprints its track, so it can take more noise than the scene counts next to it.
+  double text_noise = -1.0;
+  // Probability that a scaled training input is replaced by its median (0) after MixUp, per
+  // feature and sample; 0 = MODEL.md's recipe. Unlike noise it leaves the values it keeps exact.
+  double feature_dropout = 0.0;
   // Fit an intercept with tau on validation NLL and fold it into the logit layer's bias (Platt
   // scaling in MODEL.md §5's form); false = tau alone, as MODEL.md §5 says.
   bool fit_bias = false;

@@ -45,6 +45,10 @@ TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
   EXPECT_NE(err.find("--preset: unknown preset 'slow'"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --ablate head", &err), 2);
   EXPECT_NE(err.find("--ablate: unknown stream 'head'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-dropout 1", &err), 2);
+  EXPECT_NE(err.find("--feature-dropout: expected a number in [0, 1), got '1'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --text-noise -0.5", &err), 2);
+  EXPECT_NE(err.find("--text-noise: expected a number >= 0, got '-0.5'"), std::string::npos) << err;
 }
 
 TEST(TrainCli, MissingDatasetExitsOneNamingTheDirectory) {

@@ -40,7 +40,8 @@ constexpr const char* kUsage =
     "usage: curbside-train (--data DIR | --toy N) --out BUNDLE [--seeds S] [--preset quick|paper]\n"
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
-    "                      [--input-noise S|A,P,S,I] [--select-every E] [--fit-bias] [--soft-targets]\n"
+    "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E] [--fit-bias]\n"
+    "                      [--soft-targets] [--feature-dropout P]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
@@ -55,6 +56,9 @@ constexpr const char* kUsage =
     "  --weight-decay W      override the preset's AdamW weight decay (W >= 0; default 0.01)\n"
     "  --input-noise S       Gaussian noise of std S (IQR units) on scaled training inputs, one value\n"
     "                        for all streams or four (a,p,s,i) separated by commas (default 0)\n"
+    "  --text-noise S        noise std for the text embedding columns (text_lsa_*) alone\n"
+    "                        (default: the situational stream's --input-noise)\n"
+    "  --feature-dropout P   replace each scaled training input by its median with probability P (default 0)\n"
     "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
     "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
     "  --soft-targets        train on the soft label (mean annotator vote) instead of the 0/1 label\n"
@@ -69,7 +73,7 @@ struct Args {
   int64_t toy = 0;
   int seeds = -1, threads = 2, epochs = 0, worker = -1, select_every = -1;
   int64_t samples_per_epoch = 0;
-  double dropout = -1, weight_decay = -1;  // < 0: the preset's value
+  double dropout = -1, weight_decay = -1, text_noise = -1, feature_dropout = 0;  // < 0: the preset's value
   std::string input_noise;  // empty: the preset's (none)
   bool progress = true, fit_bias = false, soft_targets = false;
 };
@@ -140,7 +144,7 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--ablate" || k == "--threads" || k == "--epochs" || k == "--samples-per-epoch" ||
                        k == "--work" || k == "--report" || k == "--worker" || k == "--data-label" ||
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
-                       k == "--select-every";
+                       k == "--text-noise" || k == "--select-every" || k == "--feature-dropout";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -161,6 +165,8 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--dropout") { if (double x = 0; !parse_double(v, x) || x < 0 || x >= 1) return usage_error("--dropout: expected a number in [0, 1), got '" + std::string(v) + "'"); else a.dropout = x; }
     else if (k == "--weight-decay") { if (double x = 0; !parse_double(v, x) || x < 0) return usage_error("--weight-decay: expected a number >= 0, got '" + std::string(v) + "'"); else a.weight_decay = x; }
     else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
+    else if (k == "--text-noise") { if (double x = 0; !parse_double(v, x) || x < 0) return usage_error("--text-noise: expected a number >= 0, got '" + std::string(v) + "'"); else a.text_noise = x; }
+    else if (k == "--feature-dropout") { if (double x = 0; !parse_double(v, x) || x < 0 || x >= 1) return usage_error("--feature-dropout: expected a number in [0, 1), got '" + std::string(v) + "'"); else a.feature_dropout = x; }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--worker") { if (!need_int(0)) return usage_error("--worker: expected a seed index"); a.worker = static_cast<int>(n); }
   }
@@ -302,6 +308,8 @@ int main(int argc, char** argv) {
   if (a.dropout >= 0) opt.model.dropout = a.dropout;
   if (a.weight_decay >= 0) opt.weight_decay = a.weight_decay;
   if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
+  opt.text_noise = a.text_noise;
+  opt.feature_dropout = a.feature_dropout;
   opt.fit_bias = a.fit_bias;
   opt.soft_targets = a.soft_targets;
   if (a.select_every >= 0) opt.select_every = a.select_every;
