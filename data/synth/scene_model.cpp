@@ -35,10 +35,11 @@ FamilyParams FamilyParams::normal() {
   c[static_cast<int>(Cue::letting_pass)] = cue_row(0.88, 0.12, 0.0, 0.94, 0.06, 0.0);
   c[static_cast<int>(Cue::position)] = cue_row(0.45, 0.55, 0.0, 0.45, 0.55, 0.0);
   c[static_cast<int>(Cue::road_factor)] = cue_row(0.6, 0.4, 0.0, 0.6, 0.4, 0.0);
-  // Votes (cross, not_sure, not_cross) per clarity (clear, mixed, ambiguous) and z.
-  p.vote[0] = {{{0.04, 0.05, 0.91}, {0.94, 0.04, 0.02}}};
-  p.vote[1] = {{{0.25, 0.22, 0.53}, {0.58, 0.22, 0.20}}};
-  p.vote[2] = {{{0.36, 0.30, 0.34}, {0.42, 0.30, 0.28}}};
+  // Votes (cross, not_sure, not_cross) per clarity (clear, mixed, ambiguous) and z, fitted to the
+  // soft labels of the real val GT (docs/data.md, "Votes").
+  p.vote[0] = {{{0.05, 0.03, 0.92}, {0.96, 0.01, 0.03}}};
+  p.vote[1] = {{{0.25, 0.22, 0.53}, {0.70, 0.15, 0.15}}};
+  p.vote[2] = {{{0.40, 0.30, 0.30}, {0.48, 0.38, 0.14}}};
   return p;
 }
 

@@ -68,12 +68,12 @@ struct FamilyParams {
   bool unseen_wording = false;
   // Votes: clarity per track (clear, mixed, ambiguous), vote probabilities (cross, not_sure,
   // not_cross) per clarity and z.
-  std::array<double, 3> clarity_prior{0.45, 0.30, 0.25};
+  std::array<double, 3> clarity_prior{0.45, 0.40, 0.15};
   std::array<std::array<std::array<double, 3>, 2>, 3> vote{};
   int n_annotators_min = 9, n_annotators_max = 16;
   // The first key moment anyone annotates (0, 1 or 2): before it every annotator counts as
   // not_sure (the extension's forward fill starts at not_sure), so those labels are 0.5 -> 1.
-  std::array<double, 3> first_annotated_prior{0.35, 0.45, 0.20};
+  std::array<double, 3> first_annotated_prior{0.25, 0.40, 0.35};
   // Kinematics of the box: height grows by up to this fraction per frame (ego approaching).
   double max_growth_per_frame = 0.001;
 

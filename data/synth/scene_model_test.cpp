@@ -30,6 +30,21 @@ TEST(StationaryIntent, IsTheLogisticOfTheSceneCounts) {
   EXPECT_NEAR(p.stationary_intent(4, 2), 1 / (1 + std::exp(-(p.prior_b0 + 2 * p.prior_b_vehicles))), 1e-12);
 }
 
+// The sampler normalises a categorical law but p_label_given_intent uses the vote rows as they
+// are, so a row that does not sum to one would make the sidecar posterior inexact.
+TEST(FamilyParams, LabelSideLawsAreProbabilityDistributions) {
+  for (const FamilyParams& p : {FamilyParams::normal(), FamilyParams::shifted_family()}) {
+    for (const auto& by_z : p.vote) {
+      for (const auto& row : by_z) {
+        for (double q : row) EXPECT_GE(q, 0.0);
+        EXPECT_NEAR(row[0] + row[1] + row[2], 1.0, 1e-12);
+      }
+    }
+    EXPECT_NEAR(p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2], 1.0, 1e-12);
+    EXPECT_NEAR(p.first_annotated_prior[0] + p.first_annotated_prior[1] + p.first_annotated_prior[2], 1.0, 1e-12);
+  }
+}
+
 TEST(SampleVideo, TracksAreOnTheKeyGridAndDoNotOverlap) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     const SyntheticVideo v = sample(seed);
