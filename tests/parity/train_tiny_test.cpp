@@ -65,7 +65,10 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
   const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "train_tiny";
   fs::remove_all(tmp);
   fs::create_directories(tmp);
-  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --seed 1"), 0);
+  // 48 videos, not tiny's 16: 16 give too few validation tracks for a stable threshold (after
+  // the label-side refit the validation threshold of 16 videos predicted every test window
+  // positive, MCC 0), as synth_end_to_end_tests found for AUC.
+  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --videos 48 --seed 1"), 0);
   ASSERT_EQ(run((bin / "curbside-data").string() + " extract " + (tmp / "tree").string() + " --out " +
                 (tmp / "features").string()), 0);
   ASSERT_EQ(run((bin / "curbside-train").string() + " --data " + (tmp / "features").string() + " --out " +
@@ -111,7 +114,7 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
     y.push_back(test.label[static_cast<size_t>(i)] != 0.0f);
     shifted.push_back(test.shifted[static_cast<size_t>(i)]);
   }
-  // Floors (observed with this preset and seed: AUC 0.85, MCC 0.18, shifted-scene AUROC 0.96).
+  // Floors (observed with these 48 videos: AUC 0.86, MCC 0.35, shifted-scene AUROC 0.96).
   // A recipe that does not learn scores AUC ~0.5 and MCC ~0; inverted labels score below 0.5.
   EXPECT_GT(metrics::auc_roc(p_cal, y), 0.70);
   const auto c = metrics::confusion_at(p_cal, y, (*model)->config().calibration.threshold);
