@@ -62,6 +62,7 @@ struct VehicleState {
   bool used = false;
   bool seen = false;
   uint64_t last_seq = 0;                  // receive thread only
+  int worker = -1;                        // receive thread only: its worker, fixed at first sight
   std::atomic<uint64_t> newest_seq{0};    // newest frame_seq accepted into a queue
 };
 

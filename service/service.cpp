@@ -10,8 +10,8 @@ namespace {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-// Key affinity: a vehicle always lands on the same worker (splitmix finaliser, so consecutive
-// ids spread evenly whatever the worker count).
+// Key affinity for a vehicle the table has no room for: always the same worker (splitmix
+// finaliser, so ids with a common stride still spread).
 int worker_of(uint32_t vehicle_id, int n_workers) noexcept {
   uint64_t x = vehicle_id + 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -109,6 +109,7 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
+    s->vehicles_per_worker_.push_back(0);
   }
   s->vehicles_ = VehicleTable(config.max_vehicles);
   s->last_busy_ns_.assign(static_cast<size_t>(config.workers), 0);
@@ -168,7 +169,8 @@ void Service::receive_loop() {
 }
 
 void Service::intake(const msg::FeatureFrame& frame) {
-  Worker& w = *workers_[static_cast<size_t>(worker_of(frame.vehicle_id(), static_cast<int>(workers_.size())))];
+  VehicleState* v = vehicles_.find_or_insert(frame.vehicle_id());
+  Worker& w = *workers_[static_cast<size_t>(assign_worker(v, frame.vehicle_id()))];
   FrameSlot* slot = w.acquire();
   while (!slot) {
     // Every slot of this worker is queued: back off. Meanwhile the reader's KEEP_LAST history
@@ -180,7 +182,6 @@ void Service::intake(const msg::FeatureFrame& frame) {
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
   translate_frame(frame, *model, realtime_ns(), *slot);
-  VehicleState* v = vehicles_.find_or_insert(frame.vehicle_id());
   if (v) {
     if (v->seen && frame.frame_seq() > v->last_seq + 1) skipped_.fetch_add(frame.frame_seq() - v->last_seq - 1, std::memory_order_relaxed);
     if (!v->seen || frame.frame_seq() > v->last_seq) v->last_seq = frame.frame_seq();
@@ -190,6 +191,23 @@ void Service::intake(const msg::FeatureFrame& frame) {
   slot->vehicle = v;
   received_.fetch_add(1, std::memory_order_relaxed);
   w.submit(slot);
+}
+
+int Service::assign_worker(VehicleState* v, uint32_t vehicle_id) noexcept {
+  const int n = static_cast<int>(workers_.size());
+  if (!v) return worker_of(vehicle_id, n);
+  if (v->worker < 0) {
+    // Key affinity: a vehicle stays on the worker it first lands on, so its answers keep their
+    // order. New vehicles go to the worker with the fewest, so V vehicles split V/n exactly
+    // (a hash put 6 of vehicles 0..9 on one of 2 workers, which then saturated first).
+    int best = 0;
+    for (int i = 1; i < n; ++i) {
+      if (vehicles_per_worker_[static_cast<size_t>(i)] < vehicles_per_worker_[static_cast<size_t>(best)]) best = i;
+    }
+    v->worker = best;
+    ++vehicles_per_worker_[static_cast<size_t>(best)];
+  }
+  return v->worker;
 }
 
 bool Service::workers_alive() {

@@ -52,6 +52,8 @@ class Service {
   explicit Service(const ServiceConfig& config);
   void receive_loop();
   void intake(const msg::FeatureFrame& frame);
+  // The worker of a vehicle (receive thread only): fixed at first sight, fewest vehicles first.
+  int assign_worker(VehicleState* v, uint32_t vehicle_id) noexcept;
   void status_loop();
   void publish_status(msg::ServiceState state);
   bool workers_alive();
@@ -69,6 +71,7 @@ class Service {
   std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
   std::vector<std::unique_ptr<Worker>> workers_;
   VehicleTable vehicles_{1};
+  std::vector<int> vehicles_per_worker_;  // receive thread only (assign_worker)
 
   std::thread receive_thread_;
   std::thread status_thread_;

@@ -153,14 +153,13 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
   }
   EXPECT_EQ(next.size(), static_cast<size_t>(kVehicles));
   EXPECT_EQ(h.answer_count(), static_cast<size_t>(kVehicles * kFrames));
-  // Both workers served: key affinity spreads 50 vehicles over 2 workers.
+  // Key affinity splits the vehicles evenly: each worker serves 25 of the 50, all their frames.
   msg::ServiceStatus st;
   constexpr uint64_t kTotal = kVehicles * kFrames;
   ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.answered() >= kTotal; }, 10s, &st));
   ASSERT_EQ(st.workers().size(), 2u);
-  EXPECT_GT(st.workers()[0].frames(), 0u);
-  EXPECT_GT(st.workers()[1].frames(), 0u);
-  EXPECT_EQ(st.workers()[0].frames() + st.workers()[1].frames(), kTotal);
+  EXPECT_EQ(st.workers()[0].frames(), kTotal / 2);
+  EXPECT_EQ(st.workers()[1].frames(), kTotal / 2);
   EXPECT_EQ(st.received(), kTotal);
   EXPECT_EQ(st.shed(), 0u);
   EXPECT_EQ(st.skipped(), 0u);
