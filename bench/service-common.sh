@@ -12,10 +12,15 @@ bench_loopback_env() {
   export CURBSIDE_DDS_DOMAIN=$2
 }
 
-# The engine alone on the same 2 cores: the reference of issue 6's throughput target.
+# The engine alone on the same 2 cores: the reference of issue 6's throughput target. Each line
+# gains per_cpu_second = items_per_second x wall / CPU time (Google Benchmark's CPU column sums
+# both threads), the reference for curbside-load's "pedestrians answered per peer CPU-second".
 bench_engine_alone() {
   "$1/curbside-bench-engine" --benchmark_filter='BM_EngineInfer/(64|128)/real_time/threads:2$' --benchmark_min_time=2 2>/dev/null |
-    grep -E '^BM_'
+    grep -E '^BM_' | awk '{
+      ips = ""; for (i = 1; i <= NF; ++i) if ($i ~ /^items_per_second=/) ips = $i
+      sub(/^items_per_second=/, "", ips); k = (ips ~ /k\/s$/) ? 1000 : 1; sub(/k?\/s$/, "", ips)
+      printf "%s per_cpu_second=%.0f\n", $0, ips * k * $2 / $4 }'
 }
 
 # curbsided as every service benchmark runs it: 2 workers, max_batch 128, no deadline.

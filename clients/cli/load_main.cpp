@@ -103,7 +103,7 @@ struct Step {
   double rate_hz = 0;
   uint64_t sent = 0, answers = 0, ok = 0, expired = 0, overloaded = 0, invalid = 0, other = 0, duplicates = 0;
   double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0;
-  double client_cpu_pct = 0, service_cpu_pct = -1;
+  double client_cpu_pct = 0, service_cpu_pct = -1, service_cpu_s = -1;  // over the step and its drain
   Counters svc;  // deltas over the step
   double seconds = 0;
 };
@@ -339,7 +339,10 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.client_cpu_pct = 100.0 * (cpu_seconds_self() - cpu0) / wall;
     const double scpu1 = cpu_seconds_pid(service_pid);
-    if (scpu0 >= 0 && scpu1 >= 0) r.service_cpu_pct = 100.0 * (scpu1 - scpu0) / wall;
+    if (scpu0 >= 0 && scpu1 >= 0) {
+      r.service_cpu_s = scpu1 - scpu0;
+      r.service_cpu_pct = 100.0 * r.service_cpu_s / wall;
+    }
     if (!echo) {
       const Counters after = snapshot_status(end_ns, std::chrono::milliseconds(3000));
       r.svc = {after.received - before.received, after.answered - before.answered, after.invalid - before.invalid,
@@ -396,6 +399,7 @@ int main(int argc, char** argv) {
     return g_stop ? 1 : 0;
   }
   double best = 0;
+  Step best_step;
   double hz = rate_hz;
   for (int i = 0; i < max_steps && !g_stop; ++i, hz *= ramp) {
     const Step r = run_step(hz);
@@ -404,10 +408,20 @@ int main(int argc, char** argv) {
     const bool bad = r.ok + r.ok / 1000 + 1 < r.answers;
     if (r.p99 > p99_bound_us || lost || bad) break;
     best = hz;
+    best_step = r;
   }
   if (best > 0) {
-    std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s\n",
-                p99_bound_us, best, best * vehicles, best * vehicles * pedestrians);
+    const double ped_per_s = best * vehicles * pedestrians;
+    std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s",
+                p99_bound_us, best, best * vehicles, ped_per_s);
+    // Per CPU-second of the peer: what the service does with the CPU it got, which on a machine
+    // shared with this generator is less than all of its cores. Answered OK over the step and its
+    // drain, against the peer's CPU time over the same interval.
+    if (best_step.service_cpu_s > 0) {
+      std::printf("; peer cpu %.0f%%, %.0f pedestrians answered per peer CPU-second", best_step.service_cpu_pct,
+                  static_cast<double>(best_step.ok) * pedestrians / best_step.service_cpu_s);
+    }
+    std::printf("; client cpu %.0f%%\n", best_step.client_cpu_pct);
   } else {
     std::printf("find-max: even %.1f Hz missed the bound\n", rate_hz);
   }
