@@ -19,7 +19,7 @@ bench_engine_alone() {
   "$1/curbside-bench-engine" --benchmark_filter='BM_EngineInfer/(64|128)/real_time/threads:2$' --benchmark_min_time=2 2>/dev/null |
     grep -E '^BM_' | awk '{
       ips = ""; for (i = 1; i <= NF; ++i) if ($i ~ /^items_per_second=/) ips = $i
-      sub(/^items_per_second=/, "", ips); k = (ips ~ /k\/s$/) ? 1000 : 1; sub(/k?\/s$/, "", ips)
+      sub(/^items_per_second=/, "", ips); k = (ips ~ /k\/s$/) ? 1e3 : (ips ~ /M\/s$/) ? 1e6 : 1; sub(/[kM]?\/s$/, "", ips)
       printf "%s per_cpu_second=%.0f\n", $0, ips * k * $2 / $4 }'
 }
 

@@ -52,7 +52,7 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
   };
   for (int k = 0; k < text_dims; ++k) {
     char name[32];
-    std::snprintf(name, sizeof name, "text_lsa_%02d", k);
+    std::snprintf(name, sizeof name, "%s%02d", kTextFeaturePrefix, k);
     f.push_back({name, S, "1",
                  "LSA component " + std::to_string(k) +
                      " of the l2-normalised TF-IDF (word 1-2-grams, training split) of the window's distinct descriptions"});

@@ -11,6 +11,8 @@
 namespace curbside::data {
 
 inline constexpr const char* kFeatureSchemaVersion = "curbside-features-1";
+// Name prefix of the text embedding columns: text_lsa_00, text_lsa_01, ... (situational stream).
+inline constexpr const char* kTextFeaturePrefix = "text_lsa_";
 
 // Attention stream indices.
 enum AttentionFeature : int {

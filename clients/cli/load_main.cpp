@@ -398,8 +398,7 @@ int main(int argc, char** argv) {
     report(r);
     return g_stop ? 1 : 0;
   }
-  double best = 0;
-  Step best_step;
+  Step best;  // the highest good step; rate_hz 0 = none
   double hz = rate_hz;
   for (int i = 0; i < max_steps && !g_stop; ++i, hz *= ramp) {
     const Step r = run_step(hz);
@@ -407,21 +406,20 @@ int main(int argc, char** argv) {
     const bool lost = r.answers + r.sent / 1000 < r.sent;
     const bool bad = r.ok + r.ok / 1000 + 1 < r.answers;
     if (r.p99 > p99_bound_us || lost || bad) break;
-    best = hz;
-    best_step = r;
+    best = r;
   }
-  if (best > 0) {
-    const double ped_per_s = best * vehicles * pedestrians;
+  if (best.rate_hz > 0) {
+    const double ped_per_s = best.rate_hz * vehicles * pedestrians;
     std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s",
-                p99_bound_us, best, best * vehicles, ped_per_s);
+                p99_bound_us, best.rate_hz, best.rate_hz * vehicles, ped_per_s);
     // Per CPU-second of the peer: what the service does with the CPU it got, which on a machine
     // shared with this generator is less than all of its cores. Answered OK over the step and its
     // drain, against the peer's CPU time over the same interval.
-    if (best_step.service_cpu_s > 0) {
-      std::printf("; peer cpu %.0f%%, %.0f pedestrians answered per peer CPU-second", best_step.service_cpu_pct,
-                  static_cast<double>(best_step.ok) * pedestrians / best_step.service_cpu_s);
+    if (best.service_cpu_s > 0) {
+      std::printf("; peer cpu %.0f%%, %.0f pedestrians answered per peer CPU-second", best.service_cpu_pct,
+                  static_cast<double>(best.ok) * pedestrians / best.service_cpu_s);
     }
-    std::printf("; client cpu %.0f%%\n", best_step.client_cpu_pct);
+    std::printf("; client cpu %.0f%%\n", best.client_cpu_pct);
   } else {
     std::printf("find-max: even %.1f Hz missed the bound\n", rate_hz);
   }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "data/feature_table.hpp"
 #include "model/trainer/trainer.hpp"
 
 namespace curbside::train {
@@ -13,11 +14,11 @@ InputAugmentation InputAugmentation::from(const TrainOptions& opt, const Feature
   a.dropout_ = opt.feature_dropout;
   for (int j = 0; j < 4; ++j) {
     const auto stream = static_cast<Stream>(j);
-    const int cols = stream == Stream::interaction ? static_cast<int>(schema.pairs().size()) : schema.dim(stream);
+    const int cols = schema.dim(stream);
     std::vector<float> sd(static_cast<size_t>(cols), static_cast<float>(opt.input_noise[static_cast<size_t>(j)]));
     if (stream == Stream::situational && opt.text_noise >= 0) {
       for (int c = 0; c < cols; ++c) {
-        if (schema.feature(stream, c).name.rfind("text_lsa_", 0) == 0) sd[static_cast<size_t>(c)] = static_cast<float>(opt.text_noise);
+        if (schema.feature(stream, c).name.rfind(data::kTextFeaturePrefix, 0) == 0) sd[static_cast<size_t>(c)] = static_cast<float>(opt.text_noise);
       }
     }
     if (std::any_of(sd.begin(), sd.end(), [](float x) { return x > 0; })) a.noise_sd_[static_cast<size_t>(j)] = torch::tensor(sd);

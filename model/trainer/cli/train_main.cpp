@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -73,7 +74,9 @@ struct Args {
   int64_t toy = 0;
   int seeds = -1, threads = 2, epochs = 0, worker = -1, select_every = -1;
   int64_t samples_per_epoch = 0;
-  double dropout = -1, weight_decay = -1, text_noise = -1, feature_dropout = 0;  // < 0: the preset's value
+  double dropout = -1, weight_decay = -1;  // < 0: the preset's value
+  double text_noise = -1;                  // < 0: the situational stream's --input-noise
+  double feature_dropout = 0;
   std::string input_noise;  // empty: the preset's (none)
   bool progress = true, fit_bias = false, soft_targets = false;
 };
@@ -150,6 +153,17 @@ int parse_args(int argc, char** argv, Args& a) {
     const char* v = argv[++i];
     int64_t n = 0;
     auto need_int = [&](int64_t lo) { return parse_int(v, n) && n >= lo; };
+    // A number in [lo, hi) into out; the message names the flag and the range.
+    auto need_number = [&](double lo, double hi, double& out) {
+      double x = 0;
+      if (!parse_double(v, x) || x < lo || x >= hi) return false;
+      out = x;
+      return true;
+    };
+    auto range_error = [&](const char* range) {
+      return usage_error(k + ": expected a number " + range + ", got '" + std::string(v) + "'");
+    };
+    constexpr double kNoBound = std::numeric_limits<double>::infinity();
     if (k == "--data") a.data = v;
     else if (k == "--data-label") a.data_label = v;
     else if (k == "--out") a.out = v;
@@ -162,11 +176,11 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--threads") { if (!need_int(1)) return usage_error("--threads: expected an integer >= 1, got '" + std::string(v) + "'"); a.threads = static_cast<int>(n); }
     else if (k == "--epochs") { if (!need_int(1)) return usage_error("--epochs: expected an integer >= 1, got '" + std::string(v) + "'"); a.epochs = static_cast<int>(n); }
     else if (k == "--samples-per-epoch") { if (!need_int(1)) return usage_error("--samples-per-epoch: expected an integer >= 1, got '" + std::string(v) + "'"); a.samples_per_epoch = n; }
-    else if (k == "--dropout") { if (double x = 0; !parse_double(v, x) || x < 0 || x >= 1) return usage_error("--dropout: expected a number in [0, 1), got '" + std::string(v) + "'"); else a.dropout = x; }
-    else if (k == "--weight-decay") { if (double x = 0; !parse_double(v, x) || x < 0) return usage_error("--weight-decay: expected a number >= 0, got '" + std::string(v) + "'"); else a.weight_decay = x; }
+    else if (k == "--dropout") { if (!need_number(0, 1, a.dropout)) return range_error("in [0, 1)"); }
+    else if (k == "--weight-decay") { if (!need_number(0, kNoBound, a.weight_decay)) return range_error(">= 0"); }
     else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
-    else if (k == "--text-noise") { if (double x = 0; !parse_double(v, x) || x < 0) return usage_error("--text-noise: expected a number >= 0, got '" + std::string(v) + "'"); else a.text_noise = x; }
-    else if (k == "--feature-dropout") { if (double x = 0; !parse_double(v, x) || x < 0 || x >= 1) return usage_error("--feature-dropout: expected a number in [0, 1), got '" + std::string(v) + "'"); else a.feature_dropout = x; }
+    else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
+    else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--worker") { if (!need_int(0)) return usage_error("--worker: expected a seed index"); a.worker = static_cast<int>(n); }
   }
