@@ -41,7 +41,10 @@ class OversizeFramePubSubType : public msg::FeatureFramePubSubType {
 class ServiceHarness {
  public:
   ServiceHarness() = default;
-  ~ServiceHarness() { stop_readers(); }
+  ~ServiceHarness() {
+    stop_readers();
+    wait_until_unmatched_if_service_ended();
+  }
 
   // Spawns curbsided with the golden bundle plus `extra` arguments and waits until it is READY
   // and matched both ways.
@@ -213,6 +216,24 @@ class ServiceHarness {
   long service_rss_kib() const;
 
  private:
+  // Fast DDS 2.9 can deadlock when a local endpoint is deleted while discovery is removing the
+  // remote endpoint it is matched with (delete_datawriter waits for the event thread, which waits
+  // for the writer mutex held by the receive thread's unpairing; seen in service_overload_test,
+  // eProsima/Fast-DDS#6193 describes the same cycle). After the service has exited, wait for
+  // discovery to unpair everything before our entities are destroyed. The service ends with
+  // SIGTERM in every test, so its dispose messages arrive within milliseconds; the bound covers
+  // a lost dispose (the peer's lease, 20 s by default).
+  void wait_until_unmatched_if_service_ended() {
+    if (!service_ || !service_->exited() || !participant_) return;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(25);
+    auto matched = [this] {
+      return (features_ ? features_->matched() : 0) + (control_ ? control_->matched() : 0) +
+             (intent_ ? intent_->matched() : 0) + (mirror_ ? mirror_->matched() : 0) + (status_ ? status_->matched() : 0);
+    };
+    while (matched() > 0 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   void intent_loop() {
     std::vector<msg::IntentFrame> got;
     std::vector<curbside_msgs::msg::dds_::IntentFrame_> mirrored;

@@ -30,6 +30,7 @@ class ChildProcess {
   bool send_signal(int signal);
   std::string output() const;  // everything the child wrote to stdout and stderr so far
   pid_t pid() const noexcept { return pid_; }
+  bool exited() const noexcept { return exited_; }  // wait_for_exit() has seen it end
 
  private:
   ChildProcess() = default;
