@@ -37,6 +37,7 @@ std::array<torch::Tensor, 4> split_tensors(const ScaledSplit& s) {
 }
 
 double beta_sample(std::mt19937_64& rng, double alpha) {
+  if (alpha <= 0) return 1.0;  // MixUp off: every sample keeps its own input and label
   std::gamma_distribution<double> g(alpha, 1.0);
   const double x = g(rng), y = g(rng);
   return x + y > 0 ? x / (x + y) : 0.5;

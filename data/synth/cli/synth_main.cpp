@@ -2,6 +2,7 @@
 //   curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <string>
 
 #include "data/synth/synth_tree.hpp"
@@ -93,16 +94,15 @@ int main(int argc, char** argv) {
       return 1;
     }
     using curbside::data::synth::EvidenceMask;
-    const char* names[] = {"all", "-scene_prior", "-kinematics", "-speed", "-decisions", "-text", "text only", "kinematics only"};
-    for (int k = 0; k < 8; ++k) {
-      EvidenceMask m;
-      if (k == 1) m.scene_prior = false;
-      if (k == 2) m.kinematics = false;
-      if (k == 3) m.speed = false;
-      if (k == 4) m.decisions = false;
-      if (k == 5) m.text = false;
-      if (k == 6) m = EvidenceMask{false, false, false, false, true};
-      if (k == 7) m = EvidenceMask{false, true, false, false, false};
+    const char* names[] = {"all", "-scene_prior", "-kinematics", "-speed", "-decisions", "-text",
+                           "text only", "kinematics only", "speed only", "decisions only", "scene_prior only"};
+    const EvidenceMask masks[] = {{}, {false, true, true, true, true}, {true, false, true, true, true},
+                                  {true, true, false, true, true}, {true, true, true, false, true},
+                                  {true, true, true, true, false}, {false, false, false, false, true},
+                                  {false, true, false, false, false}, {false, false, true, false, false},
+                                  {false, false, false, true, false}, {true, false, false, false, false}};
+    for (size_t k = 0; k < std::size(masks); ++k) {
+      const EvidenceMask& m = masks[k];
       std::printf("val bayes_auc %-16s %.4f\n", names[k], curbside::data::synth::bayes_auc(*videos, plan, "val", m));
     }
     return 0;

@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "usage: curbside-train (--data DIR | --toy N) --out BUNDLE [--seeds S] [--preset quick|paper]\n"
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
+    "                      [--mixup-alpha A] [--label-smoothing E]\n"
     "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E] [--fit-bias]\n"
     "                      [--soft-targets] [--feature-dropout P]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
@@ -55,6 +56,8 @@ constexpr const char* kUsage =
     "  --samples-per-epoch K class-balanced draws per epoch (default: training split size)\n"
     "  --dropout P           override the preset's dropout (0 <= P < 1; default 0.1)\n"
     "  --weight-decay W      override the preset's AdamW weight decay (W >= 0; default 0.01)\n"
+    "  --mixup-alpha A       override MixUp's Beta(A, A) (A >= 0, 0 turns MixUp off; default 0.2)\n"
+    "  --label-smoothing E   override the label smoothing (0 <= E < 0.5; default 0.1)\n"
     "  --input-noise S       Gaussian noise of std S (IQR units) on scaled training inputs, one value\n"
     "                        for all streams or four (a,p,s,i) separated by commas (default 0)\n"
     "  --text-noise S        noise std for the text embedding columns (text_lsa_*) alone\n"
@@ -74,7 +77,7 @@ struct Args {
   int64_t toy = 0;
   int seeds = -1, threads = 2, epochs = 0, worker = -1, select_every = -1;
   int64_t samples_per_epoch = 0;
-  double dropout = -1, weight_decay = -1;  // < 0: the preset's value
+  double dropout = -1, weight_decay = -1, mixup_alpha = -1, label_smoothing = -1;  // < 0: the preset's value
   double text_noise = -1;                  // < 0: the situational stream's --input-noise
   double feature_dropout = 0;
   std::string input_noise;  // empty: the preset's (none)
@@ -147,6 +150,7 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--ablate" || k == "--threads" || k == "--epochs" || k == "--samples-per-epoch" ||
                        k == "--work" || k == "--report" || k == "--worker" || k == "--data-label" ||
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
+                       k == "--mixup-alpha" || k == "--label-smoothing" ||
                        k == "--text-noise" || k == "--select-every" || k == "--feature-dropout";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
@@ -178,6 +182,8 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--samples-per-epoch") { if (!need_int(1)) return usage_error("--samples-per-epoch: expected an integer >= 1, got '" + std::string(v) + "'"); a.samples_per_epoch = n; }
     else if (k == "--dropout") { if (!need_number(0, 1, a.dropout)) return range_error("in [0, 1)"); }
     else if (k == "--weight-decay") { if (!need_number(0, kNoBound, a.weight_decay)) return range_error(">= 0"); }
+    else if (k == "--mixup-alpha") { if (!need_number(0, kNoBound, a.mixup_alpha)) return range_error(">= 0"); }
+    else if (k == "--label-smoothing") { if (!need_number(0, 0.5, a.label_smoothing)) return range_error("in [0, 0.5)"); }
     else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
     else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
@@ -321,6 +327,8 @@ int main(int argc, char** argv) {
   opt.samples_per_epoch = a.samples_per_epoch;
   if (a.dropout >= 0) opt.model.dropout = a.dropout;
   if (a.weight_decay >= 0) opt.weight_decay = a.weight_decay;
+  if (a.mixup_alpha >= 0) opt.mixup_alpha = a.mixup_alpha;
+  if (a.label_smoothing >= 0) opt.label_smoothing = a.label_smoothing;
   if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
   opt.text_noise = a.text_noise;
   opt.feature_dropout = a.feature_dropout;
