@@ -110,6 +110,26 @@ TrainOptions tiny_options(uint64_t seed) {
   return o;
 }
 
+// --mixup-alpha 0 must mean "no MixUp" (lambda = 1), not a Beta(0, 0) draw (undefined), and
+// the run stays finite and deterministic; a MixUp run of the same seed trains differently.
+TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
+  const data::FeatureDataset ds = toy(200, 50, 50);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  auto run = [&](const TrainOptions& o) {
+    torch::manual_seed(static_cast<uint64_t>(o.seed));
+    IntentModule m(model_config(o, td));
+    return train_seed(m, td, o).value();
+  };
+  TrainOptions off = tiny_options(5);
+  off.mixup_alpha = 0;
+  off.label_smoothing = 0;
+  const SeedResult a = run(off);
+  const SeedResult b = run(off);
+  EXPECT_EQ(a.test.logit, b.test.logit);
+  for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
+  EXPECT_NE(run(tiny_options(5)).test.logit, a.test.logit);
+}
+
 TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();
