@@ -110,16 +110,19 @@ TrainOptions tiny_options(uint64_t seed) {
   return o;
 }
 
+// One seed trained from scratch (the module's initial weights follow o.seed).
+SeedResult train_once(const TrainingData& td, const TrainOptions& o) {
+  torch::manual_seed(static_cast<uint64_t>(o.seed));
+  IntentModule m(model_config(o, td));
+  return train_seed(m, td, o).value();
+}
+
 // --mixup-alpha 0 must mean "no MixUp" (lambda = 1), not a Beta(0, 0) draw (undefined), and
 // the run stays finite and deterministic; a MixUp run of the same seed trains differently.
 TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();
-  auto run = [&](const TrainOptions& o) {
-    torch::manual_seed(static_cast<uint64_t>(o.seed));
-    IntentModule m(model_config(o, td));
-    return train_seed(m, td, o).value();
-  };
+  auto run = [&](const TrainOptions& o) { return train_once(td, o); };
   TrainOptions off = tiny_options(5);
   off.mixup_alpha = 0;
   off.label_smoothing = 0;
@@ -133,11 +136,7 @@ TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
 TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();
-  auto run = [&](const TrainOptions& o) {
-    torch::manual_seed(static_cast<uint64_t>(o.seed));
-    IntentModule m(model_config(o, td));
-    return train_seed(m, td, o).value();
-  };
+  auto run = [&](const TrainOptions& o) { return train_once(td, o); };
   TrainOptions o = tiny_options(5);
   const SeedResult a = run(o);
   const SeedResult b = run(o);
