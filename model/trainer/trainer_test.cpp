@@ -122,35 +122,32 @@ SeedResult train_once(const TrainingData& td, const TrainOptions& o) {
 TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();
-  auto run = [&](const TrainOptions& o) { return train_once(td, o); };
   TrainOptions off = tiny_options(5);
-  off.mixup_alpha = 0;
-  off.label_smoothing = 0;
-  const SeedResult a = run(off);
-  const SeedResult b = run(off);
+  off.mixup_alpha = 0;  // only MixUp differs from tiny_options(5)
+  const SeedResult a = train_once(td, off);
+  const SeedResult b = train_once(td, off);
   EXPECT_EQ(a.test.logit, b.test.logit);
   for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
-  EXPECT_NE(run(tiny_options(5)).test.logit, a.test.logit);
+  EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
 }
 
 TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();
-  auto run = [&](const TrainOptions& o) { return train_once(td, o); };
   TrainOptions o = tiny_options(5);
-  const SeedResult a = run(o);
-  const SeedResult b = run(o);
+  const SeedResult a = train_once(td, o);
+  const SeedResult b = train_once(td, o);
   EXPECT_EQ(a.test.logit, b.test.logit);
   // A different seed gives different weights.
-  EXPECT_NE(run(tiny_options(6)).test.logit, a.test.logit);
+  EXPECT_NE(train_once(td, tiny_options(6)).test.logit, a.test.logit);
   // Interrupted after 2 of 4 epochs (checkpoint every epoch), then resumed.
   TrainOptions c = o;
   c.checkpoint_dir = temp_dir("resume").string();
   c.checkpoint_every = 1;
   c.stop_after_epochs = 2;
-  EXPECT_EQ(run(c).epochs_run, 2);
+  EXPECT_EQ(train_once(td, c).epochs_run, 2);
   c.stop_after_epochs = 0;
-  const SeedResult resumed = run(c);
+  const SeedResult resumed = train_once(td, c);
   EXPECT_EQ(resumed.epochs_run, 2);
   ASSERT_EQ(resumed.test.logit.size(), a.test.logit.size());
   for (size_t i = 0; i < a.test.logit.size(); ++i) EXPECT_EQ(resumed.test.logit[i], a.test.logit[i]) << i;

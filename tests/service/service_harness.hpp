@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dds/poll_until.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
 #include "idl/curbsidePubSubTypes.h"
@@ -221,18 +222,15 @@ class ServiceHarness {
   // for the writer mutex held by the receive thread's unpairing; seen in service_overload_test,
   // eProsima/Fast-DDS#6193 describes the same cycle). After the service has exited, wait for
   // discovery to unpair everything before our entities are destroyed. The service ends with
-  // SIGTERM in every test, so its dispose messages arrive within milliseconds; the bound covers
-  // a lost dispose (the peer's lease, 20 s by default).
+  // SIGTERM in every test, so its dispose messages arrive at once (the overload test still takes
+  // ~11 s); the bound covers a lost dispose (the peer's lease, 20 s by default).
   void wait_until_unmatched_if_service_ended() {
     if (!service_ || !service_->exited() || !participant_) return;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(25);
     auto matched = [this] {
       return (features_ ? features_->matched() : 0) + (control_ ? control_->matched() : 0) +
              (intent_ ? intent_->matched() : 0) + (mirror_ ? mirror_->matched() : 0) + (status_ ? status_->matched() : 0);
     };
-    while (matched() > 0 && std::chrono::steady_clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    (void)dds::poll_until([&] { return matched() == 0; }, std::chrono::seconds(25));
   }
   void intent_loop() {
     std::vector<msg::IntentFrame> got;

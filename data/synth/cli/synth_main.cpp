@@ -2,7 +2,6 @@
 //   curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]
 #include <cstdio>
 #include <cstdlib>
-#include <iterator>
 #include <string>
 
 #include "data/synth/synth_tree.hpp"
@@ -94,16 +93,23 @@ int main(int argc, char** argv) {
       return 1;
     }
     using curbside::data::synth::EvidenceMask;
-    const char* names[] = {"all", "-scene_prior", "-kinematics", "-speed", "-decisions", "-text",
-                           "text only", "kinematics only", "speed only", "decisions only", "scene_prior only"};
-    const EvidenceMask masks[] = {{}, {false, true, true, true, true}, {true, false, true, true, true},
-                                  {true, true, false, true, true}, {true, true, true, false, true},
-                                  {true, true, true, true, false}, {false, false, false, false, true},
-                                  {false, true, false, false, false}, {false, false, true, false, false},
-                                  {false, false, false, true, false}, {true, false, false, false, false}};
-    for (size_t k = 0; k < std::size(masks); ++k) {
-      const EvidenceMask& m = masks[k];
-      std::printf("val bayes_auc %-16s %.4f\n", names[k], curbside::data::synth::bayes_auc(*videos, plan, "val", m));
+    // {scene_prior, kinematics, speed, decisions, text}: which evidence the posterior may use.
+    const struct {
+      const char* name;
+      EvidenceMask mask;
+    } rows[] = {{"all", {}},
+                {"-scene_prior", {false, true, true, true, true}},
+                {"-kinematics", {true, false, true, true, true}},
+                {"-speed", {true, true, false, true, true}},
+                {"-decisions", {true, true, true, false, true}},
+                {"-text", {true, true, true, true, false}},
+                {"text only", {false, false, false, false, true}},
+                {"kinematics only", {false, true, false, false, false}},
+                {"speed only", {false, false, true, false, false}},
+                {"decisions only", {false, false, false, true, false}},
+                {"scene_prior only", {true, false, false, false, false}}};
+    for (const auto& r : rows) {
+      std::printf("val bayes_auc %-16s %.4f\n", r.name, curbside::data::synth::bayes_auc(*videos, plan, "val", r.mask));
     }
     return 0;
   }
