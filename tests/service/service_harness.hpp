@@ -49,7 +49,9 @@ class ServiceHarness {
 
   // Spawns curbsided with the golden bundle plus `extra` arguments and waits until it is READY
   // and matched both ways.
-  ::testing::AssertionResult start(const std::vector<std::string>& extra, const std::string& instance = "svc-test") {
+  // `features_profile` is the test features writer's QoS profile (deploy/profiles/qos.xml).
+  ::testing::AssertionResult start(const std::vector<std::string>& extra, const std::string& instance = "svc-test",
+                                   const std::string& features_profile = "curbside_features_test_writer") {
     auto m = Model::load(model_dir_);
     if (!m) return ::testing::AssertionFailure() << m.status().to_string();
     model_ = *m;
@@ -77,7 +79,7 @@ class ServiceHarness {
 
     participant_ = make_test_participant("service-test");
     if (!participant_) return ::testing::AssertionFailure() << "no participant";
-    auto w = dds::Writer<OversizeFramePubSubType>::create(*participant_, "curbside/features", "curbside_features_test_writer");
+    auto w = dds::Writer<OversizeFramePubSubType>::create(*participant_, "curbside/features", features_profile);
     if (!w) return ::testing::AssertionFailure() << w.status().to_string();
     features_ = std::move(*w);
     auto r = dds::Reader<msg::IntentFramePubSubType>::create(*participant_, "curbside/intent", "curbside_intent_test_reader");

@@ -31,7 +31,8 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   // (2048 vehicles x 4), more than 6 s here can fill; the small profile has the same policy with
   // 64, so the plateau is reached and checked within the run.
   ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0",
-                       "--features-reader-profile", "curbside_features_reader_small"}));
+                       "--features-reader-profile", "curbside_features_reader_small"},
+                      "svc-test", "curbside_features_overload_writer"));
   constexpr int kVehicles = 10;
   constexpr auto kDuration = 6s;
   std::vector<msg::FeatureFrame> frames;
