@@ -449,9 +449,12 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
 
 // A hung primary (SIGSTOP: the process is up, its sockets open, but nothing runs) loses ownership
 // like a dead one, one lease after its last write. On SIGCONT its first answers take every vehicle
-// back at once (higher strength), and they start with its backlog: answers to frames the standby
-// already answered. The EXCLUSIVE reader receives those (the primary owns the instances again), so
-// they are real duplicates on the wire; the planner's FrameDedup must refuse every one.
+// back at once (higher strength). They often start with its backlog: answers to frames the standby
+// already answered, which the EXCLUSIVE reader receives (the primary owns the instances again) as
+// real duplicates, and which the planner's FrameDedup must refuse. How many there are is timing:
+// 25-128 in six runs here (Release and TSan), none in one TSan CI run (the resumed primary's
+// first answers were all to new frames). So the test counts them without requiring any, and
+// requires that the planner used each (vehicle, frame_seq) once, in order, whatever arrived.
 TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
   Rig rig;
   ASSERT_TRUE(rig.start());
@@ -509,9 +512,6 @@ TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
   EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
   EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
   EXPECT_LE(ps.max_gap_ms, std::chrono::milliseconds(kGapBound).count());
-  // The resumed primary's backlog reached the planner too and was refused.
-  EXPECT_GT(wire_duplicates, 0u);
-  EXPECT_GT(ps.summary_duplicates, 0);
   std::printf("[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms); SIGCONT to the primary's first answer <= %lld ms; "
               "%zu answers received twice (the primary's backlog); planner refused %ld, used each (vehicle, frame_seq) "
               "once in %zu decisions, largest gap %lld ms\n",
