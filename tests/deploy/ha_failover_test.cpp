@@ -421,8 +421,10 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
       EXPECT_TRUE(s > last_p->seq && s < first_s_after->seq)
           << "frame " << s << " lost outside the failover gap (" << last_p->seq << ", " << first_s_after->seq << ")";
     }
-    // The frames lost are those the gap spans: gap / period, plus the one in flight.
-    EXPECT_LE(lost, static_cast<size_t>(gap / 33 + 3));
+    // How many frames the gap spans is not bounded here beyond the gap's own bound above: the
+    // feeder falls behind on a loaded machine and then catches up in a burst, so 1019 ms once
+    // spanned 35 frames of a vehicle, not 30 (the TSan stage of a CI run; this checked
+    // gap / 33 ms + 3 until then). The loss is counted and printed.
     lost_total += lost;
   }
   std::printf("[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
