@@ -5,6 +5,7 @@ add_library(curbside_trainer
   training_data.cpp
   trainer.cpp
   input_augmentation.cpp
+  weight_average.cpp
   seed_result.cpp
   toy_dataset.cpp
   bundle_export.cpp

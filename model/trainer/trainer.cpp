@@ -10,6 +10,7 @@
 #include <ctime>
 #include <iterator>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "model/metrics/classification.hpp"
 #include "model/metrics/selective.hpp"
 #include "model/trainer/input_augmentation.hpp"
+#include "model/trainer/weight_average.hpp"
 
 namespace curbside::train {
 namespace {
@@ -107,7 +109,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every},
+          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"ema_decay", ema_decay},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -197,6 +199,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   std::string best_blob;
   int best_epoch = 0;
   double best_auc = -1;
+  std::optional<WeightAverage> average;  // opt.ema_decay > 0
 
   const Checkpoint ck{opt.checkpoint_dir};
   const std::string fp = fingerprint(opt, data);
@@ -216,6 +219,10 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         }
         torch::load(module, (use / "module.pt").string());
         torch::load(optim, (use / "optim.pt").string());
+        if (opt.ema_decay > 0) {
+          average.emplace(module->parameters(), opt.ema_decay);
+          average->load((use / "ema.pt").string());
+        }
         torch::Tensor rng_state;
         torch::load(rng_state, (use / "rng.pt").string());
         at::Generator gen = at::detail::getDefaultCPUGenerator();  // a handle sharing the default
@@ -237,6 +244,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     }
   }
 
+  if (opt.ema_decay > 0 && !average) average.emplace(module->parameters(), opt.ema_decay);
   const auto x = split_tensors(data.train);
   const torch::Tensor y = opt.soft_targets
                               ? torch::tensor(data.train.soft_label)
@@ -302,6 +310,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       loss.backward();
       torch::nn::utils::clip_grad_norm_(module->parameters(), opt.clip_norm);
       optim.step();
+      if (average) average->update(step);
       loss_sum += loss.item<double>();
     }
     last_loss = loss_sum / static_cast<double>(steps_per_epoch);
@@ -311,6 +320,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     const bool last = epoch + 1 == opt.epochs ||
                       (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
     if (opt.select_every > 0 && ((epoch + 1) % opt.select_every == 0 || epoch + 1 == opt.epochs)) {
+      if (average) average->swap();  // score (and keep) the averaged weights
       const Predictions pv = predict(module, data.val);
       const double auc = metrics::auc_roc(pv.p_raw, data.val.label);
       if (auc > best_auc) {
@@ -320,6 +330,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         torch::save(module, bs);
         best_blob = bs.str();
       }
+      if (average) average->swap();
     }
     if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
       std::error_code ec;
@@ -327,6 +338,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       fs::create_directories(ck.next());
       torch::save(module, (ck.next() / "module.pt").string());
       torch::save(optim, (ck.next() / "optim.pt").string());
+      if (average) average->save((ck.next() / "ema.pt").string());
       torch::save(at::detail::getDefaultCPUGenerator().get_state(), (ck.next() / "rng.pt").string());
       std::ostringstream rs;
       rs << rng;
@@ -376,6 +388,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     r.best_epoch = best_epoch;
     r.best_epoch_val_auc = best_auc;
     if (opt.progress) std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f)\n", opt.label.c_str(), best_epoch, best_auc);
+  } else if (average) {
+    average->swap();  // training ends on the averaged weights
   }
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double draws = static_cast<double>(epochs_run * steps_per_epoch * opt.batch);

@@ -54,6 +54,10 @@ struct TrainOptions {
   // >0: every this many epochs (and at the last) score the full validation split by AUC and keep
   // the best weights; training ends on them. 0: the last epoch's weights, as MODEL.md §7 implies.
   int select_every = 0;
+  // >0: keep an exponential moving average of the weights with this decay per optimiser step
+  // (WeightAverage); selection scores it and training ends on it. 0: the raw weights, as MODEL.md
+  // §7 says. See docs/training.md ("Beyond MODEL.md §7").
+  double ema_decay = 0.0;
   int64_t samples_per_epoch = 0;  // 0: the training split size
   uint64_t seed = 0;
   std::string checkpoint_dir;     // empty: no checkpoints

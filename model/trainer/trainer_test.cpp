@@ -131,6 +131,40 @@ TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
   EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
 }
 
+// --ema-decay: training ends on the averaged weights (not the raw ones), deterministically, and a
+// run interrupted and resumed averages exactly as an uninterrupted one (the average is in the
+// checkpoint). Selection then scores the averaged weights too.
+TEST(Trainer, WeightAverageEndsOnTheAverageAndResumesExactly) {
+  const data::FeatureDataset ds = toy(200, 50, 50);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  TrainOptions o = tiny_options(5);
+  o.ema_decay = 0.9;
+  const SeedResult a = train_once(td, o);
+  EXPECT_EQ(train_once(td, o).test.logit, a.test.logit);
+  for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
+  EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
+  TrainOptions c = o;
+  c.checkpoint_dir = temp_dir("resume_ema").string();
+  c.checkpoint_every = 1;
+  c.stop_after_epochs = 2;
+  EXPECT_EQ(train_once(td, c).epochs_run, 2);
+  c.stop_after_epochs = 0;
+  EXPECT_EQ(train_once(td, c).test.logit, a.test.logit);
+  // A checkpoint without the average (written by a run without --ema-decay) is another run's.
+  TrainOptions plain = tiny_options(5);
+  plain.checkpoint_dir = temp_dir("resume_ema_plain").string();
+  plain.checkpoint_every = 1;
+  plain.stop_after_epochs = 2;
+  (void)train_once(td, plain);
+  TrainOptions mixed = o;
+  mixed.checkpoint_dir = plain.checkpoint_dir;
+  torch::manual_seed(5);
+  IntentModule m(model_config(mixed, td));
+  const auto refused = train_seed(m, td, mixed);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().to_string().find("fingerprint"), std::string::npos) << refused.status().to_string();
+}
+
 TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();

@@ -53,6 +53,8 @@ TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
   EXPECT_NE(err.find("--mixup-alpha: expected a number >= 0, got '-1'"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --label-smoothing 0.5", &err), 2);
   EXPECT_NE(err.find("--label-smoothing: expected a number in [0, 0.5), got '0.5'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --ema-decay 1", &err), 2);
+  EXPECT_NE(err.find("--ema-decay: expected a number in [0, 1), got '1'"), std::string::npos) << err;
 }
 
 TEST(TrainCli, MissingDatasetExitsOneNamingTheDirectory) {

@@ -43,7 +43,7 @@ constexpr const char* kUsage =
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
     "                      [--mixup-alpha A] [--label-smoothing E]\n"
     "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E] [--fit-bias]\n"
-    "                      [--soft-targets] [--feature-dropout P]\n"
+    "                      [--soft-targets] [--feature-dropout P] [--ema-decay B]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
@@ -66,6 +66,8 @@ constexpr const char* kUsage =
     "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
     "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
     "  --soft-targets        train on the soft label (mean annotator vote) instead of the 0/1 label\n"
+    "  --ema-decay B         select and ship an exponential moving average of the weights, decay B\n"
+    "                        per optimiser step (0 <= B < 1; default 0: the raw weights)\n"
     "  --work DIR            checkpoints and per-seed results (default BUNDLE.work); a rerun\n"
     "                        resumes killed seeds from their last checkpoint\n"
     "  --report DIR          report directory (default BUNDLE/report)\n"
@@ -80,6 +82,7 @@ struct Args {
   double dropout = -1, weight_decay = -1, mixup_alpha = -1, label_smoothing = -1;  // < 0: the preset's value
   double text_noise = -1;                  // < 0: the situational stream's --input-noise
   double feature_dropout = 0;
+  double ema_decay = 0;
   std::string input_noise;  // empty: the preset's (none)
   bool progress = true, fit_bias = false, soft_targets = false;
 };
@@ -151,7 +154,8 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--work" || k == "--report" || k == "--worker" || k == "--data-label" ||
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
                        k == "--mixup-alpha" || k == "--label-smoothing" ||
-                       k == "--text-noise" || k == "--select-every" || k == "--feature-dropout";
+                       k == "--text-noise" || k == "--select-every" || k == "--feature-dropout" ||
+                       k == "--ema-decay";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -187,6 +191,7 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
     else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
+    else if (k == "--ema-decay") { if (!need_number(0, 1, a.ema_decay)) return range_error("in [0, 1)"); }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--worker") { if (!need_int(0)) return usage_error("--worker: expected a seed index"); a.worker = static_cast<int>(n); }
   }
@@ -332,6 +337,7 @@ int main(int argc, char** argv) {
   if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
   opt.text_noise = a.text_noise;
   opt.feature_dropout = a.feature_dropout;
+  opt.ema_decay = a.ema_decay;
   opt.fit_bias = a.fit_bias;
   opt.soft_targets = a.soft_targets;
   if (a.select_every >= 0) opt.select_every = a.select_every;
