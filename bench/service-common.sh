@@ -32,3 +32,7 @@ bench_start_curbsided() {
 # Maximum sustainable throughput: 10 x 20 from 100 Hz, +8 % per step, until p99 > 50 ms or a frame
 # is not OK.
 BENCH_FIND_MAX=(--vehicles 10 --pedestrians 20 --rate-hz 100 --duration-s 3 --find-max --ramp 1.08 --max-steps 16 --p99-bound-us 50000)
+# The same for a fleet: 100 x 20 from 10 Hz (20 k pedestrians/s), +8 % per step. At camera rates a
+# vehicle's frame period (>= 25 ms up to 40 Hz) is far above one batch's time, so only the cores
+# limit it, where the 10-vehicle ramp's 5 ms periods are close to one batch.
+BENCH_FIND_MAX_FLEET=(--vehicles 100 --pedestrians 20 --rate-hz 10 --duration-s 3 --find-max --ramp 1.08 --max-steps 20 --p99-bound-us 50000 --wait-match-s 30)
