@@ -117,6 +117,17 @@ SeedResult train_once(const TrainingData& td, const TrainOptions& o) {
   return train_seed(m, td, o).value();
 }
 
+// Trains `o` for `epochs` epochs into a fresh checkpoint directory `name` (a checkpoint every
+// epoch) and stops there; returns the options that resume that run to its end.
+TrainOptions interrupt_after(const TrainingData& td, TrainOptions o, const std::string& name, int epochs) {
+  o.checkpoint_dir = temp_dir(name).string();
+  o.checkpoint_every = 1;
+  o.stop_after_epochs = epochs;
+  EXPECT_EQ(train_once(td, o).epochs_run, epochs);
+  o.stop_after_epochs = 0;
+  return o;
+}
+
 // --mixup-alpha 0 must mean "no MixUp" (lambda = 1), not a Beta(0, 0) draw (undefined), and
 // the run stays finite and deterministic; a MixUp run of the same seed trains differently.
 TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
@@ -143,21 +154,10 @@ TEST(Trainer, WeightAverageEndsOnTheAverageAndResumesExactly) {
   EXPECT_EQ(train_once(td, o).test.logit, a.test.logit);
   for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
   EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
-  TrainOptions c = o;
-  c.checkpoint_dir = temp_dir("resume_ema").string();
-  c.checkpoint_every = 1;
-  c.stop_after_epochs = 2;
-  EXPECT_EQ(train_once(td, c).epochs_run, 2);
-  c.stop_after_epochs = 0;
-  EXPECT_EQ(train_once(td, c).test.logit, a.test.logit);
+  EXPECT_EQ(train_once(td, interrupt_after(td, o, "resume_ema", 2)).test.logit, a.test.logit);
   // A checkpoint without the average (written by a run without --ema-decay) is another run's.
-  TrainOptions plain = tiny_options(5);
-  plain.checkpoint_dir = temp_dir("resume_ema_plain").string();
-  plain.checkpoint_every = 1;
-  plain.stop_after_epochs = 2;
-  (void)train_once(td, plain);
-  TrainOptions mixed = o;
-  mixed.checkpoint_dir = plain.checkpoint_dir;
+  TrainOptions mixed = interrupt_after(td, tiny_options(5), "resume_ema_plain", 2);
+  mixed.ema_decay = o.ema_decay;
   torch::manual_seed(5);
   IntentModule m(model_config(mixed, td));
   const auto refused = train_seed(m, td, mixed);
@@ -175,13 +175,7 @@ TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
   // A different seed gives different weights.
   EXPECT_NE(train_once(td, tiny_options(6)).test.logit, a.test.logit);
   // Interrupted after 2 of 4 epochs (checkpoint every epoch), then resumed.
-  TrainOptions c = o;
-  c.checkpoint_dir = temp_dir("resume").string();
-  c.checkpoint_every = 1;
-  c.stop_after_epochs = 2;
-  EXPECT_EQ(train_once(td, c).epochs_run, 2);
-  c.stop_after_epochs = 0;
-  const SeedResult resumed = train_once(td, c);
+  const SeedResult resumed = train_once(td, interrupt_after(td, o, "resume", 2));
   EXPECT_EQ(resumed.epochs_run, 2);
   ASSERT_EQ(resumed.test.logit.size(), a.test.logit.size());
   for (size_t i = 0; i < a.test.logit.size(); ++i) EXPECT_EQ(resumed.test.logit[i], a.test.logit[i]) << i;
@@ -242,13 +236,7 @@ TEST(Trainer, SelectionNoiseAndBiasFitResumeExactlyAndKeepTheBestValidationEpoch
   EXPECT_NE(a.logit_bias, 0.0);
   for (size_t i = 0; i < pv.logit.size(); ++i) EXPECT_NEAR(pv.logit[i], a.val.logit[i], 1e-4) << i;
   // Interrupted after 3 of 6 epochs, then resumed: the same selection and the same outputs.
-  TrainOptions c = o;
-  c.checkpoint_dir = temp_dir("resume_select").string();
-  c.checkpoint_every = 1;
-  c.stop_after_epochs = 3;
-  run(c);
-  c.stop_after_epochs = 0;
-  const SeedResult resumed = run(c);
+  const SeedResult resumed = run(interrupt_after(td, o, "resume_select", 3));
   EXPECT_EQ(resumed.best_epoch, a.best_epoch);
   EXPECT_EQ(resumed.logit_bias, a.logit_bias);
   EXPECT_EQ(resumed.test.logit, a.test.logit);
