@@ -19,10 +19,13 @@ int main(int argc, char** argv) {
     for (const auto& p : f.pedestrians()) std::printf("track %u: p_cal %.3f decision %d\n", p.track_id(), p.p_cal(), p.decision());
   });
   auto pub = client::FeaturePublisher::create(**net, &builder->schema());
-  if (!intent || !pub || !(*pub)->wait_for_matched(1, std::chrono::seconds(10))) return std::fprintf(stderr, "no service\n"), 1;
+  const auto patience = std::chrono::seconds(20);                  // discovery is slow on a loaded host
+  if (!intent || !pub || !(*pub)->wait_for_matched(1, patience) || !(*intent)->wait_for_matched(1, patience)) {
+    return std::fprintf(stderr, "no service\n"), 1;
+  }
   const data::SampleWindow& w = ds->windows[0];                    // one pedestrian, 15 observed frames
-  for (uint64_t seq = 0; seq < 50 && (*intent)->delivered() == 0; ++seq) {  // re-sent until answered: a frame
-    builder->begin(/*vehicle_id=*/7, seq, curbside::dds::now_ns());        // written during discovery is lost
+  for (uint64_t seq = 0; seq < 100 && (*intent)->delivered() == 0; ++seq) {  // re-sent until answered (10 s):
+    builder->begin(/*vehicle_id=*/7, seq, curbside::dds::now_ns());         // a frame written during discovery is lost
     Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
     if (s.ok()) s = (*pub)->publish(builder->frame());              // validated: sizes, bounds, schema hash
     if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
