@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     for (const auto& p : f.pedestrians()) std::printf("track %u: p_cal %.3f decision %d\n", p.track_id(), p.p_cal(), p.decision());
   });
   auto pub = client::FeaturePublisher::create(**net, &builder->schema());
-  const auto patience = std::chrono::seconds(20);                  // discovery is slow on a loaded host
+  const auto patience = std::chrono::seconds(20);                  // generous: discovery can be slow
   if (!intent || !pub || !(*pub)->wait_for_matched(1, patience) || !(*intent)->wait_for_matched(1, patience)) {
     return std::fprintf(stderr, "no service\n"), 1;
   }

@@ -290,26 +290,6 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
-    <!-- features, test side, for the overload test: a shallow history, as a vehicle publishes
-         (the newest 4 frames per vehicle), so a flat-out writer never holds thousands of
-         unacknowledged samples when the service leaves (a Fast DDS 2.9 teardown deadlock,
-         docs/clients.md). -->
-    <data_writer profile_name="curbside_features_overload_writer">
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
-        <resourceLimitsQos>
-          <max_samples>512</max_samples>
-          <max_instances>128</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance>
-          <allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
-    </data_writer>
     <!-- features, service side, small bounds for the overload test: the same policy as
          curbside_features_reader with 16 vehicles x 4 frames, so the history reaches its bound
          (and the resident set its plateau) within seconds. -->

@@ -29,10 +29,12 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   ServiceHarness h;
   // The features reader's bound decides the memory: the production profile allows 8192 frames
   // (2048 vehicles x 4), more than 6 s here can fill; the small profile has the same policy with
-  // 64, so the plateau is reached and checked within the run.
+  // 64, so the plateau is reached and checked within the run. The writer keeps a vehicle's shallow
+  // history (curbside_features_writer): a deep one left thousands of unacknowledged samples at
+  // teardown, which hung Fast DDS 2.9 (docs/clients.md).
   ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0",
                        "--features-reader-profile", "curbside_features_reader_small"},
-                      "svc-test", "curbside_features_overload_writer"));
+                      "svc-test", "curbside_features_writer"));
   constexpr int kVehicles = 10;
   constexpr auto kDuration = 6s;
   std::vector<msg::FeatureFrame> frames;
