@@ -144,7 +144,7 @@ TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
 
 // --ema-decay: training ends on the averaged weights (not the raw ones), deterministically, and a
 // run interrupted and resumed averages exactly as an uninterrupted one (the average is in the
-// checkpoint). Selection then scores the averaged weights too.
+// checkpoint). That selection scores the average is not tested here.
 TEST(Trainer, WeightAverageEndsOnTheAverageAndResumesExactly) {
   const data::FeatureDataset ds = toy(200, 50, 50);
   const TrainingData td = prepare_training_data(ds, -1).value();

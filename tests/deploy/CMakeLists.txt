@@ -9,7 +9,6 @@ add_dependencies(deploy_sharding_test curbsided)
 curbside_add_dds_test(NAME ha_failover_test SOURCES ha_failover_test.cpp LIBS ${deploy_test_libs} TIMEOUT 120)
 add_dependencies(ha_failover_test curbsided curbside-planner)
 # Alone: its "no frame lost outside the failover gap" needs the primary and the test's reader to
-# keep up at 180 frames/s. Under TSan beside another sanitizer test and a compile, 3 of 8 runs
-# lost a few frames of 5-6 vehicles at once while the primary served alone (its KEEP_LAST
-# histories shed by design; which one shed was not told apart).
+# keep up at 180 frames/s, which a sanitizer build beside other tests does not (the KEEP_LAST
+# histories then shed by design; docs/deploy.md).
 set_tests_properties(ha_failover_test PROPERTIES RUN_SERIAL TRUE)

@@ -421,10 +421,9 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
       EXPECT_TRUE(s > last_p->seq && s < first_s_after->seq)
           << "frame " << s << " lost outside the failover gap (" << last_p->seq << ", " << first_s_after->seq << ")";
     }
-    // How many frames the gap spans is not bounded here beyond the gap's own bound above: the
-    // feeder falls behind on a loaded machine and then catches up in a burst, so 1019 ms once
-    // spanned 35 frames of a vehicle, not 30 (the TSan stage of a CI run; this checked
-    // gap / 33 ms + 3 until then). The loss is counted and printed.
+    // The frame count of the gap is printed, not bounded: on a loaded machine the feeder falls
+    // behind and catches up in a burst, so a gap can span more frames than its time at 30 Hz.
+    // The gap's own time bound above is the check.
     lost_total += lost;
   }
   std::printf("[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
@@ -453,10 +452,9 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
 // like a dead one, one lease after its last write. On SIGCONT its first answers take every vehicle
 // back at once (higher strength). They often start with its backlog: answers to frames the standby
 // already answered, which the EXCLUSIVE reader receives (the primary owns the instances again) as
-// real duplicates, and which the planner's FrameDedup must refuse. How many there are is timing:
-// 25-128 in six runs here (Release and TSan), none in one TSan CI run (the resumed primary's
-// first answers were all to new frames). So the test counts them without requiring any, and
-// requires that the planner used each (vehicle, frame_seq) once, in order, whatever arrived.
+// real duplicates, and which the planner's FrameDedup must refuse. Whether there are any is
+// timing (a resumed primary may answer only new frames; docs/deploy.md), so the test counts them
+// and requires that the planner used each (vehicle, frame_seq) once, in order, whatever arrived.
 TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
   Rig rig;
   ASSERT_TRUE(rig.start());
