@@ -1,7 +1,8 @@
 # Test registration helpers. Every test is a GoogleTest program labelled unit, integration or golden.
 #
-#   curbside_add_test(NAME n SOURCES a.cpp b.cpp LIBS curbside::model LABEL unit)
-#     Unit/golden tests: each GoogleTest case becomes its own CTest entry.
+#   curbside_add_test(NAME n SOURCES a.cpp b.cpp LIBS curbside::model LABEL unit [DEPENDS tool...])
+#     Unit/golden tests: each GoogleTest case becomes its own CTest entry. DEPENDS: the tools the
+#     program runs, built before it.
 #   curbside_add_dds_test(NAME n SOURCES ... LIBS ... [TIMEOUT s])
 #     Integration tests over real DDS: one CTest entry per program, with its own DDS domain id,
 #     SKIP_DEFAULT_XML=1 and the loopback profile, so parallel tests never share a domain and no
@@ -35,6 +36,11 @@ endif()
 set(CURBSIDE_TEST_DOMAIN_BASE 100 CACHE STRING "first DDS domain id of this tree's integration tests")
 set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${CURBSIDE_TEST_DOMAIN_BASE})
 
+# A sanitizer stage runs only some unit/golden programs (./curbside's SANITIZER_TESTS_<kind>);
+# building the others there costs CI minutes for nothing. Integration programs are always built.
+set(CURBSIDE_UNIT_TESTS "" CACHE STRING
+  "regex: build only the unit/golden test programs whose names match it (empty: all)")
+
 function(_curbside_test_executable name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -48,14 +54,20 @@ function(_curbside_test_executable name)
 endfunction()
 
 function(curbside_add_test)
-  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
   if(NOT T_LABEL MATCHES "^(unit|golden)$")
     message(FATAL_ERROR "curbside_add_test(${T_NAME}): LABEL must be unit or golden")
+  endif()
+  if(CURBSIDE_UNIT_TESTS AND NOT T_NAME MATCHES "${CURBSIDE_UNIT_TESTS}")
+    return()
   endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
   _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS})
+  if(T_DEPENDS)
+    add_dependencies(${T_NAME} ${T_DEPENDS})
+  endif()
   # Unit tests that touch DDS at all share domain 99 and stay on loopback. The environment goes
   # through a launcher because gtest_discover_tests (CMake 3.25) splits list-valued properties.
   set_property(TARGET ${T_NAME} PROPERTY CROSSCOMPILING_EMULATOR

@@ -34,8 +34,8 @@ if(CURBSIDE_BUILD_TESTS)
     LIBS curbside::data)
   curbside_add_test(NAME data_psi_golden_tests LABEL golden
     SOURCES data_cli_golden_test.cpp psi_eval_golden_test.cpp psi_reader_golden_test.cpp
-    LIBS curbside::data)
-  add_dependencies(data_psi_golden_tests curbside-eval-psi curbside-data curbside-synth)
+    LIBS curbside::data
+    DEPENDS curbside-eval-psi curbside-data curbside-synth)
 endif()
 set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 avx512 intrinsics false positive under Eigen
 if(CURBSIDE_BUILD_TESTS)

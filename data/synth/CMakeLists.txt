@@ -27,8 +27,8 @@ set_target_properties(curbside-synth-stats PROPERTIES RUNTIME_OUTPUT_DIRECTORY "
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME synth_unit_tests LABEL unit
     SOURCES scene_model_test.cpp window_posterior_test.cpp synth_tree_test.cpp label_statistics_test.cpp
-    LIBS curbside::synth)
-  add_dependencies(synth_unit_tests curbside-synth)
+    LIBS curbside::synth
+    DEPENDS curbside-synth)
 endif()
 # The baseline and the end-to-end pieces need the PSI reader and the extractor (curbside::data).
 add_library(curbside_synth_baseline logistic_baseline.cpp)

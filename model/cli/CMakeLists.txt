@@ -16,8 +16,8 @@ if(CURBSIDE_BUILD_TESTS)
   file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/test-tmp")
   curbside_add_test(NAME model_cli_tests LABEL unit
     SOURCES infer_cli_test.cpp
-    LIBS curbside::model curbside::data)
-  add_dependencies(model_cli_tests curbside-infer)
+    LIBS curbside::model curbside::data
+    DEPENDS curbside-infer)
   # CLI smoke tests on the golden fixture: exit codes and the rejected rows.
   set(_golden "${PROJECT_SOURCE_DIR}/tests/fixtures/model/golden")
   add_test(NAME model_cli.infer_golden

@@ -14,8 +14,7 @@ target_compile_options(curbside_metrics PRIVATE -Wno-maybe-uninitialized)
 target_link_libraries(curbside_metrics PUBLIC curbside::model Eigen3::Eigen)
 
 if(CURBSIDE_BUILD_TESTS)
-  curbside_add_test(NAME metrics_unit_tests LABEL unit
-    SOURCES classification_test.cpp calibration_test.cpp ledoit_wolf_test.cpp selective_test.cpp
-    LIBS curbside::metrics)
-  target_compile_options(metrics_unit_tests PRIVATE -Wno-maybe-uninitialized)
+  set(_metrics_tests classification_test.cpp calibration_test.cpp ledoit_wolf_test.cpp selective_test.cpp)
+  curbside_add_test(NAME metrics_unit_tests LABEL unit SOURCES ${_metrics_tests} LIBS curbside::metrics)
+  set_source_files_properties(${_metrics_tests} PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()

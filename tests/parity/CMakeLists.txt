@@ -6,6 +6,6 @@ if(CURBSIDE_BUILD_TRAINING)
     LIBS curbside::trainer curbside::model)
   curbside_add_test(NAME train_tiny_tests LABEL unit TIMEOUT 180
     SOURCES train_tiny_test.cpp
-    LIBS curbside::data curbside::metrics curbside::model)
-  add_dependencies(train_tiny_tests curbside-synth curbside-data curbside-train)
+    LIBS curbside::data curbside::metrics curbside::model
+    DEPENDS curbside-synth curbside-data curbside-train)
 endif()
