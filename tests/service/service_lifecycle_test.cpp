@@ -205,13 +205,23 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
     std::this_thread::sleep_for(50ms);
   }
   // The claim is "/metrics says what the status topic says": compare with a status sample once
-  // every received frame is answered, whatever that count is.
-  ASSERT_TRUE(h.wait_for_answers(10, 30s)) << h.service().output();
+  // the counters have stopped moving. That is once every vehicle's last frame is answered (KEEP_LAST
+  // thins the oldest frames, never the newest, and answers of a vehicle arrive in order), and a
+  // status counts exactly the answers we hold. A status with merely answered == received can be
+  // one taken while frames were still arriving (seen: 12 against /metrics' 30).
+  const auto last_frames_answered = [&] {
+    std::set<uint32_t> done;
+    for (const auto& a : h.answers()) {
+      if (a.frame_seq() == 9) done.insert(a.vehicle_id());
+    }
+    return done.size() == 3;
+  };
+  ASSERT_TRUE(curbside::dds::poll_until(last_frames_answered, 30s)) << h.service().output();
+  const uint64_t held = h.answer_count();
   msg::ServiceStatus settled;
   ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& st) {
-    return st.received() >= 10 && st.answered() == st.received();
-  }, 30s, &settled)) << h.service().output();
-  ASSERT_TRUE(h.wait_for_answers(settled.answered(), 10s));
+    return st.received() == held && st.answered() == held;
+  }, 30s, &settled)) << "answers held: " << held << "\n" << h.service().output();
 
   httplib::Client client("127.0.0.1", port);
   std::string body;
