@@ -123,7 +123,10 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
               2 * kVehiclesPerShard, static_cast<unsigned long long>(kFrames), ms);
 
   // Each instance's own count (its status sample, in its partition only): it received and
-  // answered exactly its group's frames, not the other group's.
+  // answered exactly its group's frames, not the other group's. A status stamped from now on
+  // counts every measured frame, since each was answered already.
+  const auto all_answered_ns = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   for (size_t i = 0; i < shards.size(); ++i) {
     auto reader = dds::Reader<msg::ServiceStatusPubSubType>::create(clients[i]->participant(), "curbside/status",
                                                                     "curbside_status_reader");
@@ -139,16 +142,17 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
       for (const auto& s : got) {
         EXPECT_EQ(s.instance_id().to_string(), shards[i].name) << "a status of another shard is visible in " << shards[i].name;
         last = s;
-        if (s.answered() >= per_shard + clients[i]->warmup_written()) seen_final = true;
+        if (s.stamp_ns() >= all_answered_ns && s.answered() == s.received()) seen_final = true;
       }
     }
-    ASSERT_TRUE(seen_final) << shards[i].name << ": no status with answered >= " << per_shard << " + warm-up; last answered "
-                            << last.answered();
-    // Its group's frames plus its own warm-up frames; none of the other group's.
-    const uint64_t expected = per_shard + clients[i]->warmup_written();
-    EXPECT_EQ(last.received(), expected) << shards[i].name;
-    EXPECT_EQ(last.answered(), expected) << shards[i].name;
-    std::printf("[sharding] %s status: received=%llu answered=%llu (%zu frames + %llu warm-up)\n",
+    ASSERT_TRUE(seen_final) << shards[i].name << ": no later status with answered == received; last received "
+                            << last.received() << ", answered " << last.answered();
+    // Its group's frames plus some of its own warm-up frames (at least the one answered; a warm-up
+    // written before the service's reader matched is lost, by design: seen under TSan, 304 of
+    // 305), and none of the other group's.
+    EXPECT_GE(last.received(), per_shard + 1) << shards[i].name;
+    EXPECT_LE(last.received(), per_shard + clients[i]->warmup_written()) << shards[i].name;
+    std::printf("[sharding] %s status: received=%llu answered=%llu (%zu frames; %llu warm-up frames written)\n",
                 shards[i].name.c_str(), static_cast<unsigned long long>(last.received()),
                 static_cast<unsigned long long>(last.answered()), per_shard,
                 static_cast<unsigned long long>(clients[i]->warmup_written()));
