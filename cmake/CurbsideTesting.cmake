@@ -41,9 +41,8 @@ set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${CURBSIDE_TEST_DOMAIN_BASE})
 set(CURBSIDE_UNIT_TESTS "" CACHE STRING
   "regex: build only the unit/golden test programs whose names match it (empty: all)")
 
-# TIMEOUTs are set for the Release tree; sanitizer builds run the same tests 2-5x slower (seen:
-# clients_load_test 87-110 s under TSan against a 120 s limit, and one timeout in 8 runs), so
-# there each limit is tripled. A hang still ends in a bounded time.
+# TIMEOUTs are set for the Release tree, and sanitizer builds run the same tests several times
+# slower, so there each limit is tripled (docs/building.md). A hang still ends in bounded time.
 function(_curbside_timeout out given)
   if(NOT given)
     set(given 300)

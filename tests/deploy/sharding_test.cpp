@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dds/probe_frames.hpp"
 #include "tests/deploy/deploy_fleet.hpp"
 
 namespace curbside::testing {
@@ -125,8 +126,7 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
   // Each instance's own count (its status sample, in its partition only): it received and
   // answered exactly its group's frames, not the other group's. A status stamped from now on
   // counts every measured frame, since each was answered already.
-  const auto all_answered_ns = static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  const uint64_t all_answered_ns = dds::now_ns();  // CLOCK_REALTIME, as the service's stamp_ns
   for (size_t i = 0; i < shards.size(); ++i) {
     auto reader = dds::Reader<msg::ServiceStatusPubSubType>::create(clients[i]->participant(), "curbside/status",
                                                                     "curbside_status_reader");
