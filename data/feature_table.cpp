@@ -35,6 +35,7 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
       {"height_growth", P, "1/frame", "least-squares slope of the box height / mean height (looming)"},
       {"track_age_s", P, "s", "time from the segment's first frame to t = 14 (how long the target has been tracked), bounded at 10 s"},
       {"later_segment", P, "1", "1 if the segment follows a gap in the track (name track_N-k with k >= 1)"},
+      {"lateral_jitter_h", P, "body heights", "rms second difference of (centre x - 640) / box height over t = 0..14, / sqrt(6): the per-frame jitter about a smooth path"},
       // Situational: ego vehicle, other road users, text embedding.
       {"ego_speed_kmh", S, "km/h", "speed(km/hr) at the last observed frame that has one; 0 when missing"},
       {"ego_accel_kmh_s", S, "km/h/s", "least-squares slope of speed(km/hr) over the observed frames that have one, times 30 fps; 0 with < 2 values"},
@@ -71,6 +72,11 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
       pair(P, kPosMidlineDistanceH, S, kSitEgoAccel),
       pair(A, kAttHesitation, S, kSitNumVehicles),
       pair(P, kPosTimeToMidline, S, kSitEgoSpeed),
+      // Dithering x intent evidence: how far the label follows the evidence depends on how
+      // ambiguous the pedestrian looks (docs/data.md, "Box path").
+      pair(P, kPosLateralJitterH, S, kSitDecisionDecrease),
+      pair(P, kPosLateralJitterH, A, kAttCommitment),
+      pair(P, kPosLateralJitterH, A, kAttHesitation),
   };
   return FeatureSchema::create(kFeatureSchemaVersion, std::move(f), std::move(pairs));
 }

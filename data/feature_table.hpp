@@ -1,4 +1,4 @@
-// The feature schema table of curbside-features-1: every feature of the attention, positional
+// The feature schema table of curbside-features-2: every feature of the attention, positional
 // and situational streams with its unit and definition, and the interaction pair list
 // (MODEL.md §1). The extractor (feature_extractor.hpp) fills features in exactly this order.
 //   Result<FeatureSchema> s = build_feature_schema(/*text_dims=*/32);
@@ -10,7 +10,7 @@
 
 namespace curbside::data {
 
-inline constexpr const char* kFeatureSchemaVersion = "curbside-features-1";
+inline constexpr const char* kFeatureSchemaVersion = "curbside-features-2";
 // Name prefix of the text embedding columns: text_lsa_00, text_lsa_01, ... (situational stream).
 inline constexpr const char* kTextFeaturePrefix = "text_lsa_";
 
@@ -24,7 +24,7 @@ enum AttentionFeature : int {
 enum PositionalFeature : int {
   kPosMidlineOffset = 0, kPosMidlineDistanceH, kPosBottomY, kPosHeight, kPosLateralVelocity, kPosVerticalVelocity,
   kPosTowardPathVelocity, kPosTowardPathVelocityH, kPosTimeToMidline, kPosHeightGrowth, kPosTrackAge,
-  kPosLaterSegment, kNumPositionalFeatures
+  kPosLaterSegment, kPosLateralJitterH, kNumPositionalFeatures
 };
 // Situational stream indices; the text embedding follows at kSitTextFirst.
 enum SituationalFeature : int {

@@ -51,7 +51,7 @@ FamilyParams FamilyParams::shifted_family() {
   p.n_vehicles_max = 16;
   p.n_pedestrians_min = 7;
   p.n_pedestrians_max = 14;
-  p.frame_sd = 0.12;
+  p.frame_sd = {0.12, 0.12, 0.12};
   p.anchor_sd = 0.6;
   p.unseen_wording = true;
   return p;
@@ -156,7 +156,7 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
       for (int k = 0; k < len; ++k) missing.insert(t.start_frame + ph * kPhaseFrames + off + k);
     }
     for (int f = t.start_frame; f <= t.end_frame(); ++f) {
-      const double jitter = rng.normal(0.0, p.frame_sd);  // drawn for every frame, observed or not
+      const double jitter = rng.normal(0.0, p.frame_sd[static_cast<size_t>(t.clarity)]);  // drawn for every frame, observed or not
       if (missing.count(f)) continue;
       const int j = t.phase_of(f);
       const int tau = f - t.start_frame - j * kPhaseFrames;

@@ -54,7 +54,10 @@ struct FamilyParams {
   // Lateral distance from the midline in body heights at each key moment: N(mean[z], sd).
   std::array<double, 2> anchor_mean{2.0, 1.55};
   double anchor_sd = 0.35;
-  double frame_sd = 0.02;  // per-frame jitter (body heights)
+  // Per-frame jitter (body heights) per clarity (clear, mixed, ambiguous): a pedestrian whose
+  // intent annotators find ambiguous dithers more, so the box path tells how far the label
+  // follows the intent (the one label-side factor only the positional stream sees).
+  std::array<double, 3> frame_sd{0.012, 0.022, 0.04};
   // Ego speed (km/h): video base N(mean, sd); anchor at each key moment base + offset[z] + N(0, sd).
   double speed_base_mean = 32.0, speed_base_sd = 3.0;
   std::array<double, 3> speed_offset{0.0, -5.0, 0.0};  // z = 0, z = 1, no target pedestrian

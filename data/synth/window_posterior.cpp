@@ -1,6 +1,7 @@
 #include "data/synth/window_posterior.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 
@@ -12,39 +13,50 @@ namespace {
 
 constexpr int kObs = 15;
 
-// log N(y; m, C) up to the constant, which is the same for every latent combination:
-// -0.5 (y-m)^T C^-1 (y-m).
+// log N(y; m, C) up to the constant 15/2 log 2pi, which is the same for every hypothesis:
+// -0.5 (y-m)^T C^-1 (y-m) - 0.5 log det C. The box path's C depends on the clarity, so the
+// determinant cannot be dropped.
 struct GaussianTerm {
   Eigen::LLT<Eigen::MatrixXd> llt;
-  double quad(const Eigen::VectorXd& r) const { return -0.5 * r.dot(llt.solve(r)); }
+  double half_log_det = 0;
+  void compute(const Eigen::MatrixXd& cov) {
+    llt.compute(cov);
+    half_log_det = llt.matrixLLT().diagonal().array().log().sum();
+  }
+  double log_density(const Eigen::VectorXd& r) const { return -0.5 * r.dot(llt.solve(r)) - half_log_det; }
 };
+
+double clarity_weight(const FamilyParams& p, int c) {
+  return p.clarity_prior[static_cast<size_t>(c)] / (p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2]);
+}
 
 }  // namespace
 
+double p_label_given_intent_and_clarity(const FamilyParams& p, int clarity, int z, int n) {
+  const auto& q = p.vote[static_cast<size_t>(clarity)][static_cast<size_t>(z)];
+  // Distribution of S = sum over annotators of 2*[cross] + 1*[not_sure]; label = 1 iff the
+  // mean vote (cross 1, not_sure 0.5) >= 0.5, i.e. S >= n.
+  std::vector<double> dist(static_cast<size_t>(2 * n + 1), 0.0);
+  dist[0] = 1.0;
+  for (int a = 0; a < n; ++a) {
+    std::vector<double> next(dist.size(), 0.0);
+    for (size_t s = 0; s < dist.size(); ++s) {
+      if (dist[s] == 0) continue;
+      if (s + 2 < next.size()) next[s + 2] += dist[s] * q[kCross];
+      if (s + 1 < next.size()) next[s + 1] += dist[s] * q[kNotSure];
+      next[s] += dist[s] * q[kNotCross];
+    }
+    dist.swap(next);
+  }
+  double pl = 0;
+  for (int s = n; s <= 2 * n; ++s) pl += dist[static_cast<size_t>(s)];
+  return pl;
+}
+
 double p_label_given_intent(const FamilyParams& p, int z, int n) {
   double total = 0;
-  for (int c = 0; c < 3; ++c) {
-    const auto& q = p.vote[static_cast<size_t>(c)][static_cast<size_t>(z)];
-    // Distribution of S = sum over annotators of 2*[cross] + 1*[not_sure]; label = 1 iff the
-    // mean vote (cross 1, not_sure 0.5) >= 0.5, i.e. S >= n.
-    std::vector<double> dist(static_cast<size_t>(2 * n + 1), 0.0);
-    dist[0] = 1.0;
-    for (int a = 0; a < n; ++a) {
-      std::vector<double> next(dist.size(), 0.0);
-      for (size_t s = 0; s < dist.size(); ++s) {
-        if (dist[s] == 0) continue;
-        if (s + 2 < next.size()) next[s + 2] += dist[s] * q[kCross];
-        if (s + 1 < next.size()) next[s + 1] += dist[s] * q[kNotSure];
-        next[s] += dist[s] * q[kNotCross];
-      }
-      dist.swap(next);
-    }
-    double pl = 0;
-    for (int s = n; s <= 2 * n; ++s) pl += dist[static_cast<size_t>(s)];
-    total += p.clarity_prior[static_cast<size_t>(c)] * pl;
-  }
-  double norm = p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2];
-  return total / norm;
+  for (int c = 0; c < 3; ++c) total += clarity_weight(p, c) * p_label_given_intent_and_clarity(p, c, z, n);
+  return total;
 }
 
 WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const TargetTrack& t, int f0, const EvidenceMask& mask) {
@@ -79,12 +91,18 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     rho(k) = t.side * (cx - kMidline) / h;
     speed(k) = v.speed_kmh[static_cast<size_t>(f)];
   }
-  GaussianTerm kin, spd;
+  constexpr int kClarities = 3;
+  std::array<GaussianTerm, kClarities> kin;  // the box path's jitter depends on the clarity
+  GaussianTerm spd;
   const Eigen::MatrixXd AAt = A * A.transpose();
-  kin.llt.compute(p.anchor_sd * p.anchor_sd * AAt + p.frame_sd * p.frame_sd * Eigen::MatrixXd::Identity(kObs, kObs));
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(kObs, kObs);
+  for (int c = 0; c < kClarities; ++c) {
+    const double sd = p.frame_sd[static_cast<size_t>(c)];
+    kin[static_cast<size_t>(c)].compute(p.anchor_sd * p.anchor_sd * AAt + sd * sd * I);
+  }
   const bool use_speed = mask.speed && !v.speed_missing;
-  spd.llt.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
-                  p.speed_frame_sd * p.speed_frame_sd * Eigen::MatrixXd::Identity(kObs, kObs));
+  spd.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
+              p.speed_frame_sd * p.speed_frame_sd * I);
 
   std::set<int> decision_phases;
   std::vector<int> window_keys;  // phases of the key moments inside the window
@@ -97,13 +115,16 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
                                                            p.n_pedestrians_min + (p.n_pedestrians_max - p.n_pedestrians_min) / 2);
   const double p01 = p.switch_rate * pi, p10 = p.switch_rate * (1 - pi);
 
-  // Hypotheses: (u, latent combination over phases lo..hi).
+  // Hypotheses: (clarity, u, latent combination over phases lo..hi).
   const int n_combo = 1 << n_states;
-  std::vector<double> logw(static_cast<size_t>((kMaxFirst + 1) * n_combo), -INFINITY);
-  for (int h = 0; h < (kMaxFirst + 1) * n_combo; ++h) {
-    const int u = h / n_combo, combo = h % n_combo;
+  const int n_hyp_per_clarity = (kMaxFirst + 1) * n_combo;
+  std::vector<double> logw(static_cast<size_t>(kClarities * n_hyp_per_clarity), -INFINITY);
+  for (int h = 0; h < kClarities * n_hyp_per_clarity; ++h) {
+    const int clarity = h / n_hyp_per_clarity;
+    const int u = (h % n_hyp_per_clarity) / n_combo, combo = h % n_combo;
     const double pu = p.first_annotated_prior[static_cast<size_t>(u)];
-    if (pu <= 0) continue;
+    const double pc = clarity_weight(p, clarity);
+    if (pu <= 0 || pc <= 0) continue;
     // The key_frame flags of key moments in the window reveal whether they were annotated.
     bool consistent = true;
     for (int j : window_keys) consistent = consistent && ((j >= u) == (j >= t.first_annotated));
@@ -111,7 +132,7 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     std::set<int> text_phases;
     for (int f = f0; f <= f14; ++f) text_phases.insert(std::max(u, text_phase(f)));
     auto z = [&](int j) { return (combo >> (j - lo)) & 1; };
-    double lw = std::log(pu) + std::log(z(lo) ? pi : 1 - pi);
+    double lw = std::log(pc) + std::log(pu) + std::log(z(lo) ? pi : 1 - pi);
     for (int j = lo + 1; j <= hi; ++j) {
       const int a = z(j - 1), b = z(j);
       const double tr = a == 0 ? (b ? p01 : 1 - p01) : (b ? 1 - p10 : p10);
@@ -122,8 +143,8 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
       mu_anchor(j - lo) = p.anchor_mean[static_cast<size_t>(z(j))];
       off_anchor(j - lo) = p.speed_offset[static_cast<size_t>(z(j))];
     }
-    if (mask.kinematics) lw += kin.quad(rho - A * mu_anchor);
-    if (use_speed) lw += spd.quad(speed - (Eigen::VectorXd::Constant(kObs, p.speed_base_mean) + A * off_anchor));
+    if (mask.kinematics) lw += kin[static_cast<size_t>(clarity)].log_density(rho - A * mu_anchor);
+    if (use_speed) lw += spd.log_density(speed - (Eigen::VectorXd::Constant(kObs, p.speed_base_mean) + A * off_anchor));
     if (mask.decisions) {
       for (int j : decision_phases) {
         const int g = t.start_frame / kPhaseFrames + j;
@@ -150,19 +171,24 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     post[c] = std::exp(logw[c] - mx);
     total += post[c];
   }
-  const double pl1 = p_label_given_intent(p, 1, n_annot), pl0 = p_label_given_intent(p, 0, n_annot);
+  std::array<std::array<double, 2>, kClarities> pl{};  // P(label = 1 | clarity, z)
+  for (int c = 0; c < kClarities; ++c)
+    for (int zs : {0, 1}) pl[static_cast<size_t>(c)][static_cast<size_t>(zs)] = p_label_given_intent_and_clarity(p, c, zs, n_annot);
   WindowTruth out;
   double plabel = 0;
-  for (size_t c = 0; c < post.size(); ++c) {
-    const int u = static_cast<int>(c) / n_combo, combo = static_cast<int>(c) % n_combo;
+  for (size_t h = 0; h < post.size(); ++h) {
+    const int clarity = static_cast<int>(h) / n_hyp_per_clarity;
+    const int u = (static_cast<int>(h) % n_hyp_per_clarity) / n_combo, combo = static_cast<int>(h) % n_combo;
     const int zs = (combo >> (jstar - lo)) & 1;
-    latent += zs * post[c];
+    latent += zs * post[h];
+    out.p_clarity[static_cast<size_t>(clarity)] += post[h] / total;
     // Before the first annotation everyone is not_sure: mean 0.5, label 1.
-    plabel += post[c] * (jstar < u ? 1.0 : (zs ? pl1 : pl0));
+    plabel += post[h] * (jstar < u ? 1.0 : pl[static_cast<size_t>(clarity)][static_cast<size_t>(zs)]);
   }
   out.p_latent = latent / total;
   out.p_label = plabel / total;
   out.z = t.z[static_cast<size_t>(jstar)];
+  out.clarity = t.clarity;
   out.soft_label = t.soft_label_at(f15);
   out.label = out.soft_label >= 0.5 ? 1 : 0;
   return out;

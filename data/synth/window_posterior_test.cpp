@@ -1,5 +1,6 @@
 #include "data/synth/window_posterior.hpp"
 
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -121,6 +122,35 @@ TEST(WindowPosterior, IsCalibratedAgainstTheGeneratorItself) {
 TEST(WindowPosterior, IsCalibratedOnTheShiftedFamily) {
   const auto d = monte_carlo(FamilyParams::shifted_family(), 300, 9);
   expect_calibrated(d, false);
+}
+
+// The box jitter reveals the track's clarity (the label-side factor only the positional
+// stream sees): the clarity posterior is calibrated and tells clear from ambiguous tracks.
+TEST(WindowPosterior, TheBoxJitterRevealsTheClarity) {
+  const FamilyParams p = FamilyParams::normal();
+  std::array<double, 3> mean_post{}, freq{};
+  double n = 0, clear_right = 0, n_clear_or_ambiguous = 0;
+  for (int i = 0; i < 200; ++i) {
+    const SyntheticVideo v = sample_video(p, VideoPlan{"video_mc", i, false}, derive_seed(17, "mc", static_cast<uint64_t>(i)));
+    for (const auto& t : v.tracks) {
+      for (const auto& seg : split_segments(t.track_id, t.frames)) {
+        for (size_t w = 0; w + 16 <= seg.frames.size(); w += 15) {
+          const WindowTruth wt = window_truth(p, v, t, seg.frames[w]);
+          for (int c = 0; c < 3; ++c) mean_post[static_cast<size_t>(c)] += wt.p_clarity[static_cast<size_t>(c)];
+          freq[static_cast<size_t>(wt.clarity)] += 1;
+          n += 1;
+          if (wt.clarity != 1) {
+            n_clear_or_ambiguous += 1;
+            const bool says_clear = wt.p_clarity[0] > wt.p_clarity[2];
+            clear_right += says_clear == (wt.clarity == 0);
+          }
+        }
+      }
+    }
+  }
+  ASSERT_GT(n, 1000);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
+  EXPECT_GT(clear_right / n_clear_or_ambiguous, 0.9);
 }
 
 // The check has power: a posterior that forgets the annotators' label noise (all tracks

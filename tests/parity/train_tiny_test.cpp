@@ -71,10 +71,11 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
   const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "train_tiny";
   fs::remove_all(tmp);
   fs::create_directories(tmp);
-  // 48 videos, not tiny's 16: 16 give too few validation tracks for a stable threshold (after
-  // the label-side refit the validation threshold of 16 videos predicted every test window
-  // positive, MCC 0), as synth_end_to_end_tests found for AUC.
-  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --videos 48 --seed 1"), 0);
+  // 64 videos, not tiny's 16: few validation tracks give an unstable threshold. After the
+  // label-side refit the validation threshold of 16 videos predicted every test window
+  // positive (MCC 0), and so did 48 videos' once the box jitter revealed the clarity (its 12
+  // validation videos are 92 % positive), as synth_end_to_end_tests found for AUC.
+  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --videos 64 --seed 1"), 0);
   ASSERT_EQ(run((bin / "curbside-data").string() + " extract " + (tmp / "tree").string() + " --out " +
                 (tmp / "features").string()), 0);
   ASSERT_EQ(run((bin / "curbside-train").string() + " --data " + (tmp / "features").string() + " --out " +
@@ -120,9 +121,19 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
     y.push_back(test.label[static_cast<size_t>(i)] != 0.0f);
     shifted.push_back(test.shifted[static_cast<size_t>(i)]);
   }
-  // Floors (observed with these 48 videos: AUC 0.86, MCC 0.35, shifted-scene AUROC 0.96).
-  // A recipe that does not learn scores AUC ~0.5 and MCC ~0; inverted labels score below 0.5.
-  EXPECT_GT(metrics::auc_roc(p_cal, y), 0.70);
+  // Floors (observed with these 64 videos: AUC 0.82 on the normal scenes, MCC 0.28,
+  // shifted-scene AUROC 0.985). A recipe that does not learn scores AUC ~0.5 and MCC ~0;
+  // inverted labels score below 0.5. AUC is scored on the normal scenes: the model reads the
+  // shifted family's erratic motion as dithering, so its AUC over all windows (0.75) says more
+  // about the shift than about the recipe.
+  std::vector<double> p_normal;
+  std::vector<int> y_normal;
+  for (size_t i = 0; i < p_cal.size(); ++i) {
+    if (shifted[i]) continue;
+    p_normal.push_back(p_cal[i]);
+    y_normal.push_back(y[i]);
+  }
+  EXPECT_GT(metrics::auc_roc(p_normal, y_normal), 0.70);
   const auto c = metrics::confusion_at(p_cal, y, (*model)->config().calibration.threshold);
   EXPECT_GT(metrics::mcc(c), 0.08);
   EXPECT_GT(metrics::auc_roc(d2, shifted), 0.80);
