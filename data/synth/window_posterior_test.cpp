@@ -43,21 +43,30 @@ struct Draw {
   int label, z, track;
 };
 
-std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
-  std::vector<Draw> out;
+// Calls fn(video, track, track number, first frame) for windows of n_videos sampled videos, every
+// `stride` frames of each segment, starting at frame (video index % stride) when staggered.
+template <typename Fn>
+void for_each_window(const FamilyParams& gen, int n_videos, uint64_t seed, int stride, bool staggered, Fn fn) {
   int track_no = 0;
   for (int i = 0; i < n_videos; ++i) {
-    const SyntheticVideo v = sample_video(p, VideoPlan{"video_mc", i, p.shifted}, derive_seed(99, "mc", static_cast<uint64_t>(i)));
+    const SyntheticVideo v = sample_video(gen, VideoPlan{"video_mc", i, gen.shifted}, derive_seed(seed, "mc", static_cast<uint64_t>(i)));
     for (const auto& t : v.tracks) {
       for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        for (size_t w = static_cast<size_t>(i % stride); w + 16 <= seg.frames.size(); w += static_cast<size_t>(stride)) {
-          const WindowTruth wt = window_truth(p, v, t, seg.frames[w]);
-          out.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+        for (size_t w = staggered ? static_cast<size_t>(i % stride) : 0; w + 16 <= seg.frames.size(); w += static_cast<size_t>(stride)) {
+          fn(v, t, track_no, seg.frames[w]);
         }
       }
       ++track_no;
     }
   }
+}
+
+std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
+  std::vector<Draw> out;
+  for_each_window(p, n_videos, 99, stride, true, [&](const SyntheticVideo& v, const TargetTrack& t, int track_no, int f0) {
+    const WindowTruth wt = window_truth(p, v, t, f0);
+    out.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+  });
   return out;
 }
 
@@ -130,24 +139,17 @@ TEST(WindowPosterior, TheBoxJitterRevealsTheClarity) {
   const FamilyParams p = FamilyParams::normal();
   std::array<double, 3> mean_post{}, freq{};
   double n = 0, clear_right = 0, n_clear_or_ambiguous = 0;
-  for (int i = 0; i < 200; ++i) {
-    const SyntheticVideo v = sample_video(p, VideoPlan{"video_mc", i, false}, derive_seed(17, "mc", static_cast<uint64_t>(i)));
-    for (const auto& t : v.tracks) {
-      for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        for (size_t w = 0; w + 16 <= seg.frames.size(); w += 15) {
-          const WindowTruth wt = window_truth(p, v, t, seg.frames[w]);
-          for (int c = 0; c < 3; ++c) mean_post[static_cast<size_t>(c)] += wt.p_clarity[static_cast<size_t>(c)];
-          freq[static_cast<size_t>(wt.clarity)] += 1;
-          n += 1;
-          if (wt.clarity != 1) {
-            n_clear_or_ambiguous += 1;
-            const bool says_clear = wt.p_clarity[0] > wt.p_clarity[2];
-            clear_right += says_clear == (wt.clarity == 0);
-          }
-        }
-      }
+  for_each_window(p, 200, 17, 15, false, [&](const SyntheticVideo& v, const TargetTrack& t, int, int f0) {
+    const WindowTruth wt = window_truth(p, v, t, f0);
+    for (int c = 0; c < 3; ++c) mean_post[static_cast<size_t>(c)] += wt.p_clarity[static_cast<size_t>(c)];
+    freq[static_cast<size_t>(wt.clarity)] += 1;
+    n += 1;
+    if (wt.clarity != 1) {
+      n_clear_or_ambiguous += 1;
+      const bool says_clear = wt.p_clarity[0] > wt.p_clarity[2];
+      clear_right += says_clear == (wt.clarity == 0);
     }
-  }
+  });
   ASSERT_GT(n, 1000);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
   EXPECT_GT(clear_right / n_clear_or_ambiguous, 0.9);
@@ -160,19 +162,10 @@ TEST(WindowPosterior, AWrongModelIsDetectedAsMiscalibrated) {
   FamilyParams wrong = gen;
   wrong.clarity_prior = {1.0, 0.0, 0.0};
   std::vector<Draw> d;
-  int track_no = 0;
-  for (int i = 0; i < 300; ++i) {
-    const SyntheticVideo v = sample_video(gen, VideoPlan{"video_mc", i, false}, derive_seed(5, "mc", static_cast<uint64_t>(i)));
-    for (const auto& t : v.tracks) {
-      for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        for (size_t w = 0; w + 16 <= seg.frames.size(); w += 9) {
-          const WindowTruth wt = window_truth(wrong, v, t, seg.frames[w]);
-          d.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
-        }
-      }
-      ++track_no;
-    }
-  }
+  for_each_window(gen, 300, 5, 9, false, [&](const SyntheticVideo& v, const TargetTrack& t, int track_no, int f0) {
+    const WindowTruth wt = window_truth(wrong, v, t, f0);
+    d.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+  });
   const Calibration c = calibration(d, false);
   EXPECT_TRUE(std::abs(c.z_score) > 3.5 || c.max_bin_z > 3.5) << c.z_score << " " << c.max_bin_z;
 }
