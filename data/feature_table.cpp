@@ -73,7 +73,7 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
       pair(A, kAttHesitation, S, kSitNumVehicles),
       pair(P, kPosTimeToMidline, S, kSitEgoSpeed),
       // Dithering x intent evidence: how far the label follows the evidence depends on how
-      // ambiguous the pedestrian looks (docs/data.md, "Box path").
+      // ambiguous the pedestrian looks (docs/data.md, "Generative model").
       pair(P, kPosLateralJitterH, S, kSitDecisionDecrease),
       pair(P, kPosLateralJitterH, A, kAttCommitment),
       pair(P, kPosLateralJitterH, A, kAttHesitation),
