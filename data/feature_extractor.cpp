@@ -170,9 +170,11 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
   pos[kPosLaterSegment] = dash != std::string::npos && seg.name.substr(dash + 1) != "0" ? 1.0f : 0.0f;
   // Second differences cancel a linear path and see a kink in it only once, so their rms is
   // the frame-to-frame jitter (sd sqrt(6) sigma for independent jitter sigma).
+  double offset_h[T];
+  for (int t = 0; t < T; ++t) offset_h[t] = (cx[t] - kImageMidlinePx) / h[t];
   double jitter_sq = 0;
   for (int t = 1; t + 1 < T; ++t) {
-    const double d2 = (cx[t + 1] - kImageMidlinePx) / h[t + 1] - 2 * (cx[t] - kImageMidlinePx) / h[t] + (cx[t - 1] - kImageMidlinePx) / h[t - 1];
+    const double d2 = offset_h[t + 1] - 2 * offset_h[t] + offset_h[t - 1];
     jitter_sq += d2 * d2;
   }
   pos[kPosLateralJitterH] = static_cast<float>(std::sqrt(jitter_sq / (T - 2) / 6.0));

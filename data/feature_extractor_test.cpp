@@ -109,6 +109,33 @@ TEST(FeatureExtractor, PositionalFeaturesMatchHandComputedValues) {
   EXPECT_NEAR(f.pos[kPosHeightGrowth], 0.0, 1e-7);
   EXPECT_NEAR(f.pos[kPosTrackAge], 14.0 / 30.0, 1e-6);  // frame 24 - first frame 10
   EXPECT_EQ(f.pos[kPosLaterSegment], 0.0f);
+  EXPECT_NEAR(f.pos[kPosLateralJitterH], 0.0, 1e-6);  // a steady walk has no jitter
+}
+
+// Alternating +-3 px about the steady walk: offsets in body heights alternate +-0.03, every
+// second difference is +-0.12, so the jitter is 0.12 / sqrt(6) body heights.
+TEST(FeatureExtractor, LateralJitterIsTheRmsSecondDifferenceOverSqrt6) {
+  PsiDataset ds = hand_dataset(true, true);
+  auto& boxes = ds.videos[0].segments[0].boxes;
+  for (size_t t = 0; t < boxes.size(); ++t) {
+    const float d = t % 2 == 0 ? 3.0f : -3.0f;
+    boxes[t].x1 += d;
+    boxes[t].x2 += d;
+  }
+  EXPECT_NEAR(run(fitted(), ds).pos[kPosLateralJitterH], 0.12 / std::sqrt(6.0), 1e-5);
+}
+
+// A walk that stops at t = 8 bends once: one second difference of 2 px / 100 px among 13, so a
+// change of pace barely counts as jitter.
+TEST(FeatureExtractor, LateralJitterCountsAKinkOnce) {
+  PsiDataset ds = hand_dataset(true, true);
+  auto& boxes = ds.videos[0].segments[0].boxes;
+  for (size_t t = 8; t < boxes.size(); ++t) {
+    const float back = 2.0f * static_cast<float>(t - 8);  // undo the walk after t = 8
+    boxes[t].x1 += back;
+    boxes[t].x2 += back;
+  }
+  EXPECT_NEAR(run(fitted(), ds).pos[kPosLateralJitterH], 0.02 / std::sqrt(13.0 * 6.0), 1e-6);
 }
 
 TEST(FeatureExtractor, LaterSegmentIsFlaggedByName) {

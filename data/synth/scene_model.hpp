@@ -39,6 +39,9 @@ enum class Cue : int {
 inline constexpr int kNumCues = static_cast<int>(Cue::count);
 using CueValues = std::array<uint8_t, kNumCues>;
 
+// Track clarity (how far the annotators' votes follow the intent): clear, mixed, ambiguous.
+inline constexpr int kNumClarities = 3;
+
 // Annotator votes.
 enum Vote : uint8_t { kCross = 0, kNotSure = 1, kNotCross = 2 };
 
@@ -57,7 +60,7 @@ struct FamilyParams {
   // Per-frame jitter (body heights) per clarity (clear, mixed, ambiguous): a pedestrian whose
   // intent annotators find ambiguous dithers more, so the box path tells how far the label
   // follows the intent (the one label-side factor only the positional stream sees).
-  std::array<double, 3> frame_sd{0.012, 0.022, 0.04};
+  std::array<double, kNumClarities> frame_sd{0.012, 0.022, 0.04};
   // Ego speed (km/h): video base N(mean, sd); anchor at each key moment base + offset[z] + N(0, sd).
   double speed_base_mean = 32.0, speed_base_sd = 3.0;
   std::array<double, 3> speed_offset{0.0, -5.0, 0.0};  // z = 0, z = 1, no target pedestrian
@@ -71,8 +74,8 @@ struct FamilyParams {
   bool unseen_wording = false;
   // Votes: clarity per track (clear, mixed, ambiguous), vote probabilities (cross, not_sure,
   // not_cross) per clarity and z.
-  std::array<double, 3> clarity_prior{0.45, 0.40, 0.15};
-  std::array<std::array<std::array<double, 3>, 2>, 3> vote{};
+  std::array<double, kNumClarities> clarity_prior{0.45, 0.40, 0.15};
+  std::array<std::array<std::array<double, 3>, 2>, kNumClarities> vote{};
   int n_annotators_min = 9, n_annotators_max = 16;
   // The first key moment anyone annotates (0, 1 or 2): before it every annotator counts as
   // not_sure (the extension's forward fill starts at not_sure), so those labels are 0.5 -> 1.

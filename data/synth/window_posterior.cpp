@@ -27,7 +27,9 @@ struct GaussianTerm {
 };
 
 double clarity_weight(const FamilyParams& p, int c) {
-  return p.clarity_prior[static_cast<size_t>(c)] / (p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2]);
+  double total = 0;
+  for (double w : p.clarity_prior) total += w;
+  return p.clarity_prior[static_cast<size_t>(c)] / total;
 }
 
 }  // namespace
@@ -55,7 +57,7 @@ double p_label_given_intent_and_clarity(const FamilyParams& p, int clarity, int 
 
 double p_label_given_intent(const FamilyParams& p, int z, int n) {
   double total = 0;
-  for (int c = 0; c < 3; ++c) total += clarity_weight(p, c) * p_label_given_intent_and_clarity(p, c, z, n);
+  for (int c = 0; c < kNumClarities; ++c) total += clarity_weight(p, c) * p_label_given_intent_and_clarity(p, c, z, n);
   return total;
 }
 
@@ -91,12 +93,11 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     rho(k) = t.side * (cx - kMidline) / h;
     speed(k) = v.speed_kmh[static_cast<size_t>(f)];
   }
-  constexpr int kClarities = 3;
-  std::array<GaussianTerm, kClarities> kin;  // the box path's jitter depends on the clarity
+  std::array<GaussianTerm, kNumClarities> kin;  // the box path's jitter depends on the clarity
   GaussianTerm spd;
   const Eigen::MatrixXd AAt = A * A.transpose();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(kObs, kObs);
-  for (int c = 0; c < kClarities; ++c) {
+  for (int c = 0; c < kNumClarities; ++c) {
     const double sd = p.frame_sd[static_cast<size_t>(c)];
     kin[static_cast<size_t>(c)].compute(p.anchor_sd * p.anchor_sd * AAt + sd * sd * I);
   }
@@ -118,8 +119,8 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   // Hypotheses: (clarity, u, latent combination over phases lo..hi).
   const int n_combo = 1 << n_states;
   const int n_hyp_per_clarity = (kMaxFirst + 1) * n_combo;
-  std::vector<double> logw(static_cast<size_t>(kClarities * n_hyp_per_clarity), -INFINITY);
-  for (int h = 0; h < kClarities * n_hyp_per_clarity; ++h) {
+  std::vector<double> logw(static_cast<size_t>(kNumClarities * n_hyp_per_clarity), -INFINITY);
+  for (int h = 0; h < kNumClarities * n_hyp_per_clarity; ++h) {
     const int clarity = h / n_hyp_per_clarity;
     const int u = (h % n_hyp_per_clarity) / n_combo, combo = h % n_combo;
     const double pu = p.first_annotated_prior[static_cast<size_t>(u)];
@@ -171,8 +172,8 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     post[c] = std::exp(logw[c] - mx);
     total += post[c];
   }
-  std::array<std::array<double, 2>, kClarities> pl{};  // P(label = 1 | clarity, z)
-  for (int c = 0; c < kClarities; ++c)
+  std::array<std::array<double, 2>, kNumClarities> pl{};  // P(label = 1 | clarity, z)
+  for (int c = 0; c < kNumClarities; ++c)
     for (int zs : {0, 1}) pl[static_cast<size_t>(c)][static_cast<size_t>(zs)] = p_label_given_intent_and_clarity(p, c, zs, n_annot);
   WindowTruth out;
   double plabel = 0;

@@ -15,7 +15,7 @@ namespace {
 // Brute force over all 3^n vote vectors.
 double brute_force_p_label(const FamilyParams& p, int z, int n) {
   double total = 0;
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < kNumClarities; ++c) {
     int combos = 1;
     for (int i = 0; i < n; ++i) combos *= 3;
     for (int code = 0; code < combos; ++code) {
@@ -137,11 +137,11 @@ TEST(WindowPosterior, IsCalibratedOnTheShiftedFamily) {
 // stream sees): the clarity posterior is calibrated and tells clear from ambiguous tracks.
 TEST(WindowPosterior, TheBoxJitterRevealsTheClarity) {
   const FamilyParams p = FamilyParams::normal();
-  std::array<double, 3> mean_post{}, freq{};
+  std::array<double, kNumClarities> mean_post{}, freq{};
   double n = 0, clear_right = 0, n_clear_or_ambiguous = 0;
   for_each_window(p, 200, 17, 15, false, [&](const SyntheticVideo& v, const TargetTrack& t, int, int f0) {
     const WindowTruth wt = window_truth(p, v, t, f0);
-    for (int c = 0; c < 3; ++c) mean_post[static_cast<size_t>(c)] += wt.p_clarity[static_cast<size_t>(c)];
+    for (int c = 0; c < kNumClarities; ++c) mean_post[static_cast<size_t>(c)] += wt.p_clarity[static_cast<size_t>(c)];
     freq[static_cast<size_t>(wt.clarity)] += 1;
     n += 1;
     if (wt.clarity != 1) {
@@ -151,7 +151,7 @@ TEST(WindowPosterior, TheBoxJitterRevealsTheClarity) {
     }
   });
   ASSERT_GT(n, 1000);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
+  for (int c = 0; c < kNumClarities; ++c) EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
   EXPECT_GT(clear_right / n_clear_or_ambiguous, 0.9);
 }
 

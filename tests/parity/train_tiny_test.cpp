@@ -73,8 +73,8 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
   fs::create_directories(tmp);
   // 64 videos, not tiny's 16: few validation tracks give an unstable threshold. After the
   // label-side refit the validation threshold of 16 videos predicted every test window
-  // positive (MCC 0), and so did 48 videos' once the box jitter revealed the clarity (its 12
-  // validation videos are 92 % positive), as synth_end_to_end_tests found for AUC.
+  // positive (MCC 0), and so did 48 videos' once the box jitter revealed the clarity (its
+  // validation threshold was 0.05, at validation F1 0.957), as synth_end_to_end_tests found for AUC.
   ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --videos 64 --seed 1"), 0);
   ASSERT_EQ(run((bin / "curbside-data").string() + " extract " + (tmp / "tree").string() + " --out " +
                 (tmp / "features").string()), 0);
