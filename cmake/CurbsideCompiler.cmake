@@ -20,6 +20,11 @@ if(CURBSIDE_SANITIZE)
   # Line tables only: enough for file:line in sanitizer reports, and a third less compile time
   # than full -g (measured on dds/participant.cpp under ASan: 14.3 s -> 9.6 s, object 5.4 -> 1.3 MB).
   add_compile_options(-g1)
+  # -O1, as the sanitizers' own docs advise: instrumented -O3 code takes about twice as long to
+  # compile (clients/cli/load_main.cpp under ASan: 42.3 s at -O3, 22.5 s at -O1) for tests
+  # that run only a little faster. NDEBUG stays, so the checked code is the shipped code.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
 endif()
 
 set(_curbside_arches native x86-64-v3 x86-64)
@@ -31,5 +36,10 @@ function(curbside_project_target tgt)
   target_compile_options(${tgt} PRIVATE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor
                                         -Wcast-align -Wunused -Woverloaded-virtual -Werror
                                         -march=${CURBSIDE_ARCH})
+  if(CURBSIDE_SANITIZE)
+    # At -O1 GCC 12 reports its own avx512fintrin.h `__m512 __Y = __Y;` as used uninitialized
+    # wherever Eigen inlines AVX-512 code. The Release tree keeps these warnings as errors.
+    target_compile_options(${tgt} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
   target_include_directories(${tgt} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 endfunction()
