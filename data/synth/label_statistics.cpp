@@ -82,6 +82,7 @@ Result<LabelStatistics> statistics_of_sidecar(const std::string& path, const std
   try {
     for (const auto& [video, v] : j->at("videos").items()) {
       if (v.at("split").get<std::string>() != split) continue;
+      if (v.at("shifted").get<bool>()) continue;  // a deliberate change of the model, not calibrated
       for (const auto& [seg, frames] : v.at("samples").items()) {
         for (const auto& [frame, x] : frames.items()) {
           t[video][seg][std::stoi(frame)] = {x.at("label").get<int>(), x.at("soft_label").get<double>()};
@@ -89,7 +90,7 @@ Result<LabelStatistics> statistics_of_sidecar(const std::string& path, const std
       }
     }
   } catch (const std::exception& e) {
-    return invalid_argument(path + ": expected videos.<video>.{split, samples.<segment>.<frame>.{label, soft_label}} (" + e.what() + ")");
+    return invalid_argument(path + ": expected videos.<video>.{split, shifted, samples.<segment>.<frame>.{label, soft_label}} (" + e.what() + ")");
   }
   return compute_label_statistics(t);
 }

@@ -32,7 +32,8 @@ using LabelTable = std::map<std::string, std::map<std::string, std::map<int, std
 LabelStatistics compute_label_statistics(const LabelTable& table);
 // The official GT format (FORMAT.md §9.1): video -> track -> frame -> {intent, intent_prob}.
 [[nodiscard]] Result<LabelStatistics> statistics_of_gt_file(const std::string& path);
-// The curbside-synth sidecar, restricted to one split.
+// The curbside-synth sidecar, restricted to one split's normal-family videos (the shifted family
+// is a deliberate change of the generative model, so it is not what is calibrated).
 [[nodiscard]] Result<LabelStatistics> statistics_of_sidecar(const std::string& path, const std::string& split);
 std::string format_side_by_side(const LabelStatistics& real, const LabelStatistics& synth);
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 namespace curbside::data::synth {
 namespace {
 
@@ -34,6 +37,24 @@ TEST(LabelStatistics, RealValGtMatchesFormatMd) {
   EXPECT_EQ(s->videos, 35);
   EXPECT_EQ(s->segments, 101);
   EXPECT_EQ(s->positives, 11240);
+}
+
+TEST(LabelStatistics, SidecarStatisticsLeaveOutOtherSplitsAndShiftedVideos) {
+  const std::string path = ::testing::TempDir() + "label_statistics_sidecar.json";
+  std::ofstream(path) << R"({"videos": {
+    "video_0001": {"split": "val", "shifted": false, "samples": {"track_1": {
+      "15": {"label": 1, "soft_label": 0.7}, "16": {"label": 0, "soft_label": 0.2}}}},
+    "video_0002": {"split": "val", "shifted": true, "samples": {"track_4": {
+      "15": {"label": 1, "soft_label": 1.0}}}},
+    "video_0003": {"split": "test", "shifted": false, "samples": {"track_2": {
+      "15": {"label": 1, "soft_label": 1.0}}}}}})";
+  auto s = statistics_of_sidecar(path, "val");
+  std::remove(path.c_str());
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  EXPECT_EQ(s->videos, 1);
+  EXPECT_EQ(s->samples, 2);
+  EXPECT_EQ(s->positives, 1);
+  EXPECT_EQ(s->label_changes, 1);
 }
 
 TEST(LabelStatistics, MissingFileIsNotFound) {

@@ -1,5 +1,5 @@
 // curbside-synth: writes a synthetic PSI 2.0-style tree with known ground truth (docs/data.md).
-//   curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]
+//   curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S] [--shifted-val]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -15,13 +15,14 @@ namespace {
 
 void usage(FILE* out) {
   std::fprintf(out,
-               "usage: curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S]\n"
+               "usage: curbside-synth --out ROOT [--preset tiny|psi2] [--videos N] [--seed S] [--shifted-val]\n"
                "  Writes ROOT/PSI2.0_TrainVal/{annotations/...,splits/PSI2_split.json} in the PSI 2.0 layout\n"
                "  (key-frame cognitive annotations) and ROOT/synthetic_truth.json (Bayes posterior per sample).\n"
                "  --preset tiny   16 videos (8 train / 4 val / 4 test), for unit tests (default)\n"
                "  --preset psi2   the 193 official video names of PSI2_split.json (108 / 35 / 50)\n"
                "  --videos N      N videos video_0001..N in the official split proportions\n"
                "  --seed S        random seed (default 1); the same seed gives byte-identical trees\n"
+               "  --shifted-val   every 5th val video from the shifted family too (default: test only)\n"
                "  --ablation      print val Bayes AUC with each evidence source withheld; writes nothing\n"
                "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
 }
@@ -77,6 +78,8 @@ int main(int argc, char** argv) {
       cfg.seed = static_cast<uint64_t>(n);
     } else if (a == "--ablation") {
       ablation = true;
+    } else if (a == "--shifted-val") {
+      cfg.shifted_val = true;
     } else if (a == "--shared") {
       cfg.shared_dir = value("--shared");
     } else {
