@@ -21,8 +21,8 @@ if(CURBSIDE_SANITIZE)
   # than full -g (measured on dds/participant.cpp under ASan: 14.3 s -> 9.6 s, object 5.4 -> 1.3 MB).
   add_compile_options(-g1)
   # -O1, as the sanitizers' own docs advise: instrumented -O3 code takes about twice as long to
-  # compile (clients/cli/load_main.cpp under ASan: 42.3 s at -O3, 22.5 s at -O1) for tests
-  # that run only a little faster. NDEBUG stays, so the checked code is the shipped code.
+  # compile (clients/cli/load_main.cpp under ASan: 42.3 s at -O3, 22.5 s at -O1), and the tests
+  # run no slower (docs/building.md). NDEBUG stays, so the checked code is the shipped code.
   set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
   set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
 endif()

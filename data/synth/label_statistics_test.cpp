@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <fstream>
+
+#include "model/safetensors.hpp"  // write_file_bytes
 
 namespace curbside::data::synth {
 namespace {
@@ -41,13 +42,13 @@ TEST(LabelStatistics, RealValGtMatchesFormatMd) {
 
 TEST(LabelStatistics, SidecarStatisticsLeaveOutOtherSplitsAndShiftedVideos) {
   const std::string path = ::testing::TempDir() + "label_statistics_sidecar.json";
-  std::ofstream(path) << R"({"videos": {
+  ASSERT_TRUE(write_file_bytes(path, R"({"videos": {
     "video_0001": {"split": "val", "shifted": false, "samples": {"track_1": {
       "15": {"label": 1, "soft_label": 0.7}, "16": {"label": 0, "soft_label": 0.2}}}},
     "video_0002": {"split": "val", "shifted": true, "samples": {"track_4": {
       "15": {"label": 1, "soft_label": 1.0}}}},
     "video_0003": {"split": "test", "shifted": false, "samples": {"track_2": {
-      "15": {"label": 1, "soft_label": 1.0}}}}}})";
+      "15": {"label": 1, "soft_label": 1.0}}}}}})").ok());
   auto s = statistics_of_sidecar(path, "val");
   std::remove(path.c_str());
   ASSERT_TRUE(s.ok()) << s.status().to_string();

@@ -22,7 +22,8 @@ void usage(FILE* out) {
                "  --preset psi2   the 193 official video names of PSI2_split.json (108 / 35 / 50)\n"
                "  --videos N      N videos video_0001..N in the official split proportions\n"
                "  --seed S        random seed (default 1); the same seed gives byte-identical trees\n"
-               "  --shifted-val   every 5th val video from the shifted family too (default: test only)\n"
+               "  --shifted-val   every 5th val video from the shifted family too (default: test only);\n"
+               "                  --ablation then scores those videos as well\n"
                "  --ablation      print val Bayes AUC with each evidence source withheld; writes nothing\n"
                "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
 }
