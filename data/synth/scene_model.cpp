@@ -64,6 +64,7 @@ double FamilyParams::stationary_intent(int n_vehicles, int n_pedestrians) const 
 
 int SyntheticVideo::active_track(int global_phase) const {
   for (size_t i = 0; i < tracks.size(); ++i) {
+    if (!tracks[i].ego_reacts) continue;
     const int g0 = tracks[i].start_frame / kPhaseFrames;
     if (global_phase >= g0 && global_phase <= g0 + tracks[i].n_phases) return static_cast<int>(i);
   }
@@ -80,6 +81,78 @@ double soft_label(const std::vector<uint8_t>& votes) {
   for (uint8_t v : votes) s += (v == kCross) ? 1.0 : (v == kNotSure ? 0.5 : 0.0);
   return votes.empty() ? 0.5 : s / static_cast<double>(votes.size());
 }
+
+namespace {
+
+// One target track of J phases from key moment start_phase: latent intent chain, anchors, votes,
+// descriptions, gaps and boxes (docs/data.md, "Generative model").
+TargetTrack sample_track(const FamilyParams& p, Rng& rng, int track_id, int start_phase, int J, double pi, int n_annot, bool ego_reacts) {
+  TargetTrack t;
+  t.track_id = track_id;
+  t.start_frame = start_phase * kPhaseFrames;
+  t.n_phases = J;
+  t.ego_reacts = ego_reacts;
+  t.clarity = rng.categorical(p.clarity_prior);
+  t.first_annotated = rng.categorical(p.first_annotated_prior);
+  t.side = rng.bernoulli(0.5) ? 1 : -1;
+  t.h0 = ego_reacts ? rng.uniform(p.near_h0_min, p.near_h0_max) : rng.uniform(p.far_h0_min, p.far_h0_max);
+  t.growth = rng.uniform(0.0, p.max_growth_per_frame);
+  t.z.resize(static_cast<size_t>(J + 1));
+  t.z[0] = rng.bernoulli(pi) ? 1 : 0;
+  for (int j = 1; j <= J; ++j) {
+    const uint8_t prev = t.z[static_cast<size_t>(j - 1)];
+    const double p_switch = prev ? p.switch_rate * (1 - pi) : p.switch_rate * pi;
+    t.z[static_cast<size_t>(j)] = rng.bernoulli(p_switch) ? static_cast<uint8_t>(1 - prev) : prev;
+  }
+  for (int j = 0; j <= J; ++j) t.anchor.push_back(rng.normal(p.anchor_mean[t.z[static_cast<size_t>(j)]], p.anchor_sd));
+  for (int j = 0; j <= J; ++j) {
+    const int z = t.z[static_cast<size_t>(j)];
+    std::vector<uint8_t> votes(static_cast<size_t>(n_annot));
+    for (int a = 0; a < n_annot; ++a) {
+      // Votes persist while the intent does not change; a switch makes everyone look again.
+      if (j > 0 && t.z[static_cast<size_t>(j - 1)] == z) {
+        votes[static_cast<size_t>(a)] = t.votes.back()[static_cast<size_t>(a)];
+      } else {
+        votes[static_cast<size_t>(a)] = static_cast<uint8_t>(rng.categorical(p.vote[static_cast<size_t>(t.clarity)][static_cast<size_t>(z)]));
+      }
+    }
+    t.votes.push_back(votes);
+    std::vector<Description> descs(static_cast<size_t>(n_annot));
+    for (auto& d : descs) {
+      for (int c = 0; c < kNumCues; ++c) d.cues[static_cast<size_t>(c)] = static_cast<uint8_t>(rng.categorical(p.cue[static_cast<size_t>(c)][static_cast<size_t>(z)]));
+      d.text = render_description(d.cues, p.unseen_wording, rng);
+    }
+    t.desc.push_back(std::move(descs));
+  }
+  // Missing boxes: up to two gaps, strictly inside a phase (never on a key moment) and never
+  // in phases 0-1, so the first segment always starts at the track's first frame.
+  std::set<int> missing;
+  const int n_gaps = rng.categorical(p.n_gaps_prior);
+  for (int g = 0; g < n_gaps; ++g) {
+    const int ph = rng.uniform_int(2, J - 1);
+    const int len = rng.uniform_int(1, 8);
+    const int off = rng.uniform_int(2, kPhaseFrames - 1 - len);
+    for (int k = 0; k < len; ++k) missing.insert(t.start_frame + ph * kPhaseFrames + off + k);
+  }
+  for (int f = t.start_frame; f <= t.end_frame(); ++f) {
+    const double jitter = rng.normal(0.0, p.frame_sd[static_cast<size_t>(t.clarity)]);  // drawn for every frame, observed or not
+    if (missing.count(f)) continue;
+    const int j = t.phase_of(f);
+    const int tau = f - t.start_frame - j * kPhaseFrames;
+    const double a0 = t.anchor[static_cast<size_t>(j)];
+    const double a1 = j < J ? t.anchor[static_cast<size_t>(j + 1)] : a0;
+    const double rho = a0 + (a1 - a0) * tau / kPhaseFrames + jitter;
+    const double h = t.h0 * (1.0 + t.growth * (f - t.start_frame));
+    const double cx = kMidline + t.side * h * rho;
+    const double w = 0.41 * h;
+    const double yb = 355.0 + 1.25 * h;
+    t.frames.push_back(f);
+    t.boxes.push_back({round2(cx - w / 2), round2(yb - h), round2(cx + w / 2), round2(yb)});
+  }
+  return t;
+}
+
+}  // namespace
 
 SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64_t seed) {
   Rng rng(seed);
@@ -103,77 +176,28 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   v.n_other_pedestrians = rng.uniform_int(p.n_pedestrians_min, p.n_pedestrians_max);
   const double pi = p.stationary_intent(v.n_other_vehicles, v.n_other_pedestrians);
 
-  // Target tracks, one after the other on the key-moment grid.
+  // Ego-relevant target tracks, one after the other on the key-moment grid, each followed by its
+  // bystanders. A bystander stands in for one of the other-pedestrian slots during its span, so
+  // every frame still shows n_other_pedestrians pedestrians besides any one target.
   const int max_phase = (kMaxVideoFrames - 1) / kPhaseFrames;  // 15: frame 450
   int cursor = rng.uniform_int(0, 1);
   int next_id = rng.uniform_int(0, 20);
   while (max_phase - cursor >= 4) {
     const int J = rng.uniform_int(4, max_phase - cursor);
-    TargetTrack t;
-    t.track_id = next_id++;
-    t.start_frame = cursor * kPhaseFrames;
-    t.n_phases = J;
-    t.clarity = rng.categorical(p.clarity_prior);
-    t.first_annotated = rng.categorical(p.first_annotated_prior);
-    t.side = rng.bernoulli(0.5) ? 1 : -1;
-    t.h0 = rng.uniform(50.0, 140.0);
-    t.growth = rng.uniform(0.0, p.max_growth_per_frame);
-    t.z.resize(static_cast<size_t>(J + 1));
-    t.z[0] = rng.bernoulli(pi) ? 1 : 0;
-    for (int j = 1; j <= J; ++j) {
-      const uint8_t prev = t.z[static_cast<size_t>(j - 1)];
-      const double p_switch = prev ? p.switch_rate * (1 - pi) : p.switch_rate * pi;
-      t.z[static_cast<size_t>(j)] = rng.bernoulli(p_switch) ? static_cast<uint8_t>(1 - prev) : prev;
+    v.tracks.push_back(sample_track(p, rng, next_id++, cursor, J, pi, n_annot, true));
+    const int n_bystanders = std::min(rng.categorical(p.bystanders_prior), v.n_other_pedestrians);
+    for (int b = 0; b < n_bystanders; ++b) {
+      const int start = rng.uniform_int(cursor, cursor + J - 4);
+      const int rest = cursor + J - start;  // phases left in the ego-relevant track's span
+      const int Jb = rng.uniform_int(std::max(4, (rest + 1) / 2), rest);
+      TargetTrack t = sample_track(p, rng, next_id++, start, Jb, pi, n_annot, false);
+      t.slot = b;
+      v.tracks.push_back(std::move(t));
     }
-    for (int j = 0; j <= J; ++j) t.anchor.push_back(rng.normal(p.anchor_mean[t.z[static_cast<size_t>(j)]], p.anchor_sd));
-    for (int j = 0; j <= J; ++j) {
-      const int z = t.z[static_cast<size_t>(j)];
-      std::vector<uint8_t> votes(static_cast<size_t>(n_annot));
-      for (int a = 0; a < n_annot; ++a) {
-        // Votes persist while the intent does not change; a switch makes everyone look again.
-        if (j > 0 && t.z[static_cast<size_t>(j - 1)] == z) {
-          votes[static_cast<size_t>(a)] = t.votes.back()[static_cast<size_t>(a)];
-        } else {
-          votes[static_cast<size_t>(a)] = static_cast<uint8_t>(rng.categorical(p.vote[static_cast<size_t>(t.clarity)][static_cast<size_t>(z)]));
-        }
-      }
-      t.votes.push_back(votes);
-      std::vector<Description> descs(static_cast<size_t>(n_annot));
-      for (auto& d : descs) {
-        for (int c = 0; c < kNumCues; ++c) d.cues[static_cast<size_t>(c)] = static_cast<uint8_t>(rng.categorical(p.cue[static_cast<size_t>(c)][static_cast<size_t>(z)]));
-        d.text = render_description(d.cues, p.unseen_wording, rng);
-      }
-      t.desc.push_back(std::move(descs));
-    }
-    // Missing boxes: up to two gaps, strictly inside a phase (never on a key moment) and never
-    // in phases 0-1, so the first segment always starts at the track's first frame.
-    std::set<int> missing;
-    const int n_gaps = rng.categorical(std::array<double, 3>{0.35, 0.35, 0.30});
-    for (int g = 0; g < n_gaps; ++g) {
-      const int ph = rng.uniform_int(2, J - 1);
-      const int len = rng.uniform_int(1, 8);
-      const int off = rng.uniform_int(2, kPhaseFrames - 1 - len);
-      for (int k = 0; k < len; ++k) missing.insert(t.start_frame + ph * kPhaseFrames + off + k);
-    }
-    for (int f = t.start_frame; f <= t.end_frame(); ++f) {
-      const double jitter = rng.normal(0.0, p.frame_sd[static_cast<size_t>(t.clarity)]);  // drawn for every frame, observed or not
-      if (missing.count(f)) continue;
-      const int j = t.phase_of(f);
-      const int tau = f - t.start_frame - j * kPhaseFrames;
-      const double a0 = t.anchor[static_cast<size_t>(j)];
-      const double a1 = j < J ? t.anchor[static_cast<size_t>(j + 1)] : a0;
-      const double rho = a0 + (a1 - a0) * tau / kPhaseFrames + jitter;
-      const double h = t.h0 * (1.0 + t.growth * (f - t.start_frame));
-      const double cx = kMidline + t.side * h * rho;
-      const double w = 0.41 * h;
-      const double yb = 355.0 + 1.25 * h;
-      t.frames.push_back(f);
-      t.boxes.push_back({round2(cx - w / 2), round2(yb - h), round2(cx + w / 2), round2(yb)});
-    }
-    v.tracks.push_back(std::move(t));
     cursor += J + 1;
   }
-  const int last_end = v.tracks.empty() ? 60 : v.tracks.back().end_frame();
+  int last_end = 60;
+  for (const auto& t : v.tracks) last_end = std::max(last_end, t.end_frame());
   v.n_frames = std::min(kMaxVideoFrames, last_end + 1 + rng.uniform_int(0, 20));
 
   // Ego speed: anchors at every key moment, linear in between, per-frame noise.
@@ -209,17 +233,29 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   }
   // Other road users: a fixed number of "slots" per video, each filled for the whole video by a
   // succession of short tracks (a car leaves, another enters), so every frame shows exactly
-  // n_other_vehicles vehicles and n_other_pedestrians pedestrians besides the target.
+  // n_other_vehicles vehicles and n_other_pedestrians pedestrians besides the target (a
+  // bystander counts as the slot it stands in for; only box gaps make a frame show fewer).
   static const std::vector<std::string> kVehicleTypes{"car", "car", "car", "car", "bus", "semi-truck", "motorcycle", "bicycle"};
   for (int slot = 0; slot < v.n_other_vehicles + v.n_other_pedestrians; ++slot) {
     const bool is_ped = slot >= v.n_other_vehicles;
+    // Spans during which a bystander stands in for this slot (in time order).
+    std::vector<std::pair<int, int>> taken;
+    for (const auto& t : v.tracks) {
+      if (is_ped && t.slot == slot - v.n_other_vehicles) taken.emplace_back(t.start_frame, t.end_frame());
+    }
     int f = 0;
+    size_t next_taken = 0;
     while (f < v.n_frames) {
+      if (next_taken < taken.size() && f >= taken[next_taken].first) {
+        f = taken[next_taken++].second + 1;
+        continue;
+      }
+      const int free_until = next_taken < taken.size() ? taken[next_taken].first : v.n_frames;
       OtherRoadUser o;
       o.type = is_ped ? "pedestrian" : rng.pick(kVehicleTypes);
       o.track_id = next_id++;
       o.first_frame = f;
-      const int len = std::min(v.n_frames - f, rng.uniform_int(30, 90));
+      const int len = std::min(free_until - f, rng.uniform_int(30, 90));
       const double h0 = is_ped ? rng.uniform(35, 120) : rng.uniform(30, 220);
       const double aspect = is_ped ? 0.4 : (o.type == "bus" || o.type == "semi-truck" ? 1.8 : (o.type == "car" ? 1.4 : 0.7));
       const double x0 = rng.uniform(80, 1200), vx = rng.normal(0, 0.6), dh = rng.normal(0, 0.08);

@@ -82,6 +82,15 @@ struct FamilyParams {
   std::array<double, 3> first_annotated_prior{0.25, 0.40, 0.35};
   // Kinematics of the box: height grows by up to this fraction per frame (ego approaching).
   double max_growth_per_frame = 0.001;
+  // Box gaps per target track (0, 1 or 2; each splits a PSI segment in two).
+  std::array<double, 3> n_gaps_prior{0.70, 0.20, 0.10};
+  // Bystanders: far target pedestrians (annotated like any target) that the ego does not react
+  // to. Per ego-relevant track, P(0, 1, 2, 3 bystanders) inside its span, at most one per other
+  // pedestrian slot. Their boxes are always smaller than any ego-relevant target's
+  // (far_h0_max * (1 + 450 * max_growth_per_frame) < near_h0_min), so the role is observable.
+  std::array<double, 4> bystanders_prior{0.55, 0.25, 0.12, 0.08};
+  double near_h0_min = 50.0, near_h0_max = 140.0;
+  double far_h0_min = 24.0, far_h0_max = 34.0;
 
   static FamilyParams normal();
   static FamilyParams shifted_family();
@@ -100,6 +109,8 @@ struct TargetTrack {
   int clarity = 0;
   int first_annotated = 0;  // first annotated phase; earlier key moments have no annotation
   int side = 1;         // +1 right of the midline, -1 left
+  bool ego_reacts = true;  // false for a bystander: ego speed and decisions ignore its intent
+  int slot = -1;           // a bystander's other-pedestrian slot (it stands in for that slot)
   double h0 = 100, growth = 0;
   std::vector<uint8_t> z;                      // latent intent per phase (J+1)
   std::vector<double> anchor;                  // lateral distance (body heights) per key moment
@@ -140,8 +151,10 @@ struct SyntheticVideo {
   std::vector<std::vector<std::string>> decision_explanation;  // [driver][global phase]
   std::vector<OtherRoadUser> others;
   int n_other_vehicles = 0, n_other_pedestrians = 0;
-  std::vector<TargetTrack> tracks;          // non-overlapping in time
-  // Global phase g covers frames g*P .. g*P+P-1; the target track active in it or -1.
+  // Ego-relevant tracks do not overlap in time; each is followed by its bystanders, which lie
+  // inside its span.
+  std::vector<TargetTrack> tracks;
+  // Global phase g covers frames g*P .. g*P+P-1; the ego-relevant track active in it or -1.
   int active_track(int global_phase) const;
 };
 

@@ -45,17 +45,19 @@ TEST(FamilyParams, LabelSideLawsAreProbabilityDistributions) {
   }
 }
 
-TEST(SampleVideo, TracksAreOnTheKeyGridAndDoNotOverlap) {
+TEST(SampleVideo, TracksAreOnTheKeyGridAndEgoRelevantOnesDoNotOverlap) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     const SyntheticVideo v = sample(seed);
     ASSERT_FALSE(v.tracks.empty());
     int prev_end = -1;
     for (const auto& t : v.tracks) {
       EXPECT_EQ(t.start_frame % kPhaseFrames, 0);
-      EXPECT_GT(t.start_frame, prev_end);
+      if (t.ego_reacts) {
+        EXPECT_GT(t.start_frame, prev_end);
+        prev_end = t.end_frame();
+      }
       EXPECT_LE(t.end_frame(), kMaxVideoFrames - 1);
       EXPECT_LT(t.end_frame(), v.n_frames);
-      prev_end = t.end_frame();
       EXPECT_EQ(t.z.size(), static_cast<size_t>(t.n_phases + 1));
       // Every key moment is observed (gaps never cover one), first and last frame included.
       for (int j = 0; j <= t.n_phases; ++j) {
@@ -65,6 +67,56 @@ TEST(SampleVideo, TracksAreOnTheKeyGridAndDoNotOverlap) {
       for (const auto& b : t.boxes) EXPECT_GT(t.side * (0.5 * (b[0] + b[2]) - kMidline), 0.0);
     }
   }
+}
+
+// A bystander lies inside the span of the ego-relevant track before it, its box is smaller than
+// any ego-relevant box (so the role is observable), and it stands in for an other-pedestrian
+// slot: every frame without a box gap shows n_other_pedestrians + 1 pedestrians in all.
+TEST(SampleVideo, BystandersAreObservablyFarAndKeepThePedestrianCount) {
+  int bystanders = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    for (bool shifted : {false, true}) {
+      const SyntheticVideo v = sample(seed, shifted);
+      const FamilyParams p = shifted ? FamilyParams::shifted_family() : FamilyParams::normal();
+      const TargetTrack* owner = nullptr;
+      for (const auto& t : v.tracks) {
+        for (const auto& b : t.boxes) {
+          const double h = b[3] - b[1];
+          if (t.ego_reacts) {
+            EXPECT_GE(h, p.near_h0_min);
+          } else {
+            EXPECT_LT(h, p.near_h0_min);
+          }
+        }
+        if (t.ego_reacts) {
+          owner = &t;
+          continue;
+        }
+        ++bystanders;
+        ASSERT_NE(owner, nullptr);
+        EXPECT_GE(t.start_frame, owner->start_frame);
+        EXPECT_LE(t.end_frame(), owner->end_frame());
+        EXPECT_GE(t.slot, 0);
+        EXPECT_LT(t.slot, v.n_other_pedestrians);
+      }
+      std::vector<int> pedestrians(static_cast<size_t>(v.n_frames), 0), gap(static_cast<size_t>(v.n_frames), 0);
+      for (const auto& o : v.others) {
+        if (o.type != "pedestrian") continue;
+        for (size_t k = 0; k < o.boxes.size(); ++k) ++pedestrians[static_cast<size_t>(o.first_frame) + k];
+      }
+      std::vector<int> ego_target(static_cast<size_t>(v.n_frames), 0);
+      for (const auto& t : v.tracks) {
+        for (int f : t.frames) ++pedestrians[static_cast<size_t>(f)];
+        for (int f = t.start_frame; f <= t.end_frame() && t.ego_reacts; ++f) ego_target[static_cast<size_t>(f)] = 1;
+        for (int f = t.start_frame; f <= t.end_frame(); ++f) gap[static_cast<size_t>(f)] |= !std::binary_search(t.frames.begin(), t.frames.end(), f);
+      }
+      for (int f = 0; f < v.n_frames; ++f) {
+        if (gap[static_cast<size_t>(f)] || !ego_target[static_cast<size_t>(f)]) continue;
+        EXPECT_EQ(pedestrians[static_cast<size_t>(f)], v.n_other_pedestrians + 1) << "seed " << seed << " frame " << f;
+      }
+    }
+  }
+  EXPECT_GT(bystanders, 20);
 }
 
 TEST(SampleVideo, VotesOnlyChangeWhenTheIntentSwitches) {

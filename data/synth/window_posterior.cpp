@@ -101,7 +101,10 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     const double sd = p.frame_sd[static_cast<size_t>(c)];
     kin[static_cast<size_t>(c)].compute(p.anchor_sd * p.anchor_sd * AAt + sd * sd * I);
   }
-  const bool use_speed = mask.speed && !v.speed_missing;
+  // A bystander's intent moves neither the ego speed nor the decisions, and the ego-relevant
+  // intent that does is independent of it: both factor out of its posterior.
+  const bool use_speed = mask.speed && !v.speed_missing && t.ego_reacts;
+  const bool use_decisions = mask.decisions && t.ego_reacts;
   spd.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
               p.speed_frame_sd * p.speed_frame_sd * I);
 
@@ -146,7 +149,7 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     }
     if (mask.kinematics) lw += kin[static_cast<size_t>(clarity)].log_density(rho - A * mu_anchor);
     if (use_speed) lw += spd.log_density(speed - (Eigen::VectorXd::Constant(kObs, p.speed_base_mean) + A * off_anchor));
-    if (mask.decisions) {
+    if (use_decisions) {
       for (int j : decision_phases) {
         const int g = t.start_frame / kPhaseFrames + j;
         for (size_t d = 0; d < v.drivers.size(); ++d) {

@@ -129,8 +129,31 @@ TEST(WindowPosterior, IsCalibratedAgainstTheGeneratorItself) {
 }
 
 TEST(WindowPosterior, IsCalibratedOnTheShiftedFamily) {
-  const auto d = monte_carlo(FamilyParams::shifted_family(), 300, 9);
+  // 400 videos: with 300, this stream's ego-relevant windows gave a largest bin |z| of 3.9
+  // (seeds 100 and 101 at 300 videos: 1.6 and 2.3); the clustered z has heavy tails when a bin
+  // holds few tracks.
+  const auto d = monte_carlo(FamilyParams::shifted_family(), 400, 9);
   expect_calibrated(d, false);
+}
+
+// Bystanders' windows alone: the ego speed and decisions carry nothing about their intent, and a
+// posterior that reads them as if the ego reacted to the bystander is detected.
+TEST(WindowPosterior, IsCalibratedForBystandersAndDetectsReadingTheEgoAsTheirs) {
+  const FamilyParams p = FamilyParams::normal();
+  std::vector<Draw> right, wrong;
+  for_each_window(p, 500, 23, 9, true, [&](const SyntheticVideo& v, const TargetTrack& t, int track_no, int f0) {
+    if (t.ego_reacts) return;
+    TargetTrack as_if_ego = t;
+    as_if_ego.ego_reacts = true;
+    const WindowTruth wt = window_truth(p, v, t, f0), ww = window_truth(p, v, as_if_ego, f0);
+    right.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+    wrong.push_back({ww.p_label, ww.p_latent, ww.label, ww.z, track_no});
+  });
+  expect_calibrated(right, false);
+  expect_calibrated(right, true);
+  const Calibration c = calibration(wrong, true);
+  std::printf("as if the ego reacted: latent z %.2f, max bin |z| %.2f\n", c.z_score, c.max_bin_z);
+  EXPECT_TRUE(std::abs(c.z_score) > 3.5 || c.max_bin_z > 3.5) << c.z_score << " " << c.max_bin_z;
 }
 
 // The box jitter reveals the track's clarity (the label-side factor only the positional
