@@ -87,7 +87,7 @@ struct FamilyParams {
   // Bystanders: far target pedestrians (annotated like any target) that the ego does not react
   // to. Per ego-relevant track, P(0, 1, 2, 3 bystanders) inside its span, at most one per other
   // pedestrian slot. Their boxes are always smaller than any ego-relevant target's
-  // (far_h0_max * (1 + 450 * max_growth_per_frame) < near_h0_min), so the role is observable.
+  // (far_h0_max * (1 + 450 * max_growth_per_frame) < near_h0_min, tested), so the role is observable.
   std::array<double, 4> bystanders_prior{0.55, 0.25, 0.12, 0.08};
   double near_h0_min = 50.0, near_h0_max = 140.0;
   double far_h0_min = 24.0, far_h0_max = 34.0;

@@ -41,6 +41,9 @@ TEST(FamilyParams, LabelSideLawsAreProbabilityDistributions) {
       }
     }
     EXPECT_NEAR(p.clarity_prior[0] + p.clarity_prior[1] + p.clarity_prior[2], 1.0, 1e-12);
+    // The role is observable only if the largest bystander box, grown over a whole video, stays
+    // below the smallest ego-relevant one.
+    EXPECT_LT(p.far_h0_max * (1.0 + (kMaxVideoFrames - 1) * p.max_growth_per_frame), p.near_h0_min);
     EXPECT_NEAR(p.first_annotated_prior[0] + p.first_annotated_prior[1] + p.first_annotated_prior[2], 1.0, 1e-12);
   }
 }

@@ -129,9 +129,9 @@ TEST(WindowPosterior, IsCalibratedAgainstTheGeneratorItself) {
 }
 
 TEST(WindowPosterior, IsCalibratedOnTheShiftedFamily) {
-  // 400 videos: with 300, this stream's ego-relevant windows gave a largest bin |z| of 3.9
-  // (seeds 100 and 101 at 300 videos: 1.6 and 2.3); the clustered z has heavy tails when a bin
-  // holds few tracks.
+  // 400 videos: with 300, this stream gave a largest bin |z| of 3.65 (3.86 on its ego-relevant
+  // windows alone, which bystanders do not touch); seeds 100 and 101 at 300 videos gave 2.63 and
+  // 2.87. The clustered z has heavy tails when a bin holds few tracks.
   const auto d = monte_carlo(FamilyParams::shifted_family(), 400, 9);
   expect_calibrated(d, false);
 }
