@@ -65,6 +65,11 @@ struct Received {
 };
 
 // Frames at a steady rate, one per vehicle per period, from the bundle's feature distribution.
+// Like a camera, it never catches up in a burst: when the feeder thread wakes more than a period
+// late (a loaded 2-core host under a sanitizer), it sends the next frame now and keeps the 30 Hz
+// rhythm from there. A burst of 15 frames per vehicle would overflow the service's KEEP_LAST 4
+// intake history, and those frames would be skipped by design rather than lost by the failover.
+// The longest stall is kept, because nothing can be answered while the feeder sleeps.
 class Feeder {
  public:
   Feeder(dds::Writer<msg::FeatureFramePubSubType>& w, const Bundle& b, client::FeatureSampler sampler)
@@ -79,6 +84,10 @@ class Feeder {
   }
   uint64_t next_seq() const { return next_seq_; }
   long failed_writes() const { return failed_; }
+  // The largest delay of a frame batch behind its 30 Hz slot, in ms.
+  int64_t longest_stall_ms() const { return longest_stall_ms_; }
+  // The longest single write(): tells a feeder blocked by the middleware from one starved of CPU.
+  int64_t longest_write_ms() const { return longest_write_ms_; }
 
  private:
   void run() {
@@ -98,11 +107,16 @@ class Feeder {
         }
         f.source_stamp_ns(static_cast<uint64_t>(
             std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+        const auto t_write = Clock::now();
         if (!writer_.write(f).ok()) ++failed_;
+        longest_write_ms_ = std::max<int64_t>(longest_write_ms_, ms_since(t_write, Clock::now()));
       }
       next_seq_ = seq + 1;
       next += kPeriod;
       std::this_thread::sleep_until(next);
+      const auto woke = Clock::now();
+      longest_stall_ms_ = std::max<int64_t>(longest_stall_ms_, ms_since(next, woke));
+      if (woke - next > kPeriod) next = woke;
     }
   }
   dds::Writer<msg::FeatureFramePubSubType>& writer_;
@@ -111,6 +125,8 @@ class Feeder {
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> next_seq_{0};
   std::atomic<long> failed_{0};
+  std::atomic<int64_t> longest_stall_ms_{0};
+  std::atomic<int64_t> longest_write_ms_{0};
   std::thread thread_;
 };
 
@@ -273,6 +289,9 @@ class Rig {
     auto sh = dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
     if (!sh) return ::testing::AssertionFailure() << sh.status().to_string();
     shared = std::move(*sh);
+    auto st = dds::Reader<msg::ServiceStatusPubSubType>::create(*participant, "curbside/status", "curbside_status_reader");
+    if (!st) return ::testing::AssertionFailure() << st.status().to_string();
+    status = std::move(*st);
 
     // 1. The standby alone: it owns every vehicle.
     auto sb = ChildProcess::spawn(service_argv(model, "ha-standby", 10));
@@ -321,12 +340,32 @@ class Rig {
     return published;
   }
 
+  // Each instance's latest status (its counters are totals since start), taken from the
+  // TRANSIENT_LOCAL status topic; waits up to `timeout` for `instance` to report STOPPED.
+  std::map<std::string, msg::ServiceStatus> last_status(const std::string& instance, std::chrono::milliseconds timeout) {
+    std::vector<msg::ServiceStatus> got;
+    const auto until = Clock::now() + timeout;
+    do {
+      got.clear();
+      status->wait_for_data(50ms);
+      status->take(got);
+      for (const auto& s : got) latest_status_[s.instance_id().to_string()] = s;
+      auto it = latest_status_.find(instance);
+      if (it != latest_status_.end() && it->second.state() == msg::STATE_STOPPED) break;
+    } while (Clock::now() < until);
+    return latest_status_;
+  }
+
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::Writer<msg::FeatureFramePubSubType>> features;
   std::unique_ptr<dds::Reader<msg::IntentFramePubSubType>> intent, shared;
+  std::unique_ptr<dds::Reader<msg::ServiceStatusPubSubType>> status;
   std::unique_ptr<ChildProcess> standby, planner, primary;
   std::unique_ptr<IntentLog> log;  // last two: stopped (destroyed) first
   std::unique_ptr<Feeder> feeder;
+
+ private:
+  std::map<std::string, msg::ServiceStatus> latest_status_;
 };
 
 TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
@@ -353,10 +392,14 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
   EXPECT_EQ(feeder.failed_writes(), 0);
   EXPECT_EQ(log.writers(), 2);
 
+  // The feeder's longest stall widens every time bound: nothing is answered while it sleeps.
+  const int64_t stall_ms = feeder.longest_stall_ms();
+  const int64_t gap_bound_ms = std::chrono::milliseconds(kGapBound).count() + stall_ms;
   const auto got = log.snapshot();
   const auto t0 = got.front().at;
   int64_t max_gap_ms = 0, max_kill_to_standby_ms = 0;
-  size_t lost_total = 0, lost_at_join = 0;
+  size_t lost_total = 0, lost_at_join = 0, lost_outside = 0;
+  std::string outside_examples;
   for (uint32_t v = 0; v < kVehicles; ++v) {
     std::vector<Received> mine;
     for (const auto& r : got) {
@@ -390,9 +433,8 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
     const int64_t gap = ms_since(last_p->at, first_s_after->at);
     max_gap_ms = std::max(max_gap_ms, gap);
     max_kill_to_standby_ms = std::max(max_kill_to_standby_ms, ms_since(t_kill, first_s_after->at));
-    EXPECT_LE(gap, std::chrono::milliseconds(kGapBound).count())
-        << "last primary answer at " << ms_since(t0, last_p->at) << " ms, first standby answer at "
-        << ms_since(t0, first_s_after->at) << " ms (kill at " << ms_since(t0, t_kill) << " ms)";
+    EXPECT_LE(gap, gap_bound_ms) << "last primary answer at " << ms_since(t0, last_p->at) << " ms, first standby answer at "
+                                 << ms_since(t0, first_s_after->at) << " ms (kill at " << ms_since(t0, t_kill) << " ms)";
     // After the takeover the standby keeps answering at the input rate: no second gap.
     int64_t worst_after = 0;
     size_t from_standby_after = 0;
@@ -400,7 +442,7 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
       worst_after = std::max(worst_after, ms_since(mine[i - 1].at, mine[i].at));
       ++from_standby_after;
     }
-    EXPECT_LE(worst_after, 500) << "intent stalled again after the takeover";
+    EXPECT_LE(worst_after, 500 + stall_ms) << "intent stalled again after the takeover";
     EXPECT_GE(from_standby_after, 90u);  // ~4 s at 30 Hz after the takeover is ~120
     // No loss outside the failover gap: from 1 s (30 frames) after the primary's first answer to
     // the last frame, every seq arrived except those between the primary's last answer and the
@@ -414,24 +456,49 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
     for (const auto& r : mine) seqs.insert(r.seq);
     const uint64_t check_from = first_p->seq + 30;
     for (uint64_t s = first_p->seq; s < check_from; ++s) lost_at_join += seqs.count(s) == 0;
+    // A frame outside the gap may be missing only because a service skipped it at intake: on a
+    // host slowed enough that its receive thread falls 4 frames behind, the KEEP_LAST 4 intake
+    // history replaces a vehicle's oldest frame (documented overload behaviour, counted in the
+    // status topic's `skipped`). Seen under ThreadSanitizer with three busy loops beside it:
+    // 53 and 74 frames scattered over the whole run. So these are summed over the vehicles and
+    // checked against the services' own count below.
     size_t lost = 0;
     for (uint64_t s = check_from; s < published; ++s) {
       if (seqs.count(s)) continue;
-      ++lost;
-      EXPECT_TRUE(s > last_p->seq && s < first_s_after->seq)
-          << "frame " << s << " lost outside the failover gap (" << last_p->seq << ", " << first_s_after->seq << ")";
+      if (s > last_p->seq && s < first_s_after->seq) {
+        ++lost;
+      } else if (++lost_outside <= 8) {
+        outside_examples += " v" + std::to_string(v) + ":" + std::to_string(s) + " (gap " + std::to_string(last_p->seq) +
+                            ".." + std::to_string(first_s_after->seq) + ")";
+      }
     }
-    // The frame count of the gap is printed, not bounded: on a loaded machine the feeder falls
-    // behind and catches up in a burst, so a gap can span more frames than its time at 30 Hz.
-    // The gap's own time bound above is the check.
+    // The frame count of the gap is printed, not bounded: on a loaded machine the feeder can
+    // stall, so a gap can span more or fewer frames than its time at 30 Hz. The gap's own time
+    // bound above is the check.
     lost_total += lost;
   }
+  // Every frame lost outside the gaps was skipped at intake by a service, by its own count. The
+  // primary's last status is from <= 200 ms before the kill, the standby's is its final one.
+  const auto statuses = rig.last_status("ha-standby", 5s);
+  uint64_t skipped = 0;
+  std::string counters;
+  for (const auto& [id, st] : statuses) {
+    skipped += st.skipped();
+    counters += " " + id + ": received " + std::to_string(st.received()) + ", skipped " + std::to_string(st.skipped()) +
+                ", shed " + std::to_string(st.shed()) + ", expired " + std::to_string(st.expired()) + ";";
+  }
+  EXPECT_EQ(statuses.size(), 2u) << counters;
+  EXPECT_LE(lost_outside, skipped) << "frames lost outside the failover gap that no service skipped, e.g." << outside_examples
+                                   << "\nservices:" << counters << "\ntest reader: " << rig.intent->loss_report()
+                                   << "; feeder's longest stall " << stall_ms << " ms";
   std::printf("[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
-              "%lld ms (bound %lld ms); SIGKILL to the standby's first answer: <= %lld ms; %zu frames lost in the "
-              "gaps of %d vehicles at 30 Hz (and %zu in the primary's first second)\n",
+              "%lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); SIGKILL to the standby's first answer: <= %lld ms; "
+              "%zu frames lost in the gaps of %d vehicles at 30 Hz, %zu outside them (services skipped %llu), %zu in the "
+              "primary's first second\n",
               static_cast<long long>(ms_since(t0, t_kill)), static_cast<long long>(max_gap_ms),
-              static_cast<long long>(std::chrono::milliseconds(kGapBound).count()),
-              static_cast<long long>(max_kill_to_standby_ms), lost_total, kVehicles, lost_at_join);
+              static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
+              static_cast<long long>(feeder.longest_write_ms()), static_cast<long long>(max_kill_to_standby_ms), lost_total, kVehicles, lost_outside,
+              static_cast<unsigned long long>(skipped), lost_at_join);
 
   // The planner's de-duplicated stream: each (vehicle, frame_seq) used once, in order, and the
   // same bounded gap.
@@ -442,7 +509,7 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
   EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
   EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
   EXPECT_GE(ps.decisions, static_cast<size_t>(kVehicles) * 200u);  // ~9 s of answers were delivered
-  EXPECT_LE(ps.max_gap_ms, std::chrono::milliseconds(kGapBound).count());
+  EXPECT_LE(ps.max_gap_ms, gap_bound_ms);
   std::printf("[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms; "
               "%ld answers refused as duplicates\n",
               ps.decisions, static_cast<long long>(ps.max_gap_ms), ps.summary_duplicates);
@@ -474,6 +541,8 @@ TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
   EXPECT_EQ(rig.standby->wait_for_exit(10s), 0) << rig.standby->output();
   EXPECT_EQ(rig.log->writers(), 2);
 
+  const int64_t stall_ms = rig.feeder->longest_stall_ms();
+  const int64_t gap_bound_ms = std::chrono::milliseconds(kGapBound).count() + stall_ms;
   const auto got = rig.log->snapshot();
   int64_t max_gap_ms = 0, max_takeback_ms = 0;
   size_t wire_duplicates = 0;
@@ -500,23 +569,23 @@ TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
     ASSERT_NE(back_p, nullptr) << "the resumed primary never took ownership back";
     const int64_t gap = ms_since(last_p->at, first_s->at);
     max_gap_ms = std::max(max_gap_ms, gap);
-    EXPECT_LE(gap, std::chrono::milliseconds(kGapBound).count());
+    EXPECT_LE(gap, gap_bound_ms);
     max_takeback_ms = std::max(max_takeback_ms, ms_since(t_cont, back_p->at));
     EXPECT_EQ(standby_after_back, 0u) << "the standby's answers reached the reader after the primary was back";
   }
-  EXPECT_LE(max_takeback_ms, 2000) << "ownership came back late";
+  EXPECT_LE(max_takeback_ms, 2000 + stall_ms) << "ownership came back late";
 
   const PlannerStream ps = parse_planner(rig.planner->output());
   EXPECT_TRUE(ps.summary) << rig.planner->output().substr(0, 2000);
   EXPECT_EQ(ps.used_twice, 0u) << ps.first_problem;
   EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
   EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
-  EXPECT_LE(ps.max_gap_ms, std::chrono::milliseconds(kGapBound).count());
-  std::printf("[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms); SIGCONT to the primary's first answer <= %lld ms; "
+  EXPECT_LE(ps.max_gap_ms, gap_bound_ms);
+  std::printf("[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); SIGCONT to the primary's first answer <= %lld ms; "
               "%zu answers received twice (the primary's backlog); planner refused %ld, used each (vehicle, frame_seq) "
               "once in %zu decisions, largest gap %lld ms\n",
-              static_cast<long long>(max_gap_ms), static_cast<long long>(std::chrono::milliseconds(kGapBound).count()),
-              static_cast<long long>(max_takeback_ms), wire_duplicates, ps.summary_duplicates, ps.decisions,
+              static_cast<long long>(max_gap_ms), static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
+              static_cast<long long>(rig.feeder->longest_write_ms()), static_cast<long long>(max_takeback_ms), wire_duplicates, ps.summary_duplicates, ps.decisions,
               static_cast<long long>(ps.max_gap_ms));
 }
 
