@@ -18,7 +18,7 @@ target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics 
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit
-    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp weight_average_test.cpp
+    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp weight_average_test.cpp report_test.cpp
     LIBS curbside::trainer)
 endif()
 

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -180,6 +182,45 @@ bool plot_attention(const float* a, const std::string& title, const fs::path& fi
   return cv::imwrite(file.string(), img);
 }
 
+double mean_of(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m += x;
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m / static_cast<double>(v.size());
+}
+
+// Calibration and selective prediction of one group of test samples (all of them, or one scene
+// family), as keys with `suffix`. ece_class1_test_fit_bound is the class-1 ECE after a bias and
+// tau fitted on this group itself: how far temperature scaling could go at best. It is a
+// diagnostic bound and never decides anything (the bundle's tau is fitted on validation).
+void add_group_calibration(const SeedResult& r, const ScaledSplit& test, int family, const std::string& suffix,
+                           nlohmann::json& j) {
+  std::vector<double> logit, p, abstain;
+  std::vector<int> y;
+  std::vector<double> yd;
+  for (size_t i = 0; i < test.label.size(); ++i) {
+    if (family >= 0 && test.shifted[i] != family) continue;
+    logit.push_back(r.test.logit[i]);
+    p.push_back(r.test.p_cal[i]);
+    abstain.push_back(r.test.abstain[i]);
+    y.push_back(test.label[i]);
+    yd.push_back(test.label[i]);
+  }
+  j["base_rate" + suffix] = num(mean_of(yd));
+  j["mean_p_cal" + suffix] = num(mean_of(p));
+  if (family >= 0) {
+    j["ece_class1_cal" + suffix] = num(y.empty() ? std::numeric_limits<double>::quiet_NaN() : metrics::ece_class1(p, y));
+    j["abstain_rate" + suffix] = num(mean_of(abstain));
+  }
+  double bound = std::numeric_limits<double>::quiet_NaN();
+  if (!y.empty()) {
+    const metrics::BiasTemperature bt = metrics::fit_bias_temperature(logit, y);
+    std::vector<double> q(logit.size());
+    for (size_t i = 0; i < q.size(); ++i) q[i] = 1.0 / (1.0 + std::exp(-(logit[i] + bt.bias) / bt.tau));
+    bound = metrics::ece_class1(q, y);
+  }
+  j["ece_class1_test_fit_bound" + suffix] = num(bound);
+}
+
 std::string pm(const nlohmann::json& ms, const std::string& k, int prec = 3) {
   if (!ms.contains(k) || ms[k]["mean"].is_null()) return "n/a";
   char buf[64];
@@ -241,6 +282,7 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
     j["acc_at_" + std::to_string(cov)] = num(metrics::accuracy_at_coverage(r.test.d2_cc, correct, cov / 100.0));
   }
   j["aurc_d2_cc"] = num(metrics::aurc(metrics::risk_coverage_curve(r.test.d2_cc, correct)));
+  add_group_calibration(r, test, -1, "", j);
   double abst = 0;
   for (uint8_t a : r.test.abstain) abst += a;
   j["abstain_rate"] = num(abst / static_cast<double>(y.size()));
@@ -264,6 +306,18 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
     }
     j["auc_in_distribution"] = num(metrics::auc_roc(p_in, y_in));
     if (!b_in.empty()) j["bayes_auc_in_distribution"] = num(metrics::auc_roc(b_in, y_in));
+    std::vector<double> p_sh, b_sh;
+    std::vector<int> y_sh;
+    for (size_t i = 0; i < y.size(); ++i) {
+      if (!test.shifted[i]) continue;
+      p_sh.push_back(r.test.p_cal[i]);
+      y_sh.push_back(y[i]);
+      if (!test.bayes_posterior.empty()) b_sh.push_back(test.bayes_posterior[i]);
+    }
+    j["auc_shifted"] = num(metrics::auc_roc(p_sh, y_sh));
+    if (!b_sh.empty()) j["bayes_auc_shifted"] = num(metrics::auc_roc(b_sh, y_sh));
+    add_group_calibration(r, test, 0, "_in_distribution", j);
+    add_group_calibration(r, test, 1, "_shifted", j);
   }
   return j;
 }
@@ -306,8 +360,15 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   const nlohmann::json ms = mean_std(per_seed);
   const SeedResult& b = seeds[best];
 
-  nlohmann::json metrics_json = {{"run", run}, {"best_seed", b.seed}, {"selection", "max val F1, ties max val AUC"},
-                                 {"test_mean_std", ms}, {"test_per_seed", per_seed}};
+  // The label base rate of each split: a validation split whose rate differs from test's moves
+  // the intercept fitted there (--fit-bias) away from what test needs.
+  nlohmann::json splits = nlohmann::json::object();
+  for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
+    std::vector<double> yd(sp->label.begin(), sp->label.end());
+    splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(yd))}};
+  }
+  nlohmann::json metrics_json = {{"run", run},          {"best_seed", b.seed},     {"selection", "max val F1, ties max val AUC"},
+                                 {"splits", splits},    {"test_mean_std", ms},     {"test_per_seed", per_seed}};
   {
     std::ofstream out(dir / "metrics.json");
     out << metrics_json.dump(2) << "\n";
@@ -381,6 +442,29 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   md << "| ECE (confidence) | " << pm(ms, "ece_conf_raw") << " | " << pm(ms, "ece_conf_cal") << " |\n";
   md << "| NLL | " << pm(ms, "nll_raw") << " | " << pm(ms, "nll_cal") << " |\n";
   md << "\ntau = " << pm(ms, "tau") << ". ![reliability](reliability.png)\n\n";
+  md << "Label base rate (fraction crossing):";
+  for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
+    const auto& rate_json = splits[sp->name]["base_rate"];
+    char rate[32] = "n/a";
+    if (rate_json.is_number()) std::snprintf(rate, sizeof rate, "%.3f", rate_json.get<double>());
+    md << " " << sp->name << " " << rate;
+  }
+  md << "; mean tau-scaled p on test " << pm(ms, "mean_p_cal") << ". Class-1 ECE after a bias and tau fitted on the test "
+        "split itself (a bound on what temperature scaling can reach; never used): "
+     << pm(ms, "ece_class1_test_fit_bound") << ".\n\n";
+  if (ms.contains("ece_class1_cal_shifted")) {
+    md << "| by scene family | non-shifted | shifted |\n|---|---|---|\n";
+    for (const auto& [label, key] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"label base rate", "base_rate"},
+             {"mean tau-scaled p", "mean_p_cal"},
+             {"ECE (class-1 prob., tau-scaled)", "ece_class1_cal"},
+             {"ECE bound (bias and tau fitted on this family of test)", "ece_class1_test_fit_bound"},
+             {"abstain rate", "abstain_rate"}}) {
+      md << "| " << label << " | " << pm(ms, std::string(key) + "_in_distribution") << " | "
+         << pm(ms, std::string(key) + "_shifted") << " |\n";
+    }
+    md << "\n";
+  }
   if (ms.contains("logit_bias") && ms["logit_bias"]["mean"].is_number() &&
       ms["logit_bias"]["mean"].get<double>() != 0.0) {
     md << "Trained with `--fit-bias`: an intercept (" << pm(ms, "logit_bias")
@@ -402,6 +486,7 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
     if (ms.contains("auc_in_distribution")) {
       md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution") << " |\n";
+      md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
     }
     md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
        << " (best 0.01-grid threshold on test: an upper reference) |\n\n";
