@@ -64,12 +64,16 @@ TEST(ClientsLoad, CountsMatchTheServiceStatusCounters) {
 namespace curbside::testing {
 namespace {
 
+// curbside-viz reads the whole tree and renders; under ThreadSanitizer beside a 2-core training
+// run the MP4 case took over run_tool's default 60 s (2026-12-18), so the renders get 180 s.
+constexpr int kVizTimeoutS = 180;
+
 // curbside-viz renders a window of the same tree with the same bundle to a readable PNG.
 TEST(ClientsLoad, VizWritesAPngOfAWindow) {
   const auto& f = fixtures();
   const std::string png = f.dir + "/window.png";
   std::string out;
-  ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--out", png}, &out), 0) << out;
+  ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--out", png}, &out, kVizTimeoutS), 0) << out;
   EXPECT_NE(out.find("wrote " + png), std::string::npos) << out;
   std::ifstream in(png, std::ios::binary);
   char magic[8] = {};
@@ -98,7 +102,7 @@ TEST(ClientsLoad, VizDrawsOnFrameImagesAndWritesAnMp4OfTheTrack) {
   std::string out;
   ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_0001",
                       "--frames", frames, "--out", png},
-                     &out),
+                     &out, kVizTimeoutS),
             0)
       << out;
   EXPECT_NE(out.find("frame image"), std::string::npos) << out;
@@ -111,7 +115,7 @@ TEST(ClientsLoad, VizDrawsOnFrameImagesAndWritesAnMp4OfTheTrack) {
   const std::string mp4 = f.dir + "/track.mp4";
   ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_0001",
                       "--frames", frames, "--mp4", mp4, "--fps", "5"},
-                     &out),
+                     &out, kVizTimeoutS),
             0)
       << out;
   // "...): N windows at F fps, M with frame images"
