@@ -31,9 +31,10 @@ int main(int argc, char** argv) {
     return std::fprintf(stderr, "no service\n"), 1;
   }
   const data::SampleWindow& w = ds->windows[0];                    // one pedestrian, 15 observed frames
+  const auto video = builder->extractor().prepare(ds->videos[w.video]);  // per-video text state, once
   for (uint64_t seq = 0; seq < 100 && !answered; ++seq) {          // re-sent until answered OK (10 s):
     builder->begin(/*vehicle_id=*/7, seq, curbside::dds::now_ns());         // a frame written during discovery is lost
-    Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), builder->extractor().prepare(ds->videos[w.video]));
+    Status s = builder->add(client::replay_track_id(*ds, w), data::WindowView(*ds, w), video);
     if (s.ok()) s = (*pub)->publish(builder->frame());              // validated: sizes, bounds, schema hash
     if (!s.ok()) return std::fprintf(stderr, "%s\n", s.to_string().c_str()), 1;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));   // answers print on the subscription's thread
