@@ -2,8 +2,9 @@
 // the same features topic both answer every frame; an EXCLUSIVE intent reader (in this test) and
 // the planner process (--ownership exclusive) see only the strongest live writer. The primary is
 // killed with SIGKILL under a steady 30 Hz load of 6 vehicles: intent must keep coming from the
-// standby after a gap of about one liveliness lease, with no frame lost outside that gap and no
-// (vehicle, frame_seq) used twice by the planner. A second case freezes the primary (SIGSTOP)
+// standby after a gap of about one liveliness lease, with no frame lost outside that gap (beyond
+// those a service reports skipped at intake under load) and no (vehicle, frame_seq) used twice by
+// the planner. A second case freezes the primary (SIGSTOP)
 // and resumes it: the standby takes over as from a dead one, the primary takes every vehicle
 // back, and its backlog of duplicate answers is refused by the planner. docs/deploy.md (High availability).
 #include <signal.h>
