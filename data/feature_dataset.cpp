@@ -166,6 +166,9 @@ Status save_feature_dataset(const FeatureDataset& ds, const std::string& dir_nam
       return invalid_argument(where + ": bayes_posterior must be empty or have n values");
     }
     if (!s.shifted.empty() && s.shifted.size() != n) return invalid_argument(where + ": shifted must be empty or have n values");
+    if (!s.bystander.empty() && s.bystander.size() != n) {
+      return invalid_argument(where + ": bystander must be empty or have n values");
+    }
     if (s.keys.size() != n) return invalid_argument(where + ": keys must have n entries");
 
     json entry;
@@ -186,6 +189,7 @@ Status save_feature_dataset(const FeatureDataset& ds, const std::string& dir_nam
     CURBSIDE_RETURN_IF_ERROR(put("disagreement", "f32", as_bytes(s.disagreement)));
     if (!s.bayes_posterior.empty()) CURBSIDE_RETURN_IF_ERROR(put("bayes_posterior", "f32", as_bytes(s.bayes_posterior)));
     if (!s.shifted.empty()) CURBSIDE_RETURN_IF_ERROR(put("shifted", "u8", as_bytes(s.shifted)));
+    if (!s.bystander.empty()) CURBSIDE_RETURN_IF_ERROR(put("bystander", "u8", as_bytes(s.bystander)));
     std::string keys;
     for (size_t i = 0; i < n; ++i) {
       const SampleKey& k = s.keys[i];
@@ -259,6 +263,7 @@ Result<FeatureDataset> load_feature_dataset(const std::string& dir_name) {
       CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "bayes_posterior", s.name, n, s.bayes_posterior));
     }
     if (files.contains("shifted")) CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "shifted", s.name, n, s.shifted));
+    if (files.contains("bystander")) CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "bystander", s.name, n, s.bystander));
     const std::string kw = "splits." + s.name + ".files.keys";
     if (!files.contains("keys")) return not_found("manifest.json: " + kw + ": missing");
     auto keys = read_checked(dir, files["keys"], kw);

@@ -34,10 +34,12 @@ struct FeatureSplit {
   std::vector<float> label;         // binary label at the 16th frame (mean rule, FORMAT.md §6.1)
   std::vector<float> soft_label;    // mean annotator vote, not_sure = 0.5
   std::vector<float> disagreement;  // fraction of annotators disagreeing with `label`
-  // Synthetic data only (empty for real PSI): P(label = 1 | window) from the generator, and
-  // 1 for samples of the `shifted` (out-of-distribution) scene family.
+  // Synthetic data only (empty for real PSI): P(label = 1 | window) from the generator,
+  // 1 for samples of the `shifted` (out-of-distribution) scene family, and 1 for bystanders'
+  // samples (empty too when the sidecar predates roles).
   std::vector<float> bayes_posterior;
   std::vector<uint8_t> shifted;
+  std::vector<uint8_t> bystander;
   std::vector<SampleKey> keys;
 
   const std::vector<float>& stream(Stream s) const;  // attention, positional or situational

@@ -39,8 +39,9 @@ FeatureDataset dataset() {
   train.disagreement = {0.25f, 0.25f, 1};
   train.bayes_posterior = {0.9f, 0.1f, 0.6f};
   train.shifted = {0, 1, 0};
+  train.bystander = {1, 0, 0};
   train.keys = {{"video_0001", "track_1-0", 15}, {"video_0001", "track_1-0", 16}, {"video_0002", "track_5", 215}};
-  FeatureSplit val;  // real-PSI style: no posterior, no shifted flag
+  FeatureSplit val;  // real-PSI style: no posterior, no shifted or bystander flag
   val.name = "val";
   val.n = 1;
   val.attention = {1, 2};
@@ -80,6 +81,7 @@ TEST_F(FeatureDatasetFiles, RoundTripKeepsEveryArrayAndKey) {
   EXPECT_EQ(t.soft_label, want.splits[0].soft_label);
   EXPECT_EQ(t.bayes_posterior, want.splits[0].bayes_posterior);
   EXPECT_EQ(t.shifted, want.splits[0].shifted);
+  EXPECT_EQ(t.bystander, want.splits[0].bystander);
   ASSERT_EQ(t.keys.size(), 3u);
   EXPECT_EQ(t.keys[2].video, "video_0002");
   EXPECT_EQ(t.keys[2].track, "track_5");
@@ -87,6 +89,7 @@ TEST_F(FeatureDatasetFiles, RoundTripKeepsEveryArrayAndKey) {
   const FeatureSplit& v = ds->split("val");
   EXPECT_TRUE(v.bayes_posterior.empty());
   EXPECT_TRUE(v.shifted.empty());
+  EXPECT_TRUE(v.bystander.empty());
   EXPECT_EQ(v.keys[0].frame, 83);
   EXPECT_EQ(ds->split("test").n, 0);
   EXPECT_EQ(ds->split("test").name, "test");

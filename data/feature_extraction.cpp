@@ -24,10 +24,12 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
   out.soft_label.resize(n);
   out.disagreement.resize(n);
   out.keys.resize(n);
+  const bool roles = truth && truth->has_roles();
   if (truth) {
     out.bayes_posterior.resize(n);
     out.shifted.resize(n);
   }
+  if (roles) out.bystander.resize(n);
   // Work unit: one video (its windows are contiguous in ds.windows).
   std::vector<std::pair<size_t, size_t>> ranges;  // [begin, end) into idx
   for (size_t i = 0; i < n;) {
@@ -65,6 +67,15 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
           }
           out.bayes_posterior[k] = static_cast<float>(*p);
           out.shifted[k] = *shifted ? 1 : 0;
+          if (roles) {
+            const auto bystander = truth->bystander(video.name, view.segment().name);
+            if (!bystander.ok()) {
+              std::lock_guard<std::mutex> lock(mu);
+              if (first_error.ok()) first_error = bystander.status();
+              continue;
+            }
+            out.bystander[k] = *bystander ? 1 : 0;
+          }
         }
       }
       const size_t d = done.fetch_add(e - b) + (e - b);

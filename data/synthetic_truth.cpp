@@ -31,6 +31,24 @@ Result<bool> SyntheticTruth::shifted(const std::string& video) const {
   return v->second.shifted;
 }
 
+bool SyntheticTruth::has_roles() const noexcept {
+  if (videos_.empty()) return false;
+  for (const auto& [name, v] : videos_) {
+    if (!v.roles_known) return false;
+  }
+  return true;
+}
+
+Result<bool> SyntheticTruth::bystander(const std::string& video, const std::string& track) const {
+  const auto v = videos_.find(video);
+  if (v == videos_.end()) return not_found(shown_ + ": videos." + video + ": missing");
+  if (!v->second.p_label.count(track)) return not_found(shown_ + ": " + video + "." + track + ": no such segment");
+  if (!v->second.roles_known) {
+    return invalid_argument(shown_ + ": videos." + video + ".bystander_segments: missing (regenerate the tree to get roles)");
+  }
+  return v->second.bystander_segments.count(track) > 0;
+}
+
 Result<SyntheticTruth> SyntheticTruth::parse(const std::string& path, const std::string& shown) {
   auto j = read_json_file(path, shown);
   if (!j) return j.status();
@@ -69,6 +87,18 @@ Result<SyntheticTruth> SyntheticTruth::parse(const std::string& path, const std:
         if (!(p >= 0 && p <= 1)) return bad(fp + ".p_label", "not a probability");
         dst.emplace(static_cast<int>(f), p);
       }
+    }
+    if (v.contains("bystander_segments")) {
+      const std::string bp = vp + ".bystander_segments";
+      if (!v["bystander_segments"].is_array()) return bad(bp, "expected an array of segment names");
+      for (const auto& seg : v["bystander_segments"]) {
+        if (!seg.is_string()) return bad(bp, "expected an array of segment names");
+        if (!out.p_label.count(seg.get<std::string>())) {
+          return bad(bp, "'" + seg.get<std::string>() + "' is not a segment of " + vp + ".samples");
+        }
+        out.bystander_segments.insert(seg.get<std::string>());
+      }
+      out.roles_known = true;
     }
     t.videos_.emplace(name, std::move(out));
   }

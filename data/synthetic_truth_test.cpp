@@ -65,5 +65,46 @@ TEST_F(Sidecar, BadProbabilityIsNamed) {
             "synthetic_truth.json: videos.video_0007.samples.track_2-1.40.p_label: not a probability");
 }
 
+TEST_F(Sidecar, RolesAreKnownOnlyWhenEveryVideoListsThem) {
+  json j = sample();
+  j["videos"]["video_0007"]["samples"]["track_3"] = {{"40", {{"p_label", 0.5}, {"label", 1}}}};
+  write(j);  // written before roles: no bystander_segments
+  auto old = read_synthetic_truth(dir_.string());
+  ASSERT_TRUE(old.ok()) << old.status().to_string();
+  EXPECT_FALSE((*old)->has_roles());
+  auto unknown = (*old)->bystander("video_0007", "track_3");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().message(),
+            "synthetic_truth.json: videos.video_0007.bystander_segments: missing (regenerate the tree to get roles)");
+
+  j["videos"]["video_0007"]["bystander_segments"] = {"track_3"};
+  write(j);
+  auto t = read_synthetic_truth(dir_.string());
+  ASSERT_TRUE(t.ok()) << t.status().to_string();
+  EXPECT_TRUE((*t)->has_roles());
+  EXPECT_TRUE(*(*t)->bystander("video_0007", "track_3"));
+  EXPECT_FALSE(*(*t)->bystander("video_0007", "track_2-1"));
+  auto missing = (*t)->bystander("video_0007", "track_9");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().message(), "synthetic_truth.json: video_0007.track_9: no such segment");
+}
+
+TEST_F(Sidecar, BystanderListNamingNoSegmentIsNamed) {
+  json j = sample();
+  j["videos"]["video_0007"]["bystander_segments"] = {"track_4"};
+  write(j);
+  auto t = read_synthetic_truth(dir_.string());
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.status().message(),
+            "synthetic_truth.json: videos.video_0007.bystander_segments: 'track_4' is not a segment of "
+            "videos.video_0007.samples");
+  j["videos"]["video_0007"]["bystander_segments"] = "track_2-1";
+  write(j);
+  t = read_synthetic_truth(dir_.string());
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.status().message(),
+            "synthetic_truth.json: videos.video_0007.bystander_segments: expected an array of segment names");
+}
+
 }  // namespace
 }  // namespace curbside::data

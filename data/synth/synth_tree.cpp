@@ -291,6 +291,7 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
 
     const FamilyParams& params = v.shifted ? shifted : normal;
     ojson samples = ojson::object();
+    ojson bystanders = ojson::array();
     auto& ss = summary.splits[si];
     ss.videos += 1;
     for (const auto& t : v.tracks) {
@@ -307,10 +308,14 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
           scores[si].push_back(wt.p_label);
           labels[si].push_back(wt.label);
         }
+        if (!t.ego_reacts) bystanders.push_back(seg.name);
         samples[seg.name] = std::move(per_frame);
       }
     }
-    truth_videos[v.name] = ojson{{"split", split}, {"shifted", v.shifted}, {"samples", std::move(samples)}};
+    truth_videos[v.name] = ojson{{"split", split},
+                                 {"shifted", v.shifted},
+                                 {"bystander_segments", std::move(bystanders)},
+                                 {"samples", std::move(samples)}};
   }
   CURBSIDE_RETURN_IF_ERROR(write_json(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json", split_json));
   for (size_t s = 0; s < 3; ++s) summary.splits[s].bayes_auc = roc_auc(scores[s], labels[s]);
@@ -320,7 +325,8 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
               {"description",
                "Per sample window (video -> segment -> label frame): p_label = P(PSI label at the 16th frame = 1 | the 15 observed "
                "frames), p_latent = P(latent intent = 1 at the 16th frame | the 15 observed frames), label/soft_label = the "
-               "sampled PSI label (mean vote, not_sure = 0.5). See docs/data.md."},
+               "sampled PSI label (mean vote, not_sure = 0.5); bystander_segments = the video's segments whose "
+               "pedestrian the ego does not react to. See docs/data.md."},
               {"videos", std::move(truth_videos)}};
   CURBSIDE_RETURN_IF_ERROR(write_json(root / "synthetic_truth.json", truth));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

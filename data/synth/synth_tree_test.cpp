@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -183,6 +185,44 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
     }
   }
   EXPECT_GT(samples, 1000);
+}
+
+// The sidecar names each video's bystander segments, and they are the far pedestrians: below
+// 50 px at every frame, while every other target is never below it (docs/data.md).
+TEST(WriteSyntheticTree, SidecarListsTheBystanderSegments) {
+  SynthConfig cfg;
+  cfg.preset = "tiny";
+  const fs::path root = temp_dir("synth_roles");
+  auto s = write_synthetic_tree(cfg, root.string());
+  ASSERT_TRUE(s.ok()) << s.status().to_string();
+  const auto truth = nlohmann::json::parse(read_all(root / "synthetic_truth.json"));
+  int bystanders = 0, ego_relevant = 0;
+  for (const auto& [vname, vt] : truth["videos"].items()) {
+    ASSERT_TRUE(vt.contains("bystander_segments")) << vname;
+    std::set<std::string> listed;
+    for (const auto& seg : vt["bystander_segments"]) {
+      EXPECT_TRUE(vt["samples"].contains(seg.get<std::string>())) << vname << " " << seg;
+      listed.insert(seg.get<std::string>());
+    }
+    const auto pi = nlohmann::json::parse(
+        read_all(root / "PSI2.0_TrainVal" / "annotations" / "cognitive_annotation_key_frame" / vname / "pedestrian_intent.json"));
+    for (const auto& [seg, frames] : vt["samples"].items()) {
+      const std::string track = seg.substr(0, seg.find('-'));
+      ASSERT_TRUE(pi["pedestrians"].contains(track)) << vname << " " << seg;
+      const bool bystander = listed.count(seg) > 0;
+      (bystander ? bystanders : ego_relevant) += 1;
+      for (const auto& box : pi["pedestrians"][track]["cv_annotations"]["bboxes"]) {
+        const double h = box[3].get<double>() - box[1].get<double>();
+        if (bystander) {
+          EXPECT_LT(h, 50.0) << vname << " " << seg;
+        } else {
+          EXPECT_GE(h, 50.0) << vname << " " << seg;
+        }
+      }
+    }
+  }
+  EXPECT_GT(bystanders, 0);
+  EXPECT_GT(ego_relevant, 0);
 }
 
 }  // namespace

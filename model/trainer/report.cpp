@@ -21,9 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<double> sigmoid_all(const std::vector<double>& logit) {
+// sigmoid((logit + bias) / tau) per sample.
+std::vector<double> sigmoid_all(const std::vector<double>& logit, double bias = 0.0, double tau = 1.0) {
   std::vector<double> p(logit.size());
-  for (size_t i = 0; i < logit.size(); ++i) p[i] = 1.0 / (1.0 + std::exp(-logit[i]));
+  for (size_t i = 0; i < logit.size(); ++i) p[i] = 1.0 / (1.0 + std::exp(-(logit[i] + bias) / tau));
   return p;
 }
 
@@ -188,36 +189,48 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m / static_cast<double>(v.size());
 }
 
-// Calibration and selective prediction of one group of test samples (all of them, or one scene
-// family), as keys with `suffix`. ece_class1_test_fit_bound is the class-1 ECE after a bias and
-// tau fitted on this group itself: how far temperature scaling could go at best. It is a
-// diagnostic bound and never decides anything (the bundle's tau is fitted on validation).
-void add_group_calibration(const SeedResult& r, const ScaledSplit& test, int family, const std::string& suffix,
-                           nlohmann::json& j) {
-  std::vector<double> logit, p, abstain;
-  std::vector<int> y;
-  std::vector<double> yd;
+// One group of test samples (all of them, a scene family, a role), with what its metrics need.
+struct Group {
+  std::vector<double> logit, p_cal, bayes, abstain;  // bayes empty without a posterior
+  std::vector<int> label;
+};
+
+template <class Keep>
+Group gather(const SeedResult& r, const ScaledSplit& test, Keep keep) {
+  Group g;
   for (size_t i = 0; i < test.label.size(); ++i) {
-    if (family >= 0 && test.shifted[i] != family) continue;
-    logit.push_back(r.test.logit[i]);
-    p.push_back(r.test.p_cal[i]);
-    abstain.push_back(r.test.abstain[i]);
-    y.push_back(test.label[i]);
-    yd.push_back(test.label[i]);
+    if (!keep(i)) continue;
+    g.logit.push_back(r.test.logit[i]);
+    g.p_cal.push_back(r.test.p_cal[i]);
+    g.abstain.push_back(r.test.abstain[i]);
+    g.label.push_back(test.label[i]);
+    if (!test.bayes_posterior.empty()) g.bayes.push_back(test.bayes_posterior[i]);
   }
-  j["base_rate" + suffix] = num(mean_of(yd));
-  j["mean_p_cal" + suffix] = num(mean_of(p));
-  if (family >= 0) {
-    j["ece_class1_cal" + suffix] = num(y.empty() ? std::numeric_limits<double>::quiet_NaN() : metrics::ece_class1(p, y));
-    j["abstain_rate" + suffix] = num(mean_of(abstain));
+  return g;
+}
+
+double mean_of(const std::vector<int>& v) {
+  return mean_of(std::vector<double>(v.begin(), v.end()));
+}
+
+// A group's metrics as keys with `suffix`: label base rate, mean p_cal, AUC (and the Bayes
+// posterior's), class-1 ECE, abstain rate, and ece_class1_test_fit_bound, the class-1 ECE after a
+// bias and tau fitted on this group itself: how far temperature scaling could go at best. The
+// bound is a diagnostic and never decides anything (the bundle's tau is fitted on validation).
+void add_group_metrics(const Group& g, const std::string& suffix, nlohmann::json& j) {
+  j["n" + suffix] = g.label.size();
+  j["base_rate" + suffix] = num(mean_of(g.label));
+  j["mean_p_cal" + suffix] = num(mean_of(g.p_cal));
+  j["auc" + suffix] = num(metrics::auc_roc(g.p_cal, g.label));
+  if (!g.bayes.empty()) j["bayes_auc" + suffix] = num(metrics::auc_roc(g.bayes, g.label));
+  j["abstain_rate" + suffix] = num(mean_of(g.abstain));
+  double ece = kNaN, bound = kNaN;
+  if (!g.label.empty()) {
+    ece = metrics::ece_class1(g.p_cal, g.label);
+    const metrics::BiasTemperature bt = metrics::fit_bias_temperature(g.logit, g.label);
+    bound = metrics::ece_class1(sigmoid_all(g.logit, bt.bias, bt.tau), g.label);
   }
-  double bound = std::numeric_limits<double>::quiet_NaN();
-  if (!y.empty()) {
-    const metrics::BiasTemperature bt = metrics::fit_bias_temperature(logit, y);
-    std::vector<double> q(logit.size());
-    for (size_t i = 0; i < q.size(); ++i) q[i] = 1.0 / (1.0 + std::exp(-(logit[i] + bt.bias) / bt.tau));
-    bound = metrics::ece_class1(q, y);
-  }
+  j["ece_class1_cal" + suffix] = num(ece);
   j["ece_class1_test_fit_bound" + suffix] = num(bound);
 }
 
@@ -239,10 +252,8 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   const auto pred = predictions_at(r.test.p_cal, r.threshold);
   const metrics::Confusion c = metrics::confusion(pred, y);
   j["seed"] = r.seed;
-  j["n"] = y.size();
   j["accuracy"] = num(metrics::accuracy(c));
   j["f1"] = num(metrics::f1(c));
-  j["auc"] = num(metrics::auc_roc(r.test.p_cal, y));
   j["ap"] = num(metrics::average_precision(r.test.p_cal, y));
   j["mcc"] = num(metrics::mcc(c));
   const auto pc = metrics::per_class(c);
@@ -255,7 +266,6 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   j["brier_raw"] = num(metrics::brier(p_raw, y));
   j["brier_cal"] = num(metrics::brier(r.test.p_cal, y));
   j["ece_class1_raw"] = num(metrics::ece_class1(p_raw, y));
-  j["ece_class1_cal"] = num(metrics::ece_class1(r.test.p_cal, y));
   j["ece_conf_raw"] = num(metrics::ece_confidence(p_raw, y));
   j["ece_conf_cal"] = num(metrics::ece_confidence(r.test.p_cal, y));
   j["nll_raw"] = num(metrics::nll_logits(r.test.logit, y, 1.0));
@@ -282,42 +292,25 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
     j["acc_at_" + std::to_string(cov)] = num(metrics::accuracy_at_coverage(r.test.d2_cc, correct, cov / 100.0));
   }
   j["aurc_d2_cc"] = num(metrics::aurc(metrics::risk_coverage_curve(r.test.d2_cc, correct)));
-  add_group_calibration(r, test, -1, "", j);
-  double abst = 0;
-  for (uint8_t a : r.test.abstain) abst += a;
-  j["abstain_rate"] = num(abst / static_cast<double>(y.size()));
+  // n, auc, bayes_auc, ece_class1_cal, abstain_rate, base_rate, ... of the whole split.
+  add_group_metrics(gather(r, test, [](size_t) { return true; }), "", j);
   if (!test.bayes_posterior.empty()) {
     const std::vector<double> b(test.bayes_posterior.begin(), test.bayes_posterior.end());
-    j["bayes_auc"] = num(metrics::auc_roc(b, y));
     j["bayes_f1_best_threshold"] = num(metrics::search_threshold(b, y).f1);
   }
   if (!test.shifted.empty()) {
     std::vector<int> sh(test.shifted.begin(), test.shifted.end());
     j["ood_auroc_d2"] = num(metrics::auc_roc(r.test.d2, sh));
     j["ood_auroc_d2_cc"] = num(metrics::auc_roc(r.test.d2_cc, sh));
-    // In-distribution only metrics, for comparing with the Bayes posterior.
-    std::vector<double> p_in, b_in;
-    std::vector<int> y_in;
-    for (size_t i = 0; i < y.size(); ++i) {
-      if (test.shifted[i]) continue;
-      p_in.push_back(r.test.p_cal[i]);
-      y_in.push_back(y[i]);
-      if (!test.bayes_posterior.empty()) b_in.push_back(test.bayes_posterior[i]);
+    add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i]; }), "_in_distribution", j);
+    add_group_metrics(gather(r, test, [&](size_t i) { return test.shifted[i]; }), "_shifted", j);
+    // By role, on non-shifted scenes only, so that the family shift does not blur the roles.
+    if (!test.bystander.empty()) {
+      add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i] && !test.bystander[i]; }),
+                        "_ego_relevant", j);
+      add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i] && test.bystander[i]; }),
+                        "_bystander", j);
     }
-    j["auc_in_distribution"] = num(metrics::auc_roc(p_in, y_in));
-    if (!b_in.empty()) j["bayes_auc_in_distribution"] = num(metrics::auc_roc(b_in, y_in));
-    std::vector<double> p_sh, b_sh;
-    std::vector<int> y_sh;
-    for (size_t i = 0; i < y.size(); ++i) {
-      if (!test.shifted[i]) continue;
-      p_sh.push_back(r.test.p_cal[i]);
-      y_sh.push_back(y[i]);
-      if (!test.bayes_posterior.empty()) b_sh.push_back(test.bayes_posterior[i]);
-    }
-    j["auc_shifted"] = num(metrics::auc_roc(p_sh, y_sh));
-    if (!b_sh.empty()) j["bayes_auc_shifted"] = num(metrics::auc_roc(b_sh, y_sh));
-    add_group_calibration(r, test, 0, "_in_distribution", j);
-    add_group_calibration(r, test, 1, "_shifted", j);
   }
   return j;
 }
@@ -364,8 +357,7 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   // the intercept fitted there (--fit-bias) away from what test needs.
   nlohmann::json splits = nlohmann::json::object();
   for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
-    std::vector<double> yd(sp->label.begin(), sp->label.end());
-    splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(yd))}};
+    splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(sp->label))}};
   }
   nlohmann::json metrics_json = {{"run", run},          {"best_seed", b.seed},     {"selection", "max val F1, ties max val AUC"},
                                  {"splits", splits},    {"test_mean_std", ms},     {"test_per_seed", per_seed}};
@@ -378,9 +370,10 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   // Per-sample CSV of the best seed.
   {
     std::ofstream csv(dir / "predictions_test.csv");
-    const bool synth = !test.bayes_posterior.empty();
+    const bool synth = !test.bayes_posterior.empty(), roles = synth && !test.bystander.empty();
     csv << "video,track,frame,label,soft_label,p_raw,p_cal,kl_score,d2,d2_cc,abstain";
     if (synth) csv << ",bayes_posterior,shifted";
+    if (roles) csv << ",bystander";
     csv << "\n";
     char buf[256];
     for (int64_t i = 0; i < test.n; ++i) {
@@ -397,6 +390,7 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
                       k < test.shifted.size() ? static_cast<int>(test.shifted[k]) : 0);
         csv << buf;
       }
+      if (roles) csv << ',' << static_cast<int>(test.bystander[k]);
       csv << "\n";
     }
     if (!csv) return internal_error((dir / "predictions_test.csv").string() + ": write failed");
@@ -453,15 +447,31 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
         "split itself (a bound on what temperature scaling can reach; never used): "
      << pm(ms, "ece_class1_test_fit_bound") << ".\n\n";
   if (ms.contains("ece_class1_cal_shifted")) {
-    md << "| by scene family | non-shifted | shifted |\n|---|---|---|\n";
+    std::vector<std::pair<const char*, const char*>> groups = {{"non-shifted", "_in_distribution"},
+                                                                {"shifted", "_shifted"}};
+    if (ms.contains("ece_class1_cal_bystander")) {
+      groups.insert(groups.end(), {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
+    }
+    md << "| by scene family and role |";
+    for (const auto& g : groups) md << " " << g.first << " |";
+    md << "\n|---|";
+    for (size_t k = 0; k < groups.size(); ++k) md << "---|";
+    md << "\n";
     for (const auto& [label, key] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"test windows", "n"},
              {"label base rate", "base_rate"},
              {"mean tau-scaled p", "mean_p_cal"},
              {"ECE (class-1 prob., tau-scaled)", "ece_class1_cal"},
-             {"ECE bound (bias and tau fitted on this family of test)", "ece_class1_test_fit_bound"},
+             {"ECE bound (bias and tau fitted on this group of test)", "ece_class1_test_fit_bound"},
              {"abstain rate", "abstain_rate"}}) {
-      md << "| " << label << " | " << pm(ms, std::string(key) + "_in_distribution") << " | "
-         << pm(ms, std::string(key) + "_shifted") << " |\n";
+      md << "| " << label << " |";
+      for (const auto& g : groups) {
+        const std::string k = std::string(key) + g.second;
+        // The window count is the same for every seed: no "± 0".
+        const bool count = std::string(key) == "n" && ms.contains(k) && ms[k]["mean"].is_number();
+        md << " " << (count ? std::to_string(std::lround(ms[k]["mean"].get<double>())) : pm(ms, k)) << " |";
+      }
+      md << "\n";
     }
     md << "\n";
   }
@@ -487,6 +497,12 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     if (ms.contains("auc_in_distribution")) {
       md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution") << " |\n";
       md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
+    }
+    if (ms.contains("auc_bystander")) {
+      md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
+         << pm(ms, "bayes_auc_ego_relevant") << " |\n";
+      md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
+         << " |\n";
     }
     md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
        << " (best 0.01-grid threshold on test: an upper reference) |\n\n";

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "model/metrics/classification.hpp"
+
 namespace curbside::train {
 namespace {
 
@@ -73,6 +75,33 @@ TEST(SummariseSeed, CalibrationByFamilyAndTheRecalibrationBound) {
   EXPECT_TRUE(j.contains("auc_shifted"));
 }
 
+// Roles split the non-shifted windows only; each role's AUC is the AUC of exactly its windows.
+TEST(SummariseSeed, RolesSplitTheNonShiftedWindows) {
+  Draw d = draw(3000);
+  std::vector<double> p_bystander;
+  std::vector<int> y_bystander;
+  int ego_relevant = 0;
+  for (size_t i = 0; i < d.test.label.size(); ++i) {
+    const bool bystander = i % 3 == 0;
+    d.test.bystander.push_back(bystander ? 1 : 0);
+    if (bystander) d.r.test.p_cal[i] = 0.5 * d.r.test.p_cal[i] + 0.5 * ((i / 3) % 2);  // noisier: a lower AUC
+    if (d.test.shifted[i]) continue;
+    if (bystander) {
+      p_bystander.push_back(d.r.test.p_cal[i]);
+      y_bystander.push_back(d.test.label[i]);
+    } else {
+      ++ego_relevant;
+    }
+  }
+  const nlohmann::json j = summarise_seed(d.r, d.test);
+  EXPECT_EQ(j["n_bystander"].get<size_t>(), p_bystander.size());
+  EXPECT_EQ(j["n_ego_relevant"].get<int>(), ego_relevant);
+  EXPECT_EQ(j["n_in_distribution"].get<int>(), 3000);
+  EXPECT_DOUBLE_EQ(j["auc_bystander"].get<double>(), metrics::auc_roc(p_bystander, y_bystander));
+  EXPECT_LT(j["auc_bystander"].get<double>(), j["auc_ego_relevant"].get<double>() - 0.05);
+  EXPECT_FALSE(j.contains("bayes_auc_bystander"));  // no posterior in this draw
+}
+
 TEST(SummariseSeed, RealDataHasNoFamilyKeys) {
   Draw d = draw(500);
   d.test.shifted.clear();
@@ -81,6 +110,7 @@ TEST(SummariseSeed, RealDataHasNoFamilyKeys) {
   EXPECT_TRUE(j["base_rate"].is_number());
   EXPECT_FALSE(j.contains("ece_class1_cal_shifted"));
   EXPECT_FALSE(j.contains("auc_shifted"));
+  EXPECT_FALSE(j.contains("auc_bystander"));
 }
 
 }  // namespace

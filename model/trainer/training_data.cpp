@@ -72,6 +72,7 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
   out.soft_label = in.soft_label;
   out.bayes_posterior = in.bayes_posterior;
   out.shifted = in.shifted;
+  out.bystander = in.bystander;
   out.keys = in.keys;
   return out;
 }

@@ -33,6 +33,7 @@ struct ScaledSplit {
   std::vector<float> soft_label;
   std::vector<float> bayes_posterior;   // synthetic data only, else empty
   std::vector<uint8_t> shifted;         // synthetic data only, else empty
+  std::vector<uint8_t> bystander;       // synthetic data with roles only, else empty
   std::vector<data::SampleKey> keys;
 };
 

@@ -1,6 +1,6 @@
 // curbside-synth-bench: reads a (synthetic) PSI tree, extracts the feature streams, times both,
 // and fits the logistic sanity baseline with every stream and with each stream left out, next to
-// the Bayes posterior's AUC from the sidecar (docs/data.md).
+// the Bayes posterior's AUC from the sidecar, overall and per role (docs/data.md).
 //   curbside-synth-bench ROOT [--threads N] [--l2 X]
 #include <chrono>
 #include <cstdio>
@@ -25,6 +25,60 @@ std::vector<int> labels_of(const FeatureSplit& s, bool skip_shifted, std::vector
     if (keep) keep->push_back(i);
   }
   return y;
+}
+
+// The rows `keep` of a split (streams, labels, posterior, flags), for fitting on one role.
+FeatureSplit rows_of(const FeatureSplit& s, const FeatureSchema& schema, const std::vector<size_t>& keep) {
+  FeatureSplit out;
+  out.name = s.name;
+  out.n = static_cast<int64_t>(keep.size());
+  auto copy_rows = [&](const std::vector<float>& from, std::vector<float>& to, int dim) {
+    for (size_t i : keep) to.insert(to.end(), from.begin() + static_cast<long>(i * dim), from.begin() + static_cast<long>((i + 1) * dim));
+  };
+  copy_rows(s.attention, out.attention, schema.dim(Stream::attention));
+  copy_rows(s.positional, out.positional, schema.dim(Stream::positional));
+  copy_rows(s.situational, out.situational, schema.dim(Stream::situational));
+  for (size_t i : keep) {
+    out.label.push_back(s.label[i]);
+    out.soft_label.push_back(s.soft_label[i]);
+    out.disagreement.push_back(s.disagreement[i]);
+    out.keys.push_back(s.keys[i]);
+  }
+  return out;
+}
+
+// Per role, on the normal family: the Bayes posterior, the all-streams regression fitted on all
+// of train, and one fitted on that role's train windows only. A regression that gains from being
+// fitted per role shows information the pooled fit cannot use.
+void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
+  const FeatureSplit& train = fd.split("train");
+  if (s.bystander.empty() || train.bystander.empty()) {
+    std::printf("  (no roles in the sidecar: regenerate the tree to get them)\n");
+    return;
+  }
+  const data::synth::StreamSelection all{true, true, true, true};
+  const auto pooled = data::synth::fit_logistic(train, fd.schema, all, l2).predict(s, fd.schema);
+  for (int role = 0; role < 2; ++role) {
+    std::vector<size_t> train_rows, rows;
+    for (size_t i = 0; i < train.label.size(); ++i) {
+      if (train.bystander[i] == role) train_rows.push_back(i);
+    }
+    for (size_t i = 0; i < s.label.size(); ++i) {
+      if (s.bystander[i] == role && !(!s.shifted.empty() && s.shifted[i])) rows.push_back(i);
+    }
+    const FeatureSplit part = rows_of(s, fd.schema, rows);
+    std::vector<int> y;
+    std::vector<double> b, q;
+    for (size_t i : rows) {
+      y.push_back(s.label[i] > 0.5f ? 1 : 0);
+      if (!s.bayes_posterior.empty()) b.push_back(s.bayes_posterior[i]);
+      q.push_back(pooled[i]);
+    }
+    const auto own = data::synth::fit_logistic(rows_of(train, fd.schema, train_rows), fd.schema, all, l2).predict(part, fd.schema);
+    std::printf("  %-13s n=%-6zu Bayes AUC %.4f  logistic (all train) %.4f  logistic (this role's train, n=%zu) %.4f\n",
+                role ? "bystanders" : "ego-relevant", rows.size(), b.empty() ? 0.0 : data::synth::roc_auc(b, y),
+                data::synth::roc_auc(q, y), train_rows.size(), data::synth::roc_auc(own, y));
+  }
 }
 
 }  // namespace
@@ -124,6 +178,8 @@ int main(int argc, char** argv) {
       for (size_t i : keep) q.push_back(p[i]);
       std::printf("  logistic %-17s AUC %.4f\n", c.name, data::synth::roc_auc(q, y));
     }
+    std::printf("%s by role (normal family):\n", split_name);
+    print_roles(*fd, s, l2);
   }
   return 0;
 }
