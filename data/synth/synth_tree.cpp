@@ -244,7 +244,7 @@ Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::v
 }
 
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
-                 const EvidenceMask& mask) {
+                 const EvidenceMask& mask, TargetRole role) {
   const FamilyParams normal = FamilyParams::normal(), shifted = FamilyParams::shifted_family();
   std::vector<double> score;
   std::vector<int> label;
@@ -252,6 +252,7 @@ double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<Pl
     if (plan[i].split != split) continue;
     const SyntheticVideo& v = videos[i];
     for (const auto& t : v.tracks) {
+      if (role != TargetRole::any && t.ego_reacts != (role == TargetRole::ego_relevant)) continue;
       for (const auto& seg : split_segments(t.track_id, t.frames)) {
         for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) {
           const WindowTruth wt = window_truth(v.shifted ? shifted : normal, v, t, seg.frames[w], mask);

@@ -60,10 +60,12 @@ struct SynthSummary {
 // The sampled videos of a configuration without writing anything (tests, statistics).
 [[nodiscard]] Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::vector<PlannedVideo>* plan = nullptr);
 
-// Bayes AUC of one split with some evidence withheld (EvidenceMask): the cost of each source.
+// Bayes AUC of one split with some evidence withheld (EvidenceMask): the cost of each source,
+// over every target or over one role's windows only.
 struct EvidenceMask;
+enum class TargetRole { any, ego_relevant, bystander };
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
-                 const EvidenceMask& mask);
+                 const EvidenceMask& mask, TargetRole role = TargetRole::any);
 
 // Area under the ROC curve of scores against binary labels (ties count half).
 double roc_auc(const std::vector<double>& score, const std::vector<int>& label);

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "data/synth/window_posterior.hpp"
+
 namespace curbside::data::synth {
 namespace {
 namespace fs = std::filesystem;
@@ -106,6 +108,30 @@ TEST(PlanVideos, PresetsAndCounts) {
   auto custom = plan_videos(cfg);
   ASSERT_TRUE(custom.ok());
   EXPECT_EQ(custom->size(), 20u);
+}
+
+// The ego's speed and decisions follow the ego-relevant track only, so for bystanders they add
+// nothing to the posterior: withholding everything else, their AUC is the same with or without
+// those sources, while the ego-relevant targets' AUC rises with each.
+TEST(BayesAuc, EgoEvidenceSaysNothingAboutBystanders) {
+  SynthConfig cfg;
+  cfg.n_videos = 120;
+  cfg.seed = 3;
+  std::vector<PlannedVideo> plan;
+  auto videos = sample_videos(cfg, &plan);
+  ASSERT_TRUE(videos.ok()) << videos.status().to_string();
+  const EvidenceMask none{false, false, false, false, false}, speed{false, false, true, false, false},
+      decisions{false, false, false, true, false};
+  const double bystander_none = bayes_auc(*videos, plan, "train", none, TargetRole::bystander);
+  EXPECT_EQ(bayes_auc(*videos, plan, "train", speed, TargetRole::bystander), bystander_none);
+  EXPECT_EQ(bayes_auc(*videos, plan, "train", decisions, TargetRole::bystander), bystander_none);
+  const double ego_none = bayes_auc(*videos, plan, "train", none, TargetRole::ego_relevant);
+  EXPECT_GT(bayes_auc(*videos, plan, "train", speed, TargetRole::ego_relevant), ego_none + 0.03);
+  EXPECT_GT(bayes_auc(*videos, plan, "train", decisions, TargetRole::ego_relevant), ego_none + 0.03);
+  // Every target's windows: neither role's value.
+  const double all = bayes_auc(*videos, plan, "train", speed);
+  EXPECT_NE(all, bystander_none);
+  EXPECT_NE(all, bayes_auc(*videos, plan, "train", speed, TargetRole::ego_relevant));
 }
 
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {

@@ -47,17 +47,24 @@ FeatureSplit rows_of(const FeatureSplit& s, const FeatureSchema& schema, const s
   return out;
 }
 
-// Per role, on the normal family: the Bayes posterior, the all-streams regression fitted on all
-// of train, and one fitted on that role's train windows only. A regression that gains from being
-// fitted per role shows information the pooled fit cannot use.
+// Per role, on the normal family: the Bayes posterior, then the regression on some streams,
+// fitted on all of train and on that role's train windows only. A regression that gains from
+// being fitted per role shows information the pooled fit cannot use; one that stays far below
+// Bayes on every stream set points at what the features lose.
 void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
   const FeatureSplit& train = fd.split("train");
   if (s.bystander.empty() || train.bystander.empty()) {
     std::printf("  (no roles in the sidecar: regenerate the tree to get them)\n");
     return;
   }
-  const data::synth::StreamSelection all{true, true, true, true};
-  const auto pooled = data::synth::fit_logistic(train, fd.schema, all, l2).predict(s, fd.schema);
+  const struct {
+    const char* name;
+    data::synth::StreamSelection use;
+  } configs[] = {{"all streams", {true, true, true, true}},
+                 {"attention only", {true, false, false, false}},
+                 {"positional only", {false, true, false, false}},
+                 {"situational only", {false, false, true, false}},
+                 {"attention + situational", {true, false, true, false}}};
   for (int role = 0; role < 2; ++role) {
     std::vector<size_t> train_rows, rows;
     for (size_t i = 0; i < train.label.size(); ++i) {
@@ -66,18 +73,21 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
     for (size_t i = 0; i < s.label.size(); ++i) {
       if (s.bystander[i] == role && !(!s.shifted.empty() && s.shifted[i])) rows.push_back(i);
     }
-    const FeatureSplit part = rows_of(s, fd.schema, rows);
+    const FeatureSplit part = rows_of(s, fd.schema, rows), role_train = rows_of(train, fd.schema, train_rows);
     std::vector<int> y;
-    std::vector<double> b, q;
+    std::vector<double> b;
     for (size_t i : rows) {
       y.push_back(s.label[i] > 0.5f ? 1 : 0);
       if (!s.bayes_posterior.empty()) b.push_back(s.bayes_posterior[i]);
-      q.push_back(pooled[i]);
     }
-    const auto own = data::synth::fit_logistic(rows_of(train, fd.schema, train_rows), fd.schema, all, l2).predict(part, fd.schema);
-    std::printf("  %-13s n=%-6zu Bayes AUC %.4f  logistic (all train) %.4f  logistic (this role's train, n=%zu) %.4f\n",
-                role ? "bystanders" : "ego-relevant", rows.size(), b.empty() ? 0.0 : data::synth::roc_auc(b, y),
-                data::synth::roc_auc(q, y), train_rows.size(), data::synth::roc_auc(own, y));
+    std::printf("  %s, n=%zu (train n=%zu): Bayes posterior AUC %.4f\n", role ? "bystanders" : "ego-relevant", rows.size(),
+                train_rows.size(), b.empty() ? 0.0 : data::synth::roc_auc(b, y));
+    for (const auto& c : configs) {
+      const auto pooled = data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(part, fd.schema);
+      const auto own = data::synth::fit_logistic(role_train, fd.schema, c.use, l2).predict(part, fd.schema);
+      std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", c.name, data::synth::roc_auc(pooled, y),
+                  data::synth::roc_auc(own, y));
+    }
   }
 }
 

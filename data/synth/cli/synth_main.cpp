@@ -24,7 +24,8 @@ void usage(FILE* out) {
                "  --seed S        random seed (default 1); the same seed gives byte-identical trees\n"
                "  --shifted-val   every 5th val video from the shifted family too (default: test only);\n"
                "                  --ablation then scores those videos as well\n"
-               "  --ablation      print val Bayes AUC with each evidence source withheld; writes nothing\n"
+               "  --ablation      print val Bayes AUC with each evidence source withheld, over all targets and\n"
+               "                  per role (ego-relevant, bystanders); writes nothing\n"
                "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
 }
 
@@ -112,8 +113,15 @@ int main(int argc, char** argv) {
                 {"speed only", {false, false, true, false, false}},
                 {"decisions only", {false, false, false, true, false}},
                 {"scene_prior only", {true, false, false, false, false}}};
+    using curbside::data::synth::TargetRole;
+    std::printf("val bayes_auc    %-16s %8s %13s %11s\n", "evidence", "all", "ego-relevant", "bystanders");
     for (const auto& r : rows) {
-      std::printf("val bayes_auc %-16s %.4f\n", r.name, curbside::data::synth::bayes_auc(*videos, plan, "val", r.mask));
+      std::printf("val bayes_auc    %-16s", r.name);
+      for (TargetRole role : {TargetRole::any, TargetRole::ego_relevant, TargetRole::bystander}) {
+        std::printf(" %*.4f", role == TargetRole::any ? 8 : (role == TargetRole::ego_relevant ? 13 : 11),
+                    curbside::data::synth::bayes_auc(*videos, plan, "val", r.mask, role));
+      }
+      std::printf("\n");
     }
     return 0;
   }
