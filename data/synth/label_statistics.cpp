@@ -3,26 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "data/json_file.hpp"
+
 namespace curbside::data::synth {
-namespace {
-
-Result<nlohmann::json> parse_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return not_found(path + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    return invalid_argument(path + ": malformed JSON (" + e.what() + ")");
-  }
-}
-
-}  // namespace
-
 LabelStatistics compute_label_statistics(const LabelTable& table) {
   LabelStatistics s;
   std::vector<int> lengths;
@@ -58,7 +45,7 @@ LabelStatistics compute_label_statistics(const LabelTable& table) {
 }
 
 Result<LabelStatistics> statistics_of_gt_file(const std::string& path) {
-  auto j = parse_file(path);
+  auto j = read_json_file(path);
   if (!j) return j.status();
   LabelTable t;
   try {
@@ -76,7 +63,7 @@ Result<LabelStatistics> statistics_of_gt_file(const std::string& path) {
 }
 
 Result<LabelStatistics> statistics_of_sidecar(const std::string& path, const std::string& split) {
-  auto j = parse_file(path);
+  auto j = read_json_file(path);
   if (!j) return j.status();
   LabelTable t;
   try {
