@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "data/feature_extraction.hpp"
 #include "data/psi_reader.hpp"
@@ -27,7 +29,7 @@ std::vector<int> labels_of(const FeatureSplit& s, bool skip_shifted, std::vector
   return y;
 }
 
-// The rows `keep` of a split (streams, labels, posterior, flags), for fitting on one role.
+// The rows `keep` of a split (streams, labels, keys), for fitting on one role.
 FeatureSplit rows_of(const FeatureSplit& s, const FeatureSchema& schema, const std::vector<size_t>& keep) {
   FeatureSplit out;
   out.name = s.name;
@@ -65,6 +67,8 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
                  {"positional only", {false, true, false, false}},
                  {"situational only", {false, false, true, false}},
                  {"attention + situational", {true, false, true, false}}};
+  std::vector<std::vector<double>> pooled;  // per config, fitted on all of train, for every row of s
+  for (const auto& c : configs) pooled.push_back(data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
   for (int role = 0; role < 2; ++role) {
     std::vector<size_t> train_rows, rows;
     for (size_t i = 0; i < train.label.size(); ++i) {
@@ -80,12 +84,17 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
       y.push_back(s.label[i] > 0.5f ? 1 : 0);
       if (!s.bayes_posterior.empty()) b.push_back(s.bayes_posterior[i]);
     }
-    std::printf("  %s, n=%zu (train n=%zu): Bayes posterior AUC %.4f\n", role ? "bystanders" : "ego-relevant", rows.size(),
-                train_rows.size(), b.empty() ? 0.0 : data::synth::roc_auc(b, y));
-    for (const auto& c : configs) {
-      const auto pooled = data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(part, fd.schema);
-      const auto own = data::synth::fit_logistic(role_train, fd.schema, c.use, l2).predict(part, fd.schema);
-      std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", c.name, data::synth::roc_auc(pooled, y),
+    std::printf("  %s, n=%zu (train n=%zu): ", role ? "bystanders" : "ego-relevant", rows.size(), train_rows.size());
+    if (b.empty()) {
+      std::printf("no Bayes posterior\n");
+    } else {
+      std::printf("Bayes posterior AUC %.4f\n", data::synth::roc_auc(b, y));
+    }
+    for (size_t k = 0; k < std::size(configs); ++k) {
+      std::vector<double> p;
+      for (size_t i : rows) p.push_back(pooled[k][i]);
+      const auto own = data::synth::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(part, fd.schema);
+      std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", configs[k].name, data::synth::roc_auc(p, y),
                   data::synth::roc_auc(own, y));
     }
   }
