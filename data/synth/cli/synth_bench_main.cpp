@@ -85,10 +85,15 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
       if (!s.bayes_posterior.empty()) b.push_back(s.bayes_posterior[i]);
     }
     std::printf("  %s, n=%zu (train n=%zu): ", role ? "bystanders" : "ego-relevant", rows.size(), train_rows.size());
+    double rate = 0, mean_b = 0;
+    for (int v : y) rate += v;
+    for (double v : b) mean_b += v;
+    std::printf("crossing rate %.3f, ", y.empty() ? 0.0 : rate / static_cast<double>(y.size()));
     if (b.empty()) {
       std::printf("no Bayes posterior\n");
     } else {
-      std::printf("Bayes posterior AUC %.4f\n", data::synth::roc_auc(b, y));
+      // The posterior's mean against the rate: how far this draw's windows stray from the law.
+      std::printf("Bayes posterior AUC %.4f, mean %.3f\n", data::synth::roc_auc(b, y), mean_b / static_cast<double>(b.size()));
     }
     for (size_t k = 0; k < std::size(configs); ++k) {
       std::vector<double> p;
