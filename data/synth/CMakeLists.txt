@@ -15,7 +15,7 @@ target_compile_options(curbside_synth PRIVATE -Wno-maybe-uninitialized)
 
 add_executable(curbside-synth cli/synth_main.cpp)
 curbside_project_target(curbside-synth)
-target_link_libraries(curbside-synth PRIVATE curbside::synth)
+target_link_libraries(curbside-synth PRIVATE curbside::synth curbside::metrics)
 target_compile_definitions(curbside-synth PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
 set_target_properties(curbside-synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 

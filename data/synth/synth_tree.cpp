@@ -243,26 +243,33 @@ Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::v
   return videos;
 }
 
-double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
-                 const EvidenceMask& mask, TargetRole role) {
+WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
+                          const std::string& split, const EvidenceMask& mask, TargetRole role, PosteriorFamily family) {
   const FamilyParams normal = FamilyParams::normal(), shifted = FamilyParams::shifted_family();
-  std::vector<double> score;
-  std::vector<int> label;
+  WindowScores out;
   for (size_t i = 0; i < videos.size(); ++i) {
     if (plan[i].split != split) continue;
     const SyntheticVideo& v = videos[i];
+    const FamilyParams& params = v.shifted && family == PosteriorFamily::own ? shifted : normal;
     for (const auto& t : v.tracks) {
       if (role != TargetRole::any && t.ego_reacts != (role == TargetRole::ego_relevant)) continue;
       for (const auto& seg : split_segments(t.track_id, t.frames)) {
         for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) {
-          const WindowTruth wt = window_truth(v.shifted ? shifted : normal, v, t, seg.frames[w], mask);
-          score.push_back(wt.p_label);
-          label.push_back(wt.label);
+          const WindowTruth wt = window_truth(params, v, t, seg.frames[w], mask);
+          out.p_label.push_back(wt.p_label);
+          out.label.push_back(wt.label);
+          out.shifted.push_back(v.shifted ? 1 : 0);
         }
       }
     }
   }
-  return roc_auc(score, label);
+  return out;
+}
+
+double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
+                 const EvidenceMask& mask, TargetRole role) {
+  const WindowScores s = bayes_scores(videos, plan, split, mask, role);
+  return roc_auc(s.p_label, s.label);
 }
 
 Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::string& root_dir) {

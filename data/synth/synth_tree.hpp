@@ -60,10 +60,22 @@ struct SynthSummary {
 // The sampled videos of a configuration without writing anything (tests, statistics).
 [[nodiscard]] Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::vector<PlannedVideo>* plan = nullptr);
 
-// Bayes AUC of one split with some evidence withheld (EvidenceMask): the cost of each source,
-// over every target or over one role's windows only.
+// The posterior of every window of one split, with some evidence withheld (EvidenceMask: the
+// cost of each source), over every target or one role's windows only. With
+// PosteriorFamily::normal, shifted videos are scored as if they were of the normal family: the
+// best a learner can do that has only seen normal scenes (and reads every cue exactly).
 struct EvidenceMask;
 enum class TargetRole { any, ego_relevant, bystander };
+enum class PosteriorFamily { own, normal };
+struct WindowScores {
+  std::vector<double> p_label;
+  std::vector<int> label;
+  std::vector<uint8_t> shifted;
+};
+WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
+                          const std::string& split, const EvidenceMask& mask, TargetRole role = TargetRole::any,
+                          PosteriorFamily family = PosteriorFamily::own);
+// roc_auc of bayes_scores.
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
                  const EvidenceMask& mask, TargetRole role = TargetRole::any);
 

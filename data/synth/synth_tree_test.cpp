@@ -134,6 +134,33 @@ TEST(BayesAuc, EgoEvidenceSaysNothingAboutBystanders) {
   EXPECT_NE(all, bayes_auc(*videos, plan, "train", speed, TargetRole::ego_relevant));
 }
 
+// Scoring every video as the normal family changes the shifted windows only: the reference a
+// learner that has seen only normal scenes is measured against.
+TEST(BayesScores, NormalFamilyPosteriorDiffersOnShiftedWindowsOnly) {
+  SynthConfig cfg;
+  cfg.n_videos = 20;
+  cfg.seed = 5;
+  std::vector<PlannedVideo> plan;
+  auto videos = sample_videos(cfg, &plan);
+  ASSERT_TRUE(videos.ok()) << videos.status().to_string();
+  const WindowScores own = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::own);
+  const WindowScores normal = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::normal);
+  ASSERT_EQ(own.label, normal.label);
+  ASSERT_EQ(own.shifted, normal.shifted);
+  int shifted = 0, changed = 0;
+  for (size_t i = 0; i < own.label.size(); ++i) {
+    if (!own.shifted[i]) {
+      EXPECT_EQ(own.p_label[i], normal.p_label[i]) << "window " << i;
+      continue;
+    }
+    ++shifted;
+    changed += own.p_label[i] != normal.p_label[i];
+  }
+  ASSERT_GT(shifted, 100);
+  EXPECT_GT(changed, shifted * 9 / 10);
+  EXPECT_EQ(roc_auc(own.p_label, own.label), bayes_auc(*videos, plan, "test", {}));
+}
+
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
   SynthConfig cfg;
   cfg.n_videos = 5;  // 3 train / 1 val / 1 test (shifted): every kind of file, kept small
@@ -270,6 +297,7 @@ TEST(SynthCli, BadArgumentsExitWithTwoAndUnwritableOutputWithOne) {
   EXPECT_EQ(run_cli("--out x --videos two"), 2);               // not a number
   EXPECT_EQ(run_cli("--out x --seed"), 2);                     // missing value
   EXPECT_EQ(run_cli("--out /proc/curbside_synth_test --videos 3"), 1);  // cannot create the tree
+  EXPECT_EQ(run_cli("--videos 5 --reference"), 0);             // prints, writes nothing
 }
 
 }  // namespace

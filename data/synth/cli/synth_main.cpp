@@ -6,6 +6,7 @@
 
 #include "data/synth/synth_tree.hpp"
 #include "data/synth/window_posterior.hpp"
+#include "model/metrics/calibration.hpp"
 
 #ifndef CURBSIDE_SHARED_DIR
 #define CURBSIDE_SHARED_DIR ""
@@ -26,6 +27,9 @@ void usage(FILE* out) {
                "                  --ablation then scores those videos as well\n"
                "  --ablation      print val Bayes AUC with each evidence source withheld, over all targets and\n"
                "                  per role (ego-relevant, bystanders); writes nothing\n"
+               "  --reference     print test AUC and class-1 ECE of the posterior, and of the posterior that\n"
+               "                  takes every video for the normal family (the best a learner that has seen\n"
+               "                  only normal scenes can reach); writes nothing\n"
                "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
 }
 
@@ -36,13 +40,49 @@ bool parse_int(const std::string& s, long long* out) {
   return end && *end == '\0';
 }
 
+// What the test split's targets ask: the posterior under each video's own family, and under
+// the normal family for every video, on the whole split and on each family.
+int print_reference(const curbside::data::synth::SynthConfig& cfg) {
+  namespace synth = curbside::data::synth;
+  std::vector<synth::PlannedVideo> plan;
+  auto videos = synth::sample_videos(cfg, &plan);
+  if (!videos) {
+    std::fprintf(stderr, "curbside-synth: %s\n", videos.status().to_string().c_str());
+    return 1;
+  }
+  std::printf("%-36s %-12s %7s %8s %7s %10s %7s\n", "test posterior", "windows", "n", "rate", "mean p", "AUC", "ECE1");
+  for (synth::PosteriorFamily family : {synth::PosteriorFamily::own, synth::PosteriorFamily::normal}) {
+    const synth::WindowScores s = synth::bayes_scores(*videos, plan, "test", {}, synth::TargetRole::any, family);
+    for (int group = -1; group < 2; ++group) {
+      std::vector<double> p;
+      std::vector<int> y;
+      for (size_t i = 0; i < s.label.size(); ++i) {
+        if (group >= 0 && s.shifted[i] != group) continue;
+        p.push_back(s.p_label[i]);
+        y.push_back(s.label[i]);
+      }
+      if (y.empty()) continue;
+      double rate = 0, mean_p = 0;
+      for (size_t i = 0; i < y.size(); ++i) {
+        rate += y[i];
+        mean_p += p[i];
+      }
+      std::printf("%-36s %-12s %7zu %8.3f %7.3f %10.4f %7.4f\n",
+                  family == synth::PosteriorFamily::own ? "own family (the sidecar's)" : "normal family for every video",
+                  group < 0 ? "all" : (group ? "shifted" : "non-shifted"), y.size(), rate / static_cast<double>(y.size()),
+                  mean_p / static_cast<double>(y.size()), synth::roc_auc(p, y), curbside::metrics::ece_class1(p, y));
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   curbside::data::synth::SynthConfig cfg;
   cfg.shared_dir = CURBSIDE_SHARED_DIR;
   std::string out;
-  bool ablation = false;
+  bool ablation = false, reference = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -80,6 +120,8 @@ int main(int argc, char** argv) {
       cfg.seed = static_cast<uint64_t>(n);
     } else if (a == "--ablation") {
       ablation = true;
+    } else if (a == "--reference") {
+      reference = true;
     } else if (a == "--shifted-val") {
       cfg.shifted_val = true;
     } else if (a == "--shared") {
@@ -89,6 +131,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (reference) return print_reference(cfg);
   if (ablation) {
     // Bayes AUC on val with one evidence source withheld at a time (no tree is written).
     std::vector<curbside::data::synth::PlannedVideo> plan;
