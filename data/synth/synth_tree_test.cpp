@@ -110,15 +110,20 @@ TEST(PlanVideos, PresetsAndCounts) {
   EXPECT_EQ(custom->size(), 20u);
 }
 
+// The videos of an n-video configuration with the given seed (nothing written).
+Result<std::vector<SyntheticVideo>> sample(int n_videos, uint64_t seed, std::vector<PlannedVideo>* plan) {
+  SynthConfig cfg;
+  cfg.n_videos = n_videos;
+  cfg.seed = seed;
+  return sample_videos(cfg, plan);
+}
+
 // The ego's speed and decisions follow the ego-relevant track only, so for bystanders they add
 // nothing to the posterior: withholding everything else, their AUC is the same with or without
 // those sources, while the ego-relevant targets' AUC rises with each.
 TEST(BayesAuc, EgoEvidenceSaysNothingAboutBystanders) {
-  SynthConfig cfg;
-  cfg.n_videos = 120;
-  cfg.seed = 3;
   std::vector<PlannedVideo> plan;
-  auto videos = sample_videos(cfg, &plan);
+  const auto videos = sample(120, 3, &plan);
   ASSERT_TRUE(videos.ok()) << videos.status().to_string();
   const EvidenceMask none{false, false, false, false, false}, speed{false, false, true, false, false},
       decisions{false, false, false, true, false};
@@ -137,11 +142,8 @@ TEST(BayesAuc, EgoEvidenceSaysNothingAboutBystanders) {
 // Scoring every video as the normal family changes the shifted windows only: the reference a
 // learner that has seen only normal scenes is measured against.
 TEST(BayesScores, NormalFamilyPosteriorDiffersOnShiftedWindowsOnly) {
-  SynthConfig cfg;
-  cfg.n_videos = 20;
-  cfg.seed = 5;
   std::vector<PlannedVideo> plan;
-  auto videos = sample_videos(cfg, &plan);
+  const auto videos = sample(20, 5, &plan);
   ASSERT_TRUE(videos.ok()) << videos.status().to_string();
   const WindowScores own = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::own);
   const WindowScores normal = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::normal);
