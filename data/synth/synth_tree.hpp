@@ -62,8 +62,8 @@ struct SynthSummary {
 
 // The posterior of every window of one split, with some evidence withheld (EvidenceMask: the
 // cost of each source), over every target or one role's windows only. With
-// PosteriorFamily::normal, shifted videos are scored as if they were of the normal family: the
-// best a learner can do that has only seen normal scenes (and reads every cue exactly).
+// PosteriorFamily::normal, shifted videos are scored as if they were of the normal family: what
+// a model that learned the normal scenes perfectly (reading every cue exactly) would output.
 struct EvidenceMask;
 enum class TargetRole { any, ego_relevant, bystander };
 enum class PosteriorFamily { own, normal };

@@ -28,8 +28,8 @@ void usage(FILE* out) {
                "  --ablation      print val Bayes AUC with each evidence source withheld, over all targets and\n"
                "                  per role (ego-relevant, bystanders); writes nothing\n"
                "  --reference     print test AUC and class-1 ECE of the posterior, and of the posterior that\n"
-               "                  takes every video for the normal family (the best a learner that has seen\n"
-               "                  only normal scenes can reach); writes nothing\n"
+               "                  takes every video for the normal family (what a model that learned the\n"
+               "                  normal scenes perfectly would score); writes nothing\n"
                "  --shared DIR    directory holding psi/data/PSI2_split.json (default: the build's CURBSIDE_SHARED_DIR)\n");
 }
 
