@@ -39,7 +39,7 @@ target_compile_options(curbside_synth_baseline PRIVATE -Wno-maybe-uninitialized)
 
 add_executable(curbside-synth-bench cli/synth_bench_main.cpp)
 curbside_project_target(curbside-synth-bench)
-target_link_libraries(curbside-synth-bench PRIVATE curbside::synth curbside::synth_baseline curbside::data)
+target_link_libraries(curbside-synth-bench PRIVATE curbside::synth curbside::synth_baseline curbside::data curbside::metrics)
 target_compile_definitions(curbside-synth-bench PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
 set_target_properties(curbside-synth-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 

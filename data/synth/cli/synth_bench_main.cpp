@@ -13,6 +13,7 @@
 #include "data/psi_reader.hpp"
 #include "data/synth/logistic_baseline.hpp"
 #include "data/synth/synth_tree.hpp"
+#include "model/metrics/calibration.hpp"
 
 using namespace curbside;
 using namespace curbside::data;
@@ -92,8 +93,10 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
     if (b.empty()) {
       std::printf("no Bayes posterior\n");
     } else {
-      // The posterior's mean against the rate: how far this draw's windows stray from the law.
-      std::printf("Bayes posterior AUC %.4f, mean %.3f\n", data::synth::roc_auc(b, y), mean_b / static_cast<double>(b.size()));
+      // The posterior's mean and class-1 ECE: how far this draw's windows stray from the law,
+      // which no model's calibration can undo.
+      std::printf("Bayes posterior AUC %.4f, mean %.3f, ECE %.4f\n", data::synth::roc_auc(b, y),
+                  mean_b / static_cast<double>(b.size()), metrics::ece_class1(b, y));
     }
     for (size_t k = 0; k < std::size(configs); ++k) {
       std::vector<double> p;
