@@ -243,8 +243,20 @@ Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::v
   return videos;
 }
 
+double WindowScores::auc(TargetRole role) const {
+  if (role == TargetRole::any) return roc_auc(p_label, label);
+  std::vector<double> p;
+  std::vector<int> y;
+  for (size_t i = 0; i < label.size(); ++i) {
+    if ((bystander[i] != 0) != (role == TargetRole::bystander)) continue;
+    p.push_back(p_label[i]);
+    y.push_back(label[i]);
+  }
+  return roc_auc(p, y);
+}
+
 WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
-                          const std::string& split, const EvidenceMask& mask, TargetRole role, PosteriorFamily family) {
+                          const std::string& split, const EvidenceMask& mask, PosteriorFamily family) {
   const FamilyParams normal = FamilyParams::normal(), shifted = FamilyParams::shifted_family();
   WindowScores out;
   for (size_t i = 0; i < videos.size(); ++i) {
@@ -252,13 +264,13 @@ WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::
     const SyntheticVideo& v = videos[i];
     const FamilyParams& params = v.shifted && family == PosteriorFamily::own ? shifted : normal;
     for (const auto& t : v.tracks) {
-      if (role != TargetRole::any && t.ego_reacts != (role == TargetRole::ego_relevant)) continue;
       for (const auto& seg : split_segments(t.track_id, t.frames)) {
         for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) {
           const WindowTruth wt = window_truth(params, v, t, seg.frames[w], mask);
           out.p_label.push_back(wt.p_label);
           out.label.push_back(wt.label);
           out.shifted.push_back(v.shifted ? 1 : 0);
+          out.bystander.push_back(t.ego_reacts ? 0 : 1);
         }
       }
     }
@@ -268,8 +280,7 @@ WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::
 
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
                  const EvidenceMask& mask, TargetRole role) {
-  const WindowScores s = bayes_scores(videos, plan, split, mask, role);
-  return roc_auc(s.p_label, s.label);
+  return bayes_scores(videos, plan, split, mask).auc(role);
 }
 
 Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::string& root_dir) {

@@ -61,21 +61,22 @@ struct SynthSummary {
 [[nodiscard]] Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::vector<PlannedVideo>* plan = nullptr);
 
 // The posterior of every window of one split, with some evidence withheld (EvidenceMask: the
-// cost of each source), over every target or one role's windows only. With
-// PosteriorFamily::normal, shifted videos are scored as if they were of the normal family: what
-// a model that learned the normal scenes perfectly (reading every cue exactly) would output.
+// cost of each source). With PosteriorFamily::normal, shifted videos are scored as if they were
+// of the normal family: what a model that learned the normal scenes perfectly (reading every cue
+// exactly) would output.
 struct EvidenceMask;
 enum class TargetRole { any, ego_relevant, bystander };
 enum class PosteriorFamily { own, normal };
 struct WindowScores {
   std::vector<double> p_label;
   std::vector<int> label;
-  std::vector<uint8_t> shifted;
+  std::vector<uint8_t> shifted, bystander;
+  // AUC of p_label over the windows of one role (all of them for TargetRole::any).
+  double auc(TargetRole role = TargetRole::any) const;
 };
 WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
-                          const std::string& split, const EvidenceMask& mask, TargetRole role = TargetRole::any,
-                          PosteriorFamily family = PosteriorFamily::own);
-// roc_auc of bayes_scores.
+                          const std::string& split, const EvidenceMask& mask, PosteriorFamily family = PosteriorFamily::own);
+// bayes_scores(...).auc(role).
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
                  const EvidenceMask& mask, TargetRole role = TargetRole::any);
 

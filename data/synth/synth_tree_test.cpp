@@ -145,8 +145,8 @@ TEST(BayesScores, NormalFamilyPosteriorDiffersOnShiftedWindowsOnly) {
   std::vector<PlannedVideo> plan;
   const auto videos = sample(20, 5, &plan);
   ASSERT_TRUE(videos.ok()) << videos.status().to_string();
-  const WindowScores own = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::own);
-  const WindowScores normal = bayes_scores(*videos, plan, "test", {}, TargetRole::any, PosteriorFamily::normal);
+  const WindowScores own = bayes_scores(*videos, plan, "test", {}, PosteriorFamily::own);
+  const WindowScores normal = bayes_scores(*videos, plan, "test", {}, PosteriorFamily::normal);
   ASSERT_EQ(own.label, normal.label);
   ASSERT_EQ(own.shifted, normal.shifted);
   int shifted = 0, changed = 0;

@@ -293,11 +293,9 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   }
   j["aurc_d2_cc"] = num(metrics::aurc(metrics::risk_coverage_curve(r.test.d2_cc, correct)));
   // n, auc, bayes_auc, ece_class1_cal, abstain_rate, base_rate, ... of the whole split.
-  add_group_metrics(gather(r, test, [](size_t) { return true; }), "", j);
-  if (!test.bayes_posterior.empty()) {
-    const std::vector<double> b(test.bayes_posterior.begin(), test.bayes_posterior.end());
-    j["bayes_f1_best_threshold"] = num(metrics::search_threshold(b, y).f1);
-  }
+  const Group all = gather(r, test, [](size_t) { return true; });
+  add_group_metrics(all, "", j);
+  if (!all.bayes.empty()) j["bayes_f1_best_threshold"] = num(metrics::search_threshold(all.bayes, y).f1);
   if (!test.shifted.empty()) {
     std::vector<int> sh(test.shifted.begin(), test.shifted.end());
     j["ood_auroc_d2"] = num(metrics::auc_roc(r.test.d2, sh));

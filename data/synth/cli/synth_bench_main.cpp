@@ -20,17 +20,32 @@ using namespace curbside::data;
 
 namespace {
 
-std::vector<int> labels_of(const FeatureSplit& s, bool skip_shifted, std::vector<size_t>* keep) {
-  std::vector<int> y;
+// The rows of a split that keep(i) selects.
+template <class Keep>
+std::vector<size_t> rows_where(const FeatureSplit& s, Keep keep) {
+  std::vector<size_t> rows;
   for (size_t i = 0; i < s.label.size(); ++i) {
-    if (skip_shifted && !s.shifted.empty() && s.shifted[i]) continue;
-    y.push_back(s.label[i] > 0.5f ? 1 : 0);
-    if (keep) keep->push_back(i);
+    if (keep(i)) rows.push_back(i);
   }
+  return rows;
+}
+
+bool normal_family(const FeatureSplit& s, size_t i) { return s.shifted.empty() || !s.shifted[i]; }
+
+std::vector<int> labels_at(const FeatureSplit& s, const std::vector<size_t>& rows) {
+  std::vector<int> y;
+  for (size_t i : rows) y.push_back(s.label[i] > 0.5f ? 1 : 0);
   return y;
 }
 
-// The rows `keep` of a split (streams, labels, keys), for fitting on one role.
+template <class T>
+std::vector<double> values_at(const std::vector<T>& v, const std::vector<size_t>& rows) {
+  std::vector<double> out;
+  for (size_t i : rows) out.push_back(v[i]);
+  return out;
+}
+
+// The rows `keep` of a split (streams, labels, keys), for fitting on one role's windows.
 FeatureSplit rows_of(const FeatureSplit& s, const FeatureSchema& schema, const std::vector<size_t>& keep) {
   FeatureSplit out;
   out.name = s.name;
@@ -71,39 +86,29 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
   std::vector<std::vector<double>> pooled;  // per config, fitted on all of train, for every row of s
   for (const auto& c : configs) pooled.push_back(data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
   for (int role = 0; role < 2; ++role) {
-    std::vector<size_t> train_rows, rows;
-    for (size_t i = 0; i < train.label.size(); ++i) {
-      if (train.bystander[i] == role) train_rows.push_back(i);
-    }
-    for (size_t i = 0; i < s.label.size(); ++i) {
-      if (s.bystander[i] == role && !(!s.shifted.empty() && s.shifted[i])) rows.push_back(i);
-    }
-    const FeatureSplit part = rows_of(s, fd.schema, rows), role_train = rows_of(train, fd.schema, train_rows);
-    std::vector<int> y;
-    std::vector<double> b;
-    for (size_t i : rows) {
-      y.push_back(s.label[i] > 0.5f ? 1 : 0);
-      if (!s.bayes_posterior.empty()) b.push_back(s.bayes_posterior[i]);
-    }
-    std::printf("  %s, n=%zu (train n=%zu): ", role ? "bystanders" : "ego-relevant", rows.size(), train_rows.size());
-    double rate = 0, mean_b = 0;
+    const auto train_rows = rows_where(train, [&](size_t i) { return train.bystander[i] == role; });
+    const auto rows = rows_where(s, [&](size_t i) { return s.bystander[i] == role && normal_family(s, i); });
+    const FeatureSplit role_train = rows_of(train, fd.schema, train_rows);
+    const std::vector<int> y = labels_at(s, rows);
+    double rate = 0;
     for (int v : y) rate += v;
-    for (double v : b) mean_b += v;
-    std::printf("crossing rate %.3f, ", y.empty() ? 0.0 : rate / static_cast<double>(y.size()));
-    if (b.empty()) {
+    std::printf("  %s, n=%zu (train n=%zu): crossing rate %.3f, ", role ? "bystanders" : "ego-relevant", rows.size(),
+                train_rows.size(), y.empty() ? 0.0 : rate / static_cast<double>(y.size()));
+    if (s.bayes_posterior.empty()) {
       std::printf("no Bayes posterior\n");
     } else {
       // The posterior's mean and class-1 ECE: how far this draw's windows stray from the law,
       // which no model's calibration can undo.
+      const std::vector<double> b = values_at(s.bayes_posterior, rows);
+      double mean_b = 0;
+      for (double v : b) mean_b += v;
       std::printf("Bayes posterior AUC %.4f, mean %.3f, ECE %.4f\n", data::synth::roc_auc(b, y),
-                  mean_b / static_cast<double>(b.size()), metrics::ece_class1(b, y));
+                  b.empty() ? 0.0 : mean_b / static_cast<double>(b.size()), metrics::ece_class1(b, y));
     }
     for (size_t k = 0; k < std::size(configs); ++k) {
-      std::vector<double> p;
-      for (size_t i : rows) p.push_back(pooled[k][i]);
-      const auto own = data::synth::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(part, fd.schema);
-      std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", configs[k].name, data::synth::roc_auc(p, y),
-                  data::synth::roc_auc(own, y));
+      const auto own = data::synth::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(s, fd.schema);
+      std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", configs[k].name,
+                  data::synth::roc_auc(values_at(pooled[k], rows), y), data::synth::roc_auc(values_at(own, rows), y));
     }
   }
 }
@@ -175,7 +180,7 @@ int main(int argc, char** argv) {
           const FeatureSplit& s = fd->split(sn);
           std::vector<double> x;
           for (int64_t i = 0; i < s.n; ++i) x.push_back(s.stream(st)[static_cast<size_t>(i * d + j)]);
-          std::printf(" %s %.3f", sn, data::synth::roc_auc(x, labels_of(s, false, nullptr)));
+          std::printf(" %s %.3f", sn, data::synth::roc_auc(x, labels_at(s, rows_where(s, [](size_t) { return true; }))));
         }
         std::printf("\n");
       }
@@ -191,19 +196,15 @@ int main(int argc, char** argv) {
   for (const char* split_name : {"val", "test"}) {
     const FeatureSplit& s = fd->split(split_name);
     if (s.n == 0) continue;
-    std::vector<size_t> keep;
-    const std::vector<int> y = labels_of(s, true, &keep);
+    const auto keep = rows_where(s, [&](size_t i) { return normal_family(s, i); });
+    const std::vector<int> y = labels_at(s, keep);
     if (!s.bayes_posterior.empty()) {
-      std::vector<double> b;
-      for (size_t i : keep) b.push_back(s.bayes_posterior[i]);
-      std::printf("%s (normal family, n=%zu): Bayes posterior AUC %.4f\n", split_name, keep.size(), data::synth::roc_auc(b, y));
+      std::printf("%s (normal family, n=%zu): Bayes posterior AUC %.4f\n", split_name, keep.size(),
+                  data::synth::roc_auc(values_at(s.bayes_posterior, keep), y));
     }
     for (const auto& c : configs) {
-      const auto lr = data::synth::fit_logistic(train, fd->schema, c.use, l2);
-      const auto p = lr.predict(s, fd->schema);
-      std::vector<double> q;
-      for (size_t i : keep) q.push_back(p[i]);
-      std::printf("  logistic %-17s AUC %.4f\n", c.name, data::synth::roc_auc(q, y));
+      const auto p = data::synth::fit_logistic(train, fd->schema, c.use, l2).predict(s, fd->schema);
+      std::printf("  logistic %-17s AUC %.4f\n", c.name, data::synth::roc_auc(values_at(p, keep), y));
     }
     std::printf("%s by role (normal family):\n", split_name);
     print_roles(*fd, s, l2);

@@ -52,7 +52,7 @@ int print_reference(const curbside::data::synth::SynthConfig& cfg) {
   }
   std::printf("%-36s %-12s %7s %8s %7s %10s %7s\n", "test posterior", "windows", "n", "rate", "mean p", "AUC", "ECE1");
   for (synth::PosteriorFamily family : {synth::PosteriorFamily::own, synth::PosteriorFamily::normal}) {
-    const synth::WindowScores s = synth::bayes_scores(*videos, plan, "test", {}, synth::TargetRole::any, family);
+    const synth::WindowScores s = synth::bayes_scores(*videos, plan, "test", {}, family);
     for (int group = -1; group < 2; ++group) {
       std::vector<double> p;
       std::vector<int> y;
@@ -159,12 +159,10 @@ int main(int argc, char** argv) {
     using curbside::data::synth::TargetRole;
     std::printf("val bayes_auc    %-16s %8s %13s %11s\n", "evidence", "all", "ego-relevant", "bystanders");
     for (const auto& r : rows) {
-      std::printf("val bayes_auc    %-16s", r.name);
-      for (TargetRole role : {TargetRole::any, TargetRole::ego_relevant, TargetRole::bystander}) {
-        std::printf(" %*.4f", role == TargetRole::any ? 8 : (role == TargetRole::ego_relevant ? 13 : 11),
-                    curbside::data::synth::bayes_auc(*videos, plan, "val", r.mask, role));
-      }
-      std::printf("\n");
+      // One posterior pass per row; the roles are subsets of its windows.
+      const auto s = curbside::data::synth::bayes_scores(*videos, plan, "val", r.mask);
+      std::printf("val bayes_auc    %-16s %8.4f %13.4f %11.4f\n", r.name, s.auc(TargetRole::any), s.auc(TargetRole::ego_relevant),
+                  s.auc(TargetRole::bystander));
     }
     return 0;
   }
