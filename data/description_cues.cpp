@@ -7,45 +7,94 @@ namespace {
 
 using Pattern = std::vector<std::string>;  // token sequence; a trailing '*' matches a prefix
 
+// Whose behaviour a pattern describes: the pedestrian's, the ego vehicle's (matched only in a
+// clause about the ego) or neither (the scene: matched in any clause).
+enum class About { pedestrian, ego, scene };
+
 struct CuePatterns {
   DescriptionCue cue;
+  About about;
   std::vector<Pattern> patterns;
+  bool negates = false;  // the phrase itself states the opposite ("keeps its speed")
 };
 
 const std::vector<CuePatterns>& patterns() {
   static const std::vector<CuePatterns> p{
-      {kCueGaze,
+      {kCueGaze, About::pedestrian,
        {{"looking", "at", "my", "car"}, {"looking", "at", "the", "car"}, {"looking", "at", "the", "vehicle"},
         {"looking", "at", "the", "driver"}, {"looking", "at", "me"}, {"looks", "at", "the", "car"}, {"looks", "at", "my", "car"},
         {"sees", "the", "car"}, {"see", "the", "car"}, {"saw", "the", "car"}, {"sees", "the", "driver"}, {"saw", "the", "driver"},
         {"seen", "the", "car"}, {"seen", "the", "vehicle"}, {"sees", "my", "car"}, {"noticed"}, {"notices"}, {"notice"},
         {"watching", "the", "vehicle"}, {"watching", "the", "car"}, {"watch", "the", "vehicle"}, {"watches", "the", "car"},
         {"eye", "contact"}, {"aware"}}},
-      {kCueHeadTurn,
+      {kCueHeadTurn, About::pedestrian,
        {{"turned", "the", "head"}, {"turns", "the", "head"}, {"turned", "his", "head"}, {"turned", "her", "head"},
         {"turns", "his", "head"}, {"turns", "her", "head"}, {"looks", "left"}, {"looking", "left"}, {"left", "and", "right"},
         {"over", "the", "shoulder"}, {"check", "the", "traffic"}, {"checks", "the", "traffic"}, {"checking", "traffic"}}},
-      {kCueHesitation,
+      {kCueHesitation, About::pedestrian,
        {{"waiting"}, {"waits"}, {"wait"}, {"hesitat*"}, {"standing", "still"}, {"stands", "still"}, {"pauses"}, {"paused"},
         {"stopped"}, {"stop"}, {"stops"}, {"unsure"}, {"stands"}, {"standing"}}},
-      {kCueSteppingBack,
+      {kCueSteppingBack, About::pedestrian,
        {{"steps", "back"}, {"stepped", "back"}, {"step", "back"}, {"stepping", "back"}, {"backing", "up"}, {"backs", "up"},
         {"back", "to", "the", "sidewalk"}, {"back", "to", "the", "curb"}, {"back", "onto"}, {"went", "back"}, {"gone", "back"},
         {"retreat*"}, {"walking", "backward"}, {"walks", "backward"}, {"moved", "out", "of", "the", "way"}}},
-      {kCueCommitment,
+      {kCueCommitment, About::pedestrian,
        {{"stepping", "off"}, {"steps", "off"}, {"stepped", "off"}, {"step", "off"}, {"walks", "toward", "the", "road"},
         {"walking", "toward", "the", "road"}, {"walking", "towards", "the", "road"}, {"into", "the", "street"},
         {"into", "the", "road"}, {"heading", "across"}, {"started", "to", "cross"}, {"starts", "to", "cross"},
         {"start", "to", "cross"}, {"begins", "to", "cross"}, {"about", "to", "cross"}, {"is", "crossing"}, {"are", "crossing"},
         {"went", "ahead"}, {"mid-road"}, {"middle", "of", "the", "road"}}},
-      {kCueDistraction,
+      {kCueDistraction, About::pedestrian,
        {{"phone"}, {"other", "side", "of", "the", "road"}, {"talking"}, {"looking", "down"}, {"distracted"}, {"texting"}}},
-      {kCueGesture, {{"raised", "a", "hand"}, {"lifted", "a", "hand"}, {"raises", "a", "hand"}, {"wave*"}, {"hand", "signal"}}},
-      {kCueLettingPass,
+      {kCueGesture, About::pedestrian, {{"raised", "a", "hand"}, {"lifted", "a", "hand"}, {"raises", "a", "hand"}, {"wave*"}, {"hand", "signal"}}},
+      {kCueLettingPass, About::pedestrian,
        {{"letting"}, {"let", "the", "car"}, {"lets", "the", "car"}, {"go", "by"}, {"holding", "back"}, {"pass", "first"},
         {"go", "first"}, {"yield*"}}},
+      // Not "brake", "decelerate", "we" or "our": the shifted family's unseen wording uses them
+      // (docs/data.md), and reading it would make that wording seen. Measured without effect on
+      // the normal family (docs/training.md, "Feature schema 3").
+      {kCueEgoSlowing, About::ego,
+       {{"slow*"}, {"stop"}, {"stops"}, {"stopped"}, {"stopping"}, {"halt*"}, {"reduc*", "speed"}, {"reduc*", "its", "speed"},
+        {"lower*", "its", "speed"}}},
+      {kCueEgoSlowing, About::ego,
+       {{"keep*", "its", "speed"}, {"keep*", "speed"}, {"keep*", "going"}, {"maintain*"}, {"speed*", "up"}, {"accelerat*"}},
+       /*negates=*/true},
+      {kCueCrosswalk, About::scene, {{"crosswalk*"}, {"zebra"}, {"pedestrian", "crossing"}}},
   };
   return p;
+}
+
+bool ends_segment(const std::string& t) { return t == "|" || t == "and" || t == "but" || t == "then" || t == "while"; }
+
+// True if the tokens from i on open with a subject that is the ego vehicle or its driver.
+bool ego_subject_at(const std::vector<std::string>& tok, size_t i) {
+  auto at = [&](size_t k) -> const std::string& {
+    static const std::string kNone;
+    return i + k < tok.size() ? tok[i + k] : kNone;
+  };
+  const std::string& w0 = at(0);
+  if (w0 == "i" || w0 == "ego") return true;
+  if (w0 == "my" || w0 == "the") {
+    const std::string& w1 = at(1);
+    if (w1 == "driver" || w1 == "ego") return true;
+    if (w0 != "the" && (w1 == "car" || w1 == "vehicle" || w1 == "truck")) return true;
+  }
+  return w0 == "driver";
+}
+
+// Per token: does its segment (split at clause ends and at "and", "but", "then", "while") open
+// with an ego subject?
+std::vector<uint8_t> ego_segments(const std::vector<std::string>& tok) {
+  std::vector<uint8_t> ego(tok.size(), 0);
+  bool in_ego = tok.empty() ? false : ego_subject_at(tok, 0);
+  for (size_t i = 0; i < tok.size(); ++i) {
+    if (ends_segment(tok[i])) {
+      in_ego = ego_subject_at(tok, i + 1);
+      continue;
+    }
+    ego[i] = in_ego;
+  }
+  return ego;
 }
 
 bool is_negator(const std::string& t) {
@@ -98,9 +147,12 @@ CueFlags detect_cues(const std::string& text) {
   for (size_t i = 0; i + 1 < tok.size(); ++i) {
     if (tok[i] == "stop" && (tok[i + 1] == "sign" || tok[i + 1] == "signs" || tok[i + 1] == "light")) tok[i] = "stop-" + tok[i + 1];
   }
+  const std::vector<uint8_t> ego = ego_segments(tok);
   for (const auto& cp : patterns()) {
     for (const auto& pat : cp.patterns) {
       for (size_t i = 0; i + pat.size() <= tok.size(); ++i) {
+        if (cp.about == About::pedestrian && ego[i]) continue;
+        if (cp.about == About::ego && !ego[i]) continue;
         bool match = true;
         for (size_t k = 0; k < pat.size() && match; ++k) match = token_matches(pat[k], tok[i + k]);
         if (!match) continue;
@@ -111,7 +163,7 @@ CueFlags detect_cues(const std::string& text) {
           if (t == "|" || t == "and" || t == "but" || t == "then") break;
           if (is_negator(t)) negated = true;
         }
-        (negated ? f.negated : f.stated)[static_cast<size_t>(cp.cue)] = 1;
+        (negated != cp.negates ? f.negated : f.stated)[static_cast<size_t>(cp.cue)] = 1;
       }
     }
   }

@@ -1,7 +1,11 @@
 // Negation-aware cue detector for annotator descriptions (the attention stream): finds gaze,
 // head turn, hesitation, stepping back, commitment, distraction, gesture and letting-pass
-// phrases, clause by clause, and marks a cue negated when a negator ("not", "hasn't", "never",
-// ...) precedes it within its clause. "He hasn't noticed the car" is gaze negated, not gaze.
+// phrases about the pedestrian, the ego vehicle slowing, and crosswalks, clause by clause, and
+// marks a cue negated when a negator ("not", "hasn't", "never", ...) precedes it within its
+// clause. "He hasn't noticed the car" is gaze negated, not gaze. A clause whose subject is the
+// ego vehicle ("my car", "the driver", "we") speaks of the ego, never of the pedestrian: "my car
+// almost stopped" is ego slowing, not hesitation, and "my car keeps its speed" is ego slowing
+// negated.
 //   CueFlags f = detect_cues("The pedestrian hasn't noticed the car; steps back.");
 //   f.stated[kCueGaze] == 0, f.negated[kCueGaze] == 1, f.stated[kCueSteppingBack] == 1
 // Thread safety: pure function; the phrase tables are immutable statics.
@@ -23,6 +27,8 @@ enum DescriptionCue : int {
   kCueDistraction,      // phone, talking, looking elsewhere
   kCueGesture,          // raised hand, wave
   kCueLettingPass,      // letting the vehicle pass, holding back, yielding
+  kCueEgoSlowing,       // the ego vehicle slows, brakes or stops (negated: keeps its speed)
+  kCueCrosswalk,        // a crosswalk or zebra crossing
   kNumDescriptionCues
 };
 

@@ -46,6 +46,34 @@ TEST(DetectCues, CommitmentHesitationAndTheirNegations) {
   EXPECT_EQ(g.stated[kCueCommitment], 1);
 }
 
+// A clause about the ego vehicle is the ego's cue, never the pedestrian's.
+TEST(DetectCues, EgoClausesSpeakOfTheEgo) {
+  const CueFlags f = detect_cues("My car almost stopped. The pedestrian is waiting.");
+  EXPECT_EQ(f.stated[kCueEgoSlowing], 1);
+  EXPECT_EQ(f.stated[kCueHesitation], 1);  // from "is waiting" only:
+  EXPECT_EQ(detect_cues("my car almost stopped").stated[kCueHesitation], 0);
+  EXPECT_EQ(detect_cues("The driver reduces speed").stated[kCueEgoSlowing], 1);
+  EXPECT_EQ(detect_cues("the pedestrian slowed down and stopped").stated[kCueEgoSlowing], 0);
+  EXPECT_EQ(detect_cues("the pedestrian slowed down and stopped").stated[kCueHesitation], 1);
+  const CueFlags keeps = detect_cues("my car keeps its speed");
+  EXPECT_EQ(keeps.negated[kCueEgoSlowing], 1);
+  EXPECT_EQ(keeps.stated[kCueEgoSlowing], 0);
+  const CueFlags not_slowing = detect_cues("He looks left and right; my car is not slowing down");
+  EXPECT_EQ(not_slowing.negated[kCueEgoSlowing], 1);
+  EXPECT_EQ(not_slowing.stated[kCueHeadTurn], 1);
+  // A subject after "and" opens a new clause: the pedestrian's waiting is still hers.
+  const CueFlags both = detect_cues("my car slows down and she is waiting");
+  EXPECT_EQ(both.stated[kCueEgoSlowing], 1);
+  EXPECT_EQ(both.stated[kCueHesitation], 1);
+}
+
+TEST(DetectCues, Crosswalk) {
+  EXPECT_EQ(detect_cues("Crosswalk.").stated[kCueCrosswalk], 1);
+  EXPECT_EQ(detect_cues("zebra crossing ahead").stated[kCueCrosswalk], 1);
+  EXPECT_EQ(detect_cues("There is no crosswalk here").negated[kCueCrosswalk], 1);
+  EXPECT_EQ(detect_cues("She is crossing the road").stated[kCueCrosswalk], 0);
+}
+
 TEST(DetectCues, OtherCues) {
   EXPECT_EQ(detect_cues("He looks left and right.").stated[kCueHeadTurn], 1);
   EXPECT_EQ(detect_cues("She is on the phone").stated[kCueDistraction], 1);

@@ -108,33 +108,48 @@ FeatureExtractor::VideoCache FeatureExtractor::prepare(const PsiVideo& video) co
 
 void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, float* att, float* pos, float* sit) const {
   constexpr int T = kObservedFrames;
-  // ---- attention: cue fractions over the distinct descriptions of the window.
+  // ---- attention: cue counts over each annotator's distinct descriptions of the window.
   std::vector<TextId> ids;
   w.descriptions(ids);
   for (int i = 0; i < kNumAttentionFeatures; ++i) att[i] = 0.0f;
-  if (ids.empty()) {
-    att[kAttNoDescription] = 1.0f;
-  } else {
-    std::array<int, kNumDescriptionCues> stated{}, negated{};
-    for (TextId id : ids) {
+  std::array<int, kNumDescriptionCues> stated{}, negated{};
+  int n_descriptions = 0, n_annotators = 0;
+  for (int a = 0; a < w.num_annotators(); ++a) {
+    // An annotator's description changes only after its key frames, so a window holds few.
+    std::array<TextId, kObservedFrames> seen{};
+    int n_seen = 0;
+    for (int t = 0; t < T; ++t) {
+      const TextId id = w.description(a, t);
+      if (id == kNoText || std::find(seen.begin(), seen.begin() + n_seen, id) != seen.begin() + n_seen) continue;
+      seen[static_cast<size_t>(n_seen++)] = id;
       const CueFlags& f = cache.cues[id];
-      for (int c = 0; c < kNumDescriptionCues; ++c) {
-        stated[static_cast<size_t>(c)] += f.stated[static_cast<size_t>(c)];
-        negated[static_cast<size_t>(c)] += f.negated[static_cast<size_t>(c)];
+      for (size_t c = 0; c < kNumDescriptionCues; ++c) {
+        stated[c] += f.stated[c];
+        negated[c] += f.negated[c];
       }
     }
-    const float n = static_cast<float>(ids.size());
-    att[kAttLooking] = static_cast<float>(stated[kCueGaze]) / n;
-    att[kAttNotNoticed] = static_cast<float>(negated[kCueGaze]) / n;
-    att[kAttHeadTurn] = static_cast<float>(stated[kCueHeadTurn]) / n;
-    att[kAttHesitation] = static_cast<float>(stated[kCueHesitation]) / n;
-    att[kAttSteppingBack] = static_cast<float>(stated[kCueSteppingBack]) / n;
-    att[kAttCommitment] = static_cast<float>(stated[kCueCommitment]) / n;
-    att[kAttNotCommitting] = static_cast<float>(negated[kCueCommitment]) / n;
-    att[kAttDistraction] = static_cast<float>(stated[kCueDistraction]) / n;
-    att[kAttGesture] = static_cast<float>(stated[kCueGesture]) / n;
-    att[kAttLettingPass] = static_cast<float>(stated[kCueLettingPass]) / n;
-    att[kAttNumDescriptions] = n;
+    n_descriptions += n_seen;
+    n_annotators += n_seen > 0;
+  }
+  if (n_descriptions == 0) {
+    att[kAttNoDescription] = 1.0f;
+  } else {
+    att[kAttLooking] = static_cast<float>(stated[kCueGaze]);
+    att[kAttNotNoticed] = static_cast<float>(negated[kCueGaze]);
+    att[kAttHeadTurn] = static_cast<float>(stated[kCueHeadTurn]);
+    att[kAttHesitation] = static_cast<float>(stated[kCueHesitation]);
+    att[kAttNotHesitating] = static_cast<float>(negated[kCueHesitation]);
+    att[kAttSteppingBack] = static_cast<float>(stated[kCueSteppingBack]);
+    att[kAttCommitment] = static_cast<float>(stated[kCueCommitment]);
+    att[kAttNotCommitting] = static_cast<float>(negated[kCueCommitment]);
+    att[kAttDistraction] = static_cast<float>(stated[kCueDistraction]);
+    att[kAttGesture] = static_cast<float>(stated[kCueGesture]);
+    att[kAttLettingPass] = static_cast<float>(stated[kCueLettingPass]);
+    att[kAttEgoSlowing] = static_cast<float>(stated[kCueEgoSlowing]);
+    att[kAttEgoNotSlowing] = static_cast<float>(negated[kCueEgoSlowing]);
+    att[kAttCrosswalk] = static_cast<float>(stated[kCueCrosswalk]);
+    att[kAttNumDescriptions] = static_cast<float>(n_descriptions);
+    att[kAttNumAnnotators] = static_cast<float>(n_annotators);
   }
 
   // ---- positional: the target's boxes.

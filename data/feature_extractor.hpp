@@ -1,4 +1,4 @@
-// Computes the attention, positional and situational streams of curbside-features-2
+// Computes the attention, positional and situational streams of curbside-features-3
 // (feature_table.hpp) from one 15-frame PSI window. Fitted state: the text embedding, fitted on
 // the training split's descriptions only; state() / from_state() carry it into the bundle so a
 // serving-side client computes bit-identical features.
@@ -39,7 +39,7 @@ class FeatureExtractor {
   static Result<FeatureExtractor> fit_texts(const std::vector<std::string>& texts, const FeatureExtractorOptions& options);
   // Restores from state(); checks the schema version and text dims.
   static Result<FeatureExtractor> from_state(const nlohmann::json& state);
-  // {"schema_version": "curbside-features-2", "text_embedding": {...}}
+  // {"schema_version": "curbside-features-3", "text_embedding": {...}}
   nlohmann::json state() const;
 
   const FeatureSchema& schema() const noexcept { return schema_; }

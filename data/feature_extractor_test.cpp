@@ -161,11 +161,30 @@ TEST(FeatureExtractor, TimeToMidlineIsBoundedWhenMovingAway) {
 TEST(FeatureExtractor, AttentionCuesAreNegationAware) {
   const auto f = run(fitted(), hand_dataset(true, true));
   EXPECT_FLOAT_EQ(f.att[kAttNumDescriptions], 2.0f);
-  EXPECT_FLOAT_EQ(f.att[kAttLooking], 0.5f);      // "is looking at my car"
-  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 0.5f);   // "hasn't noticed the car"
-  EXPECT_FLOAT_EQ(f.att[kAttSteppingBack], 0.5f);
+  EXPECT_FLOAT_EQ(f.att[kAttNumAnnotators], 2.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttLooking], 1.0f);      // "is looking at my car"
+  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 1.0f);   // "hasn't noticed the car"
+  EXPECT_FLOAT_EQ(f.att[kAttSteppingBack], 1.0f);
   EXPECT_FLOAT_EQ(f.att[kAttCommitment], 0.0f);
   EXPECT_FLOAT_EQ(f.att[kAttNoDescription], 0.0f);
+}
+
+// Cues are counted per annotator: two annotators writing the same text are two pieces of
+// evidence, and an annotator whose description changes inside the window contributes both.
+TEST(FeatureExtractor, AttentionCountsEachAnnotatorsDescriptions) {
+  PsiDataset ds = hand_dataset(true, true);
+  auto& second = ds.videos[0].segments[0].annotators[1].description;
+  for (auto& id : second) id = 1;  // the same text as the first annotator
+  auto f = run(fitted(), ds);
+  EXPECT_FLOAT_EQ(f.att[kAttNumDescriptions], 2.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 2.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttLooking], 0.0f);
+  for (size_t t = 8; t < second.size(); ++t) second[t] = 2;  // a new description after a key frame
+  f = run(fitted(), ds);
+  EXPECT_FLOAT_EQ(f.att[kAttNumDescriptions], 3.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttNumAnnotators], 2.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 2.0f);
+  EXPECT_FLOAT_EQ(f.att[kAttLooking], 1.0f);
 }
 
 TEST(FeatureExtractor, SituationalFeaturesMatchHandComputedValues) {

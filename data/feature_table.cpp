@@ -7,20 +7,28 @@ namespace curbside::data {
 Result<FeatureSchema> build_feature_schema(int text_dims) {
   if (text_dims < 1) return invalid_argument("feature schema: text_dims must be >= 1, got " + std::to_string(text_dims));
   const Stream A = Stream::attention, P = Stream::positional, S = Stream::situational;
-  const std::string frac = "fraction of the distinct annotator descriptions visible in the 15 observed frames that ";
+  // Each annotator's description changes at most at a key frame, so a window shows one or two
+  // per annotator. Counting them per annotator (two annotators writing the same text count
+  // twice) keeps the weight of the evidence: the more annotators say it, the surer it is.
+  const std::string count = "number of annotator descriptions visible in the 15 observed frames (each annotator's distinct ones) that ";
   std::vector<FeatureSpec> f{
       // Attention: psychological cues of the descriptions (data/description_cues.hpp), negation-aware.
-      {"looking_at_vehicle", A, "1", frac + "say the pedestrian looks at / sees / noticed the vehicle (not negated)"},
-      {"not_noticed_vehicle", A, "1", frac + "negate the gaze cue (\"hasn't noticed the car\")"},
-      {"head_turn", A, "1", frac + "mention a head turn or looking left and right (not negated)"},
-      {"hesitation", A, "1", frac + "mention waiting, hesitating, standing still or stopping (not negated)"},
-      {"stepping_back", A, "1", frac + "mention stepping or backing up / returning to the curb (not negated)"},
-      {"commitment", A, "1", frac + "mention stepping off the curb, walking toward the road or starting to cross (not negated)"},
-      {"not_committing", A, "1", frac + "negate the commitment cue (\"isn't stepping off the curb\")"},
-      {"distraction", A, "1", frac + "mention a phone, talking or looking elsewhere (not negated)"},
-      {"gesture", A, "1", frac + "mention a raised hand or a wave (not negated)"},
-      {"letting_pass", A, "1", frac + "mention letting the vehicle pass, holding back or yielding (not negated)"},
-      {"n_descriptions", A, "count", "number of distinct non-empty descriptions visible in the 15 observed frames"},
+      {"looking_at_vehicle", A, "count", count + "say the pedestrian looks at / sees / noticed the vehicle (not negated)"},
+      {"not_noticed_vehicle", A, "count", count + "negate the gaze cue (\"hasn't noticed the car\")"},
+      {"head_turn", A, "count", count + "mention a head turn or looking left and right (not negated)"},
+      {"hesitation", A, "count", count + "mention waiting, hesitating, standing still or stopping (not negated)"},
+      {"not_hesitating", A, "count", count + "negate the hesitation cue (\"doesn't hesitate\", \"is not waiting\")"},
+      {"stepping_back", A, "count", count + "mention stepping or backing up / returning to the curb (not negated)"},
+      {"commitment", A, "count", count + "mention stepping off the curb, walking toward the road or starting to cross (not negated)"},
+      {"not_committing", A, "count", count + "negate the commitment cue (\"isn't stepping off the curb\")"},
+      {"distraction", A, "count", count + "mention a phone, talking or looking elsewhere (not negated)"},
+      {"gesture", A, "count", count + "mention a raised hand or a wave (not negated)"},
+      {"letting_pass", A, "count", count + "mention letting the vehicle pass, holding back or yielding (not negated)"},
+      {"ego_slowing", A, "count", count + "say the ego vehicle slows, brakes or stops (a clause about my car / the driver)"},
+      {"ego_not_slowing", A, "count", count + "say the ego vehicle keeps its speed or is not slowing"},
+      {"crosswalk", A, "count", count + "mention a crosswalk or zebra crossing (not negated)"},
+      {"n_descriptions", A, "count", "number of annotator descriptions visible in the 15 observed frames (each annotator's distinct non-empty ones)"},
+      {"n_annotators", A, "count", "number of annotators with a description visible in the 15 observed frames (n_descriptions / n_annotators > 1: a key frame inside the window)"},
       {"no_description", A, "1", "1 if no description is visible in the window (all attention cues are then 0)"},
       // Positional: the target's box over observed frames t = 0..14 (slopes are least squares over t).
       {"midline_offset_px", P, "px", "box centre x at t = 14 minus the image midline 640 (negative: left of the ego path)"},

@@ -1,4 +1,4 @@
-// The feature schema table of curbside-features-2: every feature of the attention, positional
+// The feature schema table of curbside-features-3: every feature of the attention, positional
 // and situational streams with its unit and definition, and the interaction pair list
 // (MODEL.md §1). The extractor (feature_extractor.hpp) fills features in exactly this order.
 //   Result<FeatureSchema> s = build_feature_schema(/*text_dims=*/32);
@@ -10,15 +10,15 @@
 
 namespace curbside::data {
 
-inline constexpr const char* kFeatureSchemaVersion = "curbside-features-2";
+inline constexpr const char* kFeatureSchemaVersion = "curbside-features-3";
 // Name prefix of the text embedding columns: text_lsa_00, text_lsa_01, ... (situational stream).
 inline constexpr const char* kTextFeaturePrefix = "text_lsa_";
 
 // Attention stream indices.
 enum AttentionFeature : int {
-  kAttLooking = 0, kAttNotNoticed, kAttHeadTurn, kAttHesitation, kAttSteppingBack, kAttCommitment,
-  kAttNotCommitting, kAttDistraction, kAttGesture, kAttLettingPass, kAttNumDescriptions, kAttNoDescription,
-  kNumAttentionFeatures
+  kAttLooking = 0, kAttNotNoticed, kAttHeadTurn, kAttHesitation, kAttNotHesitating, kAttSteppingBack, kAttCommitment,
+  kAttNotCommitting, kAttDistraction, kAttGesture, kAttLettingPass, kAttEgoSlowing, kAttEgoNotSlowing, kAttCrosswalk,
+  kAttNumDescriptions, kAttNumAnnotators, kAttNoDescription, kNumAttentionFeatures
 };
 // Positional stream indices.
 enum PositionalFeature : int {

@@ -8,7 +8,7 @@ namespace {
 TEST(FeatureTable, StreamsHaveTheDocumentedLayout) {
   auto s = build_feature_schema(32);
   ASSERT_TRUE(s.ok()) << s.status().to_string();
-  EXPECT_EQ(s->version(), "curbside-features-2");
+  EXPECT_EQ(s->version(), "curbside-features-3");
   EXPECT_EQ(s->dim(Stream::attention), kNumAttentionFeatures);
   EXPECT_EQ(s->dim(Stream::positional), kNumPositionalFeatures);
   EXPECT_EQ(s->dim(Stream::situational), kSitTextFirst + 32);

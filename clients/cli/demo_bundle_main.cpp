@@ -1,5 +1,5 @@
 // curbside-demo-bundle: a bundle with RANDOM weights but the real feature schema
-// (curbside-features-2) and a feature extractor fitted on a PSI tree's training split. It lets
+// (curbside-features-3) and a feature extractor fitted on a PSI tree's training split. It lets
 // the clients, tests and the demo run end to end before a trained bundle exists; its predictions
 // mean nothing, and model.json's provenance says so.
 //   curbside-demo-bundle --data SYNTH_TREE --out DIR [--seed 1] [--d 32 --heads 2 --layers 1]

@@ -58,12 +58,14 @@ TEST(SynthWordingAndCueDetector, AgreeOnEveryPhrase) {
   const std::pair<Cue, DescriptionCue> map[] = {
       {Cue::gaze, kCueGaze},         {Cue::head_turn, kCueHeadTurn},     {Cue::hesitation, kCueHesitation},
       {Cue::step_back, kCueSteppingBack}, {Cue::commitment, kCueCommitment}, {Cue::distraction, kCueDistraction},
-      {Cue::gesture, kCueGesture},   {Cue::letting_pass, kCueLettingPass}};
+      {Cue::gesture, kCueGesture},   {Cue::letting_pass, kCueLettingPass}, {Cue::ego_slowing, kCueEgoSlowing},
+      {Cue::crosswalk, kCueCrosswalk}};
   int checked = 0;
   for (const auto& [cue, detected] : map) {
     for (int value = 1; value <= 2; ++value) {
       for (const std::string& phrase : cue_phrases(cue, value, false)) {
-        const CueFlags f = detect_cues("The pedestrian " + phrase + ".");
+        // A '#' phrase is a clause of its own (description_text.cpp), the others follow a subject.
+        const CueFlags f = detect_cues(phrase[0] == '#' ? phrase.substr(1) : "The pedestrian " + phrase + ".");
         if (value == 1) {
           EXPECT_EQ(f.stated[static_cast<size_t>(detected)], 1) << phrase;
           EXPECT_EQ(f.negated[static_cast<size_t>(detected)], 0) << phrase;

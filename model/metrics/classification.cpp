@@ -99,6 +99,32 @@ double auc_roc(const std::vector<double>& score, const std::vector<int>& label) 
   return (rank_sum_pos - np * (np + 1) / 2) / (np * nn);
 }
 
+double within_group_auc(const std::vector<double>& score, const std::vector<int>& label, const std::vector<int>& group) {
+  assert(score.size() == label.size() && score.size() == group.size());
+  std::vector<size_t> idx(score.size());
+  std::iota(idx.begin(), idx.end(), size_t{0});
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return group[a] < group[b]; });
+  double weighted = 0, weight = 0;
+  std::vector<double> s;
+  std::vector<int> y;
+  for (size_t i = 0; i < idx.size();) {
+    size_t j = i;
+    s.clear();
+    y.clear();
+    for (; j < idx.size() && group[idx[j]] == group[idx[i]]; ++j) {
+      s.push_back(score[idx[j]]);
+      y.push_back(label[idx[j]]);
+    }
+    const double a = auc_roc(s, y);
+    if (!std::isnan(a)) {
+      weighted += a * static_cast<double>(s.size());
+      weight += static_cast<double>(s.size());
+    }
+    i = j;
+  }
+  return weight > 0 ? weighted / weight : std::numeric_limits<double>::quiet_NaN();
+}
+
 double average_precision(const std::vector<double>& score, const std::vector<int>& label) {
   assert(score.size() == label.size());
   const auto idx = order_descending(score);

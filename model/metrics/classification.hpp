@@ -41,6 +41,12 @@ PerClassReport per_class(const Confusion& c) noexcept;
 // rank. NaN if either class is absent.
 double auc_roc(const std::vector<double>& score, const std::vector<int>& label);
 
+// The AUC within groups (e.g. one pedestrian track each): auc_roc over each group's samples,
+// averaged with the group's sample count as weight, over the groups that hold both classes.
+// It asks whether a score follows the label over time within a track, which the pooled AUC
+// hides behind differences between tracks and scenes. NaN if no group holds both classes.
+double within_group_auc(const std::vector<double>& score, const std::vector<int>& label, const std::vector<int>& group);
+
 // Average precision as scikit-learn's average_precision_score: sum over distinct thresholds
 // (descending) of (R_k - R_{k-1}) * P_k. NaN if there is no positive.
 double average_precision(const std::vector<double>& score, const std::vector<int>& label);

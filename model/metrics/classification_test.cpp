@@ -111,6 +111,17 @@ TEST(Classification, AucIsNanWithOneClass) {
   EXPECT_TRUE(std::isnan(average_precision({0.1, 0.2}, {0, 0})));
 }
 
+TEST(Classification, WithinGroupAucWeighsGroupsBySizeAndSkipsOneClassGroups) {
+  // Group 7: 4 samples, AUC 0.75 (as above); group 2: 2 samples, AUC 0; group 5: one class only.
+  const std::vector<double> s = {0.1, 0.4, 0.35, 0.8, 0.9, 0.2, 0.3, 0.6};
+  const std::vector<int> y = {0, 0, 1, 1, 0, 1, 1, 1};
+  const std::vector<int> g = {7, 7, 7, 7, 2, 2, 5, 5};
+  EXPECT_NEAR(within_group_auc(s, y, g), (4 * 0.75 + 2 * 0.0) / 6, 1e-15);
+  // The pooled AUC of the same scores differs: it also ranks across groups.
+  EXPECT_GT(std::abs(auc_roc(s, y) - within_group_auc(s, y, g)), 0.01);
+  EXPECT_TRUE(std::isnan(within_group_auc({0.1, 0.2}, {1, 1}, {0, 0})));
+}
+
 TEST(Classification, RocCurveTrapezoidAreaEqualsAuc) {
   const std::vector<double> s = {0.5, 0.5, 0.2, 0.9, 0.3, 0.3, 0.7};
   const std::vector<int> y = {1, 0, 0, 1, 1, 0, 0};

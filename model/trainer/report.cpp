@@ -6,6 +6,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <utility>
 
 #include <opencv2/imgcodecs.hpp>
@@ -193,13 +194,25 @@ double mean_of(const std::vector<double>& v) {
 struct Group {
   std::vector<double> logit, p_cal, bayes, abstain;  // bayes empty without a posterior
   std::vector<int> label;
+  std::vector<int> segment;  // the sample's pedestrian segment (video, track); empty without keys
 };
+
+// One id per distinct (video, track) of the split's keys, in order of first appearance.
+std::vector<int> segment_ids(const ScaledSplit& split) {
+  std::map<std::pair<std::string, std::string>, int> ids;
+  std::vector<int> out;
+  out.reserve(split.keys.size());
+  for (const auto& k : split.keys) out.push_back(ids.emplace(std::make_pair(k.video, k.track), static_cast<int>(ids.size())).first->second);
+  return out;
+}
 
 template <class Keep>
 Group gather(const SeedResult& r, const ScaledSplit& test, Keep keep) {
   Group g;
+  const std::vector<int> segment = test.keys.size() == test.label.size() ? segment_ids(test) : std::vector<int>{};
   for (size_t i = 0; i < test.label.size(); ++i) {
     if (!keep(i)) continue;
+    if (!segment.empty()) g.segment.push_back(segment[i]);
     g.logit.push_back(r.test.logit[i]);
     g.p_cal.push_back(r.test.p_cal[i]);
     g.abstain.push_back(r.test.abstain[i]);
@@ -214,15 +227,20 @@ double mean_of(const std::vector<int>& v) {
 }
 
 // A group's metrics as keys with `suffix`: label base rate, mean p_cal, AUC (and the Bayes
-// posterior's), class-1 ECE, abstain rate, and ece_class1_test_fit_bound, the class-1 ECE after a
-// bias and tau fitted on this group itself: how far temperature scaling could go at best. The
-// bound is a diagnostic and never decides anything (the bundle's tau is fitted on validation).
+// posterior's), the AUC within pedestrian segments (metrics::within_group_auc), class-1 ECE,
+// abstain rate, and ece_class1_test_fit_bound, the class-1 ECE after a bias and tau fitted on
+// this group itself: how far temperature scaling could go at best. The bound is a diagnostic and
+// never decides anything (the bundle's tau is fitted on validation).
 void add_group_metrics(const Group& g, const std::string& suffix, nlohmann::json& j) {
   j["n" + suffix] = g.label.size();
   j["base_rate" + suffix] = num(mean_of(g.label));
   j["mean_p_cal" + suffix] = num(mean_of(g.p_cal));
   j["auc" + suffix] = num(metrics::auc_roc(g.p_cal, g.label));
   if (!g.bayes.empty()) j["bayes_auc" + suffix] = num(metrics::auc_roc(g.bayes, g.label));
+  if (!g.segment.empty()) {
+    j["auc_within_segment" + suffix] = num(metrics::within_group_auc(g.p_cal, g.label, g.segment));
+    if (!g.bayes.empty()) j["bayes_auc_within_segment" + suffix] = num(metrics::within_group_auc(g.bayes, g.label, g.segment));
+  }
   j["abstain_rate" + suffix] = num(mean_of(g.abstain));
   double ece = kNaN, bound = kNaN;
   if (!g.label.empty()) {
@@ -500,6 +518,12 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
       md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
          << pm(ms, "bayes_auc_ego_relevant") << " |\n";
       md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
+         << " |\n";
+    }
+    if (ms.contains("auc_within_segment_in_distribution")) {
+      // Ranking a pedestrian's own windows over time: does the score follow the label's changes?
+      md << "| AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels) | "
+         << pm(ms, "auc_within_segment_in_distribution") << " | " << pm(ms, "bayes_auc_within_segment_in_distribution")
          << " |\n";
     }
     md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")

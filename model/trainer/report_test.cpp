@@ -102,6 +102,29 @@ TEST(SummariseSeed, RolesSplitTheNonShiftedWindows) {
   EXPECT_FALSE(j.contains("bayes_auc_bystander"));  // no posterior in this draw
 }
 
+// The within-segment AUC ranks each pedestrian segment's own windows: a score offset per segment
+// changes the pooled AUC but not it.
+TEST(SummariseSeed, AucWithinSegmentIgnoresOffsetsBetweenSegments) {
+  Draw d = draw(3000);
+  std::vector<double> p;
+  std::vector<int> y, segment;
+  for (size_t i = 0; i < d.test.label.size(); ++i) {
+    const int seg = static_cast<int>(i / 20);
+    d.test.keys.push_back({"video_" + std::to_string(seg / 5), "track_" + std::to_string(seg % 5), static_cast<int>(i)});
+    d.r.test.p_cal[i] = 0.2 * d.r.test.p_cal[i] + 0.8 * (seg % 2);  // every other segment lifted
+    if (d.test.shifted[i]) continue;
+    p.push_back(d.r.test.p_cal[i]);
+    y.push_back(d.test.label[i]);
+    segment.push_back(seg);
+  }
+  const nlohmann::json j = summarise_seed(d.r, d.test);
+  EXPECT_DOUBLE_EQ(j["auc_within_segment_in_distribution"].get<double>(), metrics::within_group_auc(p, y, segment));
+  EXPECT_GT(j["auc_within_segment_in_distribution"].get<double>(), j["auc_in_distribution"].get<double>() + 0.05);
+  EXPECT_FALSE(j.contains("bayes_auc_within_segment"));  // no posterior in this draw
+  d.test.keys.clear();
+  EXPECT_FALSE(summarise_seed(d.r, d.test).contains("auc_within_segment"));
+}
+
 TEST(SummariseSeed, RealDataHasNoFamilyKeys) {
   Draw d = draw(500);
   d.test.shifted.clear();

@@ -1,6 +1,6 @@
 // curbside-synth-stats: label statistics of the real val GT next to a synthetic tree's split.
 //   curbside-synth-stats --real GT.json --synth ROOT [--split val]
-//   curbside-synth-stats --schema-table [--text-dims N]     (markdown table of curbside-features-2)
+//   curbside-synth-stats --schema-table [--text-dims N]     (markdown table of curbside-features-3)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
