@@ -1,5 +1,8 @@
 #include "data/description_cues.hpp"
 
+#include <string>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 namespace curbside::data {
@@ -46,32 +49,34 @@ TEST(DetectCues, CommitmentHesitationAndTheirNegations) {
   EXPECT_EQ(g.stated[kCueCommitment], 1);
 }
 
+// (stated, negated) as the detector flags `cue` in `text`.
+std::pair<int, int> flags(const std::string& text, DescriptionCue cue) {
+  const CueFlags f = detect_cues(text);
+  return {f.stated[static_cast<size_t>(cue)], f.negated[static_cast<size_t>(cue)]};
+}
+const std::pair<int, int> kStated{1, 0}, kNegated{0, 1}, kAbsent{0, 0};
+
 // A clause about the ego vehicle is the ego's cue, never the pedestrian's.
 TEST(DetectCues, EgoClausesSpeakOfTheEgo) {
-  const CueFlags f = detect_cues("My car almost stopped. The pedestrian is waiting.");
-  EXPECT_EQ(f.stated[kCueEgoSlowing], 1);
-  EXPECT_EQ(f.stated[kCueHesitation], 1);  // from "is waiting" only:
-  EXPECT_EQ(detect_cues("my car almost stopped").stated[kCueHesitation], 0);
-  EXPECT_EQ(detect_cues("The driver reduces speed").stated[kCueEgoSlowing], 1);
-  EXPECT_EQ(detect_cues("the pedestrian slowed down and stopped").stated[kCueEgoSlowing], 0);
-  EXPECT_EQ(detect_cues("the pedestrian slowed down and stopped").stated[kCueHesitation], 1);
-  const CueFlags keeps = detect_cues("my car keeps its speed");
-  EXPECT_EQ(keeps.negated[kCueEgoSlowing], 1);
-  EXPECT_EQ(keeps.stated[kCueEgoSlowing], 0);
-  const CueFlags not_slowing = detect_cues("He looks left and right; my car is not slowing down");
-  EXPECT_EQ(not_slowing.negated[kCueEgoSlowing], 1);
-  EXPECT_EQ(not_slowing.stated[kCueHeadTurn], 1);
+  EXPECT_EQ(flags("my car almost stopped", kCueEgoSlowing), kStated);
+  EXPECT_EQ(flags("my car almost stopped", kCueHesitation), kAbsent);
+  EXPECT_EQ(flags("My car almost stopped. The pedestrian is waiting.", kCueHesitation), kStated);
+  EXPECT_EQ(flags("The driver reduces speed", kCueEgoSlowing), kStated);
+  EXPECT_EQ(flags("the pedestrian slowed down and stopped", kCueEgoSlowing), kAbsent);
+  EXPECT_EQ(flags("the pedestrian slowed down and stopped", kCueHesitation), kStated);
+  EXPECT_EQ(flags("my car keeps its speed", kCueEgoSlowing), kNegated);
+  EXPECT_EQ(flags("He looks left and right; my car is not slowing down", kCueEgoSlowing), kNegated);
+  EXPECT_EQ(flags("He looks left and right; my car is not slowing down", kCueHeadTurn), kStated);
   // A subject after "and" opens a new clause: the pedestrian's waiting is still hers.
-  const CueFlags both = detect_cues("my car slows down and she is waiting");
-  EXPECT_EQ(both.stated[kCueEgoSlowing], 1);
-  EXPECT_EQ(both.stated[kCueHesitation], 1);
+  EXPECT_EQ(flags("my car slows down and she is waiting", kCueEgoSlowing), kStated);
+  EXPECT_EQ(flags("my car slows down and she is waiting", kCueHesitation), kStated);
 }
 
 TEST(DetectCues, Crosswalk) {
-  EXPECT_EQ(detect_cues("Crosswalk.").stated[kCueCrosswalk], 1);
-  EXPECT_EQ(detect_cues("zebra crossing ahead").stated[kCueCrosswalk], 1);
-  EXPECT_EQ(detect_cues("There is no crosswalk here").negated[kCueCrosswalk], 1);
-  EXPECT_EQ(detect_cues("She is crossing the road").stated[kCueCrosswalk], 0);
+  EXPECT_EQ(flags("Crosswalk.", kCueCrosswalk), kStated);
+  EXPECT_EQ(flags("zebra crossing ahead", kCueCrosswalk), kStated);
+  EXPECT_EQ(flags("There is no crosswalk here", kCueCrosswalk), kNegated);
+  EXPECT_EQ(flags("She is crossing the road", kCueCrosswalk), kAbsent);
 }
 
 TEST(DetectCues, OtherCues) {
