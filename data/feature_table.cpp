@@ -24,7 +24,7 @@ Result<FeatureSchema> build_feature_schema(int text_dims) {
       {"distraction", A, "count", count + "mention a phone, talking or looking elsewhere (not negated)"},
       {"gesture", A, "count", count + "mention a raised hand or a wave (not negated)"},
       {"letting_pass", A, "count", count + "mention letting the vehicle pass, holding back or yielding (not negated)"},
-      {"ego_slowing", A, "count", count + "say the ego vehicle slows, brakes or stops (a clause about my car / the driver)"},
+      {"ego_slowing", A, "count", count + "say the ego vehicle slows, stops or reduces its speed (a clause about my car / the driver)"},
       {"ego_not_slowing", A, "count", count + "say the ego vehicle keeps its speed or is not slowing"},
       {"crosswalk", A, "count", count + "mention a crosswalk or zebra crossing (not negated)"},
       {"n_descriptions", A, "count", "number of annotator descriptions visible in the 15 observed frames (each annotator's distinct non-empty ones)"},
