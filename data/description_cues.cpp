@@ -64,31 +64,27 @@ const std::vector<CuePatterns>& patterns() {
   return p;
 }
 
-bool ends_segment(const std::string& t) { return t == "|" || t == "and" || t == "but" || t == "then" || t == "while"; }
+// Where a negation's scope ends: clause punctuation ("|") and the words that join clauses.
+bool ends_clause(const std::string& t) { return t == "|" || t == "and" || t == "but" || t == "then"; }
 
 // True if the tokens from i on open with a subject that is the ego vehicle or its driver.
 bool ego_subject_at(const std::vector<std::string>& tok, size_t i) {
-  auto at = [&](size_t k) -> const std::string& {
-    static const std::string kNone;
-    return i + k < tok.size() ? tok[i + k] : kNone;
-  };
-  const std::string& w0 = at(0);
-  if (w0 == "i" || w0 == "ego") return true;
-  if (w0 == "my" || w0 == "the") {
-    const std::string& w1 = at(1);
-    if (w1 == "driver" || w1 == "ego") return true;
-    if (w0 != "the" && (w1 == "car" || w1 == "vehicle" || w1 == "truck")) return true;
-  }
-  return w0 == "driver";
+  if (i >= tok.size()) return false;
+  const std::string& w0 = tok[i];
+  static const std::string kNone;
+  const std::string& w1 = i + 1 < tok.size() ? tok[i + 1] : kNone;
+  if (w0 == "i" || w0 == "ego" || w0 == "driver") return true;
+  if (w0 == "the") return w1 == "driver" || w1 == "ego";
+  if (w0 == "my") return w1 == "car" || w1 == "vehicle" || w1 == "truck" || w1 == "driver" || w1 == "ego";
+  return false;
 }
 
-// Per token: does its segment (split at clause ends and at "and", "but", "then", "while") open
-// with an ego subject?
+// Per token: does its segment (a clause, also split at "while") open with an ego subject?
 std::vector<uint8_t> ego_segments(const std::vector<std::string>& tok) {
   std::vector<uint8_t> ego(tok.size(), 0);
-  bool in_ego = tok.empty() ? false : ego_subject_at(tok, 0);
+  bool in_ego = ego_subject_at(tok, 0);
   for (size_t i = 0; i < tok.size(); ++i) {
-    if (ends_segment(tok[i])) {
+    if (ends_clause(tok[i]) || tok[i] == "while") {
       in_ego = ego_subject_at(tok, i + 1);
       continue;
     }
@@ -160,7 +156,7 @@ CueFlags detect_cues(const std::string& text) {
         bool negated = false;
         for (size_t back = 1; back <= 3 && back <= i; ++back) {
           const std::string& t = tok[i - back];
-          if (t == "|" || t == "and" || t == "but" || t == "then") break;
+          if (ends_clause(t)) break;
           if (is_negator(t)) negated = true;
         }
         (negated != cp.negates ? f.negated : f.stated)[static_cast<size_t>(cp.cue)] = 1;

@@ -206,10 +206,10 @@ std::vector<int> segment_ids(const ScaledSplit& split) {
   return out;
 }
 
+// `segment`: segment_ids(test), or empty when the split has no keys.
 template <class Keep>
-Group gather(const SeedResult& r, const ScaledSplit& test, Keep keep) {
+Group gather(const SeedResult& r, const ScaledSplit& test, const std::vector<int>& segment, Keep keep) {
   Group g;
-  const std::vector<int> segment = test.keys.size() == test.label.size() ? segment_ids(test) : std::vector<int>{};
   for (size_t i = 0; i < test.label.size(); ++i) {
     if (!keep(i)) continue;
     if (!segment.empty()) g.segment.push_back(segment[i]);
@@ -311,20 +311,21 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   }
   j["aurc_d2_cc"] = num(metrics::aurc(metrics::risk_coverage_curve(r.test.d2_cc, correct)));
   // n, auc, bayes_auc, ece_class1_cal, abstain_rate, base_rate, ... of the whole split.
-  const Group all = gather(r, test, [](size_t) { return true; });
+  const std::vector<int> segment = test.keys.size() == y.size() ? segment_ids(test) : std::vector<int>{};
+  const Group all = gather(r, test, segment, [](size_t) { return true; });
   add_group_metrics(all, "", j);
   if (!all.bayes.empty()) j["bayes_f1_best_threshold"] = num(metrics::search_threshold(all.bayes, y).f1);
   if (!test.shifted.empty()) {
     std::vector<int> sh(test.shifted.begin(), test.shifted.end());
     j["ood_auroc_d2"] = num(metrics::auc_roc(r.test.d2, sh));
     j["ood_auroc_d2_cc"] = num(metrics::auc_roc(r.test.d2_cc, sh));
-    add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i]; }), "_in_distribution", j);
-    add_group_metrics(gather(r, test, [&](size_t i) { return test.shifted[i]; }), "_shifted", j);
+    add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i]; }), "_in_distribution", j);
+    add_group_metrics(gather(r, test, segment, [&](size_t i) { return test.shifted[i]; }), "_shifted", j);
     // By role, on non-shifted scenes only, so that the family shift does not blur the roles.
     if (!test.bystander.empty()) {
-      add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i] && !test.bystander[i]; }),
+      add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i] && !test.bystander[i]; }),
                         "_ego_relevant", j);
-      add_group_metrics(gather(r, test, [&](size_t i) { return !test.shifted[i] && test.bystander[i]; }),
+      add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i] && test.bystander[i]; }),
                         "_bystander", j);
     }
   }
