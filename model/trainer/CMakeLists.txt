@@ -6,6 +6,7 @@ add_library(curbside_trainer
   trainer.cpp
   input_augmentation.cpp
   weight_average.cpp
+  epoch_selection.cpp
   seed_result.cpp
   toy_dataset.cpp
   bundle_export.cpp
@@ -18,7 +19,7 @@ target_link_libraries(curbside_trainer PUBLIC curbside::model curbside::metrics 
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit
-    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp weight_average_test.cpp report_test.cpp
+    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp weight_average_test.cpp epoch_selection_test.cpp report_test.cpp
     LIBS curbside::trainer)
 endif()
 

@@ -25,6 +25,16 @@ Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
   return m;
 }
 
+}  // namespace
+
+nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& c : candidates) j.push_back(c.to_json());
+  return j;
+}
+
+namespace {
+
 nlohmann::json predictions_json(const Predictions& p) {
   return {{"logit", p.logit}, {"p_raw", p.p_raw}, {"p_cal", p.p_cal}, {"kl_score", p.kl_score},
           {"d2", p.d2}, {"d2_cc", p.d2_cc}, {"abstain", p.abstain}, {"attn", p.attn}};
@@ -72,7 +82,7 @@ nlohmann::json SeedResult::to_json() const {
                     {"lambda", maha.lambda}, {"class_lambda", maha.class_lambda}}},
           {"val_f1", val_f1}, {"val_mcc", val_mcc}, {"val_auc", val_auc},
           {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s}, {"samples_per_cpu_s", samples_per_cpu_s},
-          {"epochs_run", epochs_run}, {"best_epoch", best_epoch}, {"best_epoch_val_auc", best_epoch_val_auc}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
+          {"epochs_run", epochs_run}, {"best_epoch", best_epoch}, {"best_epoch_val_auc", best_epoch_val_auc}, {"selection", selection_json(selection)}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
 }
 
 Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
@@ -102,6 +112,9 @@ Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {
     r.epochs_run = j.at("epochs_run").get<int>();
     r.best_epoch = j.value("best_epoch", 0);
     r.best_epoch_val_auc = j.value("best_epoch_val_auc", 0.0);
+    if (j.contains("selection")) {
+      for (const auto& c : j.at("selection")) r.selection.push_back(SelectionCandidate::from_json(c));
+    }
     r.val = predictions_from_json(j.at("val"));
     r.test = predictions_from_json(j.at("test"));
     return r;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/metrics/ledoit_wolf.hpp"
+#include "model/trainer/epoch_selection.hpp"
 #include "model/status.hpp"
 
 namespace curbside::train {
@@ -35,12 +36,16 @@ struct SeedResult {
   double samples_per_cpu_s = 0;  // the same per CPU second (independent of machine load)
   int best_epoch = 0;           // epoch whose weights were kept (select_every > 0), else the last
   double best_epoch_val_auc = 0;  // validation AUC of those weights at selection time
+  std::vector<SelectionCandidate> selection;  // the epochs selection weighed (select_every > 0)
   int epochs_run = 0;          // epochs trained in this process (less than total after resume)
   Predictions val, test;
 
   nlohmann::json to_json() const;
   static Result<SeedResult> from_json(const nlohmann::json& j);
 };
+
+// The candidates as a JSON array (SelectionCandidate::to_json each).
+nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates);
 
 // Fills p_cal, d2, d2_cc and abstain from the fitted quantities (needs p.mu).
 void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& maha,

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <ctime>
 #include <iterator>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -19,6 +20,7 @@
 #include "model/metrics/calibration.hpp"
 #include "model/metrics/classification.hpp"
 #include "model/metrics/selective.hpp"
+#include "model/trainer/epoch_selection.hpp"
 #include "model/trainer/input_augmentation.hpp"
 #include "model/trainer/weight_average.hpp"
 
@@ -82,6 +84,26 @@ std::string fingerprint(const TrainOptions& opt, const TrainingData& data) {
   return j.dump();
 }
 
+std::string serialise(IntentModule& module) {
+  std::ostringstream out;
+  torch::save(module, out);
+  return out.str();
+}
+
+void deserialise(IntentModule& module, const std::string& weights) {
+  std::istringstream in(weights);
+  torch::load(module, in);
+}
+
+// Dense ids of the split's videos, in order of first appearance (the jackknife's groups).
+std::vector<int> video_ids(const ScaledSplit& split) {
+  std::map<std::string, int> ids;
+  std::vector<int> out;
+  out.reserve(split.keys.size());
+  for (const auto& k : split.keys) out.push_back(ids.emplace(k.video, static_cast<int>(ids.size())).first->second);
+  return out;
+}
+
 // Every k-th sample so that at most `max_n` remain (deterministic, keeps the class mix).
 ScaledSplit stride_subset(const ScaledSplit& s, int64_t max_n) {
   if (s.n <= max_n) return s;
@@ -109,7 +131,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"ema_decay", ema_decay},
+          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -184,6 +206,15 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
     return invalid_argument("--soft-targets: the training split has no soft_label values");
   }
+  if (opt.select_within_se < 0 || !std::isfinite(opt.select_within_se)) {
+    return invalid_argument("--select-within-se: expected a finite number >= 0");
+  }
+  if (opt.select_within_se > 0 && opt.select_every <= 0) {
+    return invalid_argument("--select-within-se: needs --select-every > 0 (it chooses among scored epochs)");
+  }
+  if (opt.select_within_se > 0 && data.val.keys.size() != data.val.label.size()) {
+    return invalid_argument("--select-within-se: the validation split has no sample keys (videos are the jackknife's groups)");
+  }
   std::vector<int64_t> by_class[2];
   for (int64_t i = 0; i < data.train.n; ++i) by_class[data.train.label[static_cast<size_t>(i)]].push_back(i);
   if (by_class[0].empty() || by_class[1].empty()) {
@@ -194,11 +225,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
                             torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
   std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ULL + 1);
   int start_epoch = 0;
-  // Best weights so far by validation AUC (select_every > 0), serialised in memory; checkpoints
+  // Candidate weights by validation AUC (select_every > 0), serialised in memory; checkpoints
   // carry them so a resumed run selects exactly as an uninterrupted one.
-  std::string best_blob;
-  int best_epoch = 0;
-  double best_auc = -1;
+  EpochSelection selection;
   std::optional<WeightAverage> average;  // opt.ema_decay > 0
 
   const Checkpoint ck{opt.checkpoint_dir};
@@ -230,12 +259,17 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         std::istringstream rs(st.at("mt19937_64").get<std::string>());
         rs >> rng;
         start_epoch = st.at("epoch").get<int>();
-        if (st.contains("best_epoch")) {
-          best_epoch = st.at("best_epoch").get<int>();
-          best_auc = st.at("best_val_auc").get<double>();
-          std::ifstream bin(use / "best.pt", std::ios::binary);
-          best_blob.assign(std::istreambuf_iterator<char>(bin), std::istreambuf_iterator<char>());
-          if (best_blob.empty()) throw std::runtime_error("best.pt: missing or empty");
+        if (st.contains("selection")) {
+          std::vector<EpochRecord> records;
+          for (const auto& e : st.at("selection")) {
+            EpochRecord rec{e.at("epoch").get<int>(), e.at("val_auc").get<double>(), {}};
+            const std::string file = "record_" + std::to_string(rec.epoch) + ".pt";
+            std::ifstream bin(use / file, std::ios::binary);
+            rec.weights.assign(std::istreambuf_iterator<char>(bin), std::istreambuf_iterator<char>());
+            if (rec.weights.empty()) throw std::runtime_error(file + ": missing or empty");
+            records.push_back(std::move(rec));
+          }
+          selection.restore(std::move(records));
         }
         if (opt.progress) std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(), start_epoch);
       } catch (const std::exception& e) {
@@ -322,14 +356,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     if (opt.select_every > 0 && ((epoch + 1) % opt.select_every == 0 || epoch + 1 == opt.epochs)) {
       if (average) average->swap();  // score (and keep) the averaged weights
       const Predictions pv = predict(module, data.val);
-      const double auc = metrics::auc_roc(pv.p_raw, data.val.label);
-      if (auc > best_auc) {
-        best_auc = auc;
-        best_epoch = epoch + 1;
-        std::ostringstream bs;
-        torch::save(module, bs);
-        best_blob = bs.str();
-      }
+      selection.offer(epoch + 1, metrics::auc_roc(pv.p_raw, data.val.label), [&] { return serialise(module); });
       if (average) average->swap();
     }
     if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
@@ -345,10 +372,13 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       {
         std::ofstream out(ck.next() / "state.json");
         nlohmann::json st{{"fingerprint", fp}, {"epoch", epoch + 1}, {"mt19937_64", rs.str()}};
-        if (!best_blob.empty()) {
-          st["best_epoch"] = best_epoch;
-          st["best_val_auc"] = best_auc;
-          std::ofstream(ck.next() / "best.pt", std::ios::binary) << best_blob;
+        if (!selection.empty()) {
+          nlohmann::json recs = nlohmann::json::array();
+          for (const EpochRecord& rec : selection.records()) {
+            recs.push_back({{"epoch", rec.epoch}, {"val_auc", rec.val_auc}});
+            std::ofstream(ck.next() / ("record_" + std::to_string(rec.epoch) + ".pt"), std::ios::binary) << rec.weights;
+          }
+          st["selection"] = recs;
         }
         out << st.dump();
       }
@@ -382,12 +412,23 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   r.epochs_run = epochs_run;
   r.best_epoch = start_epoch + epochs_run;  // the last epoch, unless selection keeps another
   const bool finished = start_epoch + epochs_run == opt.epochs;
-  if (opt.select_every > 0 && finished && !best_blob.empty()) {
-    std::istringstream bs(best_blob);
-    torch::load(module, bs);
-    r.best_epoch = best_epoch;
-    r.best_epoch_val_auc = best_auc;
-    if (opt.progress) std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f)\n", opt.label.c_str(), best_epoch, best_auc);
+  if (opt.select_every > 0 && finished && !selection.empty()) {
+    const std::vector<int> video = video_ids(data.val);
+    const EpochSelection::Choice pick =
+        selection.choose(opt.select_within_se, data.val.label, video, [&](const EpochRecord& rec) {
+          deserialise(module, rec.weights);
+          return predict(module, data.val).p_raw;
+        });
+    const EpochRecord& kept = selection.records()[pick.index];
+    deserialise(module, kept.weights);
+    r.best_epoch = kept.epoch;
+    r.best_epoch_val_auc = kept.val_auc;
+    r.selection = pick.candidates;
+    if (opt.progress) {
+      const EpochRecord& top = selection.records().back();
+      std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f; best epoch %d, %.4f)\n",
+                   opt.label.c_str(), kept.epoch, kept.val_auc, top.epoch, top.val_auc);
+    }
   } else if (average) {
     average->swap();  // training ends on the averaged weights
   }

@@ -54,6 +54,10 @@ struct TrainOptions {
   // >0: every this many epochs (and at the last) score the full validation split by AUC and keep
   // the best weights; training ends on them. 0: the last epoch's weights, as MODEL.md §7 implies.
   int select_every = 0;
+  // With select_every: > 0 keeps the earliest scored epoch that set a new best validation AUC
+  // and trails the best one by at most this many standard errors of the paired difference
+  // (jackknife over validation videos; EpochSelection). 0: the best epoch.
+  double select_within_se = 0.0;
   // >0: keep an exponential moving average of the weights with this decay per optimiser step
   // (WeightAverage); selection scores it and training ends on it. 0: the raw weights, as MODEL.md
   // §7 says. See docs/training.md ("Beyond MODEL.md §7").

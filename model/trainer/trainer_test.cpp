@@ -242,6 +242,72 @@ TEST(Trainer, SelectionNoiseAndBiasFitResumeExactlyAndKeepTheBestValidationEpoch
   EXPECT_EQ(resumed.test.logit, a.test.logit);
 }
 
+TEST(Trainer, SelectionWithinStandardErrorsKeepsAnEarlierRecordAndResumesExactly) {
+  // 400 validation samples = 8 toy videos, the jackknife's groups.
+  const data::FeatureDataset ds = toy(200, 400, 50);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  TrainOptions o = tiny_options(5);
+  o.epochs = 6;
+  o.select_every = 1;
+  o.input_noise = {0.5, 0.5, 0.5, 0.5};
+  const SeedResult best = train_once(td, o);
+  ASSERT_FALSE(best.selection.empty());
+  // The candidates are the records: rising validation AUC, the first scored epoch first, the
+  // best last; k = 0 keeps the best.
+  EXPECT_EQ(best.selection.front().epoch, 1);
+  EXPECT_EQ(best.selection.back().epoch, best.best_epoch);
+  EXPECT_TRUE(best.selection.back().chosen);
+  for (size_t i = 1; i < best.selection.size(); ++i) {
+    EXPECT_GT(best.selection[i].val_auc, best.selection[i - 1].val_auc) << i;
+    EXPECT_GT(best.selection[i].epoch, best.selection[i - 1].epoch) << i;
+  }
+  // An unbounded tolerance keeps the first record, epoch 1, whose weights are the ones returned.
+  TrainOptions any = o;
+  any.select_within_se = 1e9;
+  torch::manual_seed(static_cast<uint64_t>(any.seed));
+  IntentModule kept(model_config(any, td));
+  const SeedResult first = train_seed(kept, td, any).value();
+  ASSERT_GT(best.selection.size(), 1u) << "the toy run must improve on its first epoch for this test";
+  EXPECT_EQ(first.best_epoch, 1);
+  EXPECT_TRUE(first.selection.front().chosen);
+  EXPECT_FALSE(first.selection.back().chosen);
+  for (size_t i = 0; i + 1 < first.selection.size(); ++i) EXPECT_GT(first.selection[i].se_gap, 0.0) << i;
+  EXPECT_NEAR(metrics::auc_roc(predict(kept, td.val).p_raw, td.val.label), first.best_epoch_val_auc, 1e-9);
+  // One standard error: the choice obeys the rule as reported, and a resumed run makes it again.
+  TrainOptions one = o;
+  one.select_within_se = 1.0;
+  const SeedResult a = train_once(td, one);
+  int rule = 0;
+  for (const auto& c : a.selection) {
+    if (c.gap <= c.se_gap) { rule = c.epoch; break; }
+  }
+  if (rule == 0) rule = a.selection.back().epoch;
+  EXPECT_EQ(a.best_epoch, rule);
+  const SeedResult resumed = train_once(td, interrupt_after(td, one, "resume_select_se", 3));
+  EXPECT_EQ(resumed.best_epoch, a.best_epoch);
+  EXPECT_EQ(resumed.test.logit, a.test.logit);
+}
+
+TEST(Trainer, SelectionWithinStandardErrorsRefusesWhatItCannotUse) {
+  const data::FeatureDataset ds = toy(200, 50, 50);
+  TrainingData td = prepare_training_data(ds, -1).value();
+  auto refused = [&](const TrainOptions& o, const TrainingData& d) {
+    torch::manual_seed(1);
+    IntentModule m(model_config(o, d));
+    const auto r = train_seed(m, d, o);
+    return r.ok() ? std::string() : r.status().to_string();
+  };
+  TrainOptions o = tiny_options(1);
+  o.select_within_se = 1.0;  // but no --select-every
+  EXPECT_NE(refused(o, td).find("--select-every"), std::string::npos);
+  o.select_every = 1;
+  o.select_within_se = -1.0;
+  EXPECT_NE(refused(o, td).find("--select-within-se"), std::string::npos);
+  o.select_within_se = 1.0;
+  td.val.keys.clear();
+  EXPECT_NE(refused(o, td).find("sample keys"), std::string::npos);
+}
+
 TEST(Trainer, SoftTargetsReplaceTheLabelInTheLoss) {
   // Soft labels that say the opposite of the 0/1 labels: with --soft-targets the model must learn
   // the inverse of the toy signal, without it the signal itself.

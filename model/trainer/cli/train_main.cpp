@@ -42,7 +42,8 @@ constexpr const char* kUsage =
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
     "                      [--mixup-alpha A] [--label-smoothing E]\n"
-    "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E] [--fit-bias]\n"
+    "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E]\n"
+    "                      [--select-within-se K] [--fit-bias]\n"
     "                      [--soft-targets] [--feature-dropout P] [--ema-decay B]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
@@ -64,6 +65,9 @@ constexpr const char* kUsage =
     "                        (default: the situational stream's --input-noise)\n"
     "  --feature-dropout P   replace each scaled training input by its median with probability P (default 0)\n"
     "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
+    "  --select-within-se K  with --select-every: keep the earliest epoch that set a new best val AUC\n"
+    "                        and trails the best by at most K jackknife standard errors (videos as\n"
+    "                        groups) of the paired difference (default 0: the best epoch)\n"
     "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
     "  --soft-targets        train on the soft label (mean annotator vote) instead of the 0/1 label\n"
     "  --ema-decay B         select and ship an exponential moving average of the weights, decay B\n"
@@ -83,6 +87,7 @@ struct Args {
   double text_noise = -1;                  // < 0: the situational stream's --input-noise
   double feature_dropout = 0;
   double ema_decay = 0;
+  double select_within_se = 0;
   std::string input_noise;  // empty: the preset's (none)
   bool progress = true, fit_bias = false, soft_targets = false;
 };
@@ -155,7 +160,7 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
                        k == "--mixup-alpha" || k == "--label-smoothing" ||
                        k == "--text-noise" || k == "--select-every" || k == "--feature-dropout" ||
-                       k == "--ema-decay";
+                       k == "--ema-decay" || k == "--select-within-se";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -193,6 +198,7 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
     else if (k == "--ema-decay") { if (!need_number(0, 1, a.ema_decay)) return range_error("in [0, 1)"); }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
+    else if (k == "--select-within-se") { if (!need_number(0, kNoBound, a.select_within_se)) return range_error(">= 0"); }
     else if (k == "--worker") { if (!need_int(0)) return usage_error("--worker: expected a seed index"); a.worker = static_cast<int>(n); }
   }
   if (a.data.empty() == (a.toy == 0)) return usage_error("exactly one of --data DIR or --toy N is required");
@@ -341,6 +347,8 @@ int main(int argc, char** argv) {
   opt.fit_bias = a.fit_bias;
   opt.soft_targets = a.soft_targets;
   if (a.select_every >= 0) opt.select_every = a.select_every;
+  opt.select_within_se = a.select_within_se;
+  if (opt.select_within_se > 0 && opt.select_every <= 0) return usage_error("--select-within-se: needs --select-every E > 0");
   if (a.worker >= 0) return run_worker(a, *td, opt);
 
   std::error_code ec;
@@ -405,7 +413,7 @@ int main(int argc, char** argv) {
   nlohmann::json seeds_info = nlohmann::json::array();
   for (const auto& r : results) {
     seeds_info.push_back({{"seed", r.seed}, {"val_f1", r.val_f1}, {"val_auc", r.val_auc}, {"tau", r.tau}, {"logit_bias", r.logit_bias},
-                          {"best_epoch", r.best_epoch}, {"best_epoch_val_auc", r.best_epoch_val_auc},
+                          {"best_epoch", r.best_epoch}, {"best_epoch_val_auc", r.best_epoch_val_auc}, {"selection", selection_json(r.selection)},
                           {"threshold", r.threshold}, {"train_seconds", r.train_seconds},
                           {"samples_per_s", r.samples_per_s}, {"samples_per_cpu_s", r.samples_per_cpu_s}});
   }
