@@ -25,16 +25,6 @@ Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
   return m;
 }
 
-}  // namespace
-
-nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const auto& c : candidates) j.push_back(c.to_json());
-  return j;
-}
-
-namespace {
-
 nlohmann::json predictions_json(const Predictions& p) {
   return {{"logit", p.logit}, {"p_raw", p.p_raw}, {"p_cal", p.p_cal}, {"kl_score", p.kl_score},
           {"d2", p.d2}, {"d2_cc", p.d2_cc}, {"abstain", p.abstain}, {"attn", p.attn}};
@@ -69,6 +59,12 @@ void apply_fits(Predictions& p, double tau, const metrics::MahalanobisStats& mah
     p.d2_cc[i] = maha.d2_cc(mu);
     p.abstain[i] = p.d2_cc[i] > abstain_threshold ? 1 : 0;
   }
+}
+
+nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& c : candidates) j.push_back(c.to_json());
+  return j;
 }
 
 nlohmann::json SeedResult::to_json() const {

@@ -283,6 +283,14 @@ TEST(Trainer, SelectionWithinStandardErrorsKeepsAnEarlierRecordAndResumesExactly
   }
   if (rule == 0) rule = a.selection.back().epoch;
   EXPECT_EQ(a.best_epoch, rule);
+  // Workers hand results to the parent as JSON: the candidates survive the trip.
+  const SeedResult back = SeedResult::from_json(a.to_json()).value();
+  ASSERT_EQ(back.selection.size(), a.selection.size());
+  for (size_t i = 0; i < a.selection.size(); ++i) {
+    EXPECT_EQ(back.selection[i].epoch, a.selection[i].epoch) << i;
+    EXPECT_EQ(back.selection[i].se_gap, a.selection[i].se_gap) << i;
+    EXPECT_EQ(back.selection[i].chosen, a.selection[i].chosen) << i;
+  }
   const SeedResult resumed = train_once(td, interrupt_after(td, one, "resume_select_se", 3));
   EXPECT_EQ(resumed.best_epoch, a.best_epoch);
   EXPECT_EQ(resumed.test.logit, a.test.logit);
