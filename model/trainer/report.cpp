@@ -6,7 +6,6 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <map>
 #include <utility>
 
 #include <opencv2/imgcodecs.hpp>
@@ -196,15 +195,6 @@ struct Group {
   std::vector<int> label;
   std::vector<int> segment;  // the sample's pedestrian segment (video, track); empty without keys
 };
-
-// One id per distinct (video, track) of the split's keys, in order of first appearance.
-std::vector<int> segment_ids(const ScaledSplit& split) {
-  std::map<std::pair<std::string, std::string>, int> ids;
-  std::vector<int> out;
-  out.reserve(split.keys.size());
-  for (const auto& k : split.keys) out.push_back(ids.emplace(std::make_pair(k.video, k.track), static_cast<int>(ids.size())).first->second);
-  return out;
-}
 
 // `segment`: segment_ids(test), or empty when the split has no keys.
 template <class Keep>

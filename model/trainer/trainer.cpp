@@ -9,7 +9,6 @@
 #include <cstring>
 #include <ctime>
 #include <iterator>
-#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -93,15 +92,6 @@ std::string serialise(IntentModule& module) {
 void deserialise(IntentModule& module, const std::string& weights) {
   std::istringstream in(weights);
   torch::load(module, in);
-}
-
-// Dense ids of the split's videos, in order of first appearance (the jackknife's groups).
-std::vector<int> video_ids(const ScaledSplit& split) {
-  std::map<std::string, int> ids;
-  std::vector<int> out;
-  out.reserve(split.keys.size());
-  for (const auto& k : split.keys) out.push_back(ids.emplace(k.video, static_cast<int>(ids.size())).first->second);
-  return out;
 }
 
 // Every k-th sample so that at most `max_n` remain (deterministic, keeps the class mix).

@@ -32,6 +32,14 @@ data::FeatureDataset toy(int64_t n_train, int64_t n_val, int64_t n_test, uint64_
   return make_toy_dataset(o);
 }
 
+TEST(GroupIds, DenseInOrderOfFirstAppearance) {
+  ScaledSplit s;
+  s.keys = {{"video_9", "track_1", 0}, {"video_9", "track_2", 1}, {"video_3", "track_1", 2}, {"video_9", "track_1", 3}};
+  EXPECT_EQ(video_ids(s), (std::vector<int>{0, 0, 1, 0}));
+  EXPECT_EQ(segment_ids(s), (std::vector<int>{0, 1, 2, 0}));
+  EXPECT_TRUE(video_ids(ScaledSplit{}).empty());
+}
+
 TEST(RobustScaler, UsesLinearQuantilesAndReplacesZeroIqrByOne) {
   // Column 0: 1,2,3,4,100 -> q25 = 2, median 3, q75 = 4, iqr 2. Column 1 constant -> iqr 1.
   const std::vector<float> rows = {1, 7, 2, 7, 3, 7, 4, 7, 100, 7};

@@ -1,6 +1,8 @@
 #include "model/trainer/training_data.hpp"
 
 #include <cmath>
+#include <map>
+#include <utility>
 
 #include "model/metrics/selective.hpp"
 
@@ -74,6 +76,17 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
   out.shifted = in.shifted;
   out.bystander = in.bystander;
   out.keys = in.keys;
+  return out;
+}
+
+std::vector<int> ids_by_key(const ScaledSplit& split, bool with_track) {
+  std::map<std::pair<std::string, std::string>, int> ids;
+  std::vector<int> out;
+  out.reserve(split.keys.size());
+  for (const auto& k : split.keys) {
+    const auto key = std::make_pair(k.video, with_track ? k.track : std::string());
+    out.push_back(ids.emplace(key, static_cast<int>(ids.size())).first->second);
+  }
   return out;
 }
 
@@ -173,6 +186,9 @@ Result<TrainingData> prepare_training_data(const data::FeatureDataset& dataset, 
   }
   return td;
 }
+
+std::vector<int> video_ids(const ScaledSplit& split) { return ids_by_key(split, false); }
+std::vector<int> segment_ids(const ScaledSplit& split) { return ids_by_key(split, true); }
 
 Result<int> parse_stream_name(const std::string& name) {
   if (name.empty() || name == "none") return -1;

@@ -52,6 +52,12 @@ std::vector<float> compute_interactions(const data::FeatureSplit& split, const F
 // scaling in every split and, for a raw stream, so are the interaction features built from it.
 Result<TrainingData> prepare_training_data(const data::FeatureDataset& dataset, int ablate);
 
+// Dense 0-based group ids of the split's samples, in order of first appearance of their key:
+// one per video (the jackknife's groups in epoch selection) or one per pedestrian segment,
+// (video, track) (the report's within-segment AUC). One id per key, so empty without keys.
+std::vector<int> video_ids(const ScaledSplit& split);
+std::vector<int> segment_ids(const ScaledSplit& split);
+
 // "att"/"attention" ... -> Stream index; -1 for "" or "none"; invalid_argument otherwise.
 Result<int> parse_stream_name(const std::string& name);
 
