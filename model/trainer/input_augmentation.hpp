@@ -1,8 +1,8 @@
 // Training-time input augmentation beyond MODEL.md §7 (docs/training.md, "Beyond MODEL.md §7"):
-// per-column Gaussian noise (TrainOptions::input_noise, text_noise) and feature dropout
-// (feature_dropout), applied to the four scaled streams of a batch after MixUp.
-//   const InputAugmentation aug = InputAugmentation::from(opt, data.schema);
-//   aug.apply(xb);   // xb: a, p, s, i batch tensors [batch, dim]; draws from torch's RNG
+// per-column Gaussian noise (TrainOptions::input_noise, text_noise, feature_noise) and feature
+// dropout (feature_dropout), applied to the four scaled streams of a batch after MixUp.
+//   auto aug = InputAugmentation::from(opt, data.schema);   // error: a feature_noise name
+//   aug->apply(xb);   // xb: a, p, s, i batch tensors [batch, dim]; draws from torch's RNG
 // Thread safety: immutable after construction; apply() uses the global torch generator.
 #pragma once
 
@@ -11,6 +11,7 @@
 #include <array>
 
 #include "model/feature_schema.hpp"
+#include "model/status.hpp"
 
 namespace curbside::train {
 
@@ -18,7 +19,10 @@ struct TrainOptions;
 
 class InputAugmentation {
  public:
-  static InputAugmentation from(const TrainOptions& opt, const FeatureSchema& schema);
+  // Per column: feature_noise[name] if given, else text_noise for text_lsa_* columns if >= 0,
+  // else the stream's input_noise. Refuses a feature_noise name the schema lacks, or a std that
+  // is negative or not finite.
+  static Result<InputAugmentation> from(const TrainOptions& opt, const FeatureSchema& schema);
   // Dropout first (a dropped input becomes its median, 0 after scaling), then noise on every
   // column, dropped or not, so the two options compose as they were tried.
   void apply(std::array<torch::Tensor, 4>& xb) const;

@@ -121,7 +121,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
+          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_noise", feature_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -196,6 +196,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
     return invalid_argument("--soft-targets: the training split has no soft_label values");
   }
+  auto made_augment = InputAugmentation::from(opt, data.schema);
+  if (!made_augment) return made_augment.status();
+  const InputAugmentation augment = std::move(made_augment).value();
   if (opt.select_within_se < 0 || !std::isfinite(opt.select_within_se)) {
     return invalid_argument("--select-within-se: expected a finite number >= 0");
   }
@@ -278,7 +281,6 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   const int64_t total_steps = steps_per_epoch * opt.epochs;
   const int64_t warm_steps = steps_per_epoch * opt.warmup_epochs;
   std::uniform_int_distribution<int> coin(0, 1);
-  const InputAugmentation augment = InputAugmentation::from(opt, data.schema);
 
   // Progress F1 is measured on a fixed stride subset of at most 2048 validation samples, at most
   // every 30 s, so monitoring costs little; the post-training fits use the full split.

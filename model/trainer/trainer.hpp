@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,10 @@ struct TrainOptions {
   // units; < 0: the situational stream's input_noise. The embedding is the part of a window
   // that fingerprints its track, so it can take more noise than the scene counts next to it.
   double text_noise = -1.0;
+  // Noise std for single features by name, in IQR units, overriding input_noise and text_noise
+  // for that column; every name must be in the data's schema. Spares a feature that the noise
+  // would blur beyond use (docs/training.md, "What the input noise blurs").
+  std::map<std::string, double> feature_noise;
   // Probability that a scaled training input is replaced by its median (0) after MixUp, per
   // feature and sample; 0 = MODEL.md's recipe. Unlike noise it leaves the values it keeps exact.
   double feature_dropout = 0.0;

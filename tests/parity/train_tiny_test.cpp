@@ -55,6 +55,15 @@ TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
   EXPECT_NE(err.find("--label-smoothing: expected a number in [0, 0.5), got '0.5'"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --ema-decay 1", &err), 2);
   EXPECT_NE(err.find("--ema-decay: expected a number in [0, 1), got '1'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise height_px", &err), 2);
+  EXPECT_NE(err.find("--feature-noise: expected NAME=S, got 'height_px'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise a=1,a=2", &err), 2);
+  EXPECT_NE(err.find("--feature-noise: a: given twice"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise a=-1", &err), 2);
+  EXPECT_NE(err.find("--feature-noise: a: expected a number >= 0, got '-1'"), std::string::npos) << err;
+  // A well-formed name the data's schema lacks is refused before any worker starts.
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise no_such_feature=0", &err), 2);
+  EXPECT_NE(err.find("--feature-noise: unknown feature 'no_such_feature'"), std::string::npos) << err;
 }
 
 TEST(TrainCli, MissingDatasetExitsOneNamingTheDirectory) {

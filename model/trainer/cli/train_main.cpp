@@ -16,15 +16,16 @@
 #include <limits>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
-#include <map>
 #include <string>
 #include <vector>
 
 #include "data/feature_dataset.hpp"
 #include "model/bundle.hpp"
 #include "model/trainer/bundle_export.hpp"
+#include "model/trainer/input_augmentation.hpp"
 #include "model/trainer/report.hpp"
 #include "model/trainer/toy_dataset.hpp"
 #include "model/trainer/trainer.hpp"
@@ -42,7 +43,8 @@ constexpr const char* kUsage =
     "                      [--ablate att|pos|sit|int] [--threads N] [--epochs E]\n"
     "                      [--samples-per-epoch K] [--dropout P] [--weight-decay W]\n"
     "                      [--mixup-alpha A] [--label-smoothing E]\n"
-    "                      [--input-noise S|A,P,S,I] [--text-noise S] [--select-every E]\n"
+    "                      [--input-noise S|A,P,S,I] [--text-noise S]\n"
+    "                      [--feature-noise NAME=S[,NAME=S...]] [--select-every E]\n"
     "                      [--select-within-se K] [--fit-bias]\n"
     "                      [--soft-targets] [--feature-dropout P] [--ema-decay B]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
@@ -63,6 +65,8 @@ constexpr const char* kUsage =
     "                        for all streams or four (a,p,s,i) separated by commas (default 0)\n"
     "  --text-noise S        noise std for the text embedding columns (text_lsa_*) alone\n"
     "                        (default: the situational stream's --input-noise)\n"
+    "  --feature-noise LIST  noise std for single features by schema name (NAME=S, comma-separated),\n"
+    "                        overriding --input-noise and --text-noise for them (e.g. height_px=0)\n"
     "  --feature-dropout P   replace each scaled training input by its median with probability P (default 0)\n"
     "  --select-every E      score validation AUC every E epochs and keep the best weights (default 0: last)\n"
     "  --select-within-se K  with --select-every: keep the earliest epoch that set a new best val AUC\n"
@@ -89,6 +93,7 @@ struct Args {
   double ema_decay = 0;
   double select_within_se = 0;
   std::string input_noise;  // empty: the preset's (none)
+  std::map<std::string, double> feature_noise;
   bool progress = true, fit_bias = false, soft_targets = false;
 };
 
@@ -118,6 +123,23 @@ std::optional<std::array<double, 4>> parse_noise(const std::string& text) {
   if (v.size() == 1) return std::array<double, 4>{v[0], v[0], v[0], v[0]};
   if (v.size() == 4) return std::array<double, 4>{v[0], v[1], v[2], v[3]};
   return std::nullopt;
+}
+
+// "height_px=0,bottom_y_px=0.5" -> {name: std}; each std finite and >= 0, each name once.
+// The names are checked against the data's schema in main, once the data is loaded.
+std::optional<std::map<std::string, double>> parse_feature_noise(const std::string& text, std::string& why) {
+  std::map<std::string, double> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const size_t eq = item.find('=');
+    double x = 0;
+    if (eq == std::string::npos || eq == 0) { why = "expected NAME=S, got '" + item + "'"; return std::nullopt; }
+    const std::string name = item.substr(0, eq);
+    if (!parse_double(item.c_str() + eq + 1, x) || x < 0) { why = name + ": expected a number >= 0, got '" + item.substr(eq + 1) + "'"; return std::nullopt; }
+    if (!out.emplace(name, x).second) { why = name + ": given twice"; return std::nullopt; }
+  }
+  if (out.empty()) { why = "expected NAME=S[,NAME=S...]"; return std::nullopt; }
+  return out;
 }
 
 bool parse_int(const char* s, int64_t& v) {
@@ -160,7 +182,7 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
                        k == "--mixup-alpha" || k == "--label-smoothing" ||
                        k == "--text-noise" || k == "--select-every" || k == "--feature-dropout" ||
-                       k == "--ema-decay" || k == "--select-within-se";
+                       k == "--ema-decay" || k == "--select-within-se" || k == "--feature-noise";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -194,6 +216,12 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--mixup-alpha") { if (!need_number(0, kNoBound, a.mixup_alpha)) return range_error(">= 0"); }
     else if (k == "--label-smoothing") { if (!need_number(0, 0.5, a.label_smoothing)) return range_error("in [0, 0.5)"); }
     else if (k == "--input-noise") { if (!parse_noise(v)) return usage_error("--input-noise: expected one number >= 0 or four separated by commas, got '" + std::string(v) + "'"); a.input_noise = v; }
+    else if (k == "--feature-noise") {
+      std::string why;
+      auto parsed = parse_feature_noise(v, why);
+      if (!parsed) return usage_error("--feature-noise: " + why);
+      a.feature_noise = std::move(*parsed);
+    }
     else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
     else if (k == "--ema-decay") { if (!need_number(0, 1, a.ema_decay)) return range_error("in [0, 1)"); }
@@ -342,6 +370,7 @@ int main(int argc, char** argv) {
   if (a.label_smoothing >= 0) opt.label_smoothing = a.label_smoothing;
   if (!a.input_noise.empty()) opt.input_noise = *parse_noise(a.input_noise);
   opt.text_noise = a.text_noise;
+  opt.feature_noise = a.feature_noise;
   opt.feature_dropout = a.feature_dropout;
   opt.ema_decay = a.ema_decay;
   opt.fit_bias = a.fit_bias;
@@ -349,6 +378,9 @@ int main(int argc, char** argv) {
   if (a.select_every >= 0) opt.select_every = a.select_every;
   opt.select_within_se = a.select_within_se;
   if (opt.select_within_se > 0 && opt.select_every <= 0) return usage_error("--select-within-se: needs --select-every E > 0");
+  // Names need the schema, so they are checked here rather than in parse_args: once, before
+  // any worker starts.
+  if (auto aug = InputAugmentation::from(opt, td->schema); !aug) return usage_error(aug.status().message());
   if (a.worker >= 0) return run_worker(a, *td, opt);
 
   std::error_code ec;
