@@ -8,7 +8,7 @@ add_library(curbside_synth
 )
 add_library(curbside::synth ALIAS curbside_synth)
 curbside_project_target(curbside_synth)
-target_link_libraries(curbside_synth PUBLIC curbside::model curbside::data Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(curbside_synth PUBLIC curbside::model curbside::metrics curbside::data Eigen3::Eigen nlohmann_json::nlohmann_json)
 # GCC 12 reports a false maybe-uninitialized inside its own avx512fintrin.h when Eigen's small
 # Cholesky is compiled with -march=native; the warning is in the compiler's intrinsics header.
 target_compile_options(curbside_synth PRIVATE -Wno-maybe-uninitialized)

@@ -13,6 +13,7 @@
 #include "data/psi_reader.hpp"
 #include "data/synth/logistic_baseline.hpp"
 #include "data/synth/synth_tree.hpp"
+#include "model/metrics/classification.hpp"
 
 namespace curbside::data::synth {
 namespace {
@@ -50,9 +51,9 @@ TEST(SynthEndToEnd, LogisticBaselineBeatsChanceBelowTheBayesCeiling) {
     for (float x : *v) ASSERT_TRUE(std::isfinite(x));
   }
   const LogisticBaseline lr = fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
-  const double auc_lr = roc_auc(lr.predict(val, fd->schema), labels_of(val));
+  const double auc_lr = metrics::auc_roc(lr.predict(val, fd->schema), labels_of(val));
   std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
-  const double auc_bayes = roc_auc(bayes, labels_of(val));
+  const double auc_bayes = metrics::auc_roc(bayes, labels_of(val));
   std::printf("48-video val: logistic AUC %.4f, Bayes AUC %.4f (n_train %lld, n_val %lld)\n", auc_lr, auc_bayes,
               static_cast<long long>(train.n), static_cast<long long>(val.n));
   EXPECT_GT(auc_lr, 0.65);

@@ -11,6 +11,7 @@
 
 #include "data/synth/rng.hpp"
 #include "data/synth/window_posterior.hpp"
+#include "model/metrics/classification.hpp"
 
 namespace curbside::data::synth {
 namespace fs = std::filesystem;
@@ -163,28 +164,6 @@ std::vector<Segment> split_segments(int track_id, const std::vector<int>& observ
   return out;
 }
 
-double roc_auc(const std::vector<double>& score, const std::vector<int>& label) {
-  std::vector<size_t> idx(score.size());
-  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return score[a] < score[b]; });
-  double rank_sum = 0, n_pos = 0;
-  for (size_t i = 0; i < idx.size();) {
-    size_t j = i;
-    while (j < idx.size() && score[idx[j]] == score[idx[i]]) ++j;
-    const double mid = 0.5 * static_cast<double>(i + j - 1) + 1.0;  // average 1-based rank of the tie group
-    for (size_t k = i; k < j; ++k) {
-      if (label[idx[k]]) {
-        rank_sum += mid;
-        n_pos += 1;
-      }
-    }
-    i = j;
-  }
-  const double n_neg = static_cast<double>(score.size()) - n_pos;
-  if (n_pos == 0 || n_neg == 0) return 0.5;
-  return (rank_sum - n_pos * (n_pos + 1) / 2) / (n_pos * n_neg);
-}
-
 Result<std::vector<PlannedVideo>> plan_videos(const SynthConfig& cfg) {
   std::vector<std::string> train, val, test;
   if (cfg.n_videos > 0) {
@@ -244,7 +223,7 @@ Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::v
 }
 
 double WindowScores::auc(TargetRole role) const {
-  if (role == TargetRole::any) return roc_auc(p_label, label);
+  if (role == TargetRole::any) return metrics::auc_roc(p_label, label);
   std::vector<double> p;
   std::vector<int> y;
   for (size_t i = 0; i < label.size(); ++i) {
@@ -252,7 +231,7 @@ double WindowScores::auc(TargetRole role) const {
     p.push_back(p_label[i]);
     y.push_back(label[i]);
   }
-  return roc_auc(p, y);
+  return metrics::auc_roc(p, y);
 }
 
 WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
@@ -337,7 +316,7 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
                                  {"samples", std::move(samples)}};
   }
   CURBSIDE_RETURN_IF_ERROR(write_json(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json", split_json));
-  for (size_t s = 0; s < 3; ++s) summary.splits[s].bayes_auc = roc_auc(scores[s], labels[s]);
+  for (size_t s = 0; s < 3; ++s) summary.splits[s].bayes_auc = metrics::auc_roc(scores[s], labels[s]);
   ojson truth{{"format", kTruthFormat},
               {"preset", cfg.n_videos > 0 ? std::string("videos:") + std::to_string(cfg.n_videos) : cfg.preset},
               {"seed", cfg.seed},

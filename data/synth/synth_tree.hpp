@@ -80,7 +80,4 @@ WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::
 double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
                  const EvidenceMask& mask, TargetRole role = TargetRole::any);
 
-// Area under the ROC curve of scores against binary labels (ties count half).
-double roc_auc(const std::vector<double>& score, const std::vector<int>& label);
-
 }  // namespace curbside::data::synth

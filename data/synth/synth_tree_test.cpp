@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "data/synth/window_posterior.hpp"
+#include "model/metrics/classification.hpp"
 
 namespace curbside::data::synth {
 namespace {
@@ -54,11 +55,6 @@ TEST(SplitSegments, KeepsTheUnsplitNameForOneSurvivingRun) {
   ASSERT_EQ(segs.size(), 1u);
   EXPECT_EQ(segs[0].name, "track_3");
   EXPECT_TRUE(split_segments(3, std::vector<int>(frames.begin(), frames.begin() + 16)).empty());  // length 16 is not > 16
-}
-
-TEST(RocAuc, MatchesHandComputedValues) {
-  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.4, 0.35, 0.8}, {0, 0, 1, 1}), 0.75);
-  EXPECT_DOUBLE_EQ(roc_auc({0.5, 0.5}, {0, 1}), 0.5);
 }
 
 TEST(PlanVideos, PresetsAndCounts) {
@@ -160,7 +156,7 @@ TEST(BayesScores, NormalFamilyPosteriorDiffersOnShiftedWindowsOnly) {
   }
   ASSERT_GT(shifted, 100);
   EXPECT_GT(changed, shifted * 9 / 10);
-  EXPECT_EQ(roc_auc(own.p_label, own.label), bayes_auc(*videos, plan, "test", {}));
+  EXPECT_EQ(metrics::auc_roc(own.p_label, own.label), bayes_auc(*videos, plan, "test", {}));
 }
 
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {

@@ -14,6 +14,7 @@
 #include "data/synth/logistic_baseline.hpp"
 #include "data/synth/synth_tree.hpp"
 #include "model/metrics/calibration.hpp"
+#include "model/metrics/classification.hpp"
 
 using namespace curbside;
 using namespace curbside::data;
@@ -102,13 +103,13 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
       const std::vector<double> b = values_at(s.bayes_posterior, rows);
       double mean_b = 0;
       for (double v : b) mean_b += v;
-      std::printf("Bayes posterior AUC %.4f, mean %.3f, ECE %.4f\n", data::synth::roc_auc(b, y),
+      std::printf("Bayes posterior AUC %.4f, mean %.3f, ECE %.4f\n", metrics::auc_roc(b, y),
                   b.empty() ? 0.0 : mean_b / static_cast<double>(b.size()), metrics::ece_class1(b, y));
     }
     for (size_t k = 0; k < std::size(configs); ++k) {
       const auto own = data::synth::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(s, fd.schema);
       std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", configs[k].name,
-                  data::synth::roc_auc(values_at(pooled[k], rows), y), data::synth::roc_auc(values_at(own, rows), y));
+                  metrics::auc_roc(values_at(pooled[k], rows), y), metrics::auc_roc(values_at(own, rows), y));
     }
   }
 }
@@ -180,7 +181,7 @@ int main(int argc, char** argv) {
           const FeatureSplit& s = fd->split(sn);
           std::vector<double> x;
           for (int64_t i = 0; i < s.n; ++i) x.push_back(s.stream(st)[static_cast<size_t>(i * d + j)]);
-          std::printf(" %s %.3f", sn, data::synth::roc_auc(x, labels_at(s, rows_where(s, [](size_t) { return true; }))));
+          std::printf(" %s %.3f", sn, metrics::auc_roc(x, labels_at(s, rows_where(s, [](size_t) { return true; }))));
         }
         std::printf("\n");
       }
@@ -200,11 +201,11 @@ int main(int argc, char** argv) {
     const std::vector<int> y = labels_at(s, keep);
     if (!s.bayes_posterior.empty()) {
       std::printf("%s (normal family, n=%zu): Bayes posterior AUC %.4f\n", split_name, keep.size(),
-                  data::synth::roc_auc(values_at(s.bayes_posterior, keep), y));
+                  metrics::auc_roc(values_at(s.bayes_posterior, keep), y));
     }
     for (const auto& c : configs) {
       const auto p = data::synth::fit_logistic(train, fd->schema, c.use, l2).predict(s, fd->schema);
-      std::printf("  logistic %-17s AUC %.4f\n", c.name, data::synth::roc_auc(values_at(p, keep), y));
+      std::printf("  logistic %-17s AUC %.4f\n", c.name, metrics::auc_roc(values_at(p, keep), y));
     }
     std::printf("%s by role (normal family):\n", split_name);
     print_roles(*fd, s, l2);

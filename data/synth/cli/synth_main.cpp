@@ -7,6 +7,7 @@
 #include "data/synth/synth_tree.hpp"
 #include "data/synth/window_posterior.hpp"
 #include "model/metrics/calibration.hpp"
+#include "model/metrics/classification.hpp"
 
 #ifndef CURBSIDE_SHARED_DIR
 #define CURBSIDE_SHARED_DIR ""
@@ -70,7 +71,7 @@ int print_reference(const curbside::data::synth::SynthConfig& cfg) {
       std::printf("%-36s %-12s %7zu %8.3f %7.3f %10.4f %7.4f\n",
                   family == synth::PosteriorFamily::own ? "own family (the sidecar's)" : "normal family for every video",
                   group < 0 ? "all" : (group ? "shifted" : "non-shifted"), y.size(), rate / static_cast<double>(y.size()),
-                  mean_p / static_cast<double>(y.size()), synth::roc_auc(p, y), curbside::metrics::ece_class1(p, y));
+                  mean_p / static_cast<double>(y.size()), curbside::metrics::auc_roc(p, y), curbside::metrics::ece_class1(p, y));
     }
   }
   return 0;
