@@ -234,6 +234,20 @@ double WindowScores::auc(TargetRole role) const {
   return metrics::auc_roc(p, y);
 }
 
+std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& v, const EvidenceMask& mask) {
+  std::vector<SegmentTruth> out;
+  for (const auto& t : v.tracks) {
+    for (auto& seg : split_segments(t.track_id, t.frames)) {
+      SegmentTruth st;
+      st.track = &t;
+      for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) st.windows.push_back(window_truth(params, v, t, seg.frames[w], mask));
+      st.segment = std::move(seg);
+      out.push_back(std::move(st));
+    }
+  }
+  return out;
+}
+
 WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
                           const std::string& split, const EvidenceMask& mask, PosteriorFamily family) {
   const FamilyParams normal = FamilyParams::normal(), shifted = FamilyParams::shifted_family();
@@ -242,15 +256,12 @@ WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::
     if (plan[i].split != split) continue;
     const SyntheticVideo& v = videos[i];
     const FamilyParams& params = v.shifted && family == PosteriorFamily::own ? shifted : normal;
-    for (const auto& t : v.tracks) {
-      for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) {
-          const WindowTruth wt = window_truth(params, v, t, seg.frames[w], mask);
-          out.p_label.push_back(wt.p_label);
-          out.label.push_back(wt.label);
-          out.shifted.push_back(v.shifted ? 1 : 0);
-          out.bystander.push_back(t.ego_reacts ? 0 : 1);
-        }
+    for (const auto& st : segment_truths(params, v, mask)) {
+      for (const auto& wt : st.windows) {
+        out.p_label.push_back(wt.p_label);
+        out.label.push_back(wt.label);
+        out.shifted.push_back(v.shifted ? 1 : 0);
+        out.bystander.push_back(st.track->ego_reacts ? 0 : 1);
       }
     }
   }
@@ -292,23 +303,21 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
     ojson bystanders = ojson::array();
     auto& ss = summary.splits[si];
     ss.videos += 1;
-    for (const auto& t : v.tracks) {
-      for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        ss.segments += 1;
-        ojson per_frame = ojson::object();
-        for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) {
-          const WindowTruth wt = window_truth(params, v, t, seg.frames[w]);
-          per_frame[std::to_string(seg.frames[w + 15])] =
-              ojson{{"p_label", wt.p_label}, {"p_latent", wt.p_latent}, {"label", wt.label}, {"soft_label", wt.soft_label}};
-          ss.samples += 1;
-          ss.positives += wt.label;
-          ss.shifted_samples += v.shifted ? 1 : 0;
-          scores[si].push_back(wt.p_label);
-          labels[si].push_back(wt.label);
-        }
-        if (!t.ego_reacts) bystanders.push_back(seg.name);
-        samples[seg.name] = std::move(per_frame);
+    for (const auto& st : segment_truths(params, v)) {
+      ss.segments += 1;
+      ojson per_frame = ojson::object();
+      for (size_t w = 0; w < st.windows.size(); ++w) {
+        const WindowTruth& wt = st.windows[w];
+        per_frame[std::to_string(st.segment.frames[w + 15])] =
+            ojson{{"p_label", wt.p_label}, {"p_latent", wt.p_latent}, {"label", wt.label}, {"soft_label", wt.soft_label}};
+        ss.samples += 1;
+        ss.positives += wt.label;
+        ss.shifted_samples += v.shifted ? 1 : 0;
+        scores[si].push_back(wt.p_label);
+        labels[si].push_back(wt.label);
       }
+      if (!st.track->ego_reacts) bystanders.push_back(st.segment.name);
+      samples[st.segment.name] = std::move(per_frame);
     }
     truth_videos[v.name] = ojson{{"split", split},
                                  {"shifted", v.shifted},

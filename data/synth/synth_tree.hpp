@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "data/synth/scene_model.hpp"
+#include "data/synth/window_posterior.hpp"
 #include "model/status.hpp"
 
 namespace curbside::data::synth {
@@ -45,6 +46,16 @@ struct Segment {
 };
 std::vector<Segment> split_segments(int track_id, const std::vector<int>& observed_frames);
 
+// The posterior of every sample window of one video, segment by segment: windows[w] observes
+// segment.frames[w .. w+14] and is labelled at segment.frames[w+15]. The one place that walks a
+// video's windows, for the sidecar and for bayes_scores alike.
+struct SegmentTruth {
+  const TargetTrack* track = nullptr;
+  Segment segment;
+  std::vector<WindowTruth> windows;
+};
+std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& video, const EvidenceMask& mask = {});
+
 struct SplitSummary {
   int videos = 0, segments = 0, samples = 0, positives = 0, shifted_samples = 0;
   double bayes_auc = 0;  // AUC of p_label against the PSI label
@@ -64,7 +75,6 @@ struct SynthSummary {
 // cost of each source). With PosteriorFamily::normal, shifted videos are scored as if they were
 // of the normal family: what a model that learned the normal scenes perfectly (reading every cue
 // exactly) would output.
-struct EvidenceMask;
 enum class TargetRole { any, ego_relevant, bystander };
 enum class PosteriorFamily { own, normal };
 struct WindowScores {

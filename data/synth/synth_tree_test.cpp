@@ -159,6 +159,33 @@ TEST(BayesScores, NormalFamilyPosteriorDiffersOnShiftedWindowsOnly) {
   EXPECT_EQ(metrics::auc_roc(own.p_label, own.label), bayes_auc(*videos, plan, "test", {}));
 }
 
+TEST(SegmentTruths, OneWindowPerLabelFrameOfEverySegment) {
+  std::vector<PlannedVideo> plan;
+  const auto videos = sample(8, 3, &plan);
+  ASSERT_TRUE(videos.ok()) << videos.status().to_string();
+  const FamilyParams params = FamilyParams::normal();
+  size_t windows = 0;
+  for (const auto& v : *videos) {
+    const auto truths = segment_truths(params, v);
+    size_t expected_segments = 0;
+    for (const auto& t : v.tracks) expected_segments += split_segments(t.track_id, t.frames).size();
+    ASSERT_EQ(truths.size(), expected_segments) << v.name;
+    for (const auto& st : truths) {
+      ASSERT_NE(st.track, nullptr);
+      ASSERT_EQ(st.windows.size(), st.segment.frames.size() - 15) << st.segment.name;
+      // Each window is the posterior of its own frames, the first and the last checked directly.
+      for (size_t w : {size_t{0}, st.windows.size() - 1}) {
+        const WindowTruth direct = window_truth(params, v, *st.track, st.segment.frames[w]);
+        EXPECT_EQ(st.windows[w].p_label, direct.p_label) << st.segment.name << " window " << w;
+        EXPECT_EQ(st.windows[w].label, direct.label);
+      }
+      windows += st.windows.size();
+    }
+  }
+  EXPECT_EQ(windows, bayes_scores(*videos, plan, "train", {}).label.size() + bayes_scores(*videos, plan, "val", {}).label.size() +
+                         bayes_scores(*videos, plan, "test", {}).label.size());
+}
+
 TEST(WriteSyntheticTree, SameSeedGivesByteIdenticalTrees) {
   SynthConfig cfg;
   cfg.n_videos = 5;  // 3 train / 1 val / 1 test (shifted): every kind of file, kept small
