@@ -121,7 +121,7 @@ nlohmann::json TrainOptions::to_json() const {
           {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
           {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
           {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_noise", feature_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
+          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_noise", feature_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"soft_target_weight", soft_target_weight}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
           {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
           {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
 }
@@ -195,6 +195,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (data.train.n < 2) return invalid_argument("train split: needs at least 2 samples");
   if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
     return invalid_argument("--soft-targets: the training split has no soft_label values");
+  }
+  if (!(opt.soft_target_weight >= 0 && opt.soft_target_weight <= 1)) {
+    return invalid_argument("--soft-target-weight: expected a number in [0, 1]");
   }
   auto made_augment = InputAugmentation::from(opt, data.schema);
   if (!made_augment) return made_augment.status();
@@ -273,9 +276,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
 
   if (opt.ema_decay > 0 && !average) average.emplace(module->parameters(), opt.ema_decay);
   const auto x = split_tensors(data.train);
-  const torch::Tensor y = opt.soft_targets
-                              ? torch::tensor(data.train.soft_label)
-                              : torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
+  const torch::Tensor hard = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
+  const torch::Tensor y = opt.soft_targets ? opt.soft_target_weight * torch::tensor(data.train.soft_label) + (1.0 - opt.soft_target_weight) * hard
+                                           : hard;
   const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
   const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
   const int64_t total_steps = steps_per_epoch * opt.epochs;

@@ -56,6 +56,10 @@ struct TrainOptions {
   // and label smoothing apply to it alike. false = the label, as MODEL.md §7 says. Sampling stays
   // class-balanced on the 0/1 label. See docs/training.md ("Beyond MODEL.md §7").
   bool soft_targets = false;
+  // With soft_targets: the target is w * soft label + (1 - w) * 0/1 label. 1 = the soft label
+  // alone. Below 1 the target keeps the label's side of 0.5 where the vote sits on it: a window
+  // whose annotators all say not_sure has soft label 0.5 but label 1 (FORMAT.md §6.1).
+  double soft_target_weight = 1.0;
   // >0: every this many epochs (and at the last) score the full validation split by AUC and keep
   // the best weights; training ends on them. 0: the last epoch's weights, as MODEL.md §7 implies.
   int select_every = 0;

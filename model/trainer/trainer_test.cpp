@@ -351,6 +351,33 @@ TEST(Trainer, SoftTargetsReplaceTheLabelInTheLoss) {
   EXPECT_NE(r.status().message().find("--soft-targets"), std::string::npos) << r.status().message();
 }
 
+TEST(Trainer, SoftTargetWeightMixesTheSoftLabelWithTheLabel) {
+  // The same opposite soft labels as above. Weight 0 is the 0/1 label exactly (the same outputs
+  // as training without soft targets); in between, the target moves from one to the other: 0.1
+  // still learns the signal, 0.9 its inverse (weight 1 is the test above).
+  const data::FeatureDataset ds = toy(600, 50, 300);
+  TrainingData td = prepare_training_data(ds, -1).value();
+  for (size_t i = 0; i < td.train.soft_label.size(); ++i) td.train.soft_label[i] = td.train.label[i] != 0 ? 0.0f : 1.0f;
+  auto run = [&](bool soft, double w) {
+    TrainOptions o = tiny_options(3);
+    o.soft_targets = soft;
+    o.soft_target_weight = w;
+    return train_once(td, o);
+  };
+  EXPECT_EQ(run(true, 0.0).test.logit, run(false, 1.0).test.logit);
+  EXPECT_GT(metrics::auc_roc(run(true, 0.1).test.p_raw, td.test.label), 0.65);
+  EXPECT_LT(metrics::auc_roc(run(true, 0.9).test.p_raw, td.test.label), 0.35);
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    TrainOptions o = tiny_options(3);
+    o.soft_targets = true;
+    o.soft_target_weight = bad;
+    IntentModule m(model_config(o, td));
+    auto r = train_seed(m, td, o);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.status().message().find("--soft-target-weight"), std::string::npos) << r.status().message();
+  }
+}
+
 TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {
   const data::FeatureDataset ds = toy(100, 40, 20);
   const TrainingData td = prepare_training_data(ds, -1).value();

@@ -61,6 +61,10 @@ TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
   EXPECT_NE(err.find("--feature-noise: a: given twice"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise a=-1", &err), 2);
   EXPECT_NE(err.find("--feature-noise: a: expected a number >= 0, got '-1'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --soft-targets --soft-target-weight 1.5", &err), 2);
+  EXPECT_NE(err.find("--soft-target-weight: expected a number in [0, 1], got '1.5'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --soft-target-weight 0.5", &err), 2);
+  EXPECT_NE(err.find("--soft-target-weight: needs --soft-targets"), std::string::npos) << err;
   // A well-formed name the data's schema lacks is refused before any worker starts.
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise no_such_feature=0", &err), 2);
   EXPECT_NE(err.find("--feature-noise: unknown feature 'no_such_feature'"), std::string::npos) << err;

@@ -46,7 +46,8 @@ constexpr const char* kUsage =
     "                      [--input-noise S|A,P,S,I] [--text-noise S]\n"
     "                      [--feature-noise NAME=S[,NAME=S...]] [--select-every E]\n"
     "                      [--select-within-se K] [--fit-bias]\n"
-    "                      [--soft-targets] [--feature-dropout P] [--ema-decay B]\n"
+    "                      [--soft-targets] [--soft-target-weight W] [--feature-dropout P]\n"
+    "                      [--ema-decay B]\n"
     "                      [--work DIR] [--report DIR] [--no-progress]\n"
     "  --data DIR            feature dataset written by `curbside-data extract`\n"
     "  --toy N               built-in toy dataset with a known logistic signal, N training samples\n"
@@ -74,6 +75,8 @@ constexpr const char* kUsage =
     "                        groups) of the paired difference (default 0: the best epoch)\n"
     "  --fit-bias            calibrate an intercept with tau (folded into the logit bias; default: tau only)\n"
     "  --soft-targets        train on the soft label (mean annotator vote) instead of the 0/1 label\n"
+    "  --soft-target-weight W  with --soft-targets: train on W * soft label + (1 - W) * label\n"
+    "                        (0 <= W <= 1; default 1: the soft label alone)\n"
     "  --ema-decay B         select and ship an exponential moving average of the weights, decay B\n"
     "                        per optimiser step (0 <= B < 1; default 0: the raw weights)\n"
     "  --work DIR            checkpoints and per-seed results (default BUNDLE.work); a rerun\n"
@@ -92,6 +95,7 @@ struct Args {
   double feature_dropout = 0;
   double ema_decay = 0;
   double select_within_se = 0;
+  double soft_target_weight = 1;
   std::string input_noise;  // empty: the preset's (none)
   std::map<std::string, double> feature_noise;
   bool progress = true, fit_bias = false, soft_targets = false;
@@ -182,7 +186,8 @@ int parse_args(int argc, char** argv, Args& a) {
                        k == "--dropout" || k == "--weight-decay" || k == "--input-noise" ||
                        k == "--mixup-alpha" || k == "--label-smoothing" ||
                        k == "--text-noise" || k == "--select-every" || k == "--feature-dropout" ||
-                       k == "--ema-decay" || k == "--select-within-se" || k == "--feature-noise";
+                       k == "--ema-decay" || k == "--select-within-se" || k == "--feature-noise" ||
+                       k == "--soft-target-weight";
     if (!known) return usage_error("unknown argument '" + k + "'");
     if (i + 1 >= argc) return usage_error(k + ": missing value");
     const char* v = argv[++i];
@@ -224,6 +229,7 @@ int parse_args(int argc, char** argv, Args& a) {
     }
     else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
+    else if (k == "--soft-target-weight") { if (!need_number(0, std::nextafter(1.0, 2.0), a.soft_target_weight)) return range_error("in [0, 1]"); }
     else if (k == "--ema-decay") { if (!need_number(0, 1, a.ema_decay)) return range_error("in [0, 1)"); }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--select-within-se") { if (!need_number(0, kNoBound, a.select_within_se)) return range_error(">= 0"); }
@@ -375,6 +381,8 @@ int main(int argc, char** argv) {
   opt.ema_decay = a.ema_decay;
   opt.fit_bias = a.fit_bias;
   opt.soft_targets = a.soft_targets;
+  opt.soft_target_weight = a.soft_target_weight;
+  if (a.soft_target_weight < 1 && !a.soft_targets) return usage_error("--soft-target-weight: needs --soft-targets");
   if (a.select_every >= 0) opt.select_every = a.select_every;
   opt.select_within_se = a.select_within_se;
   if (opt.select_within_se > 0 && opt.select_every <= 0) return usage_error("--select-within-se: needs --select-every E > 0");
