@@ -12,16 +12,26 @@
 
 namespace curbside::train {
 
-Result<InputAugmentation> InputAugmentation::from(const TrainOptions& opt, const FeatureSchema& schema) {
+namespace {
+
+// Column names per stream a, p, s, i, the interaction stream's generated ("u*v").
+std::array<std::vector<std::string>, 4> column_names(const FeatureSchema& schema) {
   std::array<std::vector<std::string>, 4> names;
-  std::set<std::string> all;
   for (int j = 0; j < 4; ++j) {
     const auto stream = static_cast<Stream>(j);
     for (int c = 0; c < schema.dim(stream); ++c) {
       names[static_cast<size_t>(j)].push_back(stream == Stream::interaction ? schema.interaction_name(c) : schema.feature(stream, c).name);
-      all.insert(names[static_cast<size_t>(j)].back());
     }
   }
+  return names;
+}
+
+}  // namespace
+
+Result<InputAugmentation> InputAugmentation::from(const TrainOptions& opt, const FeatureSchema& schema) {
+  const auto names = column_names(schema);
+  std::set<std::string> all;
+  for (const auto& stream_names : names) all.insert(stream_names.begin(), stream_names.end());
   for (const auto& [name, sd] : opt.feature_noise) {
     if (!std::isfinite(sd) || sd < 0) {
       return invalid_argument("--feature-noise: " + name + ": expected a finite std >= 0, got " + std::to_string(sd));

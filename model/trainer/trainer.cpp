@@ -277,8 +277,11 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (opt.ema_decay > 0 && !average) average.emplace(module->parameters(), opt.ema_decay);
   const auto x = split_tensors(data.train);
   const torch::Tensor hard = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
-  const torch::Tensor y = opt.soft_targets ? opt.soft_target_weight * torch::tensor(data.train.soft_label) + (1.0 - opt.soft_target_weight) * hard
-                                           : hard;
+  torch::Tensor y = hard;
+  if (opt.soft_targets) {
+    const torch::Tensor soft = torch::tensor(data.train.soft_label);
+    y = opt.soft_target_weight == 1.0 ? soft : opt.soft_target_weight * soft + (1.0 - opt.soft_target_weight) * hard;
+  }
   const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
   const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
   const int64_t total_steps = steps_per_epoch * opt.epochs;

@@ -43,8 +43,8 @@ struct TrainOptions {
   // that fingerprints its track, so it can take more noise than the scene counts next to it.
   double text_noise = -1.0;
   // Noise std for single features by name, in IQR units, overriding input_noise and text_noise
-  // for that column; every name must be in the data's schema. Spares a feature that the noise
-  // would blur beyond use (docs/training.md, "What the input noise blurs").
+  // for that column; every name must be in the data's schema. For experiments on what the
+  // noise blurs (docs/training.md, "What the input noise blurs"); the shipped recipe has none.
   std::map<std::string, double> feature_noise;
   // Probability that a scaled training input is replaced by its median (0) after MixUp, per
   // feature and sample; 0 = MODEL.md's recipe. Unlike noise it leaves the values it keeps exact.
