@@ -50,7 +50,7 @@ std::vector<Segment> split_segments(int track_id, const std::vector<int>& observ
 // segment.frames[w .. w+14] and is labelled at segment.frames[w+15]. The one place that walks a
 // video's windows, for the sidecar and for bayes_scores alike.
 struct SegmentTruth {
-  const TargetTrack* track = nullptr;
+  const TargetTrack* track = nullptr;  // into `video`, which must outlive this
   Segment segment;
   std::vector<WindowTruth> windows;
 };

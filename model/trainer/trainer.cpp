@@ -199,6 +199,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (!(opt.soft_target_weight >= 0 && opt.soft_target_weight <= 1)) {
     return invalid_argument("--soft-target-weight: expected a number in [0, 1]");
   }
+  if (opt.soft_target_weight != 1.0 && !opt.soft_targets) return invalid_argument("--soft-target-weight: needs --soft-targets");
   auto made_augment = InputAugmentation::from(opt, data.schema);
   if (!made_augment) return made_augment.status();
   const InputAugmentation augment = std::move(made_augment).value();
@@ -277,11 +278,10 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   if (opt.ema_decay > 0 && !average) average.emplace(module->parameters(), opt.ema_decay);
   const auto x = split_tensors(data.train);
   const torch::Tensor hard = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
-  torch::Tensor y = hard;
-  if (opt.soft_targets) {
-    const torch::Tensor soft = torch::tensor(data.train.soft_label);
-    y = opt.soft_target_weight == 1.0 ? soft : opt.soft_target_weight * soft + (1.0 - opt.soft_target_weight) * hard;
-  }
+  // At W = 1 this is the soft label exactly (1 * s + 0 * h rounds to s), so the shipped recipe's
+  // weights do not move.
+  const torch::Tensor y = opt.soft_targets ? opt.soft_target_weight * torch::tensor(data.train.soft_label) + (1.0 - opt.soft_target_weight) * hard
+                                           : hard;
   const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
   const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
   const int64_t total_steps = steps_per_epoch * opt.epochs;

@@ -376,6 +376,12 @@ TEST(Trainer, SoftTargetWeightMixesTheSoftLabelWithTheLabel) {
     ASSERT_FALSE(r.ok()) << bad;
     EXPECT_NE(r.status().message().find("--soft-target-weight"), std::string::npos) << r.status().message();
   }
+  TrainOptions hard_only = tiny_options(3);
+  hard_only.soft_target_weight = 0.5;  // without soft_targets it would do nothing: refused
+  IntentModule m(model_config(hard_only, td));
+  auto r = train_seed(m, td, hard_only);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("needs --soft-targets"), std::string::npos) << r.status().message();
 }
 
 TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {

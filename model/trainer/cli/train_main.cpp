@@ -229,7 +229,7 @@ int parse_args(int argc, char** argv, Args& a) {
     }
     else if (k == "--text-noise") { if (!need_number(0, kNoBound, a.text_noise)) return range_error(">= 0"); }
     else if (k == "--feature-dropout") { if (!need_number(0, 1, a.feature_dropout)) return range_error("in [0, 1)"); }
-    else if (k == "--soft-target-weight") { if (!need_number(0, std::nextafter(1.0, 2.0), a.soft_target_weight)) return range_error("in [0, 1]"); }
+    else if (k == "--soft-target-weight") { if (!need_number(0, kNoBound, a.soft_target_weight) || a.soft_target_weight > 1) return range_error("in [0, 1]"); }
     else if (k == "--ema-decay") { if (!need_number(0, 1, a.ema_decay)) return range_error("in [0, 1)"); }
     else if (k == "--select-every") { if (!need_int(0)) return usage_error("--select-every: expected an integer >= 0, got '" + std::string(v) + "'"); a.select_every = static_cast<int>(n); }
     else if (k == "--select-within-se") { if (!need_number(0, kNoBound, a.select_within_se)) return range_error(">= 0"); }
