@@ -1,7 +1,9 @@
 # curbside::dds — the DDS edge shared by the service and the clients: RAII handles for
 # participants, writers and readers, XML profile loading, and the loopback policy guard.
 add_library(curbside_dds
+  cdr_prescan.cpp
   dds_environment.cpp
+  guarded_types.cpp
   loopback_policy.cpp
   participant.cpp
   probe_frames.cpp
@@ -19,6 +21,6 @@ set_target_properties(curbside-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME dds_unit_tests LABEL unit
-    SOURCES idl_bounds_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
+    SOURCES guarded_types_test.cpp idl_bounds_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
     LIBS curbside::dds)
 endif()

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -31,10 +32,17 @@ class Reader {
   // Edits the QoS read from the profile (empty: the profile as is).
   using QosOverride = std::function<void(eprosima::fastdds::dds::DataReaderQos&)>;
 
+  // `type`: the type support to register (default: a new PubSubType); a guarded one decides
+  // how samples decode (dds/guarded_types.hpp).
   [[nodiscard]] static Result<std::unique_ptr<Reader>> create(Participant& participant, const std::string& topic_name,
                                                               const std::string& qos_profile,
-                                                              const QosOverride& qos_override = {}) {
-    auto topic = participant.topic(topic_name, std::make_unique<PubSubType>());
+                                                              const QosOverride& qos_override = {},
+                                                              std::unique_ptr<PubSubType> type = nullptr) {
+    if (!type) {
+      if constexpr (std::is_default_constructible_v<PubSubType>) type = std::make_unique<PubSubType>();
+    }
+    if (!type) return invalid_argument("no type support given for '" + topic_name + "'");
+    auto topic = participant.topic(topic_name, std::move(type));
     if (!topic) return topic.status();
     // Always through the profile's QoS, so the override (if any) edits exactly what the profile says.
     eprosima::fastdds::dds::DataReaderQos qos;

@@ -39,7 +39,7 @@ add_subdirectory(cli)
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
     SOURCES status_test.cpp feature_schema_test.cpp tensor_names_test.cpp safetensors_test.cpp bundle_test.cpp
-            gelu_test.cpp packed_linear_test.cpp model_test.cpp
+            gelu_test.cpp packed_linear_test.cpp model_test.cpp input_range_test.cpp
     LIBS curbside::model)
   curbside_add_test(NAME model_golden_test LABEL golden
     SOURCES golden_test.cpp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -42,20 +43,27 @@ inline RawRows random_rows(const ModelDims& dims, int n, unsigned seed, float sc
   return r;
 }
 
-// |a - ref| <= tol, where a float result of +-inf matches a reference beyond the float range.
-inline ::testing::AssertionResult near_or_overflow(double a, double ref, double tol) {
-  const double fmax = 3.4028234663852886e38;
-  if (std::isinf(a) && std::abs(ref) > fmax && (a > 0) == (ref > 0)) return ::testing::AssertionSuccess();
-  if (std::abs(a - ref) <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a << " vs reference " << ref << " (tolerance " << tol << ")";
-}
-
 struct Tolerance {
   double logit = 1e-4, p = 1e-5, attention = 1e-5, d2_rel = 1e-4;
 };
 
+// A reference D² beyond float's range cannot be an engine output: the engine answers such a row
+// internal / non_finite_output (MODEL.md is exact; float overflows). A KL beyond it is
+// published saturated at the largest float.
+inline bool overflows_float(const ReferenceOutput& ref) {
+  const double fmax = 3.4028234663852886e38;
+  return std::abs(ref.d2) > fmax || std::abs(ref.d2_cc) > fmax;
+}
+
 inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceOutput& ref, const Calibration& cal,
                                      const std::string& where, Tolerance tol = Tolerance()) {
+  const double fmax = 3.4028234663852886e38;
+  if (overflows_float(ref)) {
+    EXPECT_EQ(o.status, ErrorCode::internal) << where << ": " << describe(o.error);
+    EXPECT_EQ(o.error.problem, InputProblem::non_finite_output) << where;
+    EXPECT_TRUE(o.abstain && std::isnan(o.kl)) << where;
+    return;
+  }
   ASSERT_EQ(o.status, ErrorCode::ok) << where << ": " << describe(o.error);
   EXPECT_NEAR(o.logit, ref.logit, tol.logit) << where;
   EXPECT_NEAR(o.p_raw, ref.p_raw, tol.p) << where;
@@ -64,10 +72,14 @@ inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceO
   if (std::abs(ref.p_cal - cal.threshold) > 1e-5) {
     EXPECT_EQ(o.crossing, ref.crossing) << where;
   }
-  EXPECT_TRUE(near_or_overflow(o.kl, ref.kl, tol.d2_rel * std::max(1.0, std::abs(ref.kl)))) << where << " kl";
+  if (ref.kl > fmax) {
+    EXPECT_EQ(o.kl, std::numeric_limits<float>::max()) << where << " kl saturates";
+  } else {
+    EXPECT_NEAR(o.kl, ref.kl, tol.d2_rel * std::max(1.0, std::abs(ref.kl))) << where << " kl";
+  }
   EXPECT_NEAR(o.kl_score, ref.kl_score, tol.p) << where;
-  EXPECT_TRUE(near_or_overflow(o.d2, ref.d2, tol.d2_rel * std::max(1.0, std::abs(ref.d2)))) << where << " d2";
-  EXPECT_TRUE(near_or_overflow(o.d2_cc, ref.d2_cc, tol.d2_rel * std::max(1.0, std::abs(ref.d2_cc)))) << where << " d2_cc";
+  EXPECT_NEAR(o.d2, ref.d2, tol.d2_rel * std::max(1.0, std::abs(ref.d2))) << where << " d2";
+  EXPECT_NEAR(o.d2_cc, ref.d2_cc, tol.d2_rel * std::max(1.0, std::abs(ref.d2_cc))) << where << " d2_cc";
   if (std::abs(ref.d2_cc - cal.abstain_threshold) > 1e-3 * std::max(1.0, ref.d2_cc)) {
     EXPECT_EQ(o.abstain, ref.abstain) << where;
   }

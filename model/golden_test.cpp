@@ -1,7 +1,8 @@
 // Golden test, no LibTorch: the engine on tests/fixtures/model/golden/{bundle,inputs.csv} must
 // reproduce expected.csv, which curbside-make-model-fixtures computed with reference_forward
 // (the independent double-precision implementation of MODEL.md), within the parity tolerances:
-// |Δlogit| <= 1e-4, |Δp| <= 1e-5, |ΔA| <= 1e-5, relative ΔD² (and ΔKL) <= 1e-4.
+// |Δlogit| <= 1e-4, |Δp| <= 1e-5, |ΔA| <= 1e-5, relative ΔD² (and ΔKL) <= 1e-4; the refused
+// rows with the same message.
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -91,11 +92,7 @@ TEST(Golden, EngineReproducesTheReferenceOutputs) {
     for (const char* k : {"kl", "d2", "d2_cc"}) {
       const double ref = num(e, k);
       const float got = k[0] == 'k' ? o.kl : (k[2] == '_' ? o.d2_cc : o.d2);
-      if (std::isinf(got) && std::abs(ref) > 3.4028234663852886e38) {
-        EXPECT_EQ(got > 0, ref > 0) << where << " " << k;  // saturated row: both overflow float
-      } else {
-        EXPECT_NEAR(got, ref, 1e-4 * std::max(1.0, std::abs(ref))) << where << " " << k;
-      }
+      EXPECT_NEAR(got, ref, 1e-4 * std::max(1.0, std::abs(ref))) << where << " " << k;
     }
     if (std::abs(num(e, "p_cal") - cal.threshold) > 1e-5) {
       EXPECT_EQ(o.crossing, e.at("crossing") == "1") << where;
@@ -110,7 +107,10 @@ TEST(Golden, EngineReproducesTheReferenceOutputs) {
       }
     }
   }
-  EXPECT_EQ(n_ok, 21);
+  // 24 rows, 4 refused: 22 (NaN), 23 (not a number), and out of range (kMaxScaledInput):
+  // 19 (±1e4, thousands of IQRs from the median; the reference's KL there exceeds float) and
+  // 24 (att_0 = pos_0 = 1e30, refused at att_0 before their product overflows).
+  EXPECT_EQ(n_ok, 20);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #include "model/model.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
+#include <cstring>
 
 namespace curbside {
 namespace {
@@ -162,6 +162,8 @@ bool Model::prepare_row(const RawSample& s, Workspace& ws, int r, InputError* er
   const float* raw[3] = {s.attention, s.positional, s.situational};
   const int n[3] = {s.n_attention, s.n_positional, s.n_situational};
   const ModelDims& dm = config_.dims;
+  // Per raw stream: size, then each value finite and within kMaxScaledInput IQRs of the median;
+  // the RobustScaler's output (MODEL.md §1) is written as it is checked.
   for (int st = 0; st < kNumRawStreams; ++st) {
     if (n[st] != dm.in[st] || raw[st] == nullptr) {
       error->problem = InputProblem::wrong_size;
@@ -170,17 +172,32 @@ bool Model::prepare_row(const RawSample& s, Workspace& ws, int r, InputError* er
       error->expected = dm.in[st];
       return false;
     }
+    float* x = ws.xin_[st] + static_cast<std::ptrdiff_t>(r) * ws.ld_in_[st];
     for (int i = 0; i < n[st]; ++i) {
-      if (!std::isfinite(raw[st][i])) {
+      const float v = raw[st][i];
+      if (!std::isfinite(v)) {
         error->problem = InputProblem::non_finite;
         error->stream = static_cast<Stream>(st);
         error->index = i;
-        error->value = raw[st][i];
+        error->value = v;
         return false;
       }
+      const float scaled = (v - median_[st][i]) / iqr_[st][i];
+      if (!(std::fabs(scaled) <= kMaxScaledInput)) {
+        error->problem = InputProblem::out_of_range;
+        error->stream = static_cast<Stream>(st);
+        error->index = i;
+        error->value = v;
+        error->scaled = scaled;
+        error->bound = kMaxScaledInput;
+        return false;
+      }
+      x[i] = scaled;
     }
   }
-  // Interactions on raw values (MODEL.md §1), then RobustScaler per stream.
+  // Interactions on raw values (MODEL.md §1), then their own RobustScaler. Not range-checked:
+  // with every factor within K IQRs a product can overflow only for a scaler iqr beyond ~1e16,
+  // and a non-finite output is caught after the forward pass (reject_non_finite_output).
   float* xi = ws.xin_[3] + static_cast<std::ptrdiff_t>(r) * ws.ld_in_[3];
   for (int k = 0; k < dm.in[3]; ++k) {
     const FeaturePair& p = pairs_[k];
@@ -193,10 +210,6 @@ bool Model::prepare_row(const RawSample& s, Workspace& ws, int r, InputError* er
       return false;
     }
     xi[k] = (v - median_[3][k]) / iqr_[3][k];
-  }
-  for (int st = 0; st < kNumRawStreams; ++st) {
-    float* x = ws.xin_[st] + static_cast<std::ptrdiff_t>(r) * ws.ld_in_[st];
-    for (int i = 0; i < n[st]; ++i) x[i] = (raw[st][i] - median_[st][i]) / iqr_[st][i];
   }
   return true;
 }
@@ -260,14 +273,10 @@ void Model::forward_chunk(const RawSample* samples, int rows, Workspace& ws, Ped
   }
   classification_head_forward(head_, ws.zp_, ws.ld_zp_, rows, hs, ws.logit_);
 
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int r = 0; r < rows; ++r) {
     PedestrianOutput& o = out[r];
     if (o.status != ErrorCode::ok) {
-      o.logit = o.p_raw = o.p_cal = o.confidence = o.kl = o.kl_score = o.d2 = o.d2_cc = nan;
-      o.crossing = false;
-      o.abstain = true;
-      for (auto& row : o.attention) for (float& a : row) a = nan;
+      set_rejected_outputs(o);
       continue;
     }
     const float logit = ws.logit_[r];
@@ -276,12 +285,18 @@ void Model::forward_chunk(const RawSample* samples, int rows, Workspace& ws, Ped
     o.p_cal = 1.0f / (1.0f + std::exp(-logit / cal.tau));
     o.crossing = o.p_cal >= cal.threshold;
     o.confidence = o.p_cal > 1.0f - o.p_cal ? o.p_cal : 1.0f - o.p_cal;
-    o.kl = ws.kl_[r];
+    // KL saturates: far out of distribution exp(logvar) overflows float and KL is +inf, which
+    // says "as uncertain as it gets"; the largest float says the same and stays finite
+    // (kl_score is 1 either way, as LibTorch's sigmoid(inf)).
+    o.kl = ws.kl_[r] > std::numeric_limits<float>::max() ? std::numeric_limits<float>::max() : ws.kl_[r];
     o.kl_score = 1.0f / (1.0f + std::exp(-o.kl));
     o.d2 = ws.d2_[r];
     o.d2_cc = ws.d2cc_[r];
     o.abstain = o.d2_cc > cal.abstain_threshold;
     std::memcpy(o.attention, ws.attn_ + r * 16, sizeof(o.attention));
+    // Never ok with a NaN or an infinity (an input far out of distribution can still overflow
+    // float elsewhere): such a row is answered internal / non_finite_output.
+    (void)reject_non_finite_output(o);
   }
 }
 

@@ -36,11 +36,19 @@ class Model {
   const ModelDims& dims() const noexcept { return config_.dims; }
   const FeatureSchema& schema() const noexcept { return schema_; }
   std::size_t weight_bytes() const noexcept { return arena_.bytes(); }
+  // Stream s's RobustScaler (MODEL.md §1), dims().in[s] floats each: the medians and the IQRs
+  // the engine divides by (0 replaced by 1). A raw value v is accepted while
+  // |v - median| / iqr <= kMaxScaledInput, so median ± kMaxScaledInput * iqr spans the range.
+  const float* scaler_median(Stream s) const noexcept { return median_[static_cast<int>(s)]; }
+  const float* scaler_iqr(Stream s) const noexcept { return iqr_[static_cast<int>(s)]; }
 
-  // Answers out[0..n) for samples[0..n). A sample whose stream sizes are wrong or whose raw
-  // values (or interaction products) are not finite gets status invalid_argument and an
-  // InputError; the others are answered normally. Returns invalid_argument (and writes
-  // nothing) if n < 0, n > ws.max_batch() or ws was created for different dims; ok otherwise.
+  // Answers out[0..n) for samples[0..n). A sample whose stream sizes are wrong, whose raw
+  // values (or interaction products) are not finite, or with a raw value more than
+  // kMaxScaledInput IQRs from its median gets status invalid_argument and an InputError; a
+  // sample whose outputs come out non-finite gets status internal (non_finite_output); both are
+  // filled as rejected rows (NaN, abstain). The others are answered normally, every output
+  // finite. Returns invalid_argument (and writes nothing) if n < 0, n > ws.max_batch() or ws
+  // was created for different dims; ok otherwise.
   [[nodiscard]] ErrorCode infer(const RawSample* samples, int n, Workspace& ws, PedestrianOutput* out,
                                 const InferOptions& options = InferOptions()) const noexcept;
 

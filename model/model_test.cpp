@@ -73,14 +73,23 @@ TEST(Engine, ExtremeInputsAndLargeWeightsStillMatchReference) {
   ASSERT_TRUE(ws.ok());
   // Raw values of tens, products of thousands: logvar reaches ~35, and KL = ... - exp(logvar)
   // turns float's ~1e-6 relative error of logvar into ~1e-4 relative error of KL, so KL/D² get
-  // a 1e-3 relative tolerance here (1e-4 everywhere else).
+  // a 1e-3 relative tolerance here (1e-4 everywhere else). Rows whose exact KL exceeds float's
+  // range are answered internal / non_finite_output (expect_matches_reference checks that).
   testing::Tolerance loose;
   loose.d2_rel = 1e-3;
   check_batch(b, *model, *ws, 16, 400, 50.0f, loose);
-  // Hand-picked extremes: huge, tiny, zero, negative zero.
+  // Hand-picked extremes: the largest legal values (kMaxScaledInput IQRs above / below the
+  // median, just inside), tiny, zero, negative zero.
   testing::RawRows r = random_rows(b.config.dims, 4, 401, 1.0f);
-  for (auto& v : r.att[0]) v = 1e4f;
-  for (auto& v : r.pos[1]) v = -1e4f;
+  auto at_bound = [&](Stream s, std::vector<float>& v, float sign) {
+    for (size_t i = 0; i < v.size(); ++i) {
+      const float m = model->scaler_median(s)[i], q = model->scaler_iqr(s)[i];
+      v[i] = m + sign * kMaxScaledInput * q;
+      while (std::fabs((v[i] - m) / q) > kMaxScaledInput) v[i] = std::nextafter(v[i], m);
+    }
+  };
+  at_bound(Stream::attention, r.att[0], 1.0f);
+  at_bound(Stream::positional, r.pos[1], -1.0f);
   for (auto& v : r.sit[2]) v = 1e-30f;
   for (auto& v : r.att[3]) v = -0.0f;
   const auto samples = r.samples();
@@ -97,20 +106,24 @@ TEST(Engine, ExtremeInputsAndLargeWeightsStillMatchReference) {
 }
 
 TEST(Engine, BadRowsAreRejectedIndividuallyAndTheRestAnswered) {
-  const Bundle b = make_random_bundle(RandomBundleOptions{});
+  Bundle b = make_random_bundle(RandomBundleOptions{});
+  // Pair 0 is att_0 * pos_0. With IQRs of 1e28 the raw values 1e30 are 100 IQRs from the
+  // median (in range: kMaxScaledInput) and their product overflows float.
+  b.tensors.at("scaler.att.iqr").data[0] = 1e28f;
+  b.tensors.at("scaler.pos.iqr").data[0] = 1e28f;
   auto model = make_model(b);
   auto ws = Workspace::create(*model, 8);
   ASSERT_TRUE(ws.ok());
-  testing::RawRows r = random_rows(b.config.dims, 5, 500);
+  testing::RawRows r = random_rows(b.config.dims, 6, 500);
   r.sit[1][3] = std::numeric_limits<float>::quiet_NaN();
   r.pos[2].push_back(0.0f);  // 3 values, expected 2
-  // Pair 0 is att_0 * pos_0: both finite, product overflows.
   r.att[3][0] = 1e30f;
   r.pos[3][0] = 1e30f;
   r.att[4][2] = -std::numeric_limits<float>::infinity();
+  r.sit[5][1] = 1e25f;  // finite, but ~1e25 IQRs from the median
   const auto samples = r.samples();
-  std::vector<PedestrianOutput> out(5);
-  ASSERT_EQ(model->infer(samples.data(), 5, *ws, out.data()), ErrorCode::ok);
+  std::vector<PedestrianOutput> out(6);
+  ASSERT_EQ(model->infer(samples.data(), 6, *ws, out.data()), ErrorCode::ok);
 
   EXPECT_EQ(out[1].status, ErrorCode::invalid_argument);
   EXPECT_EQ(describe(out[1].error), "situational[3] is NaN");
@@ -121,6 +134,12 @@ TEST(Engine, BadRowsAreRejectedIndividuallyAndTheRestAnswered) {
   EXPECT_EQ(out[3].error.stream, Stream::interaction);
   EXPECT_EQ(describe(out[3].error), "interaction[0] is infinite");
   EXPECT_EQ(describe(out[4].error), "attention[2] is infinite");
+  EXPECT_EQ(out[5].status, ErrorCode::invalid_argument);
+  EXPECT_EQ(out[5].error.problem, InputProblem::out_of_range);
+  EXPECT_EQ(out[5].error.stream, Stream::situational);
+  EXPECT_EQ(out[5].error.index, 1);
+  EXPECT_TRUE(std::isnan(out[5].d2_cc));
+  EXPECT_TRUE(out[5].abstain);
   auto ref = reference_forward(b, r.att[0], r.pos[0], r.sit[0]);
   ASSERT_TRUE(ref.ok());
   expect_matches_reference(out[0], *ref, b.config.calibration, "good row");

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #include <gtest/gtest.h>
@@ -74,7 +75,8 @@ void run_all_batch_sizes(const RandomBundleOptions& o, int max_batch, int step) 
   ASSERT_TRUE(model.ok()) << model.status().to_string();
   auto ws = Workspace::create(**model, max_batch);
   ASSERT_TRUE(ws.ok());
-  const auto rows = testing::random_rows(b.config.dims, max_batch, 42);
+  auto rows = testing::random_rows(b.config.dims, max_batch, 42);
+  rows.pos[1][0] = 1e25f;  // refused out of range
   auto samples = rows.samples();
   samples[0].situational = nullptr;  // one rejected row exercises the error path too
   std::vector<PedestrianOutput> out(static_cast<size_t>(max_batch));
@@ -94,9 +96,27 @@ void run_all_batch_sizes(const RandomBundleOptions& o, int max_batch, int step) 
     ASSERT_EQ(allocations, 0) << "batch " << n;
     ASSERT_EQ(out[0].status, ErrorCode::invalid_argument);
     if (n > 1) {
+      ASSERT_EQ(out[1].error.problem, InputProblem::out_of_range);
+    }
+    if (n > 2) {
       ASSERT_TRUE(std::isfinite(out[n - 1].logit));
     }
   }
+}
+
+TEST(NoMalloc, TheNonFiniteOutputGuardNeverAllocates) {
+  PedestrianOutput o;
+  o.kl = std::numeric_limits<float>::infinity();
+  long allocations = -1;
+  bool rejected = false;
+  {
+    Guard g;
+    rejected = reject_non_finite_output(o);
+    allocations = g.allocations();
+  }
+  EXPECT_TRUE(rejected);
+  EXPECT_EQ(o.status, ErrorCode::internal);
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(NoMalloc, TinyModelInferNeverAllocatesForBatch1To64) {

@@ -124,7 +124,7 @@ Result<SampleTable> read_sample_csv(const std::string& path, const FeatureSchema
 
 std::string describe(const InputError& e, const FeatureSchema& schema) {
   std::string name;
-  if (e.problem == InputProblem::non_finite) {
+  if (e.problem == InputProblem::non_finite || e.problem == InputProblem::out_of_range) {
     if (e.stream == Stream::interaction) {
       if (e.index >= 0 && e.index < schema.dim(Stream::interaction)) name = schema.interaction_name(e.index);
     } else if (e.index >= 0 && e.index < schema.dim(e.stream)) {
@@ -132,12 +132,14 @@ std::string describe(const InputError& e, const FeatureSchema& schema) {
     }
   }
   const std::string base = describe(e);
-  if (name.empty()) return base;
+  const std::string where = std::string(to_string(e.stream)) + "[" + std::to_string(e.index) + "]";
+  if (name.empty() || base.compare(0, where.size(), where) != 0) return base;
   // "situational[3] is NaN" -> "sit_3 (situational[3]) is NaN";
+  // "positional[0] = 1e+25 is out of range: ..." -> "pos_0 (positional[0]) = 1e+25 is out of range: ...";
   // "interaction[0] is infinite" -> "interaction[0] (att_0*pos_0) is infinite"
-  const auto cut = base.find(" is ");
-  if (e.stream == Stream::interaction) return base.substr(0, cut) + " (" + name + ")" + base.substr(cut);
-  return name + " (" + base.substr(0, cut) + ")" + base.substr(cut);
+  const std::string rest = base.substr(where.size());
+  if (e.stream == Stream::interaction) return where + " (" + name + ")" + rest;
+  return name + " (" + where + ")" + rest;
 }
 
 std::vector<std::string> output_columns(int d_z_mu) {

@@ -31,7 +31,8 @@ struct SampleTable {
 [[nodiscard]] Result<SampleTable> parse_sample_csv(const std::string& text, const FeatureSchema& schema,
                                                    const std::string& where);
 
-// "sit_3 (situational[3]) is NaN", "interaction[0] (att_0*pos_0) is infinite".
+// describe(e) with the schema's feature name: "sit_3 (situational[3]) is NaN",
+// "interaction[0] (att_0*pos_0) is infinite", "pos_0 (positional[0]) = 1e+25 is out of range: ...".
 [[nodiscard]] std::string describe(const InputError& e, const FeatureSchema& schema);
 
 // Output columns, in order: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,

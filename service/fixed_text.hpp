@@ -31,6 +31,13 @@ class FixedText {
     *r.ptr = '\0';
     return append(tmp);
   }
+  // Shortest text that reads back as the same float ("1e+25", "0.5").
+  FixedText& append_float(float v) noexcept {
+    char tmp[32];
+    auto r = std::to_chars(tmp, tmp + sizeof(tmp) - 1, v);
+    *r.ptr = '\0';
+    return append(tmp);
+  }
   FixedText& append_hex(uint64_t v) noexcept {
     char tmp[24] = "0x";
     auto r = std::to_chars(tmp + 2, tmp + sizeof(tmp), v, 16);

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "idl/curbside.h"
+#include "service/vehicle_table.hpp"
 
 namespace curbside::service {
 
@@ -25,6 +26,13 @@ enum class FrameField : uint8_t {
   stream_size,      // pedestrian, stream, got = size, expected = model dim
   non_finite,       // pedestrian, stream, index; value_bits = the float's bits
   duplicate_track,  // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
+  decode,           // the sample broke an IDL bound (dds::CdrVerdict): pedestrian, stream, got, expected = the
+                    // bound, index = CdrProblem << 8 | CdrField
+  frame_seq,        // got = frame_seq, expected = the vehicle's last accepted, index = max_seq_jump
+  source_stamp,     // got = source_stamp_ns, expected = now; stream 0 too old (index = max age ms),
+                    // 1 in the future (index = max skew ms)
+  out_of_range,     // pedestrian, stream, index; value = the raw value, bound = K (engine, |x - median| / iqr)
+  non_finite_output,// pedestrian: the engine produced a non-finite output (answered INTERNAL)
 };
 
 struct FrameError {
@@ -35,9 +43,8 @@ struct FrameError {
   uint64_t got = 0;
   uint64_t expected = 0;
   float value = 0.0f;
+  float bound = 0.0f;
 };
-
-struct VehicleState;
 
 struct FrameSlot {
   uint32_t vehicle_id = 0;
@@ -45,7 +52,7 @@ struct FrameSlot {
   uint64_t source_stamp_ns = 0;
   uint64_t receive_stamp_ns = 0;
   uint64_t schema_hash = 0;
-  VehicleState* vehicle = nullptr;  // for shedding; null if the vehicle table is full
+  VehicleState* vehicle = nullptr;  // for shedding and its in-flight count; null for a test's bare slot
   FrameError error;                 // field != none: answer INVALID_ARGUMENT, no inference
   int n_pedestrians = 0;
   int dims[3] = {0, 0, 0};          // values per stream (equal to the model's when valid)
@@ -54,16 +61,6 @@ struct FrameSlot {
 
   const float* stream(int ped, int s) const noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
   float* stream(int ped, int s) noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
-};
-
-// Per-vehicle intake state. `newest_seq` is written by the receive thread and read by workers.
-struct VehicleState {
-  uint32_t vehicle_id = 0;
-  bool used = false;
-  bool seen = false;
-  uint64_t last_seq = 0;                  // receive thread only
-  int worker = -1;                        // receive thread only: its worker, fixed at first sight
-  std::atomic<uint64_t> newest_seq{0};    // newest frame_seq accepted into a queue
 };
 
 }  // namespace curbside::service

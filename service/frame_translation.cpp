@@ -76,14 +76,33 @@ void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, 
   slot.n_pedestrians = n;
 }
 
-FrameError frame_error_from(const InputError& e, int ped) noexcept {
+void set_decode_error(const dds::CdrVerdict& v, FrameSlot& slot) noexcept {
+  slot.n_pedestrians = 0;
+  slot.error = FrameError{};
+  slot.error.field = FrameField::decode;
+  slot.error.pedestrian = v.pedestrian;
+  slot.error.stream = v.stream;
+  slot.error.index = static_cast<int>(v.problem) << 8 | static_cast<int>(v.field);
+  slot.error.got = v.got;
+  slot.error.expected = v.bound;
+}
+
+FrameError frame_error_from(const PedestrianOutput& out, int ped) noexcept {
+  const InputError& e = out.error;
   FrameError f;
   f.pedestrian = ped;
   f.stream = static_cast<int>(e.stream);
-  if (e.problem == InputProblem::wrong_size) {
+  if (out.status == ErrorCode::internal) {
+    f.field = FrameField::non_finite_output;
+  } else if (e.problem == InputProblem::wrong_size) {
     f.field = FrameField::stream_size;
     f.got = static_cast<uint64_t>(e.got);
     f.expected = static_cast<uint64_t>(e.expected);
+  } else if (e.problem == InputProblem::out_of_range) {
+    f.field = FrameField::out_of_range;
+    f.index = e.index;
+    f.value = e.value;
+    f.bound = e.bound;
   } else {
     f.field = FrameField::non_finite;
     f.index = e.index;
@@ -121,6 +140,43 @@ void describe_frame_error(const FrameError& e, ErrorText& t) noexcept {
     case FrameField::duplicate_track:
       t.append("pedestrians[").append_int(e.pedestrian).append("].track_id: ").append_uint(e.got);
       t.append(" repeats pedestrians[").append_int(e.index).append("]");
+      return;
+    case FrameField::decode: {
+      dds::CdrVerdict v;
+      v.problem = static_cast<dds::CdrProblem>(e.index >> 8);
+      v.field = static_cast<dds::CdrField>(e.index & 0xff);
+      v.pedestrian = e.pedestrian;
+      v.stream = e.stream;
+      v.got = e.got;
+      v.bound = e.expected;
+      char text[msg::MAX_MESSAGE_CHARS + 1];
+      dds::describe_cdr_verdict(v, text, sizeof text);
+      t.append(text);
+      return;
+    }
+    case FrameField::frame_seq:
+      t.append("frame_seq: ").append_uint(e.got).append(" is ");
+      t.append_uint(e.got > e.expected ? e.got - e.expected : e.expected - e.got);
+      t.append(e.got > e.expected ? " after" : " before").append(" the vehicle's last (").append_uint(e.expected);
+      t.append("), more than max_seq_jump = ").append_int(e.index);
+      return;
+    case FrameField::source_stamp: {
+      const uint64_t ms = (e.got > e.expected ? e.got - e.expected : e.expected - e.got) / 1000000;
+      t.append("source_stamp_ns: ").append_uint(e.got).append(" is ").append_uint(ms);
+      if (e.stream == 0) {
+        t.append(" ms old, more than max_stamp_age_ms = ").append_int(e.index);
+      } else {
+        t.append(" ms ahead of the service's clock, more than max_stamp_skew_ms = ").append_int(e.index);
+      }
+      return;
+    }
+    case FrameField::out_of_range:
+      t.append("pedestrians[").append_int(e.pedestrian).append("].").append(stream_name(e.stream)).append("[");
+      t.append_int(e.index).append("]: ").append_float(e.value);
+      t.append(" is out of range (|x - median| / iqr > ").append_float(e.bound).append(")");
+      return;
+    case FrameField::non_finite_output:
+      t.append("pedestrians[").append_int(e.pedestrian).append("]: the engine's output is not finite");
       return;
   }
 }

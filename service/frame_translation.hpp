@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "dds/cdr_prescan.hpp"
 #include "idl/curbside.h"
 #include "idl/curbside_ros2.h"
 #include "model/inference_types.hpp"
@@ -27,8 +28,13 @@ using ErrorText = FixedText<msg::MAX_MESSAGE_CHARS>;
 void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, uint64_t receive_stamp_ns,
                      FrameSlot& slot) noexcept;
 
-// The engine row error of pedestrian `ped` as a FrameError (wrong_size / non_finite).
-FrameError frame_error_from(const InputError& e, int ped) noexcept;
+// Marks a frame whose sample broke an IDL bound (the guarded type support delivered only its
+// header): call after translate_frame(), whose header copy it keeps.
+void set_decode_error(const dds::CdrVerdict& verdict, FrameSlot& slot) noexcept;
+
+// The engine row error of pedestrian `ped` as a FrameError (wrong_size / non_finite /
+// out_of_range; a row with status internal: non_finite_output).
+FrameError frame_error_from(const PedestrianOutput& out, int ped) noexcept;
 
 // "pedestrians[3].situational[2]: NaN", "schema_hash: 0x12 does not match the model's 0x34", ...
 void describe_frame_error(const FrameError& e, ErrorText& text) noexcept;

@@ -93,14 +93,55 @@ TEST_F(FrameTranslation, DuplicateTrackIdNamesBothPedestrians) {
 }
 
 TEST_F(FrameTranslation, EngineRowErrorsBecomeFieldNames) {
-  InputError e;
-  e.problem = InputProblem::non_finite;
-  e.stream = Stream::interaction;
-  e.index = 2;
-  e.value = std::numeric_limits<float>::infinity();
+  PedestrianOutput out;
+  out.status = ErrorCode::invalid_argument;
+  out.error.problem = InputProblem::non_finite;
+  out.error.stream = Stream::interaction;
+  out.error.index = 2;
+  out.error.value = std::numeric_limits<float>::infinity();
   ErrorText t;
-  describe_frame_error(frame_error_from(e, 5), t);
+  describe_frame_error(frame_error_from(out, 5), t);
   EXPECT_STREQ(t.c_str(), "pedestrians[5].interaction[2]: +inf (product of two raw features overflowed)");
+
+  out.error.problem = InputProblem::out_of_range;
+  out.error.stream = Stream::positional;
+  out.error.index = 0;
+  out.error.value = 1e25f;
+  out.error.bound = 1000.0f;
+  describe_frame_error(frame_error_from(out, 1), t);
+  EXPECT_STREQ(t.c_str(), "pedestrians[1].positional[0]: 1e+25 is out of range (|x - median| / iqr > 1000)");
+
+  out.status = ErrorCode::internal;
+  const FrameError e = frame_error_from(out, 3);
+  EXPECT_EQ(e.field, FrameField::non_finite_output);
+  describe_frame_error(e, t);
+  EXPECT_STREQ(t.c_str(), "pedestrians[3]: the engine's output is not finite");
+}
+
+TEST_F(FrameTranslation, HeaderAndDecodeErrorsNameTheirField) {
+  ErrorText t;
+  describe_frame_error(FrameError{FrameField::frame_seq, -1, 0, 1000, uint64_t{1} << 62, 5, 0.0f, 0.0f}, t);
+  EXPECT_STREQ(t.c_str(),
+               "frame_seq: 4611686018427387904 is 4611686018427387899 after the vehicle's last (5), more than max_seq_jump = 1000");
+  const uint64_t now = 2'000'000'000'000'000'000ULL;
+  describe_frame_error(FrameError{FrameField::source_stamp, -1, 1, 1000, now + 3'600'000'000'000ULL, now, 0.0f, 0.0f}, t);
+  EXPECT_STREQ(t.c_str(), "source_stamp_ns: 2000003600000000000 is 3600000 ms ahead of the service's clock, more than max_stamp_skew_ms = 1000");
+  describe_frame_error(FrameError{FrameField::source_stamp, -1, 0, 10000, 0, now, 0.0f, 0.0f}, t);
+  EXPECT_STREQ(t.c_str(), "source_stamp_ns: 0 is 2000000000000 ms old, more than max_stamp_age_ms = 10000");
+
+  dds::CdrVerdict v;
+  v.problem = dds::CdrProblem::stream;
+  v.field = dds::CdrField::stream;
+  v.pedestrian = 2;
+  v.stream = 1;
+  v.got = 1000;
+  v.bound = 96;
+  translate_frame(frame(1), *model_, 42, *slot_);
+  set_decode_error(v, *slot_);
+  EXPECT_EQ(slot_->n_pedestrians, 0);
+  EXPECT_EQ(slot_->vehicle_id, 7u);
+  describe_frame_error(slot_->error, t);
+  EXPECT_STREQ(t.c_str(), "pedestrians[2].positional: 1000 values, more than MAX_STREAM_FEATURES = 96");
 }
 
 TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {

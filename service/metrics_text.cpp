@@ -94,14 +94,30 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
   w.single("curbside_status_timestamp_seconds", "gauge", "Wall-clock time of the status these numbers come from.",
            static_cast<double>(s.stamp_ns()) / 1e9);
   w.single("curbside_frames_received_total", "counter", "Feature frames taken from DDS.", static_cast<double>(s.received()));
-  w.single("curbside_frames_answered_total", "counter", "Intent samples published, any status.", static_cast<double>(s.answered()));
+  w.single("curbside_frames_answered_total", "counter", "Intent samples published, any status (publish failures excluded).", static_cast<double>(s.answered()));
   w.single("curbside_frames_invalid_total", "counter", "Frames answered INVALID_ARGUMENT.", static_cast<double>(s.invalid()));
   w.single("curbside_frames_expired_total", "counter", "Frames answered EXPIRED (older than deadline_ms at dequeue).",
            static_cast<double>(s.expired()));
   w.single("curbside_frames_shed_total", "counter", "Frames answered OVERLOADED (a newer frame of the vehicle was queued).",
            static_cast<double>(s.shed()));
-  w.single("curbside_frames_skipped_total", "counter", "frame_seq gaps seen at intake (never received).",
+  w.single("curbside_frames_skipped_total", "counter", "frame_seq gaps within max_seq_jump seen at intake (never received).",
            static_cast<double>(s.skipped()));
+  w.single("curbside_samples_undecodable_total", "counter",
+           "Samples dropped before decoding (encapsulation, truncation, garbage); never answered.",
+           static_cast<double>(s.undecodable()));
+  w.single("curbside_frames_refused_vehicle_total", "counter",
+           "Frames of vehicles refused admission (table full, writer over its quota); never answered.",
+           static_cast<double>(s.refused_vehicles()));
+  w.single("curbside_vehicles_evicted_total", "counter", "Vehicles dropped after going silent or losing their writer.",
+           static_cast<double>(s.evicted_vehicles()));
+  w.single("curbside_publish_failures_total", "counter", "Answers the intent writer refused (not counted as answered).",
+           static_cast<double>(s.publish_failures()));
+  w.single("curbside_samples_middleware_dropped_total", "counter",
+           "Features samples the DDS reader lost or rejected (oversize, history limits).",
+           static_cast<double>(s.middleware_dropped()));
+  w.single("curbside_intent_writer_rotations_total", "counter",
+           "Intent DataWriters replaced before their instances ran out.", static_cast<double>(s.intent_writer_rotations()));
+  w.single("curbside_vehicles_active", "gauge", "Vehicles in the service's table.", static_cast<double>(s.active_vehicles()));
   w.single("curbside_model_reloads_total", "counter", "Successful model reloads.", static_cast<double>(s.reloads()));
   w.single("curbside_model_reload_failures_total", "counter", "Rejected model bundles (the old model kept serving).",
            static_cast<double>(s.reload_failures()));

@@ -23,6 +23,11 @@ msg::ServiceStatus sample_status() {
   s.expired(2);
   s.shed(7);
   s.skipped(11);
+  s.undecodable(12);
+  s.refused_vehicles(13);
+  s.evicted_vehicles(14);
+  s.publish_failures(15);
+  s.active_vehicles(16);
   s.reloads(1);
   s.reload_failures(4);
   s.queue_depth(5);
@@ -49,6 +54,11 @@ TEST(MetricsText, CountersGaugesAndQuantilesCarryTheStatusNumbers) {
   EXPECT_TRUE(has_line(m, "curbside_frames_expired_total 2"));
   EXPECT_TRUE(has_line(m, "curbside_frames_shed_total 7"));
   EXPECT_TRUE(has_line(m, "curbside_frames_skipped_total 11"));
+  EXPECT_TRUE(has_line(m, "curbside_samples_undecodable_total 12"));
+  EXPECT_TRUE(has_line(m, "curbside_frames_refused_vehicle_total 13"));
+  EXPECT_TRUE(has_line(m, "curbside_vehicles_evicted_total 14"));
+  EXPECT_TRUE(has_line(m, "curbside_publish_failures_total 15"));
+  EXPECT_TRUE(has_line(m, "curbside_vehicles_active 16"));
   EXPECT_TRUE(has_line(m, "curbside_model_reloads_total 1"));
   EXPECT_TRUE(has_line(m, "curbside_model_reload_failures_total 4"));
   EXPECT_TRUE(has_line(m, "curbside_queue_depth_frames 5"));

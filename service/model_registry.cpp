@@ -26,9 +26,11 @@ Status self_test(const Model& model) {
     values[s].resize(static_cast<size_t>(kRows * dims[s]));
     for (int r = 0; r < kRows; ++r) {
       for (int i = 0; i < dims[s]; ++i) {
-        // Row 0 is all zeros; the others sweep [-4, 4] with a different phase per feature.
-        const float x = r == 0 ? 0.0f : 4.0f * std::sin(0.7f * static_cast<float>(r) + 1.3f * static_cast<float>(i + 7 * s));
-        values[s][static_cast<size_t>(r * dims[s] + i)] = x;
+        // Row 0 is every median; the others sweep median ± 4 IQRs with a different phase per
+        // feature: the range real windows span (the engine refuses values beyond K IQRs).
+        const float wave = r == 0 ? 0.0f : 4.0f * std::sin(0.7f * static_cast<float>(r) + 1.3f * static_cast<float>(i + 7 * s));
+        const auto stream = static_cast<Stream>(s);
+        values[s][static_cast<size_t>(r * dims[s] + i)] = model.scaler_median(stream)[i] + wave * model.scaler_iqr(stream)[i];
       }
     }
   }

@@ -2,22 +2,35 @@
 
 #include <chrono>
 #include <cstdio>
+#include <random>
 
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "service/intake_checks.hpp"
 
 namespace curbside::service {
 namespace {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-// Key affinity for a vehicle the table has no room for: always the same worker (splitmix
-// finaliser, so ids with a common stride still spread).
-int worker_of(uint32_t vehicle_id, int n_workers) noexcept {
-  uint64_t x = vehicle_id + 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  x ^= x >> 31;
-  return static_cast<int>(x % static_cast<uint64_t>(n_workers));
+constexpr int64_t kHousekeepingPeriodNs = 100'000'000;
+constexpr int64_t kRefusalLogPeriodNs = 1'000'000'000;  // at most one refusal line a second
+
+const char* refusal_name(VehicleRefusal r) noexcept {
+  switch (r) {
+    case VehicleRefusal::none: return "none";
+    case VehicleRefusal::table_full: return "max_vehicles reached";
+    case VehicleRefusal::writer_quota: return "its writer holds max_vehicles_per_writer vehicles";
+    case VehicleRefusal::writers_full: return "too many writers hold vehicles";
+  }
+  return "?";
+}
+
+WriterKey writer_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h) noexcept {
+  WriterKey k;
+  for (int i = 0; i < 16; ++i) k.bytes[i] = h.value[i];
+  return k;
 }
 
 void fill_quantiles(const LatencySummary& s, msg::LatencyQuantiles& q) {
@@ -35,8 +48,11 @@ class Service::DdsIntentSink : public IntentSink {
  public:
   DdsIntentSink(eprosima::fastdds::dds::DataWriter* intent, eprosima::fastdds::dds::DataWriter* mirror)
       : intent_(intent), mirror_(mirror) {}
+  // The receive thread swaps in a new intent writer (writer rotation); a worker reads the
+  // pointer once per answer.
+  void set_intent(eprosima::fastdds::dds::DataWriter* w) noexcept { intent_.store(w); }
   bool publish(msg::IntentFrame& frame) noexcept override {
-    bool ok = intent_->write(&frame);
+    bool ok = intent_.load()->write(&frame);
     if (mirror_) {
       // One mirror sample per worker thread, reserved on its first use.
       thread_local curbside_msgs::msg::dds_::IntentFrame_ ros;
@@ -52,8 +68,40 @@ class Service::DdsIntentSink : public IntentSink {
   }
 
  private:
-  eprosima::fastdds::dds::DataWriter* intent_;
+  std::atomic<eprosima::fastdds::dds::DataWriter*> intent_;
   eprosima::fastdds::dds::DataWriter* mirror_;
+};
+
+// Hears the features reader's unmatch notices on a Fast DDS thread and keeps the departed
+// writers for the receive thread, which evicts their vehicles. Never blocks for longer than a
+// copy of 16 bytes; past its capacity it drops notices (those vehicles then go by idle time).
+class Service::FeaturesListener : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    if (status.current_count_change >= 0) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (n_ < kCapacity) departed_[n_++] = writer_key(status.last_publication_handle);
+  }
+  // Receive thread: calls f(key) for each writer that left since the last call.
+  template <typename F>
+  void drain(F f) {
+    WriterKey keys[kCapacity];
+    int n = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      n = n_;
+      for (int i = 0; i < n; ++i) keys[i] = departed_[i];
+      n_ = 0;
+    }
+    for (int i = 0; i < n; ++i) f(keys[i]);
+  }
+
+ private:
+  static constexpr int kCapacity = 64;
+  std::mutex mutex_;
+  WriterKey departed_[kCapacity];
+  int n_ = 0;
 };
 
 Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
@@ -77,17 +125,7 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   auto status = dds::Writer<msg::ServiceStatusPubSubType>::create(*s->participant_, config.status_topic, "curbside_status_writer");
   if (!status) return status.status();
   s->status_ = std::move(*status);
-  // OWNERSHIP is per writer (each replica of a shard has its own strength), so it is set here on
-  // top of the profile; without ownership_strength the profile's SHARED default is kept.
-  dds::Writer<msg::IntentFramePubSubType>::QosOverride ownership;
-  if (config.ownership_strength >= 0) {
-    ownership = [strength = static_cast<uint32_t>(config.ownership_strength)](eprosima::fastdds::dds::DataWriterQos& q) {
-      q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
-      q.ownership_strength().value = strength;
-    };
-  }
-  auto intent = dds::Writer<msg::IntentFramePubSubType>::create(*s->participant_, config.intent_topic,
-                                                               "curbside_intent_writer", ownership);
+  auto intent = s->create_intent_writer();
   if (!intent) return intent.status();
   s->intent_ = std::move(*intent);
   if (config.ros2_mirror) {
@@ -96,7 +134,10 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
     if (!mirror) return mirror.status();
     s->mirror_ = std::move(*mirror);
   }
-  auto control = dds::Reader<msg::ControlRequestPubSubType>::create(*s->participant_, config.control_topic, "curbside_control_reader");
+  auto control_type = std::make_unique<dds::GuardedControlRequestType>();
+  s->control_type_ = control_type.get();
+  auto control = dds::Reader<dds::GuardedControlRequestType>::create(*s->participant_, config.control_topic,
+                                                                    "curbside_control_reader", {}, std::move(control_type));
   if (!control) return control.status();
   s->control_ = std::move(*control);
   s->sink_ = std::make_unique<DdsIntentSink>(s->intent_->get(), s->mirror_ ? s->mirror_->get() : nullptr);
@@ -111,7 +152,9 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
     s->vehicles_per_worker_.push_back(0);
   }
-  s->vehicles_ = VehicleTable(config.max_vehicles);
+  s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
+  s->vehicles_ = std::make_unique<VehicleTable>(
+      VehicleTableOptions{config.max_vehicles, config.max_vehicles_per_writer, config.max_vehicles});
   s->last_busy_ns_.assign(static_cast<size_t>(config.workers), 0);
   s->last_heartbeat_.assign(static_cast<size_t>(config.workers), 0);
   s->status_sample_.workers().reserve(msg::MAX_WORKERS);
@@ -125,10 +168,31 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
                  s->metrics_->port());
   }
 
-  // The features reader is created last: no sample can arrive before the workers exist.
-  auto features = dds::Reader<msg::FeatureFramePubSubType>::create(*s->participant_, config.features_topic, config.features_reader_profile);
+  // The features reader is created last: no sample can arrive before the workers exist. Its
+  // instances are key buckets (dds/guarded_types.hpp), as many as its profile's max_instances,
+  // with a seed of this process's own so no peer can aim its ids at one bucket.
+  eprosima::fastdds::dds::DataReaderQos features_qos;
+  if (s->participant_->subscriber()->get_datareader_qos_from_profile(config.features_reader_profile, features_qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return invalid_argument("features_reader_profile: no DataReader QoS profile '" + config.features_reader_profile + "'");
+  }
+  const int32_t buckets = features_qos.resource_limits().max_instances;
+  if (buckets <= 0 || buckets > (1 << 20)) {
+    return invalid_argument("features_reader_profile '" + config.features_reader_profile + "': max_instances " +
+                            std::to_string(buckets) + " must be 1..1048576 (it is the number of key buckets)");
+  }
+  std::random_device entropy;
+  auto features_type = std::make_unique<dds::GuardedFeatureFrameType>(
+      static_cast<uint32_t>(buckets), (uint64_t{entropy()} << 32) | entropy());
+  s->features_type_ = features_type.get();
+  auto features = dds::Reader<dds::GuardedFeatureFrameType>::create(*s->participant_, config.features_topic,
+                                                                   config.features_reader_profile, {},
+                                                                   std::move(features_type));
   if (!features) return features.status();
   s->features_ = std::move(*features);
+  s->features_listener_ = std::make_unique<FeaturesListener>();
+  s->features_->get()->set_listener(s->features_listener_.get(),
+                                    eprosima::fastdds::dds::StatusMask::subscription_matched());
 
   const auto g = s->registry_->current();
   const size_t slot_bytes = sizeof(FrameSlot) * static_cast<size_t>(config.queue_capacity) * static_cast<size_t>(config.workers);
@@ -143,7 +207,34 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
 
 Service::Service(const ServiceConfig& config) : config_(config) {}
 
-Service::~Service() { shutdown(); }
+Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
+  // Instances: Fast DDS 2.9 never frees a writer's instance unless it is unregistered, and an
+  // unregister (an empty-payload DATA) wedges every Fast DDS 2.9 reader that receives it across
+  // processes (fixed upstream in eProsima/Fast-DDS#6217, not in Debian's 2.9.1). So the writer
+  // has room for kIntentInstancesPerVehicle x max_vehicles instances and is replaced by a fresh
+  // one before they run out (rotate_intent_writer); readers see the old writer leave and free
+  // its instances themselves.
+  const int32_t instances = kIntentInstancesPerVehicle * config_.max_vehicles;
+  const uint32_t strength = static_cast<uint32_t>(std::max(0, config_.ownership_strength));
+  const bool exclusive = config_.ownership_strength >= 0;
+  return IntentWriter::create(*participant_, config_.intent_topic, "curbside_intent_writer",
+                              [=](eprosima::fastdds::dds::DataWriterQos& q) {
+                                auto& limits = q.resource_limits();
+                                limits.max_instances = instances;
+                                limits.max_samples = instances * std::max(1, limits.max_samples_per_instance);
+                                // OWNERSHIP is per writer (each replica of a shard has its own
+                                // strength); without ownership_strength the profile's SHARED stays.
+                                if (exclusive) {
+                                  q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+                                  q.ownership_strength().value = strength;
+                                }
+                              });
+}
+
+Service::~Service() {
+  shutdown();
+  if (features_) features_->get()->set_listener(nullptr);
+}
 
 void Service::start() {
   state_.store(msg::STATE_STARTING);
@@ -160,21 +251,43 @@ void Service::receive_loop() {
   sample.pedestrians().reserve(msg::MAX_PEDESTRIANS);
   eprosima::fastdds::dds::SampleInfo info;
   auto* reader = features_->get();
+  int64_t next_housekeeping = steady_ns() + kHousekeepingPeriodNs;
   while (intake_open_.load(std::memory_order_acquire)) {
-    if (!features_->wait_for_data(std::chrono::milliseconds(50))) continue;
-    while (intake_open_.load(std::memory_order_acquire) && reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) intake(sample);
+    if (features_->wait_for_data(std::chrono::milliseconds(50))) {
+      while (intake_open_.load(std::memory_order_acquire) &&
+             reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        // Invalid-data samples are instance state changes of a key bucket: nothing to answer.
+        if (info.valid_data) intake(sample, info);
+        if (steady_ns() >= next_housekeeping) break;  // a flood must not starve housekeeping
+      }
+    }
+    const int64_t now = steady_ns();
+    if (now >= next_housekeeping) {
+      housekeeping(now);
+      next_housekeeping = now + kHousekeepingPeriodNs;
     }
   }
 }
 
-void Service::intake(const msg::FeatureFrame& frame) {
-  VehicleState* v = vehicles_.find_or_insert(frame.vehicle_id());
-  Worker& w = *workers_[static_cast<size_t>(assign_worker(v, frame.vehicle_id()))];
+void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
+  const auto admission = vehicles_->admit(frame.vehicle_id(), writer_key(info.publication_handle), steady_ns());
+  if (!admission.vehicle) {
+    // Not answered: an answer would take an intent instance for a vehicle the service refused.
+    refused_vehicles_.fetch_add(1, std::memory_order_relaxed);
+    last_vehicle_refusal_ = admission.refusal;
+    last_refused_vehicle_ = frame.vehicle_id();
+    return;
+  }
+  VehicleState& v = *admission.vehicle;
+  if (admission.is_new) {
+    active_vehicles_.store(vehicles_->size(), std::memory_order_relaxed);
+    ++intent_instances_;  // an upper bound: the writer registers it with its first answer
+  }
+  Worker& w = *workers_[static_cast<size_t>(assign_worker(v))];
   FrameSlot* slot = w.acquire();
   while (!slot) {
     // Every slot of this worker is queued: back off. Meanwhile the reader's KEEP_LAST history
-    // replaces the oldest frames of each vehicle (counted as `skipped` from the sequence gaps).
+    // replaces the oldest frames of each key bucket (counted as `skipped` from the sequence gaps).
     std::this_thread::sleep_for(std::chrono::microseconds(50));
     slot = w.acquire();
   }
@@ -182,32 +295,136 @@ void Service::intake(const msg::FeatureFrame& frame) {
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
   translate_frame(frame, *model, realtime_ns(), *slot);
-  if (v) {
-    if (v->seen && frame.frame_seq() > v->last_seq + 1) skipped_.fetch_add(frame.frame_seq() - v->last_seq - 1, std::memory_order_relaxed);
-    if (!v->seen || frame.frame_seq() > v->last_seq) v->last_seq = frame.frame_seq();
-    v->seen = true;
-    if (frame.frame_seq() > v->newest_seq.load(std::memory_order_relaxed)) v->newest_seq.store(frame.frame_seq(), std::memory_order_relaxed);
-  }
-  slot->vehicle = v;
+  const dds::CdrVerdict& refusal = features_type_->last_refusal();
+  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *slot);
+  check_header(frame, v, *slot);
+  v.in_flight.fetch_add(1, std::memory_order_relaxed);
+  slot->vehicle = &v;
   received_.fetch_add(1, std::memory_order_relaxed);
   w.submit(slot);
 }
 
-int Service::assign_worker(VehicleState* v, uint32_t vehicle_id) noexcept {
-  const int n = static_cast<int>(workers_.size());
-  if (!v) return worker_of(vehicle_id, n);
-  if (v->worker < 0) {
+void Service::check_header(const msg::FeatureFrame& frame, VehicleState& v, FrameSlot& slot) noexcept {
+  const uint64_t ms = 1000000;
+  const StampVerdict stamp =
+      check_stamp(frame.source_stamp_ns(), slot.receive_stamp_ns, static_cast<uint64_t>(config_.max_stamp_age_ms) * ms,
+                  static_cast<uint64_t>(config_.max_stamp_skew_ms) * ms);
+  if (stamp != StampVerdict::ok) {
+    // A stamp we cannot believe says nothing about the vehicle's sequence either: state untouched.
+    const bool old = stamp == StampVerdict::too_old;
+    slot.error = FrameError{FrameField::source_stamp, -1, old ? 0 : 1,
+                            old ? config_.max_stamp_age_ms : config_.max_stamp_skew_ms, frame.source_stamp_ns(),
+                            slot.receive_stamp_ns, 0.0f, 0.0f};
+    slot.n_pedestrians = 0;
+    return;
+  }
+  const uint64_t last = v.last_seq;
+  const SequenceCheck seq = check_sequence(v, frame.frame_seq(), static_cast<uint64_t>(config_.max_seq_jump));
+  switch (seq.verdict) {
+    case SequenceVerdict::next:
+      if (seq.missing > 0) skipped_.fetch_add(seq.missing, std::memory_order_relaxed);
+      [[fallthrough]];
+    case SequenceVerdict::first:
+    case SequenceVerdict::rebased:
+      v.newest_seq.store(frame.frame_seq(), std::memory_order_relaxed);
+      break;
+    case SequenceVerdict::late:
+      break;
+    case SequenceVerdict::jump:
+      slot.error = FrameError{FrameField::frame_seq, -1, 0, config_.max_seq_jump, frame.frame_seq(), last, 0.0f, 0.0f};
+      slot.n_pedestrians = 0;
+      break;
+  }
+}
+
+void Service::housekeeping(int64_t now_ns) {
+  features_listener_->drain([&](const WriterKey& k) { vehicles_->writer_left(k); });
+  rotate_intent_writer(now_ns);
+  const int64_t idle_ns = static_cast<int64_t>(config_.vehicle_idle_ms) * 1000000;
+  const int evicted = vehicles_->evict([&](const VehicleState& v) { return now_ns - v.last_frame_ns > idle_ns; },
+                                       [&](const VehicleState& v) {
+                                         if (v.worker >= 0) --vehicles_per_worker_[static_cast<size_t>(v.worker)];
+                                       });
+  if (evicted > 0) {
+    evicted_vehicles_.fetch_add(static_cast<uint64_t>(evicted), std::memory_order_relaxed);
+    active_vehicles_.store(vehicles_->size(), std::memory_order_relaxed);
+  }
+  // What peers sent that the service would not take, at most once a second, naming the field.
+  if (now_ns - last_refusal_log_ns_ < kRefusalLogPeriodNs) return;
+  const uint64_t undecodable = features_type_->undecodable();
+  const uint64_t refused = refused_vehicles_.load(std::memory_order_relaxed);
+  if (undecodable != logged_undecodable_) {
+    char why[160];
+    dds::describe_cdr_verdict(features_type_->last_undecodable(), why, sizeof why);
+    std::fprintf(stderr, "curbsided: dropped %llu undecodable features samples (%llu in all); the latest: %s\n",
+                 static_cast<unsigned long long>(undecodable - logged_undecodable_),
+                 static_cast<unsigned long long>(undecodable), why);
+    logged_undecodable_ = undecodable;
+  }
+  if (refused != logged_refused_) {
+    std::fprintf(stderr, "curbsided: refused %llu frames of unadmitted vehicles (%llu in all); the latest: vehicle %u, %s\n",
+                 static_cast<unsigned long long>(refused - logged_refused_), static_cast<unsigned long long>(refused),
+                 last_refused_vehicle_, refusal_name(last_vehicle_refusal_));
+    logged_refused_ = refused;
+  }
+  last_refusal_log_ns_ = now_ns;
+}
+
+void Service::rotate_intent_writer(int64_t now_ns) {
+  const int threshold = (kIntentInstancesPerVehicle - 1) * config_.max_vehicles;
+  if (retiring_intent_) {
+    // Delete the old writer once every worker has started a new loop since the swap: none can
+    // still be inside a write() on it.
+    for (size_t i = 0; i < workers_.size(); ++i) {
+      if (workers_[i]->stats().heartbeat.load(std::memory_order_acquire) <= heartbeat_at_swap_[i]) return;
+    }
+    std::lock_guard<std::mutex> lock(intent_mutex_);
+    retiring_intent_.reset();
+    return;
+  }
+  if (next_intent_) {
+    // Swap when the new writer has matched every reader the old one has (nothing written to it
+    // is lost to a reader still discovering it), or after 2 s whatever it has matched.
+    if (next_intent_->matched() < intent_->matched() && now_ns - next_intent_since_ns_ < 2'000'000'000) return;
+    for (size_t i = 0; i < workers_.size(); ++i) {
+      heartbeat_at_swap_[i] = workers_[i]->stats().heartbeat.load(std::memory_order_acquire);
+    }
+    sink_->set_intent(next_intent_->get());
+    {
+      std::lock_guard<std::mutex> lock(intent_mutex_);
+      retiring_intent_ = std::move(intent_);
+      intent_ = std::move(next_intent_);
+    }
+    intent_instances_ = vehicles_->size();  // the active vehicles re-register on the new writer
+    intent_rotations_.fetch_add(1, std::memory_order_relaxed);
+    std::fprintf(stderr, "curbsided: intent writer replaced (its instances were running out); %d vehicles carried over\n",
+                 vehicles_->size());
+    return;
+  }
+  if (intent_instances_ < threshold) return;
+  auto w = create_intent_writer();
+  if (!w) {
+    std::fprintf(stderr, "curbsided: could not create a new intent writer: %s\n", w.status().message().c_str());
+    intent_instances_ = 0;  // try again after as many new vehicles
+    return;
+  }
+  next_intent_ = std::move(*w);
+  next_intent_since_ns_ = now_ns;
+}
+
+int Service::assign_worker(VehicleState& v) noexcept {
+  if (v.worker < 0) {
     // Key affinity: a vehicle stays on the worker it first lands on, so its answers keep their
     // order. New vehicles go to the worker with the fewest, so V vehicles split V/n exactly
     // (a hash put 6 of vehicles 0..9 on one of 2 workers, which then saturated first).
     int best = 0;
-    for (int i = 1; i < n; ++i) {
+    for (int i = 1; i < static_cast<int>(workers_.size()); ++i) {
       if (vehicles_per_worker_[static_cast<size_t>(i)] < vehicles_per_worker_[static_cast<size_t>(best)]) best = i;
     }
-    v->worker = best;
+    v.worker = best;
     ++vehicles_per_worker_[static_cast<size_t>(best)];
   }
-  return v->worker;
+  return v.worker;
 }
 
 bool Service::workers_alive() {
@@ -232,7 +449,11 @@ void Service::status_loop() {
     if (now >= next_liveliness) {
       // MANUAL_BY_TOPIC liveliness: asserted only while every worker makes progress, so a
       // planner's reader sees the service as not alive when it is hung, not only when it died.
-      if (workers_alive()) intent_->get()->assert_liveliness();
+      if (workers_alive()) {
+        std::lock_guard<std::mutex> lock(intent_mutex_);  // the receive thread may be replacing it
+        intent_->get()->assert_liveliness();
+        if (retiring_intent_) retiring_intent_->get()->assert_liveliness();
+      }
       next_liveliness = now + std::chrono::milliseconds(250);
     }
     if (now >= next_status) {
@@ -248,7 +469,7 @@ void Service::publish_status(msg::ServiceState state) {
   const auto g = registry_->current();
   const int64_t now = steady_ns();
   const double period_ns = last_status_ns_ > 0 ? static_cast<double>(now - last_status_ns_) : 0.0;
-  uint64_t ok = 0, invalid = 0, expired = 0, shed = 0, unavailable = 0, queued = 0;
+  uint64_t ok = 0, invalid = 0, expired = 0, shed = 0, unavailable = 0, queued = 0, publish_failures = 0;
   LatencyHistogram::Counts qc{}, ic{}, ec{};
   double qmax = 0, imax = 0, emax = 0;
   s.workers().resize(workers_.size());
@@ -259,6 +480,7 @@ void Service::publish_status(msg::ServiceState state) {
     expired += w.expired;
     shed += w.shed;
     unavailable += w.unavailable;
+    publish_failures += w.publish_failures;
     queued += static_cast<uint64_t>(std::max(0, workers_[i]->queued()));
     qmax = std::max(qmax, w.queue_latency.add_to(qc));
     imax = std::max(imax, w.inference_latency.add_to(ic));
@@ -283,6 +505,19 @@ void Service::publish_status(msg::ServiceState state) {
   s.expired(expired);
   s.shed(shed);
   s.skipped(skipped_.load());
+  s.undecodable((features_type_ ? features_type_->undecodable() : 0) + (control_type_ ? control_type_->undecodable() : 0));
+  s.refused_vehicles(refused_vehicles_.load());
+  s.evicted_vehicles(evicted_vehicles_.load());
+  s.publish_failures(publish_failures);
+  if (features_) {
+    eprosima::fastdds::dds::SampleLostStatus lost;
+    eprosima::fastdds::dds::SampleRejectedStatus rejected;
+    features_->get()->get_sample_lost_status(lost);
+    features_->get()->get_sample_rejected_status(rejected);
+    s.middleware_dropped(static_cast<uint64_t>(lost.total_count) + static_cast<uint64_t>(rejected.total_count));
+  }
+  s.active_vehicles(static_cast<uint32_t>(std::max(0, active_vehicles_.load())));
+  s.intent_writer_rotations(static_cast<uint32_t>(intent_rotations_.load()));
   s.reloads(reloads_.load());
   s.reload_failures(reload_failures_.load());
   s.queue_depth(static_cast<uint32_t>(queued));
@@ -326,7 +561,24 @@ void Service::poll_control() {
     if (!info.valid_data) continue;
     const std::string target = req.instance_id().to_string();
     if (!target.empty() && target != config_.instance_id) continue;
-    if (req.command() == msg::CONTROL_RELOAD) (void)request_reload(req.model_path().to_string());
+    if (req.command() == msg::CONTROL_RELOAD) {
+      (void)request_reload(req.model_path().to_string());
+    } else {
+      std::fprintf(stderr, "curbsided: control request ignored: command %d is not a ControlCommand\n",
+                   static_cast<int>(req.command()));
+    }
+  }
+  // Refused requests (the type support drops them), at most one line a second.
+  const uint64_t undecodable = control_type_->undecodable();
+  const auto now = std::chrono::steady_clock::now();
+  if (undecodable != logged_control_undecodable_ && now - last_control_log_ >= std::chrono::seconds(1)) {
+    char why[160];
+    dds::describe_cdr_verdict(control_type_->last_undecodable(), why, sizeof why);
+    std::fprintf(stderr, "curbsided: dropped %llu undecodable control samples (%llu in all); the latest: %s\n",
+                 static_cast<unsigned long long>(undecodable - logged_control_undecodable_),
+                 static_cast<unsigned long long>(undecodable), why);
+    logged_control_undecodable_ = undecodable;
+    last_control_log_ = now;
   }
 }
 

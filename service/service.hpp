@@ -8,12 +8,14 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "dds/guarded_types.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
@@ -49,11 +51,23 @@ class Service {
 
  private:
   class DdsIntentSink;
+  class FeaturesListener;
+  using IntentWriter = dds::Writer<dds::ConcurrentIntentFrameType>;
+  // Intent writer instances per vehicle of the table: the writer is replaced when the vehicles
+  // admitted since it started reach (this - 1) x max_vehicles.
+  static constexpr int kIntentInstancesPerVehicle = 4;
+  [[nodiscard]] Result<std::unique_ptr<IntentWriter>> create_intent_writer();
+  // Receive thread: creates, swaps in and deletes intent writers (see create_intent_writer).
+  void rotate_intent_writer(int64_t now_ns);
   explicit Service(const ServiceConfig& config);
   void receive_loop();
-  void intake(const msg::FeatureFrame& frame);
-  // The worker of a vehicle (receive thread only): fixed at first sight, fewest vehicles first.
-  int assign_worker(VehicleState* v, uint32_t vehicle_id) noexcept;
+  void intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
+  // Header checks no schema makes (stamp window, sequence window); records the first problem.
+  void check_header(const msg::FeatureFrame& frame, VehicleState& v, FrameSlot& slot) noexcept;
+  // Every ~100 ms on the receive thread: departed writers, vehicle eviction, the refusal log.
+  void housekeeping(int64_t now_ns);
+  // The worker of a vehicle (receive thread only): fixed while it is in the table, fewest vehicles first.
+  int assign_worker(VehicleState& v) noexcept;
   void status_loop();
   void publish_status(msg::ServiceState state);
   bool workers_alive();
@@ -62,16 +76,31 @@ class Service {
   std::unique_ptr<ModelRegistry> registry_;
   // DDS entities in creation order (destroyed in reverse).
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Reader<msg::FeatureFramePubSubType>> features_;
-  std::unique_ptr<dds::Writer<msg::IntentFramePubSubType>> intent_;
+  std::unique_ptr<dds::Reader<dds::GuardedFeatureFrameType>> features_;
+  dds::GuardedFeatureFrameType* features_type_ = nullptr;  // owned by the participant's type registry
+  std::unique_ptr<FeaturesListener> features_listener_;
+  std::unique_ptr<IntentWriter> intent_;           // guarded by intent_mutex_ against the status thread
+  std::unique_ptr<IntentWriter> next_intent_;      // receive thread: matching, not yet written to
+  std::unique_ptr<IntentWriter> retiring_intent_;  // guarded by intent_mutex_: replaced, deleted when idle
+  std::mutex intent_mutex_;
   std::unique_ptr<dds::Writer<curbside_msgs::msg::dds_::IntentFrame_PubSubType>> mirror_;
   std::unique_ptr<dds::Writer<msg::ServiceStatusPubSubType>> status_;
-  std::unique_ptr<dds::Reader<msg::ControlRequestPubSubType>> control_;
+  std::unique_ptr<dds::Reader<dds::GuardedControlRequestType>> control_;
+  dds::GuardedControlRequestType* control_type_ = nullptr;
   std::unique_ptr<DdsIntentSink> sink_;
   std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
   std::vector<std::unique_ptr<Worker>> workers_;
-  VehicleTable vehicles_{1};
-  std::vector<int> vehicles_per_worker_;  // receive thread only (assign_worker)
+  std::unique_ptr<VehicleTable> vehicles_;  // receive thread only
+  std::vector<int> vehicles_per_worker_;    // receive thread only (assign_worker)
+  int intent_instances_ = 0;                // receive thread only: vehicles admitted on the current writer
+  int64_t next_intent_since_ns_ = 0;        // receive thread only
+  std::vector<uint64_t> heartbeat_at_swap_; // receive thread only
+  int64_t last_refusal_log_ns_ = 0;         // receive thread only
+  uint64_t logged_undecodable_ = 0, logged_refused_ = 0;
+  VehicleRefusal last_vehicle_refusal_ = VehicleRefusal::none;
+  uint32_t last_refused_vehicle_ = 0;
+  uint64_t logged_control_undecodable_ = 0;                 // control thread only
+  std::chrono::steady_clock::time_point last_control_log_;  // control thread only
 
   std::thread receive_thread_;
   std::thread status_thread_;
@@ -79,6 +108,9 @@ class Service {
   std::atomic<bool> status_running_{true};
   std::atomic<int> state_{0};  // msg::ServiceState
   std::atomic<uint64_t> received_{0}, skipped_{0}, reloads_{0}, reload_failures_{0};
+  std::atomic<uint64_t> refused_vehicles_{0}, evicted_vehicles_{0};
+  std::atomic<int> active_vehicles_{0};
+  std::atomic<uint64_t> intent_rotations_{0};
 
   std::mutex status_mutex_;  // publish_status() from the status thread and shutdown()
   msg::ServiceStatus status_sample_;

@@ -72,6 +72,11 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "drain_timeout_ms") s = read_int(v, where, k, cfg.drain_timeout_ms);
     else if (k == "status_period_ms") s = read_int(v, where, k, cfg.status_period_ms);
     else if (k == "max_vehicles") s = read_int(v, where, k, cfg.max_vehicles);
+    else if (k == "max_vehicles_per_writer") s = read_int(v, where, k, cfg.max_vehicles_per_writer);
+    else if (k == "vehicle_idle_ms") s = read_int(v, where, k, cfg.vehicle_idle_ms);
+    else if (k == "max_seq_jump") s = read_int(v, where, k, cfg.max_seq_jump);
+    else if (k == "max_stamp_age_ms") s = read_int(v, where, k, cfg.max_stamp_age_ms);
+    else if (k == "max_stamp_skew_ms") s = read_int(v, where, k, cfg.max_stamp_skew_ms);
     else if (k == "ownership_strength") s = read_int(v, where, k, cfg.ownership_strength);
     else if (k == "features_topic") s = read_string(v, where, k, cfg.features_topic);
     else if (k == "features_reader_profile") s = read_string(v, where, k, cfg.features_reader_profile);
@@ -112,6 +117,15 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("drain_timeout_ms", c.drain_timeout_ms, 0, 600000));
   CURBSIDE_RETURN_IF_ERROR(check_range("status_period_ms", c.status_period_ms, 10, 60000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 1, c.max_vehicles));
+  CURBSIDE_RETURN_IF_ERROR(check_range("vehicle_idle_ms", c.vehicle_idle_ms, 100, 3600000));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_seq_jump", c.max_seq_jump, 1, 1 << 30));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_age_ms", c.max_stamp_age_ms, 1, 86400000));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_skew_ms", c.max_stamp_skew_ms, 0, 86400000));
+  if (c.deadline_ms > c.max_stamp_age_ms) {
+    return invalid_argument("deadline_ms: " + std::to_string(c.deadline_ms) + " is above max_stamp_age_ms (" +
+                            std::to_string(c.max_stamp_age_ms) + "): frames would be refused before they could expire");
+  }
   if (c.ownership_strength < -1) {
     return invalid_argument("ownership_strength: " + std::to_string(c.ownership_strength) +
                             " is outside 0..2147483647 (-1 or absent: SHARED ownership)");
@@ -155,6 +169,8 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   std::string config_file, model, profile, qos, instance_id, features_reader_profile, metrics_listen;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
+  int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
+  int max_stamp_age_ms = -1, max_stamp_skew_ms = -1;
   bool no_mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
   app.add_option("--model", model, "model bundle directory (required, here or in the config)");
@@ -169,6 +185,12 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--deadline-ms", deadline_ms, "frames older than this at dequeue are EXPIRED (0: off)");
   app.add_option("--drain-timeout-ms", drain_timeout_ms, "longest drain on SIGTERM");
   app.add_option("--status-period-ms", status_period_ms, "status sample period");
+  app.add_option("--max-vehicles", max_vehicles, "vehicles in the table at once");
+  app.add_option("--max-vehicles-per-writer", max_vehicles_per_writer, "vehicles one features writer may hold");
+  app.add_option("--vehicle-idle-ms", vehicle_idle_ms, "evict a vehicle silent this long");
+  app.add_option("--max-seq-jump", max_seq_jump, "largest frame_seq step accepted from a vehicle");
+  app.add_option("--max-stamp-age-ms", max_stamp_age_ms, "oldest source_stamp_ns accepted");
+  app.add_option("--max-stamp-skew-ms", max_stamp_skew_ms, "furthest source_stamp_ns ahead of this clock accepted");
   auto* strength_opt = app.add_option("--ownership-strength", ownership_strength,
                                       "EXCLUSIVE ownership of curbside/intent with this strength (HA; default SHARED)");
   app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
@@ -208,6 +230,12 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (deadline_ms >= 0) cfg.deadline_ms = deadline_ms;
   if (drain_timeout_ms >= 0) cfg.drain_timeout_ms = drain_timeout_ms;
   if (status_period_ms >= 0) cfg.status_period_ms = status_period_ms;
+  if (max_vehicles >= 0) cfg.max_vehicles = max_vehicles;
+  if (max_vehicles_per_writer >= 0) cfg.max_vehicles_per_writer = max_vehicles_per_writer;
+  if (vehicle_idle_ms >= 0) cfg.vehicle_idle_ms = vehicle_idle_ms;
+  if (max_seq_jump >= 0) cfg.max_seq_jump = max_seq_jump;
+  if (max_stamp_age_ms >= 0) cfg.max_stamp_age_ms = max_stamp_age_ms;
+  if (max_stamp_skew_ms >= 0) cfg.max_stamp_skew_ms = max_stamp_skew_ms;
   if (strength_opt->count() > 0) cfg.ownership_strength = ownership_strength;
   if (no_mirror) cfg.ros2_mirror = false;
   if (!metrics_listen.empty()) cfg.metrics_listen = metrics_listen;

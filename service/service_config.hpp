@@ -31,7 +31,13 @@ struct ServiceConfig {
   int deadline_ms = 100;              // older than this (source stamp) at dequeue -> EXPIRED; 0 = off
   int drain_timeout_ms = 2000;        // SIGTERM: longest time spent answering queued frames
   int status_period_ms = 1000;        // status sample period
-  int max_vehicles = 2048;            // vehicles tracked for shedding; keep = QoS max_instances
+  // Intake limits (docs/idl.md, "Limits"): what a peer on the bus may claim.
+  int max_vehicles = 2048;            // vehicles in the table at once; a new one beyond is refused
+  int max_vehicles_per_writer = 1024; // vehicles one features DataWriter may hold (fairness: half the table)
+  int vehicle_idle_ms = 5000;         // a vehicle silent this long is evicted (unregistered on intent)
+  int max_seq_jump = 1000;            // frame_seq further than this from the vehicle's last: INVALID_ARGUMENT
+  int max_stamp_age_ms = 10000;       // source_stamp_ns older than this: INVALID_ARGUMENT (0 always is)
+  int max_stamp_skew_ms = 1000;       // source_stamp_ns further ahead of our clock: INVALID_ARGUMENT
   bool ros2_mirror = true;            // also publish the unkeyed ROS 2 mirror of intent
   // High availability (docs/deploy.md (High availability)): -1 = SHARED ownership of curbside/intent (one instance
   // per shard; every reader matches). >= 0 = EXCLUSIVE ownership with this strength: replicas of
@@ -60,7 +66,8 @@ struct LoadOutcome {
 
 // Parses argv (CLI11): --config FILE --model DIR --profile FILE --qos FILE --domain N --workers N
 // --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
-// --status-period-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N --no-ros2-mirror --help. On failure returns the exit code
+// --status-period-ms N --max-vehicles N --max-vehicles-per-writer N --vehicle-idle-ms N --max-seq-jump N
+// --max-stamp-age-ms N --max-stamp-skew-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N --no-ros2-mirror --help. On failure returns the exit code
 // and the message to print.
 [[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
 

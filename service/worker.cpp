@@ -64,6 +64,9 @@ bool Worker::next_frame(FrameSlot*& out, int64_t wait_us) noexcept {
 }
 
 void Worker::release(FrameSlot* slot) noexcept {
+  // The vehicle may be evicted (and its state reused) once nothing of it is in flight.
+  if (slot->vehicle) slot->vehicle->in_flight.fetch_sub(1, std::memory_order_release);
+  slot->vehicle = nullptr;
   (void)free_.push(slot);  // capacity >= queue_capacity: cannot fail
   in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
@@ -154,13 +157,12 @@ void Worker::process(int n_frames) {
   for (int f = 0; f < n_frames; ++f) {
     FrameSlot* s = batch_[static_cast<size_t>(f)];
     row_of_[static_cast<size_t>(f)] = -1;
-    stats_.queue_latency.record_us(now > s->receive_stamp_ns ? static_cast<double>(now - s->receive_stamp_ns) / 1e3 : 0.0);
     if (s->error.field != FrameField::none || past_drain) continue;
     if (s->schema_hash != model_->schema_hash) {  // the model changed since intake
       s->error = FrameError{FrameField::schema_hash, -1, 0, -1, s->schema_hash, model_->schema_hash, 0.0f};
       continue;
     }
-    if (deadline_ns > 0 && s->source_stamp_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) continue;
+    if (deadline_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) continue;
     if (overloaded && !draining && s->vehicle &&
         s->frame_seq < s->vehicle->newest_seq.load(std::memory_order_relaxed)) {
       continue;  // shed: a newer frame of this vehicle is queued
@@ -172,13 +174,11 @@ void Worker::process(int n_frames) {
     }
   }
   bool infer_ok = true;
+  double infer_us = 0.0;
   if (rows > 0) {
     const int64_t t0 = steady_ns();
     infer_ok = workspace_ && model_->model->infer(samples_.data(), rows, *workspace_, outputs_.data()) == ErrorCode::ok;
-    const double infer_us = static_cast<double>(steady_ns() - t0) / 1e3;
-    for (int f = 0; f < n_frames; ++f) {
-      if (row_of_[static_cast<size_t>(f)] >= 0) stats_.inference_latency.record_us(infer_us);
-    }
+    infer_us = static_cast<double>(steady_ns() - t0) / 1e3;
   }
   const uint64_t infer_stamp = realtime_ns();
 
@@ -186,6 +186,9 @@ void Worker::process(int n_frames) {
     FrameSlot* s = batch_[static_cast<size_t>(f)];
     fill_intent_header(*s, *model_, intent_);
     const int row = row_of_[static_cast<size_t>(f)];
+    // Each frame's answer and the counter it adds to; the counter moves only once the answer
+    // is published (a refused write is a publish failure, never an answer).
+    std::atomic<uint64_t>* counter = &stats_.shed;
     if (row >= 0 && infer_ok) {
       intent_.infer_stamp_ns(infer_stamp);
       const PedestrianOutput* out = outputs_.data() + row;
@@ -193,34 +196,43 @@ void Worker::process(int n_frames) {
       for (int p = 0; p < s->n_pedestrians && bad < 0; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
       if (bad < 0) {
         fill_intent_pedestrians(*s, out, intent_);
-        stats_.ok.fetch_add(1, std::memory_order_relaxed);
+        counter = &stats_.ok;
       } else {
-        describe_frame_error(frame_error_from(out[bad].error, bad), text_);
-        fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
-        stats_.invalid.fetch_add(1, std::memory_order_relaxed);
+        const FrameError e = frame_error_from(out[bad], bad);
+        describe_frame_error(e, text_);
+        const bool internal = e.field == FrameField::non_finite_output;
+        fill_intent_failure(internal ? msg::STATUS_INTERNAL : msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+        counter = internal ? &stats_.unavailable : &stats_.invalid;
       }
     } else if (row >= 0) {
       fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
-      stats_.unavailable.fetch_add(1, std::memory_order_relaxed);
+      counter = &stats_.unavailable;
     } else if (s->error.field != FrameField::none) {
       describe_frame_error(s->error, text_);
       fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
-      stats_.invalid.fetch_add(1, std::memory_order_relaxed);
+      counter = &stats_.invalid;
     } else if (past_drain) {
       fill_intent_failure(msg::STATUS_UNAVAILABLE, "service stopping: drain timeout reached", intent_);
-      stats_.unavailable.fetch_add(1, std::memory_order_relaxed);
-    } else if (deadline_ns > 0 && s->source_stamp_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) {
+      counter = &stats_.unavailable;
+    } else if (deadline_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) {
       fill_intent_failure(msg::STATUS_EXPIRED, "older than deadline_ms at dequeue", intent_);
-      stats_.expired.fetch_add(1, std::memory_order_relaxed);
+      counter = &stats_.expired;
     } else {
       fill_intent_failure(msg::STATUS_OVERLOADED, "shed: a newer frame of this vehicle was queued", intent_);
-      stats_.shed.fetch_add(1, std::memory_order_relaxed);
     }
     const uint64_t publish_stamp = realtime_ns();
     intent_.publish_stamp_ns(publish_stamp);
-    if (!sink_.publish(intent_)) stats_.publish_failures.fetch_add(1, std::memory_order_relaxed);
-    if (s->source_stamp_ns > 0 && publish_stamp >= s->source_stamp_ns) {
-      stats_.end_to_end_latency.record_us(static_cast<double>(publish_stamp - s->source_stamp_ns) / 1e3);
+    if (sink_.publish(intent_)) {
+      counter->fetch_add(1, std::memory_order_relaxed);
+      if (counter == &stats_.ok) {
+        // Latency quantiles describe answers a planner can use: OK ones only.
+            stats_.inference_latency.record_us(infer_us);
+        if (publish_stamp >= s->source_stamp_ns) {
+          stats_.end_to_end_latency.record_us(static_cast<double>(publish_stamp - s->source_stamp_ns) / 1e3);
+        }
+      }
+    } else {
+      stats_.publish_failures.fetch_add(1, std::memory_order_relaxed);
     }
     release(s);
   }

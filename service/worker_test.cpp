@@ -142,7 +142,10 @@ TEST_F(WorkerTest, ABatchTheQueueFillsRunsWithoutSleeping) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
   const auto got = sink_.got();
   ASSERT_EQ(got.size(), 3u);
-  for (uint64_t seq = 0; seq < 3; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);
+  for (uint64_t seq = 0; seq < 3; ++seq) {
+    EXPECT_EQ(got[seq].frame_seq(), seq);
+    EXPECT_EQ(got[seq].status(), msg::STATUS_OK) << got[seq].status_message().to_string();
+  }
   EXPECT_EQ(w.stats().ok.load(), 3u);
 }
 

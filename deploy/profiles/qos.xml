@@ -82,24 +82,31 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
-    <!-- features, service side: KEEP_LAST 4 per vehicle is the first shedding stage: when the
-         receive thread is backed off (every slot of a worker queued), newer frames replace the
-         oldest of the same vehicle here; the service counts the frame_seq gaps as `skipped`. -->
+    <!-- features, service side. Instances are key buckets, not vehicles: the service's type
+         support hashes vehicle_id into max_instances (1024) buckets with a seed of its own
+         (dds/guarded_types.hpp), so no writer can exhaust the instances, however many ids it
+         invents (Fast DDS 2.9 never evicts an instance whose writer is alive). KEEP_LAST 4 per
+         bucket is the first shedding stage: while the receive thread is backed off, newer
+         frames replace the oldest of the same bucket (the service counts frame_seq gaps as
+         `skipped`). PREALLOCATED payloads of the largest valid FeatureFrame (75 KB) make a
+         hard size cap: the middleware drops a larger sample before copying it, so a peer's
+         megabyte sample costs nothing. Worst case, all 4096 samples held: about 310 MB;
+         normally a handful (docs/idl.md, "Limits"). -->
     <data_reader profile_name="curbside_features_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>8192</max_samples>
-          <max_instances>2048</max_instances>
+          <max_samples>4096</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>4</max_samples_per_instance>
-          <allocated_samples>64</allocated_samples>
+          <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <!-- intent, service side: RELIABLE VOLATILE (an old answer is worthless to a late joiner);
@@ -185,13 +192,14 @@
     </data_reader>
 
     <!-- intent, test side: keeps up to 2000 answers per vehicle so a test that reads after a
-         burst, slowed by a sanitizer, still sees every answer the writer kept. -->
+         burst, slowed by a sanitizer, still sees every answer the writer kept; room for the
+         thousands of vehicles of the intake tests (bounds only: it grows on demand). -->
     <data_reader profile_name="curbside_intent_test_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>256000</max_samples>
-          <max_instances>128</max_instances>
+          <max_samples>8192000</max_samples>
+          <max_instances>4096</max_instances>
           <max_samples_per_instance>2000</max_samples_per_instance>
           <allocated_samples>256</allocated_samples>
         </resourceLimitsQos>
@@ -273,13 +281,14 @@
       </qos>
     </data_reader>
     <!-- features, test side: like curbside_features_writer but with room for 2000 frames per
-         vehicle, so a test burst is never thinned on the client side before the service saw it. -->
+         vehicle, so a test burst is never thinned on the client side before the service saw it,
+         and for the thousands of vehicle ids of the intake tests (bounds only). -->
     <data_writer profile_name="curbside_features_test_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>256000</max_samples>
-          <max_instances>128</max_instances>
+          <max_samples>16384000</max_samples>
+          <max_instances>8192</max_instances>
           <max_samples_per_instance>2000</max_samples_per_instance>
           <allocated_samples>256</allocated_samples>
         </resourceLimitsQos>
@@ -291,8 +300,8 @@
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <!-- features, service side, small bounds for the overload test: the same policy as
-         curbside_features_reader with 16 vehicles x 4 frames, so the history reaches its bound
-         (and the resident set its plateau) within seconds. -->
+         curbside_features_reader with 16 key buckets x 4 frames, so the history reaches its
+         bound (and the resident set its plateau) within seconds. -->
     <data_reader profile_name="curbside_features_reader_small">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
@@ -307,7 +316,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

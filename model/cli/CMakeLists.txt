@@ -24,7 +24,7 @@ if(CURBSIDE_BUILD_TESTS)
     COMMAND curbside-infer --model ${_golden}/bundle --input ${_golden}/inputs.csv
             --output ${PROJECT_BINARY_DIR}/test-tmp/infer_golden.csv --mu)
   set_tests_properties(model_cli.infer_golden PROPERTIES LABELS golden
-    PASS_REGULAR_EXPRESSION "24 rows, 3 rejected")
+    PASS_REGULAR_EXPRESSION "24 rows, 4 rejected")
   add_test(NAME model_cli.infer_missing_model
     COMMAND curbside-infer --model ${_golden}/nope --input ${_golden}/inputs.csv --output x.csv)
   set_tests_properties(model_cli.infer_missing_model PROPERTIES LABELS unit WILL_FAIL TRUE)

@@ -9,6 +9,7 @@
 #include "data/feature_dataset.hpp"
 #include "model/model.hpp"
 #include "model/safetensors.hpp"
+#include "model/sample_csv.hpp"
 
 namespace curbside {
 namespace {
@@ -69,6 +70,42 @@ TEST(InferCli, RunsOverAFeatureDatasetSplitWithPerRowErrors) {
   // An unknown split is a usage error (exit 2).
   const std::string bad = kInfer + " --model " + kGolden + "/bundle --input " + dir + " --split nope --output " + out + " 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+}
+
+TEST(InferCli, AHugeFiniteValueIsReportedOutOfRangeNamingTheFeature) {
+  // Issue 23: pos_0 = 1e25 used to be written "ok" with NaN outputs.
+  auto model = Model::load(kGolden + "/bundle");
+  ASSERT_TRUE(model.ok());
+  const std::string dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/infer_cli_range";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string csv = dir + "/in.csv";
+  std::string text = "id,att_0,att_1,att_2,att_3,pos_0,pos_1,pos_2,sit_0,sit_1,sit_2,sit_3,sit_4,sit_5\n";
+  text += "ped_a,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5\n";
+  text += "ped_b,0.5,0.5,0.5,0.5,1e25,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5\n";
+  ASSERT_TRUE(write_file_bytes(csv, text).ok());
+  const std::string cmd =
+      kInfer + " --model " + kGolden + "/bundle --input " + csv + " --output " + dir + "/out.csv 2>" + dir + "/stderr.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+
+  // The message is the engine's, with the feature's name.
+  std::vector<float> att(4, 0.5f), pos = {1e25f, 0.5f, 0.5f}, sit(6, 0.5f);
+  RawSample s{att.data(), 4, pos.data(), 3, sit.data(), 6};
+  auto ws = Workspace::create(**model, 1);
+  PedestrianOutput o;
+  ASSERT_EQ((*model)->infer(&s, 1, *ws, &o), ErrorCode::ok);
+  ASSERT_EQ(o.error.problem, InputProblem::out_of_range);
+  const std::string message = describe(o.error, (*model)->schema());
+  ASSERT_EQ(message.rfind("pos_0 (positional[0]) = 1e+25 is out of range: |x - median| / iqr = ", 0), 0u) << message;
+
+  const auto rows = lines(dir + "/out.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].rfind("1,ped_a,ok,,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2], "2,ped_b,invalid_argument,row 2: " + message + std::string(16 + 10, ',')) << rows[2];
+  const auto err = lines(dir + "/stderr.txt");
+  ASSERT_EQ(err.size(), 2u);
+  EXPECT_EQ(err[0], "curbside-infer: " + csv + ": row 2: " + message);
+  EXPECT_EQ(err[1].rfind("curbside-infer: 2 rows, 1 rejected", 0), 0u) << err[1];
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 // CSV input: header of schema feature names (+ optional id). A feature dataset directory is read
 // with data/feature_dataset.hpp; its schema hash must equal the model's. One output row per
 // sample with every engine output; bad rows are reported by row number and field and answered
-// with status invalid_argument, the others normally. Exit: 0 done (even with bad rows), 1 bad or
-// missing file, 2 bad arguments.
+// with status invalid_argument (a cell that is not a number, a value that is not finite or is
+// more than kMaxScaledInput IQRs from its median) or internal (an output came out non-finite),
+// the others normally. Exit: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

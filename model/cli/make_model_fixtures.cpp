@@ -42,7 +42,37 @@ std::string g9(float v) {
   return buf;
 }
 
-// golden/: bundle d=16 h=4 L=2 ff=64 d_z=4; 24 input rows: 18 random, 3 extreme, 3 bad.
+// The engine's input-range rule, applied here from the bundle's scaler tensors (not by the
+// engine): the first raw value, in schema order, with |(x - median) / iqr| > kMaxScaledInput
+// (iqr 0 read as 1), as the InputError the engine reports; none if every value is in range.
+bool out_of_range(const curbside::Bundle& b, const curbside::RawSample& s, curbside::InputError* e) {
+  using namespace curbside;
+  const float* raw[3] = {s.attention, s.positional, s.situational};
+  const int n[3] = {s.n_attention, s.n_positional, s.n_situational};
+  for (int st = 0; st < kNumRawStreams; ++st) {
+    const std::string sn = short_name(static_cast<Stream>(st));
+    const auto& median = b.tensors.at("scaler." + sn + ".median").data;
+    const auto& iqr = b.tensors.at("scaler." + sn + ".iqr").data;
+    for (int i = 0; i < n[st]; ++i) {
+      if (!std::isfinite(raw[st][i])) return false;  // non_finite comes first
+      const float scaled = (raw[st][i] - median[i]) / (iqr[i] == 0.0f ? 1.0f : iqr[i]);
+      if (std::fabs(scaled) > kMaxScaledInput) {
+        *e = InputError();
+        e->problem = InputProblem::out_of_range;
+        e->stream = static_cast<Stream>(st);
+        e->index = i;
+        e->value = raw[st][i];
+        e->scaled = scaled;
+        e->bound = kMaxScaledInput;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// golden/: bundle d=16 h=4 L=2 ff=64 d_z=4; 24 input rows: 18 random, 3 extreme, 3 bad. Rows 19
+// (±1e4, thousands of IQRs) and 24 (1e30) are refused as out of range (kMaxScaledInput).
 curbside::Status write_golden(const std::string& dir) {
   using namespace curbside;
   RandomBundleOptions o;
@@ -74,9 +104,9 @@ curbside::Status write_golden(const std::string& dir) {
   expected_error[21] = "sit_2 (situational[2]) is NaN";
   cells[22][1] = "abc";
   expected_error[22] = "row 23: field att_1: 'abc' is not a number";
+  // att_0 = pos_0 = 1e30: refused at att_0 (out of range) before their product, pair 0, overflows.
   cells[23][0] = "1e30";
   cells[23][4] = "1e30";
-  expected_error[23] = "interaction[0] (att_0*pos_0) is infinite";
 
   std::string csv = "id";
   for (const auto& n : names) csv += "," + n;
@@ -100,8 +130,13 @@ curbside::Status write_golden(const std::string& dir) {
     std::vector<float> a(s.attention, s.attention + s.n_attention), p(s.positional, s.positional + s.n_positional),
         si(s.situational, s.situational + s.n_situational);
     auto ref = reference_forward(b, a, p, si);
+    InputError range;
+    const bool refused = table->errors[r].empty() && out_of_range(b, s, &range);
+    if (refused) expected_error[r] = describe(range, b.schema);
     if (!expected_error[r].empty()) {
-      if (ref.ok() && r != 22) return internal_error("golden row " + std::to_string(r + 1) + " should be rejected");
+      if (ref.ok() && r != 22 && !refused) {
+        return internal_error("golden row " + std::to_string(r + 1) + " should be rejected");
+      }
       out += "invalid_argument," + expected_error[r] + std::string(16 + 10, ',') + "\n";
       continue;
     }

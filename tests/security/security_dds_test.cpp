@@ -88,7 +88,7 @@ class SecureDeployment : public ::testing::Test {
       for (int s = 0; s < 3 && good; ++s) {
         for (int i = 0; i < table_->dims[s]; ++i) {
           const float x = table_->values[s][static_cast<size_t>(r * table_->dims[s] + i)];
-          good = good && std::isfinite(x) && std::fabs(x) < 1e6f;
+          good = good && std::isfinite(x) && std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
         }
       }
       if (good) good_rows_->push_back(r);
@@ -152,6 +152,8 @@ class SecureDeployment : public ::testing::Test {
     f.vehicle_id(vehicle);
     f.frame_seq(seq);
     f.schema_hash((*model_)->schema().hash());
+    f.source_stamp_ns(static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
     for (int k = 0; k < n; ++k) {
       const int r = (*good_rows_)[static_cast<size_t>(k) % good_rows_->size()];
       msg::PedestrianFeatures p;
@@ -320,7 +322,8 @@ TEST_F(SecureDeployment, AParticipantWithoutSecurityGetsNothingEitherWay) {
     (*s)->take(stolen_status);
     (*twin_reader)->take(twin_got);
   });
-  ASSERT_TRUE(wait_for_answers(kVehicleBase + 3, static_cast<size_t>(sent), 10s)) << "authorised traffic beside the plain participant stalled";
+  ASSERT_TRUE(wait_for_answers(kVehicleBase + 3, static_cast<size_t>(sent), 10s)) << "authorised traffic beside the plain participant stalled: " << answers_for(kVehicleBase + 3) << " of "
+      << sent << " answered\n" << service_->output();
 
   // Matched counts are not asserted here: unsecured participants of other build trees' tests on
   // this host may share the domain id. What they publish cannot carry our vehicle ids or the

@@ -6,3 +6,5 @@ curbside_add_dds_test(NAME service_lifecycle_test SOURCES service_lifecycle_test
 add_dependencies(service_lifecycle_test curbsided)
 curbside_add_dds_test(NAME service_overload_test SOURCES service_overload_test.cpp LIBS ${service_test_libs} TIMEOUT 120)
 add_dependencies(service_overload_test curbsided)
+curbside_add_dds_test(NAME service_intake_test SOURCES service_intake_test.cpp LIBS ${service_test_libs} TIMEOUT 180)
+add_dependencies(service_intake_test curbsided)

@@ -192,7 +192,7 @@ TEST(ServiceDds, MalformedFramesAreEachAnsweredWithTheFieldAndOthersAreUnaffecte
   cases.push_back({"duplicate track", dup, "pedestrians[3].track_id: 1000 repeats pedestrians[0]"});
   auto big_stream = h.frame(1, 13, 0, 1);
   big_stream.pedestrians()[0].attention().resize(97, 0.5f);  // beyond MAX_STREAM_FEATURES
-  cases.push_back({"oversize stream", big_stream, "pedestrians[0].attention: 97 values, the model expects 4"});
+  cases.push_back({"oversize stream", big_stream, "pedestrians[0].attention: 97 values, more than MAX_STREAM_FEATURES = 96"});
   cases.push_back({"oversize frame", h.frame(1, 15, 0, 65), "pedestrians: 65 entries, more than MAX_PEDESTRIANS = 64"});
 
   // Vehicle 1 alternates valid (even seq) and malformed (odd seq) frames; vehicle 2 sends valid

@@ -1,0 +1,129 @@
+#include "dds/guarded_types.hpp"
+
+#include <cstring>
+
+#include <fastrtps/utils/md5.h>
+
+namespace curbside::dds {
+namespace {
+
+using eprosima::fastrtps::rtps::InstanceHandle_t;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+uint64_t mix64(uint64_t x) noexcept {  // splitmix64 finaliser
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t key_buckets, uint64_t bucket_seed)
+    : key_buckets_(key_buckets > 0 ? key_buckets : 1), bucket_seed_(bucket_seed) {}
+
+uint32_t GuardedFeatureFrameType::bucket_of(uint32_t vehicle_id) const noexcept {
+  return static_cast<uint32_t>(mix64(vehicle_id ^ bucket_seed_) % key_buckets_);
+}
+
+void* GuardedFeatureFrameType::createData() {
+  void* data = msg::FeatureFramePubSubType::createData();
+  for (auto& slot : key_objects_) {
+    const void* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, data)) break;
+  }
+  return data;
+}
+
+void GuardedFeatureFrameType::deleteData(void* data) {
+  for (auto& slot : key_objects_) {
+    const void* expected = data;
+    if (slot.compare_exchange_strong(expected, nullptr)) break;
+  }
+  msg::FeatureFramePubSubType::deleteData(data);
+}
+
+bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept {
+  for (const auto& slot : key_objects_) {
+    if (slot.load(std::memory_order_relaxed) == data) return true;
+  }
+  return false;
+}
+
+bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* data) {
+  auto* frame = static_cast<msg::FeatureFrame*>(data);
+  FeatureFrameHeader header;
+  CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
+  if (is_key_object(data)) {
+    // Fast DDS needs only the key here, and ignores the result: a refused sample gets bucket 0
+    // and is dropped when taken.
+    frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
+    return true;
+  }
+  last_refusal_ = CdrVerdict{};
+  if (verdict.problem == CdrProblem::none) {
+    try {
+      if (msg::FeatureFramePubSubType::deserialize(payload, data)) return true;
+    } catch (...) {
+      // Fall through: the prescan passed it, so this is Fast CDR disagreeing with it.
+    }
+    verdict = CdrVerdict{};
+    verdict.problem = CdrProblem::truncated;
+    verdict.got = payload->length;
+  }
+  if (verdict.header_ok) {
+    frame->vehicle_id(header.vehicle_id);
+    frame->frame_seq(header.frame_seq);
+    frame->source_stamp_ns(header.source_stamp_ns);
+    frame->schema_hash(header.schema_hash);
+    frame->pedestrians().clear();
+    last_refusal_ = verdict;
+    return true;
+  }
+  last_undecodable_ = verdict;
+  undecodable_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
+  const uint32_t bucket = bucket_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id());
+  for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
+  handle->value[0] = 0xcb;  // never all zeros: that is HANDLE_NIL
+  handle->value[12] = static_cast<uint8_t>(bucket >> 24);
+  handle->value[13] = static_cast<uint8_t>(bucket >> 16);
+  handle->value[14] = static_cast<uint8_t>(bucket >> 8);
+  handle->value[15] = static_cast<uint8_t>(bucket);
+  return true;
+}
+
+bool GuardedControlRequestType::deserialize(SerializedPayload_t* payload, void* data) {
+  CdrVerdict verdict = prescan_control_request(payload->data, payload->length, m_typeSize);
+  if (verdict.problem == CdrProblem::none) {
+    try {
+      if (msg::ControlRequestPubSubType::deserialize(payload, data)) return true;
+    } catch (...) {
+    }
+    verdict.problem = CdrProblem::truncated;  // Fast CDR disagreed with the prescan
+    verdict.got = payload->length;
+  }
+  last_undecodable_ = verdict;
+  undecodable_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool ConcurrentIntentFrameType::getKey(void* data, InstanceHandle_t* handle, bool force_md5) {
+  const uint32_t id = static_cast<msg::IntentFrame*>(data)->vehicle_id();
+  const unsigned char key[4] = {static_cast<unsigned char>(id >> 24), static_cast<unsigned char>(id >> 16),
+                                static_cast<unsigned char>(id >> 8), static_cast<unsigned char>(id)};
+  if (force_md5) {
+    MD5 md5;  // Fast DDS's own (fastrtps/utils/md5.h), as the generated code uses
+    md5.init();
+    md5.update(key, 4);
+    md5.finalize();
+    for (uint8_t i = 0; i < 16; ++i) handle->value[i] = md5.digest[i];
+  } else {
+    for (uint8_t i = 0; i < 16; ++i) handle->value[i] = i < 4 ? key[i] : 0;
+  }
+  return true;
+}
+
+}  // namespace curbside::dds

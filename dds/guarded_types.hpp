@@ -1,0 +1,84 @@
+// Guarded type support for every topic curbsided reads: the fastddsgen types with a
+// deserialize() that cannot throw, allocates nothing beyond the IDL bounds and refuses what
+// cdr_prescan refuses (shared/dds/NOTES.md: the generated one catches only
+// NotEnoughMemoryException, and an XCDR2 header aborted the process on Fast DDS's receive thread).
+//
+// GuardedFeatureFrameType also decides the reader's instances: getKey() maps a vehicle_id to one
+// of `key_buckets` instance handles (a seeded hash), so no writer — however many vehicle ids it
+// invents — can exhaust the reader's max_instances and lock new vehicles out. Fast DDS computes
+// the key this way for every sample without an inline key hash, which is every ALIVE sample to a
+// reader that does not ask for inline QoS (Fast DDS and Cyclone writers alike). The history depth
+// then applies per bucket; vehicles sharing a bucket share its depth (docs/idl.md).
+//
+//   auto type = std::make_unique<GuardedFeatureFrameType>(1024, seed);
+//   GuardedFeatureFrameType* guard = type.get();
+//   auto reader = Reader<...>::create(participant, "curbside/features", profile, {}, std::move(type));
+//   if (reader->take_next_sample(&frame, &info) == OK && guard->last_refusal().problem != none) ...
+//
+// Thread safety: deserialize()/getKey() run on Fast DDS threads (the key) and on the taking
+// thread (the sample). last_refusal() and last_undecodable() belong to the ONE thread that takes
+// samples; undecodable() may be read from anywhere.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "dds/cdr_prescan.hpp"
+#include "idl/curbsidePubSubTypes.h"
+
+namespace curbside::dds {
+
+class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
+ public:
+  GuardedFeatureFrameType(uint32_t key_buckets, uint64_t bucket_seed);
+
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override;
+  void* createData() override;
+  void deleteData(void* data) override;
+
+  uint32_t key_buckets() const noexcept { return key_buckets_; }
+  uint32_t bucket_of(uint32_t vehicle_id) const noexcept;
+
+  // The sample last taken into a caller's object had a good header but broke a bound: its
+  // header fields are set, it has no pedestrians, and this says what was wrong (answer it).
+  const CdrVerdict& last_refusal() const noexcept { return last_refusal_; }
+  // Samples dropped untaken (no trustworthy header), and why the newest one was.
+  uint64_t undecodable() const noexcept { return undecodable_.load(std::memory_order_relaxed); }
+  const CdrVerdict& last_undecodable() const noexcept { return last_undecodable_; }
+
+ private:
+  bool is_key_object(const void* data) const noexcept;
+
+  uint32_t key_buckets_;
+  uint64_t bucket_seed_;
+  // The objects Fast DDS created through createData(): its history decodes keys into them.
+  static constexpr int kKeyObjects = 4;
+  std::atomic<const void*> key_objects_[kKeyObjects] = {};
+  std::atomic<uint64_t> undecodable_{0};
+  CdrVerdict last_refusal_;
+  CdrVerdict last_undecodable_;
+};
+
+class GuardedControlRequestType : public msg::ControlRequestPubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
+  uint64_t undecodable() const noexcept { return undecodable_.load(std::memory_order_relaxed); }
+  // Why the newest refused request was refused (the taking thread only).
+  const CdrVerdict& last_undecodable() const noexcept { return last_undecodable_; }
+
+ private:
+  std::atomic<uint64_t> undecodable_{0};
+  CdrVerdict last_undecodable_;
+};
+
+// The intent type with a getKey() that keeps no state. The generated one serialises the key into
+// one buffer shared by every caller, and curbsided's workers write concurrently (Fast DDS calls
+// getKey() outside the writer's lock): a race could file an answer under another vehicle.
+// Same key hash as the generated code (the big-endian vehicle_id, zero-padded; MD5 when asked).
+class ConcurrentIntentFrameType : public msg::IntentFramePubSubType {
+ public:
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override;
+};
+
+}  // namespace curbside::dds
