@@ -208,27 +208,29 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
 Service::Service(const ServiceConfig& config) : config_(config) {}
 
 Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
+  // OWNERSHIP is per writer (each replica of a shard has its own strength), so it is set here on
+  // top of the profile; without ownership_strength the profile's SHARED default is kept.
+  IntentWriter::QosOverride ownership;
+  if (config_.ownership_strength >= 0) {
+    ownership = [strength = static_cast<uint32_t>(config_.ownership_strength)](eprosima::fastdds::dds::DataWriterQos& q) {
+      q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+      q.ownership_strength().value = strength;
+    };
+  }
+  auto w = IntentWriter::create(*participant_, config_.intent_topic, config_.intent_writer_profile, ownership);
+  if (!w) return w.status();
   // Instances: Fast DDS 2.9 never frees a writer's instance unless it is unregistered, and an
   // unregister (an empty-payload DATA) wedges every Fast DDS 2.9 reader that receives it across
   // processes (fixed upstream in eProsima/Fast-DDS#6217, not in Debian's 2.9.1). So the writer
-  // has room for kIntentInstancesPerVehicle x max_vehicles instances and is replaced by a fresh
-  // one before they run out (rotate_intent_writer); readers see the old writer leave and free
-  // its instances themselves.
-  const int32_t instances = kIntentInstancesPerVehicle * config_.max_vehicles;
-  const uint32_t strength = static_cast<uint32_t>(std::max(0, config_.ownership_strength));
-  const bool exclusive = config_.ownership_strength >= 0;
-  return IntentWriter::create(*participant_, config_.intent_topic, "curbside_intent_writer",
-                              [=](eprosima::fastdds::dds::DataWriterQos& q) {
-                                auto& limits = q.resource_limits();
-                                limits.max_instances = instances;
-                                limits.max_samples = instances * std::max(1, limits.max_samples_per_instance);
-                                // OWNERSHIP is per writer (each replica of a shard has its own
-                                // strength); without ownership_strength the profile's SHARED stays.
-                                if (exclusive) {
-                                  q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
-                                  q.ownership_strength().value = strength;
-                                }
-                              });
+  // is replaced by a fresh one before its max_instances run out (rotate_intent_writer); readers
+  // see the old writer leave and free its instances themselves.
+  const int32_t instances = (*w)->get()->get_qos().resource_limits().max_instances;
+  if (instances < 2 * config_.max_vehicles) {
+    return invalid_argument("intent_writer_profile '" + config_.intent_writer_profile + "': max_instances " + std::to_string(instances) +
+                            " must be at least 2 x max_vehicles (" + std::to_string(2 * config_.max_vehicles) + ")");
+  }
+  intent_capacity_ = instances;
+  return w;
 }
 
 Service::~Service() {
@@ -371,7 +373,7 @@ void Service::housekeeping(int64_t now_ns) {
 }
 
 void Service::rotate_intent_writer(int64_t now_ns) {
-  const int threshold = (kIntentInstancesPerVehicle - 1) * config_.max_vehicles;
+  const int threshold = intent_capacity_ - config_.max_vehicles;
   if (retiring_intent_) {
     // Delete the old writer once every worker has started a new loop since the swap: none can
     // still be inside a write() on it.

@@ -53,9 +53,6 @@ class Service {
   class DdsIntentSink;
   class FeaturesListener;
   using IntentWriter = dds::Writer<dds::ConcurrentIntentFrameType>;
-  // Intent writer instances per vehicle of the table: the writer is replaced when the vehicles
-  // admitted since it started reach (this - 1) x max_vehicles.
-  static constexpr int kIntentInstancesPerVehicle = 4;
   [[nodiscard]] Result<std::unique_ptr<IntentWriter>> create_intent_writer();
   // Receive thread: creates, swaps in and deletes intent writers (see create_intent_writer).
   void rotate_intent_writer(int64_t now_ns);
@@ -93,6 +90,7 @@ class Service {
   std::unique_ptr<VehicleTable> vehicles_;  // receive thread only
   std::vector<int> vehicles_per_worker_;    // receive thread only (assign_worker)
   int intent_instances_ = 0;                // receive thread only: vehicles admitted on the current writer
+  int intent_capacity_ = 0;                 // the intent writer profile's max_instances
   int64_t next_intent_since_ns_ = 0;        // receive thread only
   std::vector<uint64_t> heartbeat_at_swap_; // receive thread only
   int64_t last_refusal_log_ns_ = 0;         // receive thread only

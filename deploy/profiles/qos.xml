@@ -114,8 +114,36 @@
          answers are replaced instead). deadline 100 ms per vehicle is what we offer at >= 10 Hz
          input (a reader may request >= 100 ms). Liveliness MANUAL_BY_TOPIC, lease 1 s: the
          service asserts it every 250 ms only while all workers make progress, so a planner
-         detects a hung service as well as a dead one within a lease. -->
+         detects a hung service as well as a dead one within a lease. max_instances bounds the
+         vehicles one writer registers: curbsided replaces the writer when the vehicles admitted
+         since it started reach max_instances - max_vehicles (so it must be >= 2 x max_vehicles;
+         docs/idl.md, "Instance lifecycle"). -->
     <data_writer profile_name="curbside_intent_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>131072</max_samples>
+          <max_instances>8192</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- intent, service side, small bounds for the intake test: curbside_intent_writer with 2048
+         instances, so a test of vehicles coming and going sees the writer replaced within
+         seconds. -->
+    <data_writer profile_name="curbside_intent_writer_small">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
@@ -139,13 +167,15 @@
 
     <!-- intent, client side (planner): matches the writer; requests liveliness with the same
          1 s lease (MANUAL_BY_TOPIC) and a 1 s deadline per vehicle (any reader deadline >= the
-         offered 100 ms matches). -->
+         offered 100 ms matches). Room for as many vehicles as one intent writer registers before
+         curbsided replaces it (4 x max_vehicles = 8192 at the defaults): the old writer's
+         instances are freed here when it leaves (docs/idl.md, "Instance lifecycle"). -->
     <data_reader profile_name="curbside_intent_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>32768</max_samples>
-          <max_instances>2048</max_instances>
+          <max_samples>131072</max_samples>
+          <max_instances>8192</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>256</allocated_samples>
         </resourceLimitsQos>
@@ -172,8 +202,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>32768</max_samples>
-          <max_instances>2048</max_instances>
+          <max_samples>131072</max_samples>
+          <max_instances>8192</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>256</allocated_samples>
         </resourceLimitsQos>
@@ -198,8 +228,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>8192000</max_samples>
-          <max_instances>4096</max_instances>
+          <max_samples>16384000</max_samples>
+          <max_instances>8192</max_instances>
           <max_samples_per_instance>2000</max_samples_per_instance>
           <allocated_samples>256</allocated_samples>
         </resourceLimitsQos>

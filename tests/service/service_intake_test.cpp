@@ -278,10 +278,11 @@ TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
 // and the refusals are counted.
 TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--max-vehicles", "512", "--max-vehicles-per-writer", "256",
-                       "--vehicle-idle-ms", "300"}));
-  // 3,000 distinct vehicles, one frame each, at most about 200 at a time in the table; more than
-  // the intent writer's 2,048 instances, so without eviction the last ones would go unanswered.
+  ASSERT_TRUE(h.start({"--workers", "2", "--max-vehicles", "1024", "--max-vehicles-per-writer", "512",
+                       "--vehicle-idle-ms", "300", "--intent-writer-profile", "curbside_intent_writer_small"}));
+  // 3,000 distinct vehicles, one frame each, a few hundred at a time in the table; more than the
+  // intent writer's 2,048 instances, so without eviction and writer replacement the last ones
+  // would go unanswered.
   constexpr uint32_t kVisitors = 3000;
   for (uint32_t v = 0; v < kVisitors; ++v) {
     ASSERT_TRUE(h.write(h.frame(100000 + v, 0, static_cast<int>(v), 1)));
@@ -300,12 +301,12 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   msg::ServiceStatus st;
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.evicted_vehicles() >= 2000; }, 20s, &st))
       << h.service().output();
-  EXPECT_LE(st.active_vehicles(), 512u);
+  EXPECT_LE(st.active_vehicles(), 1024u);
   EXPECT_EQ(st.refused_vehicles(), 0u);
   EXPECT_EQ(st.publish_failures(), 0u);
-  EXPECT_GE(st.intent_writer_rotations(), 1u);  // 3,000 > 3 x max_vehicles admitted on one writer
+  EXPECT_GE(st.intent_writer_rotations(), 2u);  // 3,000 > 2 x (2,048 - 1,024)
 
-  // A second writer floods 5,000 ids while alive: it gets its quota of 256, no more.
+  // A second writer floods 5,000 ids while alive: it gets its quota of 512, no more.
   auto flooder = dds::Writer<msg::FeatureFramePubSubType>::create(h.participant(), "curbside/features",
                                                                   "curbside_features_test_writer");
   ASSERT_TRUE(flooder.ok());
