@@ -16,6 +16,7 @@ constexpr size_t kEncapsulationBytes = 4;
 // Reads primitives from the body; alignment is relative to the body's start, as in XCDR1.
 class Cursor {
  public:
+  Cursor() = default;
   Cursor(const uint8_t* body, size_t size, bool little) : body_(body), size_(size), little_(little) {}
 
   bool u32(uint32_t& v) noexcept {
@@ -42,9 +43,9 @@ class Cursor {
     pos_ = at + n;
     return true;
   }
-  const uint8_t* body_;
-  size_t size_;
-  bool little_;
+  const uint8_t* body_ = nullptr;
+  size_t size_ = 0;
+  bool little_ = false;
   size_t pos_ = 0;
 };
 
@@ -57,9 +58,8 @@ CdrVerdict fail(CdrProblem problem, CdrField field, uint64_t got = 0, uint64_t b
   return v;
 }
 
-// Checks size and encapsulation; on success body/body_size/little describe the body.
-bool open_sample(const uint8_t* data, size_t length, size_t max_length, CdrVerdict& v, const uint8_t*& body,
-                 size_t& body_size, bool& little) noexcept {
+// Checks size and encapsulation; on success `cursor` reads the body.
+bool open_sample(const uint8_t* data, size_t length, size_t max_length, CdrVerdict& v, Cursor& cursor) noexcept {
   if (length > max_length) {
     v = fail(CdrProblem::too_large, CdrField::sample, length, max_length);
     return false;
@@ -73,9 +73,7 @@ bool open_sample(const uint8_t* data, size_t length, size_t max_length, CdrVerdi
     v = fail(CdrProblem::encapsulation, CdrField::sample, id, 0);
     return false;
   }
-  little = id == kCdrLittleEndian;
-  body = data + kEncapsulationBytes;
-  body_size = length - kEncapsulationBytes;
+  cursor = Cursor(data + kEncapsulationBytes, length - kEncapsulationBytes, id == kCdrLittleEndian);
   return true;
 }
 
@@ -101,11 +99,8 @@ bool bounded_string(Cursor& c, CdrField field, uint32_t max_chars, CdrVerdict& v
 CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_length,
                                  FeatureFrameHeader* header) noexcept {
   CdrVerdict v;
-  const uint8_t* body = nullptr;
-  size_t body_size = 0;
-  bool little = false;
-  if (!open_sample(data, length, max_length, v, body, body_size, little)) return v;
-  Cursor c(body, body_size, little);
+  Cursor c;
+  if (!open_sample(data, length, max_length, v, c)) return v;
   FeatureFrameHeader h;
   if (!c.u32(h.vehicle_id)) return fail(CdrProblem::truncated, CdrField::vehicle_id, length);
   if (!c.u64(h.frame_seq)) return fail(CdrProblem::truncated, CdrField::frame_seq, length);
@@ -166,11 +161,8 @@ CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_
 
 CdrVerdict prescan_control_request(const uint8_t* data, size_t length, size_t max_length) noexcept {
   CdrVerdict v;
-  const uint8_t* body = nullptr;
-  size_t body_size = 0;
-  bool little = false;
-  if (!open_sample(data, length, max_length, v, body, body_size, little)) return v;
-  Cursor c(body, body_size, little);
+  Cursor c;
+  if (!open_sample(data, length, max_length, v, c)) return v;
   if (!bounded_string(c, CdrField::instance_id, msg::MAX_NAME_CHARS, v, length)) return v;
   uint32_t command = 0;
   if (!c.u32(command)) return fail(CdrProblem::truncated, CdrField::command, length);

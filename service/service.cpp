@@ -27,6 +27,15 @@ const char* refusal_name(VehicleRefusal r) noexcept {
   return "?";
 }
 
+// "dropped 12 undecodable features samples (340 in all); the latest: <why>", then `logged` = total.
+void log_undecodable(const char* topic, uint64_t total, uint64_t& logged, const dds::CdrVerdict& latest) {
+  char why[160];
+  dds::describe_cdr_verdict(latest, why, sizeof why);
+  std::fprintf(stderr, "curbsided: dropped %llu undecodable %s samples (%llu in all); the latest: %s\n",
+               static_cast<unsigned long long>(total - logged), topic, static_cast<unsigned long long>(total), why);
+  logged = total;
+}
+
 WriterKey writer_key(const eprosima::fastrtps::rtps::InstanceHandle_t& h) noexcept {
   WriterKey k;
   for (int i = 0; i < 16; ++i) k.bytes[i] = h.value[i];
@@ -356,12 +365,7 @@ void Service::housekeeping(int64_t now_ns) {
   const uint64_t undecodable = features_type_->undecodable();
   const uint64_t refused = refused_vehicles_.load(std::memory_order_relaxed);
   if (undecodable != logged_undecodable_) {
-    char why[160];
-    dds::describe_cdr_verdict(features_type_->last_undecodable(), why, sizeof why);
-    std::fprintf(stderr, "curbsided: dropped %llu undecodable features samples (%llu in all); the latest: %s\n",
-                 static_cast<unsigned long long>(undecodable - logged_undecodable_),
-                 static_cast<unsigned long long>(undecodable), why);
-    logged_undecodable_ = undecodable;
+    log_undecodable("features", undecodable, logged_undecodable_, features_type_->last_undecodable());
   }
   if (refused != logged_refused_) {
     std::fprintf(stderr, "curbsided: refused %llu frames of unadmitted vehicles (%llu in all); the latest: vehicle %u, %s\n",
@@ -574,12 +578,7 @@ void Service::poll_control() {
   const uint64_t undecodable = control_type_->undecodable();
   const auto now = std::chrono::steady_clock::now();
   if (undecodable != logged_control_undecodable_ && now - last_control_log_ >= std::chrono::seconds(1)) {
-    char why[160];
-    dds::describe_cdr_verdict(control_type_->last_undecodable(), why, sizeof why);
-    std::fprintf(stderr, "curbsided: dropped %llu undecodable control samples (%llu in all); the latest: %s\n",
-                 static_cast<unsigned long long>(undecodable - logged_control_undecodable_),
-                 static_cast<unsigned long long>(undecodable), why);
-    logged_control_undecodable_ = undecodable;
+    log_undecodable("control", undecodable, logged_control_undecodable_, control_type_->last_undecodable());
     last_control_log_ = now;
   }
 }
