@@ -4,6 +4,7 @@ add_library(curbside_dds
   cdr_prescan.cpp
   dds_environment.cpp
   guarded_types.cpp
+  instance_slots.cpp
   loopback_policy.cpp
   participant.cpp
   probe_frames.cpp
@@ -21,6 +22,6 @@ set_target_properties(curbside-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME dds_unit_tests LABEL unit
-    SOURCES guarded_types_test.cpp idl_bounds_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
+    SOURCES guarded_types_test.cpp idl_bounds_test.cpp instance_slots_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
     LIBS curbside::dds)
 endif()

@@ -1,5 +1,6 @@
 #include "dds/guarded_types.hpp"
 
+#include <chrono>
 #include <cstring>
 
 #include <fastrtps/utils/md5.h>
@@ -10,20 +11,15 @@ namespace {
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-uint64_t mix64(uint64_t x) noexcept {  // splitmix64 finaliser
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+// The key object whose sample was just refused, per Fast DDS thread: getKey() follows the
+// key's deserialize() on the same thread, and sends it to the first newcomer bucket.
+thread_local const void* t_refused_key = nullptr;
 
 }  // namespace
 
-GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t key_buckets, uint64_t bucket_seed)
-    : key_buckets_(key_buckets > 0 ? key_buckets : 1), bucket_seed_(bucket_seed) {}
-
-uint32_t GuardedFeatureFrameType::bucket_of(uint32_t vehicle_id) const noexcept {
-  return static_cast<uint32_t>(mix64(vehicle_id ^ bucket_seed_) % key_buckets_);
-}
+GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
+                                                 uint64_t seed)
+    : instances_(slots, newcomer_buckets, slot_idle_ns, seed) {}
 
 void* GuardedFeatureFrameType::createData() {
   void* data = msg::FeatureFramePubSubType::createData();
@@ -54,9 +50,10 @@ bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* da
   FeatureFrameHeader header;
   CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
   if (is_key_object(data)) {
-    // Fast DDS needs only the key here, and ignores the result: a refused sample gets bucket 0
-    // and is dropped when taken.
+    // Fast DDS needs only the key here, and ignores the result: a refused sample goes to the
+    // first newcomer bucket and is dropped when taken.
     frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
+    t_refused_key = verdict.header_ok ? nullptr : data;
     return true;
   }
   last_refusal_ = CdrVerdict{};
@@ -85,7 +82,11 @@ bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* da
 }
 
 bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
-  const uint32_t bucket = bucket_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id());
+  const int64_t now_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const uint32_t bucket = data == t_refused_key
+                              ? instances_.slots()
+                              : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), now_ns);
   for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
   handle->value[0] = 0xcb;  // never all zeros: that is HANDLE_NIL
   handle->value[12] = static_cast<uint8_t>(bucket >> 24);

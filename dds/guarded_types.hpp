@@ -3,14 +3,14 @@
 // cdr_prescan refuses (shared/dds/NOTES.md: the generated one catches only
 // NotEnoughMemoryException, and an XCDR2 header aborted the process on Fast DDS's receive thread).
 //
-// GuardedFeatureFrameType also decides the reader's instances: getKey() maps a vehicle_id to one
-// of `key_buckets` instance handles (a seeded hash), so no writer — however many vehicle ids it
-// invents — can exhaust the reader's max_instances and lock new vehicles out. Fast DDS computes
-// the key this way for every sample without an inline key hash, which is every ALIVE sample to a
-// reader that does not ask for inline QoS (Fast DDS and Cyclone writers alike). The history depth
-// then applies per bucket; vehicles sharing a bucket share its depth (docs/idl.md).
+// GuardedFeatureFrameType also decides the reader's instances: getKey() maps a vehicle_id to its
+// InstanceSlots instance (a slot of its own while it is live, else a shared newcomer bucket),
+// so no writer — however many vehicle ids it invents — can exhaust the reader's max_instances
+// and lock new vehicles out. Fast DDS computes the key this way for every sample
+// without an inline key hash, which is every ALIVE sample to a reader that does not ask for
+// inline QoS (Fast DDS and Cyclone writers alike). See docs/idl.md, "Limits".
 //
-//   auto type = std::make_unique<GuardedFeatureFrameType>(1024, seed);
+//   auto type = std::make_unique<GuardedFeatureFrameType>(2048, 64, idle_ns, seed);
 //   GuardedFeatureFrameType* guard = type.get();
 //   auto reader = Reader<...>::create(participant, "curbside/features", profile, {}, std::move(type));
 //   if (reader->take_next_sample(&frame, &info) == OK && guard->last_refusal().problem != none) ...
@@ -24,21 +24,21 @@
 #include <cstdint>
 
 #include "dds/cdr_prescan.hpp"
+#include "dds/instance_slots.hpp"
 #include "idl/curbsidePubSubTypes.h"
 
 namespace curbside::dds {
 
 class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
  public:
-  GuardedFeatureFrameType(uint32_t key_buckets, uint64_t bucket_seed);
+  GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns, uint64_t seed);
 
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override;
   void* createData() override;
   void deleteData(void* data) override;
 
-  uint32_t key_buckets() const noexcept { return key_buckets_; }
-  uint32_t bucket_of(uint32_t vehicle_id) const noexcept;
+  InstanceSlots& instances() noexcept { return instances_; }
 
   // The sample last taken into a caller's object had a good header but broke a bound: its
   // header fields are set, it has no pedestrians, and this says what was wrong (answer it).
@@ -50,8 +50,7 @@ class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
  private:
   bool is_key_object(const void* data) const noexcept;
 
-  uint32_t key_buckets_;
-  uint64_t bucket_seed_;
+  InstanceSlots instances_;
   // The objects Fast DDS created through createData(): its history decodes keys into them.
   static constexpr int kKeyObjects = 4;
   std::atomic<const void*> key_objects_[kKeyObjects] = {};

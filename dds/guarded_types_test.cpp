@@ -68,10 +68,11 @@ void put_u32_le(std::vector<uint8_t>& b, size_t at, uint32_t v) {
 // Body offsets of a little-endian FeatureFrame: vehicle_id @0, frame_seq @8, source_stamp @16,
 // schema_hash @24, pedestrian count @32, first track_id @36, its attention length @40.
 constexpr size_t kPedCount = 4 + 32;
+constexpr int64_t kIdleNs = 5'000'000'000;
 constexpr size_t kFirstAttentionLength = 4 + 40;
 
 TEST(GuardedFeatureFrame, DecodesAWellFormedFrameInEitherByteOrder) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   auto bytes = serialize(make_frame(7, 3));
   ASSERT_EQ(bytes[1], 0x01) << "expected little-endian CDR from this host";
   auto d = decode(type, bytes);
@@ -100,7 +101,7 @@ TEST(GuardedFeatureFrame, DecodesAWellFormedFrameInEitherByteOrder) {
 }
 
 TEST(GuardedFeatureFrame, Xcdr2AndUnknownEncapsulationsAreDroppedAndCounted) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   const uint16_t ids[] = {0x0006, 0x0007, 0x0002, 0x0003, 0x0010, 0xffff};
   uint64_t n = 0;
   for (uint16_t id : ids) {
@@ -118,7 +119,7 @@ TEST(GuardedFeatureFrame, Xcdr2AndUnknownEncapsulationsAreDroppedAndCounted) {
 }
 
 TEST(GuardedFeatureFrame, LengthsBeyondTheBoundsAreRefusedBeforeAllocationWithTheHeaderKept) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   auto bytes = serialize(make_frame(7, 2));
   put_u32_le(bytes, kPedCount, 0x7fffffff);  // claims 2^31 pedestrians
   auto d = decode(type, bytes);
@@ -144,7 +145,7 @@ TEST(GuardedFeatureFrame, LengthsBeyondTheBoundsAreRefusedBeforeAllocationWithTh
 }
 
 TEST(GuardedFeatureFrame, TruncatedSamplesAreRefusedWhereTheyEnd) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   const auto full = serialize(make_frame(7, 2));
   for (size_t n = 0; n < full.size(); ++n) {
     std::vector<uint8_t> cut(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(n));
@@ -161,7 +162,7 @@ TEST(GuardedFeatureFrame, TruncatedSamplesAreRefusedWhereTheyEnd) {
 }
 
 TEST(GuardedFeatureFrame, ASampleLargerThanTheLargestValidFrameIsDropped) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   auto bytes = serialize(make_frame(7, 1));
   bytes.resize(type.m_typeSize + 1, 0);
   EXPECT_FALSE(decode(type, bytes).delivered);
@@ -169,7 +170,7 @@ TEST(GuardedFeatureFrame, ASampleLargerThanTheLargestValidFrameIsDropped) {
 }
 
 TEST(GuardedFeatureFrame, RandomAndMutatedBytesNeverThrowNorExceedTheBounds) {
-  GuardedFeatureFrameType type(64, 1);
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   std::mt19937 rng(20261220);
   const auto valid = serialize(make_frame(7, 5, 12));
   for (int i = 0; i < 20000; ++i) {
@@ -195,9 +196,10 @@ TEST(GuardedFeatureFrame, RandomAndMutatedBytesNeverThrowNorExceedTheBounds) {
   }
 }
 
-TEST(GuardedFeatureFrame, KeysFallIntoAFixedNumberOfBuckets) {
-  GuardedFeatureFrameType type(16, 42);
+TEST(GuardedFeatureFrame, KeysAreAVehiclesOwnSlotOrOnceTheSlotsAreTakenANewcomerBucket) {
+  GuardedFeatureFrameType type(16, 4, kIdleNs, 42);
   std::set<std::vector<uint8_t>> handles;
+  std::vector<uint8_t> slot_handle;
   msg::FeatureFrame f;
   for (uint32_t v = 0; v < 10000; ++v) {
     f.vehicle_id(v);
@@ -206,18 +208,15 @@ TEST(GuardedFeatureFrame, KeysFallIntoAFixedNumberOfBuckets) {
     ASSERT_TRUE(h.isDefined());
     std::vector<uint8_t> bytes(16);
     for (int i = 0; i < 16; ++i) bytes[static_cast<size_t>(i)] = h.value[i];
+    if (v == 7) slot_handle = bytes;
     handles.insert(bytes);
   }
-  EXPECT_EQ(handles.size(), 16u);
-  // Another seed spreads the same ids differently (an outsider cannot aim at one bucket).
-  GuardedFeatureFrameType other(16, 43);
-  int same = 0;
-  for (uint32_t v = 0; v < 1000; ++v) same += type.bucket_of(v) == other.bucket_of(v);
-  EXPECT_LT(same, 200);
+  EXPECT_EQ(handles.size(), 16u + 4u);  // 16 slots (vehicles 0..15), then the buckets
+  EXPECT_EQ(slot_handle[15], 7);          // vehicle 7 took the 8th slot
 }
 
-TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesBucketZero) {
-  GuardedFeatureFrameType type(64, 1);
+TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesTheFirstBucket) {
+  GuardedFeatureFrameType type(64, 8, kIdleNs, 1);
   void* key = type.createData();
   auto bytes = serialize(make_frame(33, 2));
   SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
@@ -230,6 +229,9 @@ TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesBucketZ
   payload.data[1] = 0x07;                     // XCDR2
   ASSERT_TRUE(type.deserialize(&payload, key));
   EXPECT_EQ(frame->vehicle_id(), 0u);
+  InstanceHandle_t h;
+  ASSERT_TRUE(type.getKey(key, &h));
+  EXPECT_EQ(h.value[15], 64);  // the first newcomer bucket, after the 64 slots
   EXPECT_EQ(type.undecodable(), 0u);  // counted when taken, not when keyed
   type.deleteData(key);
 }

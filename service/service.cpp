@@ -163,7 +163,9 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   }
   s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
   s->vehicles_ = std::make_unique<VehicleTable>(
-      VehicleTableOptions{config.max_vehicles, config.max_vehicles_per_writer, config.max_vehicles});
+      VehicleTableOptions{config.max_vehicles,
+                          config.max_vehicles_per_writer > 0 ? config.max_vehicles_per_writer : std::max(1, config.max_vehicles / 2),
+                          config.max_vehicles});
   s->last_busy_ns_.assign(static_cast<size_t>(config.workers), 0);
   s->last_heartbeat_.assign(static_cast<size_t>(config.workers), 0);
   s->status_sample_.workers().reserve(msg::MAX_WORKERS);
@@ -178,21 +180,25 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   }
 
   // The features reader is created last: no sample can arrive before the workers exist. Its
-  // instances are key buckets (dds/guarded_types.hpp), as many as its profile's max_instances,
-  // with a seed of this process's own so no peer can aim its ids at one bucket.
+  // instances (dds/instance_slots.hpp) are max_vehicles slots, one per live vehicle, plus the
+  // rest of its profile's max_instances as newcomer buckets, hashed with a seed of this
+  // process's own so no peer can aim its ids at one bucket.
   eprosima::fastdds::dds::DataReaderQos features_qos;
   if (s->participant_->subscriber()->get_datareader_qos_from_profile(config.features_reader_profile, features_qos) !=
       ReturnCode_t::RETCODE_OK) {
     return invalid_argument("features_reader_profile: no DataReader QoS profile '" + config.features_reader_profile + "'");
   }
-  const int32_t buckets = features_qos.resource_limits().max_instances;
-  if (buckets <= 0 || buckets > (1 << 20)) {
+  const int32_t instances = features_qos.resource_limits().max_instances;
+  const int32_t buckets = instances - config.max_vehicles;
+  if (buckets < 1 || instances > (1 << 21)) {
     return invalid_argument("features_reader_profile '" + config.features_reader_profile + "': max_instances " +
-                            std::to_string(buckets) + " must be 1..1048576 (it is the number of key buckets)");
+                            std::to_string(instances) + " must exceed max_vehicles (" + std::to_string(config.max_vehicles) +
+                            "): one instance per vehicle, the rest shared by vehicles not yet admitted");
   }
   std::random_device entropy;
   auto features_type = std::make_unique<dds::GuardedFeatureFrameType>(
-      static_cast<uint32_t>(buckets), (uint64_t{entropy()} << 32) | entropy());
+      static_cast<uint32_t>(config.max_vehicles), static_cast<uint32_t>(buckets),
+      static_cast<int64_t>(config.vehicle_idle_ms) * 1000000, (uint64_t{entropy()} << 32) | entropy());
   s->features_type_ = features_type.get();
   auto features = dds::Reader<dds::GuardedFeatureFrameType>::create(*s->participant_, config.features_topic,
                                                                    config.features_reader_profile, {},
@@ -263,13 +269,20 @@ void Service::receive_loop() {
   eprosima::fastdds::dds::SampleInfo info;
   auto* reader = features_->get();
   int64_t next_housekeeping = steady_ns() + kHousekeepingPeriodNs;
+  bool more = false;  // samples left behind for housekeeping: take them without waiting
   while (intake_open_.load(std::memory_order_acquire)) {
-    if (features_->wait_for_data(std::chrono::milliseconds(50))) {
+    // data_available fires on arrival only: after a break below, the samples left in the
+    // history raise nothing, so the next round takes before it waits.
+    if (more || features_->wait_for_data(std::chrono::milliseconds(50))) {
+      more = false;
       while (intake_open_.load(std::memory_order_acquire) &&
              reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        // Invalid-data samples are instance state changes of a key bucket: nothing to answer.
+        // Invalid-data samples are instance state changes (a writer left): nothing to answer.
         if (info.valid_data) intake(sample, info);
-        if (steady_ns() >= next_housekeeping) break;  // a flood must not starve housekeeping
+        if (steady_ns() >= next_housekeeping) {
+          more = true;  // a flood must not starve housekeeping
+          break;
+        }
       }
     }
     const int64_t now = steady_ns();
@@ -298,7 +311,7 @@ void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dd
   FrameSlot* slot = w.acquire();
   while (!slot) {
     // Every slot of this worker is queued: back off. Meanwhile the reader's KEEP_LAST history
-    // replaces the oldest frames of each key bucket (counted as `skipped` from the sequence gaps).
+    // replaces the oldest frames of each vehicle (counted as `skipped` from the sequence gaps).
     std::this_thread::sleep_for(std::chrono::microseconds(50));
     slot = w.acquire();
   }

@@ -118,7 +118,7 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("drain_timeout_ms", c.drain_timeout_ms, 0, 600000));
   CURBSIDE_RETURN_IF_ERROR(check_range("status_period_ms", c.status_period_ms, 10, 60000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
-  CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 1, c.max_vehicles));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 0, c.max_vehicles));
   CURBSIDE_RETURN_IF_ERROR(check_range("vehicle_idle_ms", c.vehicle_idle_ms, 100, 3600000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_seq_jump", c.max_seq_jump, 1, 1 << 30));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_age_ms", c.max_stamp_age_ms, 1, 86400000));

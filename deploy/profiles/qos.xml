@@ -82,22 +82,23 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
-    <!-- features, service side. Instances are key buckets, not vehicles: the service's type
-         support hashes vehicle_id into max_instances (1024) buckets with a seed of its own
-         (dds/guarded_types.hpp), so no writer can exhaust the instances, however many ids it
-         invents (Fast DDS 2.9 never evicts an instance whose writer is alive). KEEP_LAST 4 per
-         bucket is the first shedding stage: while the receive thread is backed off, newer
-         frames replace the oldest of the same bucket (the service counts frame_seq gaps as
-         `skipped`). PREALLOCATED payloads of the largest valid FeatureFrame (75 KB) make a
-         hard size cap: the middleware drops a larger sample before copying it, so a peer's
-         megabyte sample costs nothing. Worst case, all 4096 samples held: about 310 MB;
-         normally a handful (docs/idl.md, "Limits"). -->
+    <!-- features, service side. Instances: one per vehicle in curbsided's table (max_vehicles,
+         2048) plus 64 newcomer buckets shared by ids it has not admitted (curbsided takes
+         max_instances - max_vehicles as the bucket count; dds/instance_slots.hpp). Fast DDS 2.9
+         never evicts an instance whose writer is alive, so a writer inventing ids could lock
+         new vehicles out of per-vehicle instances; here it only ever reaches the buckets.
+         KEEP_LAST 4 per instance is the first shedding stage: while the receive thread is backed
+         off, newer frames replace the oldest of the same vehicle (the service counts frame_seq
+         gaps as `skipped`). PREALLOCATED payloads of the largest valid FeatureFrame (75 KB)
+         make a hard size cap: the middleware drops a larger sample before copying it. Worst
+         case, every history full: 8448 x 75 KB, about 630 MB; normally a handful
+         (docs/idl.md, "Limits"). -->
     <data_reader profile_name="curbside_features_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <max_instances>1024</max_instances>
+          <max_samples>8448</max_samples>
+          <max_instances>2112</max_instances>
           <max_samples_per_instance>4</max_samples_per_instance>
           <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
@@ -330,8 +331,9 @@
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <!-- features, service side, small bounds for the overload test: the same policy as
-         curbside_features_reader with 16 key buckets x 4 frames, so the history reaches its
-         bound (and the resident set its plateau) within seconds. -->
+         curbside_features_reader with 16 instances x 4 frames, so the history reaches its bound
+         (and the resident set its plateau) within seconds. The test runs it with
+         max_vehicles 12: 12 vehicle slots and 4 newcomer buckets. -->
     <data_reader profile_name="curbside_features_reader_small">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>

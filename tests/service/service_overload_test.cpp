@@ -33,7 +33,7 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   // history (curbside_features_writer): a deep one left thousands of unacknowledged samples at
   // teardown, which hung Fast DDS 2.9 (docs/clients.md).
   ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0",
-                       "--features-reader-profile", "curbside_features_reader_small"},
+                       "--features-reader-profile", "curbside_features_reader_small", "--max-vehicles", "12"},
                       "svc-test", "curbside_features_writer"));
   constexpr int kVehicles = 10;
   constexpr auto kDuration = 6s;
