@@ -16,6 +16,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 if(CURBSIDE_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  find_package(CycloneDDS 0.10 REQUIRED)  # tests/foreign: a DDS participant that is not ours
 endif()
 if(CURBSIDE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

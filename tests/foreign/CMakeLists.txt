@@ -1,0 +1,56 @@
+# Foreign-writer fuzz (issue 23, README.md): curbside-foreign-fuzz, a Cyclone DDS C program whose
+# types idlc generates from idl/curbside.idl at build time and which links no Curbside library, and
+# the GoogleTest driver that runs it against curbsided.
+# Debian: cyclonedds-dev (library, CMake package, idlc_generate) and cyclonedds-tools (idlc),
+# found in cmake/CurbsideDependencies.cmake.
+
+# C types for the project's IDL: an interface target carrying curbside.c/.h, compiled once into
+# a static library without our warnings (generated code is not ours, like curbside::idl).
+idlc_generate(TARGET curbside_foreign_idl_sources FILES "${PROJECT_SOURCE_DIR}/idl/curbside.idl")
+add_library(curbside_foreign_idl STATIC)
+target_link_libraries(curbside_foreign_idl PRIVATE curbside_foreign_idl_sources PUBLIC CycloneDDS::ddsc)
+target_include_directories(curbside_foreign_idl SYSTEM PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")
+target_compile_options(curbside_foreign_idl PRIVATE -w)
+
+add_executable(curbside-foreign-fuzz
+  fuzz/main.c fuzz/options.c fuzz/endpoints.c fuzz/raw_sertype.c fuzz/cdr_writer.c fuzz/frame_gen.c
+  fuzz/fuzz_ctx.c fuzz/malformed.c fuzz/wellformed.c fuzz/answer_check.c fuzz/selfcheck.c)
+# C11 with GNU extensions: Cyclone's headers use `asm`. Not curbside_project_target(): its flag
+# set is C++'s (-Wnon-virtual-dtor ...), and this program must not see the project's include root.
+set_target_properties(curbside-foreign-fuzz PROPERTIES
+  C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON
+  RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+target_compile_options(curbside-foreign-fuzz PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(curbside-foreign-fuzz PRIVATE curbside_foreign_idl m)
+# Under ThreadSanitizer the fuzz program stays uninstrumented: TSan checks curbsided, and Cyclone's
+# own (uninstrumented) threads hand our serdata around with synchronisation TSan cannot see.
+if(CURBSIDE_SANITIZE STREQUAL "thread")
+  foreach(t curbside_foreign_idl curbside-foreign-fuzz)
+    target_compile_options(${t} PRIVATE -fno-sanitize=thread)
+    target_link_options(${t} PRIVATE -fno-sanitize=thread)
+  endforeach()
+endif()
+
+# The send rate and the RSS bound per build flavour. Release, measured on this 2-vCPU machine
+# (the test prints both on every run): 112,500 samples in 28 s at 4000/s, the whole test 38-39 s;
+# curbsided's RSS grew by 7.9-10.7 MiB over its post-start-up RSS (36.4 MiB) in five runs, so
+# +64 MiB leaves a 6x margin for a busier machine (its features reader may hold up to 8448 frames
+# of <= 75 KB while it falls behind). Sanitizer builds send the same samples at 1000/s (TIMEOUTs
+# are tripled there): under ThreadSanitizer the test took 124 s and the RSS grew by 60 MiB (150 ->
+# 212 MiB, one run). Their bound adds ASan's default 256 MiB quarantine of freed memory (ASan was
+# not measured: no address tree here) to 3 x the Release bound.
+if(CURBSIDE_SANITIZE)
+  set(foreign_fuzz_rate_hz 1000)
+  set(foreign_rss_growth_mib 448)
+else()
+  set(foreign_fuzz_rate_hz 4000)
+  set(foreign_rss_growth_mib 64)
+endif()
+
+curbside_add_dds_test(NAME foreign_fuzz_test SOURCES foreign_fuzz_test.cpp
+  LIBS curbside::service curbside::model TIMEOUT 180)
+add_dependencies(foreign_fuzz_test curbsided curbside-foreign-fuzz)
+target_compile_definitions(foreign_fuzz_test PRIVATE
+  CURBSIDE_FOREIGN_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml"
+  CURBSIDE_FOREIGN_FUZZ_RATE_HZ=${foreign_fuzz_rate_hz}
+  CURBSIDE_FOREIGN_RSS_GROWTH_MIB=${foreign_rss_growth_mib})
