@@ -126,7 +126,7 @@ bool all_finite(const msg::IntentFrame& a) {
 // does not balloon, and a well-behaved vehicle is answered throughout.
 TEST(ServiceIntake, ForeignBytesAreRefusedCountedAndNeverCrashTheService) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "1"}));
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0"}));  // no EXPIRED under a sanitizer
   // Its own participant: the harness's already has curbside/features with the real type.
   auto raw_participant = testing::make_test_participant("raw-bytes");
   ASSERT_TRUE(raw_participant);
@@ -163,7 +163,7 @@ TEST(ServiceIntake, ForeignBytesAreRefusedCountedAndNeverCrashTheService) {
   ASSERT_TRUE((*raw_writer)->write(raw).ok());
   send_good();
 
-  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.undecodable() >= 2; }, 20s))
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.undecodable() >= 2; }, 30s))
       << h.service().output();
   ASSERT_TRUE(dds::poll_until([&] { return answers_of(h, 5).size() >= 1 && answers_of(h, 1).size() >= 4; }, 20s))
       << h.service().output();
@@ -187,7 +187,7 @@ TEST(ServiceIntake, ForeignBytesAreRefusedCountedAndNeverCrashTheService) {
 // non-finite number in it.
 TEST(ServiceIntake, FiniteButHugeValuesAreRefusedNamingTheFeature) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "1"}));
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0"}));  // no EXPIRED under a sanitizer
   auto f = h.frame(3, 0, 0, 2);
   f.pedestrians()[1].positional()[0] = 1e25f;
   ASSERT_TRUE(h.write(f));
@@ -208,7 +208,7 @@ TEST(ServiceIntake, FiniteButHugeValuesAreRefusedNamingTheFeature) {
 // stop the vehicle's next frames from being served.
 TEST(ServiceIntake, ALyingFrameSeqIsRefusedAndPoisonsNothing) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "1"}));
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0"}));  // no EXPIRED under a sanitizer
   // One frame at a time: the reader keeps 4 frames per key bucket, and a burst could be thinned.
   size_t n = 0;
   auto send = [&](uint64_t seq) {
@@ -241,7 +241,7 @@ TEST(ServiceIntake, ALyingFrameSeqIsRefusedAndPoisonsNothing) {
 // latency quantiles describe OK answers only.
 TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "1"}));
+  ASSERT_TRUE(h.start({"--workers", "1", "--deadline-ms", "0"}));  // no EXPIRED under a sanitizer
   auto zero = h.frame(6, 0, 0, 1);
   zero.source_stamp_ns(0);
   auto ahead = h.frame(6, 1, 0, 1);
@@ -278,7 +278,8 @@ TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
 // and the refusals are counted.
 TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--max-vehicles", "1024", "--max-vehicles-per-writer", "512",
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--max-vehicles", "1024",
+                       "--max-vehicles-per-writer", "512",
                        "--vehicle-idle-ms", "300", "--intent-writer-profile", "curbside_intent_writer_small"}));
   // 3,000 distinct vehicles, one frame each, a few hundred at a time in the table; more than the
   // intent writer's 2,048 instances, so without eviction and writer replacement the last ones
