@@ -232,7 +232,7 @@ Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
       q.ownership_strength().value = strength;
     };
   }
-  auto w = IntentWriter::create(*participant_, config_.intent_topic, config_.intent_writer_profile, ownership);
+  auto w = IntentWriter::create(*participant_, config_.intent_topic, "curbside_intent_writer", ownership);
   if (!w) return w.status();
   // Instances: Fast DDS 2.9 never frees a writer's instance unless it is unregistered, and an
   // unregister (an empty-payload DATA) wedges every Fast DDS 2.9 reader that receives it across
@@ -241,7 +241,7 @@ Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
   // see the old writer leave and free its instances themselves.
   const int32_t instances = (*w)->get()->get_qos().resource_limits().max_instances;
   if (instances < 2 * config_.max_vehicles) {
-    return invalid_argument("intent_writer_profile '" + config_.intent_writer_profile + "': max_instances " + std::to_string(instances) +
+    return invalid_argument("curbside_intent_writer: max_instances " + std::to_string(instances) +
                             " must be at least 2 x max_vehicles (" + std::to_string(2 * config_.max_vehicles) + ")");
   }
   intent_capacity_ = instances;

@@ -80,7 +80,6 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "ownership_strength") s = read_int(v, where, k, cfg.ownership_strength);
     else if (k == "features_topic") s = read_string(v, where, k, cfg.features_topic);
     else if (k == "features_reader_profile") s = read_string(v, where, k, cfg.features_reader_profile);
-    else if (k == "intent_writer_profile") s = read_string(v, where, k, cfg.intent_writer_profile);
     else if (k == "intent_topic") s = read_string(v, where, k, cfg.intent_topic);
     else if (k == "status_topic") s = read_string(v, where, k, cfg.status_topic);
     else if (k == "control_topic") s = read_string(v, where, k, cfg.control_topic);
@@ -167,7 +166,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
 
   // 2. Command line, parsed first so --config is known; its values are applied after the file.
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
-  std::string config_file, model, profile, qos, instance_id, features_reader_profile, intent_writer_profile, metrics_listen;
+  std::string config_file, model, profile, qos, instance_id, features_reader_profile, metrics_listen;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
@@ -197,7 +196,6 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
   app.add_option("--metrics-listen", metrics_listen, "serve /metrics and /healthz on HOST:PORT (port 0: any free)");
   app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
-  app.add_option("--intent-writer-profile", intent_writer_profile, "QoS profile of the intent writer");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -242,7 +240,6 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (no_mirror) cfg.ros2_mirror = false;
   if (!metrics_listen.empty()) cfg.metrics_listen = metrics_listen;
   if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
-  if (!intent_writer_profile.empty()) cfg.intent_writer_profile = intent_writer_profile;
 
   // A profile given without a QoS file gets the qos.xml beside it.
   if (!cfg.profile.empty() && (cfg.qos.empty() || (!profile.empty() && qos.empty() && cfg.qos == env_qos))) {

@@ -49,7 +49,6 @@ struct ServiceConfig {
 
   // QoS profile names in `qos` (the bounds of the DDS histories, i.e. the service's memory).
   std::string features_reader_profile = "curbside_features_reader";
-  std::string intent_writer_profile = "curbside_intent_writer";
   std::string features_topic = "curbside/features";
   std::string intent_topic = "curbside/intent";
   std::string status_topic = "curbside/status";

@@ -141,30 +141,6 @@
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
-    <!-- intent, service side, small bounds for the intake test: curbside_intent_writer with 2048
-         instances, so a test of vehicles coming and going sees the writer replaced within
-         seconds. -->
-    <data_writer profile_name="curbside_intent_writer_small">
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <resourceLimitsQos>
-          <max_samples>32768</max_samples>
-          <max_instances>2048</max_instances>
-          <max_samples_per_instance>16</max_samples_per_instance>
-          <allocated_samples>256</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><nanosec>100000000</nanosec></period></deadline>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
-        </liveliness>
-      </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
-    </data_writer>
 
     <!-- intent, client side (planner): matches the writer; requests liveliness with the same
          1 s lease (MANUAL_BY_TOPIC) and a 1 s deadline per vehicle (any reader deadline >= the

@@ -278,16 +278,28 @@ TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
 // and the refusals are counted.
 TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--max-vehicles", "1024",
-                       "--max-vehicles-per-writer", "512",
-                       "--vehicle-idle-ms", "300", "--intent-writer-profile", "curbside_intent_writer_small"}));
-  // 3,000 distinct vehicles, one frame each, a few hundred at a time in the table; more than the
-  // intent writer's 2,048 instances, so without eviction and writer replacement the last ones
-  // would go unanswered.
-  constexpr uint32_t kVisitors = 3000;
+  // The production profiles and table size (2,048 vehicles, half of them per writer, an intent
+  // writer of 8,192 instances); vehicles go quiet after 300 ms.
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--vehicle-idle-ms", "300"}));
+  // 10,000 distinct vehicles, one frame each, at most about 750 at a time in the table; more
+  // than the intent writer's 8,192 instances, so without eviction and writer replacement the
+  // last ones would go unanswered.
+  // Half of them from a second writer: a Fast DDS 2.9 writer cannot free its own instances
+  // either (an unregister would wedge the service's reader), so one writer holds at most its
+  // max_instances vehicle ids over its life (docs/idl.md, "Instance lifecycle").
+  constexpr uint32_t kVisitors = 10000;
+  auto second = dds::Writer<msg::FeatureFramePubSubType>::create(h.participant(), "curbside/features",
+                                                                 "curbside_features_test_writer");
+  ASSERT_TRUE(second.ok());
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
   for (uint32_t v = 0; v < kVisitors; ++v) {
-    ASSERT_TRUE(h.write(h.frame(100000 + v, 0, static_cast<int>(v), 1)));
-    if (v % 100 == 99) std::this_thread::sleep_for(400ms);
+    const auto f = h.frame(100000 + v, 0, static_cast<int>(v), 1);
+    if (v < kVisitors / 2) {
+      ASSERT_TRUE(h.write(f));
+    } else {
+      ASSERT_TRUE((*second)->write(f).ok());
+    }
+    if (v % 250 == 249) std::this_thread::sleep_for(400ms);
   }
   EXPECT_TRUE(h.wait_for_answers(kVisitors, 60s)) << h.answer_count() << " of " << kVisitors << "; " << last_status(h)
                                                   << "\n" << h.service().output();
@@ -300,14 +312,14 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   }
   EXPECT_TRUE(missing.empty()) << "unanswered:" << missing;
   msg::ServiceStatus st;
-  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.evicted_vehicles() >= 2000; }, 20s, &st))
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.evicted_vehicles() >= 9000; }, 20s, &st))
       << h.service().output();
-  EXPECT_LE(st.active_vehicles(), 1024u);
+  EXPECT_LE(st.active_vehicles(), 1000u);
   EXPECT_EQ(st.refused_vehicles(), 0u);
   EXPECT_EQ(st.publish_failures(), 0u);
-  EXPECT_GE(st.intent_writer_rotations(), 2u);  // 3,000 > 2 x (2,048 - 1,024)
+  EXPECT_GE(st.intent_writer_rotations(), 1u);  // 10,000 > 8,192 - 2,048
 
-  // A second writer floods 5,000 ids while alive: it gets its quota of 512, no more.
+  // A second writer floods 5,000 ids while alive: it gets its quota of 1,024, no more.
   auto flooder = dds::Writer<msg::FeatureFramePubSubType>::create(h.participant(), "curbside/features",
                                                                   "curbside_features_test_writer");
   ASSERT_TRUE(flooder.ok());
@@ -342,7 +354,9 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   }
   EXPECT_GT(flood_answers, 0u);
   EXPECT_LT(flood_ids.size(), 5000u) << "every invented id was admitted: no quota";
-  EXPECT_NE(h.service().output().find("its writer holds max_vehicles_per_writer vehicles"), std::string::npos);
+  EXPECT_TRUE(dds::poll_until(
+      [&] { return h.service().output().find("its writer holds max_vehicles_per_writer vehicles") != std::string::npos; }, 5s))
+      << h.service().output();
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 }
