@@ -109,49 +109,29 @@ CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_
   if (header) *header = h;
   v.header_ok = true;
 
+  // From here on the header is kept: the verdict says where (pedestrian, stream) it went wrong.
+  auto problem = [&v](CdrProblem what, CdrField field, uint64_t got, uint64_t bound = 0) {
+    v.problem = what;
+    v.field = field;
+    v.got = got;
+    v.bound = bound;
+    return v;
+  };
   uint32_t n_peds = 0;
-  if (!c.u32(n_peds)) {
-    v.problem = CdrProblem::truncated;
-    v.field = CdrField::pedestrians;
-    v.got = length;
-    return v;
-  }
+  if (!c.u32(n_peds)) return problem(CdrProblem::truncated, CdrField::pedestrians, length);
   if (n_peds > msg::MAX_PEDESTRIANS) {
-    v.problem = CdrProblem::pedestrians;
-    v.field = CdrField::pedestrians;
-    v.got = n_peds;
-    v.bound = msg::MAX_PEDESTRIANS;
-    return v;
+    return problem(CdrProblem::pedestrians, CdrField::pedestrians, n_peds, msg::MAX_PEDESTRIANS);
   }
   for (uint32_t p = 0; p < n_peds; ++p) {
     v.pedestrian = static_cast<int>(p);
     uint32_t track = 0;
-    if (!c.u32(track)) {
-      v.problem = CdrProblem::truncated;
-      v.field = CdrField::track_id;
-      v.got = length;
-      return v;
-    }
+    if (!c.u32(track)) return problem(CdrProblem::truncated, CdrField::track_id, length);
     for (int s = 0; s < 3; ++s) {
       v.stream = s;
-      v.field = CdrField::stream;
       uint32_t n = 0;
-      if (!c.u32(n)) {
-        v.problem = CdrProblem::truncated;
-        v.got = length;
-        return v;
-      }
-      if (n > msg::MAX_STREAM_FEATURES) {
-        v.problem = CdrProblem::stream;
-        v.got = n;
-        v.bound = msg::MAX_STREAM_FEATURES;
-        return v;
-      }
-      if (!c.skip(n, 4)) {
-        v.problem = CdrProblem::truncated;
-        v.got = length;
-        return v;
-      }
+      if (!c.u32(n)) return problem(CdrProblem::truncated, CdrField::stream, length);
+      if (n > msg::MAX_STREAM_FEATURES) return problem(CdrProblem::stream, CdrField::stream, n, msg::MAX_STREAM_FEATURES);
+      if (!c.skip(n, 4)) return problem(CdrProblem::truncated, CdrField::stream, length);
     }
   }
   CdrVerdict ok;
