@@ -82,11 +82,12 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
-    <!-- features, service side. Instances: one per vehicle in curbsided's table (max_vehicles,
-         2048) plus 64 newcomer buckets shared by ids it has not admitted (curbsided takes
-         max_instances - max_vehicles as the bucket count; dds/instance_slots.hpp). Fast DDS 2.9
-         never evicts an instance whose writer is alive, so a writer inventing ids could lock
-         new vehicles out of per-vehicle instances; here it only ever reaches the buckets.
+    <!-- features, service side. Instances: a slot per live vehicle (max_vehicles, 2048) plus 64
+         newcomer buckets shared by ids that find every slot held by a vehicle seen within
+         vehicle_idle_ms (curbsided takes max_instances - max_vehicles as the bucket count;
+         dds/instance_slots.hpp). Fast DDS 2.9 never evicts an instance whose writer is alive, so
+         with one instance per id a writer inventing ids could lock new vehicles out; here new
+         ids at worst wait in the buckets.
          KEEP_LAST 4 per instance is the first shedding stage: while the receive thread is backed
          off, newer frames replace the oldest of the same vehicle (the service counts frame_seq
          gaps as `skipped`). PREALLOCATED payloads of the largest valid FeatureFrame (75 KB)
