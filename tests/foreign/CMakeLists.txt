@@ -31,17 +31,20 @@ if(CURBSIDE_SANITIZE STREQUAL "thread")
   endforeach()
 endif()
 
-# The send rate and the RSS bound per build flavour. Release, measured on this 2-vCPU machine
-# (the test prints both on every run): 112,500 samples in 28 s at 4000/s, the whole test 38-39 s;
+# The send rate and the RSS bound per build flavour, from runs on this 2-vCPU machine (the test
+# prints both every run). Release: 112,500 samples in 28 s at 4000/s, the whole test 38-39 s;
 # curbsided's RSS grew by 7.9-10.7 MiB over its post-start-up RSS (36.4 MiB) in five runs, so
-# +64 MiB leaves a 6x margin for a busier machine (its features reader may hold up to 8448 frames
-# of <= 75 KB while it falls behind). Sanitizer builds send the same samples at 1000/s (TIMEOUTs
-# are tripled there): under ThreadSanitizer the test took 124 s and the RSS grew by 60 MiB (150 ->
-# 212 MiB, one run). Their bound adds ASan's default 256 MiB quarantine of freed memory (ASan was
-# not measured: no address tree here) to 3 x the Release bound.
-if(CURBSIDE_SANITIZE)
+# +64 MiB leaves a 6x margin for a busier machine. Sanitizer builds send the same samples at
+# 1000/s (TIMEOUTs are tripled there). ThreadSanitizer: +60 MiB in one run (150 -> 212 MiB), bound
+# +256 MiB. AddressSanitizer: +449 MiB in one run (57 -> 506 MiB): it keeps 256 MiB of freed
+# memory in quarantine and its allocator's slabs on top, so its bound, +768 MiB, checks only that
+# nothing grows without limit; the Release bound is the one that measures the service.
+if(CURBSIDE_SANITIZE STREQUAL "address")
   set(foreign_fuzz_rate_hz 1000)
-  set(foreign_rss_growth_mib 448)
+  set(foreign_rss_growth_mib 768)
+elseif(CURBSIDE_SANITIZE)
+  set(foreign_fuzz_rate_hz 1000)
+  set(foreign_rss_growth_mib 256)
 else()
   set(foreign_fuzz_rate_hz 4000)
   set(foreign_rss_growth_mib 64)
