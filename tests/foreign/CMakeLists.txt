@@ -39,6 +39,9 @@ endif()
 # +256 MiB. AddressSanitizer: +449 MiB in one run (57 -> 506 MiB): it keeps 256 MiB of freed
 # memory in quarantine and its allocator's slabs on top, so its bound, +768 MiB, checks only that
 # nothing grows without limit; the Release bound is the one that measures the service.
+# Under a sanitizer the two cores are slower than the hostile load: vehicle 1 may then be
+# answered OVERLOADED (an older frame shed for its newer one) and later, so those runs allow
+# both (every second must still have OK answers); Release allows neither.
 if(CURBSIDE_SANITIZE STREQUAL "address")
   set(foreign_fuzz_rate_hz 1000)
   set(foreign_rss_growth_mib 768)
@@ -49,6 +52,13 @@ else()
   set(foreign_fuzz_rate_hz 4000)
   set(foreign_rss_growth_mib 64)
 endif()
+if(CURBSIDE_SANITIZE)
+  set(foreign_max_latency_s 10.0)
+  set(foreign_allow_shed 1)
+else()
+  set(foreign_max_latency_s 2.0)
+  set(foreign_allow_shed 0)
+endif()
 
 curbside_add_dds_test(NAME foreign_fuzz_test SOURCES foreign_fuzz_test.cpp
   LIBS curbside::service curbside::model TIMEOUT 180)
@@ -56,4 +66,6 @@ add_dependencies(foreign_fuzz_test curbsided curbside-foreign-fuzz)
 target_compile_definitions(foreign_fuzz_test PRIVATE
   CURBSIDE_FOREIGN_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml"
   CURBSIDE_FOREIGN_FUZZ_RATE_HZ=${foreign_fuzz_rate_hz}
-  CURBSIDE_FOREIGN_RSS_GROWTH_MIB=${foreign_rss_growth_mib})
+  CURBSIDE_FOREIGN_RSS_GROWTH_MIB=${foreign_rss_growth_mib}
+  CURBSIDE_FOREIGN_MAX_LATENCY_S=${foreign_max_latency_s}
+  CURBSIDE_FOREIGN_ALLOW_SHED=${foreign_allow_shed})

@@ -30,7 +30,10 @@ constexpr uint32_t kVehicle = 1;      // the well-behaved vehicle (the fuzz neve
 constexpr auto kFramePeriod = 33ms;   // ~30 Hz
 constexpr auto kWarmUp = 2s;          // valid traffic before the RSS baseline is taken
 constexpr int kFramesAfterFuzz = 30;  // one more second of valid frames, all answered OK
-constexpr double kMaxLatencyS = 2.0;  // vehicle 1, publish - source stamp (the deadline is off)
+// Vehicle 1, publish - source stamp (the deadline is off), and whether it may be shed
+// (OVERLOADED), per build flavour (CMakeLists.txt).
+constexpr double kMaxLatencyS = CURBSIDE_FOREIGN_MAX_LATENCY_S;
+constexpr bool kAllowShed = CURBSIDE_FOREIGN_ALLOW_SHED != 0;
 constexpr int kMalformed = 100000;    // plus one well-formed sample per 8 (--wellformed-every 8)
 constexpr int kRateHz = CURBSIDE_FOREIGN_FUZZ_RATE_HZ;  // per build flavour (CMakeLists.txt)
 // Bound on the service's RSS growth over its RSS after start-up and warm-up (per build flavour;
@@ -200,6 +203,7 @@ class ForeignFuzz : public ::testing::Test {
     double max_latency_s = 0;
     size_t not_ok = 0;
     for (const auto& [seq, a] : answers_) {
+      if (kAllowShed && a.status() == msg::STATUS_OVERLOADED) continue;
       if (a.status() != msg::STATUS_OK && not_ok++ < 5) {
         ADD_FAILURE() << "vehicle 1 frame " << seq << ": " << a.status_message().to_string();
       }
