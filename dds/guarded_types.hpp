@@ -38,7 +38,6 @@ class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
   void* createData() override;
   void deleteData(void* data) override;
 
-  InstanceSlots& instances() noexcept { return instances_; }
 
   // The sample last taken into a caller's object had a good header but broke a bound: its
   // header fields are set, it has no pedestrians, and this says what was wrong (answer it).
