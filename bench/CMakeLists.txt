@@ -11,7 +11,7 @@ set_target_properties(curbside-bench-engine PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 if(CURBSIDE_BUILD_TRAINING)
   add_executable(curbside-bench-engine-vs-torch engine_benchmark.cpp torch_benchmark.cpp)
   curbside_project_target(curbside-bench-engine-vs-torch)
-  target_link_libraries(curbside-bench-engine-vs-torch PRIVATE curbside::model curbside::trainer
+  target_link_libraries(curbside-bench-engine-vs-torch PRIVATE curbside::model curbside::train
                         benchmark::benchmark_main Threads::Threads)
   set_target_properties(curbside-bench-engine-vs-torch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 endif()

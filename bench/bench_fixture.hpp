@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "model/model.hpp"
-#include "model/random_bundle.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/random_bundle.hpp"
 
 namespace curbside::bench {
 

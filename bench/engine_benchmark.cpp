@@ -12,7 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "bench/bench_fixture.hpp"
+#include "bench_fixture.hpp"
 
 namespace {
 

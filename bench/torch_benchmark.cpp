@@ -13,8 +13,8 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
-#include "bench/bench_fixture.hpp"
-#include "model/trainer/intent_module.hpp"
+#include "bench_fixture.hpp"
+#include "curbside/train/intent_module.hpp"
 
 namespace {
 

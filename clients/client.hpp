@@ -1,14 +1,14 @@
 // The client library in one include: a participant on the configured profile, the feature
 // publisher, the intent/status subscriptions and the frame builder (PSI observations -> frame).
-//   #include "clients/client.hpp"   // then see clients/examples/publish_and_listen.cpp
+//   #include "curbside/clients/client.hpp"   // then see clients/examples/publish_and_listen.cpp
 // Thread safety: as each header says.
 #pragma once
 
-#include "clients/client_participant.hpp"
-#include "clients/feature_publisher.hpp"
-#include "clients/frame_builder.hpp"
-#include "clients/frame_dedup.hpp"
-#include "clients/replay_plan.hpp"
-#include "clients/subscription.hpp"
-#include "data/psi_reader.hpp"
-#include "dds/probe_frames.hpp"
+#include "curbside/clients/client_participant.hpp"
+#include "curbside/clients/feature_publisher.hpp"
+#include "curbside/clients/frame_builder.hpp"
+#include "curbside/clients/frame_dedup.hpp"
+#include "curbside/clients/replay_plan.hpp"
+#include "curbside/clients/subscription.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/dds/probe_frames.hpp"

@@ -1,6 +1,6 @@
-#include "clients/client_participant.hpp"
+#include "curbside/clients/client_participant.hpp"
 
-#include "dds/dds_environment.hpp"
+#include "curbside/dds/dds_environment.hpp"
 
 namespace curbside::client {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
-#include "model/status.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "data/psi_reader.hpp"
-#include "data/synth/synth_tree.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/synth/synth_tree.hpp"
 
 namespace curbside::client::testing {
 

@@ -1,7 +1,7 @@
-#include "clients/feature_publisher.hpp"
+#include "curbside/clients/feature_publisher.hpp"
 
-#include "clients/frame_validation.hpp"
-#include "clients/subscription.hpp"
+#include "curbside/clients/frame_validation.hpp"
+#include "curbside/clients/subscription.hpp"
 
 namespace curbside::client {
 

@@ -1,4 +1,4 @@
-#include "clients/feature_sampler.hpp"
+#include "curbside/clients/feature_sampler.hpp"
 
 #include <string>
 

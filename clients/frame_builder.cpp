@@ -1,8 +1,8 @@
-#include "clients/frame_builder.hpp"
+#include "curbside/clients/frame_builder.hpp"
 
 #include <string>
 
-#include "clients/frame_validation.hpp"
+#include "curbside/clients/frame_validation.hpp"
 
 namespace curbside::client {
 

@@ -1,11 +1,11 @@
-#include "clients/frame_builder.hpp"
+#include "curbside/clients/frame_builder.hpp"
 
 #include <gtest/gtest.h>
 
-#include "clients/client_test_tree.hpp"
-#include "clients/feature_sampler.hpp"
-#include "clients/replay_plan.hpp"
-#include "model/random_bundle.hpp"
+#include "curbside/clients/client_test_tree.hpp"
+#include "curbside/clients/feature_sampler.hpp"
+#include "curbside/clients/replay_plan.hpp"
+#include "curbside/model/random_bundle.hpp"
 
 namespace curbside::client {
 namespace {

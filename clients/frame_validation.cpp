@@ -1,4 +1,4 @@
-#include "clients/frame_validation.hpp"
+#include "curbside/clients/frame_validation.hpp"
 
 #include <cmath>
 #include <string>

@@ -7,9 +7,9 @@
 // Thread safety: pure function.
 #pragma once
 
-#include "idl/curbside.h"
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

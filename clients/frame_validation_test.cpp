@@ -1,10 +1,10 @@
-#include "clients/frame_validation.hpp"
+#include "curbside/clients/frame_validation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "model/random_bundle.hpp"
+#include "curbside/model/random_bundle.hpp"
 
 namespace curbside::client {
 namespace {

@@ -1,4 +1,4 @@
-#include "clients/latency_stats.hpp"
+#include "curbside/clients/latency_stats.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "clients/planner_policy.hpp"
+#include "curbside/clients/planner_policy.hpp"
 
 namespace curbside::client {
 

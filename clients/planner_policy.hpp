@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::client {
 

@@ -1,8 +1,8 @@
-#include "clients/planner_policy.hpp"
+#include "curbside/clients/planner_policy.hpp"
 
 #include <gtest/gtest.h>
 
-#include "clients/frame_dedup.hpp"
+#include "curbside/clients/frame_dedup.hpp"
 
 namespace curbside::client {
 namespace {

@@ -1,4 +1,4 @@
-#include "clients/replay_plan.hpp"
+#include "curbside/clients/replay_plan.hpp"
 
 #include <map>
 

@@ -20,9 +20,9 @@
 
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 
-#include "dds/reader.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "model/status.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

@@ -1,4 +1,4 @@
-#include "clients/window_figure.hpp"
+#include "curbside/clients/window_figure.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -11,9 +11,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "data/psi_sample.hpp"
-#include "model/model.hpp"
-#include "model/model_config.hpp"
+#include "curbside/data/psi_sample.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/model_config.hpp"
 
 namespace curbside::client {
 

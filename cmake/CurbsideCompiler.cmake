@@ -1,5 +1,6 @@
 # Compiler settings shared by every Curbside target.
-#   curbside_project_target(tgt)  - warnings-as-errors and the chosen ISA, for code we write.
+#   curbside_project_target(tgt)        - warnings-as-errors and the chosen ISA, for code we write.
+#   curbside_public_headers(tgt layer)  - tgt publishes its folder's headers as "curbside/<layer>/…".
 # Sanitizers apply to the whole tree (including generated code) so instrumentation is consistent.
 
 set(_curbside_sanitizers "" address thread undefined)
@@ -41,5 +42,15 @@ function(curbside_project_target tgt)
     # wherever Eigen inlines AVX-512 code. The Release tree keeps these warnings as errors.
     target_compile_options(${tgt} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
   endif()
-  target_include_directories(${tgt} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
+endfunction()
+
+# Each library's include root is a folder of the build tree holding one link, curbside/<layer>,
+# to the library's source folder. A target sees another layer's headers only by linking that
+# layer's library, so an include across a link docs/architecture.md does not draw fails to compile.
+# Installed, the same headers live under <prefix>/include/curbside/<layer>/.
+function(curbside_public_headers tgt layer)
+  set(root "${PROJECT_BINARY_DIR}/include-roots/${layer}")
+  file(MAKE_DIRECTORY "${root}/curbside")
+  file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${root}/curbside/${layer}" SYMBOLIC)
+  target_include_directories(${tgt} PUBLIC "$<BUILD_INTERFACE:${root}>")
 endfunction()

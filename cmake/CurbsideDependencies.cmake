@@ -6,7 +6,6 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(OpenSSL REQUIRED)           # SHA-256 of model weights
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 2.1 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 # cpp-httplib (curbsided's optional /metrics and /healthz): Debian ships it as a shared library
@@ -23,4 +22,9 @@ if(CURBSIDE_BUILD_BENCH)
 endif()
 if(CURBSIDE_BUILD_TRAINING)
   find_package(Torch REQUIRED)
+endif()
+# OpenCV draws the visualiser's figures and the training report's plots; a serving-only build
+# (CURBSIDE_BUILD_TRAINING=OFF, CURBSIDE_BUILD_VIZ=OFF) needs neither OpenCV nor LibTorch.
+if(CURBSIDE_BUILD_VIZ OR CURBSIDE_BUILD_TRAINING)
+  find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 endif()

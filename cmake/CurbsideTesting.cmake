@@ -1,4 +1,5 @@
-# Test registration helpers. Every test is a GoogleTest program labelled unit, integration or golden.
+# Test registration helpers. Labels: unit (one program, no other process), golden (checked against
+# fixture outputs or a run of our tools), integration (real DDS participants), package (the installed tree).
 #
 #   curbside_add_test(NAME n SOURCES a.cpp b.cpp LIBS curbside::model LABEL unit [DEPENDS tool...])
 #     Unit/golden tests: each GoogleTest case becomes its own CTest entry. DEPENDS: the tools the
@@ -9,6 +10,14 @@
 #     participant can fall back to the library's default (multicast) transports.
 
 include(GoogleTest)
+
+# Test code includes its shared helpers as "tests/<folder>/…" (tests/support, the harnesses).
+set(CURBSIDE_TEST_INCLUDE_ROOT "${PROJECT_BINARY_DIR}/include-roots/tests")
+file(MAKE_DIRECTORY "${CURBSIDE_TEST_INCLUDE_ROOT}")
+file(CREATE_LINK "${PROJECT_SOURCE_DIR}/tests" "${CURBSIDE_TEST_INCLUDE_ROOT}/tests" SYMBOLIC)
+function(curbside_test_headers tgt)
+  target_include_directories(${tgt} PRIVATE "${CURBSIDE_TEST_INCLUDE_ROOT}")
+endfunction()
 
 set(CURBSIDE_LOOPBACK_PROFILE "${PROJECT_SOURCE_DIR}/deploy/profiles/loopback.xml")
 set(CURBSIDE_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/fixtures")
@@ -58,6 +67,7 @@ function(_curbside_test_executable name)
   add_executable(${name} ${T_SOURCES})
   curbside_project_target(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  curbside_test_headers(${name})
   target_compile_definitions(${name} PRIVATE
     CURBSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CURBSIDE_TEST_DATA_DIR="${CURBSIDE_TEST_DATA_DIR}"
@@ -89,15 +99,21 @@ function(curbside_add_test)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-function(curbside_add_dds_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  _curbside_timeout(T_TIMEOUT "${T_TIMEOUT}")
+# The next free DDS domain id of this tree's integration tests.
+function(_curbside_next_domain out)
   get_property(domain GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN)
   if(domain GREATER 230)
     message(FATAL_ERROR "out of test domain ids")
   endif()
   math(EXPR next "${domain} + 1")
   set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${next})
+  set(${out} ${domain} PARENT_SCOPE)
+endfunction()
+
+function(curbside_add_dds_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  _curbside_timeout(T_TIMEOUT "${T_TIMEOUT}")
+  _curbside_next_domain(domain)
   _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS} curbside::dds_test_support)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   set_tests_properties(${T_NAME} PROPERTIES
@@ -105,3 +121,32 @@ function(curbside_add_dds_test)
     ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1;${CURBSIDE_SANITIZER_ENV}")
 endfunction()
 
+# curbside_add_script_test(NAME n COMMAND script args... [TIMEOUT s])
+#   The installed package's test (label package): a script with its own DDS domain on loopback.
+#   Release tree only: it installs the tree and builds against it without sanitizer flags.
+function(curbside_add_script_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "COMMAND;DEPENDS" ${ARGN})
+  if(CURBSIDE_SANITIZE)
+    return()
+  endif()
+  _curbside_next_domain(domain)
+  add_test(NAME ${T_NAME} COMMAND ${T_COMMAND})
+  set_tests_properties(${T_NAME} PROPERTIES
+    LABELS package TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1")
+endfunction()
+
+
+# curbside_add_cli_test(NAME n LABEL l EXIT code [MATCH regex] COMMAND tool args...)
+#   Runs a tool once; passes only on exactly that exit code and (if given) output matching MATCH.
+function(curbside_add_cli_test)
+  cmake_parse_arguments(T "" "NAME;LABEL;EXIT;MATCH" "COMMAND" ${ARGN})
+  set(match_arg "")
+  if(DEFINED T_MATCH)
+    set(match_arg "-DMATCH=${T_MATCH}")
+  endif()
+  add_test(NAME ${T_NAME}
+    COMMAND ${CMAKE_COMMAND} -DEXIT=${T_EXIT} ${match_arg} -P "${PROJECT_SOURCE_DIR}/cmake/ExpectExit.cmake"
+            -- ${T_COMMAND})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL} TIMEOUT 60)
+endfunction()

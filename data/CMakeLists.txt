@@ -15,7 +15,8 @@ add_library(curbside_data
 )
 add_library(curbside::data ALIAS curbside_data)
 curbside_project_target(curbside_data)
-target_link_libraries(curbside_data PUBLIC curbside::model nlohmann_json::nlohmann_json Threads::Threads)
+curbside_public_headers(curbside_data data)
+target_link_libraries(curbside_data PUBLIC curbside::model curbside::base nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(curbside-eval-psi cli/eval_psi_main.cpp)
 curbside_project_target(curbside-eval-psi)
@@ -41,4 +42,3 @@ set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIE
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp text_embedding_test.cpp LIBS curbside::data)
 endif()
-add_subdirectory(synth)

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "data/feature_dataset.hpp"
-#include "data/prediction_json.hpp"
+#include "curbside/data/feature_dataset.hpp"
+#include "curbside/data/prediction_json.hpp"
 
 namespace curbside::data {
 namespace {

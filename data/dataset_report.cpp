@@ -1,4 +1,4 @@
-#include "data/dataset_report.hpp"
+#include "curbside/data/dataset_report.hpp"
 
 #include <cmath>
 #include <cstdio>

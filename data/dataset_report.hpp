@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "data/feature_dataset.hpp"
-#include "data/prediction_json.hpp"
-#include "data/psi_sample.hpp"
+#include "curbside/data/feature_dataset.hpp"
+#include "curbside/data/prediction_json.hpp"
+#include "curbside/data/psi_sample.hpp"
 
 namespace curbside::data {
 

@@ -1,4 +1,4 @@
-#include "data/dataset_report.hpp"
+#include "curbside/data/dataset_report.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "data/progress_bar.hpp"
+#include "curbside/data/progress_bar.hpp"
 
 namespace curbside::data {
 namespace {

@@ -1,4 +1,4 @@
-#include "data/description_cues.hpp"
+#include "curbside/data/description_cues.hpp"
 
 #include <string>
 #include <utility>

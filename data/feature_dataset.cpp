@@ -3,7 +3,7 @@
 //   DIR/<split>.<array>.f32 / .u8   raw little-endian row-major arrays, no header
 //   DIR/<split>.keys.tsv            one "video<TAB>track<TAB>frame" line per sample
 // Every array's byte size and FNV-1a 64 checksum are recorded in the manifest and checked on load.
-#include "data/feature_dataset.hpp"
+#include "curbside/data/feature_dataset.hpp"
 
 #include <cinttypes>
 #include <cstdio>
@@ -13,7 +13,7 @@
 #include <memory>
 #include <sstream>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 namespace {

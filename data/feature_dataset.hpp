@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

@@ -1,11 +1,11 @@
-#include "data/feature_dataset.hpp"
+#include "curbside/data/feature_dataset.hpp"
 
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 namespace {

@@ -1,4 +1,4 @@
-#include "data/feature_extraction.hpp"
+#include "curbside/data/feature_extraction.hpp"
 
 #include <atomic>
 #include <mutex>

@@ -12,10 +12,10 @@
 #include <functional>
 #include <string>
 
-#include "data/feature_dataset.hpp"
-#include "data/feature_extractor.hpp"
-#include "data/psi_sample.hpp"
-#include "data/synthetic_truth.hpp"
+#include "curbside/data/feature_dataset.hpp"
+#include "curbside/data/feature_extractor.hpp"
+#include "curbside/data/psi_sample.hpp"
+#include "curbside/data/synthetic_truth.hpp"
 
 namespace curbside::data {
 

@@ -1,10 +1,10 @@
-#include "data/feature_extractor.hpp"
+#include "curbside/data/feature_extractor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "data/feature_table.hpp"
+#include "curbside/data/feature_table.hpp"
 
 namespace curbside::data {
 namespace {

@@ -13,11 +13,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "data/description_cues.hpp"
-#include "data/psi_sample.hpp"
-#include "data/text_embedding.hpp"
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/data/description_cues.hpp"
+#include "curbside/data/psi_sample.hpp"
+#include "curbside/data/text_embedding.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

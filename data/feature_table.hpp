@@ -5,8 +5,8 @@
 // Thread safety: pure function.
 #pragma once
 
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

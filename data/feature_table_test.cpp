@@ -1,4 +1,4 @@
-#include "data/feature_table.hpp"
+#include "curbside/data/feature_table.hpp"
 
 #include <gtest/gtest.h>
 

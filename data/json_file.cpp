@@ -1,4 +1,4 @@
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 #include <cstdio>
 #include <fstream>

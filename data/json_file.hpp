@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

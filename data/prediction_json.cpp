@@ -1,10 +1,10 @@
-#include "data/prediction_json.hpp"
+#include "curbside/data/prediction_json.hpp"
 
 #include <cmath>
 
 #include <nlohmann/json.hpp>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 namespace {

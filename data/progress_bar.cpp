@@ -1,4 +1,4 @@
-#include "data/progress_bar.hpp"
+#include "curbside/data/progress_bar.hpp"
 
 #include <unistd.h>
 

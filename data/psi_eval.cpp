@@ -1,4 +1,4 @@
-#include "data/psi_eval.hpp"
+#include "curbside/data/psi_eval.hpp"
 
 #include <algorithm>
 #include <cfenv>

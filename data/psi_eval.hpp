@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "data/prediction_json.hpp"
-#include "model/status.hpp"
+#include "curbside/data/prediction_json.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "data/prediction_json.hpp"
-#include "data/psi_eval.hpp"
+#include "curbside/data/prediction_json.hpp"
+#include "curbside/data/psi_eval.hpp"
 
 namespace curbside::data {
 namespace {

@@ -1,11 +1,11 @@
-#include "data/psi_eval.hpp"
+#include "curbside/data/psi_eval.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "data/prediction_json.hpp"
+#include "curbside/data/prediction_json.hpp"
 
 namespace curbside::data {
 namespace {

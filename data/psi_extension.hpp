@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "data/psi_raw.hpp"
-#include "model/status.hpp"
+#include "curbside/data/psi_raw.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

@@ -1,4 +1,4 @@
-#include "data/psi_extension.hpp"
+#include "curbside/data/psi_extension.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "data/psi_sample.hpp"
+#include "curbside/data/psi_sample.hpp"
 
 namespace curbside::data {
 

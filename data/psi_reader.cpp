@@ -1,4 +1,4 @@
-#include "data/psi_reader.hpp"
+#include "curbside/data/psi_reader.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -14,10 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "data/json_file.hpp"
-#include "data/psi_extension.hpp"
-#include "data/psi_raw.hpp"
-#include "data/psi_segments.hpp"
+#include "curbside/data/json_file.hpp"
+#include "curbside/data/psi_extension.hpp"
+#include "curbside/data/psi_raw.hpp"
+#include "curbside/data/psi_segments.hpp"
 
 namespace curbside::data {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "data/psi_sample.hpp"
-#include "model/status.hpp"
+#include "curbside/data/psi_sample.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

@@ -1,10 +1,10 @@
 // Golden tests of the PSI reader on the hand-made trees in tests/fixtures/psi/ (content described
 // in tests/fixtures/psi/README.md). Expected values are derived by hand in the comments.
-#include "data/psi_reader.hpp"
+#include "curbside/data/psi_reader.hpp"
 
 #include <gtest/gtest.h>
 
-#include "data/psi_eval.hpp"
+#include "curbside/data/psi_eval.hpp"
 
 namespace curbside::data {
 namespace {

@@ -1,13 +1,13 @@
 // Reader edge cases on tiny trees written by the test itself (the hand-made fixtures are in
 // psi_reader_golden_test.cpp).
-#include "data/psi_reader.hpp"
+#include "curbside/data/psi_reader.hpp"
 
 #include <filesystem>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 namespace {

@@ -1,4 +1,4 @@
-#include "data/psi_sample.hpp"
+#include "curbside/data/psi_sample.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "data/psi_raw.hpp"
-#include "data/psi_sample.hpp"
-#include "model/status.hpp"
+#include "curbside/data/psi_raw.hpp"
+#include "curbside/data/psi_sample.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

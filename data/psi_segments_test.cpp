@@ -1,4 +1,4 @@
-#include "data/psi_segments.hpp"
+#include "curbside/data/psi_segments.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "data/synthetic_truth.hpp"
+#include "curbside/data/synthetic_truth.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 

@@ -1,5 +1,5 @@
 // Reader of the synthetic generator's sidecar ROOT/synthetic_truth.json (written by
-// data/synth/synth_tree.hpp): per sample the Bayes posterior p_label, per video the `shifted`
+// synth/synth_tree.hpp): per sample the Bayes posterior p_label, per video the `shifted`
 // (out-of-distribution) flag and which of its segments are bystanders (targets the ego does not
 // react to; sidecars written before session 14 lack that list). Real PSI trees have no sidecar.
 //   auto t = read_synthetic_truth(root);            // Result<std::optional<SyntheticTruth>>
@@ -12,7 +12,7 @@
 #include <set>
 #include <string>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

@@ -1,11 +1,11 @@
-#include "data/synthetic_truth.hpp"
+#include "curbside/data/synthetic_truth.hpp"
 
 #include <filesystem>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "data/json_file.hpp"
+#include "curbside/data/json_file.hpp"
 
 namespace curbside::data {
 namespace {

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 

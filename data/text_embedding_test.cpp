@@ -1,4 +1,4 @@
-#include "data/text_embedding.hpp"
+#include "curbside/data/text_embedding.hpp"
 
 #include <cmath>
 

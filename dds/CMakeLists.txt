@@ -13,7 +13,8 @@ add_library(curbside_dds
 )
 add_library(curbside::dds ALIAS curbside_dds)
 curbside_project_target(curbside_dds)
-target_link_libraries(curbside_dds PUBLIC curbside::idl curbside::model fastrtps)
+curbside_public_headers(curbside_dds dds)
+target_link_libraries(curbside_dds PUBLIC curbside::idl curbside::base fastrtps)
 
 add_executable(curbside-dds-probe cli/probe_main.cpp)
 curbside_project_target(curbside-dds-probe)

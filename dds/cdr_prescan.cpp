@@ -1,9 +1,9 @@
-#include "dds/cdr_prescan.hpp"
+#include "curbside/dds/cdr_prescan.hpp"
 
 #include <cstdio>
 #include <cstring>
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::dds {
 namespace {

@@ -1,4 +1,4 @@
-#include "dds/dds_environment.hpp"
+#include "curbside/dds/dds_environment.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "dds/participant.hpp"
-#include "model/status.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

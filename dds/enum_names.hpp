@@ -3,7 +3,7 @@
 // Thread safety: pure functions.
 #pragma once
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::dds {
 

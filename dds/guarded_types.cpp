@@ -1,4 +1,4 @@
-#include "dds/guarded_types.hpp"
+#include "curbside/dds/guarded_types.hpp"
 
 #include <chrono>
 #include <cstring>

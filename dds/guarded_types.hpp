@@ -23,9 +23,9 @@
 #include <atomic>
 #include <cstdint>
 
-#include "dds/cdr_prescan.hpp"
-#include "dds/instance_slots.hpp"
-#include "idl/curbsidePubSubTypes.h"
+#include "curbside/dds/cdr_prescan.hpp"
+#include "curbside/dds/instance_slots.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
 
 namespace curbside::dds {
 

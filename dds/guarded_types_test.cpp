@@ -1,7 +1,7 @@
 // The guarded type support on bytes no conforming writer produces: other encapsulations, lengths
 // beyond the IDL bounds, truncations and random bytes. Each case asserts the specific refusal,
 // and that decoding never allocates past the bounds.
-#include "dds/guarded_types.hpp"
+#include "curbside/dds/guarded_types.hpp"
 
 #include <cstring>
 #include <random>

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::msg {
 namespace {

@@ -1,4 +1,4 @@
-#include "dds/instance_slots.hpp"
+#include "curbside/dds/instance_slots.hpp"
 
 namespace curbside::dds {
 namespace {

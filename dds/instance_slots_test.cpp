@@ -1,6 +1,6 @@
 // InstanceSlots: a live vehicle keeps its own slot, ids beyond the slots share the buckets, and a
 // slot goes to a new id only once its vehicle has been quiet for the idle time.
-#include "dds/instance_slots.hpp"
+#include "curbside/dds/instance_slots.hpp"
 
 #include <map>
 #include <random>

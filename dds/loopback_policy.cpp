@@ -1,4 +1,4 @@
-#include "dds/loopback_policy.hpp"
+#include "curbside/dds/loopback_policy.hpp"
 
 #include <memory>
 #include <string>

@@ -7,7 +7,7 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

@@ -1,4 +1,4 @@
-#include "dds/loopback_policy.hpp"
+#include "curbside/dds/loopback_policy.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -10,8 +10,8 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
-#include "dds/participant.hpp"
-#include "dds/profile_loader.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/dds/profile_loader.hpp"
 
 namespace curbside::dds {
 namespace {

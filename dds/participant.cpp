@@ -1,4 +1,4 @@
-#include "dds/participant.hpp"
+#include "curbside/dds/participant.hpp"
 
 #include <cstdlib>
 
@@ -7,9 +7,9 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "dds/loopback_policy.hpp"
-#include "dds/profile_loader.hpp"
-#include "dds/security_settings.hpp"
+#include "curbside/dds/loopback_policy.hpp"
+#include "curbside/dds/profile_loader.hpp"
+#include "curbside/dds/security_settings.hpp"
 
 namespace curbside::dds {
 

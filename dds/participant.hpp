@@ -20,7 +20,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

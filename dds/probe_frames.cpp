@@ -1,4 +1,4 @@
-#include "dds/probe_frames.hpp"
+#include "curbside/dds/probe_frames.hpp"
 
 #include <chrono>
 #include <string>

@@ -9,8 +9,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "idl/curbside.h"
-#include "model/status.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

@@ -1,4 +1,4 @@
-#include "dds/profile_loader.hpp"
+#include "curbside/dds/profile_loader.hpp"
 
 #include <filesystem>
 #include <mutex>

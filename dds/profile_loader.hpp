@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

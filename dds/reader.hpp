@@ -19,9 +19,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
-#include "dds/participant.hpp"
-#include "dds/poll_until.hpp"
-#include "model/status.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/dds/poll_until.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

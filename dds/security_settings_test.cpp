@@ -1,4 +1,4 @@
-#include "dds/security_settings.hpp"
+#include "curbside/dds/security_settings.hpp"
 
 #include <cstdlib>
 #include <filesystem>

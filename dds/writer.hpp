@@ -15,9 +15,9 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
-#include "dds/participant.hpp"
-#include "dds/poll_until.hpp"
-#include "model/status.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/dds/poll_until.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 

@@ -12,10 +12,10 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
-#include "dds/loopback_policy.hpp"
-#include "dds/participant.hpp"
-#include "dds/profile_loader.hpp"
-#include "service/service_config.hpp"
+#include "curbside/dds/loopback_policy.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/dds/profile_loader.hpp"
+#include "curbside/service/service_config.hpp"
 
 namespace curbside::dds {
 namespace {

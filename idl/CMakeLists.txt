@@ -1,7 +1,7 @@
 # curbside::idl — C++ types generated from curbside.idl (and the ROS 2 mirror curbside_ros2.idl)
-# by fastddsgen at build time. Outputs live in the build tree only (never committed); include
-# them as "idl/curbside.h", "idl/curbsidePubSubTypes.h", "idl/curbside_ros2PubSubTypes.h".
-set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/idl")
+# by fastddsgen at build time. Outputs live in the build tree only (never committed); include them
+# as "curbside/idl/curbside.h", "curbside/idl/curbsidePubSubTypes.h", "curbside/idl/curbside_ros2PubSubTypes.h".
+set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/curbside/idl")
 set(gen_sources "")
 foreach(idl curbside curbside_ros2)
   set(idl_file "${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl")
@@ -20,7 +20,7 @@ endforeach()
 
 add_library(curbside_idl ${gen_sources})
 add_library(curbside::idl ALIAS curbside_idl)
-target_include_directories(curbside_idl SYSTEM PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/gen")
+target_include_directories(curbside_idl SYSTEM PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/gen>")
 target_link_libraries(curbside_idl PUBLIC fastcdr fastrtps)
 # Generated code is not ours: no -Werror, and its warnings are hidden from dependants (SYSTEM).
 target_compile_options(curbside_idl PRIVATE -w)

@@ -1,12 +1,9 @@
-# curbside::model — the plain C++ core: status values, feature schema, bundle, Eigen engine, metrics.
-# No DDS and no LibTorch in here (docs/architecture.md).
+# curbside::model — the feature schema, the bundle format and the allocation-free Eigen engine.
+# No DDS, no dataset code and no LibTorch in here (docs/architecture.md).
 set(CURBSIDE_MODEL_SOURCES
-  status.cpp
   feature_schema.cpp
   model_config.cpp
   tensor_names.cpp
-  safetensors.cpp
-  sha256.cpp
   bundle.cpp
   random_bundle.cpp
   aligned_buffer.cpp
@@ -29,16 +26,17 @@ set_source_files_properties(random_bundle.cpp PROPERTIES COMPILE_OPTIONS -ffp-co
 add_library(curbside_model ${CURBSIDE_MODEL_SOURCES})
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)
+curbside_public_headers(curbside_model model)
 # GCC 12 raises a false -Wmaybe-uninitialized inside avx512fintrin.h (the _mm512_undefined_ps
 # pass-through operand) whenever Eigen's AVX-512 exp/erf packet code is inlined.
 target_compile_options(curbside_model PRIVATE -Wno-maybe-uninitialized)
-target_link_libraries(curbside_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+target_link_libraries(curbside_model PUBLIC curbside::base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
-    SOURCES status_test.cpp feature_schema_test.cpp tensor_names_test.cpp safetensors_test.cpp bundle_test.cpp
+    SOURCES feature_schema_test.cpp tensor_names_test.cpp bundle_test.cpp
             gelu_test.cpp packed_linear_test.cpp model_test.cpp input_range_test.cpp
     LIBS curbside::model)
   curbside_add_test(NAME model_golden_test LABEL golden
@@ -51,17 +49,13 @@ if(CURBSIDE_BUILD_TESTS)
   if(NOT CURBSIDE_SANITIZE)
     add_library(curbside_model_checked STATIC ${CURBSIDE_MODEL_SOURCES})
     curbside_project_target(curbside_model_checked)
+    curbside_public_headers(curbside_model_checked model)
     target_compile_options(curbside_model_checked PRIVATE -Wno-maybe-uninitialized PUBLIC -UNDEBUG)
     target_compile_definitions(curbside_model_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
-    target_link_libraries(curbside_model_checked PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
+    target_link_libraries(curbside_model_checked PUBLIC curbside::base Eigen3::Eigen nlohmann_json::nlohmann_json)
     curbside_add_test(NAME model_no_malloc_test LABEL unit
       SOURCES no_malloc_test.cpp
       LIBS curbside_model_checked curbside::malloc_counter)
   endif()
 endif()
 
-# Other components of model/ (metrics, trainer) add their subdirectories below.
-add_subdirectory(metrics)
-if(CURBSIDE_BUILD_TRAINING)
-  add_subdirectory(trainer)
-endif()

@@ -1,4 +1,4 @@
-#include "model/aligned_buffer.hpp"
+#include "curbside/model/aligned_buffer.hpp"
 
 #include <cstdlib>
 #include <cstring>

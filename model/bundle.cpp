@@ -1,4 +1,4 @@
-#include "model/bundle.hpp"
+#include "curbside/model/bundle.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <set>
 
-#include "model/sha256.hpp"
-#include "model/tensor_names.hpp"
+#include "curbside/base/sha256.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 namespace curbside {
 namespace {

@@ -12,10 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/feature_schema.hpp"
-#include "model/model_config.hpp"
-#include "model/safetensors.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/model/model_config.hpp"
+#include "curbside/base/safetensors.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside {
 

@@ -1,4 +1,4 @@
-#include "model/bundle.hpp"
+#include "curbside/model/bundle.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "model/random_bundle.hpp"
-#include "model/sha256.hpp"
-#include "model/tensor_names.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/base/sha256.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 namespace curbside {
 namespace {

@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "model/inference_types.hpp"
-#include "model/reference_forward.hpp"
+#include "curbside/model/inference_types.hpp"
+#include "curbside/model/reference_forward.hpp"
 
 namespace curbside::testing {
 

@@ -1,4 +1,4 @@
-#include "model/feature_schema.hpp"
+#include "curbside/model/feature_schema.hpp"
 
 #include <set>
 

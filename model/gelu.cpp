@@ -1,4 +1,4 @@
-#include "model/gelu.hpp"
+#include "curbside/model/gelu.hpp"
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/SpecialFunctions>

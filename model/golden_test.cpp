@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "model/model.hpp"
-#include "model/safetensors.hpp"
-#include "model/sample_csv.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/base/safetensors.hpp"
+#include "curbside/model/sample_csv.hpp"
 
 namespace curbside {
 namespace {

@@ -1,9 +1,9 @@
-#include "model/highway_encoder.hpp"
+#include "curbside/model/highway_encoder.hpp"
 
 #include <Eigen/Core>
 
-#include "model/gelu.hpp"
-#include "model/layer_norm.hpp"
+#include "curbside/model/gelu.hpp"
+#include "curbside/model/layer_norm.hpp"
 
 namespace curbside {
 

@@ -5,7 +5,7 @@
 // Thread safety: weights immutable; the forward writes only the buffers it is given.
 #pragma once
 
-#include "model/packed_linear.hpp"
+#include "curbside/model/packed_linear.hpp"
 
 namespace curbside {
 

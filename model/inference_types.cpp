@@ -1,4 +1,4 @@
-#include "model/inference_types.hpp"
+#include "curbside/model/inference_types.hpp"
 
 #include <cmath>
 #include <cstdio>

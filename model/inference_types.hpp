@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <string>
 
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside {
 

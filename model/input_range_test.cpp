@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include "model/engine_test_util.hpp"
-#include "model/model.hpp"
-#include "model/random_bundle.hpp"
-#include "model/reference_forward.hpp"
-#include "model/sample_csv.hpp"
+#include "curbside/model/engine_test_util.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/model/reference_forward.hpp"
+#include "curbside/model/sample_csv.hpp"
 
 namespace curbside {
 namespace {

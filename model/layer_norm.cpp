@@ -1,4 +1,4 @@
-#include "model/layer_norm.hpp"
+#include "curbside/model/layer_norm.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "model/model.hpp"
+#include "curbside/model/model.hpp"
 
 #include <cmath>
 #include <limits>

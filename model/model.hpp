@@ -12,17 +12,17 @@
 #include <string>
 #include <vector>
 
-#include "model/aligned_buffer.hpp"
-#include "model/bundle.hpp"
-#include "model/classification_head.hpp"
-#include "model/highway_encoder.hpp"
-#include "model/inference_types.hpp"
-#include "model/model_config.hpp"
-#include "model/multihead_attention.hpp"
-#include "model/packed_linear.hpp"
-#include "model/transformer_layer.hpp"
-#include "model/uncertainty_head.hpp"
-#include "model/workspace.hpp"
+#include "curbside/model/aligned_buffer.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/classification_head.hpp"
+#include "curbside/model/highway_encoder.hpp"
+#include "curbside/model/inference_types.hpp"
+#include "curbside/model/model_config.hpp"
+#include "curbside/model/multihead_attention.hpp"
+#include "curbside/model/packed_linear.hpp"
+#include "curbside/model/transformer_layer.hpp"
+#include "curbside/model/uncertainty_head.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace curbside {
 

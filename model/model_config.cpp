@@ -1,4 +1,4 @@
-#include "model/model_config.hpp"
+#include "curbside/model/model_config.hpp"
 
 #include <cmath>
 #include <string>

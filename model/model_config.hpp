@@ -8,8 +8,8 @@
 
 #include <array>
 
-#include "model/feature_schema.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside {
 

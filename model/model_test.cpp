@@ -1,12 +1,12 @@
-#include "model/model.hpp"
+#include "curbside/model/model.hpp"
 
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "model/engine_test_util.hpp"
-#include "model/random_bundle.hpp"
-#include "model/reference_forward.hpp"
+#include "curbside/model/engine_test_util.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/model/reference_forward.hpp"
 
 namespace curbside {
 namespace {

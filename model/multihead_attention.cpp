@@ -1,4 +1,4 @@
-#include "model/multihead_attention.hpp"
+#include "curbside/model/multihead_attention.hpp"
 
 #include <cmath>
 

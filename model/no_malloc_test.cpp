@@ -14,9 +14,9 @@
 
 #include <gtest/gtest.h>
 
-#include "model/engine_test_util.hpp"
-#include "model/model.hpp"
-#include "model/random_bundle.hpp"
+#include "curbside/model/engine_test_util.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/random_bundle.hpp"
 #include "tests/support/malloc_counter.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC

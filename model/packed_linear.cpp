@@ -1,8 +1,8 @@
-#include "model/packed_linear.hpp"
+#include "curbside/model/packed_linear.hpp"
 
 #include <algorithm>
 
-#include "model/aligned_buffer.hpp"
+#include "curbside/model/aligned_buffer.hpp"
 
 namespace curbside {
 namespace {

@@ -1,11 +1,11 @@
-#include "model/packed_linear.hpp"
+#include "curbside/model/packed_linear.hpp"
 
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "model/aligned_buffer.hpp"
+#include "curbside/model/aligned_buffer.hpp"
 
 namespace curbside {
 namespace {

@@ -1,10 +1,10 @@
-#include "model/random_bundle.hpp"
+#include "curbside/model/random_bundle.hpp"
 
 #include <cmath>
 #include <random>
 
-#include "model/sha256.hpp"
-#include "model/tensor_names.hpp"
+#include "curbside/base/sha256.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 namespace curbside {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "model/bundle.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace curbside {
 

@@ -1,4 +1,4 @@
-#include "model/reference_forward.hpp"
+#include "curbside/model/reference_forward.hpp"
 
 #include <algorithm>
 #include <cmath>

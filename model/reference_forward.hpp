@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "model/bundle.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace curbside {
 

@@ -1,4 +1,4 @@
-#include "model/sample_csv.hpp"
+#include "curbside/model/sample_csv.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "model/safetensors.hpp"  // read_file_bytes
+#include "curbside/base/safetensors.hpp"  // read_file_bytes
 
 namespace curbside {
 namespace {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "model/feature_schema.hpp"
-#include "model/inference_types.hpp"
-#include "model/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/model/inference_types.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside {
 

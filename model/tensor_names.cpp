@@ -1,4 +1,4 @@
-#include "model/tensor_names.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 namespace curbside {
 
@@ -104,15 +104,6 @@ int64_t parameter_count(const ModelDims& dims) {
     n += t.numel();
   }
   return n;
-}
-
-std::string shape_to_string(const std::vector<int64_t>& shape) {
-  std::string s = "[";
-  for (size_t i = 0; i < shape.size(); ++i) {
-    if (i) s += ",";
-    s += std::to_string(shape[i]);
-  }
-  return s + "]";
 }
 
 }  // namespace curbside

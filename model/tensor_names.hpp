@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "model/model_config.hpp"
+#include "curbside/base/safetensors.hpp"  // shape_to_string
+#include "curbside/model/model_config.hpp"
 
 namespace curbside {
 
@@ -25,8 +26,5 @@ struct TensorSpec {
 
 // Learned parameters only (everything except maha.* and scaler.*).
 [[nodiscard]] int64_t parameter_count(const ModelDims& dims);
-
-// "[128,12]"
-[[nodiscard]] std::string shape_to_string(const std::vector<int64_t>& shape);
 
 }  // namespace curbside

@@ -1,10 +1,10 @@
-#include "model/tensor_names.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 #include <map>
 
 #include <gtest/gtest.h>
 
-#include "model/sha256.hpp"
+#include "curbside/base/sha256.hpp"
 
 namespace curbside {
 namespace {
@@ -48,11 +48,6 @@ TEST(TensorNames, ParameterCountMatchesHandCount) {
                        2 * d + 2 * d * d + (d * d / 2 + d / 2) + d + d * d / 2 + (d / 2 * d / 4 + d / 4) + (d / 4 + 1);
   const int64_t vae = 2 * (dz * 4 * d + dz);
   EXPECT_EQ(parameter_count(m), enc + 4 * d + 2 * layer + xattn + head + vae);
-}
-
-TEST(TensorNames, ShapeToString) {
-  EXPECT_EQ(shape_to_string({128, 12}), "[128,12]");
-  EXPECT_EQ(shape_to_string({}), "[]");
 }
 
 TEST(ModelConfig, ValidateNamesTheField) {

@@ -1,7 +1,7 @@
-#include "model/transformer_layer.hpp"
+#include "curbside/model/transformer_layer.hpp"
 
-#include "model/gelu.hpp"
-#include "model/layer_norm.hpp"
+#include "curbside/model/gelu.hpp"
+#include "curbside/model/layer_norm.hpp"
 
 namespace curbside {
 

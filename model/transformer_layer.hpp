@@ -4,8 +4,8 @@
 // Thread safety: weights immutable; the forward writes only x and the scratch it is given.
 #pragma once
 
-#include "model/multihead_attention.hpp"
-#include "model/packed_linear.hpp"
+#include "curbside/model/multihead_attention.hpp"
+#include "curbside/model/packed_linear.hpp"
 
 namespace curbside {
 

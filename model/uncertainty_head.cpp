@@ -1,4 +1,4 @@
-#include "model/uncertainty_head.hpp"
+#include "curbside/model/uncertainty_head.hpp"
 
 #include <cmath>
 

@@ -1,8 +1,8 @@
-#include "model/workspace.hpp"
+#include "curbside/model/workspace.hpp"
 
 #include <algorithm>
 
-#include "model/model.hpp"
+#include "curbside/model/model.hpp"
 
 namespace curbside {
 

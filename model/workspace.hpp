@@ -10,9 +10,9 @@
 
 #include <cstddef>
 
-#include "model/aligned_buffer.hpp"
-#include "model/model_config.hpp"
-#include "model/status.hpp"
+#include "curbside/model/aligned_buffer.hpp"
+#include "curbside/model/model_config.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside {
 

@@ -14,6 +14,7 @@ add_library(curbside_service
 )
 add_library(curbside::service ALIAS curbside_service)
 curbside_project_target(curbside_service)
+curbside_public_headers(curbside_service service)
 target_link_libraries(curbside_service PUBLIC curbside::dds curbside::model curbside::idl Threads::Threads
                       PRIVATE CLI11::CLI11 PkgConfig::HTTPLIB)
 

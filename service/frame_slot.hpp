@@ -8,8 +8,8 @@
 #include <atomic>
 #include <cstdint>
 
-#include "idl/curbside.h"
-#include "service/vehicle_table.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/service/vehicle_table.hpp"
 
 namespace curbside::service {
 

@@ -1,4 +1,4 @@
-#include "service/frame_translation.hpp"
+#include "curbside/service/frame_translation.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -10,13 +10,13 @@
 
 #include <cstdint>
 
-#include "dds/cdr_prescan.hpp"
-#include "idl/curbside.h"
-#include "idl/curbside_ros2.h"
-#include "model/inference_types.hpp"
-#include "service/fixed_text.hpp"
-#include "service/frame_slot.hpp"
-#include "service/model_registry.hpp"
+#include "curbside/dds/cdr_prescan.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/idl/curbside_ros2.h"
+#include "curbside/model/inference_types.hpp"
+#include "curbside/service/fixed_text.hpp"
+#include "curbside/service/frame_slot.hpp"
+#include "curbside/service/model_registry.hpp"
 
 namespace curbside::service {
 

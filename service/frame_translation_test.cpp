@@ -1,16 +1,16 @@
 // Intake validation and IDL <-> engine translation: each kind of bad frame is recognised, and
 // the message names the field exactly.
-#include "service/frame_translation.hpp"
+#include "curbside/service/frame_translation.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "idl/curbsidePubSubTypes.h"
-#include "idl/curbside_ros2PubSubTypes.h"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/idl/curbside_ros2PubSubTypes.h"
 
-#include "service/service_test_util.hpp"
+#include "curbside/service/service_test_util.hpp"
 
 namespace curbside::service {
 namespace {

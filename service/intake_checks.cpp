@@ -1,4 +1,4 @@
-#include "service/intake_checks.hpp"
+#include "curbside/service/intake_checks.hpp"
 
 namespace curbside::service {
 namespace {

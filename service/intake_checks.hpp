@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "service/vehicle_table.hpp"
+#include "curbside/service/vehicle_table.hpp"
 
 namespace curbside::service {
 

@@ -1,6 +1,6 @@
 // The sequence and stamp windows: a lying frame is refused and moves nothing; a vehicle that
 // restarts its count is answered again from its third frame.
-#include "service/intake_checks.hpp"
+#include "curbside/service/intake_checks.hpp"
 
 #include <gtest/gtest.h>
 

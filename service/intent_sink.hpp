@@ -4,7 +4,7 @@
 // Thread safety: publish() is called concurrently by every worker; implementations must allow it.
 #pragma once
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::service {
 

@@ -1,4 +1,4 @@
-#include "service/latency_histogram.hpp"
+#include "curbside/service/latency_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "service/metrics_endpoint.hpp"
+#include "curbside/service/metrics_endpoint.hpp"
 
 #include <arpa/inet.h>
 #include <sys/socket.h>
@@ -7,8 +7,8 @@
 
 #include <httplib.h>
 
-#include "dds/enum_names.hpp"
-#include "service/metrics_text.hpp"
+#include "curbside/dds/enum_names.hpp"
+#include "curbside/service/metrics_text.hpp"
 
 namespace curbside::service {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "idl/curbside.h"
-#include "model/status.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/base/status.hpp"
 
 namespace httplib {
 class Server;

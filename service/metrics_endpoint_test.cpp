@@ -1,6 +1,6 @@
 // The HTTP endpoint on a real socket (127.0.0.1, an ephemeral port): what /metrics and /healthz
 // serve before and after a status arrives, and the address checks.
-#include "service/metrics_endpoint.hpp"
+#include "curbside/service/metrics_endpoint.hpp"
 
 #include <httplib.h>
 

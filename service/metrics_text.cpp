@@ -1,6 +1,6 @@
-#include "service/metrics_text.hpp"
+#include "curbside/service/metrics_text.hpp"
 
-#include "dds/enum_names.hpp"
+#include "curbside/dds/enum_names.hpp"
 
 #include <cmath>
 #include <cstdio>

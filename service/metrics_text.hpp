@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "idl/curbside.h"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::service {
 

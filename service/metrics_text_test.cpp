@@ -1,6 +1,6 @@
 // The Prometheus rendering: exact lines for known numbers, label escaping, and the format as
 // Prometheus's own checker (`promtool check metrics`, Debian package prometheus) reads it.
-#include "service/metrics_text.hpp"
+#include "curbside/service/metrics_text.hpp"
 
 #include <cstdio>
 #include <string>

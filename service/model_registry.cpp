@@ -1,10 +1,10 @@
-#include "service/model_registry.hpp"
+#include "curbside/service/model_registry.hpp"
 
 #include <cmath>
 #include <vector>
 
-#include "model/bundle.hpp"
-#include "model/workspace.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace curbside::service {
 namespace {

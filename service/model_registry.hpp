@@ -16,8 +16,8 @@
 #include <mutex>
 #include <string>
 
-#include "model/model.hpp"
-#include "model/status.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::service {
 

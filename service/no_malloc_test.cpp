@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "service/service_test_util.hpp"
-#include "service/worker.hpp"
+#include "curbside/service/service_test_util.hpp"
+#include "curbside/service/worker.hpp"
 #include "tests/support/malloc_counter.hpp"
 
 namespace curbside::service {

@@ -1,4 +1,4 @@
-#include "service/service.hpp"
+#include "curbside/service/service.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "service/intake_checks.hpp"
+#include "curbside/service/intake_checks.hpp"
 
 namespace curbside::service {
 namespace {

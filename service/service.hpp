@@ -15,19 +15,19 @@
 #include <thread>
 #include <vector>
 
-#include "dds/guarded_types.hpp"
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "idl/curbside_ros2PubSubTypes.h"
-#include "model/status.hpp"
-#include "service/intent_sink.hpp"
-#include "service/metrics_endpoint.hpp"
-#include "service/model_registry.hpp"
-#include "service/service_config.hpp"
-#include "service/vehicle_table.hpp"
-#include "service/worker.hpp"
+#include "curbside/dds/guarded_types.hpp"
+#include "curbside/dds/participant.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/idl/curbside_ros2PubSubTypes.h"
+#include "curbside/base/status.hpp"
+#include "curbside/service/intent_sink.hpp"
+#include "curbside/service/metrics_endpoint.hpp"
+#include "curbside/service/model_registry.hpp"
+#include "curbside/service/service_config.hpp"
+#include "curbside/service/vehicle_table.hpp"
+#include "curbside/service/worker.hpp"
 
 namespace curbside::service {
 

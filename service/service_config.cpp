@@ -1,4 +1,4 @@
-#include "service/service_config.hpp"
+#include "curbside/service/service_config.hpp"
 
 #include <unistd.h>
 
@@ -9,9 +9,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "dds/dds_environment.hpp"
-#include "idl/curbside.h"
-#include "service/metrics_endpoint.hpp"
+#include "curbside/dds/dds_environment.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/service/metrics_endpoint.hpp"
 
 namespace curbside::service {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::service {
 

@@ -1,5 +1,5 @@
 // The config loader: defaults, file, command line precedence; every error names its key.
-#include "service/service_config.hpp"
+#include "curbside/service/service_config.hpp"
 
 #include <cstdio>
 #include <fstream>

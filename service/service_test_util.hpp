@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "idl/curbside.h"
-#include "model/sample_csv.hpp"
-#include "service/intent_sink.hpp"
-#include "service/model_registry.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/model/sample_csv.hpp"
+#include "curbside/service/intent_sink.hpp"
+#include "curbside/service/model_registry.hpp"
 
 namespace curbside::service::testing {
 

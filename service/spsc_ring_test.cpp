@@ -1,4 +1,4 @@
-#include "service/spsc_ring.hpp"
+#include "curbside/service/spsc_ring.hpp"
 
 #include <thread>
 #include <vector>

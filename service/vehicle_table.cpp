@@ -1,4 +1,4 @@
-#include "service/vehicle_table.hpp"
+#include "curbside/service/vehicle_table.hpp"
 
 #include <algorithm>
 

@@ -1,7 +1,7 @@
 // The vehicle table's admission, fairness and eviction: one writer cannot take the table, a
 // departed writer's vehicles go, state addresses survive other vehicles' removal, and many more
 // vehicles than the table holds pass through it over time.
-#include "service/vehicle_table.hpp"
+#include "curbside/service/vehicle_table.hpp"
 
 #include <set>
 

@@ -1,4 +1,4 @@
-#include "service/worker.hpp"
+#include "curbside/service/worker.hpp"
 
 #include <algorithm>
 

@@ -22,16 +22,16 @@
 #include <thread>
 #include <vector>
 
-#include "service/lightweight_semaphore.hpp"
+#include "curbside/service/lightweight_semaphore.hpp"
 
-#include "idl/curbside.h"
-#include "model/workspace.hpp"
-#include "service/frame_slot.hpp"
-#include "service/frame_translation.hpp"
-#include "service/intent_sink.hpp"
-#include "service/latency_histogram.hpp"
-#include "service/model_registry.hpp"
-#include "service/spsc_ring.hpp"
+#include "curbside/idl/curbside.h"
+#include "curbside/model/workspace.hpp"
+#include "curbside/service/frame_slot.hpp"
+#include "curbside/service/frame_translation.hpp"
+#include "curbside/service/intent_sink.hpp"
+#include "curbside/service/latency_histogram.hpp"
+#include "curbside/service/model_registry.hpp"
+#include "curbside/service/spsc_ring.hpp"
 
 namespace curbside::service {
 

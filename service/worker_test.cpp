@@ -2,7 +2,7 @@
 // frame in submission order, EXPIRED past the deadline, INVALID_ARGUMENT from intake, shedding
 // of older frames of a vehicle under overload, reload between batches, the gather's one sleep
 // for company (skipped when the queue fills the batch or the worker is stopping).
-#include "service/worker.hpp"
+#include "curbside/service/worker.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "service/service_test_util.hpp"
+#include "curbside/service/service_test_util.hpp"
 
 namespace curbside::service {
 namespace {

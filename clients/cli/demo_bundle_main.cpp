@@ -10,12 +10,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "data/feature_extractor.hpp"
-#include "data/psi_reader.hpp"
-#include "model/bundle.hpp"
-#include "model/model.hpp"
-#include "model/random_bundle.hpp"
-#include "model/workspace.hpp"
+#include "curbside/data/feature_extractor.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace {
 

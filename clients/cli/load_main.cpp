@@ -19,16 +19,16 @@
 #include <sstream>
 #include <thread>
 
-#include "clients/client_participant.hpp"
-#include "clients/feature_publisher.hpp"
-#include "clients/feature_sampler.hpp"
-#include "clients/frame_builder.hpp"
-#include "data/psi_reader.hpp"
-#include "clients/latency_stats.hpp"
-#include "clients/subscription.hpp"
-#include "dds/probe_frames.hpp"
-#include "dds/writer.hpp"
-#include "model/bundle.hpp"
+#include "curbside/clients/client_participant.hpp"
+#include "curbside/clients/feature_publisher.hpp"
+#include "curbside/clients/feature_sampler.hpp"
+#include "curbside/clients/frame_builder.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/clients/latency_stats.hpp"
+#include "curbside/clients/subscription.hpp"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace {
 

@@ -18,14 +18,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clients/client_participant.hpp"
-#include "clients/frame_dedup.hpp"
-#include "clients/latency_stats.hpp"
-#include "clients/planner_policy.hpp"
-#include "clients/subscription.hpp"
-#include "dds/enum_names.hpp"
-#include "dds/probe_frames.hpp"
-#include "model/bundle.hpp"
+#include "curbside/clients/client_participant.hpp"
+#include "curbside/clients/frame_dedup.hpp"
+#include "curbside/clients/latency_stats.hpp"
+#include "curbside/clients/planner_policy.hpp"
+#include "curbside/clients/subscription.hpp"
+#include "curbside/dds/enum_names.hpp"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace {
 

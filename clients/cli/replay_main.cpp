@@ -12,13 +12,13 @@
 #include <fstream>
 #include <thread>
 
-#include "clients/client_participant.hpp"
-#include "clients/feature_publisher.hpp"
-#include "clients/frame_builder.hpp"
-#include "clients/replay_plan.hpp"
-#include "data/psi_reader.hpp"
-#include "dds/probe_frames.hpp"
-#include "model/bundle.hpp"
+#include "curbside/clients/client_participant.hpp"
+#include "curbside/clients/feature_publisher.hpp"
+#include "curbside/clients/frame_builder.hpp"
+#include "curbside/clients/replay_plan.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace {
 

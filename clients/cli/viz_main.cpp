@@ -12,12 +12,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "clients/frame_builder.hpp"
-#include "clients/replay_plan.hpp"
-#include "clients/window_figure.hpp"
-#include "data/psi_reader.hpp"
-#include "model/model.hpp"
-#include "model/workspace.hpp"
+#include "curbside/clients/frame_builder.hpp"
+#include "curbside/clients/replay_plan.hpp"
+#include "curbside/clients/window_figure.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace {
 

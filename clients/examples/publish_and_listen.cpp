@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "clients/client.hpp"
+#include "curbside/clients/client.hpp"
 
 using namespace curbside;
 

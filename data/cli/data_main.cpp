@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "data/dataset_report.hpp"
-#include "data/feature_dataset.hpp"
-#include "data/feature_extraction.hpp"
-#include "data/prediction_json.hpp"
-#include "data/progress_bar.hpp"
-#include "data/psi_reader.hpp"
-#include "data/synthetic_truth.hpp"
+#include "curbside/data/dataset_report.hpp"
+#include "curbside/data/feature_dataset.hpp"
+#include "curbside/data/feature_extraction.hpp"
+#include "curbside/data/prediction_json.hpp"
+#include "curbside/data/progress_bar.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/data/synthetic_truth.hpp"
 
 namespace {
 

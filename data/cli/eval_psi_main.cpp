@@ -7,8 +7,8 @@
 #include <iostream>
 #include <string>
 
-#include "data/prediction_json.hpp"
-#include "data/psi_eval.hpp"
+#include "curbside/data/prediction_json.hpp"
+#include "curbside/data/psi_eval.hpp"
 
 namespace {
 

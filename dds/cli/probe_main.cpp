@@ -15,11 +15,11 @@
 #include <thread>
 #include <vector>
 
-#include "dds/dds_environment.hpp"
-#include "dds/probe_frames.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
+#include "curbside/dds/dds_environment.hpp"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
 
 namespace {
 

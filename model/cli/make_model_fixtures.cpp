@@ -12,11 +12,11 @@
 #include <iostream>
 #include <string>
 
-#include "model/bundle.hpp"
-#include "model/random_bundle.hpp"
-#include "model/reference_forward.hpp"
-#include "model/safetensors.hpp"
-#include "model/sample_csv.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/model/reference_forward.hpp"
+#include "curbside/base/safetensors.hpp"
+#include "curbside/model/sample_csv.hpp"
 
 namespace {
 

@@ -5,9 +5,9 @@
 #include <iostream>
 #include <string>
 
-#include "model/bundle.hpp"
-#include "model/model.hpp"
-#include "model/tensor_names.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/tensor_names.hpp"
 
 namespace {
 

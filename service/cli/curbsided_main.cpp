@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <ctime>
 
-#include "service/service.hpp"
-#include "service/service_config.hpp"
+#include "curbside/service/service.hpp"
+#include "curbside/service/service_config.hpp"
 
 int main(int argc, char** argv) {
   // Block the signals in every thread (the DDS and worker threads inherit the mask); the main

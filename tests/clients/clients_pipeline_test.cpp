@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "clients/planner_policy.hpp"
-#include "model/bundle.hpp"
+#include "curbside/clients/planner_policy.hpp"
+#include "curbside/model/bundle.hpp"
 #include "tests/clients/clients_harness.hpp"
 
 namespace curbside::testing {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/probe_frames.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
 #include "tests/support/child_process.hpp"
 #include "tests/support/test_participant.hpp"
 

@@ -18,13 +18,13 @@
 
 #include <gtest/gtest.h>
 
-#include "clients/feature_sampler.hpp"
-#include "dds/dds_environment.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "model/bundle.hpp"
-#include "model/model.hpp"
+#include "curbside/clients/feature_sampler.hpp"
+#include "curbside/dds/dds_environment.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/model.hpp"
 #include "tests/support/child_process.hpp"
 
 namespace curbside::testing {

@@ -26,11 +26,11 @@
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "clients/feature_sampler.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "model/bundle.hpp"
+#include "curbside/clients/feature_sampler.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/model/bundle.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/test_participant.hpp"
 

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/probe_frames.hpp"
+#include "curbside/dds/probe_frames.hpp"
 #include "tests/deploy/deploy_fleet.hpp"
 
 namespace curbside::testing {

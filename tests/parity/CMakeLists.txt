@@ -1,11 +1,11 @@
-# Parity of the LibTorch module (model/trainer) and the Eigen engine (model/) through the bundle,
+# Parity of the LibTorch module (train) and the Eigen engine (model/) through the bundle,
 # and the end-to-end quick training run on the tiny synthetic preset.
 if(CURBSIDE_BUILD_TRAINING)
   curbside_add_test(NAME parity_tests LABEL unit
     SOURCES parity_test.cpp
-    LIBS curbside::trainer curbside::model)
+    LIBS curbside::train curbside::model)
   curbside_add_test(NAME train_tiny_tests LABEL unit TIMEOUT 180
     SOURCES train_tiny_test.cpp
-    LIBS curbside::data curbside::metrics curbside::model
+    LIBS curbside::data curbside::eval curbside::model
     DEPENDS curbside-synth curbside-data curbside-train)
 endif()

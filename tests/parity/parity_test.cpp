@@ -6,14 +6,14 @@
 
 #include <gtest/gtest.h>
 
-#include "model/bundle.hpp"
-#include "model/model.hpp"
-#include "model/trainer/bundle_export.hpp"
-#include "model/trainer/intent_module.hpp"
-#include "model/trainer/toy_dataset.hpp"
-#include "model/trainer/trainer.hpp"
-#include "model/trainer/training_data.hpp"
-#include "model/workspace.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/train/bundle_export.hpp"
+#include "curbside/train/intent_module.hpp"
+#include "curbside/train/toy_dataset.hpp"
+#include "curbside/train/trainer.hpp"
+#include "curbside/train/training_data.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace curbside::train {
 namespace {
@@ -76,7 +76,7 @@ void expect_parity(Case& c, uint64_t seed, const fs::path* via_disk = nullptr) {
   m->eval();
   // Torch side: outputs and statistics.
   Predictions tr = predict(m, c.data.train);
-  auto maha = metrics::fit_mahalanobis(tr.mu, c.data.train.label);
+  auto maha = eval::fit_mahalanobis(tr.mu, c.data.train.label);
   ASSERT_TRUE(maha.ok()) << maha.status().to_string();
   Predictions te = predict(m, c.data.test);
   const double tau = 1.7;

@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "data/feature_dataset.hpp"
-#include "model/metrics/classification.hpp"
-#include "model/model.hpp"
-#include "model/workspace.hpp"
+#include "curbside/data/feature_dataset.hpp"
+#include "curbside/eval/classification.hpp"
+#include "curbside/model/model.hpp"
+#include "curbside/model/workspace.hpp"
 
 namespace curbside {
 namespace {
@@ -146,10 +146,10 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
     p_normal.push_back(p_cal[i]);
     y_normal.push_back(y[i]);
   }
-  EXPECT_GT(metrics::auc_roc(p_normal, y_normal), 0.70);
-  const auto c = metrics::confusion_at(p_cal, y, (*model)->config().calibration.threshold);
-  EXPECT_GT(metrics::mcc(c), 0.08);
-  EXPECT_GT(metrics::auc_roc(d2, shifted), 0.80);
+  EXPECT_GT(eval::auc_roc(p_normal, y_normal), 0.70);
+  const auto c = eval::confusion_at(p_cal, y, (*model)->config().calibration.threshold);
+  EXPECT_GT(eval::mcc(c), 0.08);
+  EXPECT_GT(eval::auc_roc(d2, shifted), 0.80);
 }
 
 }  // namespace

@@ -19,13 +19,13 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/dds_environment.hpp"
-#include "dds/probe_frames.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "model/model.hpp"
-#include "model/sample_csv.hpp"
+#include "curbside/dds/dds_environment.hpp"
+#include "curbside/dds/probe_frames.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/model/model.hpp"
+#include "curbside/model/sample_csv.hpp"
 #include "tests/support/child_process.hpp"
 
 namespace curbside {

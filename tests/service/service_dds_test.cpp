@@ -17,7 +17,7 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ServiceHarness;
 
-// One output row of curbside-infer (model/cli/infer_main.cpp; columns named in its header).
+// One output row of curbside-infer (tools/infer_main.cpp; columns named in its header).
 struct InferRow {
   std::string status;
   double p_raw = 0, p_cal = 0, confidence = 0, kl_score = 0, d2 = 0, d2_cc = 0;

@@ -18,13 +18,13 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/poll_until.hpp"
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
-#include "idl/curbsidePubSubTypes.h"
-#include "idl/curbside_ros2PubSubTypes.h"
-#include "model/model.hpp"
-#include "model/sample_csv.hpp"
+#include "curbside/dds/poll_until.hpp"
+#include "curbside/dds/reader.hpp"
+#include "curbside/dds/writer.hpp"
+#include "curbside/idl/curbsidePubSubTypes.h"
+#include "curbside/idl/curbside_ros2PubSubTypes.h"
+#include "curbside/model/model.hpp"
+#include "curbside/model/sample_csv.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/test_participant.hpp"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "model/status.hpp"
+#include "curbside/base/status.hpp"
 
 namespace curbside::testing {
 

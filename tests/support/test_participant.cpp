@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/dds_environment.hpp"
+#include "curbside/dds/dds_environment.hpp"
 
 namespace curbside::testing {
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "dds/participant.hpp"
+#include "curbside/dds/participant.hpp"
 
 namespace curbside::testing {
 

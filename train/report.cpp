@@ -1,0 +1,534 @@
+#include "curbside/train/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <utility>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "curbside/eval/calibration.hpp"
+#include "curbside/eval/classification.hpp"
+#include "curbside/eval/selective.hpp"
+
+namespace curbside::train {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// sigmoid((logit + bias) / tau) per sample.
+std::vector<double> sigmoid_all(const std::vector<double>& logit, double bias = 0.0, double tau = 1.0) {
+  std::vector<double> p(logit.size());
+  for (size_t i = 0; i < logit.size(); ++i) p[i] = 1.0 / (1.0 + std::exp(-(logit[i] + bias) / tau));
+  return p;
+}
+
+std::vector<int> predictions_at(const std::vector<double>& p, double t) {
+  std::vector<int> out(p.size());
+  for (size_t i = 0; i < p.size(); ++i) out[i] = p[i] >= t ? 1 : 0;
+  return out;
+}
+
+// JSON has no NaN: store null.
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+double get(const nlohmann::json& j, const std::string& k) {
+  return j.contains(k) && j[k].is_number() ? j[k].get<double>() : kNaN;
+}
+
+// ---- plotting (OpenCV drawing) ----
+struct Plot {
+  cv::Mat img;
+  cv::Rect area;  // plotting area in pixels
+  double x0, x1, y0, y1;
+  Plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+       double xa = 0, double xb = 1, double ya = 0, double yb = 1)
+      : img(520, 640, CV_8UC3, cv::Scalar(255, 255, 255)), area(70, 40, 540, 400),
+        x0(xa), x1(xb), y0(ya), y1(yb) {
+    cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
+    cv::putText(img, title, {70, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, xlabel, {area.x + area.width / 2 - 60, 505}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, ylabel, {5, 30 + area.y + area.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    for (int k = 0; k <= 5; ++k) {
+      const double fx = x0 + (x1 - x0) * k / 5.0, fy = y0 + (y1 - y0) * k / 5.0;
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%.2f", fx);
+      const cv::Point px = at(fx, y0);
+      cv::line(img, px, px + cv::Point(0, 5), {0, 0, 0});
+      cv::putText(img, buf, px + cv::Point(-16, 22), cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+      std::snprintf(buf, sizeof buf, "%.2f", fy);
+      const cv::Point py = at(x0, fy);
+      cv::line(img, py, py - cv::Point(5, 0), {0, 0, 0});
+      cv::putText(img, buf, py + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+      cv::line(img, at(fx, y0), at(fx, y1), {230, 230, 230});
+      cv::line(img, at(x0, fy), at(x1, fy), {230, 230, 230});
+    }
+    cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
+  }
+  cv::Point at(double x, double y) const {
+    const double fx = (x - x0) / (x1 - x0), fy = (y - y0) / (y1 - y0);
+    return {area.x + static_cast<int>(std::lround(fx * area.width)),
+            area.y + area.height - static_cast<int>(std::lround(fy * area.height))};
+  }
+  void line(const std::vector<double>& xs, const std::vector<double>& ys, cv::Scalar color, int thick = 2) {
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < xs.size(); ++i) pts.push_back(at(xs[i], ys[i]));
+    if (pts.size() >= 2) cv::polylines(img, pts, false, color, thick, cv::LINE_AA);
+  }
+  void legend(int row, const std::string& text, cv::Scalar color) {
+    const cv::Point p(area.x + 12, area.y + 22 + 20 * row);
+    cv::line(img, p, p + cv::Point(24, 0), color, 3);
+    cv::putText(img, text, p + cv::Point(30, 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  bool save(const fs::path& p) const { return cv::imwrite(p.string(), img); }
+};
+
+const cv::Scalar kBlue(200, 90, 30), kOrange(30, 130, 240), kGray(150, 150, 150), kGreen(60, 160, 60);
+
+bool plot_reliability(const SeedResult& r, const std::vector<int>& y, const fs::path& file) {
+  Plot pl("Reliability (class-1 probability, 15 bins, test, best seed)", "predicted probability",
+          "observed");
+  pl.line({0, 1}, {0, 1}, kGray, 1);
+  const auto raw = eval::reliability_class1(sigmoid_all(r.test.logit), y);
+  const auto cal = eval::reliability_class1(r.test.p_cal, y);
+  auto draw = [&](const std::vector<eval::ReliabilityBin>& bins, cv::Scalar c) {
+    std::vector<double> xs, ys;
+    for (const auto& b : bins) {
+      if (b.count == 0) continue;
+      xs.push_back(b.mean_confidence);
+      ys.push_back(b.mean_outcome);
+      cv::circle(pl.img, pl.at(b.mean_confidence, b.mean_outcome), 4, c, cv::FILLED, cv::LINE_AA);
+    }
+    pl.line(xs, ys, c);
+  };
+  draw(raw, kOrange);
+  draw(cal, kBlue);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "raw (ECE %.3f)", eval::ece(raw));
+  pl.legend(0, buf, kOrange);
+  std::snprintf(buf, sizeof buf, "tau-scaled, tau=%.2f (ECE %.3f)", r.tau, eval::ece(cal));
+  pl.legend(1, buf, kBlue);
+  return pl.save(file);
+}
+
+bool plot_risk_coverage(const SeedResult& r, const std::vector<int>& y, const fs::path& file) {
+  const auto pred = predictions_at(r.test.p_cal, r.threshold);
+  std::vector<int> correct(y.size());
+  for (size_t i = 0; i < y.size(); ++i) correct[i] = pred[i] == y[i];
+  const auto curve = eval::risk_coverage_curve(r.test.d2_cc, correct);
+  double ymax = 0.05;
+  for (const auto& p : curve) ymax = std::max(ymax, p.risk);
+  Plot pl("Risk-coverage (ranked by class-conditional D2, test, best seed)", "coverage", "risk (error rate)",
+          0, 1, 0, std::min(1.0, ymax * 1.1));
+  std::vector<double> xs, ys;
+  for (const auto& p : curve) {
+    xs.push_back(p.coverage);
+    ys.push_back(p.risk);
+  }
+  pl.line(xs, ys, kBlue);
+  const double full = curve.empty() ? 0 : curve.back().risk;
+  pl.line({0, 1}, {full, full}, kGray, 1);
+  pl.legend(0, "selective risk", kBlue);
+  pl.legend(1, "risk at full coverage", kGray);
+  return pl.save(file);
+}
+
+bool plot_roc(const SeedResult& r, const std::vector<int>& y, const std::vector<float>& bayes, const fs::path& file) {
+  Plot pl("ROC (test, best seed)", "false positive rate", "true positive rate");
+  pl.line({0, 1}, {0, 1}, kGray, 1);
+  const auto roc = eval::roc_curve(r.test.p_cal, y);
+  pl.line(roc.fpr, roc.tpr, kBlue);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "model (AUC %.3f)", eval::auc_roc(r.test.p_cal, y));
+  pl.legend(0, buf, kBlue);
+  if (!bayes.empty()) {
+    const std::vector<double> b(bayes.begin(), bayes.end());
+    const auto rb = eval::roc_curve(b, y);
+    pl.line(rb.fpr, rb.tpr, kGreen);
+    std::snprintf(buf, sizeof buf, "Bayes posterior (AUC %.3f)", eval::auc_roc(b, y));
+    pl.legend(1, buf, kGreen);
+  }
+  return pl.save(file);
+}
+
+bool plot_attention(const float* a, const std::string& title, const fs::path& file) {
+  cv::Mat img(520, 520, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  const char* names[4] = {"att", "pos", "sit", "int"};
+  const int x0 = 80, y0 = 70, cell = 100;
+  cv::Mat v(1, 1, CV_8UC1), c;
+  for (int r = 0; r < 4; ++r) {
+    for (int k = 0; k < 4; ++k) {
+      const float w = a[r * 4 + k];
+      v.at<uint8_t>(0, 0) = static_cast<uint8_t>(std::lround(std::clamp(w, 0.0f, 1.0f) * 255));
+      cv::applyColorMap(v, c, cv::COLORMAP_VIRIDIS);
+      const cv::Vec3b col = c.at<cv::Vec3b>(0, 0);
+      const cv::Rect rect(x0 + k * cell, y0 + r * cell, cell, cell);
+      cv::rectangle(img, rect, cv::Scalar(col[0], col[1], col[2]), cv::FILLED);
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%.2f", w);
+      cv::putText(img, buf, rect.tl() + cv::Point(28, 56), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                  w > 0.5f ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    }
+    cv::putText(img, names[r], {x0 - 45, y0 + r * cell + 56}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, names[r], {x0 + r * cell + 35, y0 + 4 * cell + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "rows: query token, columns: key token (head-averaged)", {40, 510},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  return cv::imwrite(file.string(), img);
+}
+
+double mean_of(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m += x;
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m / static_cast<double>(v.size());
+}
+
+// One group of test samples (all of them, a scene family, a role), with what its metrics need.
+struct Group {
+  std::vector<double> logit, p_cal, bayes, abstain;  // bayes empty without a posterior
+  std::vector<int> label;
+  std::vector<int> segment;  // the sample's pedestrian segment (video, track); empty without keys
+};
+
+// `segment`: segment_ids(test), or empty when the split has no keys.
+template <class Keep>
+Group gather(const SeedResult& r, const ScaledSplit& test, const std::vector<int>& segment, Keep keep) {
+  Group g;
+  for (size_t i = 0; i < test.label.size(); ++i) {
+    if (!keep(i)) continue;
+    if (!segment.empty()) g.segment.push_back(segment[i]);
+    g.logit.push_back(r.test.logit[i]);
+    g.p_cal.push_back(r.test.p_cal[i]);
+    g.abstain.push_back(r.test.abstain[i]);
+    g.label.push_back(test.label[i]);
+    if (!test.bayes_posterior.empty()) g.bayes.push_back(test.bayes_posterior[i]);
+  }
+  return g;
+}
+
+double mean_of(const std::vector<int>& v) {
+  return mean_of(std::vector<double>(v.begin(), v.end()));
+}
+
+// A group's metrics as keys with `suffix`: label base rate, mean p_cal, AUC (and the Bayes
+// posterior's), the AUC within pedestrian segments (eval::within_group_auc), class-1 ECE,
+// abstain rate, and ece_class1_test_fit_bound, the class-1 ECE after a bias and tau fitted on
+// this group itself: how far temperature scaling could go at best. The bound is a diagnostic and
+// never decides anything (the bundle's tau is fitted on validation).
+void add_group_metrics(const Group& g, const std::string& suffix, nlohmann::json& j) {
+  j["n" + suffix] = g.label.size();
+  j["base_rate" + suffix] = num(mean_of(g.label));
+  j["mean_p_cal" + suffix] = num(mean_of(g.p_cal));
+  j["auc" + suffix] = num(eval::auc_roc(g.p_cal, g.label));
+  if (!g.bayes.empty()) j["bayes_auc" + suffix] = num(eval::auc_roc(g.bayes, g.label));
+  if (!g.segment.empty()) {
+    j["auc_within_segment" + suffix] = num(eval::within_group_auc(g.p_cal, g.label, g.segment));
+    if (!g.bayes.empty()) j["bayes_auc_within_segment" + suffix] = num(eval::within_group_auc(g.bayes, g.label, g.segment));
+  }
+  j["abstain_rate" + suffix] = num(mean_of(g.abstain));
+  double ece = kNaN, bound = kNaN;
+  if (!g.label.empty()) {
+    ece = eval::ece_class1(g.p_cal, g.label);
+    const eval::BiasTemperature bt = eval::fit_bias_temperature(g.logit, g.label);
+    bound = eval::ece_class1(sigmoid_all(g.logit, bt.bias, bt.tau), g.label);
+  }
+  j["ece_class1_cal" + suffix] = num(ece);
+  j["ece_class1_test_fit_bound" + suffix] = num(bound);
+}
+
+std::string pm(const nlohmann::json& ms, const std::string& k, int prec = 3) {
+  if (!ms.contains(k) || ms[k]["mean"].is_null()) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f ± %.*f", prec, ms[k]["mean"].get<double>(), prec,
+                ms[k]["std"].is_null() ? 0.0 : ms[k]["std"].get<double>());
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
+  nlohmann::json j;
+  const std::vector<int>& y = test.label;
+  if (y.empty()) return j;
+  const std::vector<double> p_raw = sigmoid_all(r.test.logit);
+  const auto pred = predictions_at(r.test.p_cal, r.threshold);
+  const eval::Confusion c = eval::confusion(pred, y);
+  j["seed"] = r.seed;
+  j["accuracy"] = num(eval::accuracy(c));
+  j["f1"] = num(eval::f1(c));
+  j["ap"] = num(eval::average_precision(r.test.p_cal, y));
+  j["mcc"] = num(eval::mcc(c));
+  const auto pc = eval::per_class(c);
+  for (int k = 0; k < 2; ++k) {
+    const std::string s = "class" + std::to_string(k) + "_";
+    j[s + "precision"] = num(pc.cls[k].precision);
+    j[s + "recall"] = num(pc.cls[k].recall);
+    j[s + "f1"] = num(pc.cls[k].f1);
+  }
+  j["brier_raw"] = num(eval::brier(p_raw, y));
+  j["brier_cal"] = num(eval::brier(r.test.p_cal, y));
+  j["ece_class1_raw"] = num(eval::ece_class1(p_raw, y));
+  j["ece_conf_raw"] = num(eval::ece_confidence(p_raw, y));
+  j["ece_conf_cal"] = num(eval::ece_confidence(r.test.p_cal, y));
+  j["nll_raw"] = num(eval::nll_logits(r.test.logit, y, 1.0));
+  j["nll_cal"] = num(eval::nll_logits(r.test.logit, y, r.tau));
+  j["tau"] = r.tau;
+  j["logit_bias"] = r.logit_bias;
+  j["threshold"] = r.threshold;
+  j["abstain_threshold"] = r.abstain_threshold;
+  j["val_f1"] = r.val_f1;
+  j["val_auc"] = num(r.val_auc);
+  // Error detection: does the score flag wrong predictions?
+  std::vector<int> wrong(y.size()), correct(y.size());
+  for (size_t i = 0; i < y.size(); ++i) {
+    wrong[i] = pred[i] != y[i];
+    correct[i] = 1 - wrong[i];
+  }
+  const std::pair<const char*, const std::vector<double>*> scores[3] = {
+      {"kl_score", &r.test.kl_score}, {"d2", &r.test.d2}, {"d2_cc", &r.test.d2_cc}};
+  for (const auto& [name, s] : scores) {
+    j[std::string("error_auroc_") + name] = num(eval::auc_roc(*s, wrong));
+    j[std::string("error_auprc_") + name] = num(eval::average_precision(*s, wrong));
+  }
+  for (int cov : {100, 90, 80}) {
+    j["acc_at_" + std::to_string(cov)] = num(eval::accuracy_at_coverage(r.test.d2_cc, correct, cov / 100.0));
+  }
+  j["aurc_d2_cc"] = num(eval::aurc(eval::risk_coverage_curve(r.test.d2_cc, correct)));
+  // n, auc, bayes_auc, ece_class1_cal, abstain_rate, base_rate, ... of the whole split.
+  const std::vector<int> segment = test.keys.size() == y.size() ? segment_ids(test) : std::vector<int>{};
+  const Group all = gather(r, test, segment, [](size_t) { return true; });
+  add_group_metrics(all, "", j);
+  if (!all.bayes.empty()) j["bayes_f1_best_threshold"] = num(eval::search_threshold(all.bayes, y).f1);
+  if (!test.shifted.empty()) {
+    std::vector<int> sh(test.shifted.begin(), test.shifted.end());
+    j["ood_auroc_d2"] = num(eval::auc_roc(r.test.d2, sh));
+    j["ood_auroc_d2_cc"] = num(eval::auc_roc(r.test.d2_cc, sh));
+    add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i]; }), "_in_distribution", j);
+    add_group_metrics(gather(r, test, segment, [&](size_t i) { return test.shifted[i]; }), "_shifted", j);
+    // By role, on non-shifted scenes only, so that the family shift does not blur the roles.
+    if (!test.bystander.empty()) {
+      add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i] && !test.bystander[i]; }),
+                        "_ego_relevant", j);
+      add_group_metrics(gather(r, test, segment, [&](size_t i) { return !test.shifted[i] && test.bystander[i]; }),
+                        "_bystander", j);
+    }
+  }
+  return j;
+}
+
+nlohmann::json mean_std(const std::vector<nlohmann::json>& per_seed) {
+  nlohmann::json out = nlohmann::json::object();
+  if (per_seed.empty()) return out;
+  for (const auto& kv : per_seed[0].items()) {
+    if (!kv.value().is_number() && !kv.value().is_null()) continue;
+    std::vector<double> v;
+    for (const auto& s : per_seed) {
+      const double x = get(s, kv.key());
+      if (std::isfinite(x)) v.push_back(x);
+    }
+    if (v.empty()) {
+      out[kv.key()] = {{"mean", nullptr}, {"std", nullptr}, {"n", 0}};
+      continue;
+    }
+    double m = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    double ss = 0;
+    for (double x : v) ss += (x - m) * (x - m);
+    const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+    out[kv.key()] = {{"mean", m}, {"std", sd}, {"n", v.size()}};
+  }
+  return out;
+}
+
+Status write_report(const std::vector<SeedResult>& seeds, size_t best, const TrainingData& data,
+                    const nlohmann::json& run, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return invalid_argument(dir_name + ": cannot create report directory: " + ec.message());
+  const ScaledSplit& test = data.test;
+  if (test.n == 0) return not_found("report: the dataset has no test split");
+  std::vector<nlohmann::json> per_seed;
+  for (const auto& s : seeds) per_seed.push_back(summarise_seed(s, test));
+  const nlohmann::json ms = mean_std(per_seed);
+  const SeedResult& b = seeds[best];
+
+  // The label base rate of each split: a validation split whose rate differs from test's moves
+  // the intercept fitted there (--fit-bias) away from what test needs.
+  nlohmann::json splits = nlohmann::json::object();
+  for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
+    splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(sp->label))}};
+  }
+  nlohmann::json metrics_json = {{"run", run},          {"best_seed", b.seed},     {"selection", "max val F1, ties max val AUC"},
+                                 {"splits", splits},    {"test_mean_std", ms},     {"test_per_seed", per_seed}};
+  {
+    std::ofstream out(dir / "metrics.json");
+    out << metrics_json.dump(2) << "\n";
+    if (!out) return internal_error((dir / "metrics.json").string() + ": write failed");
+  }
+
+  // Per-sample CSV of the best seed.
+  {
+    std::ofstream csv(dir / "predictions_test.csv");
+    const bool synth = !test.bayes_posterior.empty(), roles = synth && !test.bystander.empty();
+    csv << "video,track,frame,label,soft_label,p_raw,p_cal,kl_score,d2,d2_cc,abstain";
+    if (synth) csv << ",bayes_posterior,shifted";
+    if (roles) csv << ",bystander";
+    csv << "\n";
+    char buf[256];
+    for (int64_t i = 0; i < test.n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const auto& key = k < test.keys.size() ? test.keys[k] : data::SampleKey{};
+      std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%d", key.video.c_str(),
+                    key.track.c_str(), key.frame, test.label[k],
+                    k < test.soft_label.size() ? test.soft_label[k] : static_cast<float>(test.label[k]),
+                    1.0 / (1.0 + std::exp(-b.test.logit[k])), b.test.p_cal[k], b.test.kl_score[k],
+                    b.test.d2[k], b.test.d2_cc[k], static_cast<int>(b.test.abstain[k]));
+      csv << buf;
+      if (synth) {
+        std::snprintf(buf, sizeof buf, ",%.9g,%d", test.bayes_posterior[k],
+                      k < test.shifted.size() ? static_cast<int>(test.shifted[k]) : 0);
+        csv << buf;
+      }
+      if (roles) csv << ',' << static_cast<int>(test.bystander[k]);
+      csv << "\n";
+    }
+    if (!csv) return internal_error((dir / "predictions_test.csv").string() + ": write failed");
+  }
+
+  // Figures.
+  bool ok = plot_reliability(b, test.label, dir / "reliability.png");
+  ok = plot_risk_coverage(b, test.label, dir / "risk_coverage.png") && ok;
+  ok = plot_roc(b, test.label, test.bayes_posterior, dir / "roc.png") && ok;
+  size_t lo = 0, hi = 0;
+  for (size_t i = 0; i < b.test.p_cal.size(); ++i) {
+    if (b.test.p_cal[i] < b.test.p_cal[lo]) lo = i;
+    if (b.test.p_cal[i] > b.test.p_cal[hi]) hi = i;
+  }
+  char title[160];
+  std::snprintf(title, sizeof title, "Low-risk test sample #%zu: p_cal %.3f, label %d", lo, b.test.p_cal[lo], test.label[lo]);
+  ok = plot_attention(b.test.attn.data() + lo * 16, title, dir / "attention_low_risk.png") && ok;
+  std::snprintf(title, sizeof title, "High-risk test sample #%zu: p_cal %.3f, label %d", hi, b.test.p_cal[hi], test.label[hi]);
+  ok = plot_attention(b.test.attn.data() + hi * 16, title, dir / "attention_high_risk.png") && ok;
+  if (!ok) return internal_error(dir_name + ": writing a PNG figure failed");
+
+  // report.md
+  std::ofstream md(dir / "report.md");
+  md << "# Curbside training report\n\n";
+  md << "Preset `" << run.value("preset", "?") << "`, " << seeds.size() << " seed(s), data `"
+     << run.value("data", "?") << "`";
+  if (data.ablated_stream >= 0) md << ", **ablated stream: " << to_string(static_cast<Stream>(data.ablated_stream)) << "**";
+  md << ". Test split n = " << test.n << ". Best seed (by validation F1, never test): " << b.seed
+     << ". Values are mean ± sample std over seeds on the test split (metrics.json has every seed).\n\n";
+  md << "## Classification (threshold chosen on validation, applied to p_cal)\n\n";
+  md << "| metric | value |\n|---|---|\n";
+  for (const char* k : {"accuracy", "f1", "auc", "ap", "mcc"}) md << "| " << k << " | " << pm(ms, k) << " |\n";
+  md << "\n| class | precision | recall | F1 |\n|---|---|---|---|\n";
+  for (int k = 0; k < 2; ++k) {
+    const std::string s = "class" + std::to_string(k) + "_";
+    md << "| " << (k ? "crossing (1)" : "not crossing (0)") << " | " << pm(ms, s + "precision") << " | "
+       << pm(ms, s + "recall") << " | " << pm(ms, s + "f1") << " |\n";
+  }
+  md << "\n## Calibration (raw vs tau-scaled; ECE with 15 equal-width bins)\n\n";
+  md << "| metric | raw | tau-scaled |\n|---|---|---|\n";
+  md << "| Brier | " << pm(ms, "brier_raw") << " | " << pm(ms, "brier_cal") << " |\n";
+  md << "| ECE (class-1 prob.) | " << pm(ms, "ece_class1_raw") << " | " << pm(ms, "ece_class1_cal") << " |\n";
+  md << "| ECE (confidence) | " << pm(ms, "ece_conf_raw") << " | " << pm(ms, "ece_conf_cal") << " |\n";
+  md << "| NLL | " << pm(ms, "nll_raw") << " | " << pm(ms, "nll_cal") << " |\n";
+  md << "\ntau = " << pm(ms, "tau") << ". ![reliability](reliability.png)\n\n";
+  md << "Label base rate (fraction crossing):";
+  for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
+    const auto& rate_json = splits[sp->name]["base_rate"];
+    char rate[32] = "n/a";
+    if (rate_json.is_number()) std::snprintf(rate, sizeof rate, "%.3f", rate_json.get<double>());
+    md << " " << sp->name << " " << rate;
+  }
+  md << "; mean tau-scaled p on test " << pm(ms, "mean_p_cal") << ". Class-1 ECE after a bias and tau fitted on the test "
+        "split itself (a bound on what temperature scaling can reach; never used): "
+     << pm(ms, "ece_class1_test_fit_bound") << ".\n\n";
+  if (ms.contains("ece_class1_cal_shifted")) {
+    std::vector<std::pair<const char*, const char*>> groups = {{"non-shifted", "_in_distribution"},
+                                                                {"shifted", "_shifted"}};
+    if (ms.contains("ece_class1_cal_bystander")) {
+      groups.insert(groups.end(), {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
+    }
+    md << "| by scene family and role |";
+    for (const auto& g : groups) md << " " << g.first << " |";
+    md << "\n|---|";
+    for (size_t k = 0; k < groups.size(); ++k) md << "---|";
+    md << "\n";
+    for (const auto& [label, key] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"test windows", "n"},
+             {"label base rate", "base_rate"},
+             {"mean tau-scaled p", "mean_p_cal"},
+             {"ECE (class-1 prob., tau-scaled)", "ece_class1_cal"},
+             {"ECE bound (bias and tau fitted on this group of test)", "ece_class1_test_fit_bound"},
+             {"abstain rate", "abstain_rate"}}) {
+      md << "| " << label << " |";
+      for (const auto& g : groups) {
+        const std::string k = std::string(key) + g.second;
+        // The window count is the same for every seed: no "± 0".
+        const bool count = std::string(key) == "n" && ms.contains(k) && ms[k]["mean"].is_number();
+        md << " " << (count ? std::to_string(std::lround(ms[k]["mean"].get<double>())) : pm(ms, k)) << " |";
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
+  if (ms.contains("logit_bias") && ms["logit_bias"]["mean"].is_number() &&
+      ms["logit_bias"]["mean"].get<double>() != 0.0) {
+    md << "Trained with `--fit-bias`: an intercept (" << pm(ms, "logit_bias")
+       << ") was fitted with tau on validation and folded into the logit layer, so *raw* here is "
+          "the exported logit with that intercept, before tau.\n\n";
+  }
+  md << "## Error detection and selective prediction\n\n";
+  md << "| score | AUROC (flags wrong predictions) | AUPRC |\n|---|---|---|\n";
+  for (const char* k : {"kl_score", "d2", "d2_cc"}) {
+    md << "| " << k << " | " << pm(ms, std::string("error_auroc_") + k) << " | " << pm(ms, std::string("error_auprc_") + k) << " |\n";
+  }
+  md << "\n| coverage (ranked by D2_cc) | accuracy |\n|---|---|\n";
+  for (int cov : {100, 90, 80}) md << "| " << cov << " % | " << pm(ms, "acc_at_" + std::to_string(cov)) << " |\n";
+  md << "\nAbstain rate on test at the validation threshold (target coverage 0.9): " << pm(ms, "abstain_rate")
+     << ". ![risk-coverage](risk_coverage.png) ![roc](roc.png)\n\n";
+  if (ms.contains("bayes_auc")) {
+    md << "## Against the generator's Bayes posterior (synthetic data)\n\n";
+    md << "| | model | Bayes posterior |\n|---|---|---|\n";
+    md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
+    if (ms.contains("auc_in_distribution")) {
+      md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution") << " |\n";
+      md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
+    }
+    if (ms.contains("auc_bystander")) {
+      md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
+         << pm(ms, "bayes_auc_ego_relevant") << " |\n";
+      md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
+         << " |\n";
+    }
+    if (ms.contains("auc_within_segment_in_distribution")) {
+      // Ranking a pedestrian's own windows over time: does the score follow the label's changes?
+      md << "| AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels) | "
+         << pm(ms, "auc_within_segment_in_distribution") << " | " << pm(ms, "bayes_auc_within_segment_in_distribution")
+         << " |\n";
+    }
+    md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
+       << " (best 0.01-grid threshold on test: an upper reference) |\n\n";
+  }
+  if (ms.contains("ood_auroc_d2")) {
+    md << "Out-of-distribution AUROC for `shifted` scenes: D2 " << pm(ms, "ood_auroc_d2") << ", D2_cc "
+       << pm(ms, "ood_auroc_d2_cc") << ".\n\n";
+  }
+  md << "## Attention (4×4, head-averaged cross-stream attention of the best seed)\n\n"
+        "![low](attention_low_risk.png) ![high](attention_high_risk.png)\n\n";
+  md << "Per-sample predictions: `predictions_test.csv` (best seed).\n";
+  if (!md) return internal_error((dir / "report.md").string() + ": write failed");
+  return Status();
+}
+
+}  // namespace curbside::train
