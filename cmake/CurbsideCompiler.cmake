@@ -3,13 +3,17 @@
 #   curbside_public_headers(tgt layer)  - tgt publishes its folder's headers as "curbside/<layer>/…".
 # Sanitizers apply to the whole tree (including generated code) so instrumentation is consistent.
 
-set(_curbside_sanitizers "" address thread undefined)
+set(_curbside_sanitizers "" address thread undefined address+undefined)
 if(NOT CURBSIDE_SANITIZE IN_LIST _curbside_sanitizers)
-  message(FATAL_ERROR "CURBSIDE_SANITIZE='${CURBSIDE_SANITIZE}': expected one of address, thread, undefined")
+  message(FATAL_ERROR "CURBSIDE_SANITIZE='${CURBSIDE_SANITIZE}': expected one of address, thread, undefined, address+undefined")
 endif()
 if(CURBSIDE_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address)
+elseif(CURBSIDE_SANITIZE STREQUAL "address+undefined")
+  # One tree for both: UBSan costs little beside ASan, and CI builds one tree instead of two.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 elseif(CURBSIDE_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread)
   add_link_options(-fsanitize=thread)
@@ -33,11 +37,16 @@ if(NOT CURBSIDE_ARCH IN_LIST _curbside_arches)
   message(FATAL_ERROR "CURBSIDE_ARCH='${CURBSIDE_ARCH}': expected one of ${_curbside_arches}")
 endif()
 
+# GCC 12 raises false -Wmaybe-uninitialized warnings inside its own avx512fintrin.h (the
+# _mm512_undefined_ps pass-through operand) wherever Eigen's AVX-512 packet code is inlined. Code
+# that inlines it turns the warning off with this; clang has neither the false positive nor the flag.
+set(CURBSIDE_NO_MAYBE_UNINITIALIZED "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+
 function(curbside_project_target tgt)
   target_compile_options(${tgt} PRIVATE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor
                                         -Wcast-align -Wunused -Woverloaded-virtual -Werror
                                         -march=${CURBSIDE_ARCH})
-  if(CURBSIDE_SANITIZE)
+  if(CURBSIDE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # At -O1 GCC 12 reports its own avx512fintrin.h `__m512 __Y = __Y;` as used uninitialized
     # wherever Eigen inlines AVX-512 code. The Release tree keeps these warnings as errors.
     target_compile_options(${tgt} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)

@@ -20,12 +20,12 @@ target_link_libraries(curbside_data PUBLIC curbside::model curbside::base nlohma
 
 add_executable(curbside-eval-psi cli/eval_psi_main.cpp)
 curbside_project_target(curbside-eval-psi)
-target_link_libraries(curbside-eval-psi PRIVATE curbside::data)
+target_link_libraries(curbside-eval-psi PRIVATE curbside::data CLI11::CLI11)
 set_target_properties(curbside-eval-psi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 add_executable(curbside-data cli/data_main.cpp)
 curbside_project_target(curbside-data)
-target_link_libraries(curbside-data PRIVATE curbside::data)
+target_link_libraries(curbside-data PRIVATE curbside::data CLI11::CLI11)
 set_target_properties(curbside-data PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 if(CURBSIDE_BUILD_TESTS)
@@ -38,7 +38,7 @@ if(CURBSIDE_BUILD_TESTS)
     LIBS curbside::data
     DEPENDS curbside-eval-psi curbside-data curbside-synth)
 endif()
-set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 avx512 intrinsics false positive under Eigen
+set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS ${CURBSIDE_NO_MAYBE_UNINITIALIZED})  # GCC 12 avx512 intrinsics false positive under Eigen
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp text_embedding_test.cpp LIBS curbside::data)
 endif()

@@ -135,7 +135,8 @@ TEST(CurbsideDataExtract, SyntheticTreeCarriesTheBayesPosterior) {
 
 TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
   int rc = -1;
-  EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("extract needs --out DIR"), std::string::npos);
+  EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("curbside-data: --out is required (see --help)\n"),
+            std::string::npos);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(run(kTool + " extract " + kFixtures + "good --out x --splits val", &rc).find("needs the train split"),
             std::string::npos);
@@ -170,9 +171,10 @@ TEST(CurbsideDataCli, BadArgumentsExitTwo) {
   int rc = -1;
   EXPECT_NE(run(kTool, &rc).find("missing command"), std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " scan", &rc).find("missing ROOT"), std::string::npos);
+  EXPECT_NE(run(kTool + " scan", &rc).find("curbside-data: ROOT is required (see --help)\n"), std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " scan x --threads 0", &rc).find("--threads needs a number"), std::string::npos);
+  EXPECT_NE(run(kTool + " scan x --threads 0", &rc).find("curbside-data: --threads: Value 0 not in range 1 to 64 (see --help)\n"),
+            std::string::npos);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(run(kTool + " frobnicate", &rc).find("unknown command 'frobnicate'"), std::string::npos);
   EXPECT_EQ(rc, 2);

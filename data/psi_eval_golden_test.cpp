@@ -104,7 +104,7 @@ TEST(EvalPsiCli, MissingArgumentExitsTwo) {
   int rc = -1;
   const std::string out = run(kTool + " --gt x.json", &rc);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("missing --pred"), std::string::npos) << out;
+  EXPECT_NE(out.find("curbside-eval-psi: --pred is required (see --help)\n"), std::string::npos) << out;
 }
 
 TEST(EvalPsiCli, MissingFileExitsOneNamingIt) {

@@ -29,7 +29,7 @@ curbside_project_target(curbside_model)
 curbside_public_headers(curbside_model model)
 # GCC 12 raises a false -Wmaybe-uninitialized inside avx512fintrin.h (the _mm512_undefined_ps
 # pass-through operand) whenever Eigen's AVX-512 exp/erf packet code is inlined.
-target_compile_options(curbside_model PRIVATE -Wno-maybe-uninitialized)
+target_compile_options(curbside_model PRIVATE ${CURBSIDE_NO_MAYBE_UNINITIALIZED})
 target_link_libraries(curbside_model PUBLIC curbside::base Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
@@ -50,7 +50,7 @@ if(CURBSIDE_BUILD_TESTS)
     add_library(curbside_model_checked STATIC ${CURBSIDE_MODEL_SOURCES})
     curbside_project_target(curbside_model_checked)
     curbside_public_headers(curbside_model_checked model)
-    target_compile_options(curbside_model_checked PRIVATE -Wno-maybe-uninitialized PUBLIC -UNDEBUG)
+    target_compile_options(curbside_model_checked PRIVATE ${CURBSIDE_NO_MAYBE_UNINITIALIZED} PUBLIC -UNDEBUG)
     target_compile_definitions(curbside_model_checked PUBLIC EIGEN_RUNTIME_NO_MALLOC)
     target_link_libraries(curbside_model_checked PUBLIC curbside::base Eigen3::Eigen nlohmann_json::nlohmann_json)
     curbside_add_test(NAME model_no_malloc_test LABEL unit

@@ -12,11 +12,11 @@ target_link_libraries(curbside_synth PUBLIC curbside::data curbside::eval curbsi
                                             nlohmann_json::nlohmann_json)
 # GCC 12 reports a false maybe-uninitialized inside its own avx512fintrin.h when Eigen's small
 # Cholesky is compiled with -march=native; the warning is in the compiler's intrinsics header.
-target_compile_options(curbside_synth PRIVATE -Wno-maybe-uninitialized)
+target_compile_options(curbside_synth PRIVATE ${CURBSIDE_NO_MAYBE_UNINITIALIZED})
 
 add_executable(curbside-synth cli/synth_main.cpp)
 curbside_project_target(curbside-synth)
-target_link_libraries(curbside-synth PRIVATE curbside::synth curbside::eval)
+target_link_libraries(curbside-synth PRIVATE curbside::synth curbside::eval CLI11::CLI11)
 target_compile_definitions(curbside-synth PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
 set_target_properties(curbside-synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 

@@ -199,10 +199,9 @@ Result<std::vector<PlannedVideo>> plan_videos(const SynthConfig& cfg) {
       PlannedVideo pv;
       pv.plan.name = (*list)[i];
       pv.plan.index = index++;
-      // The shifted family: every 5th test video (the last one for tiny presets), and the same
-      // in val with shifted_val.
-      const bool may_shift = split == "test" || (split == "val" && cfg.shifted_val);
-      pv.plan.shifted = may_shift && (list->size() < 5 ? i + 1 == list->size() : i % 5 == 4);
+      // The shifted family: every 5th test video (the last one for tiny presets); train and val
+      // hold none.
+      pv.plan.shifted = split == "test" && (list->size() < 5 ? i + 1 == list->size() : i % 5 == 4);
       pv.split = split;
       out.push_back(pv);
     }

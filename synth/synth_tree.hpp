@@ -23,10 +23,6 @@ struct SynthConfig {
   int n_videos = 0;             // > 0 overrides the preset's video count (official proportions)
   uint64_t seed = 1;
   std::string shared_dir;       // CURBSIDE_SHARED_DIR, for psi2's real video names
-  // Also draw every 5th val video from the shifted family, so that validation is drawn like test
-  // (training never holds shifted videos). Off by default (docs/training.md, "Shifted scenes in
-  // validation").
-  bool shifted_val = false;
 };
 
 struct PlannedVideo {

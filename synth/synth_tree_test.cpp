@@ -79,22 +79,6 @@ TEST(PlanVideos, PresetsAndCounts) {
   }
   EXPECT_EQ(n_val, 35);
   EXPECT_EQ(n_shifted, 10);
-  cfg.shifted_val = true;  // every 5th val video too, never a train video
-  auto with_val = plan_videos(cfg);
-  ASSERT_TRUE(with_val.ok());
-  int val_shifted = 0, test_shifted = 0;
-  for (size_t i = 0; i < with_val->size(); ++i) {
-    const auto& v = (*with_val)[i];
-    EXPECT_EQ(v.plan.name, (*psi2)[i].plan.name);
-    if (v.split == "train") {
-      EXPECT_FALSE(v.plan.shifted) << v.plan.name;
-    }
-    val_shifted += v.split == "val" && v.plan.shifted;
-    test_shifted += v.split == "test" && v.plan.shifted;
-  }
-  EXPECT_EQ(val_shifted, 7);
-  EXPECT_EQ(test_shifted, 10);
-  cfg.shifted_val = false;
   cfg.preset = "nope";
   auto bad = plan_videos(cfg);
   ASSERT_FALSE(bad.ok());

@@ -2,7 +2,7 @@
 # analysis tools that are not part of the product (no library of the product links them).
 add_executable(curbside-infer infer_main.cpp)   # a bundle (model) over a feature dataset (data)
 curbside_project_target(curbside-infer)
-target_link_libraries(curbside-infer PRIVATE curbside::model curbside::data)
+target_link_libraries(curbside-infer PRIVATE curbside::model curbside::data CLI11::CLI11)
 set_target_properties(curbside-infer PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 if(CURBSIDE_BUILD_TESTS)

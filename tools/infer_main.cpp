@@ -7,12 +7,14 @@
 // with status invalid_argument (a cell that is not a number, a value that is not finite or is
 // more than kMaxScaledInput IQRs from its median) or internal (an output came out non-finite),
 // the others normally. Exit: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.
-#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/model/model.hpp"
@@ -21,16 +23,6 @@
 namespace {
 
 using namespace curbside;
-
-constexpr const char* kUsage =
-    "usage: curbside-infer --model BUNDLE_DIR --input FILE_OR_DIR --output FILE [options]\n"
-    "  --input FILE.csv   header = the schema's raw feature names (any order), optional 'id'\n"
-    "  --input DIR        a feature dataset (curbside-data extract); all splits unless --split\n"
-    "  --split NAME       only this split of a feature dataset (train, val, test)\n"
-    "  --batch N          engine batch size (default 256)\n"
-    "  --mu               also write mu_0..mu_{d_z-1}\n"
-    "Output columns: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,kl_score,d2,\n"
-    "d2_cc,abstain,A_<t>_<u> (16 cross-stream attention weights)[,mu_k]\n";
 
 int usage_error(const std::string& what) {
   std::cerr << "curbside-infer: " << what << " (see --help)\n";
@@ -42,46 +34,37 @@ int file_error(const Status& st) {
   return 1;
 }
 
+// An empty path counts as a missing one.
+std::string non_empty(const std::string& value) { return value.empty() ? "must not be empty" : ""; }
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"curbside-infer: offline batch inference of a model bundle over raw stream values.", "curbside-infer"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.footer("--input FILE.csv: header = the schema's raw feature names (any order), optional 'id'.\n"
+             "--input DIR: a feature dataset; all splits unless --split; its schema hash must be the model's.\n"
+             "Output columns: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,kl_score,d2,\n"
+             "d2_cc,abstain,A_<t>_<u> (16 cross-stream attention weights)[,mu_k]\n"
+             "Exit codes: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.");
   std::string model_dir, input, output, split;
   int batch = 256;
   bool want_mu = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* dst) {
-      if (i + 1 >= argc) return false;
-      *dst = argv[++i];
-      return true;
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--model") {
-      if (!value(&model_dir)) return usage_error("--model needs a value");
-    } else if (a == "--input") {
-      if (!value(&input)) return usage_error("--input needs a value");
-    } else if (a == "--output") {
-      if (!value(&output)) return usage_error("--output needs a value");
-    } else if (a == "--split") {
-      if (!value(&split)) return usage_error("--split needs a value");
-    } else if (a == "--batch") {
-      std::string v;
-      if (!value(&v)) return usage_error("--batch needs a value");
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (end != v.c_str() + v.size() || n < 1 || n > 65536) return usage_error("--batch '" + v + "' must be an integer in 1..65536");
-      batch = static_cast<int>(n);
-    } else if (a == "--mu") {
-      want_mu = true;
-    } else {
-      return usage_error("unknown argument '" + a + "'");
-    }
+  app.add_option("--model", model_dir, "model bundle directory")->type_name("BUNDLE_DIR")->required()->check(non_empty);
+  app.add_option("--input", input, "a CSV of raw samples, or a feature dataset directory (curbside-data extract)")
+      ->type_name("FILE_OR_DIR")
+      ->required()
+      ->check(non_empty);
+  app.add_option("--output", output, "output CSV, one row per sample")->type_name("FILE")->required()->check(non_empty);
+  app.add_option("--split", split, "only this split of a feature dataset (train, val, test)")->type_name("NAME");
+  app.add_option("--batch", batch, "engine batch size (default 256)")->type_name("N")->check(CLI::Range(1, 65536));
+  app.add_flag("--mu", want_mu, "also write mu_0..mu_{d_z-1}");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return usage_error(e.what());
   }
-  if (model_dir.empty()) return usage_error("missing --model");
-  if (input.empty()) return usage_error("missing --input");
-  if (output.empty()) return usage_error("missing --output");
 
   auto model = Model::load(model_dir);
   if (!model) return file_error(model.status());

@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "curbside/data/dataset_report.hpp"
 #include "curbside/data/feature_dataset.hpp"
@@ -25,26 +26,6 @@ namespace {
 using namespace curbside;
 using namespace curbside::data;
 
-constexpr const char* kUsage =
-    "usage: curbside-data <command> ...\n"
-    "  scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--from-key-frames] [--threads N]\n"
-    "       [--gt-out DIR]\n"
-    "      Read a PSI 1.0/2.0 tree (key-frame files are extended as the official scripts do) and\n"
-    "      print videos, segments, samples and class balance per split. --skip-bad skips damaged\n"
-    "      videos and lists them; --splits train,val reads only those split lists (e.g. when the test\n"
-    "      release has no cognitive annotations); --gt-out writes DIR/<split>_intent_gt.json in the\n"
-    "      official format. --from-key-frames re-runs the official extension from\n"
-    "      cognitive_annotation_key_frame even where extended files exist (to check one against the\n"
-    "      other). --threads defaults to 2.\n"
-    "  extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--from-key-frames]\n"
-    "          [--threads N]\n"
-    "      Read the tree as scan does, fit the feature extractor (text embedding) on the train\n"
-    "      split, compute the feature streams of every window of every split and write the\n"
-    "      feature dataset to DIR (docs/data.md). A synthetic tree's ROOT/synthetic_truth.json adds\n"
-    "      the Bayes posterior and shifted flag per sample.\n"
-    "  inspect DIR\n"
-    "      Print a feature dataset's counts, class balance and per-feature statistics.\n";
-
 int usage_error(const std::string& message) {
   std::cerr << "curbside-data: " << message << " (see --help)\n";
   return 2;
@@ -55,6 +36,9 @@ int fail(const Status& s) {
   return 1;
 }
 
+// An empty path counts as a missing one (it would name the current or the root directory).
+std::string non_empty(const std::string& value) { return value.empty() ? "must not be empty" : ""; }
+
 struct TreeArgs {
   std::string root, split_file, out;
   std::vector<Split> splits = {Split::train, Split::val, Split::test};
@@ -63,57 +47,38 @@ struct TreeArgs {
   int threads = 2;
 };
 
-// Parses ROOT and the shared tree options; `extra` handles command-specific flags.
-int parse_tree_args(int argc, char** argv, int first, TreeArgs& a, const char* out_flag) {
-  for (int i = first; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)what;
-      return argv[++i];
-    };
-    if (arg == "--skip-bad") {
-      a.skip_bad = true;
-    } else if (arg == "--from-key-frames") {
-      a.from_key_frames = true;
-    } else if (arg == "--split") {
-      const char* v = value("FILE");
-      if (v == nullptr) return usage_error("--split needs a file");
-      a.split_file = v;
-    } else if (arg == "--splits") {
-      const char* v = value("LIST");
-      if (v == nullptr) return usage_error("--splits needs a list such as train,val");
-      a.splits.clear();
-      std::string list = v;
-      for (size_t b = 0; b <= list.size();) {
-        const size_t e = std::min(list.find(',', b), list.size());
-        const std::string name = list.substr(b, e - b);
-        if (name == "train") a.splits.push_back(Split::train);
-        else if (name == "val") a.splits.push_back(Split::val);
-        else if (name == "test") a.splits.push_back(Split::test);
-        else return usage_error("--splits: unknown split '" + name + "' (train, val, test)");
-        b = e + 1;
-      }
-    } else if (arg == "--threads") {
-      const char* v = value("N");
-      char* end = nullptr;
-      const long n = v == nullptr ? 0 : std::strtol(v, &end, 10);
-      if (v == nullptr || *end != '\0' || n < 1 || n > 64) return usage_error("--threads needs a number 1..64");
-      a.threads = static_cast<int>(n);
-    } else if (out_flag != nullptr && arg == out_flag) {
-      const char* v = value("DIR");
-      if (v == nullptr) return usage_error(std::string(out_flag) + " needs a directory");
-      a.out = v;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return usage_error("unknown option '" + arg + "'");
-    } else if (a.root.empty()) {
-      a.root = arg;
-    } else {
-      return usage_error("unexpected argument '" + arg + "'");
-    }
+// --splits LIST: comma-separated split names; an unknown one is a usage error naming it.
+std::vector<Split> parse_split_list(const std::string& list) {
+  std::vector<Split> splits;
+  for (size_t b = 0; b <= list.size();) {
+    const size_t e = std::min(list.find(',', b), list.size());
+    const std::string name = list.substr(b, e - b);
+    if (name == "train") splits.push_back(Split::train);
+    else if (name == "val") splits.push_back(Split::val);
+    else if (name == "test") splits.push_back(Split::test);
+    else throw CLI::ValidationError("--splits", "unknown split '" + name + "' (train, val, test)");
+    b = e + 1;
   }
-  if (a.root.empty()) return usage_error("missing ROOT");
-  return 0;
+  return splits;
+}
+
+// ROOT and the options scan and extract share.
+void add_tree_options(CLI::App& cmd, TreeArgs& a) {
+  cmd.add_option("ROOT", a.root, "PSI 1.0/2.0 tree (real PSI or curbside-synth output)")
+      ->required()
+      ->check(non_empty);
+  cmd.add_option("--split", a.split_file, "split file (default: the tree's splits/PSI2_split.json or PSI1_split.json)")
+      ->type_name("FILE");
+  cmd.add_option_function<std::string>(
+         "--splits", [&a](const std::string& list) { a.splits = parse_split_list(list); },
+         "read only these split lists, e.g. train,val (default train,val,test)")
+      ->type_name("LIST");
+  cmd.add_flag("--skip-bad", a.skip_bad, "skip damaged videos and list them (default: a damaged video is an error)");
+  cmd.add_flag("--from-key-frames", a.from_key_frames,
+               "extend cognitive_annotation_key_frame even where extended files exist (to compare them)");
+  cmd.add_option("--threads", a.threads, "reader (and extraction) threads (default 2)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 64));
 }
 
 Result<PsiDataset> read_tree(const TreeArgs& a) {
@@ -133,9 +98,7 @@ Result<PsiDataset> read_tree(const TreeArgs& a) {
   return ds;
 }
 
-int scan(int argc, char** argv) {
-  TreeArgs a;
-  if (int rc = parse_tree_args(argc, argv, 2, a, "--gt-out")) return rc;
+int scan(const TreeArgs& a) {
   auto ds = read_tree(a);
   if (!ds) return fail(ds.status());
   std::cout << format_psi_report(*ds);
@@ -156,10 +119,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int extract(int argc, char** argv) {
-  TreeArgs a;
-  if (int rc = parse_tree_args(argc, argv, 2, a, "--out")) return rc;
-  if (a.out.empty()) return usage_error("extract needs --out DIR");
+int extract(const TreeArgs& a) {
   if (std::find(a.splits.begin(), a.splits.end(), Split::train) == a.splits.end()) {
     return usage_error("extract needs the train split in --splits (the text embedding is fitted on it)");
   }
@@ -200,10 +160,8 @@ int extract(int argc, char** argv) {
   return 0;
 }
 
-int inspect(int argc, char** argv) {
-  if (argc < 3) return usage_error("inspect needs a feature dataset directory");
-  if (argc > 3) return usage_error("unexpected argument '" + std::string(argv[3]) + "'");
-  auto ds = load_feature_dataset(argv[2]);
+int inspect(const std::string& dir) {
+  auto ds = load_feature_dataset(dir);
   if (!ds) return fail(ds.status());
   std::cout << format_dataset_report(*ds);
   return 0;
@@ -212,20 +170,62 @@ int inspect(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage_error("missing command");
-  const std::string cmd = argv[1];
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-    std::cout << kUsage;
-    return 0;
+  CLI::App app{"curbside-data: PSI trees and feature datasets from the command line.", "curbside-data"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.require_subcommand(0, 1);  // none is reported below as "missing command"
+
+  const std::string exit_codes = "Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.";
+  TreeArgs scan_args;
+  CLI::App* scan_cmd = app.add_subcommand("scan", "Read a PSI tree and print videos, segments, samples and class balance per split.");
+  scan_cmd->footer(
+      "Key-frame cognitive annotations are extended as the official scripts do. --skip-bad lists the\n"
+      "videos it skips; --splits train,val reads a tree whose test release has no cognitive annotations.\n" +
+      exit_codes);
+  add_tree_options(*scan_cmd, scan_args);
+  scan_cmd->add_option("--gt-out", scan_args.out, "also write DIR/<split>_intent_gt.json in the official format")
+      ->type_name("DIR");
+
+  TreeArgs extract_args;
+  CLI::App* extract_cmd =
+      app.add_subcommand("extract", "Read a PSI tree as scan does and write the feature dataset of every window.");
+  extract_cmd->footer(
+      "The feature extractor (text embedding) is fitted on the train split, then the feature streams of\n"
+      "every window of every split are written to DIR (docs/data.md). A synthetic tree's\n"
+      "ROOT/synthetic_truth.json adds the Bayes posterior and shifted flag per sample.\n" +
+      exit_codes);
+  add_tree_options(*extract_cmd, extract_args);
+  extract_cmd->add_option("--out", extract_args.out, "directory the feature dataset is written to")
+      ->type_name("DIR")
+      ->required()
+      ->check(non_empty);
+
+  std::string inspect_dir;
+  CLI::App* inspect_cmd =
+      app.add_subcommand("inspect", "Print a feature dataset's counts, class balance and per-feature statistics.");
+  inspect_cmd->footer(exit_codes);
+  inspect_cmd->add_option("DIR", inspect_dir, "feature dataset directory (curbside-data extract)")->required();
+
+  app.footer(exit_codes);
+  // Extras are allowed at the top only, so that an unknown command is reported as one.
+  for (CLI::App* cmd : {scan_cmd, extract_cmd, inspect_cmd}) cmd->allow_extras(false);
+  app.allow_extras();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return usage_error(e.what());
   }
-  for (int i = 2; i < argc; ++i) {
-    if (std::string(argv[i]) == "--help") {
-      std::cout << kUsage;
+  const std::vector<std::string> unknown = app.remaining();
+  if (!unknown.empty()) {
+    if (unknown[0] == "help") {  // `curbside-data help`, as --help
+      std::cout << app.help();
       return 0;
     }
+    if (unknown[0].rfind('-', 0) == 0) return usage_error("unknown option '" + unknown[0] + "'");
+    return usage_error("unknown command '" + unknown[0] + "'");
   }
-  if (cmd == "scan") return scan(argc, argv);
-  if (cmd == "extract") return extract(argc, argv);
-  if (cmd == "inspect") return inspect(argc, argv);
-  return usage_error("unknown command '" + cmd + "'");
+  if (*scan_cmd) return scan(scan_args);
+  if (*extract_cmd) return extract(extract_args);
+  if (*inspect_cmd) return inspect(inspect_dir);
+  return usage_error("missing command (scan, extract or inspect)");
 }

@@ -2,7 +2,7 @@
 function(curbside_model_tool name source)
   add_executable(${name} ${source})
   curbside_project_target(${name})
-  target_link_libraries(${name} PRIVATE curbside::model ${ARGN})
+  target_link_libraries(${name} PRIVATE curbside::model CLI11::CLI11 ${ARGN})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 endfunction()
 

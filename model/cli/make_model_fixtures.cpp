@@ -12,6 +12,8 @@
 #include <iostream>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/random_bundle.hpp"
 #include "curbside/model/reference_forward.hpp"
@@ -24,6 +26,9 @@ int usage_error(const std::string& what) {
   std::cerr << "curbside-make-model-fixtures: " << what << " (see --help)\n";
   return 2;
 }
+
+// An empty path counts as a missing one (it would name the current or the root directory).
+std::string non_empty(const std::string& value) { return value.empty() ? "must not be empty" : ""; }
 
 int fail(const curbside::Status& st) {
   std::cerr << "curbside-make-model-fixtures: " << st.to_string() << "\n";
@@ -156,22 +161,20 @@ curbside::Status write_golden(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"curbside-make-model-fixtures: writes DIR/tiny (valid bundle, make_random_bundle seed 1),\n"
+               "DIR/corrupt_checksum (the same bundle with one weight byte flipped) and DIR/golden (a small\n"
+               "bundle, raw inputs and the outputs reference_forward computes for them).",
+               "curbside-make-model-fixtures"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.footer("Exit codes: 0 written, 1 a file could not be written, 2 bad arguments.");
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "usage: curbside-make-model-fixtures --out DIR\n"
-                   "Writes DIR/tiny (valid bundle, make_random_bundle seed 1) and DIR/corrupt_checksum\n"
-                   "(the same bundle with one weight byte flipped).\n";
-      return 0;
-    }
-    if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else {
-      return usage_error("unknown or incomplete argument '" + a + "'");
-    }
+  app.add_option("--out", out, "fixture directory, normally tests/fixtures/model")->type_name("DIR")->required()->check(non_empty);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return usage_error(e.what());
   }
-  if (out.empty()) return usage_error("missing --out DIR");
 
   const curbside::Bundle tiny = curbside::make_random_bundle(curbside::RandomBundleOptions{});
   if (auto st = curbside::save_bundle(tiny, out + "/tiny"); !st.ok()) return fail(st);

@@ -4,6 +4,9 @@
 // ridge, provenance and metrics. Exit: 0 ok, 1 bad or missing bundle, 2 bad arguments.
 #include <iostream>
 #include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/model.hpp"
@@ -59,14 +62,29 @@ int inspect(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::cout << "usage: curbside-model inspect BUNDLE_DIR\n"
-                 "Prints dims, parameter count, checksum, feature schema, calibration and provenance.\n";
-    return 0;
+  CLI::App app{"curbside-model: inspect a model bundle.", "curbside-model"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.footer("Exit codes: 0 ok, 1 bad or missing bundle, 2 bad arguments.");
+  app.require_subcommand(0, 1);  // none is reported below as "missing command"
+  std::string bundle_dir;
+  CLI::App* inspect_cmd = app.add_subcommand(
+      "inspect", "Print dims, parameter count, checksum, feature schema, calibration and provenance.");
+  inspect_cmd->add_option("BUNDLE_DIR", bundle_dir, "model bundle directory (model.json, model.safetensors)")
+      ->required();
+  // Extras are allowed at the top only, so that an unknown command is reported as one.
+  inspect_cmd->allow_extras(false);
+  app.allow_extras();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return usage_error(e.what());
   }
-  if (argc < 2) return usage_error("missing command (inspect)");
-  const std::string cmd = argv[1];
-  if (cmd != "inspect") return usage_error("unknown command '" + cmd + "'");
-  if (argc != 3) return usage_error("inspect takes exactly one BUNDLE_DIR");
-  return inspect(argv[2]);
+  const std::vector<std::string> unknown = app.remaining();
+  if (!unknown.empty()) {
+    if (unknown[0].rfind('-', 0) == 0) return usage_error("unknown option '" + unknown[0] + "'");
+    return usage_error("unknown command '" + unknown[0] + "'");
+  }
+  if (*inspect_cmd) return inspect(bundle_dir);
+  return usage_error("missing command (inspect)");
 }

@@ -7,13 +7,13 @@ curbside_project_target(curbside_research)
 curbside_public_headers(curbside_research research)
 target_link_libraries(curbside_research PUBLIC curbside::data curbside::model Eigen3::Eigen
                                                PRIVATE nlohmann_json::nlohmann_json)
-target_compile_options(curbside_research PRIVATE -Wno-maybe-uninitialized)  # GCC 12 avx512 false positive under Eigen
+target_compile_options(curbside_research PRIVATE ${CURBSIDE_NO_MAYBE_UNINITIALIZED})  # GCC 12 avx512 false positive under Eigen
 
 foreach(tool synth-bench synth-stats)
   string(REPLACE "-" "_" source "${tool}_main.cpp")
   add_executable(curbside-${tool} ${source})
   curbside_project_target(curbside-${tool})
-  target_link_libraries(curbside-${tool} PRIVATE curbside::research curbside::synth curbside::eval)
+  target_link_libraries(curbside-${tool} PRIVATE curbside::research curbside::synth curbside::eval CLI11::CLI11)
   target_compile_definitions(curbside-${tool} PRIVATE CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}")
   set_target_properties(curbside-${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 endforeach()

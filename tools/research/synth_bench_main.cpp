@@ -2,12 +2,15 @@
 // and fits the logistic sanity baseline with every stream and with each stream left out, next to
 // the Bayes posterior's AUC from the sidecar, overall and per role (docs/data.md).
 //   curbside-synth-bench ROOT [--threads N] [--l2 X]
+// Exit codes: 0 done, 1 unreadable tree, 2 bad command line.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/psi_reader.hpp"
@@ -20,6 +23,9 @@ using namespace curbside;
 using namespace curbside::data;
 
 namespace {
+
+// An empty path counts as a missing one.
+std::string non_empty(const std::string& value) { return value.empty() ? "must not be empty" : ""; }
 
 // The rows of a split that keep(i) selects.
 template <class Keep>
@@ -117,31 +123,28 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"curbside-synth-bench: reads a (synthetic) PSI tree, extracts the feature streams, times both,\n"
+               "and fits the logistic sanity baseline with every stream and with each stream left out, next\n"
+               "to the Bayes posterior's AUC from the sidecar, overall and per role.\n"
+               "CURBSIDE_BENCH_FEATURE_AUC=1 also prints each raw feature's AUC on train and val.",
+               "curbside-synth-bench"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.footer("Exit codes: 0 done, 1 unreadable tree, 2 bad command line.");
   std::string root;
   int threads = 2;
   double l2 = 10.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf("usage: curbside-synth-bench ROOT [--threads N] [--l2 X]\n");
-      return 0;
-    } else if (a == "--threads" && i + 1 < argc) {
-      threads = std::atoi(argv[++i]);
-      if (threads < 1 || threads > 64) {
-        std::fprintf(stderr, "curbside-synth-bench: --threads: expected 1..64\n");
-        return 2;
-      }
-    } else if (a == "--l2" && i + 1 < argc) {
-      l2 = std::atof(argv[++i]);
-    } else if (!a.empty() && a[0] != '-' && root.empty()) {
-      root = a;
-    } else {
-      std::fprintf(stderr, "curbside-synth-bench: unknown argument '%s'\n", a.c_str());
-      return 2;
-    }
-  }
-  if (root.empty()) {
-    std::fprintf(stderr, "curbside-synth-bench: missing ROOT\n");
+  app.add_option("ROOT", root, "PSI-format tree (curbside-synth output)")
+      ->required()
+      ->check(non_empty);
+  app.add_option("--threads", threads, "reader and extraction threads (default 2)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--l2", l2, "L2 penalty of the logistic regressions (default 10)")->type_name("X");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "curbside-synth-bench: %s (see --help)\n", e.what());
     return 2;
   }
   using clock = std::chrono::steady_clock;

@@ -1,9 +1,11 @@
 // curbside-synth-stats: label statistics of the real val GT next to a synthetic tree's split.
 //   curbside-synth-stats --real GT.json --synth ROOT [--split val]
 //   curbside-synth-stats --schema-table [--text-dims N]     (markdown table of curbside-features-3)
+// Exit codes: 0 printed, 1 unreadable input file, 2 bad command line (or --text-dims the schema refuses).
 #include <cstdio>
-#include <cstdlib>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "curbside/data/feature_table.hpp"
 #include "curbside/research/label_statistics.hpp"
@@ -34,38 +36,26 @@ int print_schema_table(int text_dims) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"curbside-synth-stats: prints a markdown table: the official GT file's label statistics next to\n"
+               "the synthetic sidecar ROOT/synthetic_truth.json restricted to --split; or, with --schema-table,\n"
+               "the feature schema's table.",
+               "curbside-synth-stats"};
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
+  app.footer("Exit codes: 0 printed, 1 unreadable input file, 2 bad command line.");
   std::string real, synth, split = "val";
   bool schema_table = false;
   int text_dims = 32;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--schema-table") {
-      schema_table = true;
-      continue;
-    }
-    if (a == "--help" || a == "-h") {
-      std::printf("usage: curbside-synth-stats --real GT.json --synth ROOT [--split val]\n"
-                  "       curbside-synth-stats --schema-table [--text-dims N]\n"
-                  "  Prints a markdown table: the official GT file's label statistics next to the\n"
-                  "  synthetic sidecar ROOT/synthetic_truth.json restricted to --split.\n");
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "curbside-synth-stats: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    if (a == "--real") {
-      real = argv[++i];
-    } else if (a == "--synth") {
-      synth = argv[++i];
-    } else if (a == "--text-dims") {
-      text_dims = std::atoi(argv[++i]);
-    } else if (a == "--split") {
-      split = argv[++i];
-    } else {
-      std::fprintf(stderr, "curbside-synth-stats: unknown argument '%s'\n", a.c_str());
-      return 2;
-    }
+  app.add_option("--real", real, "official GT file (e.g. val_intent_gt.json)")->type_name("GT.json");
+  app.add_option("--synth", synth, "synthetic tree holding synthetic_truth.json")->type_name("ROOT");
+  app.add_option("--split", split, "split of the synthetic tree to compare (default val)");
+  app.add_flag("--schema-table", schema_table, "print the feature schema as a markdown table instead");
+  app.add_option("--text-dims", text_dims, "text-embedding dimensions of that schema (default 32)")->type_name("N");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "curbside-synth-stats: %s (see --help)\n", e.what());
+    return 2;
   }
   if (schema_table) return print_schema_table(text_dims);
   if (real.empty() || synth.empty()) {
