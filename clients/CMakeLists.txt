@@ -1,11 +1,13 @@
 # curbside::client — client library, replay, planner, load generator, visualiser (issue 7).
 # The library is the typed DDS edge every client uses; the tools in cli/ are thin shells over it.
 add_library(curbside_client
+  answer_tally.cpp
   client_participant.cpp
   feature_publisher.cpp
   feature_sampler.cpp
   frame_builder.cpp
   frame_validation.cpp
+  load_step.cpp
   planner_policy.cpp
   replay_plan.cpp
 )
@@ -39,6 +41,6 @@ curbside_client_tool(curbside-example-publish-and-listen examples/publish_and_li
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME client_unit_tests LABEL unit
     SOURCES planner_policy_test.cpp frame_validation_test.cpp frame_builder_test.cpp
-            latency_stats_test.cpp
+            latency_stats_test.cpp answer_tally_test.cpp load_step_test.cpp
     LIBS curbside::client curbside::synth)
 endif()

@@ -5,27 +5,35 @@
 // loss, non-OK answers, client and service CPU, and the service's own status counters over the
 // same interval. --find-max ramps the rate until p99 exceeds a bound.
 //   curbside-load --model BUNDLE --vehicles 10 --pedestrians 20 --rate-hz 30 --duration-s 10 --csv out.csv
+// The pieces, in the order main() runs them: LoadOptions (parse_options), LoadPeer (the DDS
+// connection and where the answers go: AnswerTally), VehicleFrames (build_frames), warm_up(),
+// StepRunner (one step: LoadStep), StepReporter (its stdout line and CSV row), run_find_max().
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
+#include "curbside/clients/answer_tally.hpp"
 #include "curbside/clients/client_participant.hpp"
 #include "curbside/clients/feature_publisher.hpp"
 #include "curbside/clients/feature_sampler.hpp"
 #include "curbside/clients/frame_builder.hpp"
-#include "curbside/data/psi_reader.hpp"
-#include "curbside/clients/latency_stats.hpp"
+#include "curbside/clients/load_step.hpp"
 #include "curbside/clients/subscription.hpp"
+#include "curbside/data/psi_reader.hpp"
 #include "curbside/dds/probe_frames.hpp"
 #include "curbside/dds/writer.hpp"
 #include "curbside/model/bundle.hpp"
@@ -34,9 +42,16 @@ namespace {
 
 using namespace curbside;
 using namespace curbside::client;
+using ProbeWriter = curbside::dds::Writer<msg::FeatureFramePubSubType>;
+using ProbeSubscription = Subscription<msg::FeatureFramePubSubType>;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
+
+int fail(const Status& s) {
+  std::fprintf(stderr, "curbside-load: %s\n", s.to_string().c_str());
+  return 1;
+}
 
 double cpu_seconds_self() {
   rusage u{};
@@ -62,85 +77,48 @@ double cpu_seconds_pid(int pid) {
   return (ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
-struct Counters {
-  uint64_t received = 0, answered = 0, invalid = 0, expired = 0, shed = 0, skipped = 0;
-  uint64_t stamp_ns = 0;
-  bool seen = false;
-};
+// ---- options ------------------------------------------------------------------------------------
 
-struct Shared {
-  std::mutex mu;
-  LatencyStats latency_us;
-  std::vector<std::vector<uint8_t>> got;  // per vehicle, per frame_seq: answers received
-  uint64_t answers = 0, duplicates = 0, ok = 0, expired = 0, overloaded = 0, invalid = 0, other = 0;
-  Counters status;
-  // Frames below measured_from[v] were warm-up frames: their answers only mark the vehicle warm.
-  std::vector<uint64_t> measured_from;
-  std::vector<uint8_t> warm;
-
-  void on_answer(uint32_t vehicle, uint64_t seq, uint64_t source_ns, int status) {
-    const uint64_t now = curbside::dds::now_ns();
-    std::lock_guard<std::mutex> lock(mu);
-    if (vehicle >= got.size()) return;
-    if (seq < measured_from[vehicle]) {
-      warm[vehicle] = 1;
-      return;
-    }
-    auto& g = got[vehicle];
-    if (seq >= g.size()) g.resize(seq + 1024, 0);
-    if (g[seq]++) { ++duplicates; return; }
-    ++answers;
-    latency_us.add(now >= source_ns ? static_cast<double>(now - source_ns) / 1e3 : 0.0);
-    if (status == msg::STATUS_OK) ++ok;
-    else if (status == msg::STATUS_EXPIRED) ++expired;
-    else if (status == msg::STATUS_OVERLOADED) ++overloaded;
-    else if (status == msg::STATUS_INVALID_ARGUMENT) ++invalid;
-    else ++other;
-  }
-};
-
-struct Step {
-  double rate_hz = 0;
-  uint64_t sent = 0, answers = 0, ok = 0, expired = 0, overloaded = 0, invalid = 0, other = 0, duplicates = 0;
-  double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0;
-  double client_cpu_pct = 0, service_cpu_pct = -1, service_cpu_s = -1;  // over the step and its drain
-  Counters svc;  // deltas over the step
-  double seconds = 0;
-};
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"curbside-load: V vehicles x P pedestrians x R Hz against curbsided (or a bare DDS echo)"};
+struct LoadOptions {
   std::string model, profile, csv_path, replay_tree;
   int vehicles = 10, pedestrians = 20, domain = -1, service_pid = 0, max_steps = 8;
   double rate_hz = 30, duration_s = 10, p99_bound_us = 3000, ramp = 1.5, wait_match_s = 15;
   bool find_max = false, echo = false;
   std::string schedule = "spread";
   uint32_t seed = 1;
-  app.add_option("--model", model, "model bundle (schema hash and the training distribution)")->required();
-  app.add_option("--vehicles", vehicles, "vehicles (keyed instances)")->check(CLI::Range(1, 2048));
-  app.add_option("--pedestrians", pedestrians, "pedestrians per frame")->check(CLI::Range(1, 64));
-  app.add_option("--rate-hz", rate_hz, "frames per second per vehicle (start rate with --find-max)")->check(CLI::PositiveNumber);
-  app.add_option("--duration-s", duration_s, "seconds per step")->check(CLI::PositiveNumber);
-  app.add_option("--schedule", schedule,
+  std::vector<std::string> partitions;
+
+  std::chrono::milliseconds wait_match() const {
+    return std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000));
+  }
+  LoadShape shape() const { return {echo, schedule, vehicles, pedestrians}; }
+};
+
+// The exit code when the tool should stop here (0 after --help, 2 for a bad command line).
+std::optional<int> parse_options(int argc, char** argv, LoadOptions& o) {
+  CLI::App app{"curbside-load: V vehicles x P pedestrians x R Hz against curbsided (or a bare DDS echo)"};
+  app.add_option("--model", o.model, "model bundle (schema hash and the training distribution)")->required();
+  app.add_option("--vehicles", o.vehicles, "vehicles (keyed instances)")->check(CLI::Range(1, 2048));
+  app.add_option("--pedestrians", o.pedestrians, "pedestrians per frame")->check(CLI::Range(1, 64));
+  app.add_option("--rate-hz", o.rate_hz, "frames per second per vehicle (start rate with --find-max)")->check(CLI::PositiveNumber);
+  app.add_option("--duration-s", o.duration_s, "seconds per step")->check(CLI::PositiveNumber);
+  app.add_option("--schedule", o.schedule,
                  "spread: vehicle v sends at phase v/V of each period, as unsynchronised cameras do; "
                  "burst: every vehicle on the same tick (the worst case)")
       ->check(CLI::IsMember({"spread", "burst"}));
-  app.add_flag("--find-max", find_max, "ramp the rate by --ramp until p99 exceeds --p99-bound-us or answers are lost");
-  app.add_option("--p99-bound-us", p99_bound_us, "p99 bound for --find-max");
-  app.add_option("--ramp", ramp, "rate factor between --find-max steps")->check(CLI::Range(1.05, 10.0));
-  app.add_option("--max-steps", max_steps, "steps of --find-max");
-  app.add_flag("--echo", echo, "measure against `curbside-dds-probe echo` (no inference) instead of curbsided");
-  app.add_option("--service-pid", service_pid, "pid of curbsided (or the echo) for its CPU use");
-  app.add_option("--csv", csv_path, "append one row per step");
-  app.add_option("--seed", seed, "feature sampler seed");
-  app.add_option("--replay", replay_tree, "take the features from this PSI-format tree's windows (bundle extractor) instead");
-  app.add_option("--wait-match-s", wait_match_s, "wait this long for the peer");
-  app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
-  app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
-  std::vector<std::string> partitions;
-  app.add_option("--partition", partitions, "DDS partition of this client's shard (repeatable; default: none)");
+  app.add_flag("--find-max", o.find_max, "ramp the rate by --ramp until p99 exceeds --p99-bound-us or answers are lost");
+  app.add_option("--p99-bound-us", o.p99_bound_us, "p99 bound for --find-max");
+  app.add_option("--ramp", o.ramp, "rate factor between --find-max steps")->check(CLI::Range(1.05, 10.0));
+  app.add_option("--max-steps", o.max_steps, "steps of --find-max");
+  app.add_flag("--echo", o.echo, "measure against `curbside-dds-probe echo` (no inference) instead of curbsided");
+  app.add_option("--service-pid", o.service_pid, "pid of curbsided (or the echo) for its CPU use");
+  app.add_option("--csv", o.csv_path, "append one row per step");
+  app.add_option("--seed", o.seed, "feature sampler seed");
+  app.add_option("--replay", o.replay_tree, "take the features from this PSI-format tree's windows (bundle extractor) instead");
+  app.add_option("--wait-match-s", o.wait_match_s, "wait this long for the peer");
+  app.add_option("--profile", o.profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
+  app.add_option("--domain", o.domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
+  app.add_option("--partition", o.partitions, "DDS partition of this client's shard (repeatable; default: none)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,280 +126,398 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-load: %s (see --help)\n", e.what());
     return 2;
   }
-  auto fail = [](const Status& s) { std::fprintf(stderr, "curbside-load: %s\n", s.to_string().c_str()); return 1; };
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  return std::nullopt;
+}
 
-  auto bundle = load_bundle(model);
-  if (!bundle) return fail(bundle.status());
-  auto sampler = FeatureSampler::from_bundle(*bundle, seed);
-  if (!sampler) return fail(sampler.status());
-  auto participant = make_client_participant({"curbside-load", profile, domain, partitions});
-  if (!participant) return fail(participant.status());
+// ---- the peer -----------------------------------------------------------------------------------
 
-  Shared shared;
-  shared.got.resize(static_cast<size_t>(vehicles));
-  shared.measured_from.assign(static_cast<size_t>(vehicles), UINT64_MAX);  // everything is warm-up until measured
-  shared.warm.assign(static_cast<size_t>(vehicles), 0);
-  std::unique_ptr<FeaturePublisher> pub;
-  std::unique_ptr<curbside::dds::Writer<msg::FeatureFramePubSubType>> echo_writer;
-  std::unique_ptr<IntentSubscriber::Handle> intent_sub;
-  std::unique_ptr<Subscription<msg::FeatureFramePubSubType>> echo_sub;
-  std::unique_ptr<StatusSubscriber::Handle> status_sub;
-  const auto wait = std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000));
-  if (echo) {
-    auto w = curbside::dds::Writer<msg::FeatureFramePubSubType>::create(**participant, curbside::dds::kProbeFramesTopic, "curbside_probe_reliable_writer");
-    if (!w) return fail(w.status());
-    echo_writer = std::move(*w);
-    auto s = Subscription<msg::FeatureFramePubSubType>::create(
-        **participant, curbside::dds::kProbeEchoTopic, "curbside_probe_reliable_reader", [&](const msg::FeatureFrame& f) {
-          shared.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), msg::STATUS_OK);
-        });
-    if (!s) return fail(s.status());
-    echo_sub = std::move(*s);
-    if (!echo_writer->wait_for_matched(1, wait) || !echo_sub->wait_for_matched(1, wait)) {
-      return fail(unavailable("no `curbside-dds-probe echo` matched"));
-    }
-  } else {
-    auto p = FeaturePublisher::create(**participant, &bundle->schema);
-    if (!p) return fail(p.status());
-    pub = std::move(*p);
-    auto s = IntentSubscriber::create(**participant, [&](const msg::IntentFrame& f) {
-      shared.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), f.status());
-    });
-    if (!s) return fail(s.status());
-    intent_sub = std::move(*s);
-    auto st = StatusSubscriber::create(**participant, [&](const msg::ServiceStatus& x) {
-      std::lock_guard<std::mutex> lock(shared.mu);
-      shared.status = {x.received(), x.answered(), x.invalid(), x.expired(), x.shed(), x.skipped(), x.stamp_ns(), true};
-    });
-    if (!st) return fail(st.status());
-    status_sub = std::move(*st);
-    if (!pub->wait_for_matched(1, wait) || !intent_sub->wait_for_matched(1, wait)) {
-      return fail(unavailable("no curbsided matched curbside/features and curbside/intent"));
-    }
+// The peer under load: curbsided (frames on curbside/features, answers on curbside/intent, its
+// counters on curbside/status) or, with --echo, `curbside-dds-probe echo` (probe frames, echoed
+// back: every echo counts as an OK answer). Answers go to the tally on the subscriptions' threads.
+// Thread safety: send() from one thread; status_after() from any. The tally must outlive the peer.
+class LoadPeer {
+ public:
+  // Creates the writer and readers and waits up to `wait` for the peer to match them.
+  [[nodiscard]] static Result<std::unique_ptr<LoadPeer>> connect(curbside::dds::Participant& participant, const Bundle& bundle,
+                                                                 bool echo, std::chrono::milliseconds wait,
+                                                                 AnswerTally& tally) {
+    std::unique_ptr<LoadPeer> peer(new LoadPeer(tally));
+    Status s = echo ? peer->connect_echo(participant, wait) : peer->connect_service(participant, bundle, wait);
+    if (!s.ok()) return s;
+    return peer;
   }
-  // One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
-  // per vehicle: the service's cost does not depend on the values).
-  std::vector<msg::FeatureFrame> frames(static_cast<size_t>(vehicles));
-  // With --replay, pedestrian k of vehicle v is window (v * P + k) mod |windows| of the tree.
-  std::vector<msg::PedestrianFeatures> replayed;
-  if (!replay_tree.empty()) {
-    auto builder = FrameBuilder::from_bundle(*bundle);
-    if (!builder) return fail(builder.status());
-    auto ds = data::read_psi_tree(replay_tree);
-    if (!ds) return fail(ds.status());
-    if (ds->windows.empty()) return fail(invalid_argument(replay_tree + ": no 15-frame window"));
-    const size_t want = std::min(ds->windows.size(), static_cast<size_t>(vehicles) * static_cast<size_t>(pedestrians));
-    std::vector<data::FeatureExtractor::VideoCache> caches;
-    for (const auto& v : ds->videos) caches.push_back(builder->extractor().prepare(v));
-    for (size_t i = 0; i < want; ++i) {
-      const auto& w = ds->windows[i];
-      builder->begin(0, 0, 0);
-      if (auto st = builder->add(0, data::WindowView(*ds, w), caches[static_cast<size_t>(w.video)]); !st.ok()) return fail(st);
-      replayed.push_back(builder->frame().pedestrians()[0]);
-    }
-  }
-  for (int v = 0; v < vehicles; ++v) {
-    auto& f = frames[static_cast<size_t>(v)];
-    f.vehicle_id(static_cast<uint32_t>(v));
-    f.schema_hash(bundle->schema.hash());
-    f.pedestrians().resize(static_cast<size_t>(pedestrians));
-    for (int p = 0; p < pedestrians; ++p) {
-      auto& ped = f.pedestrians()[static_cast<size_t>(p)];
-      if (!replayed.empty()) ped = replayed[static_cast<size_t>(v * pedestrians + p) % replayed.size()];
-      else sampler->fill(ped);
-      ped.track_id(static_cast<uint32_t>(p + 1));
-    }
-  }
-  std::vector<uint64_t> seq(static_cast<size_t>(vehicles), 0);
-  auto send = [&](int v) {
-    auto& f = frames[static_cast<size_t>(v)];
-    f.frame_seq(seq[static_cast<size_t>(v)]++);
-    f.source_stamp_ns(curbside::dds::now_ns());
-    const Status s = echo ? echo_writer->write(f) : pub->publish(f);
-    if (!s.ok()) --seq[static_cast<size_t>(v)];
-    return s.ok();
-  };
 
-  // Start-up handshake. Discovery is asymmetric: our writer can see the match before the
-  // service's reader has matched it back, and a VOLATILE frame written in that window is lost
-  // (shared/dds/NOTES.md). So every vehicle sends warm-up frames, every 100 ms, until one is
-  // answered: then both directions are known to work for it. Warm-up answers are never counted.
-  {
-    const auto until = std::chrono::steady_clock::now() + wait;
-    int cold = vehicles;
-    while (cold > 0 && !g_stop) {
-      if (std::chrono::steady_clock::now() > until) {
-        return fail(unavailable(std::to_string(cold) + " of " + std::to_string(vehicles) +
-                                " vehicles got no answer to a warm-up frame within --wait-match-s"));
-      }
-      std::vector<uint8_t> warm;
-      {
-        std::lock_guard<std::mutex> lock(shared.mu);
-        warm = shared.warm;
-      }
-      cold = 0;
-      for (int v = 0; v < vehicles; ++v) {
-        if (warm[static_cast<size_t>(v)]) continue;
-        ++cold;
-        (void)send(v);
-      }
-      if (cold > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    std::lock_guard<std::mutex> lock(shared.mu);
-    for (int v = 0; v < vehicles; ++v) shared.measured_from[static_cast<size_t>(v)] = seq[static_cast<size_t>(v)];
-  }
-  const uint64_t warm_ns = curbside::dds::now_ns();
+  [[nodiscard]] Status send(const msg::FeatureFrame& f) { return echo_writer_ ? echo_writer_->write(f) : pub_->publish(f); }
 
-  auto snapshot_status = [&](uint64_t after_ns, std::chrono::milliseconds timeout) {
+  // The service's counters from the first status stamped after `after_ns`, or the latest one
+  // (seen false if none) once `timeout` has passed.
+  ServiceCounters status_after(uint64_t after_ns, std::chrono::milliseconds timeout) const {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until) {
       {
-        std::lock_guard<std::mutex> lock(shared.mu);
-        if (shared.status.seen && shared.status.stamp_ns > after_ns) return shared.status;
+        std::lock_guard<std::mutex> lock(status_mu_);
+        if (status_.seen && status_.stamp_ns > after_ns) return status_;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    std::lock_guard<std::mutex> lock(shared.mu);
-    return shared.status;
-  };
-
-  std::ofstream csv;
-  if (!csv_path.empty()) {
-    const bool fresh = !std::ifstream(csv_path).good();
-    csv.open(csv_path, std::ios::app);
-    if (!csv) return fail(not_found(csv_path + ": cannot open for writing"));
-    if (fresh) {
-      csv << "mode,schedule,vehicles,pedestrians,rate_hz,seconds,sent,answers,lost,ok,expired,overloaded,invalid,other,"
-             "p50_us,p90_us,p99_us,p999_us,max_us,client_cpu_pct,service_cpu_pct,svc_received,svc_answered,"
-             "svc_expired,svc_shed,svc_skipped\n";
-    }
+    std::lock_guard<std::mutex> lock(status_mu_);
+    return status_;
   }
 
-  auto run_step = [&](double hz) {
-    Step r;
+ private:
+  explicit LoadPeer(AnswerTally& tally) : tally_(tally) {}
+
+  Status connect_echo(curbside::dds::Participant& participant, std::chrono::milliseconds wait) {
+    auto w = ProbeWriter::create(participant, curbside::dds::kProbeFramesTopic, "curbside_probe_reliable_writer");
+    if (!w) return w.status();
+    echo_writer_ = std::move(*w);
+    auto s = ProbeSubscription::create(participant, curbside::dds::kProbeEchoTopic, "curbside_probe_reliable_reader",
+                                       [this](const msg::FeatureFrame& f) {
+                                         tally_.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(),
+                                                          msg::STATUS_OK, curbside::dds::now_ns());
+                                       });
+    if (!s) return s.status();
+    echo_sub_ = std::move(*s);
+    if (!echo_writer_->wait_for_matched(1, wait) || !echo_sub_->wait_for_matched(1, wait)) {
+      return unavailable("no `curbside-dds-probe echo` matched");
+    }
+    return {};
+  }
+
+  Status connect_service(curbside::dds::Participant& participant, const Bundle& bundle, std::chrono::milliseconds wait) {
+    auto p = FeaturePublisher::create(participant, &bundle.schema);
+    if (!p) return p.status();
+    pub_ = std::move(*p);
+    auto s = IntentSubscriber::create(participant, [this](const msg::IntentFrame& f) {
+      tally_.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), f.status(), curbside::dds::now_ns());
+    });
+    if (!s) return s.status();
+    intent_sub_ = std::move(*s);
+    auto st = StatusSubscriber::create(participant, [this](const msg::ServiceStatus& x) {
+      std::lock_guard<std::mutex> lock(status_mu_);
+      status_ = service_counters(x);
+    });
+    if (!st) return st.status();
+    status_sub_ = std::move(*st);
+    if (!pub_->wait_for_matched(1, wait) || !intent_sub_->wait_for_matched(1, wait)) {
+      return unavailable("no curbsided matched curbside/features and curbside/intent");
+    }
+    return {};
+  }
+
+  AnswerTally& tally_;
+  mutable std::mutex status_mu_;
+  ServiceCounters status_;  // the latest curbside/status sample
+  // Writers before readers: the readers' threads, which use everything above, are joined first.
+  std::unique_ptr<FeaturePublisher> pub_;
+  std::unique_ptr<ProbeWriter> echo_writer_;
+  std::unique_ptr<IntentSubscriber::Handle> intent_sub_;
+  std::unique_ptr<ProbeSubscription> echo_sub_;
+  std::unique_ptr<StatusSubscriber::Handle> status_sub_;
+};
+
+// ---- the frames ---------------------------------------------------------------------------------
+
+// One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
+// per vehicle: the service's cost does not depend on the values). A frame the peer's writer
+// refused does not use up its seq.
+class VehicleFrames {
+ public:
+  explicit VehicleFrames(std::vector<msg::FeatureFrame> frames)
+      : frames_(std::move(frames)), next_seq_(frames_.size(), 0) {}
+
+  bool send(int v, LoadPeer& peer) {
+    auto& f = frames_[static_cast<size_t>(v)];
+    f.frame_seq(next_seq_[static_cast<size_t>(v)]);
+    f.source_stamp_ns(curbside::dds::now_ns());
+    const Status s = peer.send(f);
+    if (s.ok()) ++next_seq_[static_cast<size_t>(v)];
+    return s.ok();
+  }
+  int vehicles() const { return static_cast<int>(frames_.size()); }
+  // Per vehicle, the frame_seq its next frame carries.
+  const std::vector<uint64_t>& next_seq() const { return next_seq_; }
+
+ private:
+  std::vector<msg::FeatureFrame> frames_;
+  std::vector<uint64_t> next_seq_;
+};
+
+// --replay: the features of the tree's first min(|windows|, `want`) windows, one pedestrian each.
+Result<std::vector<msg::PedestrianFeatures>> replay_pedestrians(const std::string& tree, const Bundle& bundle,
+                                                                size_t want) {
+  auto builder = FrameBuilder::from_bundle(bundle);
+  if (!builder) return builder.status();
+  auto ds = data::read_psi_tree(tree);
+  if (!ds) return ds.status();
+  if (ds->windows.empty()) return invalid_argument(tree + ": no 15-frame window");
+  const size_t n = std::min(ds->windows.size(), want);
+  std::vector<data::FeatureExtractor::VideoCache> caches;
+  for (const auto& v : ds->videos) caches.push_back(builder->extractor().prepare(v));
+  std::vector<msg::PedestrianFeatures> replayed;
+  for (size_t i = 0; i < n; ++i) {
+    const auto& w = ds->windows[i];
+    builder->begin(0, 0, 0);
+    if (auto st = builder->add(0, data::WindowView(*ds, w), caches[static_cast<size_t>(w.video)]); !st.ok()) return st;
+    replayed.push_back(builder->frame().pedestrians()[0]);
+  }
+  return replayed;
+}
+
+// With --replay, pedestrian k of vehicle v is window (v * P + k) mod |windows| of the tree;
+// otherwise its features are drawn from the sampler.
+Result<VehicleFrames> build_frames(const LoadOptions& o, const Bundle& bundle, FeatureSampler& sampler) {
+  std::vector<msg::PedestrianFeatures> replayed;
+  if (!o.replay_tree.empty()) {
+    auto r = replay_pedestrians(o.replay_tree, bundle, static_cast<size_t>(o.vehicles) * static_cast<size_t>(o.pedestrians));
+    if (!r) return r.status();
+    replayed = std::move(*r);
+  }
+  std::vector<msg::FeatureFrame> frames(static_cast<size_t>(o.vehicles));
+  for (int v = 0; v < o.vehicles; ++v) {
+    auto& f = frames[static_cast<size_t>(v)];
+    f.vehicle_id(static_cast<uint32_t>(v));
+    f.schema_hash(bundle.schema.hash());
+    f.pedestrians().resize(static_cast<size_t>(o.pedestrians));
+    for (int p = 0; p < o.pedestrians; ++p) {
+      auto& ped = f.pedestrians()[static_cast<size_t>(p)];
+      if (!replayed.empty()) ped = replayed[static_cast<size_t>(v * o.pedestrians + p) % replayed.size()];
+      else sampler.fill(ped);
+      ped.track_id(static_cast<uint32_t>(p + 1));
+    }
+  }
+  return VehicleFrames(std::move(frames));
+}
+
+// ---- the warm-up --------------------------------------------------------------------------------
+
+// One warm-up frame to every vehicle not warm yet; returns how many were cold.
+int send_to_cold_vehicles(VehicleFrames& frames, LoadPeer& peer, const AnswerTally& tally) {
+  const std::vector<uint8_t> warm = tally.warm();
+  int cold = 0;
+  for (int v = 0; v < frames.vehicles(); ++v) {
+    if (warm[static_cast<size_t>(v)]) continue;
+    ++cold;
+    (void)frames.send(v, peer);
+  }
+  return cold;
+}
+
+// Start-up handshake. Discovery is asymmetric: our writer can see the match before the
+// service's reader has matched it back, and a VOLATILE frame written in that window is lost
+// (shared/dds/NOTES.md). So every vehicle sends warm-up frames, every 100 ms, until one is
+// answered: then both directions are known to work for it. Warm-up answers are never counted:
+// the tally measures from the frames sent after this.
+Status warm_up(VehicleFrames& frames, LoadPeer& peer, AnswerTally& tally, std::chrono::milliseconds wait) {
+  const auto until = std::chrono::steady_clock::now() + wait;
+  int cold = frames.vehicles();
+  while (cold > 0 && !g_stop) {
+    if (std::chrono::steady_clock::now() > until) {
+      return unavailable(std::to_string(cold) + " of " + std::to_string(frames.vehicles()) +
+                         " vehicles got no answer to a warm-up frame within --wait-match-s");
+    }
+    cold = send_to_cold_vehicles(frames, peer, tally);
+    if (cold > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  tally.start_measuring(frames.next_seq());
+  return {};
+}
+
+// ---- one step -----------------------------------------------------------------------------------
+
+// Runs steps: every vehicle sends at `hz` for --duration-s on the --schedule, then the answers
+// are drained and the step's numbers collected.
+class StepRunner {
+ public:
+  StepRunner(const LoadOptions& o, LoadPeer& peer, VehicleFrames& frames, AnswerTally& tally, uint64_t warm_ns)
+      : o_(o), peer_(peer), frames_(frames), tally_(tally), warm_ns_(warm_ns) {}
+
+  LoadStep run(double hz) {
+    LoadStep r;
     r.rate_hz = hz;
-    Counters before;
-    if (!echo) before = snapshot_status(warm_ns, std::chrono::milliseconds(3000));  // a status after the warm-up
-    {
-      std::lock_guard<std::mutex> lock(shared.mu);
-      shared.latency_us.clear();
-      shared.answers = shared.duplicates = shared.ok = shared.expired = shared.overloaded = shared.invalid = shared.other = 0;
-    }
-    const double cpu0 = cpu_seconds_self(), scpu0 = cpu_seconds_pid(service_pid);
+    ServiceCounters before;
+    if (!o_.echo) before = peer_.status_after(warm_ns_, std::chrono::milliseconds(3000));  // a status after the warm-up
+    tally_.clear_step();
+    const double cpu0 = cpu_seconds_self(), scpu0 = cpu_seconds_pid(o_.service_pid);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto period = std::chrono::duration<double>(1.0 / hz);
-    const long ticks = std::max(1L, static_cast<long>(hz * duration_s));
-    const bool spread = schedule == "spread";
-    auto at = [&](double periods) { return t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * periods); };
-    for (long k = 0; k < ticks && !g_stop; ++k) {
-      std::this_thread::sleep_until(at(static_cast<double>(k)));
-      for (int v = 0; v < vehicles; ++v) {
-        if (spread && v > 0) std::this_thread::sleep_until(at(static_cast<double>(k) + static_cast<double>(v) / vehicles));
-        r.sent += send(v) ? 1 : 0;
-      }
-    }
+    r.sent = send_for_the_step(hz, t0);
     const auto t_end = std::chrono::steady_clock::now();
     const uint64_t end_ns = curbside::dds::now_ns();
-    // Drain: until every answer arrived or 2 s without progress.
+    drain(r.sent);
+    r.seconds = std::chrono::duration<double>(t_end - t0).count();
+    measure_cpu(r, t0, cpu0, scpu0);
+    if (!o_.echo) r.service = counters_delta(before, peer_.status_after(end_ns, std::chrono::milliseconds(3000)));
+    r.answers = tally_.summary();
+    return r;
+  }
+
+ private:
+  // Tick k at t0 + k periods; with --schedule spread vehicle v sends v/V of a period after it.
+  // Returns the frames written.
+  uint64_t send_for_the_step(double hz, std::chrono::steady_clock::time_point t0) {
+    const auto period = std::chrono::duration<double>(1.0 / hz);
+    const long ticks = std::max(1L, static_cast<long>(hz * o_.duration_s));
+    const bool spread = o_.schedule == "spread";
+    auto at = [&](double periods) { return t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * periods); };
+    uint64_t sent = 0;
+    for (long k = 0; k < ticks && !g_stop; ++k) {
+      std::this_thread::sleep_until(at(static_cast<double>(k)));
+      for (int v = 0; v < o_.vehicles; ++v) {
+        if (spread && v > 0) std::this_thread::sleep_until(at(static_cast<double>(k) + static_cast<double>(v) / o_.vehicles));
+        sent += frames_.send(v, peer_) ? 1 : 0;
+      }
+    }
+    return sent;
+  }
+
+  // Until every answer arrived or 2 s without progress.
+  void drain(uint64_t sent) const {
     uint64_t last = 0;
     auto last_change = std::chrono::steady_clock::now();
     while (!g_stop) {
-      uint64_t a;
-      { std::lock_guard<std::mutex> lock(shared.mu); a = shared.answers; }
-      if (a >= r.sent) break;
+      const uint64_t a = tally_.answers();
+      if (a >= sent) break;
       if (a != last) { last = a; last_change = std::chrono::steady_clock::now(); }
       if (std::chrono::steady_clock::now() - last_change > std::chrono::seconds(2)) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    r.seconds = std::chrono::duration<double>(t_end - t0).count();
+  }
+
+  // Client and peer CPU over the step and its drain (wall time from t0 to now).
+  void measure_cpu(LoadStep& r, std::chrono::steady_clock::time_point t0, double cpu0, double scpu0) const {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.client_cpu_pct = 100.0 * (cpu_seconds_self() - cpu0) / wall;
-    const double scpu1 = cpu_seconds_pid(service_pid);
+    const double scpu1 = cpu_seconds_pid(o_.service_pid);
     if (scpu0 >= 0 && scpu1 >= 0) {
       r.service_cpu_s = scpu1 - scpu0;
       r.service_cpu_pct = 100.0 * r.service_cpu_s / wall;
     }
-    if (!echo) {
-      const Counters after = snapshot_status(end_ns, std::chrono::milliseconds(3000));
-      r.svc = {after.received - before.received, after.answered - before.answered, after.invalid - before.invalid,
-               after.expired - before.expired, after.shed - before.shed, after.skipped - before.skipped, 0, after.seen};
-    }
-    std::lock_guard<std::mutex> lock(shared.mu);
-    r.answers = shared.answers;
-    r.ok = shared.ok;
-    r.expired = shared.expired;
-    r.overloaded = shared.overloaded;
-    r.invalid = shared.invalid;
-    r.other = shared.other;
-    r.duplicates = shared.duplicates;
-    r.p50 = shared.latency_us.percentile(0.5);
-    r.p90 = shared.latency_us.percentile(0.9);
-    r.p99 = shared.latency_us.percentile(0.99);
-    r.p999 = shared.latency_us.percentile(0.999);
-    r.max = shared.latency_us.max();
-    return r;
-  };
+  }
 
-  auto report = [&](const Step& r) {
-    const uint64_t lost = r.sent > r.answers ? r.sent - r.answers : 0;
+  const LoadOptions& o_;
+  LoadPeer& peer_;
+  VehicleFrames& frames_;
+  AnswerTally& tally_;
+  uint64_t warm_ns_;  // a status stamped after this was sent after the warm-up
+};
+
+// ---- reporting ----------------------------------------------------------------------------------
+
+// One line per step on stdout (bench/service-ab reads "latency p50 .. p90 .. p99 .." and
+// "peer N%"), and with --csv one row appended per step.
+class StepReporter {
+ public:
+  explicit StepReporter(LoadShape shape) : shape_(std::move(shape)) {}
+
+  // Appends to `path` (empty: no CSV), writing the header first if the file is new.
+  Status open_csv(const std::string& path) {
+    if (path.empty()) return {};
+    const bool fresh = !std::ifstream(path).good();
+    csv_.open(path, std::ios::app);
+    if (!csv_) return not_found(path + ": cannot open for writing");
+    if (fresh) write_load_csv_header(csv_);
+    return {};
+  }
+
+  void report(const LoadStep& r) {
+    print_line(r);
+    if (csv_.is_open()) {
+      write_load_csv_row(csv_, shape_, r);
+      csv_.flush();
+    }
+  }
+
+ private:
+  void print_line(const LoadStep& r) const {
+    const AnswerSummary& a = r.answers;
     std::printf("%s %d veh x %d ped @ %.1f Hz (%s), %.1f s: sent %llu, answered %llu, lost %llu, OK %llu, expired %llu, "
                 "overloaded %llu, invalid %llu; latency p50 %.0f p90 %.0f p99 %.0f p99.9 %.0f max %.0f us; "
                 "cpu client %.0f%%",
-                echo ? "echo" : "service", vehicles, pedestrians, r.rate_hz, schedule.c_str(), r.seconds,
-                static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(r.answers),
-                static_cast<unsigned long long>(lost), static_cast<unsigned long long>(r.ok),
-                static_cast<unsigned long long>(r.expired), static_cast<unsigned long long>(r.overloaded),
-                static_cast<unsigned long long>(r.invalid), r.p50, r.p90, r.p99, r.p999, r.max, r.client_cpu_pct);
+                shape_.mode(), shape_.vehicles, shape_.pedestrians, r.rate_hz, shape_.schedule.c_str(), r.seconds,
+                static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(a.count),
+                static_cast<unsigned long long>(lost_answers(r)), static_cast<unsigned long long>(a.ok),
+                static_cast<unsigned long long>(a.expired), static_cast<unsigned long long>(a.overloaded),
+                static_cast<unsigned long long>(a.invalid), a.p50_us, a.p90_us, a.p99_us, a.p999_us, a.max_us,
+                r.client_cpu_pct);
     if (r.service_cpu_pct >= 0) std::printf(", peer %.0f%%", r.service_cpu_pct);
-    if (!echo) {
+    if (!shape_.echo) {
       std::printf("; service counters over the step: received %llu, answered %llu, expired %llu, shed %llu, skipped %llu",
-                  static_cast<unsigned long long>(r.svc.received), static_cast<unsigned long long>(r.svc.answered),
-                  static_cast<unsigned long long>(r.svc.expired), static_cast<unsigned long long>(r.svc.shed),
-                  static_cast<unsigned long long>(r.svc.skipped));
+                  static_cast<unsigned long long>(r.service.received), static_cast<unsigned long long>(r.service.answered),
+                  static_cast<unsigned long long>(r.service.expired), static_cast<unsigned long long>(r.service.shed),
+                  static_cast<unsigned long long>(r.service.skipped));
     }
     std::printf("\n");
     std::fflush(stdout);
-    if (csv.is_open()) {
-      csv << (echo ? "echo" : "service") << ',' << schedule << ',' << vehicles << ',' << pedestrians << ',' << r.rate_hz << ',' << r.seconds
-          << ',' << r.sent << ',' << r.answers << ',' << lost << ',' << r.ok << ',' << r.expired << ',' << r.overloaded
-          << ',' << r.invalid << ',' << r.other << ',' << r.p50 << ',' << r.p90 << ',' << r.p99 << ',' << r.p999 << ','
-          << r.max << ',' << r.client_cpu_pct << ',' << r.service_cpu_pct << ',' << r.svc.received << ','
-          << r.svc.answered << ',' << r.svc.expired << ',' << r.svc.shed << ',' << r.svc.skipped << '\n';
-      csv.flush();
-    }
-  };
-
-  if (!find_max) {
-    const Step r = run_step(rate_hz);
-    report(r);
-    return g_stop ? 1 : 0;
   }
-  Step best;  // the highest good step; rate_hz 0 = none
-  double hz = rate_hz;
-  for (int i = 0; i < max_steps && !g_stop; ++i, hz *= ramp) {
-    const Step r = run_step(hz);
-    report(r);
-    const bool lost = r.answers + r.sent / 1000 < r.sent;
-    const bool bad = r.ok + r.ok / 1000 + 1 < r.answers;
-    if (r.p99 > p99_bound_us || lost || bad) break;
+
+  LoadShape shape_;
+  std::ofstream csv_;
+};
+
+// ---- --find-max ---------------------------------------------------------------------------------
+
+// The summary line (bench/service-ab reads what follows "OK: "); best.rate_hz 0: no step was good.
+void print_find_max(const LoadOptions& o, const LoadStep& best) {
+  if (!(best.rate_hz > 0)) {
+    std::printf("find-max: even %.1f Hz missed the bound\n", o.rate_hz);
+    return;
+  }
+  const double ped_per_s = best.rate_hz * o.vehicles * o.pedestrians;
+  std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s",
+              o.p99_bound_us, best.rate_hz, best.rate_hz * o.vehicles, ped_per_s);
+  // Per CPU-second of the peer: what the service does with the CPU it got, which on a machine
+  // shared with this generator is less than all of its cores. Answered OK over the step and its
+  // drain, against the peer's CPU time over the same interval.
+  if (best.service_cpu_s > 0) {
+    std::printf("; peer cpu %.0f%%, %.0f pedestrians answered per peer CPU-second", best.service_cpu_pct,
+                static_cast<double>(best.answers.ok) * o.pedestrians / best.service_cpu_s);
+  }
+  std::printf("; client cpu %.0f%%\n", best.client_cpu_pct);
+}
+
+// Steps from --rate-hz, times --ramp each, until one misses the bound (find_max_accepts).
+int run_find_max(const LoadOptions& o, StepRunner& runner, StepReporter& reporter) {
+  LoadStep best;  // the highest good step; rate_hz 0 = none
+  double hz = o.rate_hz;
+  for (int i = 0; i < o.max_steps && !g_stop; ++i, hz *= o.ramp) {
+    const LoadStep r = runner.run(hz);
+    reporter.report(r);
+    if (!find_max_accepts(r, o.p99_bound_us)) break;
     best = r;
   }
-  if (best.rate_hz > 0) {
-    const double ped_per_s = best.rate_hz * vehicles * pedestrians;
-    std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s",
-                p99_bound_us, best.rate_hz, best.rate_hz * vehicles, ped_per_s);
-    // Per CPU-second of the peer: what the service does with the CPU it got, which on a machine
-    // shared with this generator is less than all of its cores. Answered OK over the step and its
-    // drain, against the peer's CPU time over the same interval.
-    if (best.service_cpu_s > 0) {
-      std::printf("; peer cpu %.0f%%, %.0f pedestrians answered per peer CPU-second", best.service_cpu_pct,
-                  static_cast<double>(best.ok) * pedestrians / best.service_cpu_s);
-    }
-    std::printf("; client cpu %.0f%%\n", best.client_cpu_pct);
-  } else {
-    std::printf("find-max: even %.1f Hz missed the bound\n", rate_hz);
-  }
+  print_find_max(o, best);
   return 0;
+}
+
+// ---- the run ------------------------------------------------------------------------------------
+
+int run_load(const LoadOptions& o) {
+  auto bundle = load_bundle(o.model);
+  if (!bundle) return fail(bundle.status());
+  auto sampler = FeatureSampler::from_bundle(*bundle, o.seed);
+  if (!sampler) return fail(sampler.status());
+  auto participant = make_client_participant({"curbside-load", o.profile, o.domain, o.partitions});
+  if (!participant) return fail(participant.status());
+  AnswerTally tally(static_cast<size_t>(o.vehicles));
+  auto peer = LoadPeer::connect(**participant, *bundle, o.echo, o.wait_match(), tally);
+  if (!peer) return fail(peer.status());
+  auto frames = build_frames(o, *bundle, *sampler);
+  if (!frames) return fail(frames.status());
+  if (Status s = warm_up(*frames, **peer, tally, o.wait_match()); !s.ok()) return fail(s);
+  StepRunner runner(o, **peer, *frames, tally, curbside::dds::now_ns());
+  StepReporter reporter(o.shape());
+  if (Status s = reporter.open_csv(o.csv_path); !s.ok()) return fail(s);
+  if (o.find_max) return run_find_max(o, runner, reporter);
+  reporter.report(runner.run(o.rate_hz));
+  return g_stop ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  LoadOptions options;
+  if (const std::optional<int> exit_code = parse_options(argc, argv, options)) return *exit_code;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return run_load(options);
 }
