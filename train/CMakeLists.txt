@@ -4,8 +4,7 @@ add_library(curbside_train
   intent_module.cpp
   training_data.cpp
   trainer.cpp
-  input_augmentation.cpp
-  weight_average.cpp
+  input_noise.cpp
   epoch_selection.cpp
   seed_result.cpp
   toy_dataset.cpp
@@ -20,11 +19,11 @@ target_link_libraries(curbside_train PUBLIC curbside::data curbside::eval curbsi
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME trainer_unit_tests LABEL unit
-    SOURCES intent_module_test.cpp trainer_test.cpp input_augmentation_test.cpp weight_average_test.cpp epoch_selection_test.cpp report_test.cpp
+    SOURCES intent_module_test.cpp trainer_test.cpp input_noise_test.cpp epoch_selection_test.cpp report_test.cpp
     LIBS curbside::train)
 endif()
 
 add_executable(curbside-train cli/train_main.cpp)
 curbside_project_target(curbside-train)
-target_link_libraries(curbside-train PRIVATE curbside::train curbside::data)
+target_link_libraries(curbside-train PRIVATE curbside::train curbside::data CLI11::CLI11)
 set_target_properties(curbside-train PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

@@ -4,13 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <numeric>
-#include <optional>
 #include <random>
 #include <sstream>
 
@@ -20,8 +19,7 @@
 #include "curbside/eval/classification.hpp"
 #include "curbside/eval/selective.hpp"
 #include "curbside/train/epoch_selection.hpp"
-#include "curbside/train/input_augmentation.hpp"
-#include "curbside/train/weight_average.hpp"
+#include "curbside/train/input_noise.hpp"
 
 namespace curbside::train {
 namespace {
@@ -58,8 +56,10 @@ double lr_at(int64_t step, int64_t warm, int64_t total, double lr) {
 std::string fmt_duration(double s) {
   char buf[32];
   const int sec = static_cast<int>(s + 0.5);
-  if (sec >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", sec / 3600, (sec / 60) % 60);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", sec / 60, sec % 60);
+  if (sec >= 3600)
+    std::snprintf(buf, sizeof buf, "%dh%02dm", sec / 3600, (sec / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dm%02ds", sec / 60, sec % 60);
   return buf;
 }
 
@@ -74,9 +74,7 @@ struct Checkpoint {
 
 std::string fingerprint(const TrainOptions& opt, const TrainingData& data) {
   nlohmann::json j = opt.to_json();
-  j.erase("checkpoint_dir");
-  j.erase("progress");
-  j.erase("label");
+  for (const char* k : {"checkpoint_dir", "progress", "label", "n_seeds"}) j.erase(k);  // not this seed's training
   j["n_train"] = data.train.n;
   j["schema_hash"] = data.schema.hash();
   j["ablated_stream"] = data.ablated_stream;
@@ -112,24 +110,124 @@ ScaledSplit stride_subset(const ScaledSplit& s, int64_t max_n) {
   return o;
 }
 
+// "2", "0.25", "1e-05": a number in a message, as short as it reads.
+std::string fmt_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+// invalid_argument "NAME: expected WANT, got VALUE".
+Status expected(const char* name, const char* want, double got) {
+  return invalid_argument(std::string(name) + ": expected " + want + ", got " + fmt_number(got));
+}
+
 }  // namespace
 
+Status TrainOptions::validate() const {
+  // Integers.
+  if (!(model.d >= 1)) return expected("model.d", "an integer >= 1", model.d);
+  if (!(model.heads >= 1)) return expected("model.heads", "an integer >= 1", model.heads);
+  if (model.d % model.heads != 0) {
+    return invalid_argument("model.heads: " + std::to_string(model.heads) +
+                            " does not divide model.d = " + std::to_string(model.d));
+  }
+  if (!(model.layers >= 1)) return expected("model.layers", "an integer >= 1", model.layers);
+  if (!(model.ff >= 1)) return expected("model.ff", "an integer >= 1", model.ff);
+  if (!(model.d_z >= 1)) return expected("model.d_z", "an integer >= 1", model.d_z);
+  if (!(epochs >= 1)) return expected("--epochs", "an integer >= 1", epochs);
+  if (!(warmup_epochs >= 0 && warmup_epochs <= epochs)) {
+    return invalid_argument("warmup_epochs: expected an integer in [0, epochs = " + std::to_string(epochs) + "], got " +
+                            std::to_string(warmup_epochs));
+  }
+  if (!(batch >= 1)) return expected("batch", "an integer >= 1", batch);
+  if (!(samples_per_epoch >= 0)) {
+    return expected("--samples-per-epoch", "an integer >= 1 (or 0: the training split size)",
+                    static_cast<double>(samples_per_epoch));
+  }
+  if (!(n_seeds >= 1)) return expected("--seeds", "an integer >= 1", n_seeds);
+  if (!(select_every >= 0)) return expected("--select-every", "an integer >= 0", select_every);
+  if (!(checkpoint_every >= 1)) return expected("checkpoint_every", "an integer >= 1", checkpoint_every);
+  if (!(stop_after_epochs >= 0)) return expected("stop_after_epochs", "an integer >= 0", stop_after_epochs);
+  // Real numbers: finite and in range (each comparison is written so that NaN fails it).
+  if (!(model.dropout >= 0 && model.dropout < 1)) return expected("--dropout", "a number in [0, 1)", model.dropout);
+  if (!(lr > 0 && std::isfinite(lr))) return expected("lr", "a finite number > 0", lr);
+  if (!(weight_decay >= 0 && std::isfinite(weight_decay)))
+    return expected("--weight-decay", "a number >= 0", weight_decay);
+  if (!(clip_norm > 0 && std::isfinite(clip_norm))) return expected("clip_norm", "a finite number > 0", clip_norm);
+  if (!(mixup_alpha >= 0 && std::isfinite(mixup_alpha))) return expected("--mixup-alpha", "a number >= 0", mixup_alpha);
+  if (!(label_smoothing >= 0 && label_smoothing < 0.5))
+    return expected("--label-smoothing", "a number in [0, 0.5)", label_smoothing);
+  const std::pair<const char*, double> weights[] = {
+      {"kl_start", kl_start}, {"kl_end", kl_end}, {"div_start", div_start}, {"div_end", div_end}};
+  for (const auto& [name, w] : weights) {
+    if (!(w >= 0 && std::isfinite(w))) return expected(name, "a finite number >= 0", w);
+  }
+  if (!(target_coverage > 0 && target_coverage <= 1))
+    return expected("target_coverage", "a number in (0, 1]", target_coverage);
+  for (double sd : input_noise) {
+    if (!(sd >= 0 && std::isfinite(sd))) return expected("--input-noise", "finite numbers >= 0", sd);
+  }
+  if (!(select_within_se >= 0 && std::isfinite(select_within_se))) {
+    return expected("--select-within-se", "a finite number >= 0", select_within_se);
+  }
+  // Dependencies.
+  if (select_within_se > 0 && select_every <= 0) {
+    return invalid_argument("--select-within-se: needs --select-every > 0 (it chooses among scored epochs)");
+  }
+  return Status();
+}
+
 nlohmann::json TrainOptions::to_json() const {
-  return {{"preset", preset}, {"d", model.d}, {"heads", model.heads}, {"layers", model.layers},
-          {"ff", model.ff}, {"d_z", model.d_z}, {"dropout", model.dropout}, {"epochs", epochs},
-          {"warmup_epochs", warmup_epochs}, {"batch", batch}, {"lr", lr},
-          {"weight_decay", weight_decay}, {"clip_norm", clip_norm}, {"mixup_alpha", mixup_alpha},
-          {"label_smoothing", label_smoothing}, {"kl_start", kl_start}, {"kl_end", kl_end},
-          {"div_start", div_start}, {"div_end", div_end}, {"target_coverage", target_coverage},
-          {"input_noise", input_noise}, {"text_noise", text_noise}, {"feature_noise", feature_noise}, {"feature_dropout", feature_dropout}, {"fit_bias", fit_bias}, {"soft_targets", soft_targets}, {"soft_target_weight", soft_target_weight}, {"select_every", select_every}, {"select_within_se", select_within_se}, {"ema_decay", ema_decay},
-          {"samples_per_epoch", samples_per_epoch}, {"seed", seed},
-          {"checkpoint_dir", checkpoint_dir}, {"progress", progress}, {"label", label}};
+  return {{"preset", preset},
+          {"d", model.d},
+          {"heads", model.heads},
+          {"layers", model.layers},
+          {"ff", model.ff},
+          {"d_z", model.d_z},
+          {"dropout", model.dropout},
+          {"epochs", epochs},
+          {"warmup_epochs", warmup_epochs},
+          {"batch", batch},
+          {"lr", lr},
+          {"weight_decay", weight_decay},
+          {"clip_norm", clip_norm},
+          {"mixup_alpha", mixup_alpha},
+          {"label_smoothing", label_smoothing},
+          {"kl_start", kl_start},
+          {"kl_end", kl_end},
+          {"div_start", div_start},
+          {"div_end", div_end},
+          {"target_coverage", target_coverage},
+          {"input_noise", input_noise},
+          {"fit_bias", fit_bias},
+          {"soft_targets", soft_targets},
+          {"select_every", select_every},
+          {"select_within_se", select_within_se},
+          {"samples_per_epoch", samples_per_epoch},
+          {"n_seeds", n_seeds},
+          {"seed", seed},
+          {"checkpoint_dir", checkpoint_dir},
+          {"progress", progress},
+          {"label", label}};
 }
 
 Result<TrainOptions> preset_options(const std::string& name) {
-  TrainOptions o;
+  TrainOptions o;  // the defaults are MODEL.md §7's
   o.preset = name;
-  if (name == "paper") return o;  // MODEL.md defaults
+  if (name == "paper") return o;
+  if (name == "shipped") {
+    // model/default's recipe: paper, 6,144 draws per epoch and the four additions that docs/
+    // training.md ("Beyond MODEL.md §7") measured and adopted against over-fitting and the
+    // balanced sampler's prior shift.
+    o.samples_per_epoch = 6144;
+    o.input_noise = {2.0, 2.0, 2.0, 2.0};
+    o.select_every = 5;
+    o.select_within_se = 1.0;
+    o.fit_bias = true;
+    o.soft_targets = true;
+    return o;
+  }
   if (name == "quick") {
     // A small model for tests and smoke runs: same recipe, fewer and smaller everything.
     o.model.d = 32;
@@ -140,9 +238,10 @@ Result<TrainOptions> preset_options(const std::string& name) {
     o.epochs = 30;
     o.warmup_epochs = 3;
     o.checkpoint_every = 10;
+    o.n_seeds = 2;
     return o;
   }
-  return invalid_argument("--preset: unknown preset '" + name + "' (expected quick or paper)");
+  return invalid_argument("--preset: unknown preset '" + name + "' (expected paper, shipped or quick)");
 }
 
 IntentConfig model_config(const TrainOptions& opt, const TrainingData& data) {
@@ -166,8 +265,8 @@ Predictions predict(IntentModule& module, const ScaledSplit& split) {
   constexpr int64_t kChunk = 1024;
   for (int64_t b = 0; b < n; b += kChunk) {
     const int64_t e = std::min(n, b + kChunk);
-    const IntentOutput o = module->forward({x[0].slice(0, b, e), x[1].slice(0, b, e),
-                                            x[2].slice(0, b, e), x[3].slice(0, b, e)});
+    const IntentOutput o =
+        module->forward({x[0].slice(0, b, e), x[1].slice(0, b, e), x[2].slice(0, b, e), x[3].slice(0, b, e)});
     const torch::Tensor kl = kl_divergence(o.mu.to(torch::kFloat64), o.logvar.to(torch::kFloat64));
     const auto logit = o.logit.to(torch::kFloat64).contiguous();
     const auto mu = o.mu.to(torch::kFloat64).contiguous();
@@ -192,25 +291,14 @@ Predictions predict(IntentModule& module, const ScaledSplit& split) {
 
 Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt) {
   at::set_num_threads(1);
+  CURBSIDE_RETURN_IF_ERROR(opt.validate());
   if (data.train.n < 2) return invalid_argument("train split: needs at least 2 samples");
   if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
     return invalid_argument("--soft-targets: the training split has no soft_label values");
   }
-  if (!(opt.soft_target_weight >= 0 && opt.soft_target_weight <= 1)) {
-    return invalid_argument("--soft-target-weight: expected a number in [0, 1]");
-  }
-  if (opt.soft_target_weight != 1.0 && !opt.soft_targets) return invalid_argument("--soft-target-weight: needs --soft-targets");
-  auto made_augment = InputAugmentation::from(opt, data.schema);
-  if (!made_augment) return made_augment.status();
-  const InputAugmentation augment = std::move(made_augment).value();
-  if (opt.select_within_se < 0 || !std::isfinite(opt.select_within_se)) {
-    return invalid_argument("--select-within-se: expected a finite number >= 0");
-  }
-  if (opt.select_within_se > 0 && opt.select_every <= 0) {
-    return invalid_argument("--select-within-se: needs --select-every > 0 (it chooses among scored epochs)");
-  }
   if (opt.select_within_se > 0 && data.val.keys.size() != data.val.label.size()) {
-    return invalid_argument("--select-within-se: the validation split has no sample keys (videos are the jackknife's groups)");
+    return invalid_argument(
+        "--select-within-se: the validation split has no sample keys (videos are the jackknife's groups)");
   }
   std::vector<int64_t> by_class[2];
   for (int64_t i = 0; i < data.train.n; ++i) by_class[data.train.label[static_cast<size_t>(i)]].push_back(i);
@@ -218,14 +306,12 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     return invalid_argument("train split: label: both classes are needed for class-balanced sampling");
   }
   module->train();
-  torch::optim::AdamW optim(module->parameters(),
-                            torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
+  torch::optim::AdamW optim(module->parameters(), torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
   std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ULL + 1);
   int start_epoch = 0;
   // Candidate weights by validation AUC (select_every > 0), serialised in memory; checkpoints
   // carry them so a resumed run selects exactly as an uninterrupted one.
   EpochSelection selection;
-  std::optional<WeightAverage> average;  // opt.ema_decay > 0
 
   const Checkpoint ck{opt.checkpoint_dir};
   const std::string fp = fingerprint(opt, data);
@@ -233,7 +319,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     std::error_code ec;
     fs::create_directories(ck.dir, ec);
     fs::path use = fs::exists(ck.current() / "state.json") ? ck.current()
-                   : fs::exists(ck.old() / "state.json") ? ck.old() : fs::path();
+                   : fs::exists(ck.old() / "state.json")   ? ck.old()
+                                                           : fs::path();
     if (!use.empty()) {
       try {
         std::ifstream in(use / "state.json");
@@ -245,10 +332,6 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         }
         torch::load(module, (use / "module.pt").string());
         torch::load(optim, (use / "optim.pt").string());
-        if (opt.ema_decay > 0) {
-          average.emplace(module->parameters(), opt.ema_decay);
-          average->load((use / "ema.pt").string());
-        }
         torch::Tensor rng_state;
         torch::load(rng_state, (use / "rng.pt").string());
         at::Generator gen = at::detail::getDefaultCPUGenerator();  // a handle sharing the default
@@ -268,20 +351,18 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
           }
           selection.restore(std::move(records));
         }
-        if (opt.progress) std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(), start_epoch);
+        if (opt.progress)
+          std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(),
+                       start_epoch);
       } catch (const std::exception& e) {
         return invalid_argument((use / "state.json").string() + ": cannot resume: " + e.what());
       }
     }
   }
 
-  if (opt.ema_decay > 0 && !average) average.emplace(module->parameters(), opt.ema_decay);
   const auto x = split_tensors(data.train);
   const torch::Tensor hard = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
-  // At W = 1 this is the soft label exactly (1 * s + 0 * h rounds to s), so the shipped recipe's
-  // weights do not move.
-  const torch::Tensor y = opt.soft_targets ? opt.soft_target_weight * torch::tensor(data.train.soft_label) + (1.0 - opt.soft_target_weight) * hard
-                                           : hard;
+  const torch::Tensor y = opt.soft_targets ? torch::tensor(data.train.soft_label) : hard;
   const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
   const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
   const int64_t total_steps = steps_per_epoch * opt.epochs;
@@ -322,7 +403,7 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
         const torch::Tensor a = x[j].index_select(0, it);
         xb[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
       }
-      augment.apply(xb);
+      add_input_noise(xb, opt.input_noise);
       const torch::Tensor yb = y.index_select(0, it);
       const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
       const torch::Tensor target = (1.0 - opt.label_smoothing) * ymix + opt.label_smoothing / 2;
@@ -342,20 +423,16 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       loss.backward();
       torch::nn::utils::clip_grad_norm_(module->parameters(), opt.clip_norm);
       optim.step();
-      if (average) average->update(step);
       loss_sum += loss.item<double>();
     }
     last_loss = loss_sum / static_cast<double>(steps_per_epoch);
     step_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
     step_cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     ++epochs_run;
-    const bool last = epoch + 1 == opt.epochs ||
-                      (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
+    const bool last = epoch + 1 == opt.epochs || (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
     if (opt.select_every > 0 && ((epoch + 1) % opt.select_every == 0 || epoch + 1 == opt.epochs)) {
-      if (average) average->swap();  // score (and keep) the averaged weights
       const Predictions pv = predict(module, data.val);
       selection.offer(epoch + 1, eval::auc_roc(pv.p_raw, data.val.label), [&] { return serialise(module); });
-      if (average) average->swap();
     }
     if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
       std::error_code ec;
@@ -363,7 +440,6 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       fs::create_directories(ck.next());
       torch::save(module, (ck.next() / "module.pt").string());
       torch::save(optim, (ck.next() / "optim.pt").string());
-      if (average) average->save((ck.next() / "ema.pt").string());
       torch::save(at::detail::getDefaultCPUGenerator().get_state(), (ck.next() / "rng.pt").string());
       std::ostringstream rs;
       rs << rng;
@@ -398,8 +474,8 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
       const double eta = el / epochs_run * (opt.epochs - epoch - 1);
       const double sps = static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / step_seconds;
-      std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n",
-                   opt.label.c_str(), epoch + 1, opt.epochs, last_loss, vf1,
+      std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n", opt.label.c_str(),
+                   epoch + 1, opt.epochs, last_loss, vf1,
                    lr_at(std::min(total_steps - 1, (epoch + 1) * steps_per_epoch), warm_steps, total_steps, opt.lr),
                    sps, fmt_duration(eta).c_str());
     }
@@ -424,11 +500,9 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     r.selection = pick.candidates;
     if (opt.progress) {
       const EpochRecord& top = selection.records().back();
-      std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f; best epoch %d, %.4f)\n",
-                   opt.label.c_str(), kept.epoch, kept.val_auc, top.epoch, top.val_auc);
+      std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f; best epoch %d, %.4f)\n", opt.label.c_str(),
+                   kept.epoch, kept.val_auc, top.epoch, top.val_auc);
     }
-  } else if (average) {
-    average->swap();  // training ends on the averaged weights
   }
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double draws = static_cast<double>(epochs_run * steps_per_epoch * opt.batch);

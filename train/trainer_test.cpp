@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "curbside/model/bundle.hpp"
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/model/bundle.hpp"
 #include "curbside/train/bundle_export.hpp"
 #include "curbside/train/toy_dataset.hpp"
 
@@ -105,6 +105,74 @@ TEST(TrainingData, ParsesAblationNames) {
   EXPECT_NE(bad.status().message().find("--ablate: unknown stream 'posx'"), std::string::npos);
 }
 
+TEST(TrainOptions, PresetsValidateAndTheShippedOneIsPaperPlusItsRecipe) {
+  for (const char* name : {"paper", "shipped", "quick"}) {
+    const auto o = preset_options(name);
+    ASSERT_TRUE(o.ok()) << name;
+    EXPECT_EQ(o->preset, name);
+    EXPECT_TRUE(o->validate().ok()) << name << ": " << o->validate().to_string();
+  }
+  // scripts/train-default-model's recipe before it was a preset: --preset paper --seeds 5
+  // --samples-per-epoch 6144 --input-noise 2 --select-every 5 --select-within-se 1 --fit-bias
+  // --soft-targets. The preset is exactly that, but for its name.
+  TrainOptions recipe = preset_options("paper").value();
+  recipe.n_seeds = 5;
+  recipe.samples_per_epoch = 6144;
+  recipe.input_noise = {2.0, 2.0, 2.0, 2.0};
+  recipe.select_every = 5;
+  recipe.select_within_se = 1.0;
+  recipe.fit_bias = true;
+  recipe.soft_targets = true;
+  nlohmann::json shipped = preset_options("shipped")->to_json();
+  EXPECT_EQ(shipped["preset"], "shipped");
+  shipped["preset"] = "paper";
+  EXPECT_EQ(shipped, recipe.to_json());
+  EXPECT_EQ(preset_options("quick")->n_seeds, 2);
+  const auto bad = preset_options("slow");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(), "--preset: unknown preset 'slow' (expected paper, shipped or quick)");
+}
+
+TEST(TrainOptions, ValidateRefusesOutOfRangeValuesNamingTheOption) {
+  auto refusal = [](void (*edit)(TrainOptions&)) {
+    TrainOptions o = preset_options("paper").value();
+    edit(o);
+    const Status s = o.validate();
+    EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
+    return s.message();
+  };
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.epochs = 0; }), "--epochs: expected an integer >= 1, got 0");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.n_seeds = 0; }), "--seeds: expected an integer >= 1, got 0");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.model.dropout = 1; }), "--dropout: expected a number in [0, 1), got 1");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.weight_decay = -0.5; }),
+            "--weight-decay: expected a number >= 0, got -0.5");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.mixup_alpha = std::nan(""); }),
+            "--mixup-alpha: expected a number >= 0, got nan");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.label_smoothing = 0.5; }),
+            "--label-smoothing: expected a number in [0, 0.5), got 0.5");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.input_noise[2] = -1; }),
+            "--input-noise: expected finite numbers >= 0, got -1");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.samples_per_epoch = -1; }),
+            "--samples-per-epoch: expected an integer >= 1 (or 0: the training split size), got -1");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.select_every = -5; }), "--select-every: expected an integer >= 0, got -5");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.select_within_se = -1; }),
+            "--select-within-se: expected a finite number >= 0, got -1");
+  // Options without a flag are named by their field.
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.warmup_epochs = 221; }),
+            "warmup_epochs: expected an integer in [0, epochs = 220], got 221");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.lr = 0; }), "lr: expected a finite number > 0, got 0");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.kl_end = -1e-3; }), "kl_end: expected a finite number >= 0, got -0.001");
+  EXPECT_EQ(refusal([](TrainOptions& o) { o.model.heads = 3; }), "model.heads: 3 does not divide model.d = 128");
+}
+
+TEST(TrainOptions, ValidateRefusesAnOptionWithoutTheOneItNeeds) {
+  TrainOptions o = preset_options("paper").value();
+  o.select_within_se = 1.0;  // but select_every 0: there are no scored epochs to choose among
+  EXPECT_EQ(o.validate().message(), "--select-within-se: needs --select-every > 0 (it chooses among scored epochs)");
+  o.select_every = 5;
+  EXPECT_TRUE(o.validate().ok());
+}
+
 TrainOptions tiny_options(uint64_t seed) {
   TrainOptions o = preset_options("quick").value();
   o.model.d = 16;
@@ -148,29 +216,6 @@ TEST(Trainer, MixUpOffTrainsDeterministicallyAndDiffersFromMixUp) {
   EXPECT_EQ(a.test.logit, b.test.logit);
   for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
   EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
-}
-
-// --ema-decay: training ends on the averaged weights (not the raw ones), deterministically, and a
-// run interrupted and resumed averages exactly as an uninterrupted one (the average is in the
-// checkpoint). That selection scores the average is not tested here.
-TEST(Trainer, WeightAverageEndsOnTheAverageAndResumesExactly) {
-  const data::FeatureDataset ds = toy(200, 50, 50);
-  const TrainingData td = prepare_training_data(ds, -1).value();
-  TrainOptions o = tiny_options(5);
-  o.ema_decay = 0.9;
-  const SeedResult a = train_once(td, o);
-  EXPECT_EQ(train_once(td, o).test.logit, a.test.logit);
-  for (float l : a.test.logit) ASSERT_TRUE(std::isfinite(l));
-  EXPECT_NE(train_once(td, tiny_options(5)).test.logit, a.test.logit);
-  EXPECT_EQ(train_once(td, interrupt_after(td, o, "resume_ema", 2)).test.logit, a.test.logit);
-  // A checkpoint without the average (written by a run without --ema-decay) is another run's.
-  TrainOptions mixed = interrupt_after(td, tiny_options(5), "resume_ema_plain", 2);
-  mixed.ema_decay = o.ema_decay;
-  torch::manual_seed(5);
-  IntentModule m(model_config(mixed, td));
-  const auto refused = train_seed(m, td, mixed);
-  ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().to_string().find("fingerprint"), std::string::npos) << refused.status().to_string();
 }
 
 TEST(Trainer, SameSeedGivesIdenticalResultsAndResumeEqualsUninterrupted) {
@@ -287,7 +332,10 @@ TEST(Trainer, SelectionWithinStandardErrorsKeepsAnEarlierRecordAndResumesExactly
   const SeedResult a = train_once(td, one);
   int rule = 0;
   for (const auto& c : a.selection) {
-    if (c.gap <= c.se_gap) { rule = c.epoch; break; }
+    if (c.gap <= c.se_gap) {
+      rule = c.epoch;
+      break;
+    }
   }
   if (rule == 0) rule = a.selection.back().epoch;
   EXPECT_EQ(a.best_epoch, rule);
@@ -324,6 +372,17 @@ TEST(Trainer, SelectionWithinStandardErrorsRefusesWhatItCannotUse) {
   EXPECT_NE(refused(o, td).find("sample keys"), std::string::npos);
 }
 
+TEST(Trainer, RefusesOptionsThatDoNotValidateBeforeTraining) {
+  const data::FeatureDataset ds = toy(100, 40, 20);
+  const TrainingData td = prepare_training_data(ds, -1).value();
+  TrainOptions o = tiny_options(1);
+  o.label_smoothing = 0.7;
+  IntentModule m(model_config(o, td));
+  const auto r = train_seed(m, td, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(), "--label-smoothing: expected a number in [0, 0.5), got 0.7");
+}
+
 TEST(Trainer, SoftTargetsReplaceTheLabelInTheLoss) {
   // Soft labels that say the opposite of the 0/1 labels: with --soft-targets the model must learn
   // the inverse of the toy signal, without it the signal itself.
@@ -349,39 +408,6 @@ TEST(Trainer, SoftTargetsReplaceTheLabelInTheLoss) {
   auto r = train_seed(m, none, o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("--soft-targets"), std::string::npos) << r.status().message();
-}
-
-TEST(Trainer, SoftTargetWeightMixesTheSoftLabelWithTheLabel) {
-  // The same opposite soft labels as above. Weight 0 is the 0/1 label exactly (the same outputs
-  // as training without soft targets); in between, the target moves from one to the other: 0.1
-  // still learns the signal, 0.9 its inverse (weight 1 is the test above).
-  const data::FeatureDataset ds = toy(600, 50, 300);
-  TrainingData td = prepare_training_data(ds, -1).value();
-  for (size_t i = 0; i < td.train.soft_label.size(); ++i) td.train.soft_label[i] = td.train.label[i] != 0 ? 0.0f : 1.0f;
-  auto run = [&](bool soft, double w) {
-    TrainOptions o = tiny_options(3);
-    o.soft_targets = soft;
-    o.soft_target_weight = w;
-    return train_once(td, o);
-  };
-  EXPECT_EQ(run(true, 0.0).test.logit, run(false, 1.0).test.logit);
-  EXPECT_GT(eval::auc_roc(run(true, 0.1).test.p_raw, td.test.label), 0.65);
-  EXPECT_LT(eval::auc_roc(run(true, 0.9).test.p_raw, td.test.label), 0.35);
-  for (double bad : {-0.1, 1.5, std::nan("")}) {
-    TrainOptions o = tiny_options(3);
-    o.soft_targets = true;
-    o.soft_target_weight = bad;
-    IntentModule m(model_config(o, td));
-    auto r = train_seed(m, td, o);
-    ASSERT_FALSE(r.ok()) << bad;
-    EXPECT_NE(r.status().message().find("--soft-target-weight"), std::string::npos) << r.status().message();
-  }
-  TrainOptions hard_only = tiny_options(3);
-  hard_only.soft_target_weight = 0.5;  // without soft_targets it would do nothing: refused
-  IntentModule m(model_config(hard_only, td));
-  auto r = train_seed(m, td, hard_only);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("needs --soft-targets"), std::string::npos) << r.status().message();
 }
 
 TEST(Trainer, ResumeRefusesACheckpointOfOtherOptions) {

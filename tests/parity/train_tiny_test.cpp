@@ -12,6 +12,7 @@
 
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/model/bundle.hpp"
 #include "curbside/model/model.hpp"
 #include "curbside/model/workspace.hpp"
 
@@ -42,32 +43,83 @@ TEST(TrainCli, BadArgumentsExitTwoNamingTheArgument) {
   const std::string train = (fs::path(CURBSIDE_BINARY_DIR) / "bin" / "curbside-train").string();
   std::string err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --preset slow", &err), 2);
-  EXPECT_NE(err.find("--preset: unknown preset 'slow'"), std::string::npos) << err;
+  EXPECT_NE(err.find("--preset: unknown preset 'slow' (expected paper, shipped or quick)"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --ablate head", &err), 2);
   EXPECT_NE(err.find("--ablate: unknown stream 'head'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-dropout 1", &err), 2);
-  EXPECT_NE(err.find("--feature-dropout: expected a number in [0, 1), got '1'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --text-noise -0.5", &err), 2);
-  EXPECT_NE(err.find("--text-noise: expected a number >= 0, got '-0.5'"), std::string::npos) << err;
+  // The form of a value is the command line's to check; its range is TrainOptions::validate()'s.
+  EXPECT_EQ(run_capture(train + " --toy 5 --out x", &err), 2);
+  EXPECT_NE(err.find("--toy: expected an integer >= 10, got '5'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --dropout abc", &err), 2);
+  EXPECT_NE(err.find("--dropout: expected a number, got 'abc'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --epochs 2.5", &err), 2);
+  EXPECT_NE(err.find("--epochs: expected an integer, got '2.5'"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --input-noise 1,2", &err), 2);
+  EXPECT_NE(err.find("--input-noise: expected one number >= 0 or four separated by commas, got '1,2'"),
+            std::string::npos)
+      << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --mixup-alpha -1", &err), 2);
-  EXPECT_NE(err.find("--mixup-alpha: expected a number >= 0, got '-1'"), std::string::npos) << err;
+  EXPECT_NE(err.find("--mixup-alpha: expected a number >= 0, got -1"), std::string::npos) << err;
   EXPECT_EQ(run_capture(train + " --toy 100 --out x --label-smoothing 0.5", &err), 2);
-  EXPECT_NE(err.find("--label-smoothing: expected a number in [0, 0.5), got '0.5'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --ema-decay 1", &err), 2);
-  EXPECT_NE(err.find("--ema-decay: expected a number in [0, 1), got '1'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise height_px", &err), 2);
-  EXPECT_NE(err.find("--feature-noise: expected NAME=S, got 'height_px'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise a=1,a=2", &err), 2);
-  EXPECT_NE(err.find("--feature-noise: a: given twice"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise a=-1", &err), 2);
-  EXPECT_NE(err.find("--feature-noise: a: expected a number >= 0, got '-1'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --soft-targets --soft-target-weight 1.5", &err), 2);
-  EXPECT_NE(err.find("--soft-target-weight: expected a number in [0, 1], got '1.5'"), std::string::npos) << err;
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --soft-target-weight 0.5", &err), 2);
-  EXPECT_NE(err.find("--soft-target-weight: needs --soft-targets"), std::string::npos) << err;
-  // A well-formed name the data's schema lacks is refused before any worker starts.
-  EXPECT_EQ(run_capture(train + " --toy 100 --out x --feature-noise no_such_feature=0", &err), 2);
-  EXPECT_NE(err.find("--feature-noise: unknown feature 'no_such_feature'"), std::string::npos) << err;
+  EXPECT_NE(err.find("--label-smoothing: expected a number in [0, 0.5), got 0.5"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --seeds 0", &err), 2);
+  EXPECT_NE(err.find("--seeds: expected an integer >= 1, got 0"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --select-within-se 1", &err), 2);
+  EXPECT_NE(err.find("--select-within-se: needs --select-every > 0"), std::string::npos) << err;
+  // Overrides apply to the preset's values: the shipped recipe selects within 1 SE, so turning
+  // its selection off alone is refused the same way.
+  EXPECT_EQ(run_capture(train + " --toy 100 --out x --preset shipped --select-every 0", &err), 2);
+  EXPECT_NE(err.find("--select-within-se: needs --select-every > 0"), std::string::npos) << err;
+  EXPECT_EQ(run_capture(train + " --toy 100", &err), 2);
+  EXPECT_NE(err.find("--out: missing"), std::string::npos) << err;
+}
+
+TEST(TrainCli, OptionsThatWereNotAdoptedAreUnknown) {
+  const std::string train = (fs::path(CURBSIDE_BINARY_DIR) / "bin" / "curbside-train").string();
+  std::string err;
+  for (const char* flag : {"--ema-decay 0.9", "--text-noise 1", "--feature-noise height_px=0", "--feature-dropout 0.1",
+                           "--soft-targets --soft-target-weight 0.5"}) {
+    EXPECT_EQ(run_capture(train + " --toy 100 --out x " + flag, &err), 2) << flag;
+    const std::string name = std::string(flag).substr(std::string(flag).rfind("--"));
+    EXPECT_NE(err.find("not expected"), std::string::npos) << flag << ": " << err;
+    EXPECT_NE(err.find(name.substr(0, name.find(' '))), std::string::npos) << flag << ": " << err;
+  }
+}
+
+// The preset's name travels into the bundle's provenance and the report, with the options it
+// stands for; options that were removed are not recorded.
+TEST(TrainCli, ShippedPresetIsRecordedInTheBundleAndTheReport) {
+  const fs::path bin = fs::path(CURBSIDE_BINARY_DIR) / "bin";
+  const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "train_shipped_preset";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  const fs::path bundle = tmp / "bundle";
+  ASSERT_EQ(run((bin / "curbside-train").string() + " --toy 200 --out " + bundle.string() +
+                " --preset shipped --epochs 2 --samples-per-epoch 256 --seeds 1 --threads 1 --no-progress"),
+            0);
+  auto b = load_bundle(bundle.string());
+  ASSERT_TRUE(b.ok()) << b.status().to_string();
+  EXPECT_EQ(b->provenance["preset"], "shipped");
+  nlohmann::json o = b->provenance["options"];
+  EXPECT_EQ(o["preset"], "shipped");
+  EXPECT_EQ(o["epochs"], 2);                                                 // the override
+  EXPECT_EQ(o["samples_per_epoch"], 256);                                    // the override
+  EXPECT_EQ(o["n_seeds"], 1);                                                // the override
+  EXPECT_EQ(o["input_noise"], nlohmann::json::array({2.0, 2.0, 2.0, 2.0}));  // the preset's
+  EXPECT_EQ(o["select_every"], 5);
+  EXPECT_EQ(o["select_within_se"], 1.0);
+  EXPECT_EQ(o["fit_bias"], true);
+  EXPECT_EQ(o["soft_targets"], true);
+  EXPECT_EQ(o["d"], 128);
+  for (const char* gone : {"ema_decay", "text_noise", "feature_noise", "feature_dropout", "soft_target_weight"}) {
+    EXPECT_FALSE(o.contains(gone)) << gone;
+  }
+  std::ifstream metrics(bundle / "report" / "metrics.json");
+  nlohmann::json m = nlohmann::json::parse(metrics);
+  EXPECT_EQ(m["run"]["preset"], "shipped") << m.dump().substr(0, 400);
+  std::ifstream md(bundle / "report" / "report.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("Preset `shipped`"), std::string::npos);
 }
 
 TEST(TrainCli, MissingDatasetExitsOneNamingTheDirectory) {
@@ -88,11 +140,15 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
   // label-side refit the validation threshold of 16 videos predicted every test window
   // positive (MCC 0), and so did 48 videos' once the box jitter revealed the clarity (its
   // validation threshold was 0.05, at validation F1 0.957), as synth_end_to_end_tests found for AUC.
-  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() + " --preset tiny --videos 64 --seed 1"), 0);
+  ASSERT_EQ(run((bin / "curbside-synth").string() + " --out " + (tmp / "tree").string() +
+                " --preset tiny --videos 64 --seed 1"),
+            0);
   ASSERT_EQ(run((bin / "curbside-data").string() + " extract " + (tmp / "tree").string() + " --out " +
-                (tmp / "features").string()), 0);
+                (tmp / "features").string()),
+            0);
   ASSERT_EQ(run((bin / "curbside-train").string() + " --data " + (tmp / "features").string() + " --out " +
-                (tmp / "bundle").string() + " --preset quick --seeds 1 --threads 1 --no-progress"), 0);
+                (tmp / "bundle").string() + " --preset quick --seeds 1 --threads 1 --no-progress"),
+            0);
 
   auto model = Model::load((tmp / "bundle").string());
   ASSERT_TRUE(model.ok()) << model.status().to_string();
@@ -105,7 +161,7 @@ TEST(TrainTiny, QuickPresetOnTinySyntheticDataLoadsInTheEngineAndBeatsTheFloors)
   const int n = static_cast<int>(test.n);
   std::vector<RawSample> samples(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    samples[static_cast<size_t>(i)] = {test.attention.data() + i * na, na, test.positional.data() + i * np, np,
+    samples[static_cast<size_t>(i)] = {test.attention.data() + i * na,   na, test.positional.data() + i * np, np,
                                        test.situational.data() + i * ns, ns};
   }
   auto ws = Workspace::create(**model, n);
