@@ -7,8 +7,8 @@ option(CURBSIDE_BUILD_TRAINING "Build the LibTorch trainer and the parity tests"
 option(CURBSIDE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CURBSIDE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CURBSIDE_BUILD_VIZ "Build curbside-viz (OpenCV); off with TRAINING off is the serving-only build" ON)
-set(CURBSIDE_SANITIZE "" CACHE STRING "Instrument the whole tree: address, thread or undefined")
-set_property(CACHE CURBSIDE_SANITIZE PROPERTY STRINGS "" address thread undefined)
+set(CURBSIDE_SANITIZE "" CACHE STRING "Instrument the whole tree: address, thread, undefined or address+undefined")
+set_property(CACHE CURBSIDE_SANITIZE PROPERTY STRINGS "" address thread undefined address+undefined)
 set(CURBSIDE_ARCH "native" CACHE STRING "Target ISA for project code: native, x86-64-v3 or x86-64")
 set_property(CACHE CURBSIDE_ARCH PROPERTY STRINGS native x86-64-v3 x86-64)
 

@@ -7,7 +7,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "safetensors I/O assumes a little-endian host");
 
 namespace curbside {
@@ -37,7 +36,8 @@ Status write_file_bytes(const std::string& path, const std::string& bytes) {
 
 Result<SafetensorsFile> parse_safetensors(const std::string& bytes, const std::string& where) {
   if (bytes.size() < 8) {
-    return invalid_argument(where + ": file is " + std::to_string(bytes.size()) + " bytes, shorter than the 8-byte header length");
+    return invalid_argument(where + ": file is " + std::to_string(bytes.size()) +
+                            " bytes, shorter than the 8-byte header length");
   }
   uint64_t n_header = 0;
   std::memcpy(&n_header, bytes.data(), 8);
@@ -56,7 +56,10 @@ Result<SafetensorsFile> parse_safetensors(const std::string& bytes, const std::s
   const uint64_t data_begin = 8 + n_header;
   const uint64_t buffer_size = bytes.size() - data_begin;
   SafetensorsFile file;
-  struct Span { uint64_t begin, end; std::string name; };
+  struct Span {
+    uint64_t begin, end;
+    std::string name;
+  };
   std::vector<Span> spans;
   for (auto it = header.begin(); it != header.end(); ++it) {
     const std::string& name = it.key();
@@ -79,7 +82,8 @@ Result<SafetensorsFile> parse_safetensors(const std::string& bytes, const std::s
     Tensor t;
     uint64_t numel = 1;
     for (const auto& s : v["shape"]) {
-      if (!s.is_number_integer() || s.get<int64_t>() < 0) return invalid_argument(w + ".shape has a negative or non-integer entry");
+      if (!s.is_number_integer() || s.get<int64_t>() < 0)
+        return invalid_argument(w + ".shape has a negative or non-integer entry");
       t.shape.push_back(s.get<int64_t>());
       numel *= static_cast<uint64_t>(s.get<int64_t>());
       if (numel > (1ull << 40)) return invalid_argument(w + ".shape is implausibly large");
@@ -89,7 +93,8 @@ Result<SafetensorsFile> parse_safetensors(const std::string& bytes, const std::s
       return invalid_argument(w + ".data_offsets must be two non-negative integers");
     }
     const uint64_t b = off[0].get<uint64_t>(), e = off[1].get<uint64_t>();
-    if (b > e) return invalid_argument(w + ".data_offsets [" + std::to_string(b) + "," + std::to_string(e) + "] are reversed");
+    if (b > e)
+      return invalid_argument(w + ".data_offsets [" + std::to_string(b) + "," + std::to_string(e) + "] are reversed");
     if (e > buffer_size) {
       return invalid_argument(w + ".data_offsets [" + std::to_string(b) + "," + std::to_string(e) +
                               "] exceed the data buffer (" + std::to_string(buffer_size) + " bytes): file truncated");
@@ -106,12 +111,14 @@ Result<SafetensorsFile> parse_safetensors(const std::string& bytes, const std::s
   std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.begin < y.begin; });
   uint64_t cursor = 0;
   for (const auto& s : spans) {
-    if (s.begin < cursor) return invalid_argument(where + ": tensor " + s.name + " overlaps the previous tensor's data");
+    if (s.begin < cursor)
+      return invalid_argument(where + ": tensor " + s.name + " overlaps the previous tensor's data");
     if (s.begin > cursor) return invalid_argument(where + ": hole in the data buffer before tensor " + s.name);
     cursor = s.end;
   }
   if (cursor != buffer_size) {
-    return invalid_argument(where + ": " + std::to_string(buffer_size - cursor) + " trailing bytes after the last tensor");
+    return invalid_argument(where + ": " + std::to_string(buffer_size - cursor) +
+                            " trailing bytes after the last tensor");
   }
   return file;
 }

@@ -43,7 +43,7 @@ TEST(Safetensors, LayoutIsLengthPrefixedPaddedJsonThenNameOrderedData) {
   EXPECT_EQ(n % 8, 0u);
   EXPECT_EQ(bytes->size(), 8 + n + 7 * sizeof(float));
   auto header = nlohmann::json::parse(bytes->substr(8, n));
-  EXPECT_EQ(header["a"]["data_offsets"], nlohmann::json::array({0, 4}));   // "a" first: name order
+  EXPECT_EQ(header["a"]["data_offsets"], nlohmann::json::array({0, 4}));  // "a" first: name order
   EXPECT_EQ(header["b"]["data_offsets"], nlohmann::json::array({4, 28}));
   EXPECT_EQ(header["b"]["dtype"], "F32");
   float first_b = 0;
@@ -64,7 +64,8 @@ TEST(Safetensors, RejectsTruncatedDataNamingTheTensor) {
   auto f = parse_safetensors(bytes, "m.st");
   ASSERT_FALSE(f.ok());
   EXPECT_NE(f.status().message().find("m.st: tensor b.data_offsets [4,28] exceed the data buffer (25 bytes)"),
-            std::string::npos) << f.status().message();
+            std::string::npos)
+      << f.status().message();
 }
 
 TEST(Safetensors, RejectsHeaderLongerThanFile) {
@@ -83,13 +84,17 @@ TEST(Safetensors, RejectsSizeThatDoesNotMatchShape) {
 
 TEST(Safetensors, RejectsOverlapsHolesAndTrailingBytes) {
   auto overlap = parse_safetensors(
-      file_with_header(R"({"a":{"dtype":"F32","shape":[2],"data_offsets":[0,8]},"b":{"dtype":"F32","shape":[1],"data_offsets":[4,8]}})", 8), "m");
+      file_with_header(
+          R"({"a":{"dtype":"F32","shape":[2],"data_offsets":[0,8]},"b":{"dtype":"F32","shape":[1],"data_offsets":[4,8]}})",
+          8),
+      "m");
   ASSERT_FALSE(overlap.ok());
   EXPECT_NE(overlap.status().message().find("tensor b overlaps"), std::string::npos);
   auto hole = parse_safetensors(file_with_header(R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[4,8]}})", 8), "m");
   ASSERT_FALSE(hole.ok());
   EXPECT_NE(hole.status().message().find("hole in the data buffer before tensor a"), std::string::npos);
-  auto trailing = parse_safetensors(file_with_header(R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]}})", 8), "m");
+  auto trailing =
+      parse_safetensors(file_with_header(R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]}})", 8), "m");
   ASSERT_FALSE(trailing.ok());
   EXPECT_EQ(trailing.status().message(), "m: 4 trailing bytes after the last tensor");
 }

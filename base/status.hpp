@@ -51,16 +51,25 @@ inline Status internal_error(std::string m) { return {ErrorCode::internal, std::
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : value_(std::move(value)) {}                        // NOLINT: implicit by design
+  Result(T value) : value_(std::move(value)) {}                                  // NOLINT: implicit by design
   Result(Status status) : status_(std::move(status)) { assert(!status_.ok()); }  // NOLINT
 
   bool ok() const noexcept { return value_.has_value(); }
   explicit operator bool() const noexcept { return ok(); }
   const Status& status() const noexcept { return status_; }
 
-  T& value() & { assert(ok()); return *value_; }
-  const T& value() const& { assert(ok()); return *value_; }
-  T&& value() && { assert(ok()); return std::move(*value_); }
+  T& value() & {
+    assert(ok());
+    return *value_;
+  }
+  const T& value() const& {
+    assert(ok());
+    return *value_;
+  }
+  T&& value() && {
+    assert(ok());
+    return std::move(*value_);
+  }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
@@ -74,8 +83,8 @@ class [[nodiscard]] Result {
 }  // namespace curbside
 
 // Propagates a non-ok Status from an expression returning Status.
-#define CURBSIDE_RETURN_IF_ERROR(expr)              \
-  do {                                              \
-    ::curbside::Status curbside_status_ = (expr);   \
+#define CURBSIDE_RETURN_IF_ERROR(expr)                   \
+  do {                                                   \
+    ::curbside::Status curbside_status_ = (expr);        \
     if (!curbside_status_.ok()) return curbside_status_; \
   } while (0)

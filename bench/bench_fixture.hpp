@@ -35,12 +35,12 @@ struct Fixture {
 inline double flops_per_sample(const ModelDims& m) {
   const double d = m.d, ff = m.ff, dz = m.d_z;
   double mac = 0;
-  for (int s = 0; s < 4; ++s) mac += 3 * d * m.in[s] + d * d;             // encoders
-  mac += m.layers * 4 * (3 * d * d + d * d + 2 * d * ff);                  // layers (4 tokens)
-  mac += (m.layers + 1) * 2 * 4 * 4 * d;                                   // q·k and p·v
-  mac += 4 * (3 * d * d + d * d);                                          // cross attention
+  for (int s = 0; s < 4; ++s) mac += 3 * d * m.in[s] + d * d;  // encoders
+  mac += m.layers * 4 * (3 * d * d + d * d + 2 * d * ff);      // layers (4 tokens)
+  mac += (m.layers + 1) * 2 * 4 * 4 * d;                       // q·k and p·v
+  mac += 4 * (3 * d * d + d * d);                              // cross attention
   mac += 4 * d * 3 * d + 2 * (3 * d * 2 * d) + 2 * (2 * d * d) + 2 * (d * d / 2) + d / 2 * d / 4 + d / 4;  // head
-  mac += 2 * 4 * d * dz + 3 * dz * dz;                                     // vae + Mahalanobis
+  mac += 2 * 4 * d * dz + 3 * dz * dz;  // vae + Mahalanobis
   return 2 * mac;
 }
 
@@ -48,14 +48,27 @@ inline Fixture& fixture() {
   static Fixture f = [] {
     Fixture x;
     RandomBundleOptions o;
-    o.d = 128; o.heads = 4; o.layers = 2; o.ff = 512; o.d_z = 32;
-    o.n_att = 12; o.n_pos = 10; o.n_sit = 48; o.n_int = 12; o.seed = 9;
+    o.d = 128;
+    o.heads = 4;
+    o.layers = 2;
+    o.ff = 512;
+    o.d_z = 32;
+    o.n_att = 12;
+    o.n_pos = 10;
+    o.n_sit = 48;
+    o.n_int = 12;
+    o.seed = 9;
     x.bundle = make_random_bundle(o);
     x.model = *Model::from_bundle(x.bundle);
     uint32_t state = 12345;
-    auto rnd = [&state] { state = state * 1664525u + 1013904223u; return static_cast<float>(state >> 8) / 16777216.0f * 4 - 2; };
+    auto rnd = [&state] {
+      state = state * 1664525u + 1013904223u;
+      return static_cast<float>(state >> 8) / 16777216.0f * 4 - 2;
+    };
     for (int i = 0; i < 256; ++i) {
-      x.att.emplace_back(12); x.pos.emplace_back(10); x.sit.emplace_back(48);
+      x.att.emplace_back(12);
+      x.pos.emplace_back(10);
+      x.sit.emplace_back(48);
       for (auto& v : x.att.back()) v = rnd();
       for (auto& v : x.pos.back()) v = rnd();
       for (auto& v : x.sit.back()) v = rnd();

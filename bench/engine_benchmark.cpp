@@ -50,16 +50,17 @@ void BM_EngineInfer(benchmark::State& state) {
     state.counters["p99_us"] =
         benchmark::Counter(us[std::min(us.size() - 1, us.size() * 99 / 100)], benchmark::Counter::kAvgThreads);
     state.counters["p50_cpu_us"] = benchmark::Counter(cpu_us[cpu_us.size() / 2], benchmark::Counter::kAvgThreads);
-    state.counters["p99_cpu_us"] =
-        benchmark::Counter(cpu_us[std::min(cpu_us.size() - 1, cpu_us.size() * 99 / 100)], benchmark::Counter::kAvgThreads);
+    state.counters["p99_cpu_us"] = benchmark::Counter(cpu_us[std::min(cpu_us.size() - 1, cpu_us.size() * 99 / 100)],
+                                                      benchmark::Counter::kAvgThreads);
   }
-  state.counters["GFLOPs"] = benchmark::Counter(f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()),
-                                                benchmark::Counter::kIsRate);
-  state.counters["peak_frac"] = benchmark::Counter(
-      f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()) /
-          (kPeakGflopsPerCore * state.threads()),
-      benchmark::Counter::kIsRate);
-  state.counters["ws_KiB"] = benchmark::Counter(static_cast<double>(ws->bytes()) / 1024.0, benchmark::Counter::kAvgThreads);
+  state.counters["GFLOPs"] = benchmark::Counter(
+      f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["peak_frac"] =
+      benchmark::Counter(f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()) /
+                             (kPeakGflopsPerCore * state.threads()),
+                         benchmark::Counter::kIsRate);
+  state.counters["ws_KiB"] =
+      benchmark::Counter(static_cast<double>(ws->bytes()) / 1024.0, benchmark::Counter::kAvgThreads);
 }
 
 // Single-thread series: rates over this process's CPU time (robust when the shared machine is

@@ -1,7 +1,8 @@
 // curbside-bench-service: end-to-end latency and throughput of curbsided against a bare DDS echo
 // (curbside-dds-probe echo, no inference) in the same run, same frames, same rate.
 //   export CURBSIDE_DDS_PROFILE=deploy/profiles/loopback.xml CURBSIDE_DDS_DOMAIN=42 SKIP_DEFAULT_XML=1
-//   build/bin/curbside-bench-service --model tests/fixtures/model/golden/bundle --vehicles 10 --pedestrians 20 --rate-hz 30 --duration-s 5
+//   build/bin/curbside-bench-service --model tests/fixtures/model/golden/bundle --vehicles 10 --pedestrians 20
+//   --rate-hz 30 --duration-s 5
 // Latency = receipt of the answer (intent, or the echoed frame) minus the frame's source stamp.
 // A plain measured run, not Google Benchmark: the subject is two processes over DDS. The full
 // load generator (curbside-load) is the clients issue.
@@ -73,10 +74,11 @@ void print(const char* name, Result& r) {
   std::sort(r.latency_us.begin(), r.latency_us.end());
   auto q = [&](double p) {
     if (r.latency_us.empty()) return 0.0;
-    return r.latency_us[std::min(r.latency_us.size() - 1, static_cast<size_t>(p * static_cast<double>(r.latency_us.size())))];
+    return r.latency_us[std::min(r.latency_us.size() - 1,
+                                 static_cast<size_t>(p * static_cast<double>(r.latency_us.size())))];
   };
-  std::printf("%-10s sent %7ld answered %7ld (%6.0f/s)  p50 %8.1f us  p99 %8.1f us  p99.9 %8.1f us  max %8.1f us\n", name,
-              r.sent, r.answered, static_cast<double>(r.answered) / r.seconds, q(0.5), q(0.99), q(0.999),
+  std::printf("%-10s sent %7ld answered %7ld (%6.0f/s)  p50 %8.1f us  p99 %8.1f us  p99.9 %8.1f us  max %8.1f us\n",
+              name, r.sent, r.answered, static_cast<double>(r.answered) / r.seconds, q(0.5), q(0.99), q(0.999),
               r.latency_us.empty() ? 0.0 : r.latency_us.back());
 }
 
@@ -153,17 +155,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-bench-service: %s\n", participant.status().to_string().c_str());
     return 1;
   }
-  std::printf("%d vehicles x %d pedestrians x %.0f Hz for %.0f s per phase\n", o.vehicles, o.pedestrians, o.rate_hz, o.duration_s);
+  std::printf("%d vehicles x %d pedestrians x %.0f Hz for %.0f s per phase\n", o.vehicles, o.pedestrians, o.rate_hz,
+              o.duration_s);
 
   // Phase 1: bare DDS echo (no inference).
   {
     const long expected = static_cast<long>(o.vehicles * o.rate_hz * o.duration_s) + o.vehicles;
     const pid_t echo = spawn({bin_dir() + "/curbside-dds-probe", "--pedestrians", std::to_string(o.pedestrians), "echo",
                               "--duration-s", std::to_string(o.duration_s + 30), "--count", std::to_string(expected)});
-    auto w = curbside::dds::Writer<curbside::msg::FeatureFramePubSubType>::create(**participant, curbside::dds::kProbeFramesTopic,
-                                                                            "curbside_probe_reliable_writer");
-    auto r = curbside::dds::Reader<curbside::msg::FeatureFramePubSubType>::create(**participant, curbside::dds::kProbeEchoTopic,
-                                                                            "curbside_probe_reliable_reader");
+    auto w = curbside::dds::Writer<curbside::msg::FeatureFramePubSubType>::create(
+        **participant, curbside::dds::kProbeFramesTopic, "curbside_probe_reliable_writer");
+    auto r = curbside::dds::Reader<curbside::msg::FeatureFramePubSubType>::create(
+        **participant, curbside::dds::kProbeEchoTopic, "curbside_probe_reliable_reader");
     if (!w || !r || !(*w)->wait_for_matched(1, 20s) || !(*r)->wait_for_matched(1, 20s)) {
       std::fprintf(stderr, "curbside-bench-service: echo did not match\n");
       kill(echo, SIGKILL);
@@ -190,9 +193,9 @@ int main(int argc, char** argv) {
     const pid_t svc = spawn({bin_dir() + "/curbsided", "--model", o.model, "--workers", std::to_string(o.workers),
                              "--instance-id", "bench"});
     auto w = curbside::dds::Writer<curbside::msg::FeatureFramePubSubType>::create(**participant, "curbside/features",
-                                                                            "curbside_features_writer");
+                                                                                  "curbside_features_writer");
     auto r = curbside::dds::Reader<curbside::msg::IntentFramePubSubType>::create(**participant, "curbside/intent",
-                                                                           "curbside_intent_reader");
+                                                                                 "curbside_intent_reader");
     if (!w || !r || !(*w)->wait_for_matched(1, 20s) || !(*r)->wait_for_matched(1, 20s)) {
       std::fprintf(stderr, "curbside-bench-service: curbsided did not match\n");
       kill(svc, SIGKILL);

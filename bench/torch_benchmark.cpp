@@ -6,8 +6,8 @@
 // timed loop); the engine's timings include them.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -31,7 +31,11 @@ TorchFixture& torch_fixture() {
     const auto& f = bench::fixture();
     const ModelDims& m = f.bundle.config.dims;
     train::IntentConfig c;
-    c.d = m.d; c.heads = m.heads; c.layers = m.layers; c.ff = m.ff; c.d_z = m.d_z;
+    c.d = m.d;
+    c.heads = m.heads;
+    c.layers = m.layers;
+    c.ff = m.ff;
+    c.d_z = m.d_z;
     c.in_dim = {m.in[0], m.in[1], m.in[2], m.in[3]};
     x.module = train::IntentModule(c);
     x.module->eval();
@@ -81,9 +85,12 @@ void BM_TorchInfer(benchmark::State& state) {
     // Everything the engine returns: probabilities, KL and the Mahalanobis distances.
     auto p = torch::sigmoid(out.logit);
     auto kl = train::kl_divergence(out.mu, out.logvar);
-    auto diff = out.mu - torch::from_blob(const_cast<float*>(f.bundle.tensors.at("maha.mean").data.data()), {f.bundle.config.dims.d_z});
+    auto diff = out.mu - torch::from_blob(const_cast<float*>(f.bundle.tensors.at("maha.mean").data.data()),
+                                          {f.bundle.config.dims.d_z});
     auto d2 = (diff.matmul(torch::from_blob(const_cast<float*>(f.bundle.tensors.at("maha.precision").data.data()),
-                                            {f.bundle.config.dims.d_z, f.bundle.config.dims.d_z})) * diff).sum(1);
+                                            {f.bundle.config.dims.d_z, f.bundle.config.dims.d_z})) *
+               diff)
+                  .sum(1);
     benchmark::DoNotOptimize(p.data_ptr<float>());
     benchmark::DoNotOptimize(kl.data_ptr<float>());
     benchmark::DoNotOptimize(d2.data_ptr<float>());
@@ -103,8 +110,8 @@ void BM_TorchInfer(benchmark::State& state) {
     state.counters["p50_cpu_us"] = cpu_us[cpu_us.size() / 2];
     state.counters["p99_cpu_us"] = cpu_us[std::min(cpu_us.size() - 1, cpu_us.size() * 99 / 100)];
   }
-  state.counters["GFLOPs"] = benchmark::Counter(f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()),
-                                                benchmark::Counter::kIsRate);
+  state.counters["GFLOPs"] = benchmark::Counter(
+      f.flops_per_sample * batch * 1e-9 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 BENCHMARK(BM_TorchInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256);

@@ -22,11 +22,16 @@ void AnswerTally::on_answer(uint32_t vehicle, uint64_t seq, uint64_t source_ns, 
   }
   ++counts_.count;
   latency_us_.add(now_ns >= source_ns ? static_cast<double>(now_ns - source_ns) / 1e3 : 0.0);
-  if (status == msg::STATUS_OK) ++counts_.ok;
-  else if (status == msg::STATUS_EXPIRED) ++counts_.expired;
-  else if (status == msg::STATUS_OVERLOADED) ++counts_.overloaded;
-  else if (status == msg::STATUS_INVALID_ARGUMENT) ++counts_.invalid;
-  else ++counts_.other;
+  if (status == msg::STATUS_OK)
+    ++counts_.ok;
+  else if (status == msg::STATUS_EXPIRED)
+    ++counts_.expired;
+  else if (status == msg::STATUS_OVERLOADED)
+    ++counts_.overloaded;
+  else if (status == msg::STATUS_INVALID_ARGUMENT)
+    ++counts_.invalid;
+  else
+    ++counts_.other;
 }
 
 std::vector<uint8_t> AnswerTally::warm() const {

@@ -47,7 +47,7 @@ class AnswerTally {
   std::vector<std::vector<uint8_t>> answered_;  // per vehicle, per frame_seq: answers received
   std::vector<uint64_t> measured_from_;         // per vehicle: its first measured frame_seq
   std::vector<uint8_t> warm_;
-  AnswerSummary counts_;           // the counts only: the percentiles come from latency_us_
+  AnswerSummary counts_;             // the counts only: the percentiles come from latency_us_
   mutable LatencyStats latency_us_;  // mutable: percentile() sorts in place
 };
 

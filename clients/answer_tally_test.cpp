@@ -41,8 +41,9 @@ TEST(AnswerTally, CountsEachFrameOnceAndASecondAnswerAsADuplicate) {
 TEST(AnswerTally, SplitsTheAnswersByStatus) {
   AnswerTally t(1);
   t.start_measuring({0});
-  const int statuses[] = {msg::STATUS_OK, msg::STATUS_EXPIRED, msg::STATUS_OVERLOADED, msg::STATUS_INVALID_ARGUMENT,
-                          msg::STATUS_INTERNAL, msg::STATUS_OK};
+  const int statuses[] = {msg::STATUS_OK,         msg::STATUS_EXPIRED,
+                          msg::STATUS_OVERLOADED, msg::STATUS_INVALID_ARGUMENT,
+                          msg::STATUS_INTERNAL,   msg::STATUS_OK};
   uint64_t seq = 0;
   for (int st : statuses) t.on_answer(0, seq++, 0, st, 1000);
   const AnswerSummary s = t.summary();

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "curbside/dds/participant.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/dds/participant.hpp"
 
 namespace curbside::client {
 

@@ -9,10 +9,10 @@
 #include <chrono>
 #include <memory>
 
+#include "curbside/base/status.hpp"
 #include "curbside/dds/writer.hpp"
 #include "curbside/idl/curbsidePubSubTypes.h"
 #include "curbside/model/feature_schema.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/idl/curbside.h"
 #include "curbside/model/bundle.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

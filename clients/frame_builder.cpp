@@ -8,8 +8,9 @@ namespace curbside::client {
 
 Result<FrameBuilder> FrameBuilder::from_bundle(const Bundle& bundle) {
   if (!bundle.extractor_state.is_object() || !bundle.extractor_state.contains("text_embedding")) {
-    return invalid_argument("model.json: extractor_state: no fitted feature extractor in this bundle "
-                            "(random test bundles have none; use a trained bundle)");
+    return invalid_argument(
+        "model.json: extractor_state: no fitted feature extractor in this bundle "
+        "(random test bundles have none; use a trained bundle)");
   }
   auto fx = data::FeatureExtractor::from_state(bundle.extractor_state);
   if (!fx) return invalid_argument("model.json: extractor_state: " + fx.status().message());

@@ -11,10 +11,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/data/feature_extractor.hpp"
 #include "curbside/idl/curbside.h"
 #include "curbside/model/bundle.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

@@ -71,7 +71,8 @@ TEST(FrameBuilder, RefusesTheSixtyFifthPedestrian) {
   for (uint32_t t = 0; t < 64; ++t) {
     ASSERT_TRUE(fb->add_raw(t, std::vector<float>(static_cast<size_t>(sc.dim(Stream::attention))),
                             std::vector<float>(static_cast<size_t>(sc.dim(Stream::positional))),
-                            std::vector<float>(static_cast<size_t>(sc.dim(Stream::situational)))).ok());
+                            std::vector<float>(static_cast<size_t>(sc.dim(Stream::situational))))
+                    .ok());
   }
   const Status full = fb->add_raw(64, {}, {}, {});
   EXPECT_EQ(full.code(), ErrorCode::invalid_argument);
@@ -84,7 +85,8 @@ TEST(FrameBuilder, RefusesBundlesWithoutExtractorOrWithAnotherSchema) {
   auto none = FrameBuilder::from_bundle(random);
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.status().code(), ErrorCode::invalid_argument);
-  EXPECT_NE(none.status().message().find("model.json: extractor_state: no fitted feature extractor"), std::string::npos);
+  EXPECT_NE(none.status().message().find("model.json: extractor_state: no fitted feature extractor"),
+            std::string::npos);
 
   auto fx = data::FeatureExtractor::fit(tiny_dataset(), data::Split::train, {});
   ASSERT_TRUE(fx.ok());

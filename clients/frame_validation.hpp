@@ -7,9 +7,9 @@
 // Thread safety: pure function.
 #pragma once
 
+#include "curbside/base/status.hpp"
 #include "curbside/idl/curbside.h"
 #include "curbside/model/feature_schema.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

@@ -65,8 +65,9 @@ TEST(FrameValidation, ChecksTheSchemaWhenGiven) {
   expect_error(f, &schema(), "pedestrians[2].track_id: duplicate 1");
   f = valid_frame(1);
   f.schema_hash(schema().hash() + 1);
-  expect_error(f, &schema(), "schema_hash: " + std::to_string(schema().hash() + 1) + " is not the model's " +
-                                 std::to_string(schema().hash()));
+  expect_error(
+      f, &schema(),
+      "schema_hash: " + std::to_string(schema().hash() + 1) + " is not the model's " + std::to_string(schema().hash()));
   expect_error(valid_frame(0), &schema(), "pedestrians: empty (send no frame instead)");
 }
 

@@ -12,12 +12,18 @@ namespace curbside::client {
 
 class LatencyStats {
  public:
-  void add(double v) { values_.push_back(v); sorted_ = false; }
+  void add(double v) {
+    values_.push_back(v);
+    sorted_ = false;
+  }
   size_t count() const noexcept { return values_.size(); }
   // Nearest rank: the smallest value with at least q of the values <= it; 0 when empty.
   double percentile(double q) {
     if (values_.empty()) return 0.0;
-    if (!sorted_) { std::sort(values_.begin(), values_.end()); sorted_ = true; }
+    if (!sorted_) {
+      std::sort(values_.begin(), values_.end());
+      sorted_ = true;
+    }
     const double rank = std::ceil(q * static_cast<double>(values_.size()));
     const size_t i = rank < 1 ? 0 : static_cast<size_t>(rank) - 1;
     return values_[std::min(i, values_.size() - 1)];

@@ -7,9 +7,14 @@ ServiceCounters service_counters(const msg::ServiceStatus& s) {
 }
 
 ServiceCounters counters_delta(const ServiceCounters& before, const ServiceCounters& after) {
-  return {after.received - before.received, after.answered - before.answered, after.invalid - before.invalid,
-          after.expired - before.expired,   after.shed - before.shed,         after.skipped - before.skipped,
-          0,                                after.seen};
+  return {after.received - before.received,
+          after.answered - before.answered,
+          after.invalid - before.invalid,
+          after.expired - before.expired,
+          after.shed - before.shed,
+          after.skipped - before.skipped,
+          0,
+          after.seen};
 }
 
 uint64_t lost_answers(const LoadStep& step) {
@@ -33,11 +38,11 @@ void write_load_csv_row(std::ostream& out, const LoadShape& shape, const LoadSte
   const AnswerSummary& a = step.answers;
   const ServiceCounters& svc = step.service;
   out << shape.mode() << ',' << shape.schedule << ',' << shape.vehicles << ',' << shape.pedestrians << ','
-      << step.rate_hz << ',' << step.seconds << ',' << step.sent << ',' << a.count << ',' << lost_answers(step)
-      << ',' << a.ok << ',' << a.expired << ',' << a.overloaded << ',' << a.invalid << ',' << a.other << ','
-      << a.p50_us << ',' << a.p90_us << ',' << a.p99_us << ',' << a.p999_us << ',' << a.max_us << ','
-      << step.client_cpu_pct << ',' << step.service_cpu_pct << ',' << svc.received << ',' << svc.answered << ','
-      << svc.expired << ',' << svc.shed << ',' << svc.skipped << '\n';
+      << step.rate_hz << ',' << step.seconds << ',' << step.sent << ',' << a.count << ',' << lost_answers(step) << ','
+      << a.ok << ',' << a.expired << ',' << a.overloaded << ',' << a.invalid << ',' << a.other << ',' << a.p50_us << ','
+      << a.p90_us << ',' << a.p99_us << ',' << a.p999_us << ',' << a.max_us << ',' << step.client_cpu_pct << ','
+      << step.service_cpu_pct << ',' << svc.received << ',' << svc.answered << ',' << svc.expired << ',' << svc.shed
+      << ',' << svc.skipped << '\n';
 }
 
 }  // namespace curbside::client

@@ -31,9 +31,9 @@ struct LoadStep {
   double rate_hz = 0;  // frames per second per vehicle
   double seconds = 0;  // the sending time (without the drain)
   uint64_t sent = 0;
-  AnswerSummary answers;  // to the step's frames, after the drain
+  AnswerSummary answers;                                                // to the step's frames, after the drain
   double client_cpu_pct = 0, service_cpu_pct = -1, service_cpu_s = -1;  // over the step and its drain; < 0: unknown
-  ServiceCounters service;  // deltas over the step (all 0 against the echo)
+  ServiceCounters service;                                              // deltas over the step (all 0 against the echo)
 };
 
 // Frames sent and never answered.

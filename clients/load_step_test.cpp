@@ -109,7 +109,8 @@ TEST(LoadStep, CsvRowHasOneCellPerColumnInTheHeadersOrder) {
   std::ostringstream header, row;
   write_load_csv_header(header);
   write_load_csv_row(row, {false, "burst", 3, 4}, s);
-  EXPECT_EQ(row.str(), "service,burst,3,4,30,2.0001,120,118,2,117,1,0,0,0,400,600,812.5,900,1000,12.25,-1,120,118,1,0,0\n");
+  EXPECT_EQ(row.str(),
+            "service,burst,3,4,30,2.0001,120,118,2,117,1,0,0,0,400,600,812.5,900,1000,12.25,-1,120,118,1,0,0\n");
   EXPECT_EQ(split_csv_line(row.str()).size(), split_csv_line(header.str()).size());
 }
 

@@ -4,25 +4,38 @@ namespace curbside::client {
 
 const char* to_string(Action a) noexcept {
   switch (a) {
-    case Action::go: return "GO";
-    case Action::caution: return "CAUTION";
-    case Action::yield: return "YIELD";
+    case Action::go:
+      return "GO";
+    case Action::caution:
+      return "CAUTION";
+    case Action::yield:
+      return "YIELD";
   }
   return "?";
 }
 
 const char* to_string(Rule r) noexcept {
   switch (r) {
-    case Rule::crossing: return "crossing";
-    case Rule::abstained: return "abstained";
-    case Rule::uncertain: return "uncertain";
-    case Rule::anomalous: return "anomalous";
-    case Rule::clear: return "clear";
-    case Rule::frame_status: return "frame_status";
-    case Rule::stale: return "stale";
-    case Rule::service_down: return "service_down";
-    case Rule::service_state: return "service_state";
-    case Rule::no_pedestrians: return "no_pedestrians";
+    case Rule::crossing:
+      return "crossing";
+    case Rule::abstained:
+      return "abstained";
+    case Rule::uncertain:
+      return "uncertain";
+    case Rule::anomalous:
+      return "anomalous";
+    case Rule::clear:
+      return "clear";
+    case Rule::frame_status:
+      return "frame_status";
+    case Rule::stale:
+      return "stale";
+    case Rule::service_down:
+      return "service_down";
+    case Rule::service_state:
+      return "service_state";
+    case Rule::no_pedestrians:
+      return "no_pedestrians";
   }
   return "?";
 }

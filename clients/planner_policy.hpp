@@ -15,30 +15,30 @@
 namespace curbside::client {
 
 enum class Action : int { go = 0, caution = 1, yield = 2 };  // ordered: larger = more cautious
-[[nodiscard]] const char* to_string(Action a) noexcept;       // "GO", "CAUTION", "YIELD"
+[[nodiscard]] const char* to_string(Action a) noexcept;      // "GO", "CAUTION", "YIELD"
 
 // Why the action was taken (the first rule of the table that fired).
 enum class Rule : int {
-  crossing,         // decision CROSS (p_cal >= the model's threshold)                -> YIELD
-  abstained,        // decision ABSTAIN (out of distribution)                         -> YIELD
-  uncertain,        // p_cal >= caution_p_cal                                         -> CAUTION
-  anomalous,        // kl_score >= caution_kl_score or d2_class >= caution_d2_fraction x abstain threshold -> CAUTION
-  clear,            // none of the above                                              -> GO
-  frame_status,     // the frame's status is not OK (EXPIRED, OVERLOADED, INVALID...)  -> YIELD
-  stale,            // no fresh answer for this vehicle within stale_ms                -> YIELD
-  service_down,     // no alive intent writer (liveliness lost)                        -> YIELD
-  service_state,    // the service reports DEGRADED, DRAINING or STOPPED, or no status -> YIELD
-  no_pedestrians,   // an OK answer with no pedestrians                                 -> GO
+  crossing,        // decision CROSS (p_cal >= the model's threshold)                -> YIELD
+  abstained,       // decision ABSTAIN (out of distribution)                         -> YIELD
+  uncertain,       // p_cal >= caution_p_cal                                         -> CAUTION
+  anomalous,       // kl_score >= caution_kl_score or d2_class >= caution_d2_fraction x abstain threshold -> CAUTION
+  clear,           // none of the above                                              -> GO
+  frame_status,    // the frame's status is not OK (EXPIRED, OVERLOADED, INVALID...)  -> YIELD
+  stale,           // no fresh answer for this vehicle within stale_ms                -> YIELD
+  service_down,    // no alive intent writer (liveliness lost)                        -> YIELD
+  service_state,   // the service reports DEGRADED, DRAINING or STOPPED, or no status -> YIELD
+  no_pedestrians,  // an OK answer with no pedestrians                                 -> GO
 };
 [[nodiscard]] const char* to_string(Rule r) noexcept;  // "crossing", "abstained", ...
 [[nodiscard]] bool is_fallback(Rule r) noexcept;       // frame_status, stale, service_down, service_state
 
 struct PolicyThresholds {
-  float caution_p_cal = 0.25f;         // NO_CROSS but p_cal at least this: CAUTION
-  float caution_kl_score = 0.75f;      // sigmoid(KL) at least this (KL >= 1.1 nats): CAUTION
-  float caution_d2_fraction = 0.8f;    // d2_class >= this x abstain_threshold: CAUTION (near the OOD edge)
-  float abstain_threshold = 0.0f;      // the bundle's calibration.abstain_threshold; <= 0 disables the D2 rule
-  int64_t stale_ms = 300;              // older answers (by receipt time) no longer count
+  float caution_p_cal = 0.25f;       // NO_CROSS but p_cal at least this: CAUTION
+  float caution_kl_score = 0.75f;    // sigmoid(KL) at least this (KL >= 1.1 nats): CAUTION
+  float caution_d2_fraction = 0.8f;  // d2_class >= this x abstain_threshold: CAUTION (near the OOD edge)
+  float abstain_threshold = 0.0f;    // the bundle's calibration.abstain_threshold; <= 0 disables the D2 rule
+  int64_t stale_ms = 300;            // older answers (by receipt time) no longer count
 };
 
 struct PedestrianVerdict {
@@ -53,7 +53,7 @@ struct PedestrianVerdict {
 
 // What the planner knows about the service when it applies the policy.
 struct ServiceView {
-  bool writer_alive = false;     // liveliness of the intent writer
+  bool writer_alive = false;  // liveliness of the intent writer
   bool status_seen = false;
   msg::ServiceState state = msg::STATE_STARTING;
 };

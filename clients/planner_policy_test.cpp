@@ -24,14 +24,18 @@ PolicyThresholds thresholds() {
 
 TEST(PlannerPolicy, FollowsTheDocumentedTableInOrder) {
   const PolicyThresholds th = thresholds();
-  struct Case { msg::PedestrianIntent p; Action a; Rule r; };
+  struct Case {
+    msg::PedestrianIntent p;
+    Action a;
+    Rule r;
+  };
   const Case cases[] = {
       {ped(msg::DECISION_CROSS, 0.9f), Action::yield, Rule::crossing},
       {ped(msg::DECISION_CROSS, 0.51f, 0.99f, 9.9f), Action::yield, Rule::crossing},  // crossing wins over anomaly
       {ped(msg::DECISION_ABSTAIN, 0.05f), Action::yield, Rule::abstained},
-      {ped(msg::DECISION_NO_CROSS, 0.25f), Action::caution, Rule::uncertain},         // boundary: >= caution_p_cal
+      {ped(msg::DECISION_NO_CROSS, 0.25f), Action::caution, Rule::uncertain},  // boundary: >= caution_p_cal
       {ped(msg::DECISION_NO_CROSS, 0.2499f), Action::go, Rule::clear},
-      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.75f), Action::caution, Rule::anomalous},   // kl_score boundary
+      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.75f), Action::caution, Rule::anomalous},  // kl_score boundary
       {ped(msg::DECISION_NO_CROSS, 0.1f, 0.7499f), Action::go, Rule::clear},
       {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 8.0f), Action::caution, Rule::anomalous},  // 0.8 x 10
       {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 7.99f), Action::go, Rule::clear},
@@ -54,7 +58,8 @@ TEST(PlannerPolicy, VehicleTakesTheMostCautiousPedestrianAndYieldsOnBadStatus) {
   msg::IntentFrame f;
   f.status(msg::STATUS_OK);
   EXPECT_EQ(vehicle_action(f, th).rule, Rule::no_pedestrians);
-  f.pedestrians() = {ped(msg::DECISION_NO_CROSS, 0.1f), ped(msg::DECISION_NO_CROSS, 0.3f), ped(msg::DECISION_NO_CROSS, 0.05f)};
+  f.pedestrians() = {ped(msg::DECISION_NO_CROSS, 0.1f), ped(msg::DECISION_NO_CROSS, 0.3f),
+                     ped(msg::DECISION_NO_CROSS, 0.05f)};
   EXPECT_EQ(vehicle_action(f, th).action, Action::caution);
   f.pedestrians().push_back(ped(msg::DECISION_ABSTAIN, 0.1f));
   EXPECT_EQ(vehicle_action(f, th).rule, Rule::abstained);

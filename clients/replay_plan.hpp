@@ -16,8 +16,8 @@ namespace curbside::client {
 
 struct SceneFrame {
   int32_t video = 0;
-  int32_t frame_id = 0;                // last observed frame (window position 14)
-  std::vector<int32_t> windows;        // indices into PsiDataset::windows
+  int32_t frame_id = 0;          // last observed frame (window position 14)
+  std::vector<int32_t> windows;  // indices into PsiDataset::windows
 };
 
 struct ReplayPlan {

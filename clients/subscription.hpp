@@ -20,9 +20,9 @@
 
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 
+#include "curbside/base/status.hpp"
 #include "curbside/dds/reader.hpp"
 #include "curbside/idl/curbsidePubSubTypes.h"
-#include "curbside/base/status.hpp"
 
 namespace curbside::client {
 

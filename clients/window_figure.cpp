@@ -10,11 +10,13 @@ namespace {
 
 cv::Scalar heat(float v) {  // 0 -> dark blue, 1 -> yellow (a short viridis-like ramp)
   v = std::min(1.0f, std::max(0.0f, v));
-  const float r = 255.0f * std::min(1.0f, 2.0f * v), g = 255.0f * std::min(1.0f, 0.2f + v), b = 255.0f * (1.0f - v) * 0.6f;
+  const float r = 255.0f * std::min(1.0f, 2.0f * v), g = 255.0f * std::min(1.0f, 0.2f + v),
+              b = 255.0f * (1.0f - v) * 0.6f;
   return cv::Scalar(b, g, r);
 }
 
-void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.55, cv::Scalar c = {20, 20, 20}, int th = 1) {
+void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.55, cv::Scalar c = {20, 20, 20},
+          int th = 1) {
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, c, th, cv::LINE_AA);
 }
 
@@ -52,9 +54,11 @@ void draw_scene(cv::Mat& img, const WindowFigureInputs& in) {
   cv::rectangle(img, to_px(tb.x1, tb.y1), to_px(tb.x2, tb.y2), cv::Scalar(0, 0, 230), 3);
   text(img,
        wv.video().name + "  " + wv.segment().name + "  frames " + std::to_string(wv.frame_id(0)) + "-" +
-           std::to_string(wv.frame_id(data::kObservedFrames - 1)) + (in.frame_image ? "  (frame image)" : "  (schematic)"),
+           std::to_string(wv.frame_id(data::kObservedFrames - 1)) +
+           (in.frame_image ? "  (frame image)" : "  (schematic)"),
        {10, 28}, 0.6, {20, 20, 20}, 1);
-  text(img, "red: target + 15-frame foot track; orange: pedestrians; blue: vehicles; grey: other objects", {10, 420}, 0.45);
+  text(img, "red: target + 15-frame foot track; orange: pedestrians; blue: vehicles; grey: other objects", {10, 420},
+       0.45);
 }
 
 void draw_attention(cv::Mat& img, const PedestrianOutput& o) {
@@ -79,7 +83,8 @@ void draw_attention(cv::Mat& img, const PedestrianOutput& o) {
       cv::rectangle(img, cr, heat((v - amin) / span), cv::FILLED);
       char buf[16];
       std::snprintf(buf, sizeof buf, "%.2f", static_cast<double>(v));
-      text(img, buf, {cr.x + 10, cr.y + 38}, 0.5, (v - amin) / span > 0.6f ? cv::Scalar(20, 20, 20) : cv::Scalar(255, 255, 255));
+      text(img, buf, {cr.x + 10, cr.y + 38}, 0.5,
+           (v - amin) / span > 0.6f ? cv::Scalar(20, 20, 20) : cv::Scalar(255, 255, 255));
     }
   }
 }
@@ -102,7 +107,8 @@ void draw_numbers(cv::Mat& img, const WindowFigureInputs& in) {
                 static_cast<double>(o.kl), static_cast<double>(o.kl_score), static_cast<double>(o.d2),
                 static_cast<double>(o.d2_cc), static_cast<double>(cal.abstain_threshold));
   text(img, line, {10, y + 60}, 0.55);
-  std::snprintf(line, sizeof line, "label at f15: %d (soft %.2f)", in.window.label, static_cast<double>(in.window.soft_label));
+  std::snprintf(line, sizeof line, "label at f15: %d (soft %.2f)", in.window.label,
+                static_cast<double>(in.window.soft_label));
   text(img, line, {10, y + 90}, 0.55);
 }
 

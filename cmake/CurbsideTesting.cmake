@@ -1,5 +1,9 @@
-# Test registration helpers. Labels: unit (one program, no other process), golden (checked against
-# fixture outputs or a run of our tools), integration (real DDS participants), package (the installed tree).
+# Test registration helpers. Labels say what a test is:
+#   unit         one program, in-process, seconds          golden    fixed inputs against checked-in
+#   integration  real DDS participants in processes                  outputs, or a run of our tools
+#   training     LibTorch training runs and parity          package   the installed tree and the .deb
+#   lint         the tree's own habits (format, usage lines)
+# `./curbside test --quick` runs unit, golden and lint.
 #
 #   curbside_add_test(NAME n SOURCES a.cpp b.cpp LIBS curbside::model LABEL unit [DEPENDS tool...])
 #     Unit/golden tests: each GoogleTest case becomes its own CTest entry. DEPENDS: the tools the
@@ -25,17 +29,20 @@ set(CURBSIDE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 # Sanitizer runtime options for every test process (children inherit them).
 set(CURBSIDE_SANITIZER_ENV "")
 if(CURBSIDE_SANITIZE STREQUAL "thread")
-  set(CURBSIDE_SANITIZER_ENV
+  list(APPEND CURBSIDE_SANITIZER_ENV
     "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan.supp halt_on_error=0 exitcode=66 second_deadlock_stack=1")
-elseif(CURBSIDE_SANITIZE STREQUAL "address")
-  set(CURBSIDE_SANITIZER_ENV
+endif()
+if(CURBSIDE_SANITIZE MATCHES "address")
+  list(APPEND CURBSIDE_SANITIZER_ENV
     # new_delete_type_mismatch=0: Debian's Fast DDS 2.9.1 deletes its StatisticsReaderImpl
     # through a base pointer of a smaller type (seen on every participant destruction, inside
     # the library). ASan cannot scope this check to one library, so it is off for the process.
     "ASAN_OPTIONS=detect_leaks=1 abort_on_error=0 exitcode=66 new_delete_type_mismatch=0"
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
-elseif(CURBSIDE_SANITIZE STREQUAL "undefined")
-  set(CURBSIDE_SANITIZER_ENV "UBSAN_OPTIONS=print_stacktrace=1 halt_on_error=1")
+endif()
+if(CURBSIDE_SANITIZE MATCHES "undefined")
+  list(APPEND CURBSIDE_SANITIZER_ENV
+    "UBSAN_OPTIONS=print_stacktrace=1 halt_on_error=1 suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/ubsan.supp")
 endif()
 
 # Domain ids are handed out one per DDS test program, in registration order, from
@@ -77,8 +84,8 @@ endfunction()
 
 function(curbside_add_test)
   cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
-  if(NOT T_LABEL MATCHES "^(unit|golden)$")
-    message(FATAL_ERROR "curbside_add_test(${T_NAME}): LABEL must be unit or golden")
+  if(NOT T_LABEL MATCHES "^(unit|golden|training)$")
+    message(FATAL_ERROR "curbside_add_test(${T_NAME}): LABEL must be unit, golden or training")
   endif()
   if(CURBSIDE_UNIT_TESTS AND NOT T_NAME MATCHES "${CURBSIDE_UNIT_TESTS}")
     return()

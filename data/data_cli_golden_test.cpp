@@ -173,7 +173,8 @@ TEST(CurbsideDataCli, BadArgumentsExitTwo) {
   EXPECT_EQ(rc, 2);
   EXPECT_NE(run(kTool + " scan", &rc).find("curbside-data: ROOT is required (see --help)\n"), std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " scan x --threads 0", &rc).find("curbside-data: --threads: Value 0 not in range 1 to 64 (see --help)\n"),
+  EXPECT_NE(run(kTool + " scan x --threads 0", &rc)
+                .find("curbside-data: --threads: Value 0 not in range 1 to 64 (see --help)\n"),
             std::string::npos);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(run(kTool + " frobnicate", &rc).find("unknown command 'frobnicate'"), std::string::npos);
@@ -183,8 +184,10 @@ TEST(CurbsideDataCli, BadArgumentsExitTwo) {
 }
 
 TEST(CurbsideDataInspect, PrintsCountsAndFeatureStats) {
-  auto schema = FeatureSchema::create("t", {{"looking", Stream::attention, "1", ""}, {"height", Stream::positional, "px", ""},
-                                            {"speed", Stream::situational, "km/h", ""}},
+  auto schema = FeatureSchema::create("t",
+                                      {{"looking", Stream::attention, "1", ""},
+                                       {"height", Stream::positional, "px", ""},
+                                       {"speed", Stream::situational, "km/h", ""}},
                                       {{Stream::attention, 0, Stream::positional, 0}});
   ASSERT_TRUE(schema.ok());
   FeatureDataset ds;

@@ -83,10 +83,9 @@ std::string format_dataset_report(const FeatureDataset& ds) {
   for (const FeatureSplit& split : ds.splits) {
     const SplitStats s = compute_split_stats(ds.schema, split);
     const double pos = s.n > 0 ? static_cast<double>(s.positives) / static_cast<double>(s.n) : 0.0;
-    out += "\nsplit " + s.name + ": " + std::to_string(s.n) + " samples, " + std::to_string(s.positives) +
-           " cross (" + fmt("%.1f", 100 * pos) + " %), " + std::to_string(s.n - s.positives) +
-           " not cross; mean soft label " + fmt("%.4f", s.soft_label_mean) + ", mean disagreement " +
-           fmt("%.4f", s.disagreement_mean);
+    out += "\nsplit " + s.name + ": " + std::to_string(s.n) + " samples, " + std::to_string(s.positives) + " cross (" +
+           fmt("%.1f", 100 * pos) + " %), " + std::to_string(s.n - s.positives) + " not cross; mean soft label " +
+           fmt("%.4f", s.soft_label_mean) + ", mean disagreement " + fmt("%.4f", s.disagreement_mean);
     if (!split.shifted.empty()) out += ", shifted " + std::to_string(s.shifted);
     out += s.has_bayes_posterior ? ", Bayes posterior present\n" : "\n";
     char line[256];

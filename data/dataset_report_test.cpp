@@ -13,7 +13,8 @@ namespace {
 
 FeatureDataset two_feature_dataset() {
   auto schema = FeatureSchema::create(
-      "t", {{"a", Stream::attention, "1", ""}, {"p", Stream::positional, "px", ""}, {"s", Stream::situational, "1", ""}},
+      "t",
+      {{"a", Stream::attention, "1", ""}, {"p", Stream::positional, "px", ""}, {"s", Stream::situational, "1", ""}},
       {{Stream::attention, 0, Stream::positional, 0}});
   EXPECT_TRUE(schema.ok());
   FeatureDataset ds;

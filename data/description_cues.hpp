@@ -19,16 +19,16 @@
 namespace curbside::data {
 
 enum DescriptionCue : int {
-  kCueGaze = 0,         // looking at / noticed / sees the car or driver
-  kCueHeadTurn,         // turns the head, looks left and right, checks traffic
-  kCueHesitation,       // waiting, hesitating, standing still, pausing, stopped
-  kCueSteppingBack,     // steps back, backs up, returns to the curb or sidewalk
-  kCueCommitment,       // stepping off the curb, walking toward the road, starting to cross
-  kCueDistraction,      // phone, talking, looking elsewhere
-  kCueGesture,          // raised hand, wave
-  kCueLettingPass,      // letting the vehicle pass, holding back, yielding
-  kCueEgoSlowing,       // the ego vehicle slows, brakes or stops (negated: keeps its speed)
-  kCueCrosswalk,        // a crosswalk or zebra crossing
+  kCueGaze = 0,      // looking at / noticed / sees the car or driver
+  kCueHeadTurn,      // turns the head, looks left and right, checks traffic
+  kCueHesitation,    // waiting, hesitating, standing still, pausing, stopped
+  kCueSteppingBack,  // steps back, backs up, returns to the curb or sidewalk
+  kCueCommitment,    // stepping off the curb, walking toward the road, starting to cross
+  kCueDistraction,   // phone, talking, looking elsewhere
+  kCueGesture,       // raised hand, wave
+  kCueLettingPass,   // letting the vehicle pass, holding back, yielding
+  kCueEgoSlowing,    // the ego vehicle slows, brakes or stops (negated: keeps its speed)
+  kCueCrosswalk,     // a crosswalk or zebra crossing
   kNumDescriptionCues
 };
 

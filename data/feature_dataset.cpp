@@ -108,10 +108,14 @@ Status read_array(const fs::path& dir, const json& files, const std::string& key
 
 const std::vector<float>& FeatureSplit::stream(Stream s) const {
   switch (s) {
-    case Stream::attention: return attention;
-    case Stream::positional: return positional;
-    case Stream::situational: return situational;
-    case Stream::interaction: break;
+    case Stream::attention:
+      return attention;
+    case Stream::positional:
+      return positional;
+    case Stream::situational:
+      return situational;
+    case Stream::interaction:
+      break;
   }
   static const std::vector<float> kNone;
   return kNone;
@@ -165,7 +169,8 @@ Status save_feature_dataset(const FeatureDataset& ds, const std::string& dir_nam
     if (!s.bayes_posterior.empty() && s.bayes_posterior.size() != n) {
       return invalid_argument(where + ": bayes_posterior must be empty or have n values");
     }
-    if (!s.shifted.empty() && s.shifted.size() != n) return invalid_argument(where + ": shifted must be empty or have n values");
+    if (!s.shifted.empty() && s.shifted.size() != n)
+      return invalid_argument(where + ": shifted must be empty or have n values");
     if (!s.bystander.empty() && s.bystander.size() != n) {
       return invalid_argument(where + ": bystander must be empty or have n values");
     }
@@ -187,7 +192,8 @@ Status save_feature_dataset(const FeatureDataset& ds, const std::string& dir_nam
     CURBSIDE_RETURN_IF_ERROR(put("label", "f32", as_bytes(s.label)));
     CURBSIDE_RETURN_IF_ERROR(put("soft_label", "f32", as_bytes(s.soft_label)));
     CURBSIDE_RETURN_IF_ERROR(put("disagreement", "f32", as_bytes(s.disagreement)));
-    if (!s.bayes_posterior.empty()) CURBSIDE_RETURN_IF_ERROR(put("bayes_posterior", "f32", as_bytes(s.bayes_posterior)));
+    if (!s.bayes_posterior.empty())
+      CURBSIDE_RETURN_IF_ERROR(put("bayes_posterior", "f32", as_bytes(s.bayes_posterior)));
     if (!s.shifted.empty()) CURBSIDE_RETURN_IF_ERROR(put("shifted", "u8", as_bytes(s.shifted)));
     if (!s.bystander.empty()) CURBSIDE_RETURN_IF_ERROR(put("bystander", "u8", as_bytes(s.bystander)));
     std::string keys;
@@ -247,15 +253,18 @@ Result<FeatureDataset> load_feature_dataset(const std::string& dir_name) {
       const auto stream = static_cast<Stream>(st);
       const json& d = e["dims"].value(to_string(stream), json());
       if (!d.is_number_integer() || d.get<int>() != ds.schema.dim(stream)) {
-        return bad(sw + ".dims." + to_string(stream), "does not match the schema's dimension " +
-                                                           std::to_string(ds.schema.dim(stream)));
+        return bad(sw + ".dims." + to_string(stream),
+                   "does not match the schema's dimension " + std::to_string(ds.schema.dim(stream)));
       }
     }
     if (!e.contains("files") || !e["files"].is_object()) return bad(sw + ".files", "expected an object");
     const json& files = e["files"];
-    CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "attention", s.name, n * ds.schema.dim(Stream::attention), s.attention));
-    CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "positional", s.name, n * ds.schema.dim(Stream::positional), s.positional));
-    CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "situational", s.name, n * ds.schema.dim(Stream::situational), s.situational));
+    CURBSIDE_RETURN_IF_ERROR(
+        read_array(dir, files, "attention", s.name, n * ds.schema.dim(Stream::attention), s.attention));
+    CURBSIDE_RETURN_IF_ERROR(
+        read_array(dir, files, "positional", s.name, n * ds.schema.dim(Stream::positional), s.positional));
+    CURBSIDE_RETURN_IF_ERROR(
+        read_array(dir, files, "situational", s.name, n * ds.schema.dim(Stream::situational), s.situational));
     CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "label", s.name, n, s.label));
     CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "soft_label", s.name, n, s.soft_label));
     CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "disagreement", s.name, n, s.disagreement));
@@ -263,7 +272,8 @@ Result<FeatureDataset> load_feature_dataset(const std::string& dir_name) {
       CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "bayes_posterior", s.name, n, s.bayes_posterior));
     }
     if (files.contains("shifted")) CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "shifted", s.name, n, s.shifted));
-    if (files.contains("bystander")) CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "bystander", s.name, n, s.bystander));
+    if (files.contains("bystander"))
+      CURBSIDE_RETURN_IF_ERROR(read_array(dir, files, "bystander", s.name, n, s.bystander));
     const std::string kw = "splits." + s.name + ".files.keys";
     if (!files.contains("keys")) return not_found("manifest.json: " + kw + ": missing");
     auto keys = read_checked(dir, files["keys"], kw);
@@ -287,8 +297,8 @@ Result<FeatureDataset> load_feature_dataset(const std::string& dir_name) {
       s.keys.push_back(std::move(k));
     }
     if (s.keys.size() != n) {
-      return invalid_argument(kpath + ": " + std::to_string(s.keys.size()) + " keys, manifest.json says n = " +
-                              std::to_string(n));
+      return invalid_argument(kpath + ": " + std::to_string(s.keys.size()) +
+                              " keys, manifest.json says n = " + std::to_string(n));
     }
     ds.splits.push_back(std::move(s));
   }

@@ -13,16 +13,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "curbside/model/feature_schema.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/feature_schema.hpp"
 
 namespace curbside::data {
 
 // Identifies one sample exactly as the PSI evaluation does (FORMAT.md §9.1).
 struct SampleKey {
-  std::string video;   // "video_0112"
-  std::string track;   // baseline segment name: "track_13" or "track_13-0"
-  int frame = 0;       // frame id of the label (the 16th frame of the window)
+  std::string video;  // "video_0112"
+  std::string track;  // baseline segment name: "track_13" or "track_13-0"
+  int frame = 0;      // frame id of the label (the 16th frame of the window)
 };
 
 struct FeatureSplit {

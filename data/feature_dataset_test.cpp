@@ -58,8 +58,7 @@ FeatureDataset dataset() {
 class FeatureDatasetFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     ASSERT_TRUE(save_feature_dataset(dataset(), dir_.string()).ok());
   }
@@ -144,8 +143,8 @@ TEST_F(FeatureDatasetFiles, DimsDisagreeingWithTheSchemaAreRejected) {
   ASSERT_TRUE(write_json_file(*m, (dir_ / "manifest.json").string()).ok());
   auto ds = load_feature_dataset(dir_.string());
   ASSERT_FALSE(ds.ok());
-  EXPECT_EQ(ds.status().message(), (dir_ / "manifest.json").string() +
-                                       ": splits[0].dims.attention: does not match the schema's dimension 2");
+  EXPECT_EQ(ds.status().message(),
+            (dir_ / "manifest.json").string() + ": splits[0].dims.attention: does not match the schema's dimension 2");
 }
 
 TEST_F(FeatureDatasetFiles, MissingKeysFileIsNotFound) {
@@ -153,8 +152,8 @@ TEST_F(FeatureDatasetFiles, MissingKeysFileIsNotFound) {
   auto ds = load_feature_dataset(dir_.string());
   ASSERT_FALSE(ds.ok());
   EXPECT_EQ(ds.status().code(), ErrorCode::not_found);
-  EXPECT_EQ(ds.status().message(), (dir_ / "val.keys.tsv").string() +
-                                       ": cannot open file (listed in manifest.json splits.val.files.keys)");
+  EXPECT_EQ(ds.status().message(),
+            (dir_ / "val.keys.tsv").string() + ": cannot open file (listed in manifest.json splits.val.files.keys)");
 }
 
 TEST_F(FeatureDatasetFiles, MissingManifestIsNotFound) {

@@ -6,8 +6,9 @@
 
 namespace curbside::data {
 
-Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor& fx, Split split, const SyntheticTruth* truth,
-                                   int threads, const std::function<void(size_t, size_t)>& progress) {
+Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor& fx, Split split,
+                                   const SyntheticTruth* truth, int threads,
+                                   const std::function<void(size_t, size_t)>& progress) {
   FeatureSplit out;
   out.name = to_string(split);
   std::vector<size_t> idx;
@@ -16,7 +17,8 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
   }
   const size_t n = idx.size();
   out.n = static_cast<int64_t>(n);
-  const int da = fx.schema().dim(Stream::attention), dp = fx.schema().dim(Stream::positional), dsit = fx.schema().dim(Stream::situational);
+  const int da = fx.schema().dim(Stream::attention), dp = fx.schema().dim(Stream::positional),
+            dsit = fx.schema().dim(Stream::situational);
   out.attention.assign(n * static_cast<size_t>(da), 0.0f);
   out.positional.assign(n * static_cast<size_t>(dp), 0.0f);
   out.situational.assign(n * static_cast<size_t>(dsit), 0.0f);
@@ -51,8 +53,8 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
       for (size_t k = b; k < e; ++k) {
         const SampleWindow& w = ds.windows[idx[k]];
         const WindowView view(ds, w);
-        fx.extract(view, cache, &out.attention[k * static_cast<size_t>(da)], &out.positional[k * static_cast<size_t>(dp)],
-                   &out.situational[k * static_cast<size_t>(dsit)]);
+        fx.extract(view, cache, &out.attention[k * static_cast<size_t>(da)],
+                   &out.positional[k * static_cast<size_t>(dp)], &out.situational[k * static_cast<size_t>(dsit)]);
         out.label[k] = w.label;
         out.soft_label[k] = w.soft_label;
         out.disagreement[k] = w.disagreement;

@@ -46,7 +46,8 @@ bool counts_as_vehicle(ObjectType t) { return is_vehicle(t) || t == ObjectType::
 
 }  // namespace
 
-Result<FeatureExtractor> FeatureExtractor::fit_texts(const std::vector<std::string>& texts, const FeatureExtractorOptions& opt) {
+Result<FeatureExtractor> FeatureExtractor::fit_texts(const std::vector<std::string>& texts,
+                                                     const FeatureExtractorOptions& opt) {
   auto schema = build_feature_schema(opt.text.dims);
   if (!schema) return schema.status();
   auto text = TextEmbedding::fit(texts, opt.text);
@@ -68,7 +69,9 @@ Result<FeatureExtractor> FeatureExtractor::fit(const PsiDataset& ds, Split train
     ids.erase(kNoText);
     for (TextId id : ids) texts.push_back(v.text(id));
   }
-  if (texts.empty()) return invalid_argument(std::string("feature extractor: the ") + to_string(train) + " split has no descriptions to fit the text embedding on");
+  if (texts.empty())
+    return invalid_argument(std::string("feature extractor: the ") + to_string(train) +
+                            " split has no descriptions to fit the text embedding on");
   return fit_texts(texts, opt);
 }
 
@@ -81,8 +84,8 @@ Result<FeatureExtractor> FeatureExtractor::from_state(const nlohmann::json& stat
     return invalid_argument("extractor_state.schema_version must be a string");
   }
   if (state["schema_version"].get<std::string>() != kFeatureSchemaVersion) {
-    return invalid_argument("extractor_state.schema_version: expected '" + std::string(kFeatureSchemaVersion) + "', got '" +
-                            state["schema_version"].get<std::string>() + "'");
+    return invalid_argument("extractor_state.schema_version: expected '" + std::string(kFeatureSchemaVersion) +
+                            "', got '" + state["schema_version"].get<std::string>() + "'");
   }
   if (!state.contains("text_embedding")) return invalid_argument("extractor_state.text_embedding is missing");
   auto text = TextEmbedding::from_json(state["text_embedding"]);

@@ -13,11 +13,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "curbside/base/status.hpp"
 #include "curbside/data/description_cues.hpp"
 #include "curbside/data/psi_sample.hpp"
 #include "curbside/data/text_embedding.hpp"
 #include "curbside/model/feature_schema.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 
@@ -36,7 +36,8 @@ class FeatureExtractor {
   // Fits the text embedding on the distinct descriptions of the videos of `train`.
   static Result<FeatureExtractor> fit(const PsiDataset& ds, Split train, const FeatureExtractorOptions& options);
   // Fits on a list of description texts (what fit() collects from the training split).
-  static Result<FeatureExtractor> fit_texts(const std::vector<std::string>& texts, const FeatureExtractorOptions& options);
+  static Result<FeatureExtractor> fit_texts(const std::vector<std::string>& texts,
+                                            const FeatureExtractorOptions& options);
   // Restores from state(); checks the schema version and text dims.
   static Result<FeatureExtractor> from_state(const nlohmann::json& state);
   // {"schema_version": "curbside-features-3", "text_embedding": {...}}

@@ -51,7 +51,8 @@ PsiDataset hand_dataset(bool with_text, bool with_speed) {
     fr.driving = {DrivingVote{SpeedDecision::decrease, DirectionDecision::straight, kNoText},
                   DrivingVote{SpeedDecision::maintain, DirectionDecision::right, kNoText}};
     fr.driving_label = DrivingLabel{};
-    if (f >= 10 && f < 26) fr.objects.push_back(RoadUser{ObjectType::pedestrian, kTrack, seg.boxes[static_cast<size_t>(f - 10)]});
+    if (f >= 10 && f < 26)
+      fr.objects.push_back(RoadUser{ObjectType::pedestrian, kTrack, seg.boxes[static_cast<size_t>(f - 10)]});
     // A car 60 px tall next to the target, and a pedestrian far away.
     fr.objects.push_back(RoadUser{ObjectType::car, 7, Box{700, 420, 780, 480}});
     fr.objects.push_back(RoadUser{ObjectType::pedestrian, 8, Box{100, 400, 120, 450}});
@@ -88,9 +89,10 @@ FeatureExtractor fitted() {
   FeatureExtractorOptions o;
   o.text.dims = 4;
   o.text.min_df = 1;
-  auto fx = FeatureExtractor::fit_texts({"The pedestrian hasn't noticed the car.", "He is looking at my car and steps back.",
-                                         "She is waiting at the crosswalk.", "He steps off the curb."},
-                                        o);
+  auto fx =
+      FeatureExtractor::fit_texts({"The pedestrian hasn't noticed the car.", "He is looking at my car and steps back.",
+                                   "She is waiting at the crosswalk.", "He steps off the curb."},
+                                  o);
   EXPECT_TRUE(fx.ok()) << fx.status().to_string();
   return std::move(*fx);
 }
@@ -162,8 +164,8 @@ TEST(FeatureExtractor, AttentionCuesAreNegationAware) {
   const auto f = run(fitted(), hand_dataset(true, true));
   EXPECT_FLOAT_EQ(f.att[kAttNumDescriptions], 2.0f);
   EXPECT_FLOAT_EQ(f.att[kAttNumAnnotators], 2.0f);
-  EXPECT_FLOAT_EQ(f.att[kAttLooking], 1.0f);      // "is looking at my car"
-  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 1.0f);   // "hasn't noticed the car"
+  EXPECT_FLOAT_EQ(f.att[kAttLooking], 1.0f);     // "is looking at my car"
+  EXPECT_FLOAT_EQ(f.att[kAttNotNoticed], 1.0f);  // "hasn't noticed the car"
   EXPECT_FLOAT_EQ(f.att[kAttSteppingBack], 1.0f);
   EXPECT_FLOAT_EQ(f.att[kAttCommitment], 0.0f);
   EXPECT_FLOAT_EQ(f.att[kAttNoDescription], 0.0f);
@@ -204,7 +206,8 @@ TEST(FeatureExtractor, SituationalFeaturesMatchHandComputedValues) {
   EXPECT_FLOAT_EQ(f.sit[kSitLocalDensity], 1.0f);
   EXPECT_FLOAT_EQ(f.sit[kSitTextMissing], 0.0f);
   double norm = 0;
-  for (int k = 0; k < 4; ++k) norm += f.sit[static_cast<size_t>(kSitTextFirst + k)] * f.sit[static_cast<size_t>(kSitTextFirst + k)];
+  for (int k = 0; k < 4; ++k)
+    norm += f.sit[static_cast<size_t>(kSitTextFirst + k)] * f.sit[static_cast<size_t>(kSitTextFirst + k)];
   EXPECT_GT(norm, 0.01);
 }
 

@@ -5,8 +5,8 @@
 // Thread safety: pure function.
 #pragma once
 
-#include "curbside/model/feature_schema.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/feature_schema.hpp"
 
 namespace curbside::data {
 
@@ -16,21 +16,58 @@ inline constexpr const char* kTextFeaturePrefix = "text_lsa_";
 
 // Attention stream indices.
 enum AttentionFeature : int {
-  kAttLooking = 0, kAttNotNoticed, kAttHeadTurn, kAttHesitation, kAttNotHesitating, kAttSteppingBack, kAttCommitment,
-  kAttNotCommitting, kAttDistraction, kAttGesture, kAttLettingPass, kAttEgoSlowing, kAttEgoNotSlowing, kAttCrosswalk,
-  kAttNumDescriptions, kAttNumAnnotators, kAttNoDescription, kNumAttentionFeatures
+  kAttLooking = 0,
+  kAttNotNoticed,
+  kAttHeadTurn,
+  kAttHesitation,
+  kAttNotHesitating,
+  kAttSteppingBack,
+  kAttCommitment,
+  kAttNotCommitting,
+  kAttDistraction,
+  kAttGesture,
+  kAttLettingPass,
+  kAttEgoSlowing,
+  kAttEgoNotSlowing,
+  kAttCrosswalk,
+  kAttNumDescriptions,
+  kAttNumAnnotators,
+  kAttNoDescription,
+  kNumAttentionFeatures
 };
 // Positional stream indices.
 enum PositionalFeature : int {
-  kPosMidlineOffset = 0, kPosMidlineDistanceH, kPosBottomY, kPosHeight, kPosLateralVelocity, kPosVerticalVelocity,
-  kPosTowardPathVelocity, kPosTowardPathVelocityH, kPosTimeToMidline, kPosHeightGrowth, kPosTrackAge,
-  kPosLaterSegment, kPosLateralJitterH, kNumPositionalFeatures
+  kPosMidlineOffset = 0,
+  kPosMidlineDistanceH,
+  kPosBottomY,
+  kPosHeight,
+  kPosLateralVelocity,
+  kPosVerticalVelocity,
+  kPosTowardPathVelocity,
+  kPosTowardPathVelocityH,
+  kPosTimeToMidline,
+  kPosHeightGrowth,
+  kPosTrackAge,
+  kPosLaterSegment,
+  kPosLateralJitterH,
+  kNumPositionalFeatures
 };
 // Situational stream indices; the text embedding follows at kSitTextFirst.
 enum SituationalFeature : int {
-  kSitEgoSpeed = 0, kSitEgoAccel, kSitSpeedMissing, kSitDecisionDecrease, kSitDecisionIncrease, kSitDecisionTurn,
-  kSitDecisionMissing, kSitNumPedestrians, kSitNumVehicles, kSitNearestVehicleHeight, kSitNoVehicle, kSitLocalDensity,
-  kSitTextMissing, kSitTextFirst
+  kSitEgoSpeed = 0,
+  kSitEgoAccel,
+  kSitSpeedMissing,
+  kSitDecisionDecrease,
+  kSitDecisionIncrease,
+  kSitDecisionTurn,
+  kSitDecisionMissing,
+  kSitNumPedestrians,
+  kSitNumVehicles,
+  kSitNearestVehicleHeight,
+  kSitNoVehicle,
+  kSitLocalDensity,
+  kSitTextMissing,
+  kSitTextFirst
 };
 
 inline constexpr float kTimeToMidlineCapS = 10.0f;  // bound of time_to_midline_s

@@ -14,11 +14,9 @@ namespace curbside::data {
 
 // not_found if the file cannot be opened; invalid_argument "<name>: malformed JSON: ..." if it
 // does not parse. `name` is what error messages call the file (defaults to `path`).
-[[nodiscard]] Result<nlohmann::json> read_json_file(const std::string& path,
-                                                    const std::string& name = "");
+[[nodiscard]] Result<nlohmann::json> read_json_file(const std::string& path, const std::string& name = "");
 // Writes `j` with the given indent (-1 = compact) to `path`, replacing it atomically.
-[[nodiscard]] Status write_json_file(const nlohmann::json& j, const std::string& path,
-                                     int indent = -1);
+[[nodiscard]] Status write_json_file(const nlohmann::json& j, const std::string& path, int indent = -1);
 // "a.b[3].c": the JSON path notation used in every error message of data/.
 [[nodiscard]] inline std::string json_child(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;

@@ -13,25 +13,22 @@ using nlohmann::json;
 
 Status expect_object(const json& j, const std::string& name, const std::string& path) {
   if (j.is_object()) return Status::ok_status();
-  return invalid_argument(name + ": " + (path.empty() ? "<root>" : path) +
-                          ": expected an object, got " + json_type_name(j));
+  return invalid_argument(name + ": " + (path.empty() ? "<root>" : path) + ": expected an object, got " +
+                          json_type_name(j));
 }
 
-Result<double> number_field(const json& record, const char* key, const std::string& name,
-                            const std::string& path) {
+Result<double> number_field(const json& record, const char* key, const std::string& name, const std::string& path) {
   const auto it = record.find(key);
   if (it == record.end()) return not_found(name + ": " + json_child(path, key) + ": missing");
   if (!it->is_number()) {
-    return invalid_argument(name + ": " + json_child(path, key) + ": expected a number, got " +
-                            json_type_name(*it));
+    return invalid_argument(name + ": " + json_child(path, key) + ": expected a number, got " + json_type_name(*it));
   }
   const double v = it->get<double>();
   if (!std::isfinite(v)) return invalid_argument(name + ": " + json_child(path, key) + ": not finite");
   return v;
 }
 
-Result<int> integer_field(const json& record, const char* key, const std::string& name,
-                          const std::string& path) {
+Result<int> integer_field(const json& record, const char* key, const std::string& name, const std::string& path) {
   auto v = number_field(record, key, name, path);
   if (!v) return v.status();
   if (*v != std::floor(*v) || std::fabs(*v) > 1e9) {
@@ -40,8 +37,8 @@ Result<int> integer_field(const json& record, const char* key, const std::string
   return static_cast<int>(*v);
 }
 
-Result<std::optional<double>> optional_number(const json& record, const char* key,
-                                              const std::string& name, const std::string& path) {
+Result<std::optional<double>> optional_number(const json& record, const char* key, const std::string& name,
+                                              const std::string& path) {
   if (record.find(key) == record.end()) return std::optional<double>();
   auto v = number_field(record, key, name, path);
   if (!v) return v.status();
@@ -116,8 +113,8 @@ Status write_intent_json(const IntentTable& table, const std::string& path) {
 }
 
 Result<IntentTable> intent_table_from_probabilities(const std::vector<std::string>& videos,
-                                                    const std::vector<std::string>& tracks, const std::vector<int>& frames,
-                                                    const std::vector<float>& probs) {
+                                                    const std::vector<std::string>& tracks,
+                                                    const std::vector<int>& frames, const std::vector<float>& probs) {
   const size_t n = probs.size();
   if (videos.size() != n || tracks.size() != n || frames.size() != n) {
     return invalid_argument("predictions: videos/tracks/frames/probs lengths differ");

@@ -29,8 +29,7 @@ Confusion Confusion::build(const std::vector<int>& gt, const std::vector<int>& p
   const size_t k = c.labels.size();
   c.counts.assign(k, std::vector<int64_t>(k, 0));
   auto index = [&](int label) {
-    return static_cast<size_t>(std::lower_bound(c.labels.begin(), c.labels.end(), label) -
-                               c.labels.begin());
+    return static_cast<size_t>(std::lower_bound(c.labels.begin(), c.labels.end(), label) - c.labels.begin());
   };
   for (size_t i = 0; i < gt.size() && i < pred.size(); ++i) ++c.counts[index(gt[i])][index(pred[i])];
   c.n = static_cast<int64_t>(std::min(gt.size(), pred.size()));
@@ -74,8 +73,7 @@ double Confusion::mean_class_accuracy(bool min_row_one) const noexcept {
   return sum / static_cast<double>(labels.size());
 }
 
-Result<IntentScore> evaluate_intent(const IntentTable& gt, const IntentTable& pred,
-                                    const std::string& pred_name) {
+Result<IntentScore> evaluate_intent(const IntentTable& gt, const IntentTable& pred, const std::string& pred_name) {
   std::vector<int> y_true, y_pred;
   for (const auto& [video, tracks] : gt) {
     const auto pv = pred.find(video);
@@ -110,8 +108,7 @@ Result<IntentScore> evaluate_intent(const IntentTable& gt, const IntentTable& pr
   return s;
 }
 
-Result<DrivingScore> evaluate_driving(const DrivingTable& gt, const DrivingTable& pred,
-                                      const std::string& gt_name) {
+Result<DrivingScore> evaluate_driving(const DrivingTable& gt, const DrivingTable& pred, const std::string& gt_name) {
   std::vector<int> gs, ps, gd, pd;
   for (const auto& [video, frames] : pred) {
     const auto gv = gt.find(video);
@@ -164,24 +161,17 @@ std::string format_confusion(const Confusion& c) {
 }
 
 std::string format_intent_score(const IntentScore& s) {
-  return "samples " + std::to_string(s.confusion.n) + "\n" +
-         "Acc " + fixed6(s.accuracy) + "\n" +
-         "macro_F1 " + fixed6(s.macro_f1) + "\n" +
-         "mAcc " + fixed6(s.mean_class_accuracy) + "\n" +
-         "confusion " + format_confusion(s.confusion) + " (rows = GT " + label_list(s.confusion) +
-         "; columns = predicted)\n";
+  return "samples " + std::to_string(s.confusion.n) + "\n" + "Acc " + fixed6(s.accuracy) + "\n" + "macro_F1 " +
+         fixed6(s.macro_f1) + "\n" + "mAcc " + fixed6(s.mean_class_accuracy) + "\n" + "confusion " +
+         format_confusion(s.confusion) + " (rows = GT " + label_list(s.confusion) + "; columns = predicted)\n";
 }
 
 std::string format_driving_score(const DrivingScore& s) {
-  return "samples " + std::to_string(s.speed.n) + "\n" +
-         "speed_Acc " + fixed6(s.speed_accuracy) + "\n" +
-         "speed_mAcc " + fixed6(s.speed_mean_class_accuracy) + "\n" +
-         "direction_Acc " + fixed6(s.direction_accuracy) + "\n" +
-         "direction_mAcc " + fixed6(s.direction_mean_class_accuracy) + "\n" +
-         "score " + fixed6(s.score) + "\n" +
+  return "samples " + std::to_string(s.speed.n) + "\n" + "speed_Acc " + fixed6(s.speed_accuracy) + "\n" +
+         "speed_mAcc " + fixed6(s.speed_mean_class_accuracy) + "\n" + "direction_Acc " + fixed6(s.direction_accuracy) +
+         "\n" + "direction_mAcc " + fixed6(s.direction_mean_class_accuracy) + "\n" + "score " + fixed6(s.score) + "\n" +
          "speed_confusion " + format_confusion(s.speed) + " (labels " + label_list(s.speed) + ")\n" +
-         "direction_confusion " + format_confusion(s.direction) + " (labels " +
-         label_list(s.direction) + ")\n";
+         "direction_confusion " + format_confusion(s.direction) + " (labels " + label_list(s.direction) + ")\n";
 }
 
 }  // namespace curbside::data

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "curbside/data/prediction_json.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/data/prediction_json.hpp"
 
 namespace curbside::data {
 

@@ -90,9 +90,8 @@ const std::string kTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval
 
 TEST(EvalPsiCli, PrintsTheOfficialNumbers) {
   int rc = -1;
-  const std::string out = run(kTool + " --gt " + kData + "val_intent_gt.json --pred " + kData +
-                                  "val_intent_prediction.json",
-                              &rc);
+  const std::string out =
+      run(kTool + " --gt " + kData + "val_intent_gt.json --pred " + kData + "val_intent_prediction.json", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(out.find("macro_F1 0.527039\n"), std::string::npos) << out;
   EXPECT_NE(out.find("Acc 0.544498\n"), std::string::npos) << out;

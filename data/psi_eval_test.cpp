@@ -13,7 +13,7 @@ namespace {
 using nlohmann::json;
 
 TEST(RoundHalfEven, MatchesNumpyRound) {
-  EXPECT_EQ(round_half_even(0.5), 0.0);   // np.round(0.5) == 0
+  EXPECT_EQ(round_half_even(0.5), 0.0);  // np.round(0.5) == 0
   EXPECT_EQ(round_half_even(1.5), 2.0);
   EXPECT_EQ(round_half_even(2.5), 2.0);
   EXPECT_EQ(round_half_even(0.51), 1.0);
@@ -32,8 +32,12 @@ json hand_gt() {
   return json{{"video_0001",
                {{"track_1",
                  {{"15", {{"intent", 1}, {"intent_prob", 0.5}, {"disagreement", 1.0}}},
-                  {"16", {{"intent", 1}}}, {"17", {{"intent", 0}}}, {"18", {{"intent", 0}}},
-                  {"19", {{"intent", 1}}}, {"20", {{"intent", 1}}}, {"21", {{"intent", 0}}},
+                  {"16", {{"intent", 1}}},
+                  {"17", {{"intent", 0}}},
+                  {"18", {{"intent", 0}}},
+                  {"19", {{"intent", 1}}},
+                  {"20", {{"intent", 1}}},
+                  {"21", {{"intent", 0}}},
                   {"22", {{"intent", 1}}}}}}}};
 }
 
@@ -41,9 +45,14 @@ json hand_gt() {
 json hand_pred() {
   return json{{"video_0001",
                {{"track_1",
-                 {{"15", {{"intent", 0.5}}}, {"16", {{"intent", 1}}}, {"17", {{"intent", 0}}},
-                  {"18", {{"intent", 1}}}, {"19", {{"intent", 0.51}}}, {"20", {{"intent", 1}}},
-                  {"21", {{"intent", 0}}}, {"22", {{"intent", 0.2}, {"intent_prob", 0.2}}},
+                 {{"15", {{"intent", 0.5}}},
+                  {"16", {{"intent", 1}}},
+                  {"17", {{"intent", 0}}},
+                  {"18", {{"intent", 1}}},
+                  {"19", {{"intent", 0.51}}},
+                  {"20", {{"intent", 1}}},
+                  {"21", {{"intent", 0}}},
+                  {"22", {{"intent", 0.2}, {"intent_prob", 0.2}}},
                   {"99", {{"intent", 1}}}}}}},  // an extra prediction: ignored
               {"video_0002", {{"track_9", {{"40", {{"intent", 1}}}}}}}};
 }
@@ -149,14 +158,14 @@ TEST(PredictionJson, TableFromProbabilitiesRoundsHalfToEvenAndScores) {
 }
 
 TEST(EvaluateDriving, LoopsOverPredictionKeysAndPenalisesClassesAbsentFromGt) {
-  auto gt = parse_driving_json(json{{"v", {{"10", {{"speed", 1}, {"direction", 0}}},
-                                           {"11", {{"speed", 0}, {"direction", 0}}},
-                                           {"12", {{"speed", 2}, {"direction", 1}}}}}},
+  auto gt = parse_driving_json(json{{"v",
+                                     {{"10", {{"speed", 1}, {"direction", 0}}},
+                                      {"11", {{"speed", 0}, {"direction", 0}}},
+                                      {"12", {{"speed", 2}, {"direction", 1}}}}}},
                                "gt.json");
   // Frame 12 is not predicted, so it is not scored.
-  auto pred = parse_driving_json(json{{"v", {{"10", {{"speed", 1}, {"direction", 0}}},
-                                             {"11", {{"speed", 1}, {"direction", 2}}}}}},
-                                 "pred.json");
+  auto pred = parse_driving_json(
+      json{{"v", {{"10", {{"speed", 1}, {"direction", 0}}}, {"11", {{"speed", 1}, {"direction", 2}}}}}}, "pred.json");
   ASSERT_TRUE(gt.ok() && pred.ok());
   auto s = evaluate_driving(*gt, *pred, "gt.json");
   ASSERT_TRUE(s.ok()) << s.status().to_string();

@@ -28,10 +28,9 @@ Status extend_intent_key_frames(RawPedestrian& p, const std::string& where) {
   for (const RawAnnotator& a : p.annotators) {
     const std::string at = where + ".cognitive_annotations." + a.id;
     if (a.intent.size() != n || a.description.size() != n || a.key_frame.size() != n) {
-      return invalid_argument(at + ": intent/description/key_frame lengths " +
-                              std::to_string(a.intent.size()) + "/" + std::to_string(a.description.size()) +
-                              "/" + std::to_string(a.key_frame.size()) + " != observed_frames length " +
-                              std::to_string(n));
+      return invalid_argument(at + ": intent/description/key_frame lengths " + std::to_string(a.intent.size()) + "/" +
+                              std::to_string(a.description.size()) + "/" + std::to_string(a.key_frame.size()) +
+                              " != observed_frames length " + std::to_string(n));
     }
   }
   if (n == 0) return invalid_argument(where + ".observed_frames: empty");
@@ -40,14 +39,18 @@ Status extend_intent_key_frames(RawPedestrian& p, const std::string& where) {
     // 1. Intent forward fill, starting from not_sure.
     Intent carried = Intent::not_sure;
     for (auto& v : a.intent) {
-      if (v) carried = *v;
-      else v = carried;
+      if (v)
+        carried = *v;
+      else
+        v = carried;
     }
     // 2. Description backward fill, starting from the last element (usually "").
     TextId back = a.description.back();
     for (size_t i = n; i-- > 0;) {
-      if (a.description[i] == kNoText) a.description[i] = back;
-      else back = a.description[i];
+      if (a.description[i] == kNoText)
+        a.description[i] = back;
+      else
+        back = a.description[i];
     }
   }
 
@@ -66,7 +69,8 @@ Status extend_intent_key_frames(RawPedestrian& p, const std::string& where) {
   }
   if (mode_first_wins(last_intents) != Intent::cross) return Status::ok_status();
   if (last_key_frames.empty()) {
-    return invalid_argument(where + ": already-crossed rule: the last intents' mode is cross but no "
+    return invalid_argument(where +
+                            ": already-crossed rule: the last intents' mode is cross but no "
                             "annotator has a key_frame != 0");
   }
   const size_t k = *std::max_element(last_key_frames.begin(), last_key_frames.end());
@@ -103,23 +107,28 @@ Status extend_driving_key_frames(RawDriving& d, const std::string& where) {
   // Python's sorted() on str keys: byte-wise (code point) order.
   std::vector<size_t> order(nf);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return d.frame_keys[a] < d.frame_keys[b]; });
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d.frame_keys[a] < d.frame_keys[b]; });
   for (size_t a = 0; a < d.annotators.size(); ++a) {
     SpeedDecision speed = SpeedDecision::maintain;
     DirectionDecision direction = DirectionDecision::straight;
     for (size_t f : order) {
       RawDrivingVote& v = d.votes[f][a];
-      if (v.speed) speed = *v.speed;
-      else v.speed = speed;
-      if (v.direction) direction = *v.direction;
-      else v.direction = direction;
+      if (v.speed)
+        speed = *v.speed;
+      else
+        v.speed = speed;
+      if (v.direction)
+        direction = *v.direction;
+      else
+        v.direction = direction;
     }
     TextId back = d.votes[order.back()][a].explanation;
     for (size_t i = nf; i-- > 0;) {
       RawDrivingVote& v = d.votes[order[i]][a];
-      if (v.explanation == kNoText) v.explanation = back;
-      else back = v.explanation;
+      if (v.explanation == kNoText)
+        v.explanation = back;
+      else
+        back = v.explanation;
     }
   }
   return Status::ok_status();

@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "curbside/data/psi_raw.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/data/psi_raw.hpp"
 
 namespace curbside::data {
 

@@ -56,8 +56,7 @@ TEST(ExtendIntent, DescriptionsAfterTheLastAnnotationStayEmpty) {
 }
 
 TEST(ModeFirstWins, TieGoesToTheEarliestValue) {
-  EXPECT_EQ(mode_first_wins({Intent::not_cross, Intent::cross, Intent::cross, Intent::not_cross}),
-            Intent::not_cross);
+  EXPECT_EQ(mode_first_wins({Intent::not_cross, Intent::cross, Intent::cross, Intent::not_cross}), Intent::not_cross);
   EXPECT_EQ(mode_first_wins({Intent::cross, Intent::not_cross, Intent::not_cross}), Intent::not_cross);
   EXPECT_EQ(mode_first_wins({Intent::not_sure, Intent::cross}), Intent::not_sure);
 }
@@ -70,8 +69,9 @@ TEST(ExtendIntent, CrossModeWithoutKeyFramesIsAnError) {
   p.annotators = {a};
   const Status s = extend_intent_key_frames(p, "f.json: pedestrians.track_1");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), "f.json: pedestrians.track_1: already-crossed rule: the last intents' mode is cross "
-                         "but no annotator has a key_frame != 0");
+  EXPECT_EQ(s.message(),
+            "f.json: pedestrians.track_1: already-crossed rule: the last intents' mode is cross "
+            "but no annotator has a key_frame != 0");
 }
 
 TEST(ExtendIntent, CutAtKeyFrameOnTheFinalSideOfTheMidline) {
@@ -107,8 +107,9 @@ TEST(ExtendIntent, LengthMismatchNamesTheAnnotator) {
   a.key_frame.pop_back();
   p.annotators = {a};
   const Status s = extend_intent_key_frames(p, "f.json: pedestrians.track_1");
-  EXPECT_EQ(s.message(), "f.json: pedestrians.track_1.cognitive_annotations.nlp_1: intent/description/key_frame "
-                         "lengths 3/3/2 != observed_frames length 3");
+  EXPECT_EQ(s.message(),
+            "f.json: pedestrians.track_1.cognitive_annotations.nlp_1: intent/description/key_frame "
+            "lengths 3/3/2 != observed_frames length 3");
 }
 
 TEST(ExtendDriving, LexicographicForwardFill) {

@@ -56,15 +56,23 @@ Status bad(const std::string& file, const std::string& path, const std::string& 
 template <typename J>
 const char* type_name(const J& j) {
   switch (j.type()) {
-    case J::value_t::null: return "null";
-    case J::value_t::object: return "object";
-    case J::value_t::array: return "array";
-    case J::value_t::string: return "string";
-    case J::value_t::boolean: return "boolean";
+    case J::value_t::null:
+      return "null";
+    case J::value_t::object:
+      return "object";
+    case J::value_t::array:
+      return "array";
+    case J::value_t::string:
+      return "string";
+    case J::value_t::boolean:
+      return "boolean";
     case J::value_t::number_integer:
-    case J::value_t::number_unsigned: return "integer";
-    case J::value_t::number_float: return "number";
-    default: return "other";
+    case J::value_t::number_unsigned:
+      return "integer";
+    case J::value_t::number_float:
+      return "number";
+    default:
+      return "other";
   }
 }
 
@@ -139,15 +147,16 @@ std::optional<float> parse_speed(const J& v) {
 
 // [x1, y1, x2, y2]; `center_x` gets (x1 + x2) / 2 in double.
 template <typename J>
-Status parse_box(const J& v, const std::string& file, const std::string& path, Box& out,
-                 double* center_x = nullptr) {
+Status parse_box(const J& v, const std::string& file, const std::string& path, Box& out, double* center_x = nullptr) {
   if (!v.is_array() || v.size() != 4) {
-    return bad(file, path, std::string("expected [x1, y1, x2, y2], got ") + type_name(v) +
-                               (v.is_array() ? " of length " + std::to_string(v.size()) : ""));
+    return bad(file, path,
+               std::string("expected [x1, y1, x2, y2], got ") + type_name(v) +
+                   (v.is_array() ? " of length " + std::to_string(v.size()) : ""));
   }
   double c[4];
   for (size_t i = 0; i < 4; ++i) {
-    if (!v[i].is_number()) return bad(file, json_index(path, i), std::string("expected a number, got ") + type_name(v[i]));
+    if (!v[i].is_number())
+      return bad(file, json_index(path, i), std::string("expected a number, got ") + type_name(v[i]));
     c[i] = v[i].template get<double>();
     if (!std::isfinite(c[i])) return bad(file, json_index(path, i), "not finite");
   }
@@ -210,8 +219,8 @@ Status parse_cv(const json& root, const std::string& file, PsiVideo& video) {
 
 // ---- pedestrian_intent.json ------------------------------------------------------------------
 
-Status parse_pedestrians(const ordered_json& root, const std::string& file, bool extended,
-                         const PsiVideo& video, TextTable& texts, std::vector<RawPedestrian>& out) {
+Status parse_pedestrians(const ordered_json& root, const std::string& file, bool extended, const PsiVideo& video,
+                         TextTable& texts, std::vector<RawPedestrian>& out) {
   CURBSIDE_RETURN_IF_ERROR(want(root, root.is_object(), "an object", file, ""));
   auto peds = required(root, "pedestrians", file, "");
   if (!peds) return peds.status();
@@ -249,8 +258,8 @@ Status parse_pedestrians(const ordered_json& root, const std::string& file, bool
     const std::string bpath = json_child(cpath, "bboxes");
     CURBSIDE_RETURN_IF_ERROR(want(**boxes, (*boxes)->is_array(), "an array", file, bpath));
     if ((*boxes)->size() != n) {
-      return bad(file, bpath, "length " + std::to_string((*boxes)->size()) + " != observed_frames length " +
-                                  std::to_string(n));
+      return bad(file, bpath,
+                 "length " + std::to_string((*boxes)->size()) + " != observed_frames length " + std::to_string(n));
     }
     for (size_t i = 0; i < n; ++i) {
       const ordered_json& b = (**boxes)[i];
@@ -267,8 +276,9 @@ Status parse_pedestrians(const ordered_json& root, const std::string& file, bool
           }
         }
         if (found == nullptr) {
-          return bad(file, json_index(bpath, i), "empty box and no cv_annotation box for pedestrian_" + track +
-                                                     " at frame " + std::to_string(p.observed_frames[i]));
+          return bad(file, json_index(bpath, i),
+                     "empty box and no cv_annotation box for pedestrian_" + track + " at frame " +
+                         std::to_string(p.observed_frames[i]));
         }
         box = found->box;
         cx = (static_cast<double>(box.x1) + box.x2) / 2;
@@ -294,8 +304,8 @@ Status parse_pedestrians(const ordered_json& root, const std::string& file, bool
         const std::string lpath = json_child(apath, key);
         CURBSIDE_RETURN_IF_ERROR(want(**list, (*list)->is_array(), "an array", file, lpath));
         if ((*list)->size() != n) {
-          return bad(file, lpath, "length " + std::to_string((*list)->size()) + " != observed_frames length " +
-                                      std::to_string(n));
+          return bad(file, lpath,
+                     "length " + std::to_string((*list)->size()) + " != observed_frames length " + std::to_string(n));
         }
       }
       const ordered_json& intents = ann["intent"];
@@ -366,7 +376,8 @@ Status parse_driving(const ordered_json& root, const std::string& file, bool ext
       const std::string speed = (*ann)["driving_decision_speed"].get<std::string>();
       if (!speed.empty() || extended) {
         v.speed = speed_decision_from_string(speed);
-        if (!v.speed) return bad(file, json_child(apath, "driving_decision_speed"), "unknown speed decision '" + speed + "'");
+        if (!v.speed)
+          return bad(file, json_child(apath, "driving_decision_speed"), "unknown speed decision '" + speed + "'");
       }
       const std::string dir = (*ann)["driving_decision_direction"].get<std::string>();
       if (!dir.empty() || extended) {
@@ -377,7 +388,8 @@ Status parse_driving(const ordered_json& root, const std::string& file, bool ext
       }
       v.explanation = texts.intern((*ann)["explanation"].get<std::string>());
       if (const ordered_json* k = member(*ann, "key_frame")) {
-        CURBSIDE_RETURN_IF_ERROR(want(*k, k->is_number() || k->is_boolean(), "a number", file, json_child(apath, "key_frame")));
+        CURBSIDE_RETURN_IF_ERROR(
+            want(*k, k->is_number() || k->is_boolean(), "a number", file, json_child(apath, "key_frame")));
         v.key_frame = k->is_boolean() ? (k->get<bool>() ? 1 : 0) : (k->get<double>() != 0 ? 1 : 0);
       }
       votes.push_back(v);
@@ -514,8 +526,7 @@ Result<PsiVideo> read_psi_video(const std::string& annotations_dir, const std::s
   return video;
 }
 
-Result<std::vector<std::pair<std::string, Split>>> read_split_file(const std::string& path,
-                                                                   const std::string& shown) {
+Result<std::vector<std::pair<std::string, Split>>> read_split_file(const std::string& path, const std::string& shown) {
   auto j = read_ordered(path, shown);
   if (!j) return j.status();
   CURBSIDE_RETURN_IF_ERROR(want(*j, j->is_object(), "an object", shown, ""));
@@ -523,10 +534,14 @@ Result<std::vector<std::pair<std::string, Split>>> read_split_file(const std::st
   std::map<std::string, Split> seen;
   for (const auto& [name, list] : j->items()) {
     Split split;
-    if (name == "train") split = Split::train;
-    else if (name == "val") split = Split::val;
-    else if (name == "test") split = Split::test;
-    else return bad(shown, name, "unknown split (expected train, val or test)");
+    if (name == "train")
+      split = Split::train;
+    else if (name == "val")
+      split = Split::val;
+    else if (name == "test")
+      split = Split::test;
+    else
+      return bad(shown, name, "unknown split (expected train, val or test)");
     CURBSIDE_RETURN_IF_ERROR(want(list, list.is_array(), "an array", shown, name));
     for (size_t i = 0; i < list.size(); ++i) {
       CURBSIDE_RETURN_IF_ERROR(want(list[i], list[i].is_string(), "a string", shown, json_index(name, i)));
@@ -553,9 +568,7 @@ Result<PsiDataset> read_psi_tree(const std::string& root_dir, const ReaderOption
   if (trees.empty()) {
     return not_found(root_dir + ": no annotations/ folder under PSI2.0_TrainVal, PSI2.0_Test, PSI1.0 or the root");
   }
-  auto rel = [](const std::string& tree, const std::string& tail) {
-    return tree.empty() ? tail : tree + "/" + tail;
-  };
+  auto rel = [](const std::string& tree, const std::string& tail) { return tree.empty() ? tail : tree + "/" + tail; };
 
   std::string split_path = options.split_file, split_shown = options.split_file;
   if (split_path.empty()) {
@@ -567,7 +580,8 @@ Result<PsiDataset> read_psi_tree(const std::string& root_dir, const ReaderOption
         }
       }
     }
-    if (split_path.empty()) return not_found(root_dir + ": no splits/PSI2_split.json or PSI1_split.json; pass a split file");
+    if (split_path.empty())
+      return not_found(root_dir + ": no splits/PSI2_split.json or PSI1_split.json; pass a split file");
   }
   auto split = read_split_file(split_path, split_shown);
   if (!split) return split.status();
@@ -603,8 +617,8 @@ Result<PsiDataset> read_psi_tree(const std::string& root_dir, const ReaderOption
         }
       }
       if (!found) {
-        results[i] = Result<PsiVideo>(not_found(job.video + " (" + split_shown + "): no annotation folder for it under " +
-                                                root_dir));
+        results[i] = Result<PsiVideo>(
+            not_found(job.video + " (" + split_shown + "): no annotation folder for it under " + root_dir));
       } else {
         const std::string prefix = rel(tree, "annotations/");
         auto r = read_psi_video((root / prefix).string(), job.video, prefix, options.force_key_frame_extension);

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "curbside/data/psi_sample.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/data/psi_sample.hpp"
 
 namespace curbside::data {
 
@@ -44,8 +44,7 @@ struct ReaderOptions {
 // One video from an annotations directory (the folder holding cv_annotation/ and
 // cognitive_annotation_*). `shown_prefix` is prepended to file names in error messages.
 [[nodiscard]] Result<PsiVideo> read_psi_video(const std::string& annotations_dir, const std::string& video,
-                                              const std::string& shown_prefix,
-                                              bool force_key_frame_extension = false);
+                                              const std::string& shown_prefix, bool force_key_frame_extension = false);
 
 // The official split file: video name -> split. Errors name the file and the JSON path.
 [[nodiscard]] Result<std::vector<std::pair<std::string, Split>>> read_split_file(const std::string& path,

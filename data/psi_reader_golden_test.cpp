@@ -169,11 +169,11 @@ TEST_F(GoodTree, DescriptionsAreBackwardFilledPerAnnotator) {
 
 TEST_F(GoodTree, MissingOrUnparseableSpeedIsAbsentNeverNaN) {
   const PsiVideo& v = video("video_0001");
-  EXPECT_EQ(v.frames[0].speed_kmh, 20.0f);     // "20" (string)
+  EXPECT_EQ(v.frames[0].speed_kmh, 20.0f);           // "20" (string)
   EXPECT_FALSE(v.frames[10].speed_kmh.has_value());  // key absent
   EXPECT_FALSE(v.frames[13].speed_kmh.has_value());  // ""
   EXPECT_FALSE(v.frames[14].speed_kmh.has_value());  // "NaN": float() parses it, we refuse NaN
-  EXPECT_EQ(v.frames[15].speed_kmh, 18.5f);    // 18.5 (number)
+  EXPECT_EQ(v.frames[15].speed_kmh, 18.5f);          // 18.5 (number)
 }
 
 TEST_F(GoodTree, OtherRoadUsersComeFromCvAnnotation) {
@@ -247,15 +247,15 @@ TEST_F(GoodTree, DrivingDecisionsFillInLexicographicFrameOrder) {
   ASSERT_GE(v.frames.size(), 120u);
   const auto& f100 = v.frames[100].driving;
   ASSERT_EQ(f100.size(), 2u);
-  EXPECT_EQ(f100[0].speed, SpeedDecision::decrease);   // inherited from frame_10, numeric: increase
-  EXPECT_EQ(f100[1].speed, SpeedDecision::maintain);   // before frame_50 lexicographically
+  EXPECT_EQ(f100[0].speed, SpeedDecision::decrease);  // inherited from frame_10, numeric: increase
+  EXPECT_EQ(f100[1].speed, SpeedDecision::maintain);  // before frame_50 lexicographically
   EXPECT_EQ(f100[1].direction, DirectionDecision::straight);
   EXPECT_EQ(v.frames[12].driving[0].speed, SpeedDecision::maintain);  // after frame_115; numeric: decrease
   EXPECT_EQ(v.frames[20].driving[0].speed, SpeedDecision::maintain);
-  EXPECT_EQ(v.frames[4].driving[0].speed, SpeedDecision::increase);   // frame_4 sorts after frame_30
+  EXPECT_EQ(v.frames[4].driving[0].speed, SpeedDecision::increase);  // frame_4 sorts after frame_30
   EXPECT_EQ(v.frames[60].driving[1].speed, SpeedDecision::decrease);
   EXPECT_EQ(v.frames[60].driving[1].direction, DirectionDecision::right);
-  EXPECT_EQ(v.frames[6].driving[1].direction, DirectionDecision::right);  // frame_6 after frame_50
+  EXPECT_EQ(v.frames[6].driving[1].direction, DirectionDecision::right);       // frame_6 after frame_50
   EXPECT_EQ(v.frames[116].driving[0].direction, DirectionDecision::straight);  // "" keeps goStraight
   // Labels: mode over [uid_1, uid_2], ties to uid_1. Frame 100: decrease vs maintain -> decrease.
   ASSERT_TRUE(v.frames[100].driving_label.has_value());
@@ -350,39 +350,44 @@ TEST(MalformedPsi, BrokenJsonNamesTheFile) {
 TEST(MalformedPsi, WrongTypeNamesTheJsonPath) {
   const Status s = read_bad_video("video_0103");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), kKey + "video_0103/pedestrian_intent.json: pedestrians.track_1.observed_frames[2]: "
-                                "expected a frame id, got string");
+  EXPECT_EQ(s.message(), kKey +
+                             "video_0103/pedestrian_intent.json: pedestrians.track_1.observed_frames[2]: "
+                             "expected a frame id, got string");
 }
 
 TEST(MalformedPsi, UnknownIntentNamesTheListElement) {
   const Status s = read_bad_video("video_0104");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), kKey + "video_0104/pedestrian_intent.json: "
-                                "pedestrians.track_1.cognitive_annotations.nlp_vid_1_uid_2.intent[4]: "
-                                "unknown intent 'crosss'");
+  EXPECT_EQ(s.message(), kKey +
+                             "video_0104/pedestrian_intent.json: "
+                             "pedestrians.track_1.cognitive_annotations.nlp_vid_1_uid_2.intent[4]: "
+                             "unknown intent 'crosss'");
 }
 
 TEST(MalformedPsi, ListLengthMismatchNamesTheList) {
   const Status s = read_bad_video("video_0105");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), kKey + "video_0105/pedestrian_intent.json: "
-                                "pedestrians.track_1.cognitive_annotations.nlp_vid_1_uid_2.description: "
-                                "length 4 != observed_frames length 5");
+  EXPECT_EQ(s.message(), kKey +
+                             "video_0105/pedestrian_intent.json: "
+                             "pedestrians.track_1.cognitive_annotations.nlp_vid_1_uid_2.description: "
+                             "length 4 != observed_frames length 5");
 }
 
 TEST(MalformedPsi, ShortBoxNamesTheCvPath) {
   const Status s = read_bad_video("video_0106");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), kCv + "video_0106/cv_annotation.json: frames.frame_2.cv_annotation.pedestrian_track_1.bbox: "
-                               "expected [x1, y1, x2, y2], got array of length 3");
+  EXPECT_EQ(s.message(), kCv +
+                             "video_0106/cv_annotation.json: frames.frame_2.cv_annotation.pedestrian_track_1.bbox: "
+                             "expected [x1, y1, x2, y2], got array of length 3");
 }
 
 TEST(MalformedPsi, UnknownDrivingDecisionNamesTheField) {
   const Status s = read_bad_video("video_0107");
   EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
-  EXPECT_EQ(s.message(), kKey + "video_0107/driving_decision.json: "
-                                "frames.frame_1.cognitive_annotation.nlp_vid_7_uid_1.driving_decision_speed: "
-                                "unknown speed decision 'slowDown'");
+  EXPECT_EQ(s.message(), kKey +
+                             "video_0107/driving_decision.json: "
+                             "frames.frame_1.cognitive_annotation.nlp_vid_7_uid_1.driving_decision_speed: "
+                             "unknown speed decision 'slowDown'");
 }
 
 TEST(MalformedPsi, WithoutSkipBadTheFirstBadVideoFailsTheRead) {

@@ -32,7 +32,8 @@ class TinyTree : public ::testing::Test {
     ASSERT_TRUE(write_json_file(j, (ann_ / "cv_annotation/video_0001/cv_annotation.json").string()).ok());
   }
   void write_intent(const json& j) {
-    ASSERT_TRUE(write_json_file(j, (ann_ / "cognitive_annotation_key_frame/video_0001/pedestrian_intent.json").string()).ok());
+    ASSERT_TRUE(
+        write_json_file(j, (ann_ / "cognitive_annotation_key_frame/video_0001/pedestrian_intent.json").string()).ok());
   }
   // A not_cross pedestrian track_4 over frames 0..n-1 with the given boxes.
   static json pedestrians(int n, const json& boxes) {
@@ -43,11 +44,12 @@ class TinyTree : public ::testing::Test {
       desc.push_back("");
       key.push_back(i == 0 ? 1 : 0);
     }
-    return {{"pedestrians",
-             {{"track_4",
-               {{"observed_frames", frames},
-                {"cv_annotations", {{"bboxes", boxes}}},
-                {"cognitive_annotations", {{"u1", {{"intent", intent}, {"description", desc}, {"key_frame", key}}}}}}}}}};
+    return {
+        {"pedestrians",
+         {{"track_4",
+           {{"observed_frames", frames},
+            {"cv_annotations", {{"bboxes", boxes}}},
+            {"cognitive_annotations", {{"u1", {{"intent", intent}, {"description", desc}, {"key_frame", key}}}}}}}}}};
   }
   fs::path root_, ann_;
 };
@@ -57,16 +59,18 @@ TEST_F(TinyTree, HugeFrameIdIsRejectedNotAllocated) {
   write_intent(pedestrians(0, json::array()));
   auto r = read_psi_tree(root_.string());
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), "annotations/cv_annotation/video_0001/cv_annotation.json: frames.frame_99999999: "
-                                  "not a frame_<N> key with N <= 200000");
+  EXPECT_EQ(r.status().message(),
+            "annotations/cv_annotation/video_0001/cv_annotation.json: frames.frame_99999999: "
+            "not a frame_<N> key with N <= 200000");
 }
 
 TEST_F(TinyTree, EmptyBoxIsTakenFromCvAnnotation) {
   json frames = json::object();
   for (int f = 0; f < 17; ++f) {
     frames["frame_" + std::to_string(f)] = {
-        {"cv_annotation", {{"pedestrian_track_4", {{"object_type", "pedestrian"}, {"track_id", "track_4"},
-                                                   {"bbox", {f, 1, f + 10, 2}}}}}}};
+        {"cv_annotation",
+         {{"pedestrian_track_4",
+           {{"object_type", "pedestrian"}, {"track_id", "track_4"}, {"bbox", {f, 1, f + 10, 2}}}}}}};
   }
   write_cv(json{{"frames", frames}});
   json boxes = json::array();
@@ -75,7 +79,7 @@ TEST_F(TinyTree, EmptyBoxIsTakenFromCvAnnotation) {
   auto r = read_psi_tree(root_.string());
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   ASSERT_EQ(r->videos[0].segments.size(), 1u);
-  EXPECT_FLOAT_EQ(r->videos[0].segments[0].boxes[3].x1, 3.0f);   // from cv frame_3
+  EXPECT_FLOAT_EQ(r->videos[0].segments[0].boxes[3].x1, 3.0f);    // from cv frame_3
   EXPECT_FLOAT_EQ(r->videos[0].segments[0].boxes[4].x1, 100.0f);  // from pedestrian_intent.json
 }
 
@@ -84,9 +88,10 @@ TEST_F(TinyTree, EmptyBoxWithoutCvBoxIsAnError) {
   write_intent(pedestrians(2, json{json{1, 1, 2, 2}, json::array()}));
   auto r = read_psi_tree(root_.string());
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), "annotations/cognitive_annotation_key_frame/video_0001/pedestrian_intent.json: "
-                                  "pedestrians.track_4.cv_annotations.bboxes[1]: empty box and no cv_annotation box "
-                                  "for pedestrian_track_4 at frame 1");
+  EXPECT_EQ(r.status().message(),
+            "annotations/cognitive_annotation_key_frame/video_0001/pedestrian_intent.json: "
+            "pedestrians.track_4.cv_annotations.bboxes[1]: empty box and no cv_annotation box "
+            "for pedestrian_track_4 at frame 1");
 }
 
 TEST_F(TinyTree, NullFramesAndMissingCvAnnotationAreAccepted) {

@@ -6,9 +6,12 @@ namespace curbside::data {
 
 const char* to_string(Intent i) noexcept {
   switch (i) {
-    case Intent::not_cross: return "not_cross";
-    case Intent::not_sure: return "not_sure";
-    case Intent::cross: return "cross";
+    case Intent::not_cross:
+      return "not_cross";
+    case Intent::not_sure:
+      return "not_sure";
+    case Intent::cross:
+      return "cross";
   }
   return "unknown";
 }
@@ -22,18 +25,24 @@ std::optional<Intent> intent_from_string(const std::string& s) noexcept {
 
 const char* to_string(SpeedDecision s) noexcept {
   switch (s) {
-    case SpeedDecision::maintain: return "maintainSpeed";
-    case SpeedDecision::decrease: return "decreaseSpeed";
-    case SpeedDecision::increase: return "increaseSpeed";
+    case SpeedDecision::maintain:
+      return "maintainSpeed";
+    case SpeedDecision::decrease:
+      return "decreaseSpeed";
+    case SpeedDecision::increase:
+      return "increaseSpeed";
   }
   return "unknown";
 }
 
 const char* to_string(DirectionDecision d) noexcept {
   switch (d) {
-    case DirectionDecision::straight: return "goStraight";
-    case DirectionDecision::left: return "turnLeft";
-    case DirectionDecision::right: return "turnRight";
+    case DirectionDecision::straight:
+      return "goStraight";
+    case DirectionDecision::left:
+      return "turnLeft";
+    case DirectionDecision::right:
+      return "turnRight";
   }
   return "unknown";
 }
@@ -54,8 +63,8 @@ std::optional<DirectionDecision> direction_decision_from_string(const std::strin
 
 namespace {
 constexpr const char* kObjectTypeNames[kNumObjectTypes] = {
-    "pedestrian", "rider",      "car",           "bus",           "bicycle", "semi-truck",
-    "motorcycle", "traffic sign", "traffic light", "construction cone", "other"};
+    "pedestrian",        "rider", "car", "bus", "bicycle", "semi-truck", "motorcycle", "traffic sign", "traffic light",
+    "construction cone", "other"};
 }  // namespace
 
 const char* to_string(ObjectType t) noexcept {
@@ -77,10 +86,14 @@ ObjectType object_type_from_string(const std::string& s) noexcept {
 
 const char* to_string(Split s) noexcept {
   switch (s) {
-    case Split::train: return "train";
-    case Split::val: return "val";
-    case Split::test: return "test";
-    case Split::none: return "none";
+    case Split::train:
+      return "train";
+    case Split::val:
+      return "val";
+    case Split::test:
+      return "test";
+    case Split::none:
+      return "none";
   }
   return "none";
 }

@@ -20,7 +20,7 @@ namespace curbside::data {
 // Observe 15 frames, label the 16th (FORMAT.md §6.1: max_track_size = 15 + 1).
 inline constexpr int kObservedFrames = 15;
 inline constexpr int kWindowFrames = kObservedFrames + 1;
-inline constexpr float kImageWidthPx = 1280.0f;   // FORMAT.md §8
+inline constexpr float kImageWidthPx = 1280.0f;  // FORMAT.md §8
 inline constexpr float kImageHeightPx = 720.0f;
 inline constexpr float kImageMidlinePx = 640.0f;  // the already-crossed rule's midline (§5.1)
 
@@ -36,20 +36,27 @@ enum class DirectionDecision : int8_t { straight = 0, left = 1, right = 2 };
 [[nodiscard]] const char* to_string(SpeedDecision s) noexcept;      // "maintainSpeed", ...
 [[nodiscard]] const char* to_string(DirectionDecision d) noexcept;  // "goStraight", ...
 [[nodiscard]] std::optional<SpeedDecision> speed_decision_from_string(const std::string& s) noexcept;
-[[nodiscard]] std::optional<DirectionDecision> direction_decision_from_string(
-    const std::string& s) noexcept;
+[[nodiscard]] std::optional<DirectionDecision> direction_decision_from_string(const std::string& s) noexcept;
 
 // Road-user classes of cv_annotation.json (FORMAT.md §2); unknown type strings become `other`.
 enum class ObjectType : int8_t {
-  pedestrian = 0, rider, car, bus, bicycle, semi_truck, motorcycle, traffic_sign, traffic_light,
-  construction_cone, other
+  pedestrian = 0,
+  rider,
+  car,
+  bus,
+  bicycle,
+  semi_truck,
+  motorcycle,
+  traffic_sign,
+  traffic_light,
+  construction_cone,
+  other
 };
 inline constexpr int kNumObjectTypes = 11;
 [[nodiscard]] const char* to_string(ObjectType t) noexcept;  // the PSI spelling, "semi-truck"
 [[nodiscard]] ObjectType object_type_from_string(const std::string& s) noexcept;
 [[nodiscard]] inline bool is_vehicle(ObjectType t) noexcept {
-  return t == ObjectType::car || t == ObjectType::bus || t == ObjectType::semi_truck ||
-         t == ObjectType::motorcycle;
+  return t == ObjectType::car || t == ObjectType::bus || t == ObjectType::semi_truck || t == ObjectType::motorcycle;
 }
 
 // [xtl, ytl, xbr, ybr] in pixels of the 1280x720 image, y downward (FORMAT.md §2).
@@ -86,11 +93,11 @@ struct DrivingLabel {
 
 // Everything known about one video frame. Indexed by frame id in PsiVideo::frames.
 struct VideoFrame {
-  bool has_cv = false;                // the frame has an entry in cv_annotation.json
-  std::optional<float> speed_kmh;     // `speed(km/hr)`; absent when missing or unparseable
-  std::vector<RoadUser> objects;      // every cv object at this frame, targets included
-  std::vector<DrivingVote> driving;   // per driving annotator (PsiVideo::driving_annotators);
-                                      // empty when the video/frame has no driving decision
+  bool has_cv = false;                        // the frame has an entry in cv_annotation.json
+  std::optional<float> speed_kmh;             // `speed(km/hr)`; absent when missing or unparseable
+  std::vector<RoadUser> objects;              // every cv object at this frame, targets included
+  std::vector<DrivingVote> driving;           // per driving annotator (PsiVideo::driving_annotators);
+                                              // empty when the video/frame has no driving decision
   std::optional<DrivingLabel> driving_label;  // set iff `driving` is non-empty
 };
 
@@ -104,11 +111,11 @@ struct AnnotatorLabels {
 
 // One baseline pedestrian segment (§6.1): a contiguous run of frames of one target pedestrian.
 struct PedestrianSegment {
-  std::string name;          // the evaluation id: "track_13" or "track_13-0"
-  std::string source_track;  // the pedestrian_intent.json key: "track_13"
-  int track_id = -1;         // 13; matches RoadUser::track_id of the pedestrian in cv objects
-  std::vector<int> frame_ids;  // consecutive ascending frame ids
-  std::vector<Box> boxes;      // aligned with frame_ids
+  std::string name;                         // the evaluation id: "track_13" or "track_13-0"
+  std::string source_track;                 // the pedestrian_intent.json key: "track_13"
+  int track_id = -1;                        // 13; matches RoadUser::track_id of the pedestrian in cv objects
+  std::vector<int> frame_ids;               // consecutive ascending frame ids
+  std::vector<Box> boxes;                   // aligned with frame_ids
   std::vector<AnnotatorLabels> annotators;  // sorted by annotator key (process_sequence.py)
   // Aggregates per position over all annotators (§6.1 mean rule), aligned with frame_ids.
   std::vector<float> soft_label;    // mean vote, not_sure = 0.5
@@ -120,18 +127,17 @@ enum class Split : int8_t { train = 0, val = 1, test = 2, none = 3 };
 [[nodiscard]] const char* to_string(Split s) noexcept;  // "train", "val", "test", "none"
 
 struct PsiVideo {
-  std::string name;                       // "video_0112"
+  std::string name;  // "video_0112"
   Split split = Split::none;
-  std::vector<VideoFrame> frames;         // index = frame id, 0 … max id seen in any file
+  std::vector<VideoFrame> frames;  // index = frame id, 0 … max id seen in any file
   std::vector<PedestrianSegment> segments;
   std::vector<std::string> driving_annotators;  // key order of the first driving frame (§5.2)
-  std::vector<std::string> texts;         // deduplicated descriptions/explanations; texts[0] = ""
+  std::vector<std::string> texts;               // deduplicated descriptions/explanations; texts[0] = ""
 
   const std::string& text(TextId id) const { return texts[id]; }
   // nullptr when the frame id is out of range.
   const VideoFrame* frame(int frame_id) const {
-    return frame_id >= 0 && static_cast<size_t>(frame_id) < frames.size() ? &frames[frame_id]
-                                                                           : nullptr;
+    return frame_id >= 0 && static_cast<size_t>(frame_id) < frames.size() ? &frames[frame_id] : nullptr;
   }
 };
 
@@ -191,9 +197,7 @@ class WindowView {
   const std::optional<DrivingLabel>& driving_label(int t) const { return frame(t).driving_label; }
 
   // Annotator a's extended description at observed index t.
-  TextId description(int a, int t) const {
-    return segment_->annotators[a].description[window_->start + t];
-  }
+  TextId description(int a, int t) const { return segment_->annotators[a].description[window_->start + t]; }
   int num_annotators() const { return static_cast<int>(segment_->annotators.size()); }
   // The distinct non-empty descriptions any annotator holds at any of the 15 observed frames,
   // in order of first appearance (t outer, annotator inner). Appends to `out` after clearing it.

@@ -67,8 +67,7 @@ PsiDataset two_annotator_video() {
     b.key_frame.push_back(0);
   }
   s.annotators = {a, b};
-  v.frames[5].objects = {RoadUser{ObjectType::pedestrian, 3, Box{}},
-                         RoadUser{ObjectType::car, 7, Box{1, 2, 3, 4}},
+  v.frames[5].objects = {RoadUser{ObjectType::pedestrian, 3, Box{}}, RoadUser{ObjectType::car, 7, Box{1, 2, 3, 4}},
                          RoadUser{ObjectType::pedestrian, 4, Box{}}};
   v.frames[5].speed_kmh = 12.5f;
   v.segments.push_back(s);
@@ -82,7 +81,7 @@ PsiDataset two_annotator_video() {
 TEST(WindowView, IndexesIntoTheSegmentFromTheWindowStart) {
   const PsiDataset ds = two_annotator_video();
   const WindowView v(ds, ds.windows[0]);
-  EXPECT_EQ(v.frame_id(0), 4);       // frame_ids start at 2, window starts at position 2
+  EXPECT_EQ(v.frame_id(0), 4);  // frame_ids start at 2, window starts at position 2
   EXPECT_EQ(v.frame_ids()[14], 18);
   EXPECT_FLOAT_EQ(v.boxes()[14].x1, 16.0f);
   EXPECT_EQ(v.speed_kmh(1), 12.5f);  // frame 5

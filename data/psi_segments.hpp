@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/data/psi_raw.hpp"
 #include "curbside/data/psi_sample.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::data {
 
@@ -24,8 +24,8 @@ inline constexpr int kMaxTrackSize = kWindowFrames;
 // track_N-0, track_N-1, … in order. Each segment carries the annotators (sorted by key) sliced
 // alike and the per-position vote aggregates. Errors: an annotator without an intent at some
 // position (internal: the input was not extended), frames not ascending (invalid_argument).
-[[nodiscard]] Result<std::vector<PedestrianSegment>> build_segments(
-    const RawPedestrian& p, const std::string& where, int max_track_size = kMaxTrackSize);
+[[nodiscard]] Result<std::vector<PedestrianSegment>> build_segments(const RawPedestrian& p, const std::string& where,
+                                                                    int max_track_size = kMaxTrackSize);
 
 // The runs of §6.1 as [begin, end) index ranges into p.observed_frames, before the length test.
 [[nodiscard]] std::vector<std::pair<size_t, size_t>> split_runs(const std::vector<int>& frames);
@@ -33,8 +33,7 @@ inline constexpr int kMaxTrackSize = kWindowFrames;
 // Windows of kWindowFrames positions starting at 0, stride, 2·stride, … ≤ length − 16, for every
 // segment of `video` (stride = max(1, int((1 − overlap)·15)): 1 for train overlap 0.9 and for
 // val/test overlap 1). Label fields are the segment's aggregates at start + 15.
-[[nodiscard]] std::vector<SampleWindow> build_windows(const PsiVideo& video, int video_index,
-                                                      int stride = 1);
+[[nodiscard]] std::vector<SampleWindow> build_windows(const PsiVideo& video, int video_index, int stride = 1);
 
 // max(1, int((1 - overlap) * 15)) in double arithmetic, as prepare_data.py.
 [[nodiscard]] int window_stride(double overlap) noexcept;

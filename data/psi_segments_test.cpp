@@ -46,7 +46,7 @@ TEST(BuildSegments, SeventeenFramesGiveTwoWindowsLabelledAtFirstPlusFifteen) {
   PsiVideo v;
   v.segments = *segs;
   const auto w = build_windows(v, 0, 1);
-  ASSERT_EQ(w.size(), 2u);  // 17 - 15
+  ASSERT_EQ(w.size(), 2u);          // 17 - 15
   EXPECT_EQ(w[0].label_frame, 55);  // 40 + 15
   EXPECT_EQ(w[1].label_frame, 56);  // the last frame
   EXPECT_EQ(w[0].label, 1);         // position 15 >= 10: cross

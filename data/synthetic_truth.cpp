@@ -44,7 +44,8 @@ Result<bool> SyntheticTruth::bystander(const std::string& video, const std::stri
   if (v == videos_.end()) return not_found(shown_ + ": videos." + video + ": missing");
   if (!v->second.p_label.count(track)) return not_found(shown_ + ": " + video + "." + track + ": no such segment");
   if (!v->second.roles_known) {
-    return invalid_argument(shown_ + ": videos." + video + ".bystander_segments: missing (regenerate the tree to get roles)");
+    return invalid_argument(shown_ + ": videos." + video +
+                            ".bystander_segments: missing (regenerate the tree to get roles)");
   }
   return v->second.bystander_segments.count(track) > 0;
 }

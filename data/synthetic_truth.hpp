@@ -22,8 +22,8 @@ class SyntheticTruth {
     std::string split;
     bool shifted = false;
     std::map<std::string, std::map<int, double>> p_label;  // track -> label frame -> p
-    bool roles_known = false;                  // the video lists its bystander segments
-    std::set<std::string> bystander_segments;  // keys of p_label
+    bool roles_known = false;                              // the video lists its bystander segments
+    std::set<std::string> bystander_segments;              // keys of p_label
   };
 
   // not_found naming the missing video/track/frame: the sidecar must cover every sample.

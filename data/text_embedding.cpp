@@ -58,7 +58,9 @@ Result<TextEmbedding> TextEmbedding::fit(const std::vector<std::string>& docs, c
   for (const auto& [t, n] : df) {
     if (n >= opt.min_df) kept.emplace_back(t, n);
   }
-  if (kept.empty()) return invalid_argument("text embedding: no term occurs in min_df=" + std::to_string(opt.min_df) + " training documents");
+  if (kept.empty())
+    return invalid_argument("text embedding: no term occurs in min_df=" + std::to_string(opt.min_df) +
+                            " training documents");
   std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
   if (static_cast<int>(kept.size()) > opt.max_vocabulary) kept.resize(static_cast<size_t>(opt.max_vocabulary));
   std::sort(kept.begin(), kept.end());
@@ -117,7 +119,9 @@ Result<TextEmbedding> TextEmbedding::fit(const std::vector<std::string>& docs, c
     Eigen::Index arg = 0;
     comp.cwiseAbs().maxCoeff(&arg);
     if (comp(arg) < 0) comp = -comp;
-    for (int v = 0; v < V; ++v) e.components_[static_cast<size_t>(c) * static_cast<size_t>(V) + static_cast<size_t>(v)] = static_cast<float>(comp(v));
+    for (int v = 0; v < V; ++v)
+      e.components_[static_cast<size_t>(c) * static_cast<size_t>(V) + static_cast<size_t>(v)] =
+          static_cast<float>(comp(v));
   }
   // Components beyond the vocabulary size (tiny corpora) stay zero.
   return e;
@@ -141,7 +145,8 @@ TermCounts TextEmbedding::tfidf(const TermCounts& counts) const {
   }
   if (norm <= 0) return out;
   norm = std::sqrt(norm);
-  for (const auto& [v, c] : counts) out.emplace_back(v, static_cast<float>(static_cast<double>(c) * idf_[static_cast<size_t>(v)] / norm));
+  for (const auto& [v, c] : counts)
+    out.emplace_back(v, static_cast<float>(static_cast<double>(c) * idf_[static_cast<size_t>(v)] / norm));
   return out;
 }
 
@@ -151,7 +156,8 @@ void TextEmbedding::embed_counts(const TermCounts& counts, float* out) const {
   const TermCounts x = tfidf(counts);
   for (int c = 0; c < dims_; ++c) {
     double acc = 0;
-    for (const auto& [v, w] : x) acc += static_cast<double>(w) * components_[static_cast<size_t>(c) * V + static_cast<size_t>(v)];
+    for (const auto& [v, w] : x)
+      acc += static_cast<double>(w) * components_[static_cast<size_t>(c) * V + static_cast<size_t>(v)];
     out[c] = static_cast<float>(acc);
   }
 }
@@ -190,13 +196,18 @@ Result<TextEmbedding> TextEmbedding::from_json(const nlohmann::json& j) {
     e.vocabulary_ = j.at("vocabulary").get<std::vector<std::string>>();
     e.idf_ = j.at("idf").get<std::vector<float>>();
     if (e.dims_ < 1) return invalid_argument(w + ".dims must be >= 1");
-    if (e.idf_.size() != e.vocabulary_.size()) return invalid_argument(w + ".idf has " + std::to_string(e.idf_.size()) + " values for " + std::to_string(e.vocabulary_.size()) + " terms");
-    if (!std::is_sorted(e.vocabulary_.begin(), e.vocabulary_.end())) return invalid_argument(w + ".vocabulary must be sorted");
+    if (e.idf_.size() != e.vocabulary_.size())
+      return invalid_argument(w + ".idf has " + std::to_string(e.idf_.size()) + " values for " +
+                              std::to_string(e.vocabulary_.size()) + " terms");
+    if (!std::is_sorted(e.vocabulary_.begin(), e.vocabulary_.end()))
+      return invalid_argument(w + ".vocabulary must be sorted");
     const auto& comps = j.at("components");
-    if (!comps.is_array() || static_cast<int>(comps.size()) != e.dims_) return invalid_argument(w + ".components must have dims rows");
+    if (!comps.is_array() || static_cast<int>(comps.size()) != e.dims_)
+      return invalid_argument(w + ".components must have dims rows");
     for (size_t c = 0; c < comps.size(); ++c) {
       auto row = comps[c].get<std::vector<float>>();
-      if (row.size() != e.vocabulary_.size()) return invalid_argument(w + ".components[" + std::to_string(c) + "] has the wrong length");
+      if (row.size() != e.vocabulary_.size())
+        return invalid_argument(w + ".components[" + std::to_string(c) + "] has the wrong length");
       e.components_.insert(e.components_.end(), row.begin(), row.end());
     }
     return e;

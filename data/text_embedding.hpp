@@ -20,12 +20,12 @@
 namespace curbside::data {
 
 struct TextEmbeddingOptions {
-  int dims = 32;             // LSA components
-  int max_ngram = 2;         // word n-grams 1..max_ngram, never across . ; , ! ?
-  int min_df = 2;            // a term must occur in at least this many training documents
-  int max_vocabulary = 4000; // keep the most frequent terms (by document frequency)
-  int power_iterations = 6;  // subspace iterations of the randomized SVD
-  uint64_t seed = 1;         // start basis of the subspace iteration
+  int dims = 32;              // LSA components
+  int max_ngram = 2;          // word n-grams 1..max_ngram, never across . ; , ! ?
+  int min_df = 2;             // a term must occur in at least this many training documents
+  int max_vocabulary = 4000;  // keep the most frequent terms (by document frequency)
+  int power_iterations = 6;   // subspace iterations of the randomized SVD
+  uint64_t seed = 1;          // start basis of the subspace iteration
 };
 
 // Sparse term counts: (vocabulary index, count), sorted by index.
@@ -59,7 +59,7 @@ class TextEmbedding {
   int max_ngram_ = 2;
   std::vector<std::string> vocabulary_;  // sorted
   std::vector<float> idf_;
-  std::vector<float> components_;        // dims_ × |vocabulary|
+  std::vector<float> components_;  // dims_ × |vocabulary|
 };
 
 // The n-gram terms of a text, in order (lower-case words joined by single spaces).

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 namespace curbside::data {
@@ -68,8 +68,8 @@ TEST(TextEmbedding, ComponentsAreTheTopRightSingularVectors) {
 }
 
 TEST(TextEmbedding, JsonRoundTripGivesIdenticalEmbeddings) {
-  const std::vector<std::string> docs{"He steps back.", "She is looking at my car.", "He steps off the curb.", "She is waiting; crosswalk.",
-                                      "He is looking at the car and steps back."};
+  const std::vector<std::string> docs{"He steps back.", "She is looking at my car.", "He steps off the curb.",
+                                      "She is waiting; crosswalk.", "He is looking at the car and steps back."};
   TextEmbeddingOptions o;
   o.dims = 4;
   o.min_df = 1;

@@ -130,7 +130,8 @@ CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_
       v.stream = s;
       uint32_t n = 0;
       if (!c.u32(n)) return problem(CdrProblem::truncated, CdrField::stream, length);
-      if (n > msg::MAX_STREAM_FEATURES) return problem(CdrProblem::stream, CdrField::stream, n, msg::MAX_STREAM_FEATURES);
+      if (n > msg::MAX_STREAM_FEATURES)
+        return problem(CdrProblem::stream, CdrField::stream, n, msg::MAX_STREAM_FEATURES);
       if (!c.skip(n, 4)) return problem(CdrProblem::truncated, CdrField::stream, length);
     }
   }
@@ -155,17 +156,39 @@ void describe_cdr_verdict(const CdrVerdict& v, char* out, size_t capacity) noexc
   static const char* const kStreams[] = {"attention", "positional", "situational"};
   const char* field = "sample";
   switch (v.field) {
-    case CdrField::sample: field = "sample"; break;
-    case CdrField::vehicle_id: field = "vehicle_id"; break;
-    case CdrField::frame_seq: field = "frame_seq"; break;
-    case CdrField::source_stamp_ns: field = "source_stamp_ns"; break;
-    case CdrField::schema_hash: field = "schema_hash"; break;
-    case CdrField::pedestrians: field = "pedestrians"; break;
-    case CdrField::track_id: field = "track_id"; break;
-    case CdrField::stream: field = v.stream >= 0 && v.stream < 3 ? kStreams[v.stream] : "stream"; break;
-    case CdrField::instance_id: field = "instance_id"; break;
-    case CdrField::command: field = "command"; break;
-    case CdrField::model_path: field = "model_path"; break;
+    case CdrField::sample:
+      field = "sample";
+      break;
+    case CdrField::vehicle_id:
+      field = "vehicle_id";
+      break;
+    case CdrField::frame_seq:
+      field = "frame_seq";
+      break;
+    case CdrField::source_stamp_ns:
+      field = "source_stamp_ns";
+      break;
+    case CdrField::schema_hash:
+      field = "schema_hash";
+      break;
+    case CdrField::pedestrians:
+      field = "pedestrians";
+      break;
+    case CdrField::track_id:
+      field = "track_id";
+      break;
+    case CdrField::stream:
+      field = v.stream >= 0 && v.stream < 3 ? kStreams[v.stream] : "stream";
+      break;
+    case CdrField::instance_id:
+      field = "instance_id";
+      break;
+    case CdrField::command:
+      field = "command";
+      break;
+    case CdrField::model_path:
+      field = "model_path";
+      break;
   }
   char where[64];
   if (v.pedestrian >= 0 && (v.field == CdrField::stream || v.field == CdrField::track_id)) {
@@ -176,7 +199,9 @@ void describe_cdr_verdict(const CdrVerdict& v, char* out, size_t capacity) noexc
   const auto got = static_cast<unsigned long long>(v.got);
   const auto bound = static_cast<unsigned long long>(v.bound);
   switch (v.problem) {
-    case CdrProblem::none: std::snprintf(out, capacity, "ok"); return;
+    case CdrProblem::none:
+      std::snprintf(out, capacity, "ok");
+      return;
     case CdrProblem::too_large:
       std::snprintf(out, capacity, "sample: %llu bytes, more than the largest valid sample (%llu bytes)", got, bound);
       return;

@@ -15,12 +15,12 @@ namespace curbside::dds {
 
 enum class CdrProblem : uint8_t {
   none = 0,
-  too_large,        // got = bytes, bound = the largest well-formed sample
-  encapsulation,    // got = the encapsulation id (XCDR2, parameter lists, garbage)
-  truncated,        // the sample ends inside `field` (got = bytes, bound = bytes needed)
-  pedestrians,      // got = the sequence length, bound = MAX_PEDESTRIANS
-  stream,           // pedestrian, stream: got = the sequence length, bound = MAX_STREAM_FEATURES
-  string_length,    // field: got = characters claimed, bound = the string's IDL bound
+  too_large,      // got = bytes, bound = the largest well-formed sample
+  encapsulation,  // got = the encapsulation id (XCDR2, parameter lists, garbage)
+  truncated,      // the sample ends inside `field` (got = bytes, bound = bytes needed)
+  pedestrians,    // got = the sequence length, bound = MAX_PEDESTRIANS
+  stream,         // pedestrian, stream: got = the sequence length, bound = MAX_STREAM_FEATURES
+  string_length,  // field: got = characters claimed, bound = the string's IDL bound
 };
 
 // Which part of the sample a problem is in (names match the IDL).
@@ -32,7 +32,7 @@ enum class CdrField : uint8_t {
   schema_hash,
   pedestrians,
   track_id,
-  stream,          // attention / positional / situational of `pedestrian`
+  stream,  // attention / positional / situational of `pedestrian`
   instance_id,
   command,
   model_path,
@@ -43,7 +43,7 @@ struct CdrVerdict {
   CdrField field = CdrField::sample;
   bool header_ok = false;  // FeatureFrame: vehicle_id .. schema_hash were read
   int pedestrian = -1;
-  int stream = -1;         // 0 attention, 1 positional, 2 situational
+  int stream = -1;  // 0 attention, 1 positional, 2 situational
   uint64_t got = 0;
   uint64_t bound = 0;
 };

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "curbside/dds/participant.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/dds/participant.hpp"
 
 namespace curbside::dds {
 

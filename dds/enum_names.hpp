@@ -9,11 +9,16 @@ namespace curbside::dds {
 
 inline const char* service_state_name(msg::ServiceState s) {
   switch (s) {
-    case msg::STATE_STARTING: return "STARTING";
-    case msg::STATE_READY: return "READY";
-    case msg::STATE_DEGRADED: return "DEGRADED";
-    case msg::STATE_DRAINING: return "DRAINING";
-    case msg::STATE_STOPPED: return "STOPPED";
+    case msg::STATE_STARTING:
+      return "STARTING";
+    case msg::STATE_READY:
+      return "READY";
+    case msg::STATE_DEGRADED:
+      return "DEGRADED";
+    case msg::STATE_DRAINING:
+      return "DRAINING";
+    case msg::STATE_STOPPED:
+      return "STOPPED";
   }
   return "UNKNOWN";
 }

@@ -38,7 +38,6 @@ class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
   void* createData() override;
   void deleteData(void* data) override;
 
-
   // The sample last taken into a caller's object had a good header but broke a bound: its
   // header fields are set, it has no pedestrians, and this says what was wrong (answer it).
   const CdrVerdict& last_refusal() const noexcept { return last_refusal_; }

@@ -212,7 +212,7 @@ TEST(GuardedFeatureFrame, KeysAreAVehiclesOwnSlotOrOnceTheSlotsAreTakenANewcomer
     handles.insert(bytes);
   }
   EXPECT_EQ(handles.size(), 16u + 4u);  // 16 slots (vehicles 0..15), then the buckets
-  EXPECT_EQ(slot_handle[15], 7);          // vehicle 7 took the 8th slot
+  EXPECT_EQ(slot_handle[15], 7);        // vehicle 7 took the 8th slot
 }
 
 TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesTheFirstBucket) {
@@ -231,7 +231,7 @@ TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesTheFirs
   EXPECT_EQ(frame->vehicle_id(), 0u);
   InstanceHandle_t h;
   ASSERT_TRUE(type.getKey(key, &h));
-  EXPECT_EQ(h.value[15], 64);  // the first newcomer bucket, after the 64 slots
+  EXPECT_EQ(h.value[15], 64);         // the first newcomer bucket, after the 64 slots
   EXPECT_EQ(type.undecodable(), 0u);  // counted when taken, not when keyed
   type.deleteData(key);
 }

@@ -60,8 +60,14 @@ void InstanceSlots::index_erase(uint32_t vehicle_id) noexcept {
 
 void InstanceSlots::lru_unlink(int32_t s) noexcept {
   const auto u = static_cast<size_t>(s);
-  if (prev_[u] != kNone) next_[static_cast<size_t>(prev_[u])] = next_[u]; else head_ = next_[u];
-  if (next_[u] != kNone) prev_[static_cast<size_t>(next_[u])] = prev_[u]; else tail_ = prev_[u];
+  if (prev_[u] != kNone)
+    next_[static_cast<size_t>(prev_[u])] = next_[u];
+  else
+    head_ = next_[u];
+  if (next_[u] != kNone)
+    prev_[static_cast<size_t>(next_[u])] = prev_[u];
+  else
+    tail_ = prev_[u];
   prev_[u] = next_[u] = kNone;
 }
 

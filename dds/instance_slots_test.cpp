@@ -26,10 +26,10 @@ TEST(InstanceSlots, AQuietVehiclesSlotGoesToTheNextNewId) {
   InstanceSlots s(2, 1, kIdle, 1);
   EXPECT_EQ(s.instance_of(1, 0), 0u);
   EXPECT_EQ(s.instance_of(2, 500), 1u);
-  EXPECT_EQ(s.instance_of(3, 900), 2u);    // both live: the bucket
-  EXPECT_EQ(s.instance_of(3, 1001), 0u);   // vehicle 1 quiet for > kIdle: its slot
-  EXPECT_EQ(s.instance_of(1, 1002), 2u);   // and vehicle 1, back, waits in the bucket
-  EXPECT_EQ(s.instance_of(2, 1003), 1u);   // vehicle 2 still has its own
+  EXPECT_EQ(s.instance_of(3, 900), 2u);   // both live: the bucket
+  EXPECT_EQ(s.instance_of(3, 1001), 0u);  // vehicle 1 quiet for > kIdle: its slot
+  EXPECT_EQ(s.instance_of(1, 1002), 2u);  // and vehicle 1, back, waits in the bucket
+  EXPECT_EQ(s.instance_of(2, 1003), 1u);  // vehicle 2 still has its own
 }
 
 TEST(InstanceSlots, ChurnKeepsEveryLiveVehicleOnItsSlot) {

@@ -29,8 +29,8 @@ Status check_list(const LocatorList_t& list, const std::string& field, bool must
                               eprosima::fastrtps::rtps::IPLocator::ip_to_string(locator));
     }
     if (!is_loopback(locator)) {
-      return invalid_argument(field + "[" + std::to_string(i) + "] = " +
-                              eprosima::fastrtps::rtps::IPLocator::ip_to_string(locator) +
+      return invalid_argument(field + "[" + std::to_string(i) +
+                              "] = " + eprosima::fastrtps::rtps::IPLocator::ip_to_string(locator) +
                               " is not a loopback UDPv4 or shared-memory locator");
     }
     ++i;
@@ -45,7 +45,8 @@ Status check_loopback_only(const eprosima::fastdds::dds::DomainParticipantQos& q
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   const std::string where = "participant '" + std::string(qos.name().c_str()) + "': ";
   if (qos.transport().use_builtin_transports) {
-    return invalid_argument(where + "transport.use_builtin_transports is true (the built-in UDP "
+    return invalid_argument(where +
+                            "transport.use_builtin_transports is true (the built-in UDP "
                             "transport binds every interface and multicasts discovery)");
   }
   if (qos.transport().user_transports.empty()) {
@@ -67,16 +68,17 @@ Status check_loopback_only(const eprosima::fastdds::dds::DomainParticipantQos& q
     }
   }
   const auto& builtin = qos.wire_protocol().builtin;
-  CURBSIDE_RETURN_IF_ERROR(check_list(builtin.metatrafficMulticastLocatorList,
-                                      where + "builtin.metatrafficMulticastLocatorList", true));
-  CURBSIDE_RETURN_IF_ERROR(check_list(qos.wire_protocol().default_multicast_locator_list,
-                                      where + "default_multicast_locator_list", true));
+  CURBSIDE_RETURN_IF_ERROR(
+      check_list(builtin.metatrafficMulticastLocatorList, where + "builtin.metatrafficMulticastLocatorList", true));
+  CURBSIDE_RETURN_IF_ERROR(
+      check_list(qos.wire_protocol().default_multicast_locator_list, where + "default_multicast_locator_list", true));
   if (builtin.metatrafficUnicastLocatorList.empty()) {
-    return invalid_argument(where + "builtin.metatrafficUnicastLocatorList is empty (Fast DDS "
+    return invalid_argument(where +
+                            "builtin.metatrafficUnicastLocatorList is empty (Fast DDS "
                             "would then add the default multicast discovery locator)");
   }
-  CURBSIDE_RETURN_IF_ERROR(check_list(builtin.metatrafficUnicastLocatorList,
-                                      where + "builtin.metatrafficUnicastLocatorList", false));
+  CURBSIDE_RETURN_IF_ERROR(
+      check_list(builtin.metatrafficUnicastLocatorList, where + "builtin.metatrafficUnicastLocatorList", false));
   // A Discovery Server client talks to its servers only, and a server waits for clients: neither
   // needs initial peers. Every other protocol (SIMPLE) must have them, or it falls back to multicast.
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
@@ -84,19 +86,21 @@ Status check_loopback_only(const eprosima::fastdds::dds::DomainParticipantQos& q
   const bool is_client = protocol == DiscoveryProtocol_t::CLIENT || protocol == DiscoveryProtocol_t::SUPER_CLIENT;
   const bool is_server = protocol == DiscoveryProtocol_t::SERVER || protocol == DiscoveryProtocol_t::BACKUP;
   if (is_client && builtin.discovery_config.m_DiscoveryServers.empty()) {
-    return invalid_argument(where + "builtin.discovery_config is a Discovery Server CLIENT with no "
+    return invalid_argument(where +
+                            "builtin.discovery_config is a Discovery Server CLIENT with no "
                             "discoveryServersList");
   }
   if (builtin.initialPeersList.empty() && !is_client && !is_server) {
-    return invalid_argument(where + "builtin.initialPeersList is empty (discovery would fall back "
+    return invalid_argument(where +
+                            "builtin.initialPeersList is empty (discovery would fall back "
                             "to multicast)");
   }
   CURBSIDE_RETURN_IF_ERROR(check_list(builtin.initialPeersList, where + "builtin.initialPeersList", false));
-  CURBSIDE_RETURN_IF_ERROR(check_list(qos.wire_protocol().default_unicast_locator_list,
-                                      where + "default_unicast_locator_list", false));
+  CURBSIDE_RETURN_IF_ERROR(
+      check_list(qos.wire_protocol().default_unicast_locator_list, where + "default_unicast_locator_list", false));
   for (const auto& server : builtin.discovery_config.m_DiscoveryServers) {
-    CURBSIDE_RETURN_IF_ERROR(check_list(server.metatrafficUnicastLocatorList,
-                                        where + "discovery server locators", false));
+    CURBSIDE_RETURN_IF_ERROR(
+        check_list(server.metatrafficUnicastLocatorList, where + "discovery server locators", false));
   }
   return Status::ok_status();
 }

@@ -5,10 +5,10 @@
 #include <memory>
 #include <sstream>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "curbside/dds/participant.hpp"
 #include "curbside/dds/profile_loader.hpp"

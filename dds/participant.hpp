@@ -26,13 +26,13 @@ namespace curbside::dds {
 
 struct ParticipantOptions {
   int domain_id = 0;
-  std::vector<std::string> profile_files;          // loaded in order; later files may use earlier ones
+  std::vector<std::string> profile_files;  // loaded in order; later files may use earlier ones
   std::string participant_profile = "curbside_loopback";
-  std::string name;                                // shown in discovery; empty keeps the profile's
+  std::string name;  // shown in discovery; empty keeps the profile's
   // Refuse any participant the loopback policy rejects. CURBSIDE_REQUIRE_LOOPBACK=1 in the
   // environment forces this on for every participant of the process.
   bool require_loopback = false;
-  std::vector<std::string> partitions;             // publisher and subscriber partitions (sharding)
+  std::vector<std::string> partitions;  // publisher and subscriber partitions (sharding)
   // DDS Security (dds/security_settings.hpp): a scripts/make-pki folder and the identity to run
   // as. Empty security_dir: taken from CURBSIDE_DDS_SECURITY_DIR / CURBSIDE_DDS_IDENTITY, so any
   // program runs secure through its environment alone; both empty: security off.

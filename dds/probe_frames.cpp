@@ -18,7 +18,8 @@ constexpr int kValuesPerStream = 8;
 
 uint64_t now_ns() {
   return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 msg::FeatureFrame make_probe_frame(uint32_t vehicle_id, uint64_t frame_seq, int n_pedestrians) {
@@ -33,7 +34,8 @@ msg::FeatureFrame make_probe_frame(uint32_t vehicle_id, uint64_t frame_seq, int 
     std::vector<float>* streams[3] = {&ped.attention(), &ped.positional(), &ped.situational()};
     for (int s = 0; s < 3; ++s) {
       streams[s]->resize(kValuesPerStream);
-      for (int i = 0; i < kValuesPerStream; ++i) (*streams[s])[static_cast<size_t>(i)] = probe_value(vehicle_id, frame_seq, p, s, i);
+      for (int i = 0; i < kValuesPerStream; ++i)
+        (*streams[s])[static_cast<size_t>(i)] = probe_value(vehicle_id, frame_seq, p, s, i);
     }
   }
   f.source_stamp_ns(now_ns());  // last, so the stamp excludes building the frame
@@ -67,8 +69,10 @@ Status FrameLedger::observe(uint32_t vehicle_id, uint64_t frame_seq) {
   seen[static_cast<size_t>(frame_seq)] = true;
   auto [newest, first] = newest_.try_emplace(vehicle_id, frame_seq);
   if (!first) {
-    if (frame_seq < newest->second) ++reordered_;
-    else newest->second = frame_seq;
+    if (frame_seq < newest->second)
+      ++reordered_;
+    else
+      newest->second = frame_seq;
   }
   return Status::ok_status();
 }

@@ -9,8 +9,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "curbside/idl/curbside.h"
 #include "curbside/base/status.hpp"
+#include "curbside/idl/curbside.h"
 
 namespace curbside::dds {
 

@@ -19,9 +19,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include "curbside/base/status.hpp"
 #include "curbside/dds/participant.hpp"
 #include "curbside/dds/poll_until.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 
@@ -53,8 +53,8 @@ class Reader {
     if (qos_override) qos_override(qos);
     auto* reader = participant.subscriber()->create_datareader(*topic, qos);
     if (!reader) {
-      return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (inconsistent QoS, or not permitted by DDS security)");
+      return invalid_argument("could not create DataReader on '" + topic_name + "' with QoS profile '" + qos_profile +
+                              "' (inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Reader>(new Reader(participant, reader));
   }
@@ -114,8 +114,8 @@ class Reader {
     eprosima::fastdds::dds::SampleRejectedStatus rejected;
     reader_->get_sample_lost_status(lost);
     reader_->get_sample_rejected_status(rejected);
-    return "middleware reports " + std::to_string(lost.total_count) + " lost, " +
-           std::to_string(rejected.total_count) + " rejected samples";
+    return "middleware reports " + std::to_string(lost.total_count) + " lost, " + std::to_string(rejected.total_count) +
+           " rejected samples";
   }
 
   eprosima::fastdds::dds::DataReader* get() const noexcept { return reader_; }

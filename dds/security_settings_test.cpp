@@ -12,8 +12,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kFiles[] = {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem", "governance.p7s",
-                              "permissions.p7s"};
+const char* const kFiles[] = {"identity_ca.pem",    "cert.pem",       "key.pem",
+                              "permissions_ca.pem", "governance.p7s", "permissions.p7s"};
 
 // A make-pki-shaped folder with empty files: apply() checks presence, Fast DDS checks content.
 fs::path make_folder(const std::string& leaf, const std::string& identity, const std::string& skip = "") {
@@ -27,7 +27,9 @@ fs::path make_folder(const std::string& leaf, const std::string& identity, const
 }
 
 // A default DomainParticipantQos already carries a few library properties.
-size_t default_property_count() { return eprosima::fastdds::dds::DomainParticipantQos().properties().properties().size(); }
+size_t default_property_count() {
+  return eprosima::fastdds::dds::DomainParticipantQos().properties().properties().size();
+}
 
 std::map<std::string, std::string> properties(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
   std::map<std::string, std::string> m;

@@ -15,9 +15,9 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
+#include "curbside/base/status.hpp"
 #include "curbside/dds/participant.hpp"
 #include "curbside/dds/poll_until.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::dds {
 
@@ -42,8 +42,8 @@ class Writer {
     if (qos_override) qos_override(qos);
     auto* writer = participant.publisher()->create_datawriter(*topic, qos);
     if (!writer) {
-      return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" +
-                              qos_profile + "' (inconsistent QoS, or not permitted by DDS security)");
+      return invalid_argument("could not create DataWriter on '" + topic_name + "' with QoS profile '" + qos_profile +
+                              "' (inconsistent QoS, or not permitted by DDS security)");
     }
     return std::unique_ptr<Writer>(new Writer(participant, writer));
   }
@@ -56,8 +56,8 @@ class Writer {
   // sequence longer than its IDL bound, which Fast DDS 2.9 refuses silently).
   [[nodiscard]] Status write(const Sample& sample) {
     if (writer_->write(const_cast<Sample*>(&sample))) return Status::ok_status();
-    return unavailable("DataWriter::write refused the sample on '" +
-                       std::string(writer_->get_topic()->get_name()) + "'");
+    return unavailable("DataWriter::write refused the sample on '" + std::string(writer_->get_topic()->get_name()) +
+                       "'");
   }
 
   int matched() const {

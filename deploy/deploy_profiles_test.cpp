@@ -3,14 +3,14 @@
 // discovery-server pair agree on the server's prefix and locator.
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <string>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "curbside/dds/loopback_policy.hpp"
 #include "curbside/dds/participant.hpp"
@@ -46,8 +46,8 @@ TEST(DeployProfiles, EveryFileInTheFolderParses) {
   }
   // The files docs/deploy.md documents must be there (other files, e.g. a security profile, are
   // parsed above too).
-  const std::set<std::string> expected = {"discovery-server-client.xml", "discovery-server-server.xml", "host.xml",
-                                          "lan.xml", "loopback.xml", "qos.xml"};
+  const std::set<std::string> expected = {
+      "discovery-server-client.xml", "discovery-server-server.xml", "host.xml", "lan.xml", "loopback.xml", "qos.xml"};
   for (const auto& name : expected) EXPECT_TRUE(seen.count(name)) << name << " is missing";
 }
 

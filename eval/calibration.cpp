@@ -7,8 +7,8 @@
 namespace curbside::eval {
 namespace {
 
-std::vector<ReliabilityBin> bin_values(const std::vector<double>& value,
-                                       const std::vector<double>& outcome, int n_bins) {
+std::vector<ReliabilityBin> bin_values(const std::vector<double>& value, const std::vector<double>& outcome,
+                                       int n_bins) {
   std::vector<ReliabilityBin> bins(static_cast<size_t>(n_bins));
   for (int b = 0; b < n_bins; ++b) {
     bins[b].lo = static_cast<double>(b) / n_bins;
@@ -46,16 +46,16 @@ double brier(const std::vector<double>& p, const std::vector<int>& label) {
   return p.empty() ? 0.0 : s / static_cast<double>(p.size());
 }
 
-std::vector<ReliabilityBin> reliability_class1(const std::vector<double>& p,
-                                               const std::vector<int>& label, int n_bins) {
+std::vector<ReliabilityBin> reliability_class1(const std::vector<double>& p, const std::vector<int>& label,
+                                               int n_bins) {
   assert(p.size() == label.size());
   std::vector<double> y(label.size());
   for (size_t i = 0; i < label.size(); ++i) y[i] = label[i] != 0 ? 1.0 : 0.0;
   return bin_values(p, y, n_bins);
 }
 
-std::vector<ReliabilityBin> reliability_confidence(const std::vector<double>& p,
-                                                   const std::vector<int>& label, int n_bins) {
+std::vector<ReliabilityBin> reliability_confidence(const std::vector<double>& p, const std::vector<int>& label,
+                                                   int n_bins) {
   assert(p.size() == label.size());
   std::vector<double> conf(p.size()), correct(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
@@ -72,8 +72,7 @@ double ece(const std::vector<ReliabilityBin>& bins) {
   if (n == 0) return 0.0;
   double e = 0;
   for (const auto& b : bins) {
-    e += static_cast<double>(b.count) / static_cast<double>(n) *
-         std::abs(b.mean_outcome - b.mean_confidence);
+    e += static_cast<double>(b.count) / static_cast<double>(n) * std::abs(b.mean_outcome - b.mean_confidence);
   }
   return e;
 }
@@ -108,8 +107,8 @@ double nll_logits(const std::vector<double>& logit, const std::vector<int>& labe
   return logit.empty() ? 0.0 : s / static_cast<double>(logit.size());
 }
 
-double fit_temperature(const std::vector<double>& logit, const std::vector<int>& label,
-                       double tau_min, double tau_max) {
+double fit_temperature(const std::vector<double>& logit, const std::vector<int>& label, double tau_min,
+                       double tau_max) {
   const double inv_phi = (std::sqrt(5.0) - 1) / 2;
   double a = std::log(tau_min), b = std::log(tau_max);
   double c = b - inv_phi * (b - a), d = a + inv_phi * (b - a);
@@ -132,8 +131,8 @@ double fit_temperature(const std::vector<double>& logit, const std::vector<int>&
   return std::exp(0.5 * (a + b));
 }
 
-BiasTemperature fit_bias_temperature(const std::vector<double>& logit, const std::vector<int>& label,
-                                     double tau_min, double tau_max) {
+BiasTemperature fit_bias_temperature(const std::vector<double>& logit, const std::vector<int>& label, double tau_min,
+                                     double tau_max) {
   assert(logit.size() == label.size());
   // p = sigmoid(a * logit + c): a = 1 / tau, c = bias / tau. Start from tau alone.
   const double tau0 = fit_temperature(logit, label, tau_min, tau_max);

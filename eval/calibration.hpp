@@ -24,12 +24,10 @@ struct ReliabilityBin {
 };
 
 // Bins p itself against y = 1 (the class-1 reliability diagram).
-std::vector<ReliabilityBin> reliability_class1(const std::vector<double>& p,
-                                               const std::vector<int>& label,
+std::vector<ReliabilityBin> reliability_class1(const std::vector<double>& p, const std::vector<int>& label,
                                                int n_bins = kEceBins);
 // Bins confidence = max(p, 1-p) against correctness of the prediction (p >= 0.5) -> 1.
-std::vector<ReliabilityBin> reliability_confidence(const std::vector<double>& p,
-                                                   const std::vector<int>& label,
+std::vector<ReliabilityBin> reliability_confidence(const std::vector<double>& p, const std::vector<int>& label,
                                                    int n_bins = kEceBins);
 // ECE = sum_b (n_b / N) |mean_outcome_b - mean_confidence_b|.
 double ece(const std::vector<ReliabilityBin>& bins);
@@ -39,13 +37,12 @@ double ece_confidence(const std::vector<double>& p, const std::vector<int>& labe
 // Mean binary cross-entropy of probabilities, p clipped to [1e-15, 1 - 1e-15].
 double nll(const std::vector<double>& p, const std::vector<int>& label);
 // Mean binary cross-entropy of sigmoid(logit / tau), computed stably from the logits.
-double nll_logits(const std::vector<double>& logit, const std::vector<int>& label,
-                  double tau = 1.0);
+double nll_logits(const std::vector<double>& logit, const std::vector<int>& label, double tau = 1.0);
 
 // tau in [tau_min, tau_max] minimising nll_logits. The NLL is convex in 1/tau, hence unimodal in
 // log tau: golden-section search on log tau to a relative precision of about 1e-9.
-double fit_temperature(const std::vector<double>& logit, const std::vector<int>& label,
-                       double tau_min = 0.05, double tau_max = 20.0);
+double fit_temperature(const std::vector<double>& logit, const std::vector<int>& label, double tau_min = 0.05,
+                       double tau_max = 20.0);
 
 // Temperature plus an intercept: (bias, tau) minimising the NLL of sigmoid((logit + bias) / tau)
 // (Platt scaling written in MODEL.md §5's form; the trainer folds bias into the logit's own bias

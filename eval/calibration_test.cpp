@@ -31,9 +31,7 @@ Scored draw_scored(int n, uint64_t seed, double scale, double shift) {
   return s;
 }
 
-TEST(Calibration, BrierMatchesHandValue) {
-  EXPECT_DOUBLE_EQ(brier({0.2, 0.7}, {0, 1}), (0.04 + 0.09) / 2);
-}
+TEST(Calibration, BrierMatchesHandValue) { EXPECT_DOUBLE_EQ(brier({0.2, 0.7}, {0, 1}), (0.04 + 0.09) / 2); }
 
 TEST(Calibration, EceClass1MatchesHandValue) {
   // 15 bins of width 1/15: 0.05 -> bin 0; 0.9 and 0.92 -> bin 13 (0.8667, 0.9333].

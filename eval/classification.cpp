@@ -26,16 +26,19 @@ Confusion confusion(const std::vector<int>& pred, const std::vector<int>& label)
   Confusion c;
   for (size_t i = 0; i < pred.size(); ++i) {
     const bool p = pred[i] != 0, y = label[i] != 0;
-    if (p && y) ++c.tp;
-    else if (p && !y) ++c.fp;
-    else if (!p && y) ++c.fn;
-    else ++c.tn;
+    if (p && y)
+      ++c.tp;
+    else if (p && !y)
+      ++c.fp;
+    else if (!p && y)
+      ++c.fn;
+    else
+      ++c.tn;
   }
   return c;
 }
 
-Confusion confusion_at(const std::vector<double>& score, const std::vector<int>& label,
-                       double threshold) {
+Confusion confusion_at(const std::vector<double>& score, const std::vector<int>& label, double threshold) {
   std::vector<int> pred(score.size());
   for (size_t i = 0; i < score.size(); ++i) pred[i] = score[i] >= threshold ? 1 : 0;
   return confusion(pred, label);
@@ -99,7 +102,8 @@ double auc_roc(const std::vector<double>& score, const std::vector<int>& label) 
   return (rank_sum_pos - np * (np + 1) / 2) / (np * nn);
 }
 
-double within_group_auc(const std::vector<double>& score, const std::vector<int>& label, const std::vector<int>& group) {
+double within_group_auc(const std::vector<double>& score, const std::vector<int>& label,
+                        const std::vector<int>& group) {
   assert(score.size() == label.size() && score.size() == group.size());
   std::vector<size_t> idx(score.size());
   std::iota(idx.begin(), idx.end(), size_t{0});

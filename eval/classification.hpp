@@ -18,8 +18,7 @@ struct Confusion {
 // pred and label are 0/1 (anything non-zero counts as 1); sizes must match.
 Confusion confusion(const std::vector<int>& pred, const std::vector<int>& label);
 // pred_i = score_i >= threshold.
-Confusion confusion_at(const std::vector<double>& score, const std::vector<int>& label,
-                       double threshold);
+Confusion confusion_at(const std::vector<double>& score, const std::vector<int>& label, double threshold);
 
 double accuracy(const Confusion& c) noexcept;
 // F1 of the positive class, 2TP / (2TP + FP + FN); 0 when the denominator is 0 (as scikit-learn).

@@ -48,7 +48,10 @@ double ap_by_counting(const std::vector<double>& s, const std::vector<int>& y) {
 
 TEST(Classification, ConfusionDerivedMetricsMatchHandValues) {
   Confusion c;
-  c.tp = 3; c.fp = 1; c.tn = 4; c.fn = 2;
+  c.tp = 3;
+  c.fp = 1;
+  c.tn = 4;
+  c.fn = 2;
   EXPECT_DOUBLE_EQ(accuracy(c), 0.7);
   EXPECT_DOUBLE_EQ(f1(c), 6.0 / 9.0);
   EXPECT_NEAR(mcc(c), 10.0 / std::sqrt(600.0), 1e-15);

@@ -36,8 +36,7 @@ LedoitWolf ledoit_wolf(const Eigen::MatrixXd& x) {
   return r;
 }
 
-Result<Eigen::MatrixXd> precision_cholesky(const Eigen::MatrixXd& cov, double lambda,
-                                           const char* what) {
+Result<Eigen::MatrixXd> precision_cholesky(const Eigen::MatrixXd& cov, double lambda, const char* what) {
   Eigen::MatrixXd a = cov;
   a.diagonal().array() += lambda;
   Eigen::LLT<Eigen::MatrixXd> llt(a);
@@ -49,12 +48,9 @@ Result<Eigen::MatrixXd> precision_cholesky(const Eigen::MatrixXd& cov, double la
   return Eigen::MatrixXd(0.5 * (prec + prec.transpose()));
 }
 
-double default_ridge(const Eigen::MatrixXd& cov) {
-  return 1e-6 * cov.trace() / static_cast<double>(cov.rows());
-}
+double default_ridge(const Eigen::MatrixXd& cov) { return 1e-6 * cov.trace() / static_cast<double>(cov.rows()); }
 
-double mahalanobis_d2(const Eigen::VectorXd& mean, const Eigen::MatrixXd& precision,
-                      const Eigen::VectorXd& x) {
+double mahalanobis_d2(const Eigen::VectorXd& mean, const Eigen::MatrixXd& precision, const Eigen::VectorXd& x) {
   const Eigen::VectorXd d = x - mean;
   return d.dot(precision * d);
 }
@@ -67,8 +63,8 @@ double MahalanobisStats::d2_cc(const Eigen::VectorXd& x) const {
 
 Result<MahalanobisStats> fit_mahalanobis(const Eigen::MatrixXd& mu, const std::vector<int>& label) {
   if (static_cast<size_t>(mu.rows()) != label.size()) {
-    return invalid_argument("fit_mahalanobis: mu has " + std::to_string(mu.rows()) +
-                            " rows but labels has " + std::to_string(label.size()));
+    return invalid_argument("fit_mahalanobis: mu has " + std::to_string(mu.rows()) + " rows but labels has " +
+                            std::to_string(label.size()));
   }
   const Eigen::Index d = mu.cols();
   MahalanobisStats s;
@@ -89,8 +85,7 @@ Result<MahalanobisStats> fit_mahalanobis(const Eigen::MatrixXd& mu, const std::v
   }
   for (int c = 0; c < 2; ++c) {
     if (count[c] == 0) {
-      return invalid_argument("fit_mahalanobis: labels: class " + std::to_string(c) +
-                              " has no sample");
+      return invalid_argument("fit_mahalanobis: labels: class " + std::to_string(c) + " has no sample");
     }
     s.class_means.row(c) /= static_cast<double>(count[c]);
   }

@@ -25,15 +25,13 @@ struct LedoitWolf {
 LedoitWolf ledoit_wolf(const Eigen::MatrixXd& x);
 
 // (cov + lambda I)^-1 by Cholesky; invalid_argument naming `what` if not positive definite.
-Result<Eigen::MatrixXd> precision_cholesky(const Eigen::MatrixXd& cov, double lambda,
-                                           const char* what);
+Result<Eigen::MatrixXd> precision_cholesky(const Eigen::MatrixXd& cov, double lambda, const char* what);
 
 // The default ridge of MODEL.md §6: 1e-6 × trace(cov) / p.
 double default_ridge(const Eigen::MatrixXd& cov);
 
 // (x - m)^T P (x - m).
-double mahalanobis_d2(const Eigen::VectorXd& mean, const Eigen::MatrixXd& precision,
-                      const Eigen::VectorXd& x);
+double mahalanobis_d2(const Eigen::VectorXd& mean, const Eigen::MatrixXd& precision, const Eigen::VectorXd& x);
 
 struct MahalanobisStats {
   Eigen::VectorXd mean;             // m, class-agnostic mean of train mu       (maha.mean)

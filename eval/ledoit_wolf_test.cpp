@@ -55,8 +55,7 @@ TEST(LedoitWolf, MatchesPaperFormulaOnRandomCorrelatedData) {
   EXPECT_LT(lw.shrinkage, 1.0);
   const Eigen::MatrixXd xc = x.rowwise() - x.colwise().mean();
   const Eigen::MatrixXd s = xc.transpose() * xc / 40.0;
-  const Eigen::MatrixXd expect =
-      (1 - shrink) * s + shrink * (s.trace() / 5.0) * Eigen::MatrixXd::Identity(5, 5);
+  const Eigen::MatrixXd expect = (1 - shrink) * s + shrink * (s.trace() / 5.0) * Eigen::MatrixXd::Identity(5, 5);
   EXPECT_NEAR((lw.covariance - expect).cwiseAbs().maxCoeff(), 0.0, 1e-12);
 }
 
@@ -75,8 +74,7 @@ TEST(LedoitWolf, PrecisionInvertsCovariancePlusRidge) {
   ASSERT_TRUE(prec.ok());
   EXPECT_NEAR((*prec)(0, 0), 2.5 / 5.25, 1e-14);
   EXPECT_NEAR((*prec)(0, 1), -1.0 / 5.25, 1e-14);
-  EXPECT_NEAR(mahalanobis_d2(Eigen::Vector2d(0, 0), *prec, Eigen::Vector2d(1, 1)),
-              (2.5 - 2 + 2.5) / 5.25, 1e-14);
+  EXPECT_NEAR(mahalanobis_d2(Eigen::Vector2d(0, 0), *prec, Eigen::Vector2d(1, 1)), (2.5 - 2 + 2.5) / 5.25, 1e-14);
 }
 
 TEST(LedoitWolf, PrecisionRejectsIndefiniteCovarianceNamingIt) {

@@ -26,9 +26,9 @@ ThresholdChoice search_threshold(const std::vector<double>& p, const std::vector
     const double t = k / 100.0;
     const Confusion c = confusion_at(p, label, t);
     const double f = f1(c), m = mcc(c);
-    const bool better = !have || f > best.f1 ||
-                        (f == best.f1 && (m > best.mcc || (m == best.mcc &&
-                                          std::abs(t - 0.5) < std::abs(best.threshold - 0.5))));
+    const bool better =
+        !have || f > best.f1 ||
+        (f == best.f1 && (m > best.mcc || (m == best.mcc && std::abs(t - 0.5) < std::abs(best.threshold - 0.5))));
     if (better) {
       best = {t, f, m};
       have = true;
@@ -46,8 +46,7 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-double accuracy_at_coverage(const std::vector<double>& uncertainty, const std::vector<int>& correct,
-                            double coverage) {
+double accuracy_at_coverage(const std::vector<double>& uncertainty, const std::vector<int>& correct, double coverage) {
   assert(uncertainty.size() == correct.size());
   const auto idx = order_ascending(uncertainty);
   const size_t n = idx.size();

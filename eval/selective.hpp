@@ -24,8 +24,7 @@ double quantile(std::vector<double> values, double q);
 
 // Keeps the ceil(coverage × n) samples with the lowest uncertainty (stable for ties: input
 // order) and returns the fraction of them that are correct (correct[i] is 0/1).
-double accuracy_at_coverage(const std::vector<double>& uncertainty, const std::vector<int>& correct,
-                            double coverage);
+double accuracy_at_coverage(const std::vector<double>& uncertainty, const std::vector<int>& correct, double coverage);
 
 struct RiskCoveragePoint {
   double coverage = 0;  // k / n

@@ -18,8 +18,7 @@ TEST(Selective, ThresholdMaximisesF1AndBreaksFullTiesTowardHalf) {
 TEST(Selective, ThresholdF1TieGoesToHigherMcc) {
   // Cut after 1 sample: tp1 fp0 fn1 tn4, F1 2/3, MCC 4/sqrt(40).
   // Cut after 4 samples: tp2 fp2 fn0 tn2, F1 2/3, MCC 0.5 (and t = 0.5 would win on closeness).
-  const ThresholdChoice c =
-      search_threshold({0.9, 0.8, 0.7, 0.6, 0.2, 0.1}, {1, 0, 0, 1, 0, 0});
+  const ThresholdChoice c = search_threshold({0.9, 0.8, 0.7, 0.6, 0.2, 0.1}, {1, 0, 0, 1, 0, 0});
   EXPECT_DOUBLE_EQ(c.threshold, 0.81);
   EXPECT_NEAR(c.f1, 2.0 / 3.0, 1e-15);
   EXPECT_NEAR(c.mcc, 4.0 / std::sqrt(40.0), 1e-15);

@@ -24,7 +24,9 @@ class AlignedBuffer {
   std::size_t bytes() const noexcept { return size_ * sizeof(float); }
 
  private:
-  struct Free { void operator()(float* p) const noexcept; };
+  struct Free {
+    void operator()(float* p) const noexcept;
+  };
   std::unique_ptr<float, Free> data_;
   std::size_t size_ = 0;
 };

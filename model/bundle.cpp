@@ -23,7 +23,8 @@ std::string index_text(const std::vector<int64_t>& shape, size_t flat) {
 }
 
 Result<int> get_int(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_number_integer()) return invalid_argument(where + "." + key + " must be an integer");
+  if (!j.contains(key) || !j[key].is_number_integer())
+    return invalid_argument(where + "." + key + " must be an integer");
   return j[key].get<int>();
 }
 
@@ -105,13 +106,15 @@ Status check_tensors(const ModelDims& dims, const TensorMap& tensors, const std:
     if (is_iqr) {
       for (size_t i = 0; i < t.data.size(); ++i) {
         if (t.data[i] < 0.0f) {
-          return invalid_argument(where + ": tensor " + spec.name + "[" + std::to_string(i) + "] is negative (an IQR is >= 0)");
+          return invalid_argument(where + ": tensor " + spec.name + "[" + std::to_string(i) +
+                                  "] is negative (an IQR is >= 0)");
         }
       }
     }
   }
   for (const auto& [name, t] : tensors) {
-    if (!names.count(name)) return invalid_argument(where + ": unexpected tensor " + name + " (not in MODEL.md §8 for these dims)");
+    if (!names.count(name))
+      return invalid_argument(where + ": unexpected tensor " + name + " (not in MODEL.md §8 for these dims)");
   }
   return Status();
 }
@@ -128,7 +131,8 @@ nlohmann::json bundle_json(const Bundle& b) {
                       {"threshold", float_for_json(c.threshold)},
                       {"abstain_threshold", float_for_json(c.abstain_threshold)},
                       {"target_coverage", float_for_json(c.target_coverage)}};
-  j["mahalanobis"] = {{"lambda", c.maha_lambda}, {"class_lambda", c.maha_class_lambda},
+  j["mahalanobis"] = {{"lambda", c.maha_lambda},
+                      {"class_lambda", c.maha_class_lambda},
                       {"tensors", {"maha.mean", "maha.precision", "maha.class_means", "maha.class_precision"}}};
   j["provenance"] = b.provenance;
   j["metrics"] = b.metrics;

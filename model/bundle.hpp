@@ -12,10 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "curbside/model/feature_schema.hpp"
-#include "curbside/model/model_config.hpp"
 #include "curbside/base/safetensors.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/feature_schema.hpp"
+#include "curbside/model/model_config.hpp"
 
 namespace curbside {
 
@@ -30,8 +30,8 @@ struct Bundle {
   nlohmann::json extractor_state = nlohmann::json::object();  // opaque; kept verbatim for clients
   nlohmann::json provenance = nlohmann::json::object();       // data, git commit, seed, epochs, ...
   nlohmann::json metrics = nlohmann::json::object();          // validation/test metrics
-  TensorMap tensors;            // exactly expected_tensors(config.dims), all finite
-  std::string weights_sha256;   // set by load_bundle and save_bundle
+  TensorMap tensors;                                          // exactly expected_tensors(config.dims), all finite
+  std::string weights_sha256;                                 // set by load_bundle and save_bundle
 };
 
 // Checks a tensor set against the §8 table for these dims: no missing or extra names, shapes

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "curbside/model/random_bundle.hpp"
 #include "curbside/base/sha256.hpp"
+#include "curbside/model/random_bundle.hpp"
 #include "curbside/model/tensor_names.hpp"
 
 namespace curbside {
@@ -161,7 +161,8 @@ TEST(Bundle, RejectsMissingAndExtraTensors) {
   write_unchecked(e, dir2);
   auto r2 = load_bundle(dir2);
   ASSERT_FALSE(r2.ok());
-  EXPECT_EQ(r2.status().message(), dir2 + "/model.safetensors: unexpected tensor head.q1.bias (not in MODEL.md §8 for these dims)");
+  EXPECT_EQ(r2.status().message(),
+            dir2 + "/model.safetensors: unexpected tensor head.q1.bias (not in MODEL.md §8 for these dims)");
 }
 
 TEST(Bundle, RejectsUnsupportedFormatVersion) {
@@ -188,13 +189,17 @@ TEST(Bundle, RejectsSchemaThatDisagreesWithDims) {
   write_unchecked(b, dir, [](nlohmann::json& j) {
     auto& f = j["feature_schema"]["features"];
     for (size_t i = 0; i < f.size(); ++i) {
-      if (f[i]["name"] == "sit_4") { f.erase(i); break; }
+      if (f[i]["name"] == "sit_4") {
+        f.erase(i);
+        break;
+      }
     }
     j["feature_schema"].erase("hash");
   });
   auto r = load_bundle(dir);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), dir + "/model.json: dims.inputs.sit = 5 but feature_schema has 4 situational features");
+  EXPECT_EQ(r.status().message(),
+            dir + "/model.json: dims.inputs.sit = 5 but feature_schema has 4 situational features");
 }
 
 TEST(Bundle, RejectsBadCalibration) {
@@ -202,7 +207,8 @@ TEST(Bundle, RejectsBadCalibration) {
   write_unchecked(tiny(), dir, [](nlohmann::json& j) { j["calibration"]["threshold"] = 1.5; });
   auto r = load_bundle(dir);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("model.json: calibration.threshold: 1.5"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("model.json: calibration.threshold: 1.5"), std::string::npos)
+      << r.status().message();
 }
 
 TEST(Bundle, RejectsNegativeIqr) {

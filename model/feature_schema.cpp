@@ -30,20 +30,28 @@ Result<Stream> stream_from_string(const std::string& name, const std::string& wh
 
 const char* to_string(Stream s) noexcept {
   switch (s) {
-    case Stream::attention: return "attention";
-    case Stream::positional: return "positional";
-    case Stream::situational: return "situational";
-    case Stream::interaction: return "interaction";
+    case Stream::attention:
+      return "attention";
+    case Stream::positional:
+      return "positional";
+    case Stream::situational:
+      return "situational";
+    case Stream::interaction:
+      return "interaction";
   }
   return "unknown";
 }
 
 const char* short_name(Stream s) noexcept {
   switch (s) {
-    case Stream::attention: return "att";
-    case Stream::positional: return "pos";
-    case Stream::situational: return "sit";
-    case Stream::interaction: return "int";
+    case Stream::attention:
+      return "att";
+    case Stream::positional:
+      return "pos";
+    case Stream::situational:
+      return "sit";
+    case Stream::interaction:
+      return "int";
   }
   return "unknown";
 }
@@ -75,7 +83,8 @@ Result<FeatureSchema> FeatureSchema::create(std::string version, std::vector<Fea
   s.pairs_ = std::move(pairs);
   for (int st = 0; st < kNumRawStreams; ++st) {
     if (s.by_stream_[st].empty()) {
-      return invalid_argument(std::string("feature schema: stream ") + to_string(static_cast<Stream>(st)) + " has no features");
+      return invalid_argument(std::string("feature schema: stream ") + to_string(static_cast<Stream>(st)) +
+                              " has no features");
     }
   }
   if (s.pairs_.empty()) return invalid_argument("feature schema: the pair list is empty");
@@ -83,7 +92,8 @@ Result<FeatureSchema> FeatureSchema::create(std::string version, std::vector<Fea
   std::string canon = "curbside-feature-schema\n" + s.version_ + "\n";
   for (int st = 0; st < kNumRawStreams; ++st) {
     for (int idx : s.by_stream_[st]) {
-      canon += std::string(short_name(static_cast<Stream>(st))) + "|" + s.features_[idx].name + "|" + s.features_[idx].unit + "\n";
+      canon += std::string(short_name(static_cast<Stream>(st))) + "|" + s.features_[idx].name + "|" +
+               s.features_[idx].unit + "\n";
     }
   }
   for (const auto& p : s.pairs_) {
@@ -139,7 +149,8 @@ Result<FeatureSchema> FeatureSchema::from_json(const nlohmann::json& j) {
   const std::string where = "feature_schema";
   if (!j.is_object()) return invalid_argument(where + " must be an object");
   if (!j.contains("version") || !j["version"].is_string()) return invalid_argument(where + ".version must be a string");
-  if (!j.contains("features") || !j["features"].is_array()) return invalid_argument(where + ".features must be an array");
+  if (!j.contains("features") || !j["features"].is_array())
+    return invalid_argument(where + ".features must be an array");
   if (!j.contains("pairs") || !j["pairs"].is_array()) return invalid_argument(where + ".pairs must be an array");
   std::vector<FeatureSpec> features;
   for (size_t i = 0; i < j["features"].size(); ++i) {
@@ -150,8 +161,8 @@ Result<FeatureSchema> FeatureSchema::from_json(const nlohmann::json& j) {
     }
     auto stream = stream_from_string(f["stream"].get<std::string>(), w + ".stream");
     if (!stream) return stream.status();
-    features.push_back({f["name"].get<std::string>(), *stream, f["unit"].get<std::string>(),
-                        f.value("definition", std::string())});
+    features.push_back(
+        {f["name"].get<std::string>(), *stream, f["unit"].get<std::string>(), f.value("definition", std::string())});
   }
   // Pairs name features; resolve each name to (stream, index within stream).
   std::vector<FeaturePair> pairs;
@@ -167,8 +178,16 @@ Result<FeatureSchema> FeatureSchema::from_json(const nlohmann::json& j) {
     std::vector<int> rank(kNumRawStreams, 0);
     for (const auto& f : features) {
       const int st = static_cast<int>(f.stream);
-      if (f.name == p["u"].get<std::string>()) { fp.u_stream = f.stream; fp.u_index = rank[st]; found_u = true; }
-      if (f.name == p["v"].get<std::string>()) { fp.v_stream = f.stream; fp.v_index = rank[st]; found_v = true; }
+      if (f.name == p["u"].get<std::string>()) {
+        fp.u_stream = f.stream;
+        fp.u_index = rank[st];
+        found_u = true;
+      }
+      if (f.name == p["v"].get<std::string>()) {
+        fp.v_stream = f.stream;
+        fp.v_index = rank[st];
+        found_v = true;
+      }
       ++rank[st];
     }
     if (!found_u) return invalid_argument(w + ".u names unknown feature '" + p["u"].get<std::string>() + "'");

@@ -22,14 +22,14 @@ enum class Stream : int { attention = 0, positional = 1, situational = 2, intera
 inline constexpr int kNumStreams = 4;
 inline constexpr int kNumRawStreams = 3;  // interaction is computed by the model, never sent
 
-[[nodiscard]] const char* to_string(Stream s) noexcept;       // "attention", ...
-[[nodiscard]] const char* short_name(Stream s) noexcept;      // "att", "pos", "sit", "int" (MODEL.md §8)
+[[nodiscard]] const char* to_string(Stream s) noexcept;   // "attention", ...
+[[nodiscard]] const char* short_name(Stream s) noexcept;  // "att", "pos", "sit", "int" (MODEL.md §8)
 
 struct FeatureSpec {
-  std::string name;        // unique within the schema, snake_case, e.g. "looking_at_vehicle"
+  std::string name;                   // unique within the schema, snake_case, e.g. "looking_at_vehicle"
   Stream stream = Stream::attention;  // attention, positional or situational (never interaction)
-  std::string unit;        // "1", "px", "px/frame", "km/h", "count", ...
-  std::string definition;  // one sentence: how it is computed from a 15-frame window
+  std::string unit;                   // "1", "px", "px/frame", "km/h", "count", ...
+  std::string definition;             // one sentence: how it is computed from a 15-frame window
 };
 
 // Interaction feature k = raw[u] * raw[v] (MODEL.md §1); u and v name features of two different

@@ -41,20 +41,23 @@ TEST(FeatureSchema, HashIsStableAndContentSensitive) {
   auto s = small_schema();
   // Pinned: changing the canonical text silently would break every deployed client.
   EXPECT_EQ(s.hash(), small_schema().hash());
-  auto other = FeatureSchema::create("test-1",
-                                     {{"looking", Stream::attention, "1", ""},
-                                      {"height", Stream::positional, "m", ""},
-                                      {"speed", Stream::situational, "km/h", ""},
-                                      {"hesitation", Stream::attention, "1", ""}},
-                                     {{Stream::attention, 0, Stream::positional, 0},
-                                      {Stream::attention, 1, Stream::situational, 0}});
+  auto other = FeatureSchema::create(
+      "test-1",
+      {{"looking", Stream::attention, "1", ""},
+       {"height", Stream::positional, "m", ""},
+       {"speed", Stream::situational, "km/h", ""},
+       {"hesitation", Stream::attention, "1", ""}},
+      {{Stream::attention, 0, Stream::positional, 0}, {Stream::attention, 1, Stream::situational, 0}});
   ASSERT_TRUE(other.ok());
   EXPECT_NE(other->hash(), s.hash());  // unit changed
 }
 
 TEST(FeatureSchema, RejectsPairWithinOneStream) {
-  auto s = FeatureSchema::create("v", {{"a", Stream::attention, "1", ""}, {"b", Stream::attention, "1", ""},
-                                       {"p", Stream::positional, "1", ""}, {"s", Stream::situational, "1", ""}},
+  auto s = FeatureSchema::create("v",
+                                 {{"a", Stream::attention, "1", ""},
+                                  {"b", Stream::attention, "1", ""},
+                                  {"p", Stream::positional, "1", ""},
+                                  {"s", Stream::situational, "1", ""}},
                                  {{Stream::attention, 0, Stream::attention, 1}});
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.status().code(), ErrorCode::invalid_argument);

@@ -21,7 +21,10 @@ TEST(Gelu, MatchesExactErfFormOverADenseRange) {
     const double xd = x[i];
     const double ref = 0.5 * xd * (1.0 + std::erf(xd / std::sqrt(2.0)));
     const double err = std::abs(y[i] - ref) / std::max(1.0, std::abs(xd));
-    if (err > worst) { worst = err; worst_x = x[i]; }
+    if (err > worst) {
+      worst = err;
+      worst_x = x[i];
+    }
   }
   EXPECT_LE(worst, 1e-6) << "at x = " << worst_x;
 }

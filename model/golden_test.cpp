@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "curbside/model/model.hpp"
 #include "curbside/base/safetensors.hpp"
+#include "curbside/model/model.hpp"
 #include "curbside/model/sample_csv.hpp"
 
 namespace curbside {
@@ -73,7 +73,7 @@ TEST(Golden, EngineReproducesTheReferenceOutputs) {
     const auto& e = expected[r];
     const std::string where = "golden row " + e.at("row");
     EXPECT_EQ(table->ids[r], e.at("id")) << where;
-    const std::string error = !table->errors[r].empty() ? table->errors[r]
+    const std::string error = !table->errors[r].empty()        ? table->errors[r]
                               : out[r].status != ErrorCode::ok ? describe(out[r].error, schema)
                                                                : std::string();
     if (e.at("status") != "ok") {

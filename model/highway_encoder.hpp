@@ -11,10 +11,10 @@ namespace curbside {
 
 struct HighwayEncoder {
   int d = 0;
-  PackedLinear tpg;           // [enc.<s>.t1; enc.<s>.p; enc.<s>.g] weights [3d,in], biases [3d]
+  PackedLinear tpg;             // [enc.<s>.t1; enc.<s>.p; enc.<s>.g] weights [3d,in], biases [3d]
   const float* ln_w = nullptr;  // enc.<s>.ln.weight [d]
   const float* ln_b = nullptr;  // enc.<s>.ln.bias [d]
-  PackedLinear t2;            // enc.<s>.t2.weight [d,d], enc.<s>.t2.bias [d]
+  PackedLinear t2;              // enc.<s>.t2.weight [d,d], enc.<s>.t2.bias [d]
   const float* emb = nullptr;   // stream_emb row of this stream [d]
 };
 

@@ -35,7 +35,8 @@ const char* nan_or_inf(float v) { return std::isnan(v) ? "NaN" : "infinite"; }
 std::string describe(const InputError& e) {
   const std::string s = to_string(e.stream);
   switch (e.problem) {
-    case InputProblem::none: return "ok";
+    case InputProblem::none:
+      return "ok";
     case InputProblem::wrong_size:
       return s + " has " + std::to_string(e.got) + " values, expected " + std::to_string(e.expected);
     case InputProblem::non_finite:

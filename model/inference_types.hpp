@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <string>
 
-#include "curbside/model/feature_schema.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/feature_schema.hpp"
 
 namespace curbside {
 
@@ -47,19 +47,19 @@ enum class InputProblem : uint8_t {
 struct InputError {
   InputProblem problem = InputProblem::none;
   Stream stream = Stream::attention;
-  int index = -1;      // feature index within the stream (non_finite, out_of_range); output index
-                       // (non_finite_output)
-  int got = 0;         // received size (wrong_size)
-  int expected = 0;    // expected size (wrong_size)
-  float value = 0.0f;  // the offending raw value (non_finite, out_of_range) or output (non_finite_output)
-  float scaled = 0.0f; // (value - median) / iqr, as the engine computed it (out_of_range)
-  float bound = 0.0f;  // the largest |scaled| accepted: kMaxScaledInput (out_of_range)
+  int index = -1;       // feature index within the stream (non_finite, out_of_range); output index
+                        // (non_finite_output)
+  int got = 0;          // received size (wrong_size)
+  int expected = 0;     // expected size (wrong_size)
+  float value = 0.0f;   // the offending raw value (non_finite, out_of_range) or output (non_finite_output)
+  float scaled = 0.0f;  // (value - median) / iqr, as the engine computed it (out_of_range)
+  float bound = 0.0f;   // the largest |scaled| accepted: kMaxScaledInput (out_of_range)
 };
 
 // Outputs in the order InputError::index counts them for non_finite_output: the 8 scalars,
 // then attention[t][u] as 8 + 4t + u.
-inline constexpr const char* kOutputNames[8] = {"logit", "p_raw", "p_cal", "confidence",
-                                                "kl",    "kl_score", "d2", "d2_cc"};
+inline constexpr const char* kOutputNames[8] = {"logit", "p_raw",    "p_cal", "confidence",
+                                                "kl",    "kl_score", "d2",    "d2_cc"};
 inline constexpr int kNumOutputs = 8 + 16;
 
 // "situational[3] is NaN", "positional has 9 values, expected 10",
@@ -71,16 +71,16 @@ struct PedestrianOutput {
   ErrorCode status = ErrorCode::ok;  // ok; invalid_argument (input refused) or internal
                                      // (non_finite_output) with `error` set
   InputError error;
-  float logit = 0.0f;       // §5; NaN when status != ok (as are all floats below)
-  float p_raw = 0.0f;       // sigmoid(logit)
-  float p_cal = 0.0f;       // sigmoid(logit / tau)
-  bool crossing = false;    // p_cal >= threshold
-  float confidence = 0.0f;  // max(p_cal, 1 - p_cal)
-  float kl = 0.0f;          // §6
-  float kl_score = 0.0f;    // sigmoid(kl)
-  float d2 = 0.0f;          // class-agnostic Mahalanobis D²
-  float d2_cc = 0.0f;       // class-conditional D² (min over classes)
-  bool abstain = false;     // d2_cc > abstain_threshold (true for rejected rows)
+  float logit = 0.0f;          // §5; NaN when status != ok (as are all floats below)
+  float p_raw = 0.0f;          // sigmoid(logit)
+  float p_cal = 0.0f;          // sigmoid(logit / tau)
+  bool crossing = false;       // p_cal >= threshold
+  float confidence = 0.0f;     // max(p_cal, 1 - p_cal)
+  float kl = 0.0f;             // §6
+  float kl_score = 0.0f;       // sigmoid(kl)
+  float d2 = 0.0f;             // class-agnostic Mahalanobis D²
+  float d2_cc = 0.0f;          // class-conditional D² (min over classes)
+  bool abstain = false;        // d2_cc > abstain_threshold (true for rejected rows)
   float attention[4][4] = {};  // head-averaged cross-stream attention, rows sum to 1 (a,p,s,i)
 };
 

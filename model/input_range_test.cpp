@@ -237,8 +237,10 @@ TEST_F(DefaultBundleRange, RandomRowsWithinTheBoundAreNeverOkWithANonFiniteOutpu
       for (int i = 0; i < model_->dims().in[s]; ++i) {
         // Quarter by quarter: anywhere in the box, its corners, sparse corners, near the data.
         const int mode = r % 4;
-        const float t = mode == 0 ? u(gen) : mode == 1 ? (u(gen) < 0 ? -1.0f : 1.0f)
-                        : mode == 2 ? (gen() % 8 == 0 ? (u(gen) < 0 ? -1.0f : 1.0f) : 0.0f) : 0.01f * u(gen);
+        const float t = mode == 0   ? u(gen)
+                        : mode == 1 ? (u(gen) < 0 ? -1.0f : 1.0f)
+                        : mode == 2 ? (gen() % 8 == 0 ? (u(gen) < 0 ? -1.0f : 1.0f) : 0.0f)
+                                    : 0.01f * u(gen);
         rows.set(r, s, i, t * K);
       }
     }
@@ -257,7 +259,7 @@ TEST_F(DefaultBundleRange, RandomRowsWithinTheBoundAreNeverOkWithANonFiniteOutpu
       ASSERT_TRUE(is_rejected_row(o)) << "row " << r;
     }
   }
-  EXPECT_GE(n_ok, n / 4);  // at least the rows near the data
+  EXPECT_GE(n_ok, n / 4);     // at least the rows near the data
   EXPECT_GT(n_saturated, 0);  // the corners do overflow KL: it is published saturated
 }
 

@@ -1,8 +1,8 @@
 #include "curbside/model/model.hpp"
 
 #include <cmath>
-#include <limits>
 #include <cstring>
+#include <limits>
 
 namespace curbside {
 namespace {

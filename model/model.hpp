@@ -54,7 +54,8 @@ class Model {
 
  private:
   Model() = default;
-  void forward_chunk(const RawSample* samples, int rows, Workspace& ws, PedestrianOutput* out, float* mu_out) const noexcept;
+  void forward_chunk(const RawSample* samples, int rows, Workspace& ws, PedestrianOutput* out,
+                     float* mu_out) const noexcept;
   bool prepare_row(const RawSample& s, Workspace& ws, int r, InputError* error) const noexcept;
 
   ModelConfig config_;
@@ -62,14 +63,14 @@ class Model {
   std::vector<FeaturePair> pairs_;  // interaction pair list (MODEL.md §1), from the schema
   AlignedBuffer arena_;             // every weight below points into it
 
-  const float* median_[4] = {};  // scaler.<s>.median
-  const float* iqr_[4] = {};     // scaler.<s>.iqr with 0 replaced by 1 (MODEL.md §1)
-  HighwayEncoder enc_[4];        // enc.att, enc.pos, enc.sit, enc.int (+ stream_emb rows)
+  const float* median_[4] = {};           // scaler.<s>.median
+  const float* iqr_[4] = {};              // scaler.<s>.iqr with 0 replaced by 1 (MODEL.md §1)
+  HighwayEncoder enc_[4];                 // enc.att, enc.pos, enc.sit, enc.int (+ stream_emb rows)
   std::vector<TransformerLayer> layers_;  // layers.<l>
-  MultiheadAttention xattn_;     // xattn.*
-  PackedLinear z_proj_;          // [head.l0; vae.mu; vae.lv]: all three read z
-  ClassificationHead head_;      // head.*
-  UncertaintyHead uncertainty_;  // maha.*
+  MultiheadAttention xattn_;              // xattn.*
+  PackedLinear z_proj_;                   // [head.l0; vae.mu; vae.lv]: all three read z
+  ClassificationHead head_;               // head.*
+  UncertaintyHead uncertainty_;           // maha.*
 };
 
 }  // namespace curbside

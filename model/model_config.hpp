@@ -8,8 +8,8 @@
 
 #include <array>
 
-#include "curbside/model/feature_schema.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/feature_schema.hpp"
 
 namespace curbside {
 

@@ -44,8 +44,16 @@ TEST(Engine, TinyModelMatchesReferenceForEveryBatchSize1To64) {
 
 TEST(Engine, MidSizeModelMatchesReferenceForEveryBatchSize1To64) {
   RandomBundleOptions o;
-  o.d = 32; o.heads = 4; o.layers = 2; o.ff = 128; o.d_z = 8;
-  o.n_att = 7; o.n_pos = 5; o.n_sit = 20; o.n_int = 6; o.seed = 7;
+  o.d = 32;
+  o.heads = 4;
+  o.layers = 2;
+  o.ff = 128;
+  o.d_z = 8;
+  o.n_att = 7;
+  o.n_pos = 5;
+  o.n_sit = 20;
+  o.n_int = 6;
+  o.seed = 7;
   const Bundle b = make_random_bundle(o);
   auto model = make_model(b);
   auto ws = Workspace::create(*model, 64);
@@ -55,8 +63,16 @@ TEST(Engine, MidSizeModelMatchesReferenceForEveryBatchSize1To64) {
 
 TEST(Engine, DefaultDimsMatchReference) {
   RandomBundleOptions o;
-  o.d = 128; o.heads = 4; o.layers = 2; o.ff = 512; o.d_z = 32;
-  o.n_att = 12; o.n_pos = 10; o.n_sit = 48; o.n_int = 12; o.seed = 3;
+  o.d = 128;
+  o.heads = 4;
+  o.layers = 2;
+  o.ff = 512;
+  o.d_z = 32;
+  o.n_att = 12;
+  o.n_pos = 10;
+  o.n_sit = 48;
+  o.n_int = 12;
+  o.seed = 3;
   const Bundle b = make_random_bundle(o);
   auto model = make_model(b);
   auto ws = Workspace::create(*model, 64);
@@ -66,7 +82,12 @@ TEST(Engine, DefaultDimsMatchReference) {
 
 TEST(Engine, ExtremeInputsAndLargeWeightsStillMatchReference) {
   RandomBundleOptions o;
-  o.d = 32; o.heads = 2; o.layers = 2; o.ff = 64; o.d_z = 8; o.seed = 11;
+  o.d = 32;
+  o.heads = 2;
+  o.layers = 2;
+  o.ff = 64;
+  o.d_z = 8;
+  o.seed = 11;
   const Bundle b = make_random_bundle(o);
   auto model = make_model(b);
   auto ws = Workspace::create(*model, 16);

@@ -119,14 +119,19 @@ TEST(NoMalloc, TheNonFiniteOutputGuardNeverAllocates) {
   EXPECT_EQ(allocations, 0);
 }
 
-TEST(NoMalloc, TinyModelInferNeverAllocatesForBatch1To64) {
-  run_all_batch_sizes(RandomBundleOptions{}, 64, 1);
-}
+TEST(NoMalloc, TinyModelInferNeverAllocatesForBatch1To64) { run_all_batch_sizes(RandomBundleOptions{}, 64, 1); }
 
 TEST(NoMalloc, DefaultDimsInferNeverAllocatesForBatch1To256) {
   RandomBundleOptions o;
-  o.d = 128; o.heads = 4; o.layers = 2; o.ff = 512; o.d_z = 32;
-  o.n_att = 12; o.n_pos = 10; o.n_sit = 48; o.n_int = 12;
+  o.d = 128;
+  o.heads = 4;
+  o.layers = 2;
+  o.ff = 512;
+  o.d_z = 32;
+  o.n_att = 12;
+  o.n_pos = 10;
+  o.n_sit = 48;
+  o.n_int = 12;
   run_all_batch_sizes(o, 256, 32);  // every size up to 64, then 96, 128, ..., 256
 }
 

@@ -62,26 +62,47 @@ void panel_rows(const float* x, int ldx, int in, int rows, const float* wp, int 
   const float* xr = x + r * ldx;
   float* yr = y + r * ldy;
   switch (rows - r) {  // the remainder, < kTileRows
-    case 0: break;
-    case 1: tile<1, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-    case 2: tile<2, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-    case 3: tile<3, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-    case 4: tile<4, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-    case 5: tile<5, NV>(xr, ldx, in, wp, width, b, yr, ldy, e); break;
-    default: break;  // unreachable: rows - r < kTileRows
+    case 0:
+      break;
+    case 1:
+      tile<1, NV>(xr, ldx, in, wp, width, b, yr, ldy, e);
+      break;
+    case 2:
+      tile<2, NV>(xr, ldx, in, wp, width, b, yr, ldy, e);
+      break;
+    case 3:
+      tile<3, NV>(xr, ldx, in, wp, width, b, yr, ldy, e);
+      break;
+    case 4:
+      tile<4, NV>(xr, ldx, in, wp, width, b, yr, ldy, e);
+      break;
+    case 5:
+      tile<5, NV>(xr, ldx, in, wp, width, b, yr, ldy, e);
+      break;
+    default:
+      break;  // unreachable: rows - r < kTileRows
   }
 }
 
 void panel_any(int nv, const float* x, int ldx, int in, int rows, const float* wp, int width, const float* b, float* y,
                int ldy, Epilogue e) noexcept {
   switch (nv) {
-    case 1: panel_rows<1>(x, ldx, in, rows, wp, width, b, y, ldy, e); break;
+    case 1:
+      panel_rows<1>(x, ldx, in, rows, wp, width, b, y, ldy, e);
+      break;
 #if defined(__AVX512F__)
-    case 2: panel_rows<2>(x, ldx, in, rows, wp, width, b, y, ldy, e); break;
-    case 3: panel_rows<3>(x, ldx, in, rows, wp, width, b, y, ldy, e); break;
-    case 4: panel_rows<4>(x, ldx, in, rows, wp, width, b, y, ldy, e); break;
+    case 2:
+      panel_rows<2>(x, ldx, in, rows, wp, width, b, y, ldy, e);
+      break;
+    case 3:
+      panel_rows<3>(x, ldx, in, rows, wp, width, b, y, ldy, e);
+      break;
+    case 4:
+      panel_rows<4>(x, ldx, in, rows, wp, width, b, y, ldy, e);
+      break;
 #endif
-    default: break;
+    default:
+      break;
   }
 }
 

@@ -27,9 +27,9 @@ inline constexpr int kTileRows = 2;
 #endif
 
 struct PackedLinear {
-  int in = 0;       // columns of x read (x[r*ldx + k], k < in)
-  int out = 0;      // true output width
-  int out_pad = 0;  // out rounded up to 16; y columns [out, out_pad) are written as 0
+  int in = 0;                // columns of x read (x[r*ldx + k], k < in)
+  int out = 0;               // true output width
+  int out_pad = 0;           // out rounded up to 16; y columns [out, out_pad) are written as 0
   const float* w = nullptr;  // packed panels, packed_weight_floats(in, out) floats, 64-byte aligned
   const float* b = nullptr;  // out_pad floats (zero padded), 64-byte aligned
 };

@@ -23,7 +23,8 @@ void check(int rows, int in, int out, Epilogue e) {
   pack_linear(w.data(), b.data(), out, in, pw.data(), pb.data());
   const int ldx = in + 3;  // deliberately not a multiple of 16
   AlignedBuffer xb(static_cast<size_t>(rows) * ldx);
-  for (int r = 0; r < rows; ++r) for (int k = 0; k < in; ++k) xb.data()[r * ldx + k] = x[r * in + k];
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < in; ++k) xb.data()[r * ldx + k] = x[r * in + k];
   const int ldy = pad16(out) + 16;
   AlignedBuffer y(static_cast<size_t>(rows) * ldy);
   for (size_t i = 0; i < y.size(); ++i) y.data()[i] = 0.5f;
@@ -37,7 +38,8 @@ void check(int rows, int in, int out, Epilogue e) {
         for (int k = 0; k < in; ++k) ref += static_cast<double>(x[r * in + k]) * w[static_cast<size_t>(o) * in + k];
       }
       if (e == Epilogue::accumulate) ref += 0.5;
-      ASSERT_NEAR(y.data()[r * ldy + o], ref, 1e-4) << "rows " << rows << " in " << in << " out " << out << " at " << r << "," << o;
+      ASSERT_NEAR(y.data()[r * ldy + o], ref, 1e-4)
+          << "rows " << rows << " in " << in << " out " << out << " at " << r << "," << o;
     }
     EXPECT_EQ(y.data()[r * ldy + pad16(out)], 0.5f) << "wrote past out_pad";
   }

@@ -64,7 +64,8 @@ std::vector<Vec> mha(const Ref& r, const std::string& p, const std::vector<Vec>&
   }
   std::vector<Vec> cat(4, Vec(d, 0.0));
   if (A) {
-    for (int i = 0; i < 4; ++i) for (int j = 0; j < 4; ++j) A[i][j] = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) A[i][j] = 0;
   }
   for (int h = 0; h < heads; ++h) {
     for (int t = 0; t < 4; ++t) {
@@ -76,7 +77,10 @@ std::vector<Vec> mha(const Ref& r, const std::string& p, const std::vector<Vec>&
       }
       const double mx = *std::max_element(s, s + 4);
       double sum = 0;
-      for (double& e : s) { e = std::exp(e - mx); sum += e; }
+      for (double& e : s) {
+        e = std::exp(e - mx);
+        sum += e;
+      }
       for (double& e : s) e /= sum;
       for (int c = 0; c < dk; ++c) {
         double o = 0;
@@ -107,8 +111,7 @@ double mahalanobis(const Vec& mu, const std::vector<float>& mean, size_t mean_of
 }  // namespace
 
 Result<ReferenceOutput> reference_forward(const Bundle& bundle, const std::vector<float>& attention,
-                                          const std::vector<float>& positional,
-                                          const std::vector<float>& situational) {
+                                          const std::vector<float>& positional, const std::vector<float>& situational) {
   const ModelDims& dims = bundle.config.dims;
   const Ref r{bundle.tensors};
   const std::vector<float>* raw[3] = {&attention, &positional, &situational};
@@ -119,15 +122,18 @@ Result<ReferenceOutput> reference_forward(const Bundle& bundle, const std::vecto
                               std::to_string(dims.in[s]));
     }
     for (size_t i = 0; i < raw[s]->size(); ++i) {
-      if (!std::isfinite((*raw[s])[i])) return invalid_argument(std::string(name) + "[" + std::to_string(i) + "] is not finite");
+      if (!std::isfinite((*raw[s])[i]))
+        return invalid_argument(std::string(name) + "[" + std::to_string(i) + "] is not finite");
     }
   }
   // §1: interactions on raw values (float product, as the raw values are float), then scaling.
   std::vector<Vec> streams(4);
   for (int s = 0; s < 3; ++s) streams[s] = Vec(raw[s]->begin(), raw[s]->end());
   for (const FeaturePair& p : bundle.schema.pairs()) {
-    const float prod = (*raw[static_cast<int>(p.u_stream)])[p.u_index] * (*raw[static_cast<int>(p.v_stream)])[p.v_index];
-    if (!std::isfinite(prod)) return invalid_argument("interaction[" + std::to_string(streams[3].size()) + "] is not finite");
+    const float prod =
+        (*raw[static_cast<int>(p.u_stream)])[p.u_index] * (*raw[static_cast<int>(p.v_stream)])[p.v_index];
+    if (!std::isfinite(prod))
+      return invalid_argument("interaction[" + std::to_string(streams[3].size()) + "] is not finite");
     streams[3].push_back(prod);
   }
   const char* sn[4] = {"att", "pos", "sit", "int"};
@@ -159,7 +165,8 @@ Result<ReferenceOutput> reference_forward(const Bundle& bundle, const std::vecto
     std::vector<Vec> n1(4);
     for (int t = 0; t < 4; ++t) n1[t] = r.layer_norm(p + "ln1", X[t]);
     const auto att = mha(r, p + "attn.", n1, dims.heads, nullptr);
-    for (int t = 0; t < 4; ++t) for (int c = 0; c < d; ++c) X[t][c] += att[t][c];
+    for (int t = 0; t < 4; ++t)
+      for (int c = 0; c < d; ++c) X[t][c] += att[t][c];
     for (int t = 0; t < 4; ++t) {
       const Vec f = r.linear(p + "ff2", gelu(r.linear(p + "ff1", r.layer_norm(p + "ln2", X[t]))));
       for (int c = 0; c < d; ++c) X[t][c] += f[c];

@@ -53,13 +53,17 @@ Result<SampleTable> parse_sample_csv(const std::string& text, const FeatureSchem
   if (!std::getline(in, line)) return invalid_argument(where + ": empty file, expected a header line");
   const auto header = split(trim(line));
   // column -> (stream, index) or id (-1)
-  struct Col { int stream; int index; };
+  struct Col {
+    int stream;
+    int index;
+  };
   std::vector<Col> cols;
   std::map<std::string, int> seen;
   int id_col = -1;
   for (size_t c = 0; c < header.size(); ++c) {
     const std::string name = trim(header[c]);
-    if (seen.count(name)) return invalid_argument(where + ": header column " + std::to_string(c + 1) + " '" + name + "' is repeated");
+    if (seen.count(name))
+      return invalid_argument(where + ": header column " + std::to_string(c + 1) + " '" + name + "' is repeated");
     seen[name] = static_cast<int>(c);
     if (name == "id") {
       id_col = static_cast<int>(c);
@@ -143,8 +147,8 @@ std::string describe(const InputError& e, const FeatureSchema& schema) {
 }
 
 std::vector<std::string> output_columns(int d_z_mu) {
-  std::vector<std::string> c = {"row", "id", "status", "error", "logit", "p_raw", "p_cal", "crossing", "confidence",
-                                "kl", "kl_score", "d2", "d2_cc", "abstain"};
+  std::vector<std::string> c = {"row",      "id",         "status", "error",    "logit", "p_raw", "p_cal",
+                                "crossing", "confidence", "kl",     "kl_score", "d2",    "d2_cc", "abstain"};
   for (int t = 0; t < 4; ++t) {
     for (int u = 0; u < 4; ++u) {
       c.push_back(std::string("A_") + short_name(static_cast<Stream>(t)) + "_" + short_name(static_cast<Stream>(u)));
@@ -179,7 +183,8 @@ std::string output_csv_row(int row, const std::string& id, const PedestrianOutpu
   const float vals2[] = {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc};
   for (float v : vals2) s += "," + fmt(v);
   s += std::string(",") + (o.abstain ? "1" : "0");
-  for (int t = 0; t < 4; ++t) for (int u = 0; u < 4; ++u) s += "," + fmt(o.attention[t][u]);
+  for (int t = 0; t < 4; ++t)
+    for (int u = 0; u < 4; ++u) s += "," + fmt(o.attention[t][u]);
   for (int k = 0; k < d_z_mu && mu; ++k) s += "," + fmt(mu[k]);
   return s + "\n";
 }

@@ -10,16 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/model/feature_schema.hpp"
 #include "curbside/model/inference_types.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside {
 
 struct SampleTable {
-  std::vector<std::string> ids;       // the id column, or the row number if there is none
-  std::vector<std::string> errors;    // per row: "" if the row parsed, else "row 3: field x: ..." (no commas)
-  std::vector<float> values[3];       // per raw stream, row-major rows × dim
+  std::vector<std::string> ids;     // the id column, or the row number if there is none
+  std::vector<std::string> errors;  // per row: "" if the row parsed, else "row 3: field x: ..." (no commas)
+  std::vector<float> values[3];     // per raw stream, row-major rows × dim
   int dims[3] = {0, 0, 0};
   int rows() const noexcept { return static_cast<int>(ids.size()); }
   RawSample sample(int r) const noexcept;

@@ -24,8 +24,8 @@ struct TransformerScratch {
   float* y = nullptr;    // n_samples·4 × ld   (LayerNorm output)
   float* qkv = nullptr;  // n_samples·4 × ld_qkv
   int ld_qkv = 0;
-  float* o = nullptr;    // n_samples·4 × ld   (attention heads)
-  float* f = nullptr;    // n_samples·4 × ld_f (feed-forward hidden)
+  float* o = nullptr;  // n_samples·4 × ld   (attention heads)
+  float* f = nullptr;  // n_samples·4 × ld_f (feed-forward hidden)
   int ld_f = 0;
 };
 

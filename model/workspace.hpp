@@ -10,9 +10,9 @@
 
 #include <cstddef>
 
+#include "curbside/base/status.hpp"
 #include "curbside/model/aligned_buffer.hpp"
 #include "curbside/model/model_config.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside {
 
@@ -40,19 +40,30 @@ class Workspace {
   AlignedBuffer arena_;
 
   // Leading dimensions (floats, multiples of 16) and buffers. Names follow MODEL.md.
-  int ld_in_[4] = {};  float* xin_[4] = {};  // scaled streams a, p, s, i
-  int ld_tpg_ = 0;     float* tpg_ = nullptr;  // encoder [t1 | p | g]
-  int ld_t_ = 0;       float* t_ = nullptr;    // encoder T(x)
-  int ld_tok_ = 0;     float* x_ = nullptr;    // token states X, 4 rows per sample
-  float* y_ = nullptr;                         // LN output; later Z = MHA_x output
-  float* o_ = nullptr;                         // attention heads before out_proj
-  int ld_qkv_ = 0;     float* qkv_ = nullptr;
-  int ld_f_ = 0;       float* f_ = nullptr;    // feed-forward hidden
-  int ld_z_ = 0;       float* z_ = nullptr;    // flatten(Z), 4d per sample
-  int ld_zp_ = 0;      float* zp_ = nullptr;   // [l0 z | mu | logvar]
-  int ld_h_[3] = {};   float* h_[3] = {};      // head blocks [r_k | q_k]
-  int ld_c1_ = 0;      float* c1_ = nullptr;
-  int ld_c2_ = 0;      float* c2_ = nullptr;
+  int ld_in_[4] = {};
+  float* xin_[4] = {};  // scaled streams a, p, s, i
+  int ld_tpg_ = 0;
+  float* tpg_ = nullptr;  // encoder [t1 | p | g]
+  int ld_t_ = 0;
+  float* t_ = nullptr;  // encoder T(x)
+  int ld_tok_ = 0;
+  float* x_ = nullptr;  // token states X, 4 rows per sample
+  float* y_ = nullptr;  // LN output; later Z = MHA_x output
+  float* o_ = nullptr;  // attention heads before out_proj
+  int ld_qkv_ = 0;
+  float* qkv_ = nullptr;
+  int ld_f_ = 0;
+  float* f_ = nullptr;  // feed-forward hidden
+  int ld_z_ = 0;
+  float* z_ = nullptr;  // flatten(Z), 4d per sample
+  int ld_zp_ = 0;
+  float* zp_ = nullptr;  // [l0 z | mu | logvar]
+  int ld_h_[3] = {};
+  float* h_[3] = {};  // head blocks [r_k | q_k]
+  int ld_c1_ = 0;
+  float* c1_ = nullptr;
+  int ld_c2_ = 0;
+  float* c2_ = nullptr;
   float* logit_ = nullptr;
   float* kl_ = nullptr;
   float* d2_ = nullptr;

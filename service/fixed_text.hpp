@@ -46,7 +46,10 @@ class FixedText {
   }
   const char* c_str() const noexcept { return buf_; }
   size_t size() const noexcept { return len_; }
-  void clear() noexcept { len_ = 0; buf_[0] = '\0'; }
+  void clear() noexcept {
+    len_ = 0;
+    buf_[0] = '\0';
+  }
 
  private:
   char buf_[N + 1] = {};

@@ -1,7 +1,7 @@
 // FrameSlot: one preallocated, fixed-size copy of a received FeatureFrame plus the intake verdict.
 // Slots are created once per worker at start-up and cycle receive thread -> worker -> receive
 // thread through lock-free queues, so taking a frame never allocates.
-//   FrameSlot* s = pool.acquire();  translate_frame(sample, model, *s);  worker.push(s);
+//   FrameSlot* s = worker.acquire();  translate_frame(sample, *generation, now_ns, *s);  worker.submit(s);
 // Thread safety: owned by exactly one thread at a time (the queue hand-off orders the accesses).
 #pragma once
 
@@ -21,24 +21,24 @@ inline constexpr int kPedestrianFloats = 3 * kMaxStreamFeatures;  // att | pos |
 // describe_frame_error() without heap allocation.
 enum class FrameField : uint8_t {
   none = 0,
-  schema_hash,      // got / expected hold the two hashes
-  pedestrians,      // got = count (0 = empty frame, > MAX_PEDESTRIANS = oversize)
-  stream_size,      // pedestrian, stream, got = size, expected = model dim
-  non_finite,       // pedestrian, stream, index; value_bits = the float's bits
-  duplicate_track,  // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
-  decode,           // the sample broke an IDL bound (dds::CdrVerdict): pedestrian, stream, got, expected = the
-                    // bound, index = CdrProblem << 8 | CdrField
-  frame_seq,        // got = frame_seq, expected = the vehicle's last accepted, index = max_seq_jump
-  source_stamp,     // got = source_stamp_ns, expected = now; stream 0 too old (index = max age ms),
-                    // 1 in the future (index = max skew ms)
-  out_of_range,     // pedestrian, stream, index; value = the raw value, bound = K (engine, |x - median| / iqr)
-  non_finite_output,// pedestrian: the engine produced a non-finite output (answered INTERNAL)
+  schema_hash,        // got / expected hold the two hashes
+  pedestrians,        // got = count (0 = empty frame, > MAX_PEDESTRIANS = oversize)
+  stream_size,        // pedestrian, stream, got = size, expected = model dim
+  non_finite,         // pedestrian, stream, index; value_bits = the float's bits
+  duplicate_track,    // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
+  decode,             // the sample broke an IDL bound (dds::CdrVerdict): pedestrian, stream, got, expected = the
+                      // bound, index = CdrProblem << 8 | CdrField
+  frame_seq,          // got = frame_seq, expected = the vehicle's last accepted, index = max_seq_jump
+  source_stamp,       // got = source_stamp_ns, expected = now; stream 0 too old (index = max age ms),
+                      // 1 in the future (index = max skew ms)
+  out_of_range,       // pedestrian, stream, index; value = the raw value, bound = K (engine, |x - median| / iqr)
+  non_finite_output,  // pedestrian: the engine produced a non-finite output (answered INTERNAL)
 };
 
 struct FrameError {
   FrameField field = FrameField::none;
   int pedestrian = -1;
-  int stream = 0;     // 0 attention, 1 positional, 2 situational, 3 interaction (computed)
+  int stream = 0;  // 0 attention, 1 positional, 2 situational, 3 interaction (computed)
   int index = -1;
   uint64_t got = 0;
   uint64_t expected = 0;
@@ -55,11 +55,13 @@ struct FrameSlot {
   VehicleState* vehicle = nullptr;  // for shedding and its in-flight count; null for a test's bare slot
   FrameError error;                 // field != none: answer INVALID_ARGUMENT, no inference
   int n_pedestrians = 0;
-  int dims[3] = {0, 0, 0};          // values per stream (equal to the model's when valid)
+  int dims[3] = {0, 0, 0};  // values per stream (equal to the model's when valid)
   uint32_t track_id[kMaxPedestrians] = {};
   float values[kMaxPedestrians * kPedestrianFloats] = {};  // [ped][stream][feature]
 
-  const float* stream(int ped, int s) const noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
+  const float* stream(int ped, int s) const noexcept {
+    return values + ped * kPedestrianFloats + s * kMaxStreamFeatures;
+  }
   float* stream(int ped, int s) noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
 };
 

@@ -8,10 +8,14 @@ namespace {
 
 const char* stream_name(int s) noexcept {
   switch (s) {
-    case 0: return "attention";
-    case 1: return "positional";
-    case 2: return "situational";
-    default: return "interaction";
+    case 0:
+      return "attention";
+    case 1:
+      return "positional";
+    case 2:
+      return "situational";
+    default:
+      return "interaction";
   }
 }
 
@@ -51,7 +55,8 @@ void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, 
     for (int s = 0; s < 3; ++s) {
       const auto& v = stream_of(peds[static_cast<size_t>(p)], s);
       if (v.size() != static_cast<size_t>(model.dims[s])) {
-        slot.error = FrameError{FrameField::stream_size, p, s, -1, v.size(), static_cast<uint64_t>(model.dims[s]), 0.0f};
+        slot.error =
+            FrameError{FrameField::stream_size, p, s, -1, v.size(), static_cast<uint64_t>(model.dims[s]), 0.0f};
         return;
       }
       float* dst = slot.stream(p, s);
@@ -124,7 +129,10 @@ void describe_frame_error(const FrameError& e, ErrorText& t) noexcept {
       if (e.got == 0) {
         t.append("pedestrians: empty (a frame needs 1..").append_uint(e.expected).append(")");
       } else {
-        t.append("pedestrians: ").append_uint(e.got).append(" entries, more than MAX_PEDESTRIANS = ").append_uint(e.expected);
+        t.append("pedestrians: ")
+            .append_uint(e.got)
+            .append(" entries, more than MAX_PEDESTRIANS = ")
+            .append_uint(e.expected);
       }
       return;
     case FrameField::stream_size:
@@ -182,7 +190,9 @@ void describe_frame_error(const FrameError& e, ErrorText& t) noexcept {
 }
 
 void prepare_intent(msg::IntentFrame& intent) { intent.pedestrians().reserve(msg::MAX_PEDESTRIANS); }
-void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent) { intent.pedestrians().reserve(msg::MAX_PEDESTRIANS); }
+void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent) {
+  intent.pedestrians().reserve(msg::MAX_PEDESTRIANS);
+}
 
 void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
   intent.vehicle_id(slot.vehicle_id);

@@ -4,7 +4,7 @@
 // objects were prepared with prepare_intent() (bounded strings are fixed_string, sequences are
 // reserved to their bound).
 //   translate_frame(sample, *generation, now_ns, *slot);   // slot->error says what was wrong
-//   fill_intent(*slot, *generation, outputs, intent);
+//   fill_intent_header(*slot, *generation, intent);  fill_intent_pedestrians(*slot, outputs, intent);
 // Thread safety: pure functions over their arguments.
 #pragma once
 

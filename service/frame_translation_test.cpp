@@ -122,10 +122,14 @@ TEST_F(FrameTranslation, HeaderAndDecodeErrorsNameTheirField) {
   ErrorText t;
   describe_frame_error(FrameError{FrameField::frame_seq, -1, 0, 1000, uint64_t{1} << 62, 5, 0.0f, 0.0f}, t);
   EXPECT_STREQ(t.c_str(),
-               "frame_seq: 4611686018427387904 is 4611686018427387899 after the vehicle's last (5), more than max_seq_jump = 1000");
+               "frame_seq: 4611686018427387904 is 4611686018427387899 after the vehicle's last (5), more than "
+               "max_seq_jump = 1000");
   const uint64_t now = 2'000'000'000'000'000'000ULL;
-  describe_frame_error(FrameError{FrameField::source_stamp, -1, 1, 1000, now + 3'600'000'000'000ULL, now, 0.0f, 0.0f}, t);
-  EXPECT_STREQ(t.c_str(), "source_stamp_ns: 2000003600000000000 is 3600000 ms ahead of the service's clock, more than max_stamp_skew_ms = 1000");
+  describe_frame_error(FrameError{FrameField::source_stamp, -1, 1, 1000, now + 3'600'000'000'000ULL, now, 0.0f, 0.0f},
+                       t);
+  EXPECT_STREQ(t.c_str(),
+               "source_stamp_ns: 2000003600000000000 is 3600000 ms ahead of the service's clock, more than "
+               "max_stamp_skew_ms = 1000");
   describe_frame_error(FrameError{FrameField::source_stamp, -1, 0, 10000, 0, now, 0.0f, 0.0f}, t);
   EXPECT_STREQ(t.c_str(), "source_stamp_ns: 0 is 2000000000000 ms old, more than max_stamp_age_ms = 10000");
 
@@ -148,8 +152,14 @@ TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {
   const auto f = frame(2);
   translate_frame(f, *model_, 42, *slot_);
   PedestrianOutput out[2];
-  out[0].p_raw = 0.25f; out[0].p_cal = 0.3f; out[0].crossing = false; out[0].confidence = 0.7f;
-  out[0].kl_score = 0.5f; out[0].d2 = 3.0f; out[0].d2_cc = 2.0f; out[0].attention[1][2] = 0.75f;
+  out[0].p_raw = 0.25f;
+  out[0].p_cal = 0.3f;
+  out[0].crossing = false;
+  out[0].confidence = 0.7f;
+  out[0].kl_score = 0.5f;
+  out[0].d2 = 3.0f;
+  out[0].d2_cc = 2.0f;
+  out[0].attention[1][2] = 0.75f;
   out[1] = out[0];
   out[1].crossing = true;
   out[1].abstain = true;

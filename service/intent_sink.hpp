@@ -1,6 +1,6 @@
 // IntentSink: where a worker hands each finished answer. The service's sink writes the DDS intent
 // topic (and its ROS 2 mirror); tests use an in-memory sink, so the worker is testable without DDS.
-//   class MySink : public IntentSink { void publish(msg::IntentFrame& f) noexcept override; };
+//   class MySink : public IntentSink { bool publish(msg::IntentFrame& f) noexcept override; };  // false: not sent
 // Thread safety: publish() is called concurrently by every worker; implementations must allow it.
 #pragma once
 

@@ -34,7 +34,8 @@ void LatencyHistogram::record_us(double us) noexcept {
 }
 
 double LatencyHistogram::add_to(Counts& into) const noexcept {
-  for (int b = 0; b < kBuckets; ++b) into[static_cast<size_t>(b)] += counts_[static_cast<size_t>(b)].load(std::memory_order_relaxed);
+  for (int b = 0; b < kBuckets; ++b)
+    into[static_cast<size_t>(b)] += counts_[static_cast<size_t>(b)].load(std::memory_order_relaxed);
   return max_us_.load(std::memory_order_relaxed);
 }
 

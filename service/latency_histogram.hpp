@@ -1,8 +1,9 @@
 // LatencyHistogram: fixed-size log-linear histogram of durations in microseconds (8 sub-buckets
 // per power of two, 0.5 us .. ~2^31 us, relative bucket error <= 12.5 %), recorded by one thread
 // and read by another with relaxed atomics: no allocation, no locks.
-//   LatencyHistogram h;  h.record_us(137.0);  LatencySummary s = summarize({&h}, 1);
-// Thread safety: record_us() from one thread at a time; snapshot()/summarize() from any thread
+//   LatencyHistogram h;  h.record_us(137.0);
+//   LatencyHistogram::Counts c{};  const double max = h.add_to(c);  LatencySummary s = summarize(c, max);
+// Thread safety: record_us() from one thread at a time; add_to()/summarize() from any thread
 // (they see a slightly stale but consistent-enough picture for monitoring).
 #pragma once
 

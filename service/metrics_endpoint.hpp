@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "curbside/idl/curbside.h"
 #include "curbside/base/status.hpp"
+#include "curbside/idl/curbside.h"
 
 namespace httplib {
 class Server;

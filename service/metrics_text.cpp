@@ -17,10 +17,14 @@ std::string escape_label(std::string_view v) {
   std::string out;
   out.reserve(v.size());
   for (char c : v) {
-    if (c == '\\') out += "\\\\";
-    else if (c == '"') out += "\\\"";
-    else if (c == '\n') out += "\\n";
-    else out += c;
+    if (c == '\\')
+      out += "\\\\";
+    else if (c == '"')
+      out += "\\\"";
+    else if (c == '\n')
+      out += "\\n";
+    else
+      out += c;
   }
   return out;
 }
@@ -31,8 +35,10 @@ std::string number(double v) {
   // Counters print as exact integers; other values with 15 significant digits (what a double
   // holds exactly, and enough for a nanosecond stamp in seconds to the microsecond).
   char buf[64];
-  if (v == std::floor(v) && std::fabs(v) < 1e15) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (v == std::floor(v) && std::fabs(v) < 1e15)
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.15g", v);
   return buf;
 }
 
@@ -70,7 +76,8 @@ void percentiles(Writer& w, const char* stage, const msg::LatencyQuantiles& q) {
   const std::pair<const char*, float> points[] = {
       {"50", q.p50_us()}, {"90", q.p90_us()}, {"99", q.p99_us()}, {"99.9", q.p999_us()}, {"100", q.max_us()}};
   for (const auto& [percentile, value_us] : points) {
-    w.sample("curbside_latency_percentile_seconds", std::string("stage=\"") + stage + "\",percentile=\"" + percentile + "\"",
+    w.sample("curbside_latency_percentile_seconds",
+             std::string("stage=\"") + stage + "\",percentile=\"" + percentile + "\"",
              static_cast<double>(value_us) / 1e6);
   }
 }
@@ -90,18 +97,22 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
                escape_label(s.model().weights_sha256().to_string()) + "\"",
            1);
   w.family("curbside_state", "gauge", "1 for the service's current state, 0 for the others.");
-  for (auto st : kStates) w.sample("curbside_state", std::string("state=\"") + dds::service_state_name(st) + "\"", st == s.state() ? 1 : 0);
+  for (auto st : kStates)
+    w.sample("curbside_state", std::string("state=\"") + dds::service_state_name(st) + "\"", st == s.state() ? 1 : 0);
   w.single("curbside_status_timestamp_seconds", "gauge", "Wall-clock time of the status these numbers come from.",
            static_cast<double>(s.stamp_ns()) / 1e9);
-  w.single("curbside_frames_received_total", "counter", "Feature frames taken from DDS.", static_cast<double>(s.received()));
-  w.single("curbside_frames_answered_total", "counter", "Intent samples published, any status (publish failures excluded).", static_cast<double>(s.answered()));
-  w.single("curbside_frames_invalid_total", "counter", "Frames answered INVALID_ARGUMENT.", static_cast<double>(s.invalid()));
+  w.single("curbside_frames_received_total", "counter", "Feature frames taken from DDS.",
+           static_cast<double>(s.received()));
+  w.single("curbside_frames_answered_total", "counter",
+           "Intent samples published, any status (publish failures excluded).", static_cast<double>(s.answered()));
+  w.single("curbside_frames_invalid_total", "counter", "Frames answered INVALID_ARGUMENT.",
+           static_cast<double>(s.invalid()));
   w.single("curbside_frames_expired_total", "counter", "Frames answered EXPIRED (older than deadline_ms at dequeue).",
            static_cast<double>(s.expired()));
-  w.single("curbside_frames_shed_total", "counter", "Frames answered OVERLOADED (a newer frame of the vehicle was queued).",
-           static_cast<double>(s.shed()));
-  w.single("curbside_frames_skipped_total", "counter", "frame_seq gaps within max_seq_jump seen at intake (never received).",
-           static_cast<double>(s.skipped()));
+  w.single("curbside_frames_shed_total", "counter",
+           "Frames answered OVERLOADED (a newer frame of the vehicle was queued).", static_cast<double>(s.shed()));
+  w.single("curbside_frames_skipped_total", "counter",
+           "frame_seq gaps within max_seq_jump seen at intake (never received).", static_cast<double>(s.skipped()));
   w.single("curbside_samples_undecodable_total", "counter",
            "Samples dropped before decoding (encapsulation, truncation, garbage); never answered.",
            static_cast<double>(s.undecodable()));
@@ -116,13 +127,17 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
            "Features samples the DDS reader lost or rejected (oversize, history limits).",
            static_cast<double>(s.middleware_dropped()));
   w.single("curbside_intent_writer_rotations_total", "counter",
-           "Intent DataWriters replaced before their instances ran out.", static_cast<double>(s.intent_writer_rotations()));
-  w.single("curbside_vehicles_active", "gauge", "Vehicles in the service's table.", static_cast<double>(s.active_vehicles()));
+           "Intent DataWriters replaced before their instances ran out.",
+           static_cast<double>(s.intent_writer_rotations()));
+  w.single("curbside_vehicles_active", "gauge", "Vehicles in the service's table.",
+           static_cast<double>(s.active_vehicles()));
   w.single("curbside_model_reloads_total", "counter", "Successful model reloads.", static_cast<double>(s.reloads()));
   w.single("curbside_model_reload_failures_total", "counter", "Rejected model bundles (the old model kept serving).",
            static_cast<double>(s.reload_failures()));
-  w.single("curbside_queue_depth_frames", "gauge", "Frames queued across all workers.", static_cast<double>(s.queue_depth()));
-  w.single("curbside_features_publishers", "gauge", "Feature publishers (DataWriters) the service's reader has matched.",
+  w.single("curbside_queue_depth_frames", "gauge", "Frames queued across all workers.",
+           static_cast<double>(s.queue_depth()));
+  w.single("curbside_features_publishers", "gauge",
+           "Feature publishers (DataWriters) the service's reader has matched.",
            static_cast<double>(s.features_publishers()));
   w.family("curbside_worker_utilisation_ratio", "gauge", "Busy fraction of each worker over the last status period.");
   for (size_t i = 0; i < s.workers().size(); ++i) {
@@ -130,16 +145,19 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
   }
   w.family("curbside_worker_frames_total", "counter", "Frames each worker processed.");
   for (size_t i = 0; i < s.workers().size(); ++i) {
-    w.sample("curbside_worker_frames_total", "worker=\"" + std::to_string(i) + "\"", static_cast<double>(s.workers()[i].frames()));
+    w.sample("curbside_worker_frames_total", "worker=\"" + std::to_string(i) + "\"",
+             static_cast<double>(s.workers()[i].frames()));
   }
   w.family("curbside_worker_batches_total", "counter", "Engine calls each worker made.");
   for (size_t i = 0; i < s.workers().size(); ++i) {
-    w.sample("curbside_worker_batches_total", "worker=\"" + std::to_string(i) + "\"", static_cast<double>(s.workers()[i].batches()));
+    w.sample("curbside_worker_batches_total", "worker=\"" + std::to_string(i) + "\"",
+             static_cast<double>(s.workers()[i].batches()));
   }
   // Percentiles of the service's own histograms since start. Not a Prometheus summary (the status
   // carries no sum or count), so a gauge with a `percentile` label; 100 is the maximum.
   w.family("curbside_latency_percentile_seconds", "gauge",
-           "Latency percentiles since start: queue (intake to dequeue), inference (engine call), end_to_end (source stamp to publish).");
+           "Latency percentiles since start: queue (intake to dequeue), inference (engine call), end_to_end (source "
+           "stamp to publish).");
   percentiles(w, "queue", s.queue_latency());
   percentiles(w, "inference", s.inference_latency());
   percentiles(w, "end_to_end", s.end_to_end_latency());

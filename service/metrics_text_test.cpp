@@ -44,7 +44,9 @@ msg::ServiceStatus sample_status() {
   return s;
 }
 
-bool has_line(const std::string& text, const std::string& line) { return text.find("\n" + line + "\n") != std::string::npos; }
+bool has_line(const std::string& text, const std::string& line) {
+  return text.find("\n" + line + "\n") != std::string::npos;
+}
 
 TEST(MetricsText, CountersGaugesAndQuantilesCarryTheStatusNumbers) {
   const std::string m = "\n" + render_prometheus_metrics(sample_status());

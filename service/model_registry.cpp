@@ -28,16 +28,19 @@ Status self_test(const Model& model) {
       for (int i = 0; i < dims[s]; ++i) {
         // Row 0 is every median; the others sweep median ± 4 IQRs with a different phase per
         // feature: the range real windows span (the engine refuses values beyond K IQRs).
-        const float wave = r == 0 ? 0.0f : 4.0f * std::sin(0.7f * static_cast<float>(r) + 1.3f * static_cast<float>(i + 7 * s));
+        const float wave =
+            r == 0 ? 0.0f : 4.0f * std::sin(0.7f * static_cast<float>(r) + 1.3f * static_cast<float>(i + 7 * s));
         const auto stream = static_cast<Stream>(s);
-        values[s][static_cast<size_t>(r * dims[s] + i)] = model.scaler_median(stream)[i] + wave * model.scaler_iqr(stream)[i];
+        values[s][static_cast<size_t>(r * dims[s] + i)] =
+            model.scaler_median(stream)[i] + wave * model.scaler_iqr(stream)[i];
       }
     }
   }
   std::vector<RawSample> samples(kRows);
   for (int r = 0; r < kRows; ++r) {
-    samples[static_cast<size_t>(r)] = RawSample{values[0].data() + r * dims[0], dims[0], values[1].data() + r * dims[1],
-                                                dims[1], values[2].data() + r * dims[2], dims[2]};
+    samples[static_cast<size_t>(r)] =
+        RawSample{values[0].data() + r * dims[0], dims[0], values[1].data() + r * dims[1], dims[1],
+                  values[2].data() + r * dims[2], dims[2]};
   }
   auto ws = Workspace::create(model, kRows);
   if (!ws) return internal_error("self-test: " + ws.status().message());
@@ -59,7 +62,8 @@ Status self_test(const Model& model) {
       for (int t = 0; t < 4; ++t) {
         float sum = 0.0f;
         for (int u = 0; u < 4; ++u) sum += o.attention[t][u];
-        if (!(std::fabs(sum - 1.0f) <= 1e-3f)) return internal_error(row + "attention row " + std::to_string(t) + " sums to " + std::to_string(sum));
+        if (!(std::fabs(sum - 1.0f) <= 1e-3f))
+          return internal_error(row + "attention row " + std::to_string(t) + " sums to " + std::to_string(sum));
       }
     }
   }

@@ -16,23 +16,24 @@
 #include <mutex>
 #include <string>
 
-#include "curbside/model/model.hpp"
 #include "curbside/base/status.hpp"
+#include "curbside/model/model.hpp"
 
 namespace curbside::service {
 
 struct ModelGeneration {
-  uint64_t generation = 0;                 // 1, 2, ... in load order
+  uint64_t generation = 0;  // 1, 2, ... in load order
   std::shared_ptr<const Model> model;
-  std::string dir;                         // where it was loaded from
-  std::string name;                        // provenance.name, else the directory's base name (<= 63 chars)
+  std::string dir;   // where it was loaded from
+  std::string name;  // provenance.name, else the directory's base name (<= 63 chars)
   std::string weights_sha256;
   uint64_t schema_hash = 0;
-  int dims[3] = {0, 0, 0};                 // raw stream sizes att, pos, sit
+  int dims[3] = {0, 0, 0};  // raw stream sizes att, pos, sit
 };
 
 // Loads a bundle into a generation (not yet published) and runs self_test on it.
-[[nodiscard]] Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string& dir, uint64_t generation);
+[[nodiscard]] Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string& dir,
+                                                                             uint64_t generation);
 
 // Runs the model on built-in inputs (zeros, and a deterministic pattern spanning +-4 in every
 // feature, batch sizes 1 and 32): every row must come back ok with p in [0, 1], finite scores
@@ -54,7 +55,7 @@ class ModelRegistry {
 
  private:
   ModelRegistry() = default;
-  mutable std::mutex mutex_;                  // guards current_; taken only when generation_ changed
+  mutable std::mutex mutex_;  // guards current_; taken only when generation_ changed
   std::shared_ptr<const ModelGeneration> current_;
   std::atomic<uint64_t> generation_{0};
   std::mutex reload_mutex_;

@@ -19,10 +19,14 @@ constexpr int64_t kRefusalLogPeriodNs = 1'000'000'000;  // at most one refusal l
 
 const char* refusal_name(VehicleRefusal r) noexcept {
   switch (r) {
-    case VehicleRefusal::none: return "none";
-    case VehicleRefusal::table_full: return "max_vehicles reached";
-    case VehicleRefusal::writer_quota: return "its writer holds max_vehicles_per_writer vehicles";
-    case VehicleRefusal::writers_full: return "too many writers hold vehicles";
+    case VehicleRefusal::none:
+      return "none";
+    case VehicleRefusal::table_full:
+      return "max_vehicles reached";
+    case VehicleRefusal::writer_quota:
+      return "its writer holds max_vehicles_per_writer vehicles";
+    case VehicleRefusal::writers_full:
+      return "too many writers hold vehicles";
   }
   return "?";
 }
@@ -131,7 +135,8 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   if (!participant) return participant.status();
   s->participant_ = std::move(*participant);
 
-  auto status = dds::Writer<msg::ServiceStatusPubSubType>::create(*s->participant_, config.status_topic, "curbside_status_writer");
+  auto status = dds::Writer<msg::ServiceStatusPubSubType>::create(*s->participant_, config.status_topic,
+                                                                  "curbside_status_writer");
   if (!status) return status.status();
   s->status_ = std::move(*status);
   auto intent = s->create_intent_writer();
@@ -145,8 +150,8 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   }
   auto control_type = std::make_unique<dds::GuardedControlRequestType>();
   s->control_type_ = control_type.get();
-  auto control = dds::Reader<dds::GuardedControlRequestType>::create(*s->participant_, config.control_topic,
-                                                                    "curbside_control_reader", {}, std::move(control_type));
+  auto control = dds::Reader<dds::GuardedControlRequestType>::create(
+      *s->participant_, config.control_topic, "curbside_control_reader", {}, std::move(control_type));
   if (!control) return control.status();
   s->control_ = std::move(*control);
   s->sink_ = std::make_unique<DdsIntentSink>(s->intent_->get(), s->mirror_ ? s->mirror_->get() : nullptr);
@@ -162,10 +167,10 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
     s->vehicles_per_worker_.push_back(0);
   }
   s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
-  s->vehicles_ = std::make_unique<VehicleTable>(
-      VehicleTableOptions{config.max_vehicles,
-                          config.max_vehicles_per_writer > 0 ? config.max_vehicles_per_writer : std::max(1, config.max_vehicles / 2),
-                          config.max_vehicles});
+  s->vehicles_ = std::make_unique<VehicleTable>(VehicleTableOptions{
+      config.max_vehicles,
+      config.max_vehicles_per_writer > 0 ? config.max_vehicles_per_writer : std::max(1, config.max_vehicles / 2),
+      config.max_vehicles});
   s->last_busy_ns_.assign(static_cast<size_t>(config.workers), 0);
   s->last_heartbeat_.assign(static_cast<size_t>(config.workers), 0);
   s->status_sample_.workers().reserve(msg::MAX_WORKERS);
@@ -186,13 +191,15 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   eprosima::fastdds::dds::DataReaderQos features_qos;
   if (s->participant_->subscriber()->get_datareader_qos_from_profile(config.features_reader_profile, features_qos) !=
       ReturnCode_t::RETCODE_OK) {
-    return invalid_argument("features_reader_profile: no DataReader QoS profile '" + config.features_reader_profile + "'");
+    return invalid_argument("features_reader_profile: no DataReader QoS profile '" + config.features_reader_profile +
+                            "'");
   }
   const int32_t instances = features_qos.resource_limits().max_instances;
   const int32_t buckets = instances - config.max_vehicles;
   if (buckets < 1 || instances > (1 << 21)) {
     return invalid_argument("features_reader_profile '" + config.features_reader_profile + "': max_instances " +
-                            std::to_string(instances) + " must exceed max_vehicles (" + std::to_string(config.max_vehicles) +
+                            std::to_string(instances) + " must exceed max_vehicles (" +
+                            std::to_string(config.max_vehicles) +
                             "): one instance per vehicle, the rest shared by vehicles not yet admitted");
   }
   std::random_device entropy;
@@ -200,9 +207,8 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
       static_cast<uint32_t>(config.max_vehicles), static_cast<uint32_t>(buckets),
       static_cast<int64_t>(config.vehicle_idle_ms) * 1000000, (uint64_t{entropy()} << 32) | entropy());
   s->features_type_ = features_type.get();
-  auto features = dds::Reader<dds::GuardedFeatureFrameType>::create(*s->participant_, config.features_topic,
-                                                                   config.features_reader_profile, {},
-                                                                   std::move(features_type));
+  auto features = dds::Reader<dds::GuardedFeatureFrameType>::create(
+      *s->participant_, config.features_topic, config.features_reader_profile, {}, std::move(features_type));
   if (!features) return features.status();
   s->features_ = std::move(*features);
   s->features_listener_ = std::make_unique<FeaturesListener>();
@@ -210,13 +216,16 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
                                     eprosima::fastdds::dds::StatusMask::subscription_matched());
 
   const auto g = s->registry_->current();
-  const size_t slot_bytes = sizeof(FrameSlot) * static_cast<size_t>(config.queue_capacity) * static_cast<size_t>(config.workers);
+  const size_t slot_bytes =
+      sizeof(FrameSlot) * static_cast<size_t>(config.queue_capacity) * static_cast<size_t>(config.workers);
   std::fprintf(stderr,
                "curbsided: instance %s, model %s (sha256 %.12s..., %zu weight bytes), %d workers, max_batch %d, "
                "queue %d frames/worker (%zu KiB of frame slots), domain %d, intent ownership %s\n",
                config.instance_id.c_str(), g->name.c_str(), g->weights_sha256.c_str(), g->model->weight_bytes(),
                config.workers, config.max_batch, config.queue_capacity, slot_bytes / 1024, config.domain,
-               config.ownership_strength < 0 ? "SHARED" : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
+               config.ownership_strength < 0
+                   ? "SHARED"
+                   : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
   return s;
 }
 
@@ -227,7 +236,8 @@ Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
   // top of the profile; without ownership_strength the profile's SHARED default is kept.
   IntentWriter::QosOverride ownership;
   if (config_.ownership_strength >= 0) {
-    ownership = [strength = static_cast<uint32_t>(config_.ownership_strength)](eprosima::fastdds::dds::DataWriterQos& q) {
+    ownership = [strength =
+                     static_cast<uint32_t>(config_.ownership_strength)](eprosima::fastdds::dds::DataWriterQos& q) {
       q.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
       q.ownership_strength().value = strength;
     };
@@ -336,9 +346,14 @@ void Service::check_header(const msg::FeatureFrame& frame, VehicleState& v, Fram
   if (stamp != StampVerdict::ok) {
     // A stamp we cannot believe says nothing about the vehicle's sequence either: state untouched.
     const bool old = stamp == StampVerdict::too_old;
-    slot.error = FrameError{FrameField::source_stamp, -1, old ? 0 : 1,
-                            old ? config_.max_stamp_age_ms : config_.max_stamp_skew_ms, frame.source_stamp_ns(),
-                            slot.receive_stamp_ns, 0.0f, 0.0f};
+    slot.error = FrameError{FrameField::source_stamp,
+                            -1,
+                            old ? 0 : 1,
+                            old ? config_.max_stamp_age_ms : config_.max_stamp_skew_ms,
+                            frame.source_stamp_ns(),
+                            slot.receive_stamp_ns,
+                            0.0f,
+                            0.0f};
     slot.n_pedestrians = 0;
     return;
   }
@@ -381,7 +396,8 @@ void Service::housekeeping(int64_t now_ns) {
     log_undecodable("features", undecodable, logged_undecodable_, features_type_->last_undecodable());
   }
   if (refused != logged_refused_) {
-    std::fprintf(stderr, "curbsided: refused %llu frames of unadmitted vehicles (%llu in all); the latest: vehicle %u, %s\n",
+    std::fprintf(stderr,
+                 "curbsided: refused %llu frames of unadmitted vehicles (%llu in all); the latest: vehicle %u, %s\n",
                  static_cast<unsigned long long>(refused - logged_refused_), static_cast<unsigned long long>(refused),
                  last_refused_vehicle_, refusal_name(last_vehicle_refusal_));
     logged_refused_ = refused;
@@ -416,7 +432,8 @@ void Service::rotate_intent_writer(int64_t now_ns) {
     }
     intent_instances_ = vehicles_->size();  // the active vehicles re-register on the new writer
     intent_rotations_.fetch_add(1, std::memory_order_relaxed);
-    std::fprintf(stderr, "curbsided: intent writer replaced (its instances were running out); %d vehicles carried over\n",
+    std::fprintf(stderr,
+                 "curbsided: intent writer replaced (its instances were running out); %d vehicles carried over\n",
                  vehicles_->size());
     return;
   }
@@ -506,7 +523,9 @@ void Service::publish_status(msg::ServiceState state) {
     emax = std::max(emax, w.end_to_end_latency.add_to(ec));
     const uint64_t busy = w.busy_ns.load();
     auto& ws = s.workers()[i];
-    ws.utilisation(period_ns > 0 ? static_cast<float>(std::min(1.0, static_cast<double>(busy - last_busy_ns_[i]) / period_ns)) : 0.0f);
+    ws.utilisation(period_ns > 0
+                       ? static_cast<float>(std::min(1.0, static_cast<double>(busy - last_busy_ns_[i]) / period_ns))
+                       : 0.0f);
     ws.frames(w.frames.load());
     ws.batches(w.batches.load());
     last_busy_ns_[i] = busy;
@@ -524,7 +543,8 @@ void Service::publish_status(msg::ServiceState state) {
   s.expired(expired);
   s.shed(shed);
   s.skipped(skipped_.load());
-  s.undecodable((features_type_ ? features_type_->undecodable() : 0) + (control_type_ ? control_type_->undecodable() : 0));
+  s.undecodable((features_type_ ? features_type_->undecodable() : 0) +
+                (control_type_ ? control_type_->undecodable() : 0));
   s.refused_vehicles(refused_vehicles_.load());
   s.evicted_vehicles(evicted_vehicles_.load());
   s.publish_failures(publish_failures);

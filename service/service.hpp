@@ -15,13 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/dds/guarded_types.hpp"
 #include "curbside/dds/participant.hpp"
 #include "curbside/dds/reader.hpp"
 #include "curbside/dds/writer.hpp"
 #include "curbside/idl/curbsidePubSubTypes.h"
 #include "curbside/idl/curbside_ros2PubSubTypes.h"
-#include "curbside/base/status.hpp"
 #include "curbside/service/intent_sink.hpp"
 #include "curbside/service/metrics_endpoint.hpp"
 #include "curbside/service/model_registry.hpp"
@@ -87,13 +87,13 @@ class Service {
   std::unique_ptr<DdsIntentSink> sink_;
   std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
   std::vector<std::unique_ptr<Worker>> workers_;
-  std::unique_ptr<VehicleTable> vehicles_;  // receive thread only
-  std::vector<int> vehicles_per_worker_;    // receive thread only (assign_worker)
-  int intent_instances_ = 0;                // receive thread only: vehicles admitted on the current writer
-  int intent_capacity_ = 0;                 // the intent writer profile's max_instances
-  int64_t next_intent_since_ns_ = 0;        // receive thread only
-  std::vector<uint64_t> heartbeat_at_swap_; // receive thread only
-  int64_t last_refusal_log_ns_ = 0;         // receive thread only
+  std::unique_ptr<VehicleTable> vehicles_;   // receive thread only
+  std::vector<int> vehicles_per_worker_;     // receive thread only (assign_worker)
+  int intent_instances_ = 0;                 // receive thread only: vehicles admitted on the current writer
+  int intent_capacity_ = 0;                  // the intent writer profile's max_instances
+  int64_t next_intent_since_ns_ = 0;         // receive thread only
+  std::vector<uint64_t> heartbeat_at_swap_;  // receive thread only
+  int64_t last_refusal_log_ns_ = 0;          // receive thread only
   uint64_t logged_undecodable_ = 0, logged_refused_ = 0;
   VehicleRefusal last_vehicle_refusal_ = VehicleRefusal::none;
   uint32_t last_refused_vehicle_ = 0;
@@ -112,11 +112,10 @@ class Service {
 
   std::mutex status_mutex_;  // publish_status() from the status thread and shutdown()
   msg::ServiceStatus status_sample_;
-  std::string last_event_;   // guarded by status_mutex_
+  std::string last_event_;  // guarded by status_mutex_
   std::vector<uint64_t> last_busy_ns_;
   int64_t last_status_ns_ = 0;
   std::vector<uint64_t> last_heartbeat_;
-  int64_t last_progress_ns_ = 0;
 };
 
 }  // namespace curbside::service

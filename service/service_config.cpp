@@ -58,33 +58,60 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     const std::string& k = it.key();
     const json& v = it.value();
     Status s;
-    if (k == "model") s = read_string(v, where, k, cfg.model);
-    else if (k == "profile") s = read_string(v, where, k, cfg.profile);
-    else if (k == "qos") s = read_string(v, where, k, cfg.qos);
-    else if (k == "participant_profile") s = read_string(v, where, k, cfg.participant_profile);
-    else if (k == "domain") s = read_int(v, where, k, cfg.domain);
-    else if (k == "instance_id") s = read_string(v, where, k, cfg.instance_id);
-    else if (k == "workers") s = read_int(v, where, k, cfg.workers);
-    else if (k == "max_batch") s = read_int(v, where, k, cfg.max_batch);
-    else if (k == "max_delay_us") s = read_int(v, where, k, cfg.max_delay_us);
-    else if (k == "queue_capacity") s = read_int(v, where, k, cfg.queue_capacity);
-    else if (k == "deadline_ms") s = read_int(v, where, k, cfg.deadline_ms);
-    else if (k == "drain_timeout_ms") s = read_int(v, where, k, cfg.drain_timeout_ms);
-    else if (k == "status_period_ms") s = read_int(v, where, k, cfg.status_period_ms);
-    else if (k == "max_vehicles") s = read_int(v, where, k, cfg.max_vehicles);
-    else if (k == "max_vehicles_per_writer") s = read_int(v, where, k, cfg.max_vehicles_per_writer);
-    else if (k == "vehicle_idle_ms") s = read_int(v, where, k, cfg.vehicle_idle_ms);
-    else if (k == "max_seq_jump") s = read_int(v, where, k, cfg.max_seq_jump);
-    else if (k == "max_stamp_age_ms") s = read_int(v, where, k, cfg.max_stamp_age_ms);
-    else if (k == "max_stamp_skew_ms") s = read_int(v, where, k, cfg.max_stamp_skew_ms);
-    else if (k == "ownership_strength") s = read_int(v, where, k, cfg.ownership_strength);
-    else if (k == "features_topic") s = read_string(v, where, k, cfg.features_topic);
-    else if (k == "features_reader_profile") s = read_string(v, where, k, cfg.features_reader_profile);
-    else if (k == "intent_topic") s = read_string(v, where, k, cfg.intent_topic);
-    else if (k == "status_topic") s = read_string(v, where, k, cfg.status_topic);
-    else if (k == "control_topic") s = read_string(v, where, k, cfg.control_topic);
-    else if (k == "ros2_intent_topic") s = read_string(v, where, k, cfg.ros2_intent_topic);
-    else if (k == "metrics_listen") s = read_string(v, where, k, cfg.metrics_listen);
+    if (k == "model")
+      s = read_string(v, where, k, cfg.model);
+    else if (k == "profile")
+      s = read_string(v, where, k, cfg.profile);
+    else if (k == "qos")
+      s = read_string(v, where, k, cfg.qos);
+    else if (k == "participant_profile")
+      s = read_string(v, where, k, cfg.participant_profile);
+    else if (k == "domain")
+      s = read_int(v, where, k, cfg.domain);
+    else if (k == "instance_id")
+      s = read_string(v, where, k, cfg.instance_id);
+    else if (k == "workers")
+      s = read_int(v, where, k, cfg.workers);
+    else if (k == "max_batch")
+      s = read_int(v, where, k, cfg.max_batch);
+    else if (k == "max_delay_us")
+      s = read_int(v, where, k, cfg.max_delay_us);
+    else if (k == "queue_capacity")
+      s = read_int(v, where, k, cfg.queue_capacity);
+    else if (k == "deadline_ms")
+      s = read_int(v, where, k, cfg.deadline_ms);
+    else if (k == "drain_timeout_ms")
+      s = read_int(v, where, k, cfg.drain_timeout_ms);
+    else if (k == "status_period_ms")
+      s = read_int(v, where, k, cfg.status_period_ms);
+    else if (k == "max_vehicles")
+      s = read_int(v, where, k, cfg.max_vehicles);
+    else if (k == "max_vehicles_per_writer")
+      s = read_int(v, where, k, cfg.max_vehicles_per_writer);
+    else if (k == "vehicle_idle_ms")
+      s = read_int(v, where, k, cfg.vehicle_idle_ms);
+    else if (k == "max_seq_jump")
+      s = read_int(v, where, k, cfg.max_seq_jump);
+    else if (k == "max_stamp_age_ms")
+      s = read_int(v, where, k, cfg.max_stamp_age_ms);
+    else if (k == "max_stamp_skew_ms")
+      s = read_int(v, where, k, cfg.max_stamp_skew_ms);
+    else if (k == "ownership_strength")
+      s = read_int(v, where, k, cfg.ownership_strength);
+    else if (k == "features_topic")
+      s = read_string(v, where, k, cfg.features_topic);
+    else if (k == "features_reader_profile")
+      s = read_string(v, where, k, cfg.features_reader_profile);
+    else if (k == "intent_topic")
+      s = read_string(v, where, k, cfg.intent_topic);
+    else if (k == "status_topic")
+      s = read_string(v, where, k, cfg.status_topic);
+    else if (k == "control_topic")
+      s = read_string(v, where, k, cfg.control_topic);
+    else if (k == "ros2_intent_topic")
+      s = read_string(v, where, k, cfg.ros2_intent_topic);
+    else if (k == "metrics_listen")
+      s = read_string(v, where, k, cfg.metrics_listen);
     else if (k == "ros2_mirror") {
       if (!v.is_boolean()) return type_error(where, k, "true or false");
       cfg.ros2_mirror = v.get<bool>();
@@ -133,9 +160,11 @@ Status validate(const ServiceConfig& c) {
   if (c.instance_id.empty() || c.instance_id.size() > msg::MAX_NAME_CHARS) {
     return invalid_argument("instance_id: must be 1.." + std::to_string(msg::MAX_NAME_CHARS) + " characters");
   }
-  const std::pair<const char*, const std::string*> topics[] = {
-      {"features_topic", &c.features_topic}, {"intent_topic", &c.intent_topic}, {"status_topic", &c.status_topic},
-      {"control_topic", &c.control_topic},   {"ros2_intent_topic", &c.ros2_intent_topic}};
+  const std::pair<const char*, const std::string*> topics[] = {{"features_topic", &c.features_topic},
+                                                               {"intent_topic", &c.intent_topic},
+                                                               {"status_topic", &c.status_topic},
+                                                               {"control_topic", &c.control_topic},
+                                                               {"ros2_intent_topic", &c.ros2_intent_topic}};
   for (const auto& [key, value] : topics) {
     if (value->empty()) return invalid_argument(std::string(key) + ": must not be empty");
   }
@@ -249,7 +278,8 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
     const unsigned cores = std::thread::hardware_concurrency();
     cfg.workers = static_cast<int>(std::clamp<unsigned>(cores == 0 ? 1 : cores, 1, msg::MAX_WORKERS));
   }
-  const std::string prefix = cfg.config_file.empty() ? "curbsided: " : "curbsided: " + cfg.config_file + " / command line: ";
+  const std::string prefix =
+      cfg.config_file.empty() ? "curbsided: " : "curbsided: " + cfg.config_file + " / command line: ";
   Status v = validate(cfg);
   if (!v.ok()) return fail(2, prefix + v.message());
   return cfg;

@@ -52,7 +52,8 @@ TEST(ServiceConfig, MetricsListenComesFromFileOrCommandLineAndIsChecked) {
   auto bad = load({"--model", "m", "--profile", "p.xml", "--metrics-listen", "localhost:9464"}, &o);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.message.find("metrics_listen: host 'localhost' is not a dotted IPv4 address"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("metrics_listen: host 'localhost' is not a dotted IPv4 address"), std::string::npos)
+      << o.message;
 }
 
 TEST(ServiceConfig, UnknownKeyIsRefusedByName) {
@@ -107,7 +108,8 @@ TEST(ServiceConfig, BadOwnershipStrengthIsRefusedByName) {
   auto d = load({"--config", file, "--profile", "p.xml"}, &o);
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(o.exit_code, 1);
-  EXPECT_NE(o.message.find("cfg_ha_type.json: ownership_strength: expected an integer"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("cfg_ha_type.json: ownership_strength: expected an integer"), std::string::npos)
+      << o.message;
 }
 
 TEST(ServiceConfig, MissingModelIsRefused) {

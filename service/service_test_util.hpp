@@ -29,7 +29,8 @@ inline std::vector<int> good_rows(const SampleTable& t) {
     for (int s = 0; s < 3 && good; ++s) {
       for (int i = 0; i < t.dims[s]; ++i) {
         const float x = t.values[s][static_cast<size_t>(r * t.dims[s] + i)];
-        good = good && std::isfinite(x) && std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
+        good = good && std::isfinite(x) &&
+               std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
       }
     }
     if (good) rows.push_back(r);

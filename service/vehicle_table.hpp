@@ -29,13 +29,13 @@ struct WriterKey {
 
 struct VehicleState {
   uint32_t vehicle_id = 0;
-  int writer = -1;           // index in the writer table of the writer of its latest frame
-  int worker = -1;           // its worker, fixed while it is in the table (answers keep their order)
-  bool seen = false;         // a frame of it was accepted into a queue
-  uint64_t last_seq = 0;     // newest frame_seq accepted (receive thread)
-  int64_t last_frame_ns = 0; // steady clock of its latest frame (receive thread)
-  uint64_t jump_seq = 0;     // frame_seq of its latest frame beyond the sequence window
-  int jumps_in_a_row = 0;    // consecutive frames beyond the window that agree with each other
+  int writer = -1;                      // index in the writer table of the writer of its latest frame
+  int worker = -1;                      // its worker, fixed while it is in the table (answers keep their order)
+  bool seen = false;                    // a frame of it was accepted into a queue
+  uint64_t last_seq = 0;                // newest frame_seq accepted (receive thread)
+  int64_t last_frame_ns = 0;            // steady clock of its latest frame (receive thread)
+  uint64_t jump_seq = 0;                // frame_seq of its latest frame beyond the sequence window
+  int jumps_in_a_row = 0;               // consecutive frames beyond the window that agree with each other
   std::atomic<uint64_t> newest_seq{0};  // newest frame_seq queued (workers read it to shed)
   std::atomic<int> in_flight{0};        // frames queued or being answered (workers decrement)
 };
@@ -106,8 +106,8 @@ class VehicleTable {
   VehicleTableOptions options_;
   std::unique_ptr<VehicleState[]> pool_;  // stable addresses: FrameSlots point into it
   std::vector<uint8_t> used_;
-  std::vector<int> free_;            // unused pool indices (a stack)
-  std::vector<int> index_;           // open addressing: vehicle_id -> pool index, -1 empty
+  std::vector<int> free_;   // unused pool indices (a stack)
+  std::vector<int> index_;  // open addressing: vehicle_id -> pool index, -1 empty
   uint32_t mask_ = 0;
   std::vector<WriterEntry> writers_;
   int size_ = 0;

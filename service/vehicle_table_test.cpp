@@ -73,8 +73,9 @@ TEST(VehicleTable, ADepartedWritersVehiclesAreEvictedAndItsQuotaFreed) {
   ASSERT_NE(t.admit(3, writer(2), 0).vehicle, nullptr);
   t.writer_left(writer(1));
   std::set<uint32_t> evicted;
-  EXPECT_EQ(t.evict([](const VehicleState&) { return false; }, [&](const VehicleState& v) { evicted.insert(v.vehicle_id); }),
-            2);
+  EXPECT_EQ(
+      t.evict([](const VehicleState&) { return false; }, [&](const VehicleState& v) { evicted.insert(v.vehicle_id); }),
+      2);
   EXPECT_EQ(evicted, (std::set<uint32_t>{1, 2}));
   EXPECT_EQ(t.vehicles_of(writer(1)), 0);
   EXPECT_EQ(t.size(), 1);

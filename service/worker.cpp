@@ -5,9 +5,9 @@
 namespace curbside::service {
 
 uint64_t realtime_ns() noexcept {
-  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   std::chrono::system_clock::now().time_since_epoch())
-                                   .count());
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 int64_t steady_ns() noexcept {
@@ -71,7 +71,9 @@ void Worker::release(FrameSlot* slot) noexcept {
   in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
 
-void Worker::start() { thread_ = std::thread([this] { run(); }); }
+void Worker::start() {
+  thread_ = std::thread([this] { run(); });
+}
 
 void Worker::stop(std::chrono::steady_clock::time_point drain_until) {
   drain_until_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(drain_until.time_since_epoch()).count());
@@ -169,8 +171,8 @@ void Worker::process(int n_frames) {
     }
     row_of_[static_cast<size_t>(f)] = rows;
     for (int p = 0; p < s->n_pedestrians; ++p) {
-      samples_[static_cast<size_t>(rows++)] = RawSample{s->stream(p, 0), s->dims[0], s->stream(p, 1), s->dims[1],
-                                                       s->stream(p, 2), s->dims[2]};
+      samples_[static_cast<size_t>(rows++)] =
+          RawSample{s->stream(p, 0), s->dims[0], s->stream(p, 1), s->dims[1], s->stream(p, 2), s->dims[2]};
     }
   }
   bool infer_ok = true;
@@ -226,7 +228,7 @@ void Worker::process(int n_frames) {
       counter->fetch_add(1, std::memory_order_relaxed);
       if (counter == &stats_.ok) {
         // Latency quantiles describe answers a planner can use: OK ones only.
-            stats_.inference_latency.record_us(infer_us);
+        stats_.inference_latency.record_us(infer_us);
         if (publish_stamp >= s->source_stamp_ns) {
           stats_.end_to_end_latency.record_us(static_cast<double>(publish_stamp - s->source_stamp_ns) / 1e3);
         }

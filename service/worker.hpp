@@ -37,7 +37,7 @@ namespace curbside::service {
 
 struct WorkerOptions {
   int index = 0;
-  int max_batch = 64;       // pedestrians per engine call (>= MAX_PEDESTRIANS)
+  int max_batch = 64;  // pedestrians per engine call (>= MAX_PEDESTRIANS)
   int max_delay_us = 200;
   int queue_capacity = 64;  // slots in this worker's pool
   int deadline_ms = 100;    // 0 = off
@@ -100,10 +100,10 @@ class Worker {
   std::shared_ptr<const ModelGeneration> model_;
   std::optional<Workspace> workspace_;
   std::vector<FrameSlot*> batch_;
-  std::vector<int> row_of_;                 // first engine row of each frame in batch_, -1 = not inferred
+  std::vector<int> row_of_;  // first engine row of each frame in batch_, -1 = not inferred
   std::vector<RawSample> samples_;
   std::vector<PedestrianOutput> outputs_;
-  FrameSlot* carry_ = nullptr;              // dequeued but did not fit the previous batch
+  FrameSlot* carry_ = nullptr;  // dequeued but did not fit the previous batch
   msg::IntentFrame intent_;
   ErrorText text_;
 

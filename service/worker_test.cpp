@@ -83,8 +83,10 @@ TEST_F(WorkerTest, AnswersEqualTheEngineOnTheSameRows) {
       EXPECT_NEAR(d.kl_score(), ref.kl_score, 1e-6);
       EXPECT_NEAR(d.d2(), ref.d2, 1e-5 * std::max(1.0f, std::fabs(ref.d2)));
       EXPECT_NEAR(d.d2_class(), ref.d2_cc, 1e-5 * std::max(1.0f, std::fabs(ref.d2_cc)));
-      EXPECT_EQ(d.decision(), ref.abstain ? msg::DECISION_ABSTAIN : (ref.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
-      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], ref.attention[c / 4][c % 4], 1e-6);
+      EXPECT_EQ(d.decision(),
+                ref.abstain ? msg::DECISION_ABSTAIN : (ref.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      for (int c = 0; c < 16; ++c)
+        EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], ref.attention[c / 4][c % 4], 1e-6);
     }
   }
   EXPECT_EQ(w.stats().ok.load(), 3u);
@@ -131,7 +133,7 @@ TEST_F(WorkerTest, AFrameArrivingDuringTheGatherSleepJoinsTheBatch) {
 }
 
 TEST_F(WorkerTest, ABatchTheQueueFillsRunsWithoutSleeping) {
-  Worker w(options(16, 0, 10'000'000), *registry_, sink_);  // a sleep would take 10 s
+  Worker w(options(16, 0, 10'000'000), *registry_, sink_);                 // a sleep would take 10 s
   for (uint64_t seq = 0; seq < 3; ++seq) submit(w, frame(9, seq, 0, 30));  // 30 + 30 fill 64; the third is carried
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(w.step(100ms), 2);

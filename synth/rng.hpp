@@ -79,7 +79,9 @@ class Rng {
     return i - 1;
   }
   template <typename T>
-  const T& pick(const std::vector<T>& v) { return v[static_cast<size_t>(uniform_int(0, static_cast<int>(v.size()) - 1))]; }
+  const T& pick(const std::vector<T>& v) {
+    return v[static_cast<size_t>(uniform_int(0, static_cast<int>(v.size()) - 1))];
+  }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

@@ -86,7 +86,8 @@ namespace {
 
 // One target track of J phases from key moment start_phase: latent intent chain, anchors, votes,
 // descriptions, gaps and boxes (docs/data.md, "Generative model").
-TargetTrack sample_track(const FamilyParams& p, Rng& rng, int track_id, int start_phase, int J, double pi, int n_annot, bool ego_reacts) {
+TargetTrack sample_track(const FamilyParams& p, Rng& rng, int track_id, int start_phase, int J, double pi, int n_annot,
+                         bool ego_reacts) {
   TargetTrack t;
   t.track_id = track_id;
   t.start_frame = start_phase * kPhaseFrames;
@@ -113,13 +114,16 @@ TargetTrack sample_track(const FamilyParams& p, Rng& rng, int track_id, int star
       if (j > 0 && t.z[static_cast<size_t>(j - 1)] == z) {
         votes[static_cast<size_t>(a)] = t.votes.back()[static_cast<size_t>(a)];
       } else {
-        votes[static_cast<size_t>(a)] = static_cast<uint8_t>(rng.categorical(p.vote[static_cast<size_t>(t.clarity)][static_cast<size_t>(z)]));
+        votes[static_cast<size_t>(a)] =
+            static_cast<uint8_t>(rng.categorical(p.vote[static_cast<size_t>(t.clarity)][static_cast<size_t>(z)]));
       }
     }
     t.votes.push_back(votes);
     std::vector<Description> descs(static_cast<size_t>(n_annot));
     for (auto& d : descs) {
-      for (int c = 0; c < kNumCues; ++c) d.cues[static_cast<size_t>(c)] = static_cast<uint8_t>(rng.categorical(p.cue[static_cast<size_t>(c)][static_cast<size_t>(z)]));
+      for (int c = 0; c < kNumCues; ++c)
+        d.cues[static_cast<size_t>(c)] =
+            static_cast<uint8_t>(rng.categorical(p.cue[static_cast<size_t>(c)][static_cast<size_t>(z)]));
       d.text = render_description(d.cues, p.unseen_wording, rng);
     }
     t.desc.push_back(std::move(descs));
@@ -135,7 +139,8 @@ TargetTrack sample_track(const FamilyParams& p, Rng& rng, int track_id, int star
     for (int k = 0; k < len; ++k) missing.insert(t.start_frame + ph * kPhaseFrames + off + k);
   }
   for (int f = t.start_frame; f <= t.end_frame(); ++f) {
-    const double jitter = rng.normal(0.0, p.frame_sd[static_cast<size_t>(t.clarity)]);  // drawn for every frame, observed or not
+    const double jitter =
+        rng.normal(0.0, p.frame_sd[static_cast<size_t>(t.clarity)]);  // drawn for every frame, observed or not
     if (missing.count(f)) continue;
     const int j = t.phase_of(f);
     const int tau = f - t.start_frame - j * kPhaseFrames;
@@ -165,10 +170,12 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   while (static_cast<int>(uids.size()) < n_annot + p.n_drivers) uids.insert(rng.uniform_int(1000, 9999));
   std::vector<int> uid_list(uids.begin(), uids.end());
   // Shuffle (Fisher–Yates with our Rng) so drivers and pedestrians get mixed ids.
-  for (int i = static_cast<int>(uid_list.size()) - 1; i > 0; --i) std::swap(uid_list[static_cast<size_t>(i)], uid_list[static_cast<size_t>(rng.uniform_int(0, i))]);
+  for (int i = static_cast<int>(uid_list.size()) - 1; i > 0; --i)
+    std::swap(uid_list[static_cast<size_t>(i)], uid_list[static_cast<size_t>(rng.uniform_int(0, i))]);
   const std::string prefix = "nlp_vid_" + std::to_string(v.annotation_task) + "_uid_";
   for (int i = 0; i < n_annot; ++i) v.annotators.push_back(prefix + std::to_string(uid_list[static_cast<size_t>(i)]));
-  for (int i = 0; i < p.n_drivers; ++i) v.drivers.push_back(prefix + std::to_string(uid_list[static_cast<size_t>(n_annot + i)]));
+  for (int i = 0; i < p.n_drivers; ++i)
+    v.drivers.push_back(prefix + std::to_string(uid_list[static_cast<size_t>(n_annot + i)]));
   std::sort(v.annotators.begin(), v.annotators.end());
   std::sort(v.drivers.begin(), v.drivers.end());
 
@@ -205,16 +212,22 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   std::vector<int> state(static_cast<size_t>(n_global), 2);
   for (int g = 0; g < n_global; ++g) {
     const int ti = v.active_track(g);
-    if (ti >= 0) state[static_cast<size_t>(g)] = v.tracks[static_cast<size_t>(ti)].z[static_cast<size_t>(g - v.tracks[static_cast<size_t>(ti)].start_frame / kPhaseFrames)];
+    if (ti >= 0)
+      state[static_cast<size_t>(g)] =
+          v.tracks[static_cast<size_t>(ti)]
+              .z[static_cast<size_t>(g - v.tracks[static_cast<size_t>(ti)].start_frame / kPhaseFrames)];
   }
   v.speed_missing = rng.bernoulli(p.p_speed_missing);
   const double base = rng.normal(p.speed_base_mean, p.speed_base_sd);
   std::vector<double> anchor(static_cast<size_t>(n_global));
-  for (int g = 0; g < n_global; ++g) anchor[static_cast<size_t>(g)] = base + p.speed_offset[static_cast<size_t>(state[static_cast<size_t>(g)])] + rng.normal(0.0, p.speed_anchor_sd);
+  for (int g = 0; g < n_global; ++g)
+    anchor[static_cast<size_t>(g)] =
+        base + p.speed_offset[static_cast<size_t>(state[static_cast<size_t>(g)])] + rng.normal(0.0, p.speed_anchor_sd);
   for (int f = 0; f < v.n_frames; ++f) {
     const int g = f / kPhaseFrames;
     const int tau = f % kPhaseFrames;
-    const double s = anchor[static_cast<size_t>(g)] + (anchor[static_cast<size_t>(g + 1)] - anchor[static_cast<size_t>(g)]) * tau / kPhaseFrames +
+    const double s = anchor[static_cast<size_t>(g)] +
+                     (anchor[static_cast<size_t>(g + 1)] - anchor[static_cast<size_t>(g)]) * tau / kPhaseFrames +
                      rng.normal(0.0, p.speed_frame_sd);
     v.speed_kmh.push_back(round2(s));
   }
@@ -235,7 +248,8 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
   // succession of short tracks (a car leaves, another enters), so every frame shows exactly
   // n_other_vehicles vehicles and n_other_pedestrians pedestrians besides the target (a
   // bystander counts as the slot it stands in for; only box gaps make a frame show fewer).
-  static const std::vector<std::string> kVehicleTypes{"car", "car", "car", "car", "bus", "semi-truck", "motorcycle", "bicycle"};
+  static const std::vector<std::string> kVehicleTypes{"car", "car",        "car",        "car",
+                                                      "bus", "semi-truck", "motorcycle", "bicycle"};
   for (int slot = 0; slot < v.n_other_vehicles + v.n_other_pedestrians; ++slot) {
     const bool is_ped = slot >= v.n_other_vehicles;
     // Spans during which a bystander stands in for this slot (in time order).
@@ -257,7 +271,8 @@ SyntheticVideo sample_video(const FamilyParams& p, const VideoPlan& plan, uint64
       o.first_frame = f;
       const int len = std::min(free_until - f, rng.uniform_int(30, 90));
       const double h0 = is_ped ? rng.uniform(35, 120) : rng.uniform(30, 220);
-      const double aspect = is_ped ? 0.4 : (o.type == "bus" || o.type == "semi-truck" ? 1.8 : (o.type == "car" ? 1.4 : 0.7));
+      const double aspect =
+          is_ped ? 0.4 : (o.type == "bus" || o.type == "semi-truck" ? 1.8 : (o.type == "car" ? 1.4 : 0.7));
       const double x0 = rng.uniform(80, 1200), vx = rng.normal(0, 0.6), dh = rng.normal(0, 0.08);
       for (int k = 0; k < len; ++k) {
         const double h = std::max(12.0, h0 + dh * k);

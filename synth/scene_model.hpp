@@ -15,25 +15,25 @@
 
 namespace curbside::data::synth {
 
-inline constexpr int kPhaseFrames = 30;   // key moments every 30 frames (1 s at 30 fps)
+inline constexpr int kPhaseFrames = 30;      // key moments every 30 frames (1 s at 30 fps)
 inline constexpr int kMaxVideoFrames = 451;  // frame ids 0..450, as in the real val GT
 inline constexpr double kImageWidth = 1280.0;
 inline constexpr double kMidline = 640.0;
 
 // Description cues. Each description carries one value per cue: 0 absent, 1 stated, 2 negated.
 enum class Cue : int {
-  gaze = 0,        // looking at / noticed the car (negated: has not noticed the car)
-  head_turn,       // turns the head toward the road / looks left and right
-  hesitation,      // waiting, hesitating, standing still (negated: does not hesitate)
-  step_back,       // steps back, backs up, returns to the curb
-  commitment,      // stepping off the curb, walking toward the road (negated: is not stepping off)
-  distraction,     // on the phone, looking elsewhere
-  gesture,         // raised hand, thank-you wave
-  ego_slowing,     // my car slows down (negated: my car keeps its speed)
-  crosswalk,       // a crosswalk is mentioned
-  letting_pass,    // letting the vehicle pass first
-  position,        // near the road / on the sidewalk (uninformative)
-  road_factor,     // turning lane, bike path, traffic signs (uninformative)
+  gaze = 0,      // looking at / noticed the car (negated: has not noticed the car)
+  head_turn,     // turns the head toward the road / looks left and right
+  hesitation,    // waiting, hesitating, standing still (negated: does not hesitate)
+  step_back,     // steps back, backs up, returns to the curb
+  commitment,    // stepping off the curb, walking toward the road (negated: is not stepping off)
+  distraction,   // on the phone, looking elsewhere
+  gesture,       // raised hand, thank-you wave
+  ego_slowing,   // my car slows down (negated: my car keeps its speed)
+  crosswalk,     // a crosswalk is mentioned
+  letting_pass,  // letting the vehicle pass first
+  position,      // near the road / on the sidewalk (uninformative)
+  road_factor,   // turning lane, bike path, traffic signs (uninformative)
   count
 };
 inline constexpr int kNumCues = static_cast<int>(Cue::count);
@@ -108,9 +108,9 @@ struct TargetTrack {
   int n_phases = 0;     // J: the track spans start .. start + J*kPhaseFrames; phases 0..J
   int clarity = 0;
   int first_annotated = 0;  // first annotated phase; earlier key moments have no annotation
-  int side = 1;         // +1 right of the midline, -1 left
-  bool ego_reacts = true;  // false for a bystander: ego speed and decisions ignore its intent
-  int slot = -1;           // a bystander's other-pedestrian slot (it stands in for that slot)
+  int side = 1;             // +1 right of the midline, -1 left
+  bool ego_reacts = true;   // false for a bystander: ego speed and decisions ignore its intent
+  int slot = -1;            // a bystander's other-pedestrian slot (it stands in for that slot)
   double h0 = 100, growth = 0;
   std::vector<uint8_t> z;                      // latent intent per phase (J+1)
   std::vector<double> anchor;                  // lateral distance (body heights) per key moment
@@ -141,11 +141,11 @@ struct SyntheticVideo {
   std::string name;
   bool shifted = false;
   int n_frames = 0;
-  int annotation_task = 1;                  // n in nlp_vid_<n>_uid_<m>
-  std::vector<std::string> annotators;      // pedestrian-intent annotator ids (key order = sorted)
-  std::vector<std::string> drivers;         // driving-decision annotator ids
+  int annotation_task = 1;              // n in nlp_vid_<n>_uid_<m>
+  std::vector<std::string> annotators;  // pedestrian-intent annotator ids (key order = sorted)
+  std::vector<std::string> drivers;     // driving-decision annotator ids
   bool speed_missing = false;
-  std::vector<double> speed_kmh;            // per frame, rounded to 0.01
+  std::vector<double> speed_kmh;                         // per frame, rounded to 0.01
   std::vector<std::vector<uint8_t>> decision_speed;      // [driver][global phase] 0 maintain 1 decrease 2 increase
   std::vector<std::vector<uint8_t>> decision_direction;  // [driver][global phase] 0 straight 1 left 2 right
   std::vector<std::vector<std::string>> decision_explanation;  // [driver][global phase]

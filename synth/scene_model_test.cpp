@@ -111,7 +111,8 @@ TEST(SampleVideo, BystandersAreObservablyFarAndKeepThePedestrianCount) {
       for (const auto& t : v.tracks) {
         for (int f : t.frames) ++pedestrians[static_cast<size_t>(f)];
         for (int f = t.start_frame; f <= t.end_frame() && t.ego_reacts; ++f) ego_target[static_cast<size_t>(f)] = 1;
-        for (int f = t.start_frame; f <= t.end_frame(); ++f) gap[static_cast<size_t>(f)] |= !std::binary_search(t.frames.begin(), t.frames.end(), f);
+        for (int f = t.start_frame; f <= t.end_frame(); ++f)
+          gap[static_cast<size_t>(f)] |= !std::binary_search(t.frames.begin(), t.frames.end(), f);
       }
       for (int f = 0; f < v.n_frames; ++f) {
         if (gap[static_cast<size_t>(f)] || !ego_target[static_cast<size_t>(f)]) continue;
@@ -159,8 +160,11 @@ TEST(Descriptions, CueValuesCanBeReadBackFromTheText) {
                 if (!ph.empty() && ph.back() == '.') ph.pop_back();
                 if (lower(d.text).find(lower(ph)) != std::string::npos) found = true;
               }
-              if (static_cast<Cue>(c) == Cue::position && value == 1 && d.text.find(" from the road") != std::string::npos) found = true;
-              EXPECT_EQ(found, d.cues[static_cast<size_t>(c)] == value) << "cue " << c << " value " << value << ": " << d.text;
+              if (static_cast<Cue>(c) == Cue::position && value == 1 &&
+                  d.text.find(" from the road") != std::string::npos)
+                found = true;
+              EXPECT_EQ(found, d.cues[static_cast<size_t>(c)] == value)
+                  << "cue " << c << " value " << value << ": " << d.text;
             }
           }
           ++checked;

@@ -34,7 +34,8 @@ TEST(SynthTreeReadByPsiReader, KeysAndLabelsMatchTheSidecar) {
   std::map<std::tuple<std::string, std::string, std::string>, std::pair<int, double>> expected;
   for (const auto& [v, vt] : truth["videos"].items()) {
     for (const auto& [seg, frames] : vt["samples"].items()) {
-      for (const auto& [f, x] : frames.items()) expected[{v, seg, f}] = {x["label"].get<int>(), x["soft_label"].get<double>()};
+      for (const auto& [f, x] : frames.items())
+        expected[{v, seg, f}] = {x["label"].get<int>(), x["soft_label"].get<double>()};
     }
   }
   ASSERT_EQ(ds->windows.size(), expected.size());
@@ -55,11 +56,16 @@ TEST(SynthTreeReadByPsiReader, KeysAndLabelsMatchTheSidecar) {
 // The attention stream's cue detector reads the generator's (common) wording as intended:
 // every stated phrase is detected as stated and every negated phrase as negated.
 TEST(SynthWordingAndCueDetector, AgreeOnEveryPhrase) {
-  const std::pair<Cue, DescriptionCue> map[] = {
-      {Cue::gaze, kCueGaze},         {Cue::head_turn, kCueHeadTurn},     {Cue::hesitation, kCueHesitation},
-      {Cue::step_back, kCueSteppingBack}, {Cue::commitment, kCueCommitment}, {Cue::distraction, kCueDistraction},
-      {Cue::gesture, kCueGesture},   {Cue::letting_pass, kCueLettingPass}, {Cue::ego_slowing, kCueEgoSlowing},
-      {Cue::crosswalk, kCueCrosswalk}};
+  const std::pair<Cue, DescriptionCue> map[] = {{Cue::gaze, kCueGaze},
+                                                {Cue::head_turn, kCueHeadTurn},
+                                                {Cue::hesitation, kCueHesitation},
+                                                {Cue::step_back, kCueSteppingBack},
+                                                {Cue::commitment, kCueCommitment},
+                                                {Cue::distraction, kCueDistraction},
+                                                {Cue::gesture, kCueGesture},
+                                                {Cue::letting_pass, kCueLettingPass},
+                                                {Cue::ego_slowing, kCueEgoSlowing},
+                                                {Cue::crosswalk, kCueCrosswalk}};
   int checked = 0;
   for (const auto& [cue, detected] : map) {
     for (int value = 1; value <= 2; ++value) {

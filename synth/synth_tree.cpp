@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "curbside/eval/classification.hpp"
 #include "curbside/synth/rng.hpp"
 #include "curbside/synth/window_posterior.hpp"
-#include "curbside/eval/classification.hpp"
 
 namespace curbside::data::synth {
 namespace fs = std::filesystem;
@@ -81,7 +81,10 @@ ojson cv_annotation_json(const SyntheticVideo& v) {
       const std::string tid = "track_" + std::to_string(o.track_id);
       std::vector<int> obs(o.boxes.size());
       for (size_t i = 0; i < obs.size(); ++i) obs[i] = o.first_frame + static_cast<int>(i);
-      objs[o.type + "_" + tid] = ojson{{"object_type", o.type}, {"track_id", tid}, {"bbox", box_json(o.boxes[static_cast<size_t>(k)])}, {"observed_frames", obs}};
+      objs[o.type + "_" + tid] = ojson{{"object_type", o.type},
+                                       {"track_id", tid},
+                                       {"bbox", box_json(o.boxes[static_cast<size_t>(k)])},
+                                       {"observed_frames", obs}};
     }
     fr["cv_annotation"] = std::move(objs);
     frames["frame_" + std::to_string(f)] = std::move(fr);
@@ -96,7 +99,8 @@ ojson pedestrian_intent_json(const SyntheticVideo& v) {
     for (const auto& b : t.boxes) bboxes.push_back(box_json(b));
     ojson cog = ojson::object();
     for (size_t a = 0; a < v.annotators.size(); ++a) {
-      ojson intent = ojson::array(), desc = ojson::array(), key = ojson::array(), promts = ojson::array(), sel = ojson::array();
+      ojson intent = ojson::array(), desc = ojson::array(), key = ojson::array(), promts = ojson::array(),
+            sel = ojson::array();
       for (int f : t.frames) {
         const bool is_key = (f - t.start_frame) % kPhaseFrames == 0 && t.phase_of(f) >= t.first_annotated;
         if (is_key) {
@@ -104,7 +108,8 @@ ojson pedestrian_intent_json(const SyntheticVideo& v) {
           intent.push_back(kIntentNames[t.votes[static_cast<size_t>(j)][a]]);
           desc.push_back(t.desc[static_cast<size_t>(j)][a].text);
           key.push_back(1);
-          promts.push_back(ojson{{"pedestrian", ""}, {"goalRelated", ""}, {"roadUsersRelated", ""}, {"roadFactors", ""}, {"norms", ""}});
+          promts.push_back(ojson{
+              {"pedestrian", ""}, {"goalRelated", ""}, {"roadUsersRelated", ""}, {"roadFactors", ""}, {"norms", ""}});
           sel.push_back(ojson::object());
         } else {
           intent.push_back("");
@@ -114,11 +119,15 @@ ojson pedestrian_intent_json(const SyntheticVideo& v) {
           sel.push_back("");
         }
       }
-      cog[v.annotators[a]] = ojson{{"intent", std::move(intent)}, {"description", std::move(desc)}, {"key_frame", std::move(key)},
-                                   {"promts", std::move(promts)}, {"selectedTextBbox", std::move(sel)}};
+      cog[v.annotators[a]] = ojson{{"intent", std::move(intent)},
+                                   {"description", std::move(desc)},
+                                   {"key_frame", std::move(key)},
+                                   {"promts", std::move(promts)},
+                                   {"selectedTextBbox", std::move(sel)}};
     }
-    peds["track_" + std::to_string(t.track_id)] =
-        ojson{{"observed_frames", t.frames}, {"cv_annotations", ojson{{"bboxes", std::move(bboxes)}}}, {"cognitive_annotations", std::move(cog)}};
+    peds["track_" + std::to_string(t.track_id)] = ojson{{"observed_frames", t.frames},
+                                                        {"cv_annotations", ojson{{"bboxes", std::move(bboxes)}}},
+                                                        {"cognitive_annotations", std::move(cog)}};
   }
   return ojson{{"video_name", v.name}, {"pedestrians", std::move(peds)}};
 }
@@ -233,13 +242,15 @@ double WindowScores::auc(TargetRole role) const {
   return eval::auc_roc(p, y);
 }
 
-std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& v, const EvidenceMask& mask) {
+std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& v,
+                                         const EvidenceMask& mask) {
   std::vector<SegmentTruth> out;
   for (const auto& t : v.tracks) {
     for (auto& seg : split_segments(t.track_id, t.frames)) {
       SegmentTruth st;
       st.track = &t;
-      for (size_t w = 0; w + 16 <= seg.frames.size(); ++w) st.windows.push_back(window_truth(params, v, t, seg.frames[w], mask));
+      for (size_t w = 0; w + 16 <= seg.frames.size(); ++w)
+        st.windows.push_back(window_truth(params, v, t, seg.frames[w], mask));
       st.segment = std::move(seg);
       out.push_back(std::move(st));
     }
@@ -267,8 +278,8 @@ WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::
   return out;
 }
 
-double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
-                 const EvidenceMask& mask, TargetRole role) {
+double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
+                 const std::string& split, const EvidenceMask& mask, TargetRole role) {
   return bayes_scores(videos, plan, split, mask).auc(role);
 }
 
@@ -294,8 +305,10 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
     const size_t si = split == "train" ? 0 : (split == "val" ? 1 : 2);
     split_json[split].push_back(v.name);
     CURBSIDE_RETURN_IF_ERROR(write_json(ann / "cv_annotation" / v.name / "cv_annotation.json", cv_annotation_json(v)));
-    CURBSIDE_RETURN_IF_ERROR(write_json(ann / "cognitive_annotation_key_frame" / v.name / "pedestrian_intent.json", pedestrian_intent_json(v)));
-    CURBSIDE_RETURN_IF_ERROR(write_json(ann / "cognitive_annotation_key_frame" / v.name / "driving_decision.json", driving_decision_json(v)));
+    CURBSIDE_RETURN_IF_ERROR(write_json(ann / "cognitive_annotation_key_frame" / v.name / "pedestrian_intent.json",
+                                        pedestrian_intent_json(v)));
+    CURBSIDE_RETURN_IF_ERROR(write_json(ann / "cognitive_annotation_key_frame" / v.name / "driving_decision.json",
+                                        driving_decision_json(v)));
 
     const FamilyParams& params = v.shifted ? shifted : normal;
     ojson samples = ojson::object();
@@ -307,8 +320,8 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
       ojson per_frame = ojson::object();
       for (size_t w = 0; w < st.windows.size(); ++w) {
         const WindowTruth& wt = st.windows[w];
-        per_frame[std::to_string(st.segment.frames[w + 15])] =
-            ojson{{"p_label", wt.p_label}, {"p_latent", wt.p_latent}, {"label", wt.label}, {"soft_label", wt.soft_label}};
+        per_frame[std::to_string(st.segment.frames[w + 15])] = ojson{
+            {"p_label", wt.p_label}, {"p_latent", wt.p_latent}, {"label", wt.label}, {"soft_label", wt.soft_label}};
         ss.samples += 1;
         ss.positives += wt.label;
         ss.shifted_samples += v.shifted ? 1 : 0;
@@ -325,15 +338,17 @@ Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::str
   }
   CURBSIDE_RETURN_IF_ERROR(write_json(root / "PSI2.0_TrainVal" / "splits" / "PSI2_split.json", split_json));
   for (size_t s = 0; s < 3; ++s) summary.splits[s].bayes_auc = eval::auc_roc(scores[s], labels[s]);
-  ojson truth{{"format", kTruthFormat},
-              {"preset", cfg.n_videos > 0 ? std::string("videos:") + std::to_string(cfg.n_videos) : cfg.preset},
-              {"seed", cfg.seed},
-              {"description",
-               "Per sample window (video -> segment -> label frame): p_label = P(PSI label at the 16th frame = 1 | the 15 observed "
-               "frames), p_latent = P(latent intent = 1 at the 16th frame | the 15 observed frames), label/soft_label = the "
-               "sampled PSI label (mean vote, not_sure = 0.5); bystander_segments = the video's segments whose "
-               "pedestrian the ego does not react to. See docs/data.md."},
-              {"videos", std::move(truth_videos)}};
+  ojson truth{
+      {"format", kTruthFormat},
+      {"preset", cfg.n_videos > 0 ? std::string("videos:") + std::to_string(cfg.n_videos) : cfg.preset},
+      {"seed", cfg.seed},
+      {"description",
+       "Per sample window (video -> segment -> label frame): p_label = P(PSI label at the 16th frame = 1 | the 15 "
+       "observed "
+       "frames), p_latent = P(latent intent = 1 at the 16th frame | the 15 observed frames), label/soft_label = the "
+       "sampled PSI label (mean vote, not_sure = 0.5); bystander_segments = the video's segments whose "
+       "pedestrian the ego does not react to. See docs/data.md."},
+      {"videos", std::move(truth_videos)}};
   CURBSIDE_RETURN_IF_ERROR(write_json(root / "synthetic_truth.json", truth));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/synth/scene_model.hpp"
 #include "curbside/synth/window_posterior.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::data::synth {
 
@@ -22,7 +22,7 @@ struct SynthConfig {
   std::string preset = "tiny";  // tiny | psi2 | custom (with n_videos)
   int n_videos = 0;             // > 0 overrides the preset's video count (official proportions)
   uint64_t seed = 1;
-  std::string shared_dir;       // CURBSIDE_SHARED_DIR, for psi2's real video names
+  std::string shared_dir;  // CURBSIDE_SHARED_DIR, for psi2's real video names
 };
 
 struct PlannedVideo {
@@ -50,7 +50,8 @@ struct SegmentTruth {
   Segment segment;
   std::vector<WindowTruth> windows;
 };
-std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& video, const EvidenceMask& mask = {});
+std::vector<SegmentTruth> segment_truths(const FamilyParams& params, const SyntheticVideo& video,
+                                         const EvidenceMask& mask = {});
 
 struct SplitSummary {
   int videos = 0, segments = 0, samples = 0, positives = 0, shifted_samples = 0;
@@ -65,7 +66,8 @@ struct SynthSummary {
 [[nodiscard]] Result<SynthSummary> write_synthetic_tree(const SynthConfig& cfg, const std::string& root);
 
 // The sampled videos of a configuration without writing anything (tests, statistics).
-[[nodiscard]] Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg, std::vector<PlannedVideo>* plan = nullptr);
+[[nodiscard]] Result<std::vector<SyntheticVideo>> sample_videos(const SynthConfig& cfg,
+                                                                std::vector<PlannedVideo>* plan = nullptr);
 
 // The posterior of every window of one split, with some evidence withheld (EvidenceMask: the
 // cost of each source). With PosteriorFamily::normal, shifted videos are scored as if they were
@@ -81,9 +83,10 @@ struct WindowScores {
   double auc(TargetRole role = TargetRole::any) const;
 };
 WindowScores bayes_scores(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
-                          const std::string& split, const EvidenceMask& mask, PosteriorFamily family = PosteriorFamily::own);
+                          const std::string& split, const EvidenceMask& mask,
+                          PosteriorFamily family = PosteriorFamily::own);
 // bayes_scores(...).auc(role).
-double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan, const std::string& split,
-                 const EvidenceMask& mask, TargetRole role = TargetRole::any);
+double bayes_auc(const std::vector<SyntheticVideo>& videos, const std::vector<PlannedVideo>& plan,
+                 const std::string& split, const EvidenceMask& mask, TargetRole role = TargetRole::any);
 
 }  // namespace curbside::data::synth

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "curbside/synth/window_posterior.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/synth/window_posterior.hpp"
 
 namespace curbside::data::synth {
 namespace {
@@ -35,9 +35,9 @@ fs::path temp_dir(const std::string& name) {
 
 TEST(SplitSegments, DropsTheFirstFrameAfterAGapAndNamesTheRuns) {
   std::vector<int> frames;
-  for (int f = 0; f < 20; ++f) frames.push_back(f);     // run 0: 20 frames
-  for (int f = 25; f < 43; ++f) frames.push_back(f);    // run 1: 18 frames, 25 dropped -> 17
-  for (int f = 50; f < 60; ++f) frames.push_back(f);    // too short
+  for (int f = 0; f < 20; ++f) frames.push_back(f);   // run 0: 20 frames
+  for (int f = 25; f < 43; ++f) frames.push_back(f);  // run 1: 18 frames, 25 dropped -> 17
+  for (int f = 50; f < 60; ++f) frames.push_back(f);  // too short
   const auto segs = split_segments(7, frames);
   ASSERT_EQ(segs.size(), 2u);
   EXPECT_EQ(segs[0].name, "track_7-0");
@@ -54,7 +54,8 @@ TEST(SplitSegments, KeepsTheUnsplitNameForOneSurvivingRun) {
   const auto segs = split_segments(3, frames);
   ASSERT_EQ(segs.size(), 1u);
   EXPECT_EQ(segs[0].name, "track_3");
-  EXPECT_TRUE(split_segments(3, std::vector<int>(frames.begin(), frames.begin() + 16)).empty());  // length 16 is not > 16
+  EXPECT_TRUE(
+      split_segments(3, std::vector<int>(frames.begin(), frames.begin() + 16)).empty());  // length 16 is not > 16
 }
 
 TEST(PlanVideos, PresetsAndCounts) {
@@ -166,7 +167,8 @@ TEST(SegmentTruths, OneWindowPerLabelFrameOfEverySegment) {
       windows += st.windows.size();
     }
   }
-  EXPECT_EQ(windows, bayes_scores(*videos, plan, "train", {}).label.size() + bayes_scores(*videos, plan, "val", {}).label.size() +
+  EXPECT_EQ(windows, bayes_scores(*videos, plan, "train", {}).label.size() +
+                         bayes_scores(*videos, plan, "val", {}).label.size() +
                          bayes_scores(*videos, plan, "test", {}).label.size());
 }
 
@@ -202,7 +204,8 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
   const auto cv = nlohmann::json::parse(read_all(ann / "cv_annotation" / "video_0001" / "cv_annotation.json"));
   EXPECT_EQ(cv["video_name"], "video_0001");
   ASSERT_TRUE(cv["frames"].contains("frame_0"));
-  const auto pi = nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "pedestrian_intent.json"));
+  const auto pi =
+      nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "pedestrian_intent.json"));
   const auto& peds = pi["pedestrians"];
   ASSERT_FALSE(peds.empty());
   const auto& track = peds.begin().value();
@@ -228,7 +231,8 @@ TEST(WriteSyntheticTree, WritesThePsiLayoutAndSchema) {
   const int f = track["observed_frames"][3];
   const auto& obj = cv["frames"]["frame_" + std::to_string(f)]["cv_annotation"]["pedestrian_" + tid];
   EXPECT_EQ(obj["bbox"], track["cv_annotations"]["bboxes"][3]);
-  const auto dd = nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "driving_decision.json"));
+  const auto dd =
+      nlohmann::json::parse(read_all(ann / "cognitive_annotation_key_frame" / "video_0001" / "driving_decision.json"));
   EXPECT_EQ(dd["frames"].size(), cv["frames"].size());
   // Sidecar: every sample has a probability in [0, 1]; shifted videos only in test.
   const auto truth = nlohmann::json::parse(read_all(root / "synthetic_truth.json"));
@@ -266,8 +270,9 @@ TEST(WriteSyntheticTree, SidecarListsTheBystanderSegments) {
       EXPECT_TRUE(vt["samples"].contains(seg.get<std::string>())) << vname << " " << seg;
       listed.insert(seg.get<std::string>());
     }
-    const auto pi = nlohmann::json::parse(
-        read_all(root / "PSI2.0_TrainVal" / "annotations" / "cognitive_annotation_key_frame" / vname / "pedestrian_intent.json"));
+    const auto pi =
+        nlohmann::json::parse(read_all(root / "PSI2.0_TrainVal" / "annotations" / "cognitive_annotation_key_frame" /
+                                       vname / "pedestrian_intent.json"));
     for (const auto& [seg, frames] : vt["samples"].items()) {
       const std::string track = seg.substr(0, seg.find('-'));
       ASSERT_TRUE(pi["pedestrians"].contains(track)) << vname << " " << seg;
@@ -301,12 +306,12 @@ int run_cli(const std::string& args) {
 
 TEST(SynthCli, BadArgumentsExitWithTwoAndUnwritableOutputWithOne) {
   EXPECT_EQ(run_cli("--help"), 0);
-  EXPECT_EQ(run_cli(""), 2);                                   // --out missing
-  EXPECT_EQ(run_cli("--out x --preset huge"), 2);              // unknown preset
-  EXPECT_EQ(run_cli("--out x --videos two"), 2);               // not a number
-  EXPECT_EQ(run_cli("--out x --seed"), 2);                     // missing value
+  EXPECT_EQ(run_cli(""), 2);                                            // --out missing
+  EXPECT_EQ(run_cli("--out x --preset huge"), 2);                       // unknown preset
+  EXPECT_EQ(run_cli("--out x --videos two"), 2);                        // not a number
+  EXPECT_EQ(run_cli("--out x --seed"), 2);                              // missing value
   EXPECT_EQ(run_cli("--out /proc/curbside_synth_test --videos 3"), 1);  // cannot create the tree
-  EXPECT_EQ(run_cli("--videos 5 --reference"), 0);             // prints, writes nothing
+  EXPECT_EQ(run_cli("--videos 5 --reference"), 0);                      // prints, writes nothing
 }
 
 }  // namespace

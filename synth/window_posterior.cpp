@@ -61,7 +61,8 @@ double p_label_given_intent(const FamilyParams& p, int z, int n) {
   return total;
 }
 
-WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const TargetTrack& t, int f0, const EvidenceMask& mask) {
+WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const TargetTrack& t, int f0,
+                         const EvidenceMask& mask) {
   const int f14 = f0 + kObs - 1, f15 = f0 + kObs;
   const int lo = t.phase_of(f0);
   const int jstar = t.phase_of(f15);
@@ -105,8 +106,8 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   // intent that does is independent of it: both factor out of its posterior.
   const bool use_speed = mask.speed && !v.speed_missing && t.ego_reacts;
   const bool use_decisions = mask.decisions && t.ego_reacts;
-  spd.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) + p.speed_anchor_sd * p.speed_anchor_sd * AAt +
-              p.speed_frame_sd * p.speed_frame_sd * I);
+  spd.compute(p.speed_base_sd * p.speed_base_sd * Eigen::MatrixXd::Ones(kObs, kObs) +
+              p.speed_anchor_sd * p.speed_anchor_sd * AAt + p.speed_frame_sd * p.speed_frame_sd * I);
 
   std::set<int> decision_phases;
   std::vector<int> window_keys;  // phases of the key moments inside the window
@@ -114,9 +115,10 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
     decision_phases.insert(t.phase_of(f));
     if (is_key(f)) window_keys.push_back(t.phase_of(f));
   }
-  const double pi = mask.scene_prior ? p.stationary_intent(v.n_other_vehicles, v.n_other_pedestrians)
-                                     : p.stationary_intent(p.n_vehicles_min + (p.n_vehicles_max - p.n_vehicles_min) / 2,
-                                                           p.n_pedestrians_min + (p.n_pedestrians_max - p.n_pedestrians_min) / 2);
+  const double pi = mask.scene_prior
+                        ? p.stationary_intent(v.n_other_vehicles, v.n_other_pedestrians)
+                        : p.stationary_intent(p.n_vehicles_min + (p.n_vehicles_max - p.n_vehicles_min) / 2,
+                                              p.n_pedestrians_min + (p.n_pedestrians_max - p.n_pedestrians_min) / 2);
   const double p01 = p.switch_rate * pi, p10 = p.switch_rate * (1 - pi);
 
   // Hypotheses: (clarity, u, latent combination over phases lo..hi).
@@ -177,7 +179,8 @@ WindowTruth window_truth(const FamilyParams& p, const SyntheticVideo& v, const T
   }
   std::array<std::array<double, 2>, kNumClarities> pl{};  // P(label = 1 | clarity, z)
   for (int c = 0; c < kNumClarities; ++c)
-    for (int zs : {0, 1}) pl[static_cast<size_t>(c)][static_cast<size_t>(zs)] = p_label_given_intent_and_clarity(p, c, zs, n_annot);
+    for (int zs : {0, 1})
+      pl[static_cast<size_t>(c)][static_cast<size_t>(zs)] = p_label_given_intent_and_clarity(p, c, zs, n_annot);
   WindowTruth out;
   double plabel = 0;
   for (size_t h = 0; h < post.size(); ++h) {

@@ -25,8 +25,8 @@ struct EvidenceMask {
 };
 
 struct WindowTruth {
-  double p_label = 0;   // P(label = 1 | window), the quantity the model is scored against
-  double p_latent = 0;  // P(z = 1 at the label frame | window), the latent intent posterior
+  double p_label = 0;                             // P(label = 1 | window), the quantity the model is scored against
+  double p_latent = 0;                            // P(z = 1 at the label frame | window), the latent intent posterior
   std::array<double, kNumClarities> p_clarity{};  // P(track clarity = clear, mixed, ambiguous | window)
   // Sampled values (for tests and statistics; not observable).
   int label = 0;

@@ -34,7 +34,8 @@ double brute_force_p_label(const FamilyParams& p, int z, int n) {
 TEST(PLabelGivenIntent, MatchesBruteForceEnumeration) {
   const FamilyParams p = FamilyParams::normal();
   for (int n : {1, 2, 3, 4, 7}) {
-    for (int z : {0, 1}) EXPECT_NEAR(p_label_given_intent(p, z, n), brute_force_p_label(p, z, n), 1e-12) << n << " " << z;
+    for (int z : {0, 1})
+      EXPECT_NEAR(p_label_given_intent(p, z, n), brute_force_p_label(p, z, n), 1e-12) << n << " " << z;
   }
 }
 
@@ -49,10 +50,12 @@ template <typename Fn>
 void for_each_window(const FamilyParams& gen, int n_videos, uint64_t seed, int stride, bool staggered, Fn fn) {
   int track_no = 0;
   for (int i = 0; i < n_videos; ++i) {
-    const SyntheticVideo v = sample_video(gen, VideoPlan{"video_mc", i, gen.shifted}, derive_seed(seed, "mc", static_cast<uint64_t>(i)));
+    const SyntheticVideo v =
+        sample_video(gen, VideoPlan{"video_mc", i, gen.shifted}, derive_seed(seed, "mc", static_cast<uint64_t>(i)));
     for (const auto& t : v.tracks) {
       for (const auto& seg : split_segments(t.track_id, t.frames)) {
-        for (size_t w = staggered ? static_cast<size_t>(i % stride) : 0; w + 16 <= seg.frames.size(); w += static_cast<size_t>(stride)) {
+        for (size_t w = staggered ? static_cast<size_t>(i % stride) : 0; w + 16 <= seg.frames.size();
+             w += static_cast<size_t>(stride)) {
           fn(v, t, track_no, seg.frames[w]);
         }
       }
@@ -63,10 +66,11 @@ void for_each_window(const FamilyParams& gen, int n_videos, uint64_t seed, int s
 
 std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
   std::vector<Draw> out;
-  for_each_window(p, n_videos, 99, stride, true, [&](const SyntheticVideo& v, const TargetTrack& t, int track_no, int f0) {
-    const WindowTruth wt = window_truth(p, v, t, f0);
-    out.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
-  });
+  for_each_window(p, n_videos, 99, stride, true,
+                  [&](const SyntheticVideo& v, const TargetTrack& t, int track_no, int f0) {
+                    const WindowTruth wt = window_truth(p, v, t, f0);
+                    out.push_back({wt.p_label, wt.p_latent, wt.label, wt.z, track_no});
+                  });
   return out;
 }
 
@@ -74,8 +78,8 @@ std::vector<Draw> monte_carlo(const FamilyParams& p, int n_videos, int stride) {
 // fraction q of the time. Residuals are summed per track (windows of one track are dependent)
 // and tested with a z-score; per-bin means are compared too.
 struct Calibration {
-  double z_score = 0;      // overall, track-clustered
-  double max_bin_z = 0;    // largest |z| over the 5 posterior bins, track-clustered
+  double z_score = 0;    // overall, track-clustered
+  double max_bin_z = 0;  // largest |z| over the 5 posterior bins, track-clustered
   double max_bin_error = 0;
 };
 
@@ -116,8 +120,8 @@ Calibration calibration(const std::vector<Draw>& d, bool latent) {
 void expect_calibrated(const std::vector<Draw>& d, bool latent) {
   ASSERT_GT(d.size(), 2000u);
   const Calibration c = calibration(d, latent);
-  std::printf("calibration latent=%d: overall z %.2f, max bin |z| %.2f, max bin error %.3f\n", latent, c.z_score, c.max_bin_z,
-              c.max_bin_error);
+  std::printf("calibration latent=%d: overall z %.2f, max bin |z| %.2f, max bin error %.3f\n", latent, c.z_score,
+              c.max_bin_z, c.max_bin_error);
   EXPECT_LT(std::abs(c.z_score), 3.5) << "latent=" << latent;
   EXPECT_LT(c.max_bin_z, 3.5) << "latent=" << latent;
 }
@@ -174,7 +178,8 @@ TEST(WindowPosterior, TheBoxJitterRevealsTheClarity) {
     }
   });
   ASSERT_GT(n, 1000);
-  for (int c = 0; c < kNumClarities; ++c) EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
+  for (int c = 0; c < kNumClarities; ++c)
+    EXPECT_NEAR(mean_post[static_cast<size_t>(c)] / n, freq[static_cast<size_t>(c)] / n, 0.03) << c;
   EXPECT_GT(clear_right / n_clear_or_ambiguous, 0.9);
 }
 

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/base/safetensors.hpp"
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/model/model.hpp"
-#include "curbside/base/safetensors.hpp"
 #include "curbside/model/sample_csv.hpp"
 
 namespace curbside {
@@ -56,7 +56,8 @@ TEST(InferCli, RunsOverAFeatureDatasetSplitWithPerRowErrors) {
   const auto rows = lines(out);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[1].rfind("1,val/video_0001/track_1/15,ok,,", 0), 0u) << rows[1];
-  EXPECT_EQ(rows[2].rfind("2,val/video_0002/track_7/40,invalid_argument,row 2: sit_4 (situational[4]) is infinite,", 0), 0u)
+  EXPECT_EQ(rows[2].rfind("2,val/video_0002/track_7/40,invalid_argument,row 2: sit_4 (situational[4]) is infinite,", 0),
+            0u)
       << rows[2];
   // Row 1 equals the engine called directly.
   auto ws = Workspace::create(**model, 1);
@@ -68,7 +69,8 @@ TEST(InferCli, RunsOverAFeatureDatasetSplitWithPerRowErrors) {
   EXPECT_NE(rows[1].find(std::string(",ok,,") + logit + ","), std::string::npos) << rows[1] << " vs " << logit;
 
   // An unknown split is a usage error (exit 2).
-  const std::string bad = kInfer + " --model " + kGolden + "/bundle --input " + dir + " --split nope --output " + out + " 2>/dev/null";
+  const std::string bad =
+      kInfer + " --model " + kGolden + "/bundle --input " + dir + " --split nope --output " + out + " 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
 
@@ -84,8 +86,8 @@ TEST(InferCli, AHugeFiniteValueIsReportedOutOfRangeNamingTheFeature) {
   text += "ped_a,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5\n";
   text += "ped_b,0.5,0.5,0.5,0.5,1e25,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5\n";
   ASSERT_TRUE(write_file_bytes(csv, text).ok());
-  const std::string cmd =
-      kInfer + " --model " + kGolden + "/bundle --input " + csv + " --output " + dir + "/out.csv 2>" + dir + "/stderr.txt";
+  const std::string cmd = kInfer + " --model " + kGolden + "/bundle --input " + csv + " --output " + dir +
+                          "/out.csv 2>" + dir + "/stderr.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
 
   // The message is the engine's, with the feature's name.

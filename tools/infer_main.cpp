@@ -42,11 +42,12 @@ std::string non_empty(const std::string& value) { return value.empty() ? "must n
 int main(int argc, char** argv) {
   CLI::App app{"curbside-infer: offline batch inference of a model bundle over raw stream values.", "curbside-infer"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
-  app.footer("--input FILE.csv: header = the schema's raw feature names (any order), optional 'id'.\n"
-             "--input DIR: a feature dataset; all splits unless --split; its schema hash must be the model's.\n"
-             "Output columns: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,kl_score,d2,\n"
-             "d2_cc,abstain,A_<t>_<u> (16 cross-stream attention weights)[,mu_k]\n"
-             "Exit codes: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.");
+  app.footer(
+      "--input FILE.csv: header = the schema's raw feature names (any order), optional 'id'.\n"
+      "--input DIR: a feature dataset; all splits unless --split; its schema hash must be the model's.\n"
+      "Output columns: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,kl_score,d2,\n"
+      "d2_cc,abstain,A_<t>_<u> (16 cross-stream attention weights)[,mu_k]\n"
+      "Exit codes: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.");
   std::string model_dir, input, output, split;
   int batch = 256;
   bool want_mu = false;
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
     for (const auto& sp : dataset.splits) {
       if (!split.empty() && sp.name != split) continue;
       found = true;
-      const int da = schema.dim(Stream::attention), dp = schema.dim(Stream::positional), dsit = schema.dim(Stream::situational);
+      const int da = schema.dim(Stream::attention), dp = schema.dim(Stream::positional),
+                dsit = schema.dim(Stream::situational);
       for (int64_t r = 0; r < sp.n; ++r) {
         const auto& k = r < static_cast<int64_t>(sp.keys.size()) ? sp.keys[r] : data::SampleKey{};
         ids.push_back(sp.name + "/" + k.video + "/" + k.track + "/" + std::to_string(k.frame));

@@ -19,7 +19,8 @@ Tensor from_matrix(const Eigen::MatrixXd& m) {
   t.shape = {m.rows(), m.cols()};
   t.data.resize(static_cast<size_t>(m.size()));
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    for (Eigen::Index c = 0; c < m.cols(); ++c) t.data[static_cast<size_t>(r * m.cols() + c)] = static_cast<float>(m(r, c));
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      t.data[static_cast<size_t>(r * m.cols() + c)] = static_cast<float>(m(r, c));
   }
   return t;
 }

@@ -6,8 +6,8 @@
 // Thread safety: reads the module; do not train it concurrently.
 #pragma once
 
-#include "curbside/model/bundle.hpp"
 #include "curbside/eval/ledoit_wolf.hpp"
+#include "curbside/model/bundle.hpp"
 #include "curbside/train/intent_module.hpp"
 #include "curbside/train/training_data.hpp"
 

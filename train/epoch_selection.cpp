@@ -27,8 +27,9 @@ bool EpochSelection::offer(int epoch, double val_auc, const std::function<std::s
   return true;
 }
 
-EpochSelection::Choice EpochSelection::choose(double k, const std::vector<int>& label, const std::vector<int>& group,
-                                              const std::function<std::vector<double>(const EpochRecord&)>& val_p) const {
+EpochSelection::Choice EpochSelection::choose(
+    double k, const std::vector<int>& label, const std::vector<int>& group,
+    const std::function<std::vector<double>(const EpochRecord&)>& val_p) const {
   assert(!records_.empty());
   const size_t best = records_.size() - 1;  // records rise, so the last is the best
   Choice c;

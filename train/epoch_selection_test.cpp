@@ -66,9 +66,13 @@ TEST(EpochSelection, ZeroToleranceKeepsTheBest) {
   f.add(0.5, 1);
   f.add(1.5, 2);
   EpochSelection sel;
-  for (size_t k = 0; k < f.scores.size(); ++k) sel.offer(5 * static_cast<int>(k + 1), f.auc(k), [k] { return std::to_string(k); });
+  for (size_t k = 0; k < f.scores.size(); ++k)
+    sel.offer(5 * static_cast<int>(k + 1), f.auc(k), [k] { return std::to_string(k); });
   bool called = false;
-  const auto pick = sel.choose(0.0, f.label, f.group, [&](const EpochRecord&) { called = true; return std::vector<double>{}; });
+  const auto pick = sel.choose(0.0, f.label, f.group, [&](const EpochRecord&) {
+    called = true;
+    return std::vector<double>{};
+  });
   EXPECT_FALSE(called);  // the plain rule needs no validation scores
   EXPECT_EQ(pick.index, 1u);
   EXPECT_TRUE(pick.candidates[1].chosen);
@@ -77,9 +81,9 @@ TEST(EpochSelection, ZeroToleranceKeepsTheBest) {
 
 TEST(EpochSelection, KeepsTheEarliestRecordWithinKPairedStandardErrors) {
   Fixture f;
-  f.add(0.3, 1);          // far behind
-  f.add(1.5, 2);          // the best
-  f.perturb(1, 0.05, 11);  // behind the best by chance, not by a systematic loss
+  f.add(0.3, 1);                        // far behind
+  f.add(1.5, 2);                        // the best
+  f.perturb(1, 0.05, 11);               // behind the best by chance, not by a systematic loss
   std::swap(f.scores[1], f.scores[2]);  // in epoch order: far, close, best
   ASSERT_LT(f.auc(1), f.auc(2));
   EpochSelection sel;

@@ -39,7 +39,7 @@ std::pair<torch::Tensor, torch::Tensor> SelfAttentionImpl::forward(const torch::
   auto split = [&](const torch::Tensor& y) { return y.reshape({b, t, heads_, dk}).transpose(1, 2); };
   const torch::Tensor q = split(qkv[0]), k = split(qkv[1]), v = split(qkv[2]);  // [B, h, T, dk]
   const torch::Tensor scores = torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(dk));
-  const torch::Tensor w = torch::softmax(scores, /*dim=*/-1);                   // [B, h, T, T]
+  const torch::Tensor w = torch::softmax(scores, /*dim=*/-1);  // [B, h, T, T]
   const torch::Tensor o = torch::matmul(w, v).transpose(1, 2).reshape({b, t, d_});
   return {out_proj(o), w.mean(/*dim=*/1)};
 }
@@ -104,8 +104,7 @@ IntentModuleImpl::IntentModuleImpl(const IntentConfig& config) : config_(config)
   enc = register_module("enc", torch::nn::ModuleDict());
   for (int j = 0; j < kNumStreams; ++j) {
     TORCH_CHECK(config.in_dim[j] > 0, "in_dim of every stream must be positive");
-    enc->update({{short_name(static_cast<Stream>(j)),
-                  HighwayEncoder(config.in_dim[j], config.d).ptr()}});
+    enc->update({{short_name(static_cast<Stream>(j)), HighwayEncoder(config.in_dim[j], config.d).ptr()}});
   }
   stream_emb = register_parameter("stream_emb", torch::randn({4, config.d}) * 0.02);
   layers = register_module("layers", torch::nn::ModuleList());
@@ -115,8 +114,7 @@ IntentModuleImpl::IntentModuleImpl(const IntentConfig& config) : config_(config)
   xattn = register_module("xattn", SelfAttention(config.d, config.heads));
   head = register_module("head", Head(config.d, config.dropout));
   vae = register_module("vae", torch::nn::ModuleDict());
-  vae->update({{"mu", linear(4 * config.d, config.d_z).ptr()},
-               {"lv", linear(4 * config.d, config.d_z).ptr()}});
+  vae->update({{"mu", linear(4 * config.d, config.d_z).ptr()}, {"lv", linear(4 * config.d, config.d_z).ptr()}});
 }
 
 IntentOutput IntentModuleImpl::forward(const std::array<torch::Tensor, 4>& streams) {

@@ -16,11 +16,11 @@
 namespace curbside::train {
 
 struct IntentConfig {
-  int d = 128;        // hidden size
-  int heads = 4;      // attention heads (d % heads == 0)
-  int layers = 2;     // pre-norm encoder layers
-  int ff = 512;       // feed-forward width (4d by default)
-  int d_z = 32;       // latent size of the uncertainty head
+  int d = 128;     // hidden size
+  int heads = 4;   // attention heads (d % heads == 0)
+  int layers = 2;  // pre-norm encoder layers
+  int ff = 512;    // feed-forward width (4d by default)
+  int d_z = 32;    // latent size of the uncertainty head
   double dropout = 0.1;
   std::array<int, 4> in_dim = {0, 0, 0, 0};  // widths of the a, p, s, i streams
 };

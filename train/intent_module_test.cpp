@@ -19,8 +19,8 @@ IntentConfig small_config() {
 }
 
 std::array<torch::Tensor, 4> random_streams(const IntentConfig& c, int64_t b) {
-  return {torch::randn({b, c.in_dim[0]}), torch::randn({b, c.in_dim[1]}),
-          torch::randn({b, c.in_dim[2]}), torch::randn({b, c.in_dim[3]})};
+  return {torch::randn({b, c.in_dim[0]}), torch::randn({b, c.in_dim[1]}), torch::randn({b, c.in_dim[2]}),
+          torch::randn({b, c.in_dim[3]})};
 }
 
 TEST(IntentModule, ParameterNamesAndShapesFollowModelSpecSection8) {
@@ -60,7 +60,7 @@ TEST(IntentModule, SelfAttentionMatchesTorchMultiheadAttention) {
   mine->out_proj->bias.copy_(ref->out_proj->bias);
   const torch::Tensor x = torch::randn({5, 4, 16});  // [B, T, d]
   auto [o, w] = mine(x);
-  const torch::Tensor xt = x.transpose(0, 1);        // torch wants [T, B, d]
+  const torch::Tensor xt = x.transpose(0, 1);  // torch wants [T, B, d]
   auto [ro, rw] = ref(xt, xt, xt);
   EXPECT_LT((o - ro.transpose(0, 1)).abs().max().item<float>(), 1e-5);
   EXPECT_LT((w - rw).abs().max().item<float>(), 1e-6);
@@ -89,8 +89,8 @@ TEST(IntentModule, EvalModeIsDeterministicAndBatchIndependent) {
   torch::NoGradGuard ng;
   const auto s = random_streams(c, 6);
   const IntentOutput all = m->forward(s);
-  const IntentOutput one = m->forward({s[0].slice(0, 2, 3), s[1].slice(0, 2, 3),
-                                       s[2].slice(0, 2, 3), s[3].slice(0, 2, 3)});
+  const IntentOutput one =
+      m->forward({s[0].slice(0, 2, 3), s[1].slice(0, 2, 3), s[2].slice(0, 2, 3), s[3].slice(0, 2, 3)});
   EXPECT_LT((all.logit[2] - one.logit[0]).abs().item<float>(), 1e-5);
   EXPECT_LT((all.attn[2] - one.attn[0]).abs().max().item<float>(), 1e-6);
 }

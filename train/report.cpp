@@ -46,14 +46,15 @@ struct Plot {
   cv::Mat img;
   cv::Rect area;  // plotting area in pixels
   double x0, x1, y0, y1;
-  Plot(const std::string& title, const std::string& xlabel, const std::string& ylabel,
-       double xa = 0, double xb = 1, double ya = 0, double yb = 1)
-      : img(520, 640, CV_8UC3, cv::Scalar(255, 255, 255)), area(70, 40, 540, 400),
-        x0(xa), x1(xb), y0(ya), y1(yb) {
+  Plot(const std::string& title, const std::string& xlabel, const std::string& ylabel, double xa = 0, double xb = 1,
+       double ya = 0, double yb = 1)
+      : img(520, 640, CV_8UC3, cv::Scalar(255, 255, 255)), area(70, 40, 540, 400), x0(xa), x1(xb), y0(ya), y1(yb) {
     cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
     cv::putText(img, title, {70, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, xlabel, {area.x + area.width / 2 - 60, 505}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, ylabel, {5, 30 + area.y + area.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, xlabel, {area.x + area.width / 2 - 60, 505}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1,
+                cv::LINE_AA);
+    cv::putText(img, ylabel, {5, 30 + area.y + area.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+                cv::LINE_AA);
     for (int k = 0; k <= 5; ++k) {
       const double fx = x0 + (x1 - x0) * k / 5.0, fy = y0 + (y1 - y0) * k / 5.0;
       char buf[16];
@@ -91,8 +92,7 @@ struct Plot {
 const cv::Scalar kBlue(200, 90, 30), kOrange(30, 130, 240), kGray(150, 150, 150), kGreen(60, 160, 60);
 
 bool plot_reliability(const SeedResult& r, const std::vector<int>& y, const fs::path& file) {
-  Plot pl("Reliability (class-1 probability, 15 bins, test, best seed)", "predicted probability",
-          "observed");
+  Plot pl("Reliability (class-1 probability, 15 bins, test, best seed)", "predicted probability", "observed");
   pl.line({0, 1}, {0, 1}, kGray, 1);
   const auto raw = eval::reliability_class1(sigmoid_all(r.test.logit), y);
   const auto cal = eval::reliability_class1(r.test.p_cal, y);
@@ -123,8 +123,8 @@ bool plot_risk_coverage(const SeedResult& r, const std::vector<int>& y, const fs
   const auto curve = eval::risk_coverage_curve(r.test.d2_cc, correct);
   double ymax = 0.05;
   for (const auto& p : curve) ymax = std::max(ymax, p.risk);
-  Plot pl("Risk-coverage (ranked by class-conditional D2, test, best seed)", "coverage", "risk (error rate)",
-          0, 1, 0, std::min(1.0, ymax * 1.1));
+  Plot pl("Risk-coverage (ranked by class-conditional D2, test, best seed)", "coverage", "risk (error rate)", 0, 1, 0,
+          std::min(1.0, ymax * 1.1));
   std::vector<double> xs, ys;
   for (const auto& p : curve) {
     xs.push_back(p.coverage);
@@ -176,10 +176,11 @@ bool plot_attention(const float* a, const std::string& title, const fs::path& fi
                   w > 0.5f ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     }
     cv::putText(img, names[r], {x0 - 45, y0 + r * cell + 56}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, names[r], {x0 + r * cell + 35, y0 + 4 * cell + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, names[r], {x0 + r * cell + 35, y0 + 4 * cell + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1,
+                cv::LINE_AA);
   }
-  cv::putText(img, "rows: query token, columns: key token (head-averaged)", {40, 510},
-              cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(img, "rows: query token, columns: key token (head-averaged)", {40, 510}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              {0, 0, 0}, 1, cv::LINE_AA);
   return cv::imwrite(file.string(), img);
 }
 
@@ -212,9 +213,7 @@ Group gather(const SeedResult& r, const ScaledSplit& test, const std::vector<int
   return g;
 }
 
-double mean_of(const std::vector<int>& v) {
-  return mean_of(std::vector<double>(v.begin(), v.end()));
-}
+double mean_of(const std::vector<int>& v) { return mean_of(std::vector<double>(v.begin(), v.end())); }
 
 // A group's metrics as keys with `suffix`: label base rate, mean p_cal, AUC (and the Bayes
 // posterior's), the AUC within pedestrian segments (eval::within_group_auc), class-1 ECE,
@@ -229,7 +228,8 @@ void add_group_metrics(const Group& g, const std::string& suffix, nlohmann::json
   if (!g.bayes.empty()) j["bayes_auc" + suffix] = num(eval::auc_roc(g.bayes, g.label));
   if (!g.segment.empty()) {
     j["auc_within_segment" + suffix] = num(eval::within_group_auc(g.p_cal, g.label, g.segment));
-    if (!g.bayes.empty()) j["bayes_auc_within_segment" + suffix] = num(eval::within_group_auc(g.bayes, g.label, g.segment));
+    if (!g.bayes.empty())
+      j["bayes_auc_within_segment" + suffix] = num(eval::within_group_auc(g.bayes, g.label, g.segment));
   }
   j["abstain_rate" + suffix] = num(mean_of(g.abstain));
   double ece = kNaN, bound = kNaN;
@@ -366,8 +366,9 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
     splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(sp->label))}};
   }
-  nlohmann::json metrics_json = {{"run", run},          {"best_seed", b.seed},     {"selection", "max val F1, ties max val AUC"},
-                                 {"splits", splits},    {"test_mean_std", ms},     {"test_per_seed", per_seed}};
+  nlohmann::json metrics_json = {
+      {"run", run},       {"best_seed", b.seed}, {"selection", "max val F1, ties max val AUC"},
+      {"splits", splits}, {"test_mean_std", ms}, {"test_per_seed", per_seed}};
   {
     std::ofstream out(dir / "metrics.json");
     out << metrics_json.dump(2) << "\n";
@@ -389,8 +390,8 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
       std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%d", key.video.c_str(),
                     key.track.c_str(), key.frame, test.label[k],
                     k < test.soft_label.size() ? test.soft_label[k] : static_cast<float>(test.label[k]),
-                    1.0 / (1.0 + std::exp(-b.test.logit[k])), b.test.p_cal[k], b.test.kl_score[k],
-                    b.test.d2[k], b.test.d2_cc[k], static_cast<int>(b.test.abstain[k]));
+                    1.0 / (1.0 + std::exp(-b.test.logit[k])), b.test.p_cal[k], b.test.kl_score[k], b.test.d2[k],
+                    b.test.d2_cc[k], static_cast<int>(b.test.abstain[k]));
       csv << buf;
       if (synth) {
         std::snprintf(buf, sizeof buf, ",%.9g,%d", test.bayes_posterior[k],
@@ -413,18 +414,21 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     if (b.test.p_cal[i] > b.test.p_cal[hi]) hi = i;
   }
   char title[160];
-  std::snprintf(title, sizeof title, "Low-risk test sample #%zu: p_cal %.3f, label %d", lo, b.test.p_cal[lo], test.label[lo]);
+  std::snprintf(title, sizeof title, "Low-risk test sample #%zu: p_cal %.3f, label %d", lo, b.test.p_cal[lo],
+                test.label[lo]);
   ok = plot_attention(b.test.attn.data() + lo * 16, title, dir / "attention_low_risk.png") && ok;
-  std::snprintf(title, sizeof title, "High-risk test sample #%zu: p_cal %.3f, label %d", hi, b.test.p_cal[hi], test.label[hi]);
+  std::snprintf(title, sizeof title, "High-risk test sample #%zu: p_cal %.3f, label %d", hi, b.test.p_cal[hi],
+                test.label[hi]);
   ok = plot_attention(b.test.attn.data() + hi * 16, title, dir / "attention_high_risk.png") && ok;
   if (!ok) return internal_error(dir_name + ": writing a PNG figure failed");
 
   // report.md
   std::ofstream md(dir / "report.md");
   md << "# Curbside training report\n\n";
-  md << "Preset `" << run.value("preset", "?") << "`, " << seeds.size() << " seed(s), data `"
-     << run.value("data", "?") << "`";
-  if (data.ablated_stream >= 0) md << ", **ablated stream: " << to_string(static_cast<Stream>(data.ablated_stream)) << "**";
+  md << "Preset `" << run.value("preset", "?") << "`, " << seeds.size() << " seed(s), data `" << run.value("data", "?")
+     << "`";
+  if (data.ablated_stream >= 0)
+    md << ", **ablated stream: " << to_string(static_cast<Stream>(data.ablated_stream)) << "**";
   md << ". Test split n = " << test.n << ". Best seed (by validation F1, never test): " << b.seed
      << ". Values are mean ± sample std over seeds on the test split (metrics.json has every seed).\n\n";
   md << "## Classification (threshold chosen on validation, applied to p_cal)\n\n";
@@ -450,14 +454,16 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     if (rate_json.is_number()) std::snprintf(rate, sizeof rate, "%.3f", rate_json.get<double>());
     md << " " << sp->name << " " << rate;
   }
-  md << "; mean tau-scaled p on test " << pm(ms, "mean_p_cal") << ". Class-1 ECE after a bias and tau fitted on the test "
+  md << "; mean tau-scaled p on test " << pm(ms, "mean_p_cal")
+     << ". Class-1 ECE after a bias and tau fitted on the test "
         "split itself (a bound on what temperature scaling can reach; never used): "
      << pm(ms, "ece_class1_test_fit_bound") << ".\n\n";
   if (ms.contains("ece_class1_cal_shifted")) {
     std::vector<std::pair<const char*, const char*>> groups = {{"non-shifted", "_in_distribution"},
-                                                                {"shifted", "_shifted"}};
+                                                               {"shifted", "_shifted"}};
     if (ms.contains("ece_class1_cal_bystander")) {
-      groups.insert(groups.end(), {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
+      groups.insert(groups.end(),
+                    {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
     }
     md << "| by scene family and role |";
     for (const auto& g : groups) md << " " << g.first << " |";
@@ -491,7 +497,8 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   md << "## Error detection and selective prediction\n\n";
   md << "| score | AUROC (flags wrong predictions) | AUPRC |\n|---|---|---|\n";
   for (const char* k : {"kl_score", "d2", "d2_cc"}) {
-    md << "| " << k << " | " << pm(ms, std::string("error_auroc_") + k) << " | " << pm(ms, std::string("error_auprc_") + k) << " |\n";
+    md << "| " << k << " | " << pm(ms, std::string("error_auroc_") + k) << " | "
+       << pm(ms, std::string("error_auprc_") + k) << " |\n";
   }
   md << "\n| coverage (ranked by D2_cc) | accuracy |\n|---|---|\n";
   for (int cov : {100, 90, 80}) md << "| " << cov << " % | " << pm(ms, "acc_at_" + std::to_string(cov)) << " |\n";
@@ -502,7 +509,8 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     md << "| | model | Bayes posterior |\n|---|---|---|\n";
     md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
     if (ms.contains("auc_in_distribution")) {
-      md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution") << " |\n";
+      md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | "
+         << pm(ms, "bayes_auc_in_distribution") << " |\n";
       md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
     }
     if (ms.contains("auc_bystander")) {

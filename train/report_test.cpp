@@ -110,7 +110,8 @@ TEST(SummariseSeed, AucWithinSegmentIgnoresOffsetsBetweenSegments) {
   std::vector<int> y, segment;
   for (size_t i = 0; i < d.test.label.size(); ++i) {
     const int seg = static_cast<int>(i / 20);
-    d.test.keys.push_back({"video_" + std::to_string(seg / 5), "track_" + std::to_string(seg % 5), static_cast<int>(i)});
+    d.test.keys.push_back(
+        {"video_" + std::to_string(seg / 5), "track_" + std::to_string(seg % 5), static_cast<int>(i)});
     d.r.test.p_cal[i] = 0.2 * d.r.test.p_cal[i] + 0.8 * (seg % 2);  // every other segment lifted
     if (d.test.shifted[i]) continue;
     p.push_back(d.r.test.p_cal[i]);

@@ -26,8 +26,8 @@ Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
 }
 
 nlohmann::json predictions_json(const Predictions& p) {
-  return {{"logit", p.logit}, {"p_raw", p.p_raw}, {"p_cal", p.p_cal}, {"kl_score", p.kl_score},
-          {"d2", p.d2}, {"d2_cc", p.d2_cc}, {"abstain", p.abstain}, {"attn", p.attn}};
+  return {{"logit", p.logit}, {"p_raw", p.p_raw}, {"p_cal", p.p_cal},     {"kl_score", p.kl_score},
+          {"d2", p.d2},       {"d2_cc", p.d2_cc}, {"abstain", p.abstain}, {"attn", p.attn}};
 }
 
 Predictions predictions_from_json(const nlohmann::json& j) {
@@ -45,8 +45,7 @@ Predictions predictions_from_json(const nlohmann::json& j) {
 
 }  // namespace
 
-void apply_fits(Predictions& p, double tau, const eval::MahalanobisStats& maha,
-                double abstain_threshold) {
+void apply_fits(Predictions& p, double tau, const eval::MahalanobisStats& maha, double abstain_threshold) {
   const size_t n = p.logit.size();
   p.p_cal.resize(n);
   p.d2.resize(n);
@@ -68,17 +67,32 @@ nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates)
 }
 
 nlohmann::json SeedResult::to_json() const {
-  return {{"seed", seed}, {"tau", tau}, {"logit_bias", logit_bias}, {"threshold", threshold},
+  return {{"seed", seed},
+          {"tau", tau},
+          {"logit_bias", logit_bias},
+          {"threshold", threshold},
           {"abstain_threshold", abstain_threshold},
-          {"maha", {{"mean", std::vector<double>(maha.mean.data(), maha.mean.data() + maha.mean.size())},
-                    {"precision", matrix_json(maha.precision)},
-                    {"class_means", matrix_json(maha.class_means)},
-                    {"class_precision", matrix_json(maha.class_precision)},
-                    {"shrinkage", maha.shrinkage}, {"class_shrinkage", maha.class_shrinkage},
-                    {"lambda", maha.lambda}, {"class_lambda", maha.class_lambda}}},
-          {"val_f1", val_f1}, {"val_mcc", val_mcc}, {"val_auc", val_auc},
-          {"train_seconds", train_seconds}, {"samples_per_s", samples_per_s}, {"samples_per_cpu_s", samples_per_cpu_s},
-          {"epochs_run", epochs_run}, {"best_epoch", best_epoch}, {"best_epoch_val_auc", best_epoch_val_auc}, {"selection", selection_json(selection)}, {"val", predictions_json(val)}, {"test", predictions_json(test)}};
+          {"maha",
+           {{"mean", std::vector<double>(maha.mean.data(), maha.mean.data() + maha.mean.size())},
+            {"precision", matrix_json(maha.precision)},
+            {"class_means", matrix_json(maha.class_means)},
+            {"class_precision", matrix_json(maha.class_precision)},
+            {"shrinkage", maha.shrinkage},
+            {"class_shrinkage", maha.class_shrinkage},
+            {"lambda", maha.lambda},
+            {"class_lambda", maha.class_lambda}}},
+          {"val_f1", val_f1},
+          {"val_mcc", val_mcc},
+          {"val_auc", val_auc},
+          {"train_seconds", train_seconds},
+          {"samples_per_s", samples_per_s},
+          {"samples_per_cpu_s", samples_per_cpu_s},
+          {"epochs_run", epochs_run},
+          {"best_epoch", best_epoch},
+          {"best_epoch_val_auc", best_epoch_val_auc},
+          {"selection", selection_json(selection)},
+          {"val", predictions_json(val)},
+          {"test", predictions_json(test)}};
 }
 
 Result<SeedResult> SeedResult::from_json(const nlohmann::json& j) {

@@ -11,9 +11,9 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "curbside/base/status.hpp"
 #include "curbside/eval/ledoit_wolf.hpp"
 #include "curbside/train/epoch_selection.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::train {
 
@@ -31,13 +31,13 @@ struct SeedResult {
   double logit_bias = 0.0;  // intercept folded into the logit layer's bias (--fit-bias), else 0
   eval::MahalanobisStats maha;
   double val_f1 = 0, val_mcc = 0, val_auc = 0;
-  double train_seconds = 0;      // wall time of the training loop in this process
-  double samples_per_s = 0;      // class-balanced draws per wall second of optimiser steps
-  double samples_per_cpu_s = 0;  // the same per CPU second (independent of machine load)
-  int best_epoch = 0;           // epoch whose weights were kept (select_every > 0), else the last
-  double best_epoch_val_auc = 0;  // validation AUC of those weights at selection time
+  double train_seconds = 0;                   // wall time of the training loop in this process
+  double samples_per_s = 0;                   // class-balanced draws per wall second of optimiser steps
+  double samples_per_cpu_s = 0;               // the same per CPU second (independent of machine load)
+  int best_epoch = 0;                         // epoch whose weights were kept (select_every > 0), else the last
+  double best_epoch_val_auc = 0;              // validation AUC of those weights at selection time
   std::vector<SelectionCandidate> selection;  // the epochs selection weighed (select_every > 0)
-  int epochs_run = 0;          // epochs trained in this process (less than total after resume)
+  int epochs_run = 0;                         // epochs trained in this process (less than total after resume)
   Predictions val, test;
 
   nlohmann::json to_json() const;
@@ -48,7 +48,6 @@ struct SeedResult {
 nlohmann::json selection_json(const std::vector<SelectionCandidate>& candidates);
 
 // Fills p_cal, d2, d2_cc and abstain from the fitted quantities (needs p.mu).
-void apply_fits(Predictions& p, double tau, const eval::MahalanobisStats& maha,
-                double abstain_threshold);
+void apply_fits(Predictions& p, double tau, const eval::MahalanobisStats& maha, double abstain_threshold);
 
 }  // namespace curbside::train

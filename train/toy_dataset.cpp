@@ -16,8 +16,8 @@ data::FeatureDataset make_toy_dataset(const ToyDatasetOptions& opt) {
     }
   }
   std::vector<FeaturePair> pairs = {
-      {Stream::attention, 1, Stream::positional, 0}, {Stream::attention, 0, Stream::situational, 0},
-      {Stream::attention, 2, Stream::positional, 2}, {Stream::positional, 1, Stream::situational, 2},
+      {Stream::attention, 1, Stream::positional, 0},   {Stream::attention, 0, Stream::situational, 0},
+      {Stream::attention, 2, Stream::positional, 2},   {Stream::positional, 1, Stream::situational, 2},
       {Stream::positional, 3, Stream::situational, 4}, {Stream::attention, 3, Stream::situational, 5}};
   data::FeatureDataset ds;
   ds.schema = FeatureSchema::create("toy-1", std::move(features), std::move(pairs)).value();
@@ -50,8 +50,8 @@ data::FeatureDataset make_toy_dataset(const ToyDatasetOptions& opt) {
       s.disagreement.push_back(0.0f);
       s.bayes_posterior.push_back(static_cast<float>(post));
       s.shifted.push_back(shifted ? 1 : 0);
-      s.keys.push_back({"video_" + std::to_string(1000 + i / 50), "track_" + std::to_string(i % 50),
-                        static_cast<int>(i)});
+      s.keys.push_back(
+          {"video_" + std::to_string(1000 + i / 50), "track_" + std::to_string(i % 50), static_cast<int>(i)});
     }
     ds.splits.push_back(std::move(s));
   }

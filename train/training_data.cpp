@@ -11,9 +11,12 @@ namespace {
 
 const std::vector<float>& raw_stream(const data::FeatureSplit& s, Stream st) {
   switch (st) {
-    case Stream::attention: return s.attention;
-    case Stream::positional: return s.positional;
-    default: return s.situational;
+    case Stream::attention:
+      return s.attention;
+    case Stream::positional:
+      return s.positional;
+    default:
+      return s.situational;
   }
 }
 
@@ -33,16 +36,16 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
     const auto st = static_cast<Stream>(j);
     const auto& raw = raw_stream(in, st);
     if (raw.size() != static_cast<size_t>(in.n) * static_cast<size_t>(out.dim[j])) {
-      return invalid_argument("split " + in.name + ": stream " + to_string(st) + " has " +
-                              std::to_string(raw.size()) + " values, expected n × dim = " +
-                              std::to_string(in.n) + " × " + std::to_string(out.dim[j]));
+      return invalid_argument("split " + in.name + ": stream " + to_string(st) + " has " + std::to_string(raw.size()) +
+                              " values, expected n × dim = " + std::to_string(in.n) + " × " +
+                              std::to_string(out.dim[j]));
     }
     for (size_t k = 0; k < raw.size(); ++k) {
       if (!std::isfinite(raw[k])) {
         const size_t i = k / static_cast<size_t>(out.dim[j]), f = k % static_cast<size_t>(out.dim[j]);
-        return invalid_argument("split " + in.name + ": " + to_string(st) + "[" + std::to_string(f) +
-                                "] (" + schema.feature(st, static_cast<int>(f)).name + ") of sample " +
-                                std::to_string(i) + " is not finite");
+        return invalid_argument("split " + in.name + ": " + to_string(st) + "[" + std::to_string(f) + "] (" +
+                                schema.feature(st, static_cast<int>(f)).name + ") of sample " + std::to_string(i) +
+                                " is not finite");
       }
     }
     out.x[j] = raw;
@@ -55,8 +58,8 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
   out.label.resize(in.label.size());
   for (size_t i = 0; i < in.label.size(); ++i) {
     if (in.label[i] != 0.0f && in.label[i] != 1.0f) {
-      return invalid_argument("split " + in.name + ": label[" + std::to_string(i) + "] = " +
-                              std::to_string(in.label[i]) + ", expected 0 or 1");
+      return invalid_argument("split " + in.name + ": label[" + std::to_string(i) +
+                              "] = " + std::to_string(in.label[i]) + ", expected 0 or 1");
     }
     out.label[i] = in.label[i] != 0.0f ? 1 : 0;
   }
@@ -67,8 +70,8 @@ Result<ScaledSplit> scale_split(const data::FeatureSplit& in, const FeatureSchem
   for (size_t i = 0; i < in.soft_label.size(); ++i) {
     const float v = in.soft_label[i];
     if (!(v >= 0.0f && v <= 1.0f)) {  // also refuses NaN
-      return invalid_argument("split " + in.name + ": soft_label[" + std::to_string(i) + "] = " +
-                              std::to_string(v) + ", expected a value in [0, 1]");
+      return invalid_argument("split " + in.name + ": soft_label[" + std::to_string(i) + "] = " + std::to_string(v) +
+                              ", expected a value in [0, 1]");
     }
   }
   out.soft_label = in.soft_label;
@@ -196,8 +199,7 @@ Result<int> parse_stream_name(const std::string& name) {
     const auto s = static_cast<Stream>(j);
     if (name == to_string(s) || name == short_name(s)) return j;
   }
-  return invalid_argument("--ablate: unknown stream '" + name +
-                          "' (expected att, pos, sit, int or none)");
+  return invalid_argument("--ablate: unknown stream '" + name + "' (expected att, pos, sit, int or none)");
 }
 
 }  // namespace curbside::train

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "curbside/base/status.hpp"
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/model/feature_schema.hpp"
-#include "curbside/base/status.hpp"
 
 namespace curbside::train {
 
@@ -31,9 +31,9 @@ struct ScaledSplit {
   std::array<std::vector<float>, 4> x;  // scaled a, p, s, i; n × dim[j]
   std::vector<int> label;               // 0/1
   std::vector<float> soft_label;
-  std::vector<float> bayes_posterior;   // synthetic data only, else empty
-  std::vector<uint8_t> shifted;         // synthetic data only, else empty
-  std::vector<uint8_t> bystander;       // synthetic data with roles only, else empty
+  std::vector<float> bayes_posterior;  // synthetic data only, else empty
+  std::vector<uint8_t> shifted;        // synthetic data only, else empty
+  std::vector<uint8_t> bystander;      // synthetic data with roles only, else empty
   std::vector<data::SampleKey> keys;
 };
 

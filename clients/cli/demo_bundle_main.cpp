@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
   fit_scaler("int", o.n_int, [&](size_t r, int i) {
     const auto& pr = schema.pairs()[static_cast<size_t>(i)];
     const int u = static_cast<int>(pr.u_stream), v = static_cast<int>(pr.v_stream);
-    return rows[u][r * dims[u] + static_cast<size_t>(pr.u_index)] * rows[v][r * dims[v] + static_cast<size_t>(pr.v_index)];
+    return rows[u][r * dims[u] + static_cast<size_t>(pr.u_index)] *
+           rows[v][r * dims[v] + static_cast<size_t>(pr.v_index)];
   });
   {
     auto m = curbside::Model::from_bundle(b);
@@ -119,7 +120,8 @@ int main(int argc, char** argv) {
     for (size_t r0 = 0; r0 < train.size(); r0 += 64) {
       batch.clear();
       for (size_t r = r0; r < std::min(train.size(), r0 + 64); ++r) {
-        batch.push_back({&rows[0][r * dims[0]], dims[0], &rows[1][r * dims[1]], dims[1], &rows[2][r * dims[2]], dims[2]});
+        batch.push_back(
+            {&rows[0][r * dims[0]], dims[0], &rows[1][r * dims[1]], dims[1], &rows[2][r * dims[2]], dims[2]});
       }
       if ((*m)->infer(batch.data(), static_cast<int>(batch.size()), *ws, out.data()) != curbside::ErrorCode::ok) {
         return std::fprintf(stderr, "curbside-demo-bundle: engine refused a batch\n"), 1;
@@ -136,15 +138,17 @@ int main(int argc, char** argv) {
     cal.target_coverage = 0.9f;
   }
   b.provenance = {{"kind", "RANDOM WEIGHTS (curbside-demo-bundle): predictions are meaningless"},
-                  {"post_hoc", "scaler, decision threshold (training positive rate) and abstain threshold (90% coverage) fitted on the training windows"},
-                  {"extractor_fitted_on", data}, {"seed", seed}};
+                  {"post_hoc",
+                   "scaler, decision threshold (training positive rate) and abstain threshold (90% coverage) fitted on "
+                   "the training windows"},
+                  {"extractor_fitted_on", data},
+                  {"seed", seed}};
   std::string sha;
   if (auto s = curbside::save_bundle(b, out, &sha); !s.ok()) {
     std::fprintf(stderr, "curbside-demo-bundle: %s\n", s.to_string().c_str());
     return 1;
   }
-  std::printf("wrote %s: RANDOM weights, schema %s hash %llu, extractor fitted on %zu videos, sha256 %s\n",
-              out.c_str(), schema.version().c_str(), static_cast<unsigned long long>(schema.hash()),
-              ds->videos.size(), sha.c_str());
+  std::printf("wrote %s: RANDOM weights, schema %s hash %llu, extractor fitted on %zu videos, sha256 %s\n", out.c_str(),
+              schema.version().c_str(), static_cast<unsigned long long>(schema.hash()), ds->videos.size(), sha.c_str());
   return 0;
 }

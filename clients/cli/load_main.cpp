@@ -1,16 +1,16 @@
 // curbside-load: the multi-vehicle load generator. V vehicles x P pedestrians x R Hz for T
 // seconds against curbsided (or, with --echo, against `curbside-dds-probe echo`, a bare DDS echo
 // with no inference). Features are drawn from the bundle's training distribution
-// (clients/feature_sampler.hpp), or with --replay TREE computed from a PSI-format tree's windows. Measures end-to-end latency (source stamp -> answer receipt),
-// loss, non-OK answers, client and service CPU, and the service's own status counters over the
-// same interval. --find-max ramps the rate until p99 exceeds a bound.
+// (clients/feature_sampler.hpp), or with --replay TREE computed from a PSI-format tree's windows. Measures end-to-end
+// latency (source stamp -> answer receipt), loss, non-OK answers, client and service CPU, and the service's own status
+// counters over the same interval. --find-max ramps the rate until p99 exceeds a bound.
 //   curbside-load --model BUNDLE --vehicles 10 --pedestrians 20 --rate-hz 30 --duration-s 10 --csv out.csv
 // The pieces, in the order main() runs them: LoadOptions (parse_options), LoadPeer (the DDS
 // connection and where the answers go: AnswerTally), VehicleFrames (build_frames), warm_up(),
 // StepRunner (one step: LoadStep), StepReporter (its stdout line and CSV row), run_find_max().
-#include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -72,7 +72,10 @@ double cpu_seconds_pid(int pid) {
   double ut = 0, st = 0;
   for (int field = 3; in >> tok; ++field) {
     if (field == 14) ut = std::stod(tok);
-    if (field == 15) { st = std::stod(tok); break; }
+    if (field == 15) {
+      st = std::stod(tok);
+      break;
+    }
   }
   return (ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
@@ -100,13 +103,15 @@ std::optional<int> parse_options(int argc, char** argv, LoadOptions& o) {
   app.add_option("--model", o.model, "model bundle (schema hash and the training distribution)")->required();
   app.add_option("--vehicles", o.vehicles, "vehicles (keyed instances)")->check(CLI::Range(1, 2048));
   app.add_option("--pedestrians", o.pedestrians, "pedestrians per frame")->check(CLI::Range(1, 64));
-  app.add_option("--rate-hz", o.rate_hz, "frames per second per vehicle (start rate with --find-max)")->check(CLI::PositiveNumber);
+  app.add_option("--rate-hz", o.rate_hz, "frames per second per vehicle (start rate with --find-max)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--duration-s", o.duration_s, "seconds per step")->check(CLI::PositiveNumber);
   app.add_option("--schedule", o.schedule,
                  "spread: vehicle v sends at phase v/V of each period, as unsynchronised cameras do; "
                  "burst: every vehicle on the same tick (the worst case)")
       ->check(CLI::IsMember({"spread", "burst"}));
-  app.add_flag("--find-max", o.find_max, "ramp the rate by --ramp until p99 exceeds --p99-bound-us or answers are lost");
+  app.add_flag("--find-max", o.find_max,
+               "ramp the rate by --ramp until p99 exceeds --p99-bound-us or answers are lost");
   app.add_option("--p99-bound-us", o.p99_bound_us, "p99 bound for --find-max");
   app.add_option("--ramp", o.ramp, "rate factor between --find-max steps")->check(CLI::Range(1.05, 10.0));
   app.add_option("--max-steps", o.max_steps, "steps of --find-max");
@@ -114,7 +119,8 @@ std::optional<int> parse_options(int argc, char** argv, LoadOptions& o) {
   app.add_option("--service-pid", o.service_pid, "pid of curbsided (or the echo) for its CPU use");
   app.add_option("--csv", o.csv_path, "append one row per step");
   app.add_option("--seed", o.seed, "feature sampler seed");
-  app.add_option("--replay", o.replay_tree, "take the features from this PSI-format tree's windows (bundle extractor) instead");
+  app.add_option("--replay", o.replay_tree,
+                 "take the features from this PSI-format tree's windows (bundle extractor) instead");
   app.add_option("--wait-match-s", o.wait_match_s, "wait this long for the peer");
   app.add_option("--profile", o.profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", o.domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
@@ -138,16 +144,18 @@ std::optional<int> parse_options(int argc, char** argv, LoadOptions& o) {
 class LoadPeer {
  public:
   // Creates the writer and readers and waits up to `wait` for the peer to match them.
-  [[nodiscard]] static Result<std::unique_ptr<LoadPeer>> connect(curbside::dds::Participant& participant, const Bundle& bundle,
-                                                                 bool echo, std::chrono::milliseconds wait,
-                                                                 AnswerTally& tally) {
+  [[nodiscard]] static Result<std::unique_ptr<LoadPeer>> connect(curbside::dds::Participant& participant,
+                                                                 const Bundle& bundle, bool echo,
+                                                                 std::chrono::milliseconds wait, AnswerTally& tally) {
     std::unique_ptr<LoadPeer> peer(new LoadPeer(tally));
     Status s = echo ? peer->connect_echo(participant, wait) : peer->connect_service(participant, bundle, wait);
     if (!s.ok()) return s;
     return peer;
   }
 
-  [[nodiscard]] Status send(const msg::FeatureFrame& f) { return echo_writer_ ? echo_writer_->write(f) : pub_->publish(f); }
+  [[nodiscard]] Status send(const msg::FeatureFrame& f) {
+    return echo_writer_ ? echo_writer_->write(f) : pub_->publish(f);
+  }
 
   // The service's counters from the first status stamped after `after_ns`, or the latest one
   // (seen false if none) once `timeout` has passed.
@@ -184,7 +192,8 @@ class LoadPeer {
     return {};
   }
 
-  Status connect_service(curbside::dds::Participant& participant, const Bundle& bundle, std::chrono::milliseconds wait) {
+  Status connect_service(curbside::dds::Participant& participant, const Bundle& bundle,
+                         std::chrono::milliseconds wait) {
     auto p = FeaturePublisher::create(participant, &bundle.schema);
     if (!p) return p.status();
     pub_ = std::move(*p);
@@ -269,7 +278,8 @@ Result<std::vector<msg::PedestrianFeatures>> replay_pedestrians(const std::strin
 Result<VehicleFrames> build_frames(const LoadOptions& o, const Bundle& bundle, FeatureSampler& sampler) {
   std::vector<msg::PedestrianFeatures> replayed;
   if (!o.replay_tree.empty()) {
-    auto r = replay_pedestrians(o.replay_tree, bundle, static_cast<size_t>(o.vehicles) * static_cast<size_t>(o.pedestrians));
+    auto r =
+        replay_pedestrians(o.replay_tree, bundle, static_cast<size_t>(o.vehicles) * static_cast<size_t>(o.pedestrians));
     if (!r) return r.status();
     replayed = std::move(*r);
   }
@@ -281,8 +291,10 @@ Result<VehicleFrames> build_frames(const LoadOptions& o, const Bundle& bundle, F
     f.pedestrians().resize(static_cast<size_t>(o.pedestrians));
     for (int p = 0; p < o.pedestrians; ++p) {
       auto& ped = f.pedestrians()[static_cast<size_t>(p)];
-      if (!replayed.empty()) ped = replayed[static_cast<size_t>(v * o.pedestrians + p) % replayed.size()];
-      else sampler.fill(ped);
+      if (!replayed.empty())
+        ped = replayed[static_cast<size_t>(v * o.pedestrians + p) % replayed.size()];
+      else
+        sampler.fill(ped);
       ped.track_id(static_cast<uint32_t>(p + 1));
     }
   }
@@ -358,12 +370,15 @@ class StepRunner {
     const auto period = std::chrono::duration<double>(1.0 / hz);
     const long ticks = std::max(1L, static_cast<long>(hz * o_.duration_s));
     const bool spread = o_.schedule == "spread";
-    auto at = [&](double periods) { return t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * periods); };
+    auto at = [&](double periods) {
+      return t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * periods);
+    };
     uint64_t sent = 0;
     for (long k = 0; k < ticks && !g_stop; ++k) {
       std::this_thread::sleep_until(at(static_cast<double>(k)));
       for (int v = 0; v < o_.vehicles; ++v) {
-        if (spread && v > 0) std::this_thread::sleep_until(at(static_cast<double>(k) + static_cast<double>(v) / o_.vehicles));
+        if (spread && v > 0)
+          std::this_thread::sleep_until(at(static_cast<double>(k) + static_cast<double>(v) / o_.vehicles));
         sent += frames_.send(v, peer_) ? 1 : 0;
       }
     }
@@ -377,7 +392,10 @@ class StepRunner {
     while (!g_stop) {
       const uint64_t a = tally_.answers();
       if (a >= sent) break;
-      if (a != last) { last = a; last_change = std::chrono::steady_clock::now(); }
+      if (a != last) {
+        last = a;
+        last_change = std::chrono::steady_clock::now();
+      }
       if (std::chrono::steady_clock::now() - last_change > std::chrono::seconds(2)) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -430,21 +448,23 @@ class StepReporter {
  private:
   void print_line(const LoadStep& r) const {
     const AnswerSummary& a = r.answers;
-    std::printf("%s %d veh x %d ped @ %.1f Hz (%s), %.1f s: sent %llu, answered %llu, lost %llu, OK %llu, expired %llu, "
-                "overloaded %llu, invalid %llu; latency p50 %.0f p90 %.0f p99 %.0f p99.9 %.0f max %.0f us; "
-                "cpu client %.0f%%",
-                shape_.mode(), shape_.vehicles, shape_.pedestrians, r.rate_hz, shape_.schedule.c_str(), r.seconds,
-                static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(a.count),
-                static_cast<unsigned long long>(lost_answers(r)), static_cast<unsigned long long>(a.ok),
-                static_cast<unsigned long long>(a.expired), static_cast<unsigned long long>(a.overloaded),
-                static_cast<unsigned long long>(a.invalid), a.p50_us, a.p90_us, a.p99_us, a.p999_us, a.max_us,
-                r.client_cpu_pct);
+    std::printf(
+        "%s %d veh x %d ped @ %.1f Hz (%s), %.1f s: sent %llu, answered %llu, lost %llu, OK %llu, expired %llu, "
+        "overloaded %llu, invalid %llu; latency p50 %.0f p90 %.0f p99 %.0f p99.9 %.0f max %.0f us; "
+        "cpu client %.0f%%",
+        shape_.mode(), shape_.vehicles, shape_.pedestrians, r.rate_hz, shape_.schedule.c_str(), r.seconds,
+        static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(a.count),
+        static_cast<unsigned long long>(lost_answers(r)), static_cast<unsigned long long>(a.ok),
+        static_cast<unsigned long long>(a.expired), static_cast<unsigned long long>(a.overloaded),
+        static_cast<unsigned long long>(a.invalid), a.p50_us, a.p90_us, a.p99_us, a.p999_us, a.max_us,
+        r.client_cpu_pct);
     if (r.service_cpu_pct >= 0) std::printf(", peer %.0f%%", r.service_cpu_pct);
     if (!shape_.echo) {
-      std::printf("; service counters over the step: received %llu, answered %llu, expired %llu, shed %llu, skipped %llu",
-                  static_cast<unsigned long long>(r.service.received), static_cast<unsigned long long>(r.service.answered),
-                  static_cast<unsigned long long>(r.service.expired), static_cast<unsigned long long>(r.service.shed),
-                  static_cast<unsigned long long>(r.service.skipped));
+      std::printf(
+          "; service counters over the step: received %llu, answered %llu, expired %llu, shed %llu, skipped %llu",
+          static_cast<unsigned long long>(r.service.received), static_cast<unsigned long long>(r.service.answered),
+          static_cast<unsigned long long>(r.service.expired), static_cast<unsigned long long>(r.service.shed),
+          static_cast<unsigned long long>(r.service.skipped));
     }
     std::printf("\n");
     std::fflush(stdout);
@@ -463,8 +483,10 @@ void print_find_max(const LoadOptions& o, const LoadStep& best) {
     return;
   }
   const double ped_per_s = best.rate_hz * o.vehicles * o.pedestrians;
-  std::printf("find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = %.0f pedestrians/s",
-              o.p99_bound_us, best.rate_hz, best.rate_hz * o.vehicles, ped_per_s);
+  std::printf(
+      "find-max: highest rate with p99 <= %.0f us and every frame answered OK: %.1f Hz per vehicle = %.0f frames/s = "
+      "%.0f pedestrians/s",
+      o.p99_bound_us, best.rate_hz, best.rate_hz * o.vehicles, ped_per_s);
   // Per CPU-second of the peer: what the service does with the CPU it got, which on a machine
   // shared with this generator is less than all of its cores. Answered OK over the step and its
   // drain, against the peer's CPU time over the same interval.

@@ -3,8 +3,8 @@
 // answers, lost liveliness of the intent writer, or a DEGRADED/DRAINING/STOPPED (or silent)
 // service force YIELD. Live table on a TTY, JSON lines otherwise; a summary on exit.
 //   curbside-planner --model BUNDLE --duration-s 30
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -37,13 +37,20 @@ void on_signal(int) { g_stop = true; }
 
 const char* status_name(msg::StatusCode c) {
   switch (c) {
-    case msg::STATUS_OK: return "OK";
-    case msg::STATUS_INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case msg::STATUS_NOT_FOUND: return "NOT_FOUND";
-    case msg::STATUS_UNAVAILABLE: return "UNAVAILABLE";
-    case msg::STATUS_EXPIRED: return "EXPIRED";
-    case msg::STATUS_INTERNAL: return "INTERNAL";
-    case msg::STATUS_OVERLOADED: return "OVERLOADED";
+    case msg::STATUS_OK:
+      return "OK";
+    case msg::STATUS_INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case msg::STATUS_NOT_FOUND:
+      return "NOT_FOUND";
+    case msg::STATUS_UNAVAILABLE:
+      return "UNAVAILABLE";
+    case msg::STATUS_EXPIRED:
+      return "EXPIRED";
+    case msg::STATUS_INTERNAL:
+      return "INTERNAL";
+    case msg::STATUS_OVERLOADED:
+      return "OVERLOADED";
   }
   return "?";
 }
@@ -52,7 +59,8 @@ const char* decision_name(msg::Decision d) {
 }
 
 int64_t steady_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 struct VehicleState {
@@ -63,8 +71,13 @@ struct VehicleState {
   size_t pedestrians = 0;
   double latency_us = 0;
   Rule fallback = Rule::clear;  // the fallback in force, clear if none
-  struct Ped { uint32_t track; const char* decision; float p_cal, kl_score, d2_class; PedestrianVerdict v; };
-  std::vector<Ped> peds;        // of the newest answer (table view)
+  struct Ped {
+    uint32_t track;
+    const char* decision;
+    float p_cal, kl_score, d2_class;
+    PedestrianVerdict v;
+  };
+  std::vector<Ped> peds;  // of the newest answer (table view)
 };
 
 struct Planner {
@@ -126,23 +139,34 @@ struct Planner {
     v.peds.clear();
     for (const auto& p : f.pedestrians()) {
       const PedestrianVerdict pv = decide_pedestrian(p, th);
-      if (!json) v.peds.push_back({p.track_id(), decision_name(p.decision()), p.p_cal(), p.kl_score(), p.d2_class(), pv});
+      if (!json)
+        v.peds.push_back({p.track_id(), decision_name(p.decision()), p.p_cal(), p.kl_score(), p.d2_class(), pv});
       ++pedestrians;
       if (p.decision() == msg::DECISION_ABSTAIN) ++abstentions;
       const Action effective = is_fallback(fb) ? Action::yield : pv.action;
       ++actions[to_string(effective)];
       ++rules[to_string(is_fallback(fb) ? fb : pv.rule)];
       if (json) {
-        peds.push_back({{"track", p.track_id()}, {"policy", to_string(pv.action)}, {"rule", to_string(pv.rule)},
-                        {"action", to_string(effective)}, {"decision", decision_name(p.decision())},
-                        {"p_cal", p.p_cal()}, {"kl_score", p.kl_score()}, {"d2_class", p.d2_class()}});
+        peds.push_back({{"track", p.track_id()},
+                        {"policy", to_string(pv.action)},
+                        {"rule", to_string(pv.rule)},
+                        {"action", to_string(effective)},
+                        {"decision", decision_name(p.decision())},
+                        {"p_cal", p.p_cal()},
+                        {"kl_score", p.kl_score()},
+                        {"d2_class", p.d2_class()}});
       }
     }
     if (json) {
-      nlohmann::json j = {{"type", "decision"}, {"vehicle", f.vehicle_id()}, {"frame_seq", f.frame_seq()},
-                          {"status", v.status}, {"latency_us", lat}, {"t_ms", now - t0_ms},
+      nlohmann::json j = {{"type", "decision"},
+                          {"vehicle", f.vehicle_id()},
+                          {"frame_seq", f.frame_seq()},
+                          {"status", v.status},
+                          {"latency_us", lat},
+                          {"t_ms", now - t0_ms},
                           {"action", to_string(is_fallback(fb) ? Action::yield : v.verdict.action)},
-                          {"rule", to_string(is_fallback(fb) ? fb : v.verdict.rule)}, {"pedestrians", peds}};
+                          {"rule", to_string(is_fallback(fb) ? fb : v.verdict.rule)},
+                          {"pedestrians", peds}};
       std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     }
@@ -160,10 +184,12 @@ struct Planner {
         ++fallback_rules[to_string(fb)];
       }
       if (json) {
-        nlohmann::json j = {{"type", is_fallback(fb) ? "fallback" : "recovered"}, {"vehicle", id},
+        nlohmann::json j = {{"type", is_fallback(fb) ? "fallback" : "recovered"},
+                            {"vehicle", id},
                             {"rule", to_string(is_fallback(fb) ? fb : Rule::clear)},
                             {"action", is_fallback(fb) ? "YIELD" : to_string(v.verdict.action)},
-                            {"t_ms", now - t0_ms}, {"service_alive", alive},
+                            {"t_ms", now - t0_ms},
+                            {"service_alive", alive},
                             {"service_state", status_seen ? curbside::dds::service_state_name(state) : "NONE"}};
         std::printf("%s\n", j.dump().c_str());
         std::fflush(stdout);
@@ -177,10 +203,11 @@ struct Planner {
     const int64_t now = steady_ms();
     std::printf("\033[H\033[2J");
     std::printf("curbside-planner  service %s (%s)  liveliness %s  frames %llu  p50 %.0f us  p99 %.0f us\n\n",
-                instance.empty() ? "-" : instance.c_str(), status_seen ? curbside::dds::service_state_name(state) : "NONE",
-                alive ? "alive" : "LOST", static_cast<unsigned long long>(frames), latency_us.percentile(0.5),
-                latency_us.percentile(0.99));
-    std::printf("%-8s %-10s %-17s %-5s %-8s %-15s %10s\n", "vehicle", "frame", "status", "peds", "ACTION", "rule", "latency_us");
+                instance.empty() ? "-" : instance.c_str(),
+                status_seen ? curbside::dds::service_state_name(state) : "NONE", alive ? "alive" : "LOST",
+                static_cast<unsigned long long>(frames), latency_us.percentile(0.5), latency_us.percentile(0.99));
+    std::printf("%-8s %-10s %-17s %-5s %-8s %-15s %10s\n", "vehicle", "frame", "status", "peds", "ACTION", "rule",
+                "latency_us");
     for (const auto& [id, v] : vehicles) {
       const bool fb = is_fallback(v.fallback);
       std::printf("%-8u %-10llu %-17s %-5zu %-8s %-15s %10.0f\n", id, static_cast<unsigned long long>(v.frame_seq),
@@ -188,7 +215,10 @@ struct Planner {
                   fb ? to_string(v.fallback) : to_string(v.verdict.rule), v.latency_us);
       size_t shown = 0;
       for (const auto& p : v.peds) {
-        if (++shown > 6) { std::printf("           ... %zu more\n", v.peds.size() - 6); break; }
+        if (++shown > 6) {
+          std::printf("           ... %zu more\n", v.peds.size() - 6);
+          break;
+        }
         std::printf("  track %-6u %-8s p_cal %.3f  kl_score %.3f  d2_class %7.2f  -> %s (%s)\n", p.track, p.decision,
                     static_cast<double>(p.p_cal), static_cast<double>(p.kl_score), static_cast<double>(p.d2_class),
                     fb ? "YIELD" : to_string(p.v.action), fb ? to_string(v.fallback) : to_string(p.v.rule));
@@ -214,7 +244,8 @@ int main(int argc, char** argv) {
   app.add_option("--stale-ms", planner.th.stale_ms, "answers older than this force YIELD");
   app.add_option("--caution-p-cal", planner.th.caution_p_cal, "NO_CROSS with p_cal >= this is CAUTION");
   app.add_option("--caution-kl-score", planner.th.caution_kl_score, "kl_score >= this is CAUTION");
-  app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction, "d2_class >= this x abstain threshold is CAUTION");
+  app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction,
+                 "d2_class >= this x abstain threshold is CAUTION");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
   std::vector<std::string> partitions;
@@ -245,9 +276,10 @@ int main(int argc, char** argv) {
   if (!status_sub) return std::fprintf(stderr, "curbside-planner: %s\n", status_sub.status().to_string().c_str()), 1;
   IntentSubscriber::Handle* intent_raw = nullptr;
   std::atomic<bool> intent_ready{false};
-  auto intent_sub = IntentSubscriber::create(**participant, [&](const msg::IntentFrame& f) {
-    planner.on_intent(f, intent_ready && intent_raw->alive_writers() > 0);
-  }, ownership == "exclusive" ? IntentOwnership::exclusive : IntentOwnership::shared);
+  auto intent_sub = IntentSubscriber::create(
+      **participant,
+      [&](const msg::IntentFrame& f) { planner.on_intent(f, intent_ready && intent_raw->alive_writers() > 0); },
+      ownership == "exclusive" ? IntentOwnership::exclusive : IntentOwnership::shared);
   if (!intent_sub) return std::fprintf(stderr, "curbside-planner: %s\n", intent_sub.status().to_string().c_str()), 1;
   intent_raw = intent_sub->get();
   intent_ready = true;
@@ -276,26 +308,37 @@ int main(int argc, char** argv) {
 
   std::lock_guard<std::mutex> lock(planner.mu);
   auto& L = planner.latency_us;
-  nlohmann::json summary = {
-      {"type", "summary"}, {"frames", planner.frames}, {"non_ok_frames", planner.non_ok},
-      {"duplicates", planner.dedup.rejected()}, {"vehicles", planner.vehicles.size()},
-      {"pedestrian_decisions", planner.pedestrians}, {"actions", planner.actions}, {"rules", planner.rules},
-      {"abstentions", planner.abstentions}, {"fallbacks", planner.fallbacks}, {"fallback_rules", planner.fallback_rules},
-      {"decisions_under_fallback", planner.fallback_decisions},
-      {"latency_us", {{"p50", L.percentile(0.5)}, {"p99", L.percentile(0.99)}, {"max", L.max()}}},
-      {"service", {{"instance", planner.instance}, {"received", planner.svc_received}, {"answered", planner.svc_answered},
-                   {"expired", planner.svc_expired}, {"shed", planner.svc_shed}}}};
+  nlohmann::json summary = {{"type", "summary"},
+                            {"frames", planner.frames},
+                            {"non_ok_frames", planner.non_ok},
+                            {"duplicates", planner.dedup.rejected()},
+                            {"vehicles", planner.vehicles.size()},
+                            {"pedestrian_decisions", planner.pedestrians},
+                            {"actions", planner.actions},
+                            {"rules", planner.rules},
+                            {"abstentions", planner.abstentions},
+                            {"fallbacks", planner.fallbacks},
+                            {"fallback_rules", planner.fallback_rules},
+                            {"decisions_under_fallback", planner.fallback_decisions},
+                            {"latency_us", {{"p50", L.percentile(0.5)}, {"p99", L.percentile(0.99)}, {"max", L.max()}}},
+                            {"service",
+                             {{"instance", planner.instance},
+                              {"received", planner.svc_received},
+                              {"answered", planner.svc_answered},
+                              {"expired", planner.svc_expired},
+                              {"shed", planner.svc_shed}}}};
   if (planner.json) std::printf("%s\n", summary.dump().c_str());
   FILE* human = planner.json ? stderr : stdout;
-  std::fprintf(human,
-               "planner summary: %llu frames (%llu not OK, %llu duplicates) from %zu vehicles; %llu pedestrian decisions "
-               "(GO %llu, CAUTION %llu, YIELD %llu); %llu abstentions; %llu fallbacks; latency source->planner "
-               "p50 %.0f us, p99 %.0f us, max %.0f us\n",
-               static_cast<unsigned long long>(planner.frames), static_cast<unsigned long long>(planner.non_ok),
-               static_cast<unsigned long long>(planner.dedup.rejected()), planner.vehicles.size(),
-               static_cast<unsigned long long>(planner.pedestrians),
-               static_cast<unsigned long long>(planner.actions["GO"]), static_cast<unsigned long long>(planner.actions["CAUTION"]),
-               static_cast<unsigned long long>(planner.actions["YIELD"]), static_cast<unsigned long long>(planner.abstentions),
-               static_cast<unsigned long long>(planner.fallbacks), L.percentile(0.5), L.percentile(0.99), L.max());
+  std::fprintf(
+      human,
+      "planner summary: %llu frames (%llu not OK, %llu duplicates) from %zu vehicles; %llu pedestrian decisions "
+      "(GO %llu, CAUTION %llu, YIELD %llu); %llu abstentions; %llu fallbacks; latency source->planner "
+      "p50 %.0f us, p99 %.0f us, max %.0f us\n",
+      static_cast<unsigned long long>(planner.frames), static_cast<unsigned long long>(planner.non_ok),
+      static_cast<unsigned long long>(planner.dedup.rejected()), planner.vehicles.size(),
+      static_cast<unsigned long long>(planner.pedestrians), static_cast<unsigned long long>(planner.actions["GO"]),
+      static_cast<unsigned long long>(planner.actions["CAUTION"]),
+      static_cast<unsigned long long>(planner.actions["YIELD"]), static_cast<unsigned long long>(planner.abstentions),
+      static_cast<unsigned long long>(planner.fallbacks), L.percentile(0.5), L.percentile(0.99), L.max());
   return 0;
 }

@@ -2,8 +2,8 @@
 // computed with the bundle's extractor state; one frame per vehicle per tick at the dataset's
 // 30 fps (x --speed, or --as-fast-as-possible). Progress on stderr, a summary on stdout.
 //   curbside-replay --model BUNDLE --data TREE --vehicles 2 --speed 1 --duration-s 20
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
   auto ds = curbside::data::read_psi_tree(data_root, ro);
   if (!ds) return fail(ds.status());
   const auto plan = curbside::client::make_replay_plan(*ds, vehicles);
-  if (plan.scene_frames == 0) return fail(curbside::invalid_argument(data_root + ": no 15-frame window in the selected splits"));
+  if (plan.scene_frames == 0)
+    return fail(curbside::invalid_argument(data_root + ": no 15-frame window in the selected splits"));
   std::vector<curbside::data::FeatureExtractor::VideoCache> caches;
   caches.reserve(ds->videos.size());
   for (const auto& v : ds->videos) caches.push_back(builder->extractor().prepare(v));
@@ -127,7 +128,8 @@ int main(int argc, char** argv) {
   auto pub = curbside::client::FeaturePublisher::create(**participant, &builder->schema());
   if (!pub) return fail(pub.status());
   if (!(*pub)->wait_for_matched(1, std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000)))) {
-    return fail(curbside::unavailable("no service matched curbside/features within " + std::to_string(wait_match_s) + " s"));
+    return fail(
+        curbside::unavailable("no service matched curbside/features within " + std::to_string(wait_match_s) + " s"));
   }
   // The writer can see the match before the service's reader has matched it back; a VOLATILE
   // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment.
@@ -172,7 +174,10 @@ int main(int argc, char** argv) {
       if (csv.is_open()) write_csv_rows(csv, builder->frame());
       ++frames;
       pedestrians += static_cast<long>(builder->frame().pedestrians().size());
-      if (max_frames > 0 && frames >= max_frames) { done = true; break; }
+      if (max_frames > 0 && frames >= max_frames) {
+        done = true;
+        break;
+      }
     }
     ++tick;
     const auto now = std::chrono::steady_clock::now();
@@ -181,11 +186,12 @@ int main(int argc, char** argv) {
     if (!quiet && now - last_progress > std::chrono::seconds(1)) {
       last_progress = now;
       std::fprintf(stderr, "%sreplay: %ld frames, %ld pedestrians, %zu vehicles, %.1f frames/s per vehicle, %.0f s%s",
-                   tty ? "\r" : "", frames, pedestrians, plan.timelines.size(),
-                   static_cast<double>(tick) / elapsed, elapsed, tty ? "   " : "\n");
+                   tty ? "\r" : "", frames, pedestrians, plan.timelines.size(), static_cast<double>(tick) / elapsed,
+                   elapsed, tty ? "   " : "\n");
     }
     if (!afap && !done) {
-      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * tick));
+      std::this_thread::sleep_until(t0 +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * tick));
     }
   }
   if (!quiet && tty) std::fprintf(stderr, "\n");

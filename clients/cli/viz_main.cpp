@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output PNG of the chosen window");
   app.add_option("--mp4", mp4, "output MP4: every window of the chosen window's track, in order");
   app.add_option("--fps", fps, "MP4 frame rate (one video frame per window)")->check(CLI::Range(0.1, 120.0));
-  app.add_option("--frames", frames_dir, "PSI frame images FRAMES/VIDEO/NNN.jpg (default: TREE/frames or TREE/../frames)");
+  app.add_option("--frames", frames_dir,
+                 "PSI frame images FRAMES/VIDEO/NNN.jpg (default: TREE/frames or TREE/../frames)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,10 +56,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-viz: --out or --mp4 is required (see --help)\n");
     return 2;
   }
-  auto fail = [](const Status& s) { std::fprintf(stderr, "curbside-viz: %s\n", s.to_string().c_str()); return 1; };
+  auto fail = [](const Status& s) {
+    std::fprintf(stderr, "curbside-viz: %s\n", s.to_string().c_str());
+    return 1;
+  };
   if (frames_dir.empty()) {
-    if (is_dir(data_root + "/frames")) frames_dir = data_root + "/frames";
-    else if (is_dir(data_root + "/../frames")) frames_dir = data_root + "/../frames";
+    if (is_dir(data_root + "/frames"))
+      frames_dir = data_root + "/frames";
+    else if (is_dir(data_root + "/../frames"))
+      frames_dir = data_root + "/../frames";
   } else if (!is_dir(frames_dir)) {
     return fail(not_found("--frames " + frames_dir + ": not a directory"));
   }
@@ -76,7 +82,8 @@ int main(int argc, char** argv) {
     const auto& v = ds->videos[static_cast<size_t>(w.video)];
     if (!video.empty() && v.name != video) continue;
     if (track >= 0 && client::replay_track_id(*ds, w) != static_cast<uint32_t>(track)) continue;
-    const int last = v.segments[static_cast<size_t>(w.segment)].frame_ids[static_cast<size_t>(w.start + data::kObservedFrames - 1)];
+    const int last =
+        v.segments[static_cast<size_t>(w.segment)].frame_ids[static_cast<size_t>(w.start + data::kObservedFrames - 1)];
     if (frame >= 0 && last != frame) continue;
     pick = &w;
     break;
@@ -96,25 +103,31 @@ int main(int argc, char** argv) {
   auto render = [&](const data::SampleWindow& w) -> Result<Rendered> {
     const data::WindowView wv(*ds, w);
     builder->begin(0, 0, 0);
-    CURBSIDE_RETURN_IF_ERROR(builder->add(client::replay_track_id(*ds, w), wv, builder->extractor().prepare(wv.video())));
+    CURBSIDE_RETURN_IF_ERROR(
+        builder->add(client::replay_track_id(*ds, w), wv, builder->extractor().prepare(wv.video())));
     const auto& p = builder->frame().pedestrians()[0];
-    RawSample rs{p.attention().data(), static_cast<int>(p.attention().size()), p.positional().data(),
-                 static_cast<int>(p.positional().size()), p.situational().data(), static_cast<int>(p.situational().size())};
+    RawSample rs{p.attention().data(),   static_cast<int>(p.attention().size()),
+                 p.positional().data(),  static_cast<int>(p.positional().size()),
+                 p.situational().data(), static_cast<int>(p.situational().size())};
     Rendered r;
     if ((*model)->infer(&rs, 1, *ws, &r.output) != ErrorCode::ok || r.output.status != ErrorCode::ok) {
       return internal_error("engine refused the window: " + describe(r.output.error));
     }
     cv::Mat frame_image;
     if (!frames_dir.empty()) {
-      frame_image = cv::imread(client::psi_frame_image_path(frames_dir, wv.video().name, wv.frame_id(data::kObservedFrames - 1)));
+      frame_image =
+          cv::imread(client::psi_frame_image_path(frames_dir, wv.video().name, wv.frame_id(data::kObservedFrames - 1)));
     }
     r.frame_image = !frame_image.empty();
-    r.image = client::draw_window_figure({wv, r.output, bundle->config.calibration, w, r.frame_image ? &frame_image : nullptr});
+    r.image = client::draw_window_figure(
+        {wv, r.output, bundle->config.calibration, w, r.frame_image ? &frame_image : nullptr});
     return r;
   };
   const data::WindowView wv(*ds, *pick);
   const char* decision = nullptr;
-  auto describe_decision = [](const PedestrianOutput& o) { return o.abstain ? "ABSTAIN" : o.crossing ? "CROSS" : "NO_CROSS"; };
+  auto describe_decision = [](const PedestrianOutput& o) {
+    return o.abstain ? "ABSTAIN" : o.crossing ? "CROSS" : "NO_CROSS";
+  };
 
   if (!out.empty()) {
     auto r = render(*pick);
@@ -126,7 +139,8 @@ int main(int argc, char** argv) {
                 r->frame_image ? "frame image" : "schematic", static_cast<double>(r->output.p_cal), decision);
   }
   if (!mp4.empty()) {
-    cv::VideoWriter writer(mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(client::kFigureWidth, client::kFigureHeight));
+    cv::VideoWriter writer(mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
+                           cv::Size(client::kFigureWidth, client::kFigureHeight));
     if (!writer.isOpened()) return fail(not_found(mp4 + ": cannot open an MP4 writer (mp4v) for it"));
     int written = 0, with_images = 0;
     for (const auto& w : ds->windows) {
@@ -138,8 +152,8 @@ int main(int argc, char** argv) {
       with_images += r->frame_image ? 1 : 0;
     }
     writer.release();
-    std::printf("wrote %s (%s %s): %d windows at %.1f fps, %d with frame images\n", mp4.c_str(), wv.video().name.c_str(),
-                wv.segment().name.c_str(), written, fps, with_images);
+    std::printf("wrote %s (%s %s): %d windows at %.1f fps, %d with frame images\n", mp4.c_str(),
+                wv.video().name.c_str(), wv.segment().name.c_str(), written, fps, with_images);
   }
   return 0;
 }

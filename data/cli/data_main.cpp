@@ -53,10 +53,14 @@ std::vector<Split> parse_split_list(const std::string& list) {
   for (size_t b = 0; b <= list.size();) {
     const size_t e = std::min(list.find(',', b), list.size());
     const std::string name = list.substr(b, e - b);
-    if (name == "train") splits.push_back(Split::train);
-    else if (name == "val") splits.push_back(Split::val);
-    else if (name == "test") splits.push_back(Split::test);
-    else throw CLI::ValidationError("--splits", "unknown split '" + name + "' (train, val, test)");
+    if (name == "train")
+      splits.push_back(Split::train);
+    else if (name == "val")
+      splits.push_back(Split::val);
+    else if (name == "test")
+      splits.push_back(Split::test);
+    else
+      throw CLI::ValidationError("--splits", "unknown split '" + name + "' (train, val, test)");
     b = e + 1;
   }
   return splits;
@@ -64,9 +68,7 @@ std::vector<Split> parse_split_list(const std::string& list) {
 
 // ROOT and the options scan and extract share.
 void add_tree_options(CLI::App& cmd, TreeArgs& a) {
-  cmd.add_option("ROOT", a.root, "PSI 1.0/2.0 tree (real PSI or curbside-synth output)")
-      ->required()
-      ->check(non_empty);
+  cmd.add_option("ROOT", a.root, "PSI 1.0/2.0 tree (real PSI or curbside-synth output)")->required()->check(non_empty);
   cmd.add_option("--split", a.split_file, "split file (default: the tree's splits/PSI2_split.json or PSI1_split.json)")
       ->type_name("FILE");
   cmd.add_option_function<std::string>(
@@ -174,9 +176,11 @@ int main(int argc, char** argv) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.require_subcommand(0, 1);  // none is reported below as "missing command"
 
-  const std::string exit_codes = "Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.";
+  const std::string exit_codes =
+      "Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.";
   TreeArgs scan_args;
-  CLI::App* scan_cmd = app.add_subcommand("scan", "Read a PSI tree and print videos, segments, samples and class balance per split.");
+  CLI::App* scan_cmd =
+      app.add_subcommand("scan", "Read a PSI tree and print videos, segments, samples and class balance per split.");
   scan_cmd->footer(
       "Key-frame cognitive annotations are extended as the official scripts do. --skip-bad lists the\n"
       "videos it skips; --splits train,val reads a tree whose test release has no cognitive annotations.\n" +

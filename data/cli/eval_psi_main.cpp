@@ -29,9 +29,10 @@ int fail(const curbside::Status& s) {
 
 int main(int argc, char** argv) {
   using namespace curbside::data;
-  CLI::App app{"curbside-eval-psi: scores a PSI competition prediction file exactly as the official\n"
-               "evaluate_results.py.",
-               "curbside-eval-psi"};
+  CLI::App app{
+      "curbside-eval-psi: scores a PSI competition prediction file exactly as the official\n"
+      "evaluate_results.py.",
+      "curbside-eval-psi"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer(
       "intent: Acc, macro F1 (the ranking score), mAcc and the confusion matrix, over the GT keys; a\n"
@@ -39,8 +40,14 @@ int main(int argc, char** argv) {
       "driving: speed/direction Acc and mAcc and their mean, over the prediction keys.\n"
       "Exit codes: 0 scored, 1 unreadable/corrupt/incomplete file, 2 bad command line.");
   std::string gt_path, pred_path, task = "intent";
-  app.add_option("--gt", gt_path, "ground-truth file in the official format")->type_name("GT.json")->required()->check(non_empty);
-  app.add_option("--pred", pred_path, "prediction file in the official format")->type_name("PRED.json")->required()->check(non_empty);
+  app.add_option("--gt", gt_path, "ground-truth file in the official format")
+      ->type_name("GT.json")
+      ->required()
+      ->check(non_empty);
+  app.add_option("--pred", pred_path, "prediction file in the official format")
+      ->type_name("PRED.json")
+      ->required()
+      ->check(non_empty);
   app.add_option("--task", task, "what the files hold: intent (default) or driving")
       ->check(CLI::IsMember({"intent", "driving"}));
   try {

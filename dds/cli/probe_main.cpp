@@ -2,7 +2,8 @@
 //   curbside-dds-probe echo --count 600          # answers every FeatureFrame on the echo topic
 //   curbside-dds-probe ping --vehicles 2 --rate-hz 30 --duration-s 10
 // `ping` prints round-trip latency percentiles, losses and reorderings; both exit non-zero on
-// any loss or repeat (reordering is reported: Fast DDS 2.9.1 can reorder after a repair). Used by the integration tests and, until the service exists, by the demo.
+// any loss or repeat (reordering is reported: Fast DDS 2.9.1 can reorder after a repair). Used by the integration tests
+// and, until the service exists, by the demo.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -36,7 +37,7 @@ struct Options {
   std::string profile;
   std::string qos = "curbside_probe_reliable";
   int domain = -1;
-  int count = 0;          // echo: stop after this many samples (0: until duration/signal)
+  int count = 0;  // echo: stop after this many samples (0: until duration/signal)
   int vehicles = 2;
   double rate_hz = 30.0;  // ping: frames per second per vehicle (0: as fast as possible)
   double duration_s = 10.0;
@@ -136,7 +137,8 @@ int run_ping(const Options& o) {
   const auto period = o.rate_hz > 0 ? std::chrono::duration<double>(1.0 / o.rate_hz) : std::chrono::duration<double>(0);
   for (int seq = 0; seq < frames_per_vehicle && !g_stop; ++seq) {
     for (int v = 0; v < o.vehicles; ++v) {
-      FeatureFrame f = curbside::dds::make_probe_frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), o.pedestrians);
+      FeatureFrame f =
+          curbside::dds::make_probe_frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), o.pedestrians);
       if (auto s = (*writer)->write(f); !s.ok()) return fail(s);
     }
     if (o.rate_hz > 0) {
@@ -152,9 +154,11 @@ int run_ping(const Options& o) {
     if ((*reader)->wait_for_data(std::chrono::milliseconds(50))) drain();
   }
   std::sort(rtt_us.begin(), rtt_us.end());
-  auto q = [&](double p) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))]; };
-  std::printf("ping: vehicles=%d frames=%ld received=%ld lost=%ld corrupt_or_repeated=%ld reordered=%ld\n",
-              o.vehicles, total, received, total - received, corrupt, ledger.reordered());
+  auto q = [&](double p) {
+    return rtt_us.empty() ? 0.0 : rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))];
+  };
+  std::printf("ping: vehicles=%d frames=%ld received=%ld lost=%ld corrupt_or_repeated=%ld reordered=%ld\n", o.vehicles,
+              total, received, total - received, corrupt, ledger.reordered());
   const char* env_profile = std::getenv("CURBSIDE_DDS_PROFILE");
   const std::string profile = !o.profile.empty() ? o.profile : env_profile ? env_profile : "?";
   const bool secure = std::getenv("CURBSIDE_DDS_SECURITY_DIR") && *std::getenv("CURBSIDE_DDS_SECURITY_DIR");
@@ -170,12 +174,14 @@ int main(int argc, char** argv) {
   CLI::App app{"curbside-dds-probe: DDS round trip of Curbside FeatureFrame samples over a loopback profile"};
   app.require_subcommand(1);
   Options o;
-  app.add_option("--profile", o.profile, "Fast DDS participant profile file; qos.xml beside it is loaded too (default: $CURBSIDE_DDS_PROFILE)");
+  app.add_option("--profile", o.profile,
+                 "Fast DDS participant profile file; qos.xml beside it is loaded too (default: $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", o.domain, "DDS domain id (default: $CURBSIDE_DDS_DOMAIN or 0)")->check(CLI::Range(0, 232));
   app.add_option("--qos", o.qos, "QoS profile prefix: <prefix>_writer and <prefix>_reader");
   app.add_option("--pedestrians", o.pedestrians, "pedestrians per frame")->check(CLI::Range(0, 64));
   auto* echo = app.add_subcommand("echo", "answer every frame on the echo topic");
-  echo->add_option("--count", o.count, "stop after this many frames (0: run for --duration-s)")->check(CLI::NonNegativeNumber);
+  echo->add_option("--count", o.count, "stop after this many frames (0: run for --duration-s)")
+      ->check(CLI::NonNegativeNumber);
   echo->add_option("--duration-s", o.duration_s, "stop after this long")->check(CLI::PositiveNumber);
   auto* ping = app.add_subcommand("ping", "publish frames and time their echoes");
   ping->add_option("--vehicles", o.vehicles, "simulated vehicles (DDS instances)")->check(CLI::Range(1, 100000));

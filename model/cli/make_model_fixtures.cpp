@@ -8,16 +8,16 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <random>
 #include <iostream>
+#include <random>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "curbside/base/safetensors.hpp"
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/random_bundle.hpp"
 #include "curbside/model/reference_forward.hpp"
-#include "curbside/base/safetensors.hpp"
 #include "curbside/model/sample_csv.hpp"
 
 namespace {
@@ -81,8 +81,16 @@ bool out_of_range(const curbside::Bundle& b, const curbside::RawSample& s, curbs
 curbside::Status write_golden(const std::string& dir) {
   using namespace curbside;
   RandomBundleOptions o;
-  o.d = 16; o.heads = 4; o.layers = 2; o.ff = 64; o.d_z = 4;
-  o.n_att = 4; o.n_pos = 3; o.n_sit = 6; o.n_int = 3; o.seed = 5;
+  o.d = 16;
+  o.heads = 4;
+  o.layers = 2;
+  o.ff = 64;
+  o.d_z = 4;
+  o.n_att = 4;
+  o.n_pos = 3;
+  o.n_sit = 6;
+  o.n_int = 3;
+  o.seed = 5;
   const Bundle b = make_random_bundle(o);
   CURBSIDE_RETURN_IF_ERROR(save_bundle(b, dir + "/bundle"));
 
@@ -90,7 +98,8 @@ curbside::Status write_golden(const std::string& dir) {
   auto uniform = [&gen]() { return static_cast<float>(gen() >> 8) * (1.0f / 16777216.0f); };
   std::vector<std::string> names;  // CSV header in schema order, streams a, p, s
   for (int s = 0; s < kNumRawStreams; ++s) {
-    for (int i = 0; i < b.schema.dim(static_cast<Stream>(s)); ++i) names.push_back(b.schema.feature(static_cast<Stream>(s), i).name);
+    for (int i = 0; i < b.schema.dim(static_cast<Stream>(s)); ++i)
+      names.push_back(b.schema.feature(static_cast<Stream>(s), i).name);
   }
   const int n_rows = 24;
   std::vector<std::vector<std::string>> cells(n_rows, std::vector<std::string>(names.size()));
@@ -152,7 +161,8 @@ curbside::Status write_golden(const std::string& dir) {
     out += std::string(",") + (o.crossing ? "1" : "0");
     for (double v : {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc}) out += "," + g17(v);
     out += std::string(",") + (o.abstain ? "1" : "0");
-    for (int t = 0; t < 4; ++t) for (int u = 0; u < 4; ++u) out += "," + g17(o.attention[t][u]);
+    for (int t = 0; t < 4; ++t)
+      for (int u = 0; u < 4; ++u) out += "," + g17(o.attention[t][u]);
     out += "\n";
   }
   return write_file_bytes(dir + "/expected.csv", out);
@@ -161,14 +171,18 @@ curbside::Status write_golden(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-make-model-fixtures: writes DIR/tiny (valid bundle, make_random_bundle seed 1),\n"
-               "DIR/corrupt_checksum (the same bundle with one weight byte flipped) and DIR/golden (a small\n"
-               "bundle, raw inputs and the outputs reference_forward computes for them).",
-               "curbside-make-model-fixtures"};
+  CLI::App app{
+      "curbside-make-model-fixtures: writes DIR/tiny (valid bundle, make_random_bundle seed 1),\n"
+      "DIR/corrupt_checksum (the same bundle with one weight byte flipped) and DIR/golden (a small\n"
+      "bundle, raw inputs and the outputs reference_forward computes for them).",
+      "curbside-make-model-fixtures"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer("Exit codes: 0 written, 1 a file could not be written, 2 bad arguments.");
   std::string out;
-  app.add_option("--out", out, "fixture directory, normally tests/fixtures/model")->type_name("DIR")->required()->check(non_empty);
+  app.add_option("--out", out, "fixture directory, normally tests/fixtures/model")
+      ->type_name("DIR")
+      ->required()
+      ->check(non_empty);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -50,12 +50,15 @@ int inspect(const std::string& dir) {
   std::cout << "  interaction (" << b->schema.dim(Stream::interaction) << "):";
   for (int k = 0; k < b->schema.dim(Stream::interaction); ++k) std::cout << " " << b->schema.interaction_name(k);
   std::cout << "\n"
-            << "calibration  tau=" << c.tau << " threshold=" << c.threshold << " abstain_threshold=" << c.abstain_threshold
-            << " target_coverage=" << c.target_coverage << "\n"
+            << "calibration  tau=" << c.tau << " threshold=" << c.threshold
+            << " abstain_threshold=" << c.abstain_threshold << " target_coverage=" << c.target_coverage << "\n"
             << "mahalanobis  lambda=" << c.maha_lambda << " class_lambda=" << c.maha_class_lambda << "\n"
             << "provenance   " << b->provenance.dump() << "\n"
             << "metrics      " << b->metrics.dump() << "\n"
-            << "extractor    " << (b->extractor_state.empty() ? std::string("(none)") : std::to_string(b->extractor_state.dump().size()) + " bytes of JSON state") << "\n";
+            << "extractor    "
+            << (b->extractor_state.empty() ? std::string("(none)")
+                                           : std::to_string(b->extractor_state.dump().size()) + " bytes of JSON state")
+            << "\n";
   return 0;
 }
 

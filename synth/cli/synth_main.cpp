@@ -8,10 +8,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "curbside/synth/synth_tree.hpp"
-#include "curbside/synth/window_posterior.hpp"
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/synth/synth_tree.hpp"
+#include "curbside/synth/window_posterior.hpp"
 
 #ifndef CURBSIDE_SHARED_DIR
 #define CURBSIDE_SHARED_DIR ""
@@ -59,10 +59,11 @@ int print_reference(const synth::SynthConfig& cfg) {
         rate += y[i];
         mean_p += p[i];
       }
-      std::printf("%-36s %-12s %7zu %8.3f %7.3f %10.4f %7.4f\n",
-                  family == synth::PosteriorFamily::own ? "own family (the sidecar's)" : "normal family for every video",
-                  group < 0 ? "all" : (group ? "shifted" : "non-shifted"), y.size(), rate / static_cast<double>(y.size()),
-                  mean_p / static_cast<double>(y.size()), curbside::eval::auc_roc(p, y), curbside::eval::ece_class1(p, y));
+      std::printf(
+          "%-36s %-12s %7zu %8.3f %7.3f %10.4f %7.4f\n",
+          family == synth::PosteriorFamily::own ? "own family (the sidecar's)" : "normal family for every video",
+          group < 0 ? "all" : (group ? "shifted" : "non-shifted"), y.size(), rate / static_cast<double>(y.size()),
+          mean_p / static_cast<double>(y.size()), curbside::eval::auc_roc(p, y), curbside::eval::ece_class1(p, y));
     }
   }
   return 0;
@@ -94,8 +95,8 @@ int print_ablation(const synth::SynthConfig& cfg) {
   for (const auto& r : rows) {
     // One posterior pass per row; the roles are subsets of its windows.
     const auto s = synth::bayes_scores(*videos, plan, "val", r.mask);
-    std::printf("val bayes_auc    %-16s %8.4f %13.4f %11.4f\n", r.name, s.auc(TargetRole::any), s.auc(TargetRole::ego_relevant),
-                s.auc(TargetRole::bystander));
+    std::printf("val bayes_auc    %-16s %8.4f %13.4f %11.4f\n", r.name, s.auc(TargetRole::any),
+                s.auc(TargetRole::ego_relevant), s.auc(TargetRole::bystander));
   }
   return 0;
 }
@@ -103,10 +104,11 @@ int print_ablation(const synth::SynthConfig& cfg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-synth: writes ROOT/PSI2.0_TrainVal/{annotations/...,splits/PSI2_split.json} in the\n"
-               "PSI 2.0 layout (key-frame cognitive annotations) and ROOT/synthetic_truth.json (Bayes\n"
-               "posterior per sample).",
-               "curbside-synth"};
+  CLI::App app{
+      "curbside-synth: writes ROOT/PSI2.0_TrainVal/{annotations/...,splits/PSI2_split.json} in the\n"
+      "PSI 2.0 layout (key-frame cognitive annotations) and ROOT/synthetic_truth.json (Bayes\n"
+      "posterior per sample).",
+      "curbside-synth"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer(
       "--ablation: over all targets and per role (ego-relevant, bystanders), each source withheld and\n"
@@ -147,11 +149,12 @@ int main(int argc, char** argv) {
   auto summary = synth::write_synthetic_tree(cfg, out);
   if (!summary) return fail(summary.status());
   std::printf("wrote %s in %.2f s\n", out.c_str(), summary->seconds);
-  std::printf("%-6s %7s %9s %8s %9s %8s %9s\n", "split", "videos", "segments", "samples", "positive", "shifted", "bayes_auc");
+  std::printf("%-6s %7s %9s %8s %9s %8s %9s\n", "split", "videos", "segments", "samples", "positive", "shifted",
+              "bayes_auc");
   for (size_t s = 0; s < summary->splits.size(); ++s) {
     const auto& x = summary->splits[s];
-    std::printf("%-6s %7d %9d %8d %8.1f%% %8d %9.4f\n", summary->split_names[s].c_str(), x.videos, x.segments, x.samples,
-                x.samples ? 100.0 * x.positives / x.samples : 0.0, x.shifted_samples, x.bayes_auc);
+    std::printf("%-6s %7d %9d %8d %8.1f%% %8d %9.4f\n", summary->split_names[s].c_str(), x.videos, x.segments,
+                x.samples, x.samples ? 100.0 * x.positives / x.samples : 0.0, x.shifted_samples, x.bayes_auc);
   }
   return 0;
 }

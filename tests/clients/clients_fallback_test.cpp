@@ -10,18 +10,19 @@ TEST(ClientsFallback, PlannerYieldsWithinOneLeaseAfterTheServiceIsKilled) {
   const auto& f = fixtures();
   auto service = start_service(f.bundle);
   ASSERT_TRUE(service);
-  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--model", f.bundle, "--format", "json",
-                                      "--duration-s", "40"});
+  auto planner = ChildProcess::spawn(
+      {build_binary("curbside-planner"), "--model", f.bundle, "--format", "json", "--duration-s", "40"});
   ASSERT_TRUE(planner.ok());
   ASSERT_TRUE(wait_for_output(**planner, "service matched", std::chrono::seconds(30))) << (*planner)->output();
-  auto replay = ChildProcess::spawn({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree, "--vehicles",
-                                     "2", "--loop", "--duration-s", "30", "--quiet"});
+  auto replay = ChildProcess::spawn({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree,
+                                     "--vehicles", "2", "--loop", "--duration-s", "30", "--quiet"});
   ASSERT_TRUE(replay.ok());
   ASSERT_TRUE(wait_for_output(**planner, "\"status\":\"OK\"", std::chrono::seconds(30))) << (*planner)->output();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
   ASSERT_TRUE(service->send_signal(SIGKILL));
-  ASSERT_TRUE(wait_for_output(**planner, "\"rule\":\"service_down\"", std::chrono::seconds(10))) << (*planner)->output();
+  ASSERT_TRUE(wait_for_output(**planner, "\"rule\":\"service_down\"", std::chrono::seconds(10)))
+      << (*planner)->output();
   (*replay)->send_signal(SIGTERM);
   (*replay)->wait_for_exit(std::chrono::seconds(10));
   (*planner)->send_signal(SIGTERM);

@@ -7,8 +7,8 @@
 
 #include <chrono>
 #include <csignal>
-#include <map>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -36,13 +36,15 @@ inline int run_tool(const std::vector<std::string>& argv, std::string* output = 
 inline const ClientFixtures& fixtures() {
   static const ClientFixtures f = [] {
     ClientFixtures x;
-    x.dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/" + ::testing::UnitTest::GetInstance()->current_test_suite()->name();
+    x.dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/" +
+            ::testing::UnitTest::GetInstance()->current_test_suite()->name();
     std::filesystem::remove_all(x.dir);
     std::filesystem::create_directories(x.dir);
     x.tree = x.dir + "/tree";
     x.bundle = x.dir + "/bundle";
     std::string out;
-    EXPECT_EQ(run_tool({build_binary("curbside-synth"), "--preset", "tiny", "--seed", "3", "--out", x.tree}, &out), 0) << out;
+    EXPECT_EQ(run_tool({build_binary("curbside-synth"), "--preset", "tiny", "--seed", "3", "--out", x.tree}, &out), 0)
+        << out;
     EXPECT_EQ(run_tool({build_binary("curbside-demo-bundle"), "--data", x.tree, "--out", x.bundle}, &out), 0) << out;
     return x;
   }();
@@ -59,9 +61,17 @@ inline bool wait_for_output(const ChildProcess& c, const std::string& text, std:
   return c.output().find(text) != std::string::npos;
 }
 
-inline std::unique_ptr<ChildProcess> start_service(const std::string& bundle, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> argv = {build_binary("curbsided"), "--model", bundle, "--instance-id", "clients-test",
-                                   "--status-period-ms", "200", "--workers", "2"};
+inline std::unique_ptr<ChildProcess> start_service(const std::string& bundle,
+                                                   const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv = {build_binary("curbsided"),
+                                   "--model",
+                                   bundle,
+                                   "--instance-id",
+                                   "clients-test",
+                                   "--status-period-ms",
+                                   "200",
+                                   "--workers",
+                                   "2"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   auto c = ChildProcess::spawn(argv);
   EXPECT_TRUE(c.ok());

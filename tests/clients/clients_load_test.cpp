@@ -27,15 +27,16 @@ TEST(ClientsLoad, CountsMatchTheServiceStatusCounters) {
   ASSERT_TRUE(service);
   const std::string csv = f.dir + "/load.csv";
   std::string out;
-  ASSERT_EQ(run_tool({build_binary("curbside-load"), "--model", f.bundle, "--vehicles", "3", "--pedestrians", "4",
-                      "--rate-hz", "20", "--duration-s", "2", "--csv", csv, "--service-pid", std::to_string(service->pid())},
-                     &out),
-            0)
+  ASSERT_EQ(
+      run_tool({build_binary("curbside-load"), "--model", f.bundle, "--vehicles", "3", "--pedestrians", "4",
+                "--rate-hz", "20", "--duration-s", "2", "--csv", csv, "--service-pid", std::to_string(service->pid())},
+               &out),
+      0)
       << out;
   auto row = read_csv_row(csv);
   ASSERT_FALSE(row.empty()) << out;
   const long sent = std::stol(row["sent"]);
-  EXPECT_EQ(sent, 3 * 40);  // 3 vehicles x 20 Hz x 2 s
+  EXPECT_EQ(sent, 3 * 40);               // 3 vehicles x 20 Hz x 2 s
   EXPECT_EQ(row["schedule"], "spread");  // the default: vehicles at phases 0, 1/3, 2/3 of a period
   EXPECT_EQ(row["answers"], row["sent"]) << out;
   EXPECT_EQ(row["lost"], "0");

@@ -34,8 +34,8 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
 
   const std::string dump = f.dir + "/published.csv";
   std::string replay_out;
-  ASSERT_EQ(run_tool({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree, "--vehicles", "2", "--speed",
-                      "1", "--max-frames", "180", "--dump-csv", dump, "--quiet"},
+  ASSERT_EQ(run_tool({build_binary("curbside-replay"), "--model", f.bundle, "--data", f.tree, "--vehicles", "2",
+                      "--speed", "1", "--max-frames", "180", "--dump-csv", dump, "--quiet"},
                      &replay_out),
             0)
       << replay_out;
@@ -47,7 +47,8 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
 
   const std::string infer_out = f.dir + "/infer.csv";
   std::string out;
-  ASSERT_EQ(run_tool({build_binary("curbside-infer"), "--model", f.bundle, "--input", dump, "--output", infer_out}, &out), 0)
+  ASSERT_EQ(
+      run_tool({build_binary("curbside-infer"), "--model", f.bundle, "--input", dump, "--output", infer_out}, &out), 0)
       << out;
 
   // Expected per (vehicle:seq:track): the policy on curbside-infer's outputs.
@@ -68,8 +69,9 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
     p.p_cal(std::stof(c[col("p_cal")]));
     p.kl_score(std::stof(c[col("kl_score")]));
     p.d2_class(std::stof(c[col("d2_cc")]));
-    p.decision(c[col("abstain")] == "1" ? msg::DECISION_ABSTAIN
-                                        : c[col("crossing")] == "1" ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS);
+    p.decision(c[col("abstain")] == "1"    ? msg::DECISION_ABSTAIN
+               : c[col("crossing")] == "1" ? msg::DECISION_CROSS
+                                           : msg::DECISION_NO_CROSS);
     expected[c[col("id")]] = client::to_string(client::decide_pedestrian(p, th).action);
   }
   ASSERT_GE(expected.size(), 180u);  // at least one pedestrian per frame
@@ -82,8 +84,9 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
     if (j["type"] != "decision" || j["status"] != "OK") continue;
     ++frames_ok;
     for (const auto& p : j["pedestrians"]) {
-      const std::string id = std::to_string(j["vehicle"].get<int>()) + ":" + std::to_string(j["frame_seq"].get<uint64_t>()) +
-                             ":" + std::to_string(p["track"].get<uint32_t>());
+      const std::string id = std::to_string(j["vehicle"].get<int>()) + ":" +
+                             std::to_string(j["frame_seq"].get<uint64_t>()) + ":" +
+                             std::to_string(p["track"].get<uint32_t>());
       ASSERT_EQ(expected.count(id), 1u) << id;
       EXPECT_EQ(p["policy"], expected[id]) << id << " p_cal " << p["p_cal"];
       ++per_action[p["policy"].get<std::string>()];

@@ -23,13 +23,17 @@ TEST(ClientsViz, WritesAPngOfAWindow) {
   const auto& f = fixtures();
   const std::string png = f.dir + "/window.png";
   std::string out;
-  ASSERT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--out", png}, &out, kVizTimeoutS), 0) << out;
+  ASSERT_EQ(
+      run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--out", png}, &out, kVizTimeoutS),
+      0)
+      << out;
   EXPECT_NE(out.find("wrote " + png), std::string::npos) << out;
   std::ifstream in(png, std::ios::binary);
   char magic[8] = {};
   in.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
-  EXPECT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_9999", "--out", png},
+  EXPECT_EQ(run_tool({build_binary("curbside-viz"), "--model", f.bundle, "--data", f.tree, "--video", "video_9999",
+                      "--out", png},
                      &out),
             1);
   EXPECT_NE(out.find("no window for video 'video_9999'"), std::string::npos) << out;

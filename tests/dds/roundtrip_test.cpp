@@ -2,8 +2,8 @@
 // loopback profile: content and completeness (every frame once) under a RELIABLE burst. Per-vehicle
 // order is reported, not asserted: Fast DDS 2.9.1 reorders a repaired sample (docs/idl.md).
 #include <atomic>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -20,8 +20,8 @@ namespace curbside {
 namespace {
 
 using FramePubSub = msg::FeatureFramePubSubType;
-using testing::ChildProcess;
 using testing::build_binary;
+using testing::ChildProcess;
 using namespace std::chrono_literals;
 
 constexpr int kVehicles = 20;
@@ -36,7 +36,8 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteOnceEachAndInt
 
   auto participant = testing::make_test_participant("roundtrip-parent");
   ASSERT_TRUE(participant);
-  auto writer = dds::Writer<FramePubSub>::create(*participant, dds::kProbeFramesTopic, "curbside_probe_reliable_writer");
+  auto writer =
+      dds::Writer<FramePubSub>::create(*participant, dds::kProbeFramesTopic, "curbside_probe_reliable_writer");
   ASSERT_TRUE(writer.ok()) << writer.status().to_string();
   auto reader = dds::Reader<FramePubSub>::create(*participant, dds::kProbeEchoTopic, "curbside_probe_reliable_reader");
   ASSERT_TRUE(reader.ok()) << reader.status().to_string();
@@ -55,7 +56,8 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteOnceEachAndInt
   });
   for (int seq = 0; seq < kFramesPerVehicle; ++seq) {
     for (int v = 0; v < kVehicles; ++v) {
-      Status s = (*writer)->write(dds::make_probe_frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), kPedestrians));
+      Status s =
+          (*writer)->write(dds::make_probe_frame(static_cast<uint32_t>(v), static_cast<uint64_t>(seq), kPedestrians));
       ASSERT_TRUE(s.ok()) << "write " << seq << "/" << v << ": " << s.to_string();
     }
   }
@@ -63,7 +65,7 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteOnceEachAndInt
   stop = true;
 
   ASSERT_EQ(static_cast<int>(received.size()), kTotal) << "here: " << (*reader)->loss_report() << "\necho output:\n"
-                                                      << (*echo)->output();
+                                                       << (*echo)->output();
   dds::FrameLedger ledger;
   int intact = 0;
   for (const auto& f : received) {
@@ -74,7 +76,8 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteOnceEachAndInt
   EXPECT_EQ(ledger.missing(kVehicles, kFramesPerVehicle), 0);
   EXPECT_EQ(intact, kTotal);
   RecordProperty("reordered", static_cast<int>(ledger.reordered()));
-  if (ledger.reordered() > 0) std::printf("note: %ld frames arrived after a newer frame of their vehicle\n", ledger.reordered());
+  if (ledger.reordered() > 0)
+    std::printf("note: %ld frames arrived after a newer frame of their vehicle\n", ledger.reordered());
   EXPECT_EQ(ledger.vehicles(), static_cast<size_t>(kVehicles));
   EXPECT_EQ((*echo)->wait_for_exit(30s), 0) << (*echo)->output();
 }
@@ -83,12 +86,13 @@ TEST(DdsRoundTrip, BurstOfTenThousandKeyedSamplesComesBackCompleteOnceEachAndInt
 TEST(DdsRoundTrip, ProbePingAndEchoProcessesAgree) {
   auto echo = ChildProcess::spawn({build_binary("curbside-dds-probe"), "echo", "--count", "120", "--duration-s", "60"});
   ASSERT_TRUE(echo.ok()) << echo.status().to_string();
-  auto ping = ChildProcess::spawn({build_binary("curbside-dds-probe"), "ping", "--vehicles", "2", "--rate-hz", "60",
-                                   "--duration-s", "1"});
+  auto ping = ChildProcess::spawn(
+      {build_binary("curbside-dds-probe"), "ping", "--vehicles", "2", "--rate-hz", "60", "--duration-s", "1"});
   ASSERT_TRUE(ping.ok()) << ping.status().to_string();
   EXPECT_EQ((*ping)->wait_for_exit(60s), 0) << (*ping)->output();
   EXPECT_EQ((*echo)->wait_for_exit(30s), 0) << (*echo)->output();
-  EXPECT_NE((*ping)->output().find("received=120 lost=0 corrupt_or_repeated=0"), std::string::npos) << (*ping)->output();
+  EXPECT_NE((*ping)->output().find("received=120 lost=0 corrupt_or_repeated=0"), std::string::npos)
+      << (*ping)->output();
 }
 
 }  // namespace

@@ -42,8 +42,17 @@ inline void use_profile(const std::string& file, const std::string& participant_
 }
 
 inline std::unique_ptr<ChildProcess> spawn_service(const std::string& instance, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv = {build_binary("curbsided"), "--model", kGoldenBundle, "--instance-id", instance,
-                                   "--workers", "1", "--deadline-ms", "0", "--status-period-ms", "200"};
+  std::vector<std::string> argv = {build_binary("curbsided"),
+                                   "--model",
+                                   kGoldenBundle,
+                                   "--instance-id",
+                                   instance,
+                                   "--workers",
+                                   "1",
+                                   "--deadline-ms",
+                                   "0",
+                                   "--status-period-ms",
+                                   "200"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   auto child = ChildProcess::spawn(argv);
   EXPECT_TRUE(child.ok()) << child.status().to_string();
@@ -158,7 +167,8 @@ class FleetClient {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     }
-    return ::testing::AssertionFailure() << "no answer to " << warmup_written_ << " warm-up frames of vehicle " << vehicle;
+    return ::testing::AssertionFailure() << "no answer to " << warmup_written_ << " warm-up frames of vehicle "
+                                         << vehicle;
   }
   // Warm-up frames written (the service counts them as received and answered).
   uint64_t warmup_written() const { return warmup_written_; }
@@ -202,7 +212,7 @@ class FleetClient {
   std::vector<msg::IntentFrame> answers_;
   uint32_t warmup_vehicle_ = UINT32_MAX;  // none
   bool warmup_answered_ = false;
-  uint64_t warmup_written_ = 0;            // written by the test thread only
+  uint64_t warmup_written_ = 0;  // written by the test thread only
 };
 
 }  // namespace curbside::testing

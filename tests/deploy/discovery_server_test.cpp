@@ -23,8 +23,8 @@ namespace curbside::testing {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr uint16_t kServerPort = 11811;     // deploy/profiles/discovery-server-*.xml
-constexpr auto kNoServerWindow = 5s;        // how long clients are given to (wrongly) find each other
+constexpr uint16_t kServerPort = 11811;  // deploy/profiles/discovery-server-*.xml
+constexpr auto kNoServerWindow = 5s;     // how long clients are given to (wrongly) find each other
 
 bool udp_port_free(uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -74,8 +74,8 @@ TEST(DiscoveryServer, BaselineUnicastInitialPeersDiscoverWithinTheNoServerWindow
 TEST(DiscoveryServer, ParticipantsDiscoverEachOtherOnlyThroughTheServer) {
   const std::string server_bin = server_binary();
   ASSERT_FALSE(server_bin.empty()) << "fast-discovery-server not found: install Debian package fastdds-tools";
-  ASSERT_TRUE(udp_port_free(kServerPort)) << "UDP 127.0.0.1:" << kServerPort
-                                          << " is in use (another discovery server?); this test needs it";
+  ASSERT_TRUE(udp_port_free(kServerPort))
+      << "UDP 127.0.0.1:" << kServerPort << " is in use (another discovery server?); this test needs it";
   use_profile("discovery-server-client.xml", "curbside_ds_client");
   FrameSource frames;
   ASSERT_TRUE(frames.open());
@@ -101,7 +101,8 @@ TEST(DiscoveryServer, ParticipantsDiscoverEachOtherOnlyThroughTheServer) {
   const auto t_server = std::chrono::steady_clock::now();
   const long ms = client.wait_for_match(1, 20s);
   ASSERT_GE(ms, 0) << "no match through the discovery server\nserver:\n"
-                   << server->output() << "\ncurbsided:\n" << service->output();
+                   << server->output() << "\ncurbsided:\n"
+                   << service->output();
   std::printf("[discovery] discovery-server profile: matched %ld ms after the server was started\n",
               ms_since(t_server));
 
@@ -114,8 +115,8 @@ TEST(DiscoveryServer, ParticipantsDiscoverEachOtherOnlyThroughTheServer) {
     for (uint32_t v = 0; v < kVehicles; ++v) ASSERT_TRUE(client.write(frames.make(v, seq)));
     std::this_thread::sleep_for(10ms);
   }
-  ASSERT_TRUE(client.wait_for_answers(kVehicles * kFrames, 20s))
-      << client.answers().size() << " answers\n" << service->output();
+  ASSERT_TRUE(client.wait_for_answers(kVehicles * kFrames, 20s)) << client.answers().size() << " answers\n"
+                                                                 << service->output();
   std::map<std::pair<uint32_t, uint64_t>, int> seen;
   for (const auto& a : client.answers()) {
     EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message();

@@ -107,7 +107,8 @@ class Feeder {
           ped.track_id(static_cast<uint32_t>(p + 1));
         }
         f.source_stamp_ns(static_cast<uint64_t>(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+                .count()));
         const auto t_write = Clock::now();
         if (!writer_.write(f).ok()) ++failed_;
         longest_write_ms_ = std::max<int64_t>(longest_write_ms_, ms_since(t_write, Clock::now()));
@@ -200,8 +201,8 @@ bool wait_until(Pred pred, std::chrono::milliseconds timeout) {
 }
 
 std::vector<std::string> service_argv(const std::string& model, const std::string& id, int strength) {
-  return {build_binary("curbsided"), "--model", model, "--instance-id", id, "--ownership-strength",
-          std::to_string(strength), "--workers", "1", "--status-period-ms", "200", "--no-ros2-mirror"};
+  return {build_binary("curbsided"), "--model",   model, "--instance-id",      id,    "--ownership-strength",
+          std::to_string(strength),  "--workers", "1",   "--status-period-ms", "200", "--no-ros2-mirror"};
 }
 
 // The planner's JSON-lines stream (decision lines and the final summary).
@@ -287,10 +288,12 @@ class Rig {
     if (!r) return ::testing::AssertionFailure() << r.status().to_string();
     intent = std::move(*r);
     // A SHARED reader (the default profile of every other client) must not match an EXCLUSIVE writer.
-    auto sh = dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
+    auto sh =
+        dds::Reader<msg::IntentFramePubSubType>::create(*participant, "curbside/intent", "curbside_intent_reader");
     if (!sh) return ::testing::AssertionFailure() << sh.status().to_string();
     shared = std::move(*sh);
-    auto st = dds::Reader<msg::ServiceStatusPubSubType>::create(*participant, "curbside/status", "curbside_status_reader");
+    auto st =
+        dds::Reader<msg::ServiceStatusPubSubType>::create(*participant, "curbside/status", "curbside_status_reader");
     if (!st) return ::testing::AssertionFailure() << st.status().to_string();
     status = std::move(*st);
 
@@ -329,21 +332,25 @@ class Rig {
   uint64_t finish_feeding(std::chrono::milliseconds timeout) {
     feeder->stop();
     const uint64_t published = feeder->next_seq();  // seqs 0..published-1 for every vehicle
-    wait_until([&] {
-      auto s = log->snapshot();
-      int done = 0;
-      for (uint32_t v = 0; v < kVehicles; ++v) {
-        done += std::any_of(s.begin(), s.end(), [&](const Received& r) { return r.vehicle == v && r.seq + 1 == published; });
-      }
-      return done == kVehicles;
-    }, timeout);
+    wait_until(
+        [&] {
+          auto s = log->snapshot();
+          int done = 0;
+          for (uint32_t v = 0; v < kVehicles; ++v) {
+            done += std::any_of(s.begin(), s.end(),
+                                [&](const Received& r) { return r.vehicle == v && r.seq + 1 == published; });
+          }
+          return done == kVehicles;
+        },
+        timeout);
     log->stop();
     return published;
   }
 
   // Each instance's latest status (its counters are totals since start), taken from the
   // TRANSIENT_LOCAL status topic; waits up to `timeout` for `instance` to report STOPPED.
-  std::map<std::string, msg::ServiceStatus> last_status(const std::string& instance, std::chrono::milliseconds timeout) {
+  std::map<std::string, msg::ServiceStatus> last_status(const std::string& instance,
+                                                        std::chrono::milliseconds timeout) {
     std::vector<msg::ServiceStatus> got;
     const auto until = Clock::now() + timeout;
     do {
@@ -426,7 +433,8 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
         first_s_after = &*it;
       }
     }
-    EXPECT_EQ(from_standby_before_kill, 0u) << "the standby's answers reached an EXCLUSIVE reader while the primary was alive";
+    EXPECT_EQ(from_standby_before_kill, 0u)
+        << "the standby's answers reached an EXCLUSIVE reader while the primary was alive";
     // ~4 s alone at 30 Hz is ~120 answers; 60 means the primary really served.
     EXPECT_GE(from_primary, 60u);
     ASSERT_NE(last_p, nullptr);
@@ -434,8 +442,9 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
     const int64_t gap = ms_since(last_p->at, first_s_after->at);
     max_gap_ms = std::max(max_gap_ms, gap);
     max_kill_to_standby_ms = std::max(max_kill_to_standby_ms, ms_since(t_kill, first_s_after->at));
-    EXPECT_LE(gap, gap_bound_ms) << "last primary answer at " << ms_since(t0, last_p->at) << " ms, first standby answer at "
-                                 << ms_since(t0, first_s_after->at) << " ms (kill at " << ms_since(t0, t_kill) << " ms)";
+    EXPECT_LE(gap, gap_bound_ms) << "last primary answer at " << ms_since(t0, last_p->at)
+                                 << " ms, first standby answer at " << ms_since(t0, first_s_after->at)
+                                 << " ms (kill at " << ms_since(t0, t_kill) << " ms)";
     // After the takeover the standby keeps answering at the input rate: no second gap.
     int64_t worst_after = 0;
     size_t from_standby_after = 0;
@@ -469,8 +478,8 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
       if (s > last_p->seq && s < first_s_after->seq) {
         ++lost;
       } else if (++lost_outside <= 8) {
-        outside_examples += " v" + std::to_string(v) + ":" + std::to_string(s) + " (gap " + std::to_string(last_p->seq) +
-                            ".." + std::to_string(first_s_after->seq) + ")";
+        outside_examples += " v" + std::to_string(v) + ":" + std::to_string(s) + " (gap " +
+                            std::to_string(last_p->seq) + ".." + std::to_string(first_s_after->seq) + ")";
       }
     }
     // The frame count of the gap is printed, not bounded: on a loaded machine the feeder can
@@ -489,17 +498,20 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
                 ", shed " + std::to_string(st.shed()) + ", expired " + std::to_string(st.expired()) + ";";
   }
   EXPECT_EQ(statuses.size(), 2u) << counters;
-  EXPECT_LE(lost_outside, skipped) << "frames lost outside the failover gap that no service skipped, e.g." << outside_examples
-                                   << "\nservices:" << counters << "\ntest reader: " << rig.intent->loss_report()
-                                   << "; feeder's longest stall " << stall_ms << " ms";
-  std::printf("[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
-              "%lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); SIGKILL to the standby's first answer: <= %lld ms; "
-              "%zu frames lost in the gaps of %d vehicles at 30 Hz, %zu outside them (services skipped %llu), %zu in the "
-              "primary's first second\n",
-              static_cast<long long>(ms_since(t0, t_kill)), static_cast<long long>(max_gap_ms),
-              static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
-              static_cast<long long>(feeder.longest_write_ms()), static_cast<long long>(max_kill_to_standby_ms), lost_total, kVehicles, lost_outside,
-              static_cast<unsigned long long>(skipped), lost_at_join);
+  EXPECT_LE(lost_outside, skipped) << "frames lost outside the failover gap that no service skipped, e.g."
+                                   << outside_examples << "\nservices:" << counters
+                                   << "\ntest reader: " << rig.intent->loss_report() << "; feeder's longest stall "
+                                   << stall_ms << " ms";
+  std::printf(
+      "[ha] kill at %lld ms; largest per-vehicle gap between the primary's last and the standby's first answer: "
+      "%lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); SIGKILL to the standby's first "
+      "answer: <= %lld ms; "
+      "%zu frames lost in the gaps of %d vehicles at 30 Hz, %zu outside them (services skipped %llu), %zu in the "
+      "primary's first second\n",
+      static_cast<long long>(ms_since(t0, t_kill)), static_cast<long long>(max_gap_ms),
+      static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
+      static_cast<long long>(feeder.longest_write_ms()), static_cast<long long>(max_kill_to_standby_ms), lost_total,
+      kVehicles, lost_outside, static_cast<unsigned long long>(skipped), lost_at_join);
 
   // The planner's de-duplicated stream: each (vehicle, frame_seq) used once, in order, and the
   // same bounded gap.
@@ -511,9 +523,10 @@ TEST(HaFailover, StandbyTakesOverWithinALeaseAndNothingIsUsedTwice) {
   EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
   EXPECT_GE(ps.decisions, static_cast<size_t>(kVehicles) * 200u);  // ~9 s of answers were delivered
   EXPECT_LE(ps.max_gap_ms, gap_bound_ms);
-  std::printf("[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms; "
-              "%ld answers refused as duplicates\n",
-              ps.decisions, static_cast<long long>(ps.max_gap_ms), ps.summary_duplicates);
+  std::printf(
+      "[ha] planner: %zu decisions, each (vehicle, frame_seq) once; largest per-vehicle gap %lld ms; "
+      "%ld answers refused as duplicates\n",
+      ps.decisions, static_cast<long long>(ps.max_gap_ms), ps.summary_duplicates);
 }
 
 // A hung primary (SIGSTOP: the process is up, its sockets open, but nothing runs) loses ownership
@@ -555,9 +568,9 @@ TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
     for (const auto& r : got) {
       if (r.vehicle == v) mine.push_back(r);
     }
-    const Received* last_p = nullptr;      // the primary's last answer before the stop
-    const Received* first_s = nullptr;     // the standby's first answer after the stop
-    const Received* back_p = nullptr;      // the primary's first answer after SIGCONT
+    const Received* last_p = nullptr;   // the primary's last answer before the stop
+    const Received* first_s = nullptr;  // the standby's first answer after the stop
+    const Received* back_p = nullptr;   // the primary's first answer after SIGCONT
     size_t standby_after_back = 0;
     for (const auto& r : mine) {
       if (r.writer == 1 && r.at < t_stop) last_p = &r;
@@ -582,12 +595,14 @@ TEST(HaFailover, AHungPrimaryLosesOwnershipAndTakesItBackWithoutDoubleUse) {
   EXPECT_EQ(ps.out_of_order, 0u) << ps.first_problem;
   EXPECT_EQ(ps.unknown_vehicle, 0u) << ps.first_problem;
   EXPECT_LE(ps.max_gap_ms, gap_bound_ms);
-  std::printf("[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); SIGCONT to the primary's first answer <= %lld ms; "
-              "%zu answers received twice (the primary's backlog); planner refused %ld, used each (vehicle, frame_seq) "
-              "once in %zu decisions, largest gap %lld ms\n",
-              static_cast<long long>(max_gap_ms), static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
-              static_cast<long long>(rig.feeder->longest_write_ms()), static_cast<long long>(max_takeback_ms), wire_duplicates, ps.summary_duplicates, ps.decisions,
-              static_cast<long long>(ps.max_gap_ms));
+  std::printf(
+      "[ha-hang] SIGSTOP: largest gap %lld ms (bound %lld ms, feeder's longest stall %lld ms, longest write %lld ms); "
+      "SIGCONT to the primary's first answer <= %lld ms; "
+      "%zu answers received twice (the primary's backlog); planner refused %ld, used each (vehicle, frame_seq) "
+      "once in %zu decisions, largest gap %lld ms\n",
+      static_cast<long long>(max_gap_ms), static_cast<long long>(gap_bound_ms), static_cast<long long>(stall_ms),
+      static_cast<long long>(rig.feeder->longest_write_ms()), static_cast<long long>(max_takeback_ms), wire_duplicates,
+      ps.summary_duplicates, ps.decisions, static_cast<long long>(ps.max_gap_ms));
 }
 
 }  // namespace

@@ -23,8 +23,8 @@ namespace {
 using namespace std::chrono_literals;
 
 struct Shard {
-  std::string name;             // instance id and partition
-  uint32_t first_vehicle = 0;   // vehicles [first_vehicle, first_vehicle + kVehiclesPerShard)
+  std::string name;            // instance id and partition
+  uint32_t first_vehicle = 0;  // vehicles [first_vehicle, first_vehicle + kVehiclesPerShard)
 };
 constexpr uint32_t kVehiclesPerShard = 20;
 constexpr uint64_t kFrames = 15;  // frames per vehicle
@@ -85,7 +85,8 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
   const size_t per_shard = kVehiclesPerShard * kFrames;
   for (size_t i = 0; i < shards.size(); ++i) {
     EXPECT_TRUE(clients[i]->wait_for_answers(per_shard, 20s))
-        << shards[i].name << ": " << clients[i]->answers().size() << " answers\n" << services[i]->output();
+        << shards[i].name << ": " << clients[i]->answers().size() << " answers\n"
+        << services[i]->output();
   }
   std::this_thread::sleep_for(300ms);  // anything answered twice would arrive by now
   const long ms = static_cast<long>(
@@ -120,8 +121,8 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
       EXPECT_EQ((answered[{v, seq}]), 1) << "vehicle " << v << " frame " << seq;
     }
   }
-  std::printf("[sharding] 2 instances, %u vehicles x %llu frames: all answered once in %ld ms\n",
-              2 * kVehiclesPerShard, static_cast<unsigned long long>(kFrames), ms);
+  std::printf("[sharding] 2 instances, %u vehicles x %llu frames: all answered once in %ld ms\n", 2 * kVehiclesPerShard,
+              static_cast<unsigned long long>(kFrames), ms);
 
   // Each instance's own count (its status sample, in its partition only): it received and
   // answered exactly its group's frames, not the other group's. A status stamped from now on
@@ -140,7 +141,8 @@ TEST(Sharding, TwoInstancesSplitFortyVehiclesByPartitionAndAnswerEachFrameOnce) 
       got.clear();
       (*reader)->take(got);
       for (const auto& s : got) {
-        EXPECT_EQ(s.instance_id().to_string(), shards[i].name) << "a status of another shard is visible in " << shards[i].name;
+        EXPECT_EQ(s.instance_id().to_string(), shards[i].name)
+            << "a status of another shard is visible in " << shards[i].name;
         last = s;
         if (s.stamp_ns() >= all_answered_ns && s.answered() == s.received()) seen_final = true;
       }

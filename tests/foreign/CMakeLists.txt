@@ -42,7 +42,7 @@ endif()
 # Under a sanitizer the two cores are slower than the hostile load: vehicle 1 may then be
 # answered OVERLOADED (an older frame shed for its newer one) and later, so those runs allow
 # both (every second must still have OK answers); Release allows neither.
-if(CURBSIDE_SANITIZE STREQUAL "address")
+if(CURBSIDE_SANITIZE MATCHES "address")
   set(foreign_fuzz_rate_hz 1000)
   set(foreign_rss_growth_mib 768)
 elseif(CURBSIDE_SANITIZE)

@@ -34,7 +34,7 @@ constexpr int kFramesAfterFuzz = 30;  // one more second of valid frames, all an
 // (OVERLOADED), per build flavour (CMakeLists.txt).
 constexpr double kMaxLatencyS = CURBSIDE_FOREIGN_MAX_LATENCY_S;
 constexpr bool kAllowShed = CURBSIDE_FOREIGN_ALLOW_SHED != 0;
-constexpr int kMalformed = 100000;    // plus one well-formed sample per 8 (--wellformed-every 8)
+constexpr int kMalformed = 100000;                      // plus one well-formed sample per 8 (--wellformed-every 8)
 constexpr int kRateHz = CURBSIDE_FOREIGN_FUZZ_RATE_HZ;  // per build flavour (CMakeLists.txt)
 // Bound on the service's RSS growth over its RSS after start-up and warm-up (per build flavour;
 // CMakeLists.txt says what was measured).
@@ -57,33 +57,38 @@ std::map<std::string, std::string> fuzz_summary(const std::string& output) {
 std::string nonfinite_field(const msg::IntentFrame& a) {
   for (size_t p = 0; p < a.pedestrians().size(); ++p) {
     const auto& d = a.pedestrians()[p];
-    const std::pair<const char*, float> fields[] = {{"p_raw", d.p_raw()},           {"p_cal", d.p_cal()},
-                                                    {"confidence", d.confidence()}, {"kl_score", d.kl_score()},
-                                                    {"d2", d.d2()},                 {"d2_class", d.d2_class()}};
+    const std::pair<const char*, float> fields[] = {
+        {"p_raw", d.p_raw()},       {"p_cal", d.p_cal()}, {"confidence", d.confidence()},
+        {"kl_score", d.kl_score()}, {"d2", d.d2()},       {"d2_class", d.d2_class()}};
     for (const auto& [name, v] : fields) {
       if (!std::isfinite(v)) return "pedestrians[" + std::to_string(p) + "]." + name + " = " + std::to_string(v);
     }
     for (size_t c = 0; c < d.attention().size(); ++c) {
-      if (!std::isfinite(d.attention()[c])) return "pedestrians[" + std::to_string(p) + "].attention[" + std::to_string(c) + "]";
+      if (!std::isfinite(d.attention()[c]))
+        return "pedestrians[" + std::to_string(p) + "].attention[" + std::to_string(c) + "]";
     }
   }
   return "";
 }
 
-std::string tail(const std::string& text, size_t n = 4000) { return text.size() <= n ? text : text.substr(text.size() - n); }
+std::string tail(const std::string& text, size_t n = 4000) {
+  return text.size() <= n ? text : text.substr(text.size() - n);
+}
 
 std::string counters(const msg::ServiceStatus& s) {
   std::ostringstream o;
   o << "received=" << s.received() << " answered=" << s.answered() << " publish_failures=" << s.publish_failures()
-    << " queue_depth=" << s.queue_depth() << " invalid=" << s.invalid() << " expired=" << s.expired() << " shed=" << s.shed()
-    << " skipped=" << s.skipped() << " undecodable=" << s.undecodable() << " refused_vehicles=" << s.refused_vehicles()
-    << " evicted_vehicles=" << s.evicted_vehicles() << " active_vehicles=" << s.active_vehicles();
+    << " queue_depth=" << s.queue_depth() << " invalid=" << s.invalid() << " expired=" << s.expired()
+    << " shed=" << s.shed() << " skipped=" << s.skipped() << " undecodable=" << s.undecodable()
+    << " refused_vehicles=" << s.refused_vehicles() << " evicted_vehicles=" << s.evicted_vehicles()
+    << " active_vehicles=" << s.active_vehicles();
   return o.str();
 }
 
 uint64_t realtime_ns() {
   return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 class ForeignFuzz : public ::testing::Test {
@@ -116,7 +121,8 @@ class ForeignFuzz : public ::testing::Test {
         const int rc = h_.service().wait_for_exit(1s);
         FAIL() << "curbsided died during the fuzz, exit code " << rc
                << (rc > 128 ? " (killed by signal " + std::to_string(rc - 128) + ")" : "") << "\n--- curbsided:\n"
-               << tail(h_.service().output()) << "\n--- fuzz:\n" << tail(fuzz.output());
+               << tail(h_.service().output()) << "\n--- fuzz:\n"
+               << tail(fuzz.output());
       }
       ASSERT_TRUE(send_vehicle_frame());
       rss_max_kib_ = std::max(rss_max_kib_, h_.service_rss_kib());
@@ -126,13 +132,16 @@ class ForeignFuzz : public ::testing::Test {
     const int rc = fuzz.wait_for_exit(5s);
     fuzz_out_ = fuzz.output();
     summary_ = fuzz_summary(fuzz_out_);
-    std::printf("foreign fuzz: fuzz phase %.1f s; curbsided RSS %ld KiB after start-up, max %ld KiB during the fuzz (+%ld KiB, "
-                "bound +%ld KiB)\n--- fuzz program:\n%s",
-                std::chrono::duration<double>(fuzz_end_ - fuzz_start_).count(), rss_start_kib_, rss_max_kib_,
-                rss_max_kib_ - rss_start_kib_, kRssGrowthBoundKiB, tail(fuzz_out_, 16000).c_str());
-    ASSERT_EQ(rc, 0) << "the fuzz program failed (1 set-up, 2 never matched, 3 a non-finite answer, 4 no answer read, 5 "
-                        "its --max-seconds ran out; -1 still running at the test's limit)";
-    ASSERT_FALSE(testing::process_ended(h_.service().pid())) << "curbsided died at the end\n" << tail(h_.service().output());
+    std::printf(
+        "foreign fuzz: fuzz phase %.1f s; curbsided RSS %ld KiB after start-up, max %ld KiB during the fuzz (+%ld KiB, "
+        "bound +%ld KiB)\n--- fuzz program:\n%s",
+        std::chrono::duration<double>(fuzz_end_ - fuzz_start_).count(), rss_start_kib_, rss_max_kib_,
+        rss_max_kib_ - rss_start_kib_, kRssGrowthBoundKiB, tail(fuzz_out_, 16000).c_str());
+    ASSERT_EQ(rc, 0)
+        << "the fuzz program failed (1 set-up, 2 never matched, 3 a non-finite answer, 4 no answer read, 5 "
+           "its --max-seconds ran out; -1 still running at the test's limit)";
+    ASSERT_FALSE(testing::process_ended(h_.service().pid())) << "curbsided died at the end\n"
+                                                             << tail(h_.service().output());
     ASSERT_FALSE(summary_.empty());
   }
 
@@ -141,16 +150,26 @@ class ForeignFuzz : public ::testing::Test {
     std::snprintf(hash, sizeof hash, "%llx", static_cast<unsigned long long>(h_.model().schema().hash()));
     const auto& d = h_.table().dims;
     std::vector<std::string> argv = {testing::build_binary("curbside-foreign-fuzz"),
-                                     "--schema-hash", hash,
-                                     "--dims", std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]),
-                                     "--count", std::to_string(kMalformed),
-                                     "--rate", std::to_string(kRateHz),
-                                     "--max-seconds", std::to_string(max_seconds),
-                                     "--seed", "23",
-                                     "--protect-vehicle", std::to_string(kVehicle),
-                                     "--vehicles", "10000",
-                                     "--progress-s", "5",
-                                     "--expect-publishers", "3"};  // ours, its raw and its typed writer
+                                     "--schema-hash",
+                                     hash,
+                                     "--dims",
+                                     std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]),
+                                     "--count",
+                                     std::to_string(kMalformed),
+                                     "--rate",
+                                     std::to_string(kRateHz),
+                                     "--max-seconds",
+                                     std::to_string(max_seconds),
+                                     "--seed",
+                                     "23",
+                                     "--protect-vehicle",
+                                     std::to_string(kVehicle),
+                                     "--vehicles",
+                                     "10000",
+                                     "--progress-s",
+                                     "5",
+                                     "--expect-publishers",
+                                     "3"};  // ours, its raw and its typed writer
     // CURBSIDE_FOREIGN_FUZZ_ARGS appends flags, to replay one category in this harness (README.md).
     if (const char* extra = std::getenv("CURBSIDE_FOREIGN_FUZZ_ARGS")) {
       std::istringstream words(extra);
@@ -185,11 +204,12 @@ class ForeignFuzz : public ::testing::Test {
     const auto st = h_.statuses();
     ASSERT_EQ(unanswered, 0u) << "of the " << kFramesAfterFuzz << " frames vehicle 1 sent after the fuzz (from frame "
                               << last_fuzz_seq_ << "); " << answers_.size() << " of its " << sent_at_.size()
-                              << " frames were answered in all, the last " << (answers_.empty() ? 0 : answers_.rbegin()->first)
-                              << "; our reader has " << h_.answer_count() << " answers to all vehicles, the Cyclone reader read "
+                              << " frames were answered in all, the last "
+                              << (answers_.empty() ? 0 : answers_.rbegin()->first) << "; our reader has "
+                              << h_.answer_count() << " answers to all vehicles, the Cyclone reader read "
                               << summary_count("intents") << " (" << summary_count("watched") << " for vehicle 1, "
-                              << summary_count("watched_ok") << " OK); last status: "
-                              << (st.empty() ? "none" : counters(st.back()));
+                              << summary_count("watched_ok")
+                              << " OK); last status: " << (st.empty() ? "none" : counters(st.back()));
   }
 
   // Answered OK throughout: every answer OK and prompt, and in every second of the fuzz at least
@@ -215,15 +235,16 @@ class ForeignFuzz : public ::testing::Test {
     std::vector<int> ok_in(static_cast<size_t>(seconds), 0);
     for (uint64_t seq = first_fuzz_seq_; seq < last_fuzz_seq_; ++seq) {
       const auto w = std::chrono::duration_cast<std::chrono::seconds>(sent_at_[seq] - fuzz_start_).count();
-      if (w < seconds && answers_.count(seq) && answers_[seq].status() == msg::STATUS_OK) ++ok_in[static_cast<size_t>(w)];
+      if (w < seconds && answers_.count(seq) && answers_[seq].status() == msg::STATUS_OK)
+        ++ok_in[static_cast<size_t>(w)];
     }
     std::string empty;
     for (size_t w = 0; w < ok_in.size(); ++w) {
       if (ok_in[w] == 0) empty += " " + std::to_string(w);
     }
     EXPECT_TRUE(empty.empty()) << "seconds of the fuzz without an OK answer to vehicle 1:" << empty;
-    std::printf("foreign fuzz: vehicle 1 sent %zu frames, %zu answered, %zu not OK, max latency %.3f s\n", sent_at_.size(),
-                answers_.size(), not_ok, max_latency_s);
+    std::printf("foreign fuzz: vehicle 1 sent %zu frames, %zu answered, %zu not OK, max latency %.3f s\n",
+                sent_at_.size(), answers_.size(), not_ok, max_latency_s);
   }
 
   // Neither our reader's answers (to any vehicle) nor the Cyclone reader's carry a non-finite number.
@@ -254,7 +275,8 @@ class ForeignFuzz : public ::testing::Test {
     const auto all = h_.statuses();
     ASSERT_FALSE(all.empty());
     if (!settled) st = all.back();
-    EXPECT_TRUE(settled) << "answered + publish_failures + queue_depth != received after traffic stopped: " << counters(st);
+    EXPECT_TRUE(settled) << "answered + publish_failures + queue_depth != received after traffic stopped: "
+                         << counters(st);
     EXPECT_GT(st.undecodable(), 0u) << counters(st);
     std::printf("foreign fuzz: status after the fuzz: %s\n", counters(st).c_str());
   }
@@ -284,7 +306,7 @@ class ForeignFuzz : public ::testing::Test {
   }
 
   ServiceHarness h_;
-  std::vector<Clock::time_point> sent_at_;      // vehicle 1's frames, by frame_seq
+  std::vector<Clock::time_point> sent_at_;        // vehicle 1's frames, by frame_seq
   std::map<uint64_t, msg::IntentFrame> answers_;  // vehicle 1's answers, by frame_seq
   uint64_t first_fuzz_seq_ = 0, last_fuzz_seq_ = 0;
   Clock::time_point fuzz_start_, fuzz_end_;

@@ -8,12 +8,12 @@
 
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/model.hpp"
+#include "curbside/model/workspace.hpp"
 #include "curbside/train/bundle_export.hpp"
 #include "curbside/train/intent_module.hpp"
 #include "curbside/train/toy_dataset.hpp"
 #include "curbside/train/trainer.hpp"
 #include "curbside/train/training_data.hpp"
-#include "curbside/model/workspace.hpp"
 
 namespace curbside::train {
 namespace {
@@ -105,7 +105,7 @@ void expect_parity(Case& c, uint64_t seed, const fs::path* via_disk = nullptr) {
   const int n = static_cast<int>(split.n);
   std::vector<RawSample> samples(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    samples[static_cast<size_t>(i)] = {split.attention.data() + i * 6, 6, split.positional.data() + i * 10, 10,
+    samples[static_cast<size_t>(i)] = {split.attention.data() + i * 6,    6, split.positional.data() + i * 10, 10,
                                        split.situational.data() + i * 24, 24};
   }
   auto ws = Workspace::create(**model, n);
@@ -121,7 +121,8 @@ void expect_parity(Case& c, uint64_t seed, const fs::path* via_disk = nullptr) {
     max_dl = std::max(max_dl, std::abs(o.logit - te.logit[k]));
     max_dp = std::max({max_dp, std::abs(o.p_raw - te.p_raw[k]), std::abs(o.p_cal - te.p_cal[k])});
     for (int r = 0; r < 4; ++r) {
-      for (int q = 0; q < 4; ++q) max_da = std::max(max_da, std::abs(static_cast<double>(o.attention[r][q]) - te.attn[k * 16 + r * 4 + q]));
+      for (int q = 0; q < 4; ++q)
+        max_da = std::max(max_da, std::abs(static_cast<double>(o.attention[r][q]) - te.attn[k * 16 + r * 4 + q]));
     }
     max_rd2 = std::max({max_rd2, std::abs(o.d2 - te.d2[k]) / std::max(1e-6, std::abs(te.d2[k])),
                         std::abs(o.d2_cc - te.d2_cc[k]) / std::max(1e-6, std::abs(te.d2_cc[k]))});
@@ -130,8 +131,8 @@ void expect_parity(Case& c, uint64_t seed, const fs::path* via_disk = nullptr) {
   EXPECT_LE(max_dp, 1e-5);
   EXPECT_LE(max_da, 1e-5);
   EXPECT_LE(max_rd2, 1e-4);
-  std::printf("n=%d d=%d: max |dlogit| %.3g |dp| %.3g |dA| %.3g rel dD2 %.3g\n", n, c.config.d, max_dl, max_dp,
-              max_da, max_rd2);
+  std::printf("n=%d d=%d: max |dlogit| %.3g |dp| %.3g |dA| %.3g rel dD2 %.3g\n", n, c.config.d, max_dl, max_dp, max_da,
+              max_rd2);
 }
 
 TEST(Parity, DefaultDimsBatchesOneToTwoHundredFiftySix) {

@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -88,15 +88,16 @@ class SecureDeployment : public ::testing::Test {
       for (int s = 0; s < 3 && good; ++s) {
         for (int i = 0; i < table_->dims[s]; ++i) {
           const float x = table_->values[s][static_cast<size_t>(r * table_->dims[s] + i)];
-          good = good && std::isfinite(x) && std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
+          good = good && std::isfinite(x) &&
+                 std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
         }
       }
       if (good) good_rows_->push_back(r);
     }
     ASSERT_FALSE(good_rows_->empty());
 
-    auto svc = ChildProcess::spawn({"/usr/bin/env", "CURBSIDE_DDS_SECURITY_DIR=" + kPki, "CURBSIDE_DDS_IDENTITY=curbsided",
-                                    build_binary("curbsided"), "--model",
+    auto svc = ChildProcess::spawn({"/usr/bin/env", "CURBSIDE_DDS_SECURITY_DIR=" + kPki,
+                                    "CURBSIDE_DDS_IDENTITY=curbsided", build_binary("curbsided"), "--model",
                                     std::string(CURBSIDE_TEST_DATA_DIR) + "/model/golden/bundle", "--instance-id",
                                     "secure-svc", "--status-period-ms", "200", "--workers", "1"});
     ASSERT_TRUE(svc.ok()) << svc.status().to_string();
@@ -122,8 +123,9 @@ class SecureDeployment : public ::testing::Test {
     // so). Until then a frame is lost; the security handshake makes this window long.
     const auto until = std::chrono::steady_clock::now() + 30s;
     while (status_after(0, 1s).features_publishers() < 1) {
-      ASSERT_LT(std::chrono::steady_clock::now(), until) << "secure curbsided's features reader never matched the tester:\n"
-                                                        << service_->output();
+      ASSERT_LT(std::chrono::steady_clock::now(), until)
+          << "secure curbsided's features reader never matched the tester:\n"
+          << service_->output();
     }
   }
 
@@ -153,7 +155,8 @@ class SecureDeployment : public ::testing::Test {
     f.frame_seq(seq);
     f.schema_hash((*model_)->schema().hash());
     f.source_stamp_ns(static_cast<uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count()));
     for (int k = 0; k < n; ++k) {
       const int r = (*good_rows_)[static_cast<size_t>(k) % good_rows_->size()];
       msg::PedestrianFeatures p;
@@ -190,7 +193,8 @@ class SecureDeployment : public ::testing::Test {
 
   static uint64_t now_ns() {
     return static_cast<uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count());
   }
 
   // The service's `received` counter once it has counted at least `at_least` frames (or timeout).
@@ -251,8 +255,9 @@ TEST_F(SecureDeployment, AnAuthorisedPublisherGetsEveryFrameAnsweredBySecureCurb
     // reader's KEEP_LAST 4 thins the backlog (seen: 13 of 20 at 50 Hz), a documented limit.
     std::this_thread::sleep_for(100ms);
   }
-  ASSERT_TRUE(wait_for_answers(kVehicleBase + 1, kFrames, 15s)) << answers_for(kVehicleBase + 1) << " of " << kFrames << " answered\n"
-                                                 << service_->output();
+  ASSERT_TRUE(wait_for_answers(kVehicleBase + 1, kFrames, 15s))
+      << answers_for(kVehicleBase + 1) << " of " << kFrames << " answered\n"
+      << service_->output();
   EXPECT_EQ(*answered_[kVehicleBase + 1].begin(), 0u);
   EXPECT_EQ(*answered_[kVehicleBase + 1].rbegin(), static_cast<uint64_t>(kFrames - 1));
   EXPECT_GE(received_when_at_least(kFrames), static_cast<uint64_t>(kFrames));
@@ -272,7 +277,8 @@ TEST_F(SecureDeployment, AParticipantFromAnotherCaCanNeitherInjectFeaturesNorRea
   // frames, so the intruder's credentials work and only the trust boundary stops it.
   auto twin = participant("intruder-twin", "intruder");
   ASSERT_TRUE(twin.ok()) << twin.status().to_string();
-  auto twin_reader = dds::Reader<msg::FeatureFramePubSubType>::create(**twin, "curbside/features", "curbside_features_reader");
+  auto twin_reader =
+      dds::Reader<msg::FeatureFramePubSubType>::create(**twin, "curbside/features", "curbside_features_reader");
   ASSERT_TRUE(twin_reader.ok()) << twin_reader.status().to_string();
   ASSERT_TRUE((*twin_reader)->wait_for_matched(1, 20s)) << "two rogue-CA participants never matched each other";
 
@@ -283,12 +289,14 @@ TEST_F(SecureDeployment, AParticipantFromAnotherCaCanNeitherInjectFeaturesNorRea
     (*r)->take(stolen);
     (*twin_reader)->take(twin_got);
   });
-  ASSERT_TRUE(wait_for_answers(kVehicleBase + 2, static_cast<size_t>(sent), 10s)) << "authorised traffic beside the intruder stalled";
+  ASSERT_TRUE(wait_for_answers(kVehicleBase + 2, static_cast<size_t>(sent), 10s))
+      << "authorised traffic beside the intruder stalled";
   (*r)->take(stolen);
 
   EXPECT_EQ((*w)->matched(), 1) << "the intruder's features writer matched a reader other than its twin's";
   EXPECT_FALSE(twin_got.empty()) << "the rogue twin received none of the intruder's frames";
-  for (const auto& f : twin_got) EXPECT_EQ(f.vehicle_id(), kIntruderVehicle) << "the rogue twin read an authorised frame";
+  for (const auto& f : twin_got)
+    EXPECT_EQ(f.vehicle_id(), kIntruderVehicle) << "the rogue twin read an authorised frame";
   EXPECT_EQ((*r)->matched(), 0) << "the intruder's intent reader matched a writer";
   EXPECT_TRUE(stolen.empty()) << "the intruder read " << stolen.size() << " intent samples";
   EXPECT_EQ(answers_for(kIntruderVehicle), 0u) << "the service answered the intruder's frames";
@@ -309,7 +317,8 @@ TEST_F(SecureDeployment, AParticipantWithoutSecurityGetsNothingEitherWay) {
   // Positive control: another unsecured participant discovers this one and gets its frames.
   auto twin = participant("plain-twin", "");
   ASSERT_TRUE(twin.ok()) << twin.status().to_string();
-  auto twin_reader = dds::Reader<msg::FeatureFramePubSubType>::create(**twin, "curbside/features", "curbside_features_reader");
+  auto twin_reader =
+      dds::Reader<msg::FeatureFramePubSubType>::create(**twin, "curbside/features", "curbside_features_reader");
   ASSERT_TRUE(twin_reader.ok()) << twin_reader.status().to_string();
   ASSERT_TRUE((*twin_reader)->wait_for_matched(1, 20s)) << "two unsecured participants never matched each other";
 
@@ -322,8 +331,10 @@ TEST_F(SecureDeployment, AParticipantWithoutSecurityGetsNothingEitherWay) {
     (*s)->take(stolen_status);
     (*twin_reader)->take(twin_got);
   });
-  ASSERT_TRUE(wait_for_answers(kVehicleBase + 3, static_cast<size_t>(sent), 10s)) << "authorised traffic beside the plain participant stalled: " << answers_for(kVehicleBase + 3) << " of "
-      << sent << " answered\n" << service_->output();
+  ASSERT_TRUE(wait_for_answers(kVehicleBase + 3, static_cast<size_t>(sent), 10s))
+      << "authorised traffic beside the plain participant stalled: " << answers_for(kVehicleBase + 3) << " of " << sent
+      << " answered\n"
+      << service_->output();
 
   // Matched counts are not asserted here: unsecured participants of other build trees' tests on
   // this host may share the domain id. What they publish cannot carry our vehicle ids or the
@@ -400,7 +411,8 @@ TEST(MakePki, IdentitiesChainToTheirCaDocumentsVerifyAndASecondRunChangesNothing
   namespace fs = std::filesystem;
   const fs::path dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/security/pki-fresh";
   fs::remove_all(dir);
-  const std::vector<std::string> make = {"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki", dir.string()};
+  const std::vector<std::string> make = {"/bin/bash", std::string(CURBSIDE_SOURCE_DIR) + "/scripts/make-pki",
+                                         dir.string()};
   auto first = ChildProcess::spawn(make);
   ASSERT_TRUE(first.ok());
   ASSERT_EQ((*first)->wait_for_exit(60s), 0) << (*first)->output();
@@ -408,7 +420,8 @@ TEST(MakePki, IdentitiesChainToTheirCaDocumentsVerifyAndASecondRunChangesNothing
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (e.is_regular_file()) before[e.path().string()] = slurp(e.path());
   }
-  EXPECT_EQ(before.size(), 73u) << "3 CAs x 2 files + governance x 2 + 8 identities x 8 files + the intruder's governance.xml";
+  EXPECT_EQ(before.size(), 73u)
+      << "3 CAs x 2 files + governance x 2 + 8 identities x 8 files + the intruder's governance.xml";
 
   const std::string ca = (dir / "ca").string();
   const std::string ids = (dir / "identities").string();
@@ -418,12 +431,16 @@ TEST(MakePki, IdentitiesChainToTheirCaDocumentsVerifyAndASecondRunChangesNothing
       << "the intruder's certificate verifies against the real identity CA: " << out;
   EXPECT_EQ(openssl({"x509", "-noout", "-text", "-in", ids + "/curbsided/cert.pem"}, &out), 0);
   EXPECT_NE(out.find("prime256v1"), std::string::npos) << "identity key is not ECDSA P-256:\n" << out;
-  for (const std::string& doc : std::vector<std::string>{dir.string() + "/governance.p7s", ids + "/replay/permissions.p7s"}) {
-    EXPECT_EQ(openssl({"smime", "-verify", "-in", doc, "-CAfile", ca + "/permissions_ca.pem", "-out", "/dev/null"}, &out), 0)
+  for (const std::string& doc :
+       std::vector<std::string>{dir.string() + "/governance.p7s", ids + "/replay/permissions.p7s"}) {
+    EXPECT_EQ(
+        openssl({"smime", "-verify", "-in", doc, "-CAfile", ca + "/permissions_ca.pem", "-out", "/dev/null"}, &out), 0)
         << doc << ": " << out;
   }
-  EXPECT_NE(openssl({"smime", "-verify", "-in", ids + "/intruder/permissions.p7s", "-CAfile", ca + "/permissions_ca.pem",
-                     "-out", "/dev/null"}, &out), 0)
+  EXPECT_NE(openssl({"smime", "-verify", "-in", ids + "/intruder/permissions.p7s", "-CAfile",
+                     ca + "/permissions_ca.pem", "-out", "/dev/null"},
+                    &out),
+            0)
       << "the intruder's permissions verify against the real permissions CA";
   const std::string planner = slurp(ids + "/planner/permissions.xml");
   EXPECT_NE(planner.find("<subject_name>CN=planner,O=Curbside Test</subject_name>"), std::string::npos);
@@ -446,7 +463,8 @@ TEST(MakePki, IdentitiesChainToTheirCaDocumentsVerifyAndASecondRunChangesNothing
 // Two secure probe processes (identity `probe`) complete a paced round trip with nothing lost.
 TEST(SecureProbe, PingAndEchoProcessesRoundTripUnderSecurity) {
   ASSERT_NO_FATAL_FAILURE(ensure_pki());
-  const std::vector<std::string> env = {"/usr/bin/env", "CURBSIDE_DDS_SECURITY_DIR=" + kPki, "CURBSIDE_DDS_IDENTITY=probe"};
+  const std::vector<std::string> env = {"/usr/bin/env", "CURBSIDE_DDS_SECURITY_DIR=" + kPki,
+                                        "CURBSIDE_DDS_IDENTITY=probe"};
   auto with_env = [&](std::vector<std::string> args) {
     std::vector<std::string> argv = env;
     argv.push_back(build_binary("curbside-dds-probe"));

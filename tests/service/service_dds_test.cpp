@@ -1,11 +1,11 @@
 // curbsided as a separate process over real DDS (loopback profile): answers equal what the
-// offline CLI curbside-infer computes for the same rows, per-vehicle order with 2 workers and 50 vehicles, nothing lost under sustainable load,
-// every kind of malformed frame answered correctly among valid ones, the ROS 2 mirror.
+// offline CLI curbside-infer computes for the same rows, per-vehicle order with 2 workers and 50 vehicles, nothing lost
+// under sustainable load, every kind of malformed frame answered correctly among valid ones, the ROS 2 mirror.
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -28,8 +28,8 @@ struct InferRow {
 // Runs the offline CLI on the harness's input CSV and model; returns its rows by row number.
 std::map<int, InferRow> run_curbside_infer(const ServiceHarness& h) {
   const std::string out = ::testing::TempDir() + "service_dds_infer.csv";
-  auto child = testing::ChildProcess::spawn({testing::build_binary("curbside-infer"), "--model", h.model_dir(), "--input",
-                                             testing::fixture("model/golden/inputs.csv"), "--output", out});
+  auto child = testing::ChildProcess::spawn({testing::build_binary("curbside-infer"), "--model", h.model_dir(),
+                                             "--input", testing::fixture("model/golden/inputs.csv"), "--output", out});
   if (!child.ok() || (*child)->wait_for_exit(60s) != 0) {
     ADD_FAILURE() << "curbside-infer failed: " << (child.ok() ? (*child)->output() : child.status().to_string());
     return {};
@@ -76,9 +76,15 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
   // 12 frames from 6 vehicles with 1..12 pedestrians, cycling through the golden input rows.
-  struct Sent { uint32_t vehicle; uint64_t seq; int first; int n; };
+  struct Sent {
+    uint32_t vehicle;
+    uint64_t seq;
+    int first;
+    int n;
+  };
   std::vector<Sent> sent;
-  for (int i = 0; i < 12; ++i) sent.push_back({static_cast<uint32_t>(i % 6), static_cast<uint64_t>(i / 6), i * 3, i + 1});
+  for (int i = 0; i < 12; ++i)
+    sent.push_back({static_cast<uint32_t>(i % 6), static_cast<uint64_t>(i / 6), i * 3, i + 1});
   for (const auto& s : sent) ASSERT_TRUE(h.write(h.frame(s.vehicle, s.seq, s.first, s.n)));
   ASSERT_TRUE(h.wait_for_answers(sent.size(), 30s)) << h.service().output();
 
@@ -105,8 +111,10 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
       EXPECT_NEAR(d.kl_score(), r.kl_score, 1e-6);
       EXPECT_NEAR(d.d2(), r.d2, 1e-6 * std::max(1.0, std::fabs(r.d2)));
       EXPECT_NEAR(d.d2_class(), r.d2_cc, 1e-6 * std::max(1.0, std::fabs(r.d2_cc)));
-      EXPECT_EQ(d.decision(), r.abstain ? msg::DECISION_ABSTAIN : (r.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
-      for (int c = 0; c < 16; ++c) EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[static_cast<size_t>(c)], 1e-6);
+      EXPECT_EQ(d.decision(),
+                r.abstain ? msg::DECISION_ABSTAIN : (r.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      for (int c = 0; c < 16; ++c)
+        EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[static_cast<size_t>(c)], 1e-6);
     }
     EXPECT_GE(a.receive_stamp_ns(), a.source_stamp_ns());
     EXPECT_GE(a.infer_stamp_ns(), a.receive_stamp_ns());
@@ -115,7 +123,8 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   }
   // The unkeyed ROS 2 mirror carries the same answers.
   const auto deadline = std::chrono::steady_clock::now() + 10s;
-  while (h.mirror_count() < sent.size() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  while (h.mirror_count() < sent.size() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
   const auto mirrored = h.mirror_answers();
   ASSERT_EQ(mirrored.size(), sent.size());
   for (const auto& m : mirrored) {
@@ -141,10 +150,12 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
     }
     if (seq >= 1) {
       ASSERT_TRUE(h.wait_for_answers(static_cast<size_t>(kVehicles * seq), 30s))
-          << "round " << seq - 1 << ": got " << h.answer_count() << "\n" << h.service().output();
+          << "round " << seq - 1 << ": got " << h.answer_count() << "\n"
+          << h.service().output();
     }
   }
-  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 30s)) << "got " << h.answer_count() << "\n" << h.service().output();
+  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 30s)) << "got " << h.answer_count() << "\n"
+                                                            << h.service().output();
   std::map<uint32_t, uint64_t> next;
   for (const auto& a : h.answers()) {
     EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
@@ -170,13 +181,18 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
 TEST(ServiceDds, MalformedFramesAreEachAnsweredWithTheFieldAndOthersAreUnaffected) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
-  struct Case { const char* what; msg::FeatureFrame frame; std::string expected; };
+  struct Case {
+    const char* what;
+    msg::FeatureFrame frame;
+    std::string expected;
+  };
   std::vector<Case> cases;
   auto bad_hash = h.frame(1, 1, 0, 2);
   bad_hash.schema_hash(0xdeadbeef);
   char hash_text[64];
   std::snprintf(hash_text, sizeof(hash_text), "%llx", static_cast<unsigned long long>(h.model().schema().hash()));
-  cases.push_back({"schema hash", bad_hash, std::string("schema_hash: 0xdeadbeef does not match the model's 0x") + hash_text});
+  cases.push_back(
+      {"schema hash", bad_hash, std::string("schema_hash: 0xdeadbeef does not match the model's 0x") + hash_text});
   cases.push_back({"empty", h.frame(1, 3, 0, 0), "pedestrians: empty (a frame needs 1..64)"});
   auto nan = h.frame(1, 5, 0, 3);
   nan.pedestrians()[2].attention()[1] = std::numeric_limits<float>::quiet_NaN();
@@ -192,7 +208,8 @@ TEST(ServiceDds, MalformedFramesAreEachAnsweredWithTheFieldAndOthersAreUnaffecte
   cases.push_back({"duplicate track", dup, "pedestrians[3].track_id: 1000 repeats pedestrians[0]"});
   auto big_stream = h.frame(1, 13, 0, 1);
   big_stream.pedestrians()[0].attention().resize(97, 0.5f);  // beyond MAX_STREAM_FEATURES
-  cases.push_back({"oversize stream", big_stream, "pedestrians[0].attention: 97 values, more than MAX_STREAM_FEATURES = 96"});
+  cases.push_back(
+      {"oversize stream", big_stream, "pedestrians[0].attention: 97 values, more than MAX_STREAM_FEATURES = 96"});
   cases.push_back({"oversize frame", h.frame(1, 15, 0, 65), "pedestrians: 65 entries, more than MAX_PEDESTRIANS = 64"});
 
   // Vehicle 1 alternates valid (even seq) and malformed (odd seq) frames; vehicle 2 sends valid

@@ -64,14 +64,15 @@ class ServiceHarness {
       for (int s = 0; s < 3 && good; ++s) {
         for (int i = 0; i < table_.dims[s]; ++i) {
           const float x = table_.values[s][static_cast<size_t>(r * table_.dims[s] + i)];
-          good = good && std::isfinite(x) && std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
+          good = good && std::isfinite(x) &&
+                 std::fabs(x) < 100.0f;  // the golden rows of extreme values are refused (engine input range)
         }
       }
       if (good) good_rows_.push_back(r);
     }
 
     std::vector<std::string> argv = {build_binary("curbsided"), "--model", model_dir_, "--instance-id", instance,
-                                     "--status-period-ms", "200"};
+                                     "--status-period-ms",      "200"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     auto child = ChildProcess::spawn(argv);
     if (!child) return ::testing::AssertionFailure() << child.status().to_string();
@@ -82,17 +83,20 @@ class ServiceHarness {
     auto w = dds::Writer<OversizeFramePubSubType>::create(*participant_, "curbside/features", features_profile);
     if (!w) return ::testing::AssertionFailure() << w.status().to_string();
     features_ = std::move(*w);
-    auto r = dds::Reader<msg::IntentFramePubSubType>::create(*participant_, "curbside/intent", "curbside_intent_test_reader");
+    auto r = dds::Reader<msg::IntentFramePubSubType>::create(*participant_, "curbside/intent",
+                                                             "curbside_intent_test_reader");
     if (!r) return ::testing::AssertionFailure() << r.status().to_string();
     intent_ = std::move(*r);
     auto m2 = dds::Reader<curbside_msgs::msg::dds_::IntentFrame_PubSubType>::create(*participant_, "rt/curbside/intent",
-                                                                                  "curbside_intent_ros2_reader");
+                                                                                    "curbside_intent_ros2_reader");
     if (!m2) return ::testing::AssertionFailure() << m2.status().to_string();
     mirror_ = std::move(*m2);
-    auto s = dds::Reader<msg::ServiceStatusPubSubType>::create(*participant_, "curbside/status", "curbside_status_reader");
+    auto s =
+        dds::Reader<msg::ServiceStatusPubSubType>::create(*participant_, "curbside/status", "curbside_status_reader");
     if (!s) return ::testing::AssertionFailure() << s.status().to_string();
     status_ = std::move(*s);
-    auto c = dds::Writer<msg::ControlRequestPubSubType>::create(*participant_, "curbside/control", "curbside_control_writer");
+    auto c = dds::Writer<msg::ControlRequestPubSubType>::create(*participant_, "curbside/control",
+                                                                "curbside_control_writer");
     if (!c) return ::testing::AssertionFailure() << c.status().to_string();
     control_ = std::move(*c);
 
@@ -100,16 +104,18 @@ class ServiceHarness {
     intent_thread_ = std::thread([this] { intent_loop(); });
     status_thread_ = std::thread([this] { status_loop(); });
     using namespace std::chrono_literals;
-    if (!features_->wait_for_matched(1, 30s) || !intent_->wait_for_matched(1, 30s) || !status_->wait_for_matched(1, 30s) ||
-        !control_->wait_for_matched(1, 30s)) {
+    if (!features_->wait_for_matched(1, 30s) || !intent_->wait_for_matched(1, 30s) ||
+        !status_->wait_for_matched(1, 30s) || !control_->wait_for_matched(1, 30s)) {
       return ::testing::AssertionFailure() << "curbsided never matched:\n" << service_->output();
     }
-    if (!wait_for_state(msg::STATE_READY, 30s)) return ::testing::AssertionFailure() << "never READY:\n" << service_->output();
+    if (!wait_for_state(msg::STATE_READY, 30s))
+      return ::testing::AssertionFailure() << "never READY:\n" << service_->output();
     // Our writer seeing the service's reader is half of discovery; frames written before the
     // reader has matched our writer are lost (shared/dds/NOTES.md). The service's status says
     // when its reader has.
     if (!wait_for_status([](const msg::ServiceStatus& st) { return st.features_publishers() >= 1; }, 30s)) {
-      return ::testing::AssertionFailure() << "the service's features reader never matched our writer:\n" << service_->output();
+      return ::testing::AssertionFailure() << "the service's features reader never matched our writer:\n"
+                                           << service_->output();
     }
     return ::testing::AssertionSuccess();
   }
@@ -131,7 +137,8 @@ class ServiceHarness {
       f.pedestrians().push_back(p);
     }
     f.source_stamp_ns(static_cast<uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count()));
     return f;
   }
 
@@ -230,7 +237,8 @@ class ServiceHarness {
     if (!service_ || !service_->exited() || !participant_) return;
     auto matched = [this] {
       return (features_ ? features_->matched() : 0) + (control_ ? control_->matched() : 0) +
-             (intent_ ? intent_->matched() : 0) + (mirror_ ? mirror_->matched() : 0) + (status_ ? status_->matched() : 0);
+             (intent_ ? intent_->matched() : 0) + (mirror_ ? mirror_->matched() : 0) +
+             (status_ ? status_->matched() : 0);
     };
     (void)dds::poll_until([&] { return matched() == 0; }, std::chrono::seconds(25));
   }

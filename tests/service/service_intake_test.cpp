@@ -77,7 +77,8 @@ constexpr size_t kPedestrianCount = 4 + 32;  // byte offset of the pedestrian se
 
 uint64_t now_ns() {
   return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 std::vector<msg::IntentFrame> answers_of(ServiceHarness& h, uint32_t vehicle) {
@@ -91,8 +92,8 @@ std::vector<msg::IntentFrame> answers_of(ServiceHarness& h, uint32_t vehicle) {
 std::string describe(const std::vector<msg::IntentFrame>& answers) {
   std::string out;
   for (const auto& a : answers) {
-    out += std::to_string(a.vehicle_id()) + "/" + std::to_string(a.frame_seq()) + ": " + std::to_string(a.status()) + " " +
-           a.status_message().to_string() + "\n";
+    out += std::to_string(a.vehicle_id()) + "/" + std::to_string(a.frame_seq()) + ": " + std::to_string(a.status()) +
+           " " + a.status_message().to_string() + "\n";
   }
   return out;
 }
@@ -130,10 +131,13 @@ TEST(ServiceIntake, ForeignBytesAreRefusedCountedAndNeverCrashTheService) {
   // Its own participant: the harness's already has curbside/features with the real type.
   auto raw_participant = testing::make_test_participant("raw-bytes");
   ASSERT_TRUE(raw_participant);
-  auto raw_writer = dds::Writer<RawFeatureFrameType>::create(*raw_participant, "curbside/features",
-                                                             "curbside_features_test_writer");
+  auto raw_writer =
+      dds::Writer<RawFeatureFrameType>::create(*raw_participant, "curbside/features", "curbside_features_test_writer");
   ASSERT_TRUE(raw_writer.ok()) << raw_writer.status().to_string();
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
+  // Discovery is asymmetric: the service's reader can count this writer before the writer has
+  // matched the reader, and a sample written in between is lost (shared/dds/NOTES.md).
+  ASSERT_TRUE((*raw_writer)->wait_for_matched(1, 30s));
   const long rss_start = h.service_rss_kib();
 
   RawBytes raw;
@@ -177,7 +181,8 @@ TEST(ServiceIntake, ForeignBytesAreRefusedCountedAndNeverCrashTheService) {
   if (!kSanitized) {
     EXPECT_LT(h.service_rss_kib() - rss_start, 64 * 1024) << "resident set grew by more than 64 MiB";
   }
-  EXPECT_TRUE(dds::poll_until([&] { return h.service().output().find("undecodable features samples") != std::string::npos; }, 5s))
+  EXPECT_TRUE(dds::poll_until(
+      [&] { return h.service().output().find("undecodable features samples") != std::string::npos; }, 5s))
       << h.service().output();
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
@@ -255,9 +260,11 @@ TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
   ASSERT_TRUE(h.wait_for_answers(4, 20s)) << h.service().output();
   const auto got = answers_of(h, 6);
   ASSERT_EQ(got.size(), 4u);
-  EXPECT_EQ(got[0].status_message().to_string().rfind("source_stamp_ns: 0 is ", 0), 0u) << got[0].status_message().to_string();
-  EXPECT_NE(got[1].status_message().to_string().find("ms ahead of the service's clock, more than max_stamp_skew_ms = 1000"),
-            std::string::npos)
+  EXPECT_EQ(got[0].status_message().to_string().rfind("source_stamp_ns: 0 is ", 0), 0u)
+      << got[0].status_message().to_string();
+  EXPECT_NE(
+      got[1].status_message().to_string().find("ms ahead of the service's clock, more than max_stamp_skew_ms = 1000"),
+      std::string::npos)
       << got[1].status_message().to_string();
   EXPECT_NE(got[2].status_message().to_string().find("ms old, more than max_stamp_age_ms = 10000"), std::string::npos)
       << got[2].status_message().to_string();
@@ -292,6 +299,7 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
                                                                  "curbside_features_test_writer");
   ASSERT_TRUE(second.ok());
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
+  ASSERT_TRUE((*second)->wait_for_matched(1, 30s));  // both directions, as above
   for (uint32_t v = 0; v < kVisitors; ++v) {
     const auto f = h.frame(100000 + v, 0, static_cast<int>(v), 1);
     if (v < kVisitors / 2) {
@@ -301,8 +309,9 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
     }
     if (v % 250 == 249) std::this_thread::sleep_for(400ms);
   }
-  EXPECT_TRUE(h.wait_for_answers(kVisitors, 60s)) << h.answer_count() << " of " << kVisitors << "; " << last_status(h)
-                                                  << "\n" << h.service().output();
+  EXPECT_TRUE(h.wait_for_answers(kVisitors, 60s))
+      << h.answer_count() << " of " << kVisitors << "; " << last_status(h) << "\n"
+      << h.service().output();
   std::set<uint32_t> answered;
   for (const auto& a : h.answers()) answered.insert(a.vehicle_id());
   EXPECT_EQ(answered.size(), kVisitors);
@@ -324,6 +333,7 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
                                                                   "curbside_features_test_writer");
   ASSERT_TRUE(flooder.ok());
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
+  ASSERT_TRUE((*flooder)->wait_for_matched(1, 30s));
   // The flood runs on its own thread for 3 s (5,000 ids, round and round) while a new vehicle of
   // the first writer sends a frame every 50 ms: some of its frames must be answered OK meanwhile.
   std::atomic<bool> flooding{true};
@@ -355,7 +365,10 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   EXPECT_GT(flood_answers, 0u);
   EXPECT_LT(flood_ids.size(), 5000u) << "every invented id was admitted: no quota";
   EXPECT_TRUE(dds::poll_until(
-      [&] { return h.service().output().find("its writer holds max_vehicles_per_writer vehicles") != std::string::npos; }, 5s))
+      [&] {
+        return h.service().output().find("its writer holds max_vehicles_per_writer vehicles") != std::string::npos;
+      },
+      5s))
       << h.service().output();
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();

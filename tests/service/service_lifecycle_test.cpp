@@ -5,8 +5,8 @@
 #include <signal.h>
 
 #include <cstdio>
-#include <map>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -56,7 +56,8 @@ void expect_per_vehicle_order_and_no_duplicates(const std::vector<msg::IntentFra
   std::map<uint32_t, uint64_t> last;
   std::set<std::pair<uint32_t, uint64_t>> seen;
   for (const auto& a : answers) {
-    EXPECT_TRUE(seen.insert({a.vehicle_id(), a.frame_seq()}).second) << "duplicate " << a.vehicle_id() << "/" << a.frame_seq();
+    EXPECT_TRUE(seen.insert({a.vehicle_id(), a.frame_seq()}).second)
+        << "duplicate " << a.vehicle_id() << "/" << a.frame_seq();
     auto it = last.find(a.vehicle_id());
     if (it != last.end()) {
       EXPECT_GT(a.frame_seq(), it->second) << "vehicle " << a.vehicle_id();
@@ -76,7 +77,8 @@ TEST(ServiceLifecycle, SigtermDuringLoadAnswersEveryAcceptedFrameAndPublishesSto
   ASSERT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 
   msg::ServiceStatus final_status;
-  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s, &final_status))
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s,
+                                &final_status))
       << h.service().output();
   EXPECT_TRUE(h.wait_for_state(msg::STATE_DRAINING, 1s));
   // Every frame the service took in was answered, and we received each answer exactly once.
@@ -108,7 +110,8 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   ASSERT_TRUE(h.wait_for_answers(100, 30s)) << h.service().output();
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(h.service().send_signal(SIGHUP));
-    ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.reloads() >= static_cast<uint64_t>(i + 1); }, 20s))
+    ASSERT_TRUE(h.wait_for_status(
+        [&](const msg::ServiceStatus& s) { return s.reloads() >= static_cast<uint64_t>(i + 1); }, 20s))
         << h.service().output();
   }
   // A corrupt bundle through the control topic: rejected, reported, the old model keeps serving.
@@ -122,7 +125,8 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
       << h.service().output();
   EXPECT_NE(rejected.message().to_string().find("reload rejected, previous model kept"), std::string::npos)
       << rejected.message().to_string();
-  EXPECT_NE(rejected.message().to_string().find("corrupt_checksum"), std::string::npos) << rejected.message().to_string();
+  EXPECT_NE(rejected.message().to_string().find("corrupt_checksum"), std::string::npos)
+      << rejected.message().to_string();
   EXPECT_EQ(rejected.reloads(), 3u);
   EXPECT_EQ(rejected.model().name().to_string(), "bundle");
   const size_t before = h.answer_count();
@@ -131,15 +135,17 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   ASSERT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
   msg::ServiceStatus final_status;
-  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s, &final_status));
+  ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.state() == msg::STATE_STOPPED; }, 10s,
+                                &final_status));
   std::this_thread::sleep_for(200ms);
   const auto answers = h.answers();
   size_t failed = 0;
   std::string why;
   for (const auto& a : answers) {
     if (a.status() == msg::STATUS_OK) continue;
-    if (++failed <= 5) why += "\n  vehicle " + std::to_string(a.vehicle_id()) + " frame " + std::to_string(a.frame_seq()) +
-                              ": status " + std::to_string(a.status()) + " " + a.status_message().to_string();
+    if (++failed <= 5)
+      why += "\n  vehicle " + std::to_string(a.vehicle_id()) + " frame " + std::to_string(a.frame_seq()) + ": status " +
+             std::to_string(a.status()) + " " + a.status_message().to_string();
   }
   EXPECT_EQ(failed, 0u) << "first failures:" << why;
   EXPECT_EQ(answers.size(), final_status.answered());
@@ -153,7 +159,8 @@ TEST(ServiceLifecycle, HotReloadDuringLoadFailsNoFrameAndABadBundleIsReported) {
 TEST(ServiceLifecycle, PlannerSeesLivelinessLostWhenTheServiceHangsAndRegainedWhenItResumes) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "1"}));
-  auto planner = dds::Reader<msg::IntentFramePubSubType>::create(h.participant(), "curbside/intent", "curbside_intent_reader");
+  auto planner =
+      dds::Reader<msg::IntentFramePubSubType>::create(h.participant(), "curbside/intent", "curbside_intent_reader");
   ASSERT_TRUE(planner.ok()) << planner.status().to_string();
   auto alive_count = [&] {
     eprosima::fastdds::dds::LivelinessChangedStatus st;
@@ -219,9 +226,10 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
   ASSERT_TRUE(curbside::dds::poll_until(last_frames_answered, 30s)) << h.service().output();
   const uint64_t held = h.answer_count();
   msg::ServiceStatus settled;
-  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& st) {
-    return st.received() == held && st.answered() == held;
-  }, 30s, &settled)) << "answers held: " << held << "\n" << h.service().output();
+  ASSERT_TRUE(h.wait_for_status(
+      [&](const msg::ServiceStatus& st) { return st.received() == held && st.answered() == held; }, 30s, &settled))
+      << "answers held: " << held << "\n"
+      << h.service().output();
 
   httplib::Client client("127.0.0.1", port);
   std::string body;
@@ -230,7 +238,9 @@ TEST(ServiceLifecycle, MetricsEndpointReportsTheStatusCountersAndHealthWhileServ
     auto r = client.Get("/metrics");
     ASSERT_TRUE(r) << "no HTTP answer on port " << port;
     body = r->body;
-    if (r->status == 200 && metric_value(body, "curbside_frames_answered_total") == static_cast<double>(settled.answered())) break;
+    if (r->status == 200 &&
+        metric_value(body, "curbside_frames_answered_total") == static_cast<double>(settled.answered()))
+      break;
     std::this_thread::sleep_for(50ms);
   }
   EXPECT_EQ(metric_value(body, "curbside_frames_received_total"), static_cast<double>(settled.received())) << body;

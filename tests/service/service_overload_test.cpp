@@ -47,8 +47,9 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   for (uint64_t seq = 0; std::chrono::steady_clock::now() - t0 < kDuration; ++seq) {
     for (auto& f : frames) {
       f.frame_seq(seq);
-      f.source_stamp_ns(static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                  std::chrono::system_clock::now().time_since_epoch()).count()));
+      f.source_stamp_ns(static_cast<uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+              .count()));
       ASSERT_TRUE(h.write(f));
       ++written;
     }
@@ -73,11 +74,11 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   }
   const double offered_hz = static_cast<double>(written) / seconds;
   const double served_hz = static_cast<double>(ok) / seconds;
-  std::printf("offered %.0f frames/s, served OK %.0f frames/s (x%.1f), received %llu, shed %llu, skipped %llu, "
-              "answered during load %zu\n",
-              offered_hz, served_hz, offered_hz / std::max(served_hz, 1.0), static_cast<unsigned long long>(st.received()),
-              static_cast<unsigned long long>(st.shed()), static_cast<unsigned long long>(st.skipped()),
-              answered_during_load);
+  std::printf(
+      "offered %.0f frames/s, served OK %.0f frames/s (x%.1f), received %llu, shed %llu, skipped %llu, "
+      "answered during load %zu\n",
+      offered_hz, served_hz, offered_hz / std::max(served_hz, 1.0), static_cast<unsigned long long>(st.received()),
+      static_cast<unsigned long long>(st.shed()), static_cast<unsigned long long>(st.skipped()), answered_during_load);
   EXPECT_GE(offered_hz, 5.0 * served_hz) << "the load did not reach 5x the service's capacity";
   // Overload was handled by shedding, and counted.
   EXPECT_GT(st.shed() + st.skipped(), 0u);
@@ -100,7 +101,8 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   // within 8 MiB of the peak of the middle third.
   ASSERT_GE(rss.size(), 9u);
   const size_t third = rss.size() / 3;
-  const long middle = *std::max_element(rss.begin() + static_cast<long>(third), rss.begin() + static_cast<long>(2 * third));
+  const long middle =
+      *std::max_element(rss.begin() + static_cast<long>(third), rss.begin() + static_cast<long>(2 * third));
   const long last = *std::max_element(rss.begin() + static_cast<long>(2 * third), rss.end());
   std::string trace;
   for (long r : rss) trace += " " + std::to_string(r / 1024);

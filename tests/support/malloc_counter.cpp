@@ -31,11 +31,26 @@ long end_counting_allocations() {
 }  // namespace curbside::testing
 
 extern "C" {
-void* malloc(size_t n) { count(); return __libc_malloc(n); }
-void* calloc(size_t a, size_t b) { count(); return __libc_calloc(a, b); }
-void* realloc(void* p, size_t n) { count(); return __libc_realloc(p, n); }
-void* aligned_alloc(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
-void* memalign(size_t al, size_t n) { count(); return __libc_memalign(al, n); }
+void* malloc(size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+void* calloc(size_t a, size_t b) {
+  count();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(size_t al, size_t n) {
+  count();
+  return __libc_memalign(al, n);
+}
+void* memalign(size_t al, size_t n) {
+  count();
+  return __libc_memalign(al, n);
+}
 int posix_memalign(void** out, size_t al, size_t n) {
   count();
   *out = __libc_memalign(al, n);
@@ -50,8 +65,14 @@ void* operator new(size_t n) {
   throw std::bad_alloc();
 }
 void* operator new[](size_t n) { return operator new(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { count(); return __libc_malloc(n ? n : 1); }
+void* operator new(size_t n, const std::nothrow_t&) noexcept {
+  count();
+  return __libc_malloc(n ? n : 1);
+}
+void* operator new[](size_t n, const std::nothrow_t&) noexcept {
+  count();
+  return __libc_malloc(n ? n : 1);
+}
 void* operator new(size_t n, std::align_val_t al) {
   count();
   if (void* p = __libc_memalign(static_cast<size_t>(al), n ? n : 1)) return p;

@@ -37,8 +37,9 @@ LabelStatistics compute_label_statistics(const LabelTable& table) {
     std::sort(lengths.begin(), lengths.end());
     s.min_samples_per_segment = lengths.front();
     s.max_samples_per_segment = lengths.back();
-    s.median_samples_per_segment = lengths.size() % 2 ? lengths[lengths.size() / 2]
-                                                      : 0.5 * (lengths[lengths.size() / 2 - 1] + lengths[lengths.size() / 2]);
+    s.median_samples_per_segment = lengths.size() % 2
+                                       ? lengths[lengths.size() / 2]
+                                       : 0.5 * (lengths[lengths.size() / 2 - 1] + lengths[lengths.size() / 2]);
     s.mean_samples_per_segment = static_cast<double>(s.samples) / static_cast<double>(s.segments);
   }
   return s;
@@ -77,7 +78,9 @@ Result<LabelStatistics> statistics_of_sidecar(const std::string& path, const std
       }
     }
   } catch (const std::exception& e) {
-    return invalid_argument(path + ": expected videos.<video>.{split, shifted, samples.<segment>.<frame>.{label, soft_label}} (" + e.what() + ")");
+    return invalid_argument(
+        path + ": expected videos.<video>.{split, shifted, samples.<segment>.<frame>.{label, soft_label}} (" +
+        e.what() + ")");
   }
   return compute_label_statistics(t);
 }
@@ -98,7 +101,8 @@ std::string format_side_by_side(const LabelStatistics& r, const LabelStatistics&
   row("videos", r.videos, s.videos, "%.0f");
   row("segments", r.segments, s.segments, "%.0f");
   row("samples", r.samples, s.samples, "%.0f");
-  row("segments per video (mean)", r.videos ? 1.0 * r.segments / r.videos : 0, s.videos ? 1.0 * s.segments / s.videos : 0, "%.2f");
+  row("segments per video (mean)", r.videos ? 1.0 * r.segments / r.videos : 0,
+      s.videos ? 1.0 * s.segments / s.videos : 0, "%.2f");
   row("segments per video (max)", r.max_segments_per_video, s.max_segments_per_video, "%.0f");
   row("samples per segment (mean)", r.mean_samples_per_segment, s.mean_samples_per_segment, "%.1f");
   row("samples per segment (median)", r.median_samples_per_segment, s.median_samples_per_segment, "%.1f");
@@ -108,12 +112,14 @@ std::string format_side_by_side(const LabelStatistics& r, const LabelStatistics&
   row("label changes within segments", r.label_changes, s.label_changes, "%.0f");
   row("label changes per 1000 samples", r.samples ? 1000.0 * r.label_changes / r.samples : 0,
       s.samples ? 1000.0 * s.label_changes / s.samples : 0, "%.2f");
-  row("segments with a label change, %", pct(r.segments_with_change, r.segments), pct(s.segments_with_change, s.segments), "%.1f");
+  row("segments with a label change, %", pct(r.segments_with_change, r.segments),
+      pct(s.segments_with_change, s.segments), "%.1f");
   row("soft label exactly 0.5, %", pct(r.soft_label_half, r.samples), pct(s.soft_label_half, s.samples), "%.1f");
   for (int b = 0; b <= 10; ++b) {
     char name[64];
     std::snprintf(name, sizeof name, "soft label ~ %.1f, %%", b / 10.0);
-    row(name, pct(r.soft_histogram[static_cast<size_t>(b)], r.samples), pct(s.soft_histogram[static_cast<size_t>(b)], s.samples), "%.1f");
+    row(name, pct(r.soft_histogram[static_cast<size_t>(b)], r.samples),
+        pct(s.soft_histogram[static_cast<size_t>(b)], s.samples), "%.1f");
   }
   return out;
 }

@@ -20,9 +20,9 @@ struct LabelStatistics {
   int max_segments_per_video = 0;
   double mean_samples_per_segment = 0, median_samples_per_segment = 0;
   int min_samples_per_segment = 0, max_samples_per_segment = 0;
-  int label_changes = 0;             // consecutive samples of a segment with different labels
+  int label_changes = 0;  // consecutive samples of a segment with different labels
   int segments_with_change = 0;
-  int soft_label_half = 0;           // samples with soft label exactly 0.5
+  int soft_label_half = 0;               // samples with soft label exactly 0.5
   std::array<int, 11> soft_histogram{};  // soft label rounded to 0.0, 0.1, ..., 1.0
 };
 

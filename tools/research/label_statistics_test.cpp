@@ -48,7 +48,8 @@ TEST(LabelStatistics, SidecarStatisticsLeaveOutOtherSplitsAndShiftedVideos) {
     "video_0002": {"split": "val", "shifted": true, "samples": {"track_4": {
       "15": {"label": 1, "soft_label": 1.0}}}},
     "video_0003": {"split": "test", "shifted": false, "samples": {"track_2": {
-      "15": {"label": 1, "soft_label": 1.0}}}}}})").ok());
+      "15": {"label": 1, "soft_label": 1.0}}}}}})")
+                  .ok());
   auto s = statistics_of_sidecar(path, "val");
   std::remove(path.c_str());
   ASSERT_TRUE(s.ok()) << s.status().to_string();

@@ -7,7 +7,8 @@
 namespace curbside::data::synth {
 
 Eigen::MatrixXd design_matrix(const FeatureSplit& s, const FeatureSchema& schema, const StreamSelection& use) {
-  const int da = schema.dim(Stream::attention), dp = schema.dim(Stream::positional), dsit = schema.dim(Stream::situational);
+  const int da = schema.dim(Stream::attention), dp = schema.dim(Stream::positional),
+            dsit = schema.dim(Stream::situational);
   const int di = schema.dim(Stream::interaction);
   const int cols = (use[0] ? da : 0) + (use[1] ? dp : 0) + (use[2] ? dsit : 0) + (use[3] ? di : 0);
   Eigen::MatrixXd X(s.n, cols);
@@ -16,18 +17,24 @@ Eigen::MatrixXd design_matrix(const FeatureSplit& s, const FeatureSchema& schema
     const float* p = &s.positional[static_cast<size_t>(r * dp)];
     const float* q = &s.situational[static_cast<size_t>(r * dsit)];
     int c = 0;
-    if (use[0]) for (int j = 0; j < da; ++j) X(r, c++) = a[j];
-    if (use[1]) for (int j = 0; j < dp; ++j) X(r, c++) = p[j];
-    if (use[2]) for (int j = 0; j < dsit; ++j) X(r, c++) = q[j];
+    if (use[0])
+      for (int j = 0; j < da; ++j) X(r, c++) = a[j];
+    if (use[1])
+      for (int j = 0; j < dp; ++j) X(r, c++) = p[j];
+    if (use[2])
+      for (int j = 0; j < dsit; ++j) X(r, c++) = q[j];
     if (use[3]) {
-      auto raw = [&](Stream st, int i) -> double { return st == Stream::attention ? a[i] : (st == Stream::positional ? p[i] : q[i]); };
+      auto raw = [&](Stream st, int i) -> double {
+        return st == Stream::attention ? a[i] : (st == Stream::positional ? p[i] : q[i]);
+      };
       for (const auto& pr : schema.pairs()) X(r, c++) = raw(pr.u_stream, pr.u_index) * raw(pr.v_stream, pr.v_index);
     }
   }
   return X;
 }
 
-LogisticBaseline fit_logistic(const FeatureSplit& train, const FeatureSchema& schema, const StreamSelection& use, double l2, int iterations) {
+LogisticBaseline fit_logistic(const FeatureSplit& train, const FeatureSchema& schema, const StreamSelection& use,
+                              double l2, int iterations) {
   LogisticBaseline m;
   m.use = use;
   Eigen::MatrixXd X = design_matrix(train, schema, use);

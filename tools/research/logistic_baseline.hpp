@@ -28,7 +28,7 @@ struct LogisticBaseline {
   std::vector<double> predict(const FeatureSplit& split, const FeatureSchema& schema) const;
 };
 
-LogisticBaseline fit_logistic(const FeatureSplit& train, const FeatureSchema& schema, const StreamSelection& use, double l2 = 1.0,
-                              int iterations = 25);
+LogisticBaseline fit_logistic(const FeatureSplit& train, const FeatureSchema& schema, const StreamSelection& use,
+                              double l2 = 1.0, int iterations = 25);
 
 }  // namespace curbside::data::synth

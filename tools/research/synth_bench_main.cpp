@@ -14,10 +14,10 @@
 
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/psi_reader.hpp"
-#include "curbside/research/logistic_baseline.hpp"
-#include "curbside/synth/synth_tree.hpp"
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/research/logistic_baseline.hpp"
+#include "curbside/synth/synth_tree.hpp"
 
 using namespace curbside;
 using namespace curbside::data;
@@ -58,7 +58,8 @@ FeatureSplit rows_of(const FeatureSplit& s, const FeatureSchema& schema, const s
   out.name = s.name;
   out.n = static_cast<int64_t>(keep.size());
   auto copy_rows = [&](const std::vector<float>& from, std::vector<float>& to, int dim) {
-    for (size_t i : keep) to.insert(to.end(), from.begin() + static_cast<long>(i * dim), from.begin() + static_cast<long>((i + 1) * dim));
+    for (size_t i : keep)
+      to.insert(to.end(), from.begin() + static_cast<long>(i * dim), from.begin() + static_cast<long>((i + 1) * dim));
   };
   copy_rows(s.attention, out.attention, schema.dim(Stream::attention));
   copy_rows(s.positional, out.positional, schema.dim(Stream::positional));
@@ -91,7 +92,8 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
                  {"situational only", {false, false, true, false}},
                  {"attention + situational", {true, false, true, false}}};
   std::vector<std::vector<double>> pooled;  // per config, fitted on all of train, for every row of s
-  for (const auto& c : configs) pooled.push_back(data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
+  for (const auto& c : configs)
+    pooled.push_back(data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
   for (int role = 0; role < 2; ++role) {
     const auto train_rows = rows_where(train, [&](size_t i) { return train.bystander[i] == role; });
     const auto rows = rows_where(s, [&](size_t i) { return s.bystander[i] == role && normal_family(s, i); });
@@ -123,19 +125,18 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-synth-bench: reads a (synthetic) PSI tree, extracts the feature streams, times both,\n"
-               "and fits the logistic sanity baseline with every stream and with each stream left out, next\n"
-               "to the Bayes posterior's AUC from the sidecar, overall and per role.\n"
-               "CURBSIDE_BENCH_FEATURE_AUC=1 also prints each raw feature's AUC on train and val.",
-               "curbside-synth-bench"};
+  CLI::App app{
+      "curbside-synth-bench: reads a (synthetic) PSI tree, extracts the feature streams, times both,\n"
+      "and fits the logistic sanity baseline with every stream and with each stream left out, next\n"
+      "to the Bayes posterior's AUC from the sidecar, overall and per role.\n"
+      "CURBSIDE_BENCH_FEATURE_AUC=1 also prints each raw feature's AUC on train and val.",
+      "curbside-synth-bench"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer("Exit codes: 0 done, 1 unreadable tree, 2 bad command line.");
   std::string root;
   int threads = 2;
   double l2 = 10.0;
-  app.add_option("ROOT", root, "PSI-format tree (curbside-synth output)")
-      ->required()
-      ->check(non_empty);
+  app.add_option("ROOT", root, "PSI-format tree (curbside-synth output)")->required()->check(non_empty);
   app.add_option("--threads", threads, "reader and extraction threads (default 2)")
       ->type_name("N")
       ->check(CLI::Range(1, 64));
@@ -193,9 +194,9 @@ int main(int argc, char** argv) {
   const struct {
     const char* name;
     data::synth::StreamSelection use;
-  } configs[] = {{"all streams", {true, true, true, true}},   {"-attention", {false, true, true, true}},
-                 {"-positional", {true, false, true, true}},  {"-situational", {true, true, false, true}},
-                 {"-interaction", {true, true, true, false}}, {"attention only", {true, false, false, false}},
+  } configs[] = {{"all streams", {true, true, true, true}},        {"-attention", {false, true, true, true}},
+                 {"-positional", {true, false, true, true}},       {"-situational", {true, true, false, true}},
+                 {"-interaction", {true, true, true, false}},      {"attention only", {true, false, false, false}},
                  {"positional only", {false, true, false, false}}, {"situational only", {false, false, true, false}}};
   for (const char* split_name : {"val", "test"}) {
     const FeatureSplit& s = fd->split(split_name);

@@ -11,9 +11,9 @@
 
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/psi_reader.hpp"
+#include "curbside/eval/classification.hpp"
 #include "curbside/research/logistic_baseline.hpp"
 #include "curbside/synth/synth_tree.hpp"
-#include "curbside/eval/classification.hpp"
 
 namespace curbside::data::synth {
 namespace {
@@ -50,7 +50,8 @@ TEST(SynthEndToEnd, LogisticBaselineBeatsChanceBelowTheBayesCeiling) {
   for (const auto* v : {&train.attention, &train.positional, &train.situational}) {
     for (float x : *v) ASSERT_TRUE(std::isfinite(x));
   }
-  const LogisticBaseline lr = fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
+  const LogisticBaseline lr =
+      fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
   const double auc_lr = eval::auc_roc(lr.predict(val, fd->schema), labels_of(val));
   std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
   const double auc_bayes = eval::auc_roc(bayes, labels_of(val));

@@ -20,10 +20,12 @@ int print_schema_table(int text_dims) {
   }
   std::printf("Schema `%s`, hash `%016llx`.\n\n| stream | # | name | unit | definition |\n|---|---:|---|---|---|\n",
               schema->version().c_str(), static_cast<unsigned long long>(schema->hash()));
-  for (curbside::Stream st : {curbside::Stream::attention, curbside::Stream::positional, curbside::Stream::situational}) {
+  for (curbside::Stream st :
+       {curbside::Stream::attention, curbside::Stream::positional, curbside::Stream::situational}) {
     for (int i = 0; i < schema->dim(st); ++i) {
       const auto& f = schema->feature(st, i);
-      std::printf("| %s | %d | `%s` | %s | %s |\n", curbside::to_string(st), i, f.name.c_str(), f.unit.c_str(), f.definition.c_str());
+      std::printf("| %s | %d | `%s` | %s | %s |\n", curbside::to_string(st), i, f.name.c_str(), f.unit.c_str(),
+                  f.definition.c_str());
     }
   }
   for (int k = 0; k < schema->dim(curbside::Stream::interaction); ++k) {
@@ -36,10 +38,11 @@ int print_schema_table(int text_dims) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-synth-stats: prints a markdown table: the official GT file's label statistics next to\n"
-               "the synthetic sidecar ROOT/synthetic_truth.json restricted to --split; or, with --schema-table,\n"
-               "the feature schema's table.",
-               "curbside-synth-stats"};
+  CLI::App app{
+      "curbside-synth-stats: prints a markdown table: the official GT file's label statistics next to\n"
+      "the synthetic sidecar ROOT/synthetic_truth.json restricted to --split; or, with --schema-table,\n"
+      "the feature schema's table.",
+      "curbside-synth-stats"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer("Exit codes: 0 printed, 1 unreadable input file, 2 bad command line.");
   std::string real, synth, split = "val";

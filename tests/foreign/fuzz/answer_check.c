@@ -32,8 +32,8 @@ dds_return_t answer_readers_create(dds_entity_t participant, uint32_t watch_vehi
 
 bool answer_readers_matched(const answer_readers* a) {
   dds_subscription_matched_status_t i, s;
-  return dds_get_subscription_matched_status(a->intent, &i) == 0 && dds_get_subscription_matched_status(a->status, &s) == 0 &&
-         i.current_count > 0 && s.current_count > 0;
+  return dds_get_subscription_matched_status(a->intent, &i) == 0 &&
+         dds_get_subscription_matched_status(a->status, &s) == 0 && i.current_count > 0 && s.current_count > 0;
 }
 
 /* Prints one non-finite number (the first REPORT_FIRST of them): `field` is the IDL path. */
@@ -50,19 +50,20 @@ static bool intent_nonfinite(answer_stats* st, const curbside_msg_IntentFrame* f
     const struct {
       const char* name;
       float v;
-    } fields[] = {{"p_raw", d->p_raw}, {"p_cal", d->p_cal}, {"confidence", d->confidence},
-                  {"kl_score", d->kl_score}, {"d2", d->d2}, {"d2_class", d->d2_class}};
+    } fields[] = {{"p_raw", d->p_raw},       {"p_cal", d->p_cal}, {"confidence", d->confidence},
+                  {"kl_score", d->kl_score}, {"d2", d->d2},       {"d2_class", d->d2_class}};
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; ++k) {
       if (isfinite(fields[k].v)) continue;
-      snprintf(field, sizeof field, "IntentFrame{vehicle %" PRIu32 ", frame_seq %" PRIu64 "}.pedestrians[%" PRIu32 "].%s",
-               f->vehicle_id, f->frame_seq, p, fields[k].name);
+      snprintf(field, sizeof field,
+               "IntentFrame{vehicle %" PRIu32 ", frame_seq %" PRIu64 "}.pedestrians[%" PRIu32 "].%s", f->vehicle_id,
+               f->frame_seq, p, fields[k].name);
       bad = report(st, field, fields[k].v);
     }
     for (int c = 0; c < 16; ++c) {
       if (isfinite(d->attention[c])) continue;
       snprintf(field, sizeof field,
-               "IntentFrame{vehicle %" PRIu32 ", frame_seq %" PRIu64 "}.pedestrians[%" PRIu32 "].attention[%d]", f->vehicle_id,
-               f->frame_seq, p, c);
+               "IntentFrame{vehicle %" PRIu32 ", frame_seq %" PRIu64 "}.pedestrians[%" PRIu32 "].attention[%d]",
+               f->vehicle_id, f->frame_seq, p, c);
       bad = report(st, field, d->attention[c]);
     }
   }

@@ -20,14 +20,14 @@
 #include "dds/dds.h"
 
 typedef struct answer_stats {
-  uint64_t intents;            /* IntentFrames taken */
-  uint64_t intents_ok;         /* ... with STATUS_OK */
-  uint64_t watched;            /* ... for the watched vehicle (the test's well-behaved one) */
+  uint64_t intents;    /* IntentFrames taken */
+  uint64_t intents_ok; /* ... with STATUS_OK */
+  uint64_t watched;    /* ... for the watched vehicle (the test's well-behaved one) */
   uint64_t watched_ok;
-  uint64_t nonfinite_intents;  /* ... with a non-finite number anywhere */
-  uint64_t statuses;           /* ServiceStatus samples taken */
+  uint64_t nonfinite_intents; /* ... with a non-finite number anywhere */
+  uint64_t statuses;          /* ServiceStatus samples taken */
   uint64_t nonfinite_statuses;
-  uint32_t reported;           /* non-finite numbers printed so far (the first few are) */
+  uint32_t reported; /* non-finite numbers printed so far (the first few are) */
   bool have_status;
   curbside_msg_ServiceStatus last_status; /* counters only: strings and sequences not kept */
 } answer_stats;

@@ -43,15 +43,18 @@ dds_return_t endpoints_create(int32_t domain, uint32_t watch_vehicle, fuzz_endpo
   e->participant = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
   dds_return_t rc = check("participant", e->participant);
   if (rc != 0) return rc;
-  e->features_topic = dds_create_topic(e->participant, &curbside_msg_FeatureFrame_desc, "curbside/features", NULL, NULL);
+  e->features_topic =
+      dds_create_topic(e->participant, &curbside_msg_FeatureFrame_desc, "curbside/features", NULL, NULL);
   if ((rc = check("features topic", e->features_topic)) != 0) return rc;
   dds_qos_t* q = writer_qos(false);
   e->typed_features = dds_create_writer(e->participant, e->features_topic, q, NULL);
   dds_delete_qos(q);
   if ((rc = check("typed features writer", e->typed_features)) != 0) return rc;
-  e->raw_features = raw_writer(e->participant, "curbside/features", "curbside::msg::FeatureFrame", true, &e->raw_features_type);
+  e->raw_features =
+      raw_writer(e->participant, "curbside/features", "curbside::msg::FeatureFrame", true, &e->raw_features_type);
   if ((rc = check("raw features writer", e->raw_features)) != 0) return rc;
-  e->raw_control = raw_writer(e->participant, "curbside/control", "curbside::msg::ControlRequest", false, &e->raw_control_type);
+  e->raw_control =
+      raw_writer(e->participant, "curbside/control", "curbside::msg::ControlRequest", false, &e->raw_control_type);
   if ((rc = check("raw control writer", e->raw_control)) != 0) return rc;
   rc = answer_readers_create(e->participant, watch_vehicle, &e->answers);
   if (rc != 0) fprintf(stderr, "curbside-foreign-fuzz: answer readers: %s\n", dds_strretcode(rc));
@@ -73,14 +76,17 @@ bool endpoints_wait_matched(fuzz_endpoints* e, uint32_t expect_publishers, uint3
     answer_readers_poll(&e->answers);
     const bool all = writer_matched(e->raw_features) && writer_matched(e->typed_features) &&
                      writer_matched(e->raw_control) && answer_readers_matched(&e->answers);
-    const bool counted = expect_publishers == 0 ||
-                         (e->answers.stats.have_status && e->answers.stats.last_status.features_publishers >= expect_publishers);
+    const bool counted =
+        expect_publishers == 0 ||
+        (e->answers.stats.have_status && e->answers.stats.last_status.features_publishers >= expect_publishers);
     if (all && counted) return true;
     dds_sleepfor(DDS_MSECS(20));
   }
-  fprintf(stderr, "curbside-foreign-fuzz: not matched after %u ms (raw features %d, typed features %d, control %d, readers %d, "
-          "service counts %u features writers, expected %u)\n", timeout_ms, writer_matched(e->raw_features),
-          writer_matched(e->typed_features), writer_matched(e->raw_control), answer_readers_matched(&e->answers),
+  fprintf(stderr,
+          "curbside-foreign-fuzz: not matched after %u ms (raw features %d, typed features %d, control %d, readers %d, "
+          "service counts %u features writers, expected %u)\n",
+          timeout_ms, writer_matched(e->raw_features), writer_matched(e->typed_features),
+          writer_matched(e->raw_control), answer_readers_matched(&e->answers),
           e->answers.stats.have_status ? e->answers.stats.last_status.features_publishers : 0u, expect_publishers);
   return false;
 }

@@ -17,10 +17,10 @@
 
 typedef struct fuzz_endpoints {
   dds_entity_t participant;
-  dds_entity_t features_topic;       /* idlc curbside::msg::FeatureFrame */
-  dds_entity_t raw_features;         /* writer, raw_sertype "curbside::msg::FeatureFrame" */
-  dds_entity_t typed_features;       /* writer, idlc type */
-  dds_entity_t raw_control;          /* writer, raw_sertype "curbside::msg::ControlRequest" (keyless) */
+  dds_entity_t features_topic; /* idlc curbside::msg::FeatureFrame */
+  dds_entity_t raw_features;   /* writer, raw_sertype "curbside::msg::FeatureFrame" */
+  dds_entity_t typed_features; /* writer, idlc type */
+  dds_entity_t raw_control;    /* writer, raw_sertype "curbside::msg::ControlRequest" (keyless) */
   const struct ddsi_sertype* raw_features_type;
   const struct ddsi_sertype* raw_control_type;
   answer_readers answers;

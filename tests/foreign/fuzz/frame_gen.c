@@ -61,8 +61,8 @@ void frame_resize_stream(frame_workspace* ws, fuzz_rng* r, int stream, uint32_t 
 }
 
 void frame_put_extremes(frame_workspace* ws, fuzz_rng* r) {
-  static const float extremes[] = {1e25f, -1e30f, FLT_MAX, -FLT_MAX, FLT_MIN / 4.0f, -FLT_TRUE_MIN,
-                                   1e-38f, -0.0f, NAN, -NAN, INFINITY, -INFINITY, 3e38f, 1e20f};
+  static const float extremes[] = {1e25f, -1e30f, FLT_MAX, -FLT_MAX, FLT_MIN / 4.0f, -FLT_TRUE_MIN, 1e-38f,
+                                   -0.0f, NAN,    -NAN,    INFINITY, -INFINITY,      3e38f,         1e20f};
   const uint32_t n_extremes = (uint32_t)(sizeof extremes / sizeof extremes[0]);
   const uint32_t n_peds = ws->frame.pedestrians._length;
   if (n_peds == 0) return;

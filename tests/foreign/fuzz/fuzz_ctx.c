@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-bool fuzz_ctx_init(fuzz_ctx* c, uint64_t seed, const fuzz_schema* s, uint32_t protected_vehicle,
-                   uint32_t first_vehicle, uint32_t vehicles) {
+bool fuzz_ctx_init(fuzz_ctx* c, uint64_t seed, const fuzz_schema* s, uint32_t protected_vehicle, uint32_t first_vehicle,
+                   uint32_t vehicles) {
   memset(c, 0, sizeof *c);
   c->rng = fuzz_rng_make(seed);
   c->schema = *s;

@@ -21,15 +21,15 @@ typedef struct fuzz_ctx {
   uint32_t protected_vehicle; /* the test's vehicle: never sent */
   uint32_t first_vehicle;     /* cycling fuzz vehicles: first_vehicle .. first_vehicle + vehicles - 1 */
   uint32_t vehicles;
-  uint32_t cursor;            /* next cycling vehicle */
-  uint64_t* seqs;             /* next frame_seq per cycling vehicle */
+  uint32_t cursor; /* next cycling vehicle */
+  uint64_t* seqs;  /* next frame_seq per cycling vehicle */
   uint32_t jump_turn;
   uint64_t jump_seqs[FUZZ_JUMP_VEHICLES];
-  uint64_t now_ns;            /* CLOCK_REALTIME, refreshed by the caller */
+  uint64_t now_ns; /* CLOCK_REALTIME, refreshed by the caller */
 } fuzz_ctx;
 
-bool fuzz_ctx_init(fuzz_ctx* c, uint64_t seed, const fuzz_schema* s, uint32_t protected_vehicle,
-                   uint32_t first_vehicle, uint32_t vehicles);
+bool fuzz_ctx_init(fuzz_ctx* c, uint64_t seed, const fuzz_schema* s, uint32_t protected_vehicle, uint32_t first_vehicle,
+                   uint32_t vehicles);
 void fuzz_ctx_fini(fuzz_ctx* c);
 /* The next cycling vehicle and its next frame_seq. */
 void fuzz_next_vehicle(fuzz_ctx* c, uint32_t* vehicle, uint64_t* seq);

@@ -81,7 +81,7 @@ static void send_one(const fuzz_options* o, fuzz_endpoints* e, fuzz_ctx* c, uint
   }
   const uint64_t large_period = o->large > 0 ? o->count / o->large : 0;
   const int kind = kind_m;
-  const uint32_t key = (uint32_t)(*m % 64); /* Cyclone-side instance: a few, reused */
+  const uint32_t key = (uint32_t)(*m % 64);                        /* Cyclone-side instance: a few, reused */
   if (large_period > 0 && *m % large_period == large_period / 2) { /* in place of this slot's kind */
     const size_t n = malformed_make_large(c, buf, cap);
     send_raw(e, false, buf, n, key, rc);
@@ -108,7 +108,8 @@ static void print_status(const char* prefix, const answer_stats* a) {
 
 static void print_progress(uint64_t sent, double seconds, const answer_stats* a) {
   printf("foreign-fuzz: %.0f s: %" PRIu64 " samples sent; answers read %" PRIu64 ", for the watched vehicle %" PRIu64
-         " (%" PRIu64 " OK)\n", seconds, sent, a->intents, a->watched, a->watched_ok);
+         " (%" PRIu64 " OK)\n",
+         seconds, sent, a->intents, a->watched, a->watched_ok);
   print_status("latest", a);
 }
 
@@ -116,7 +117,8 @@ static void print_summary(const run_counts* rc, const answer_stats* a, double se
   uint64_t malformed = 0, wellformed = 0;
   printf("foreign-fuzz: sent malformed:");
   for (int k = 0; k < MK_COUNT; ++k) {
-    printf(" %s=%" PRIu64 " (%.1f MiB)", malformed_names[k], rc->malformed[k], (double)rc->malformed_bytes[k] / 1048576.0);
+    printf(" %s=%" PRIu64 " (%.1f MiB)", malformed_names[k], rc->malformed[k],
+           (double)rc->malformed_bytes[k] / 1048576.0);
     malformed += rc->malformed[k];
   }
   malformed += rc->large;
@@ -130,8 +132,8 @@ static void print_summary(const run_counts* rc, const answer_stats* a, double se
   printf("foreign-fuzz: summary malformed=%" PRIu64 " wellformed=%" PRIu64 " write_errors=%" PRIu64
          " seconds=%.1f intents=%" PRIu64 " intents_ok=%" PRIu64 " watched=%" PRIu64 " watched_ok=%" PRIu64
          " statuses=%" PRIu64 " nonfinite=%" PRIu64 "\n",
-         malformed, wellformed, rc->write_errors, seconds, a->intents, a->intents_ok, a->watched, a->watched_ok, a->statuses,
-         a->nonfinite_intents + a->nonfinite_statuses);
+         malformed, wellformed, rc->write_errors, seconds, a->intents, a->intents_ok, a->watched, a->watched_ok,
+         a->statuses, a->nonfinite_intents + a->nonfinite_statuses);
 }
 
 int main(int argc, char** argv) {
@@ -139,7 +141,8 @@ int main(int argc, char** argv) {
   fuzz_options o;
   if (!fuzz_options_parse(argc, argv, &o)) return 1;
   if (getenv("CYCLONEDDS_URI") == NULL) {
-    fprintf(stderr, "curbside-foreign-fuzz: refusing to run without CYCLONEDDS_URI (Cyclone's defaults use multicast)\n");
+    fprintf(stderr,
+            "curbside-foreign-fuzz: refusing to run without CYCLONEDDS_URI (Cyclone's defaults use multicast)\n");
     return 1;
   }
   fuzz_ctx ctx;
@@ -151,8 +154,8 @@ int main(int argc, char** argv) {
   if (endpoints_create(o.domain, o.protect_vehicle, &e) != 0) return 1;
   if (!selfcheck_run(e.participant, &ctx, buf, cap)) return 1;
   if (!endpoints_wait_matched(&e, o.expect_publishers, o.match_timeout_ms)) return 2;
-  printf("foreign-fuzz: matched on domain %d; sending %" PRIu64 " malformed samples at %.0f/s (seed %" PRIu64 ")\n", o.domain,
-         o.count, o.rate_hz, o.seed);
+  printf("foreign-fuzz: matched on domain %d; sending %" PRIu64 " malformed samples at %.0f/s (seed %" PRIu64 ")\n",
+         o.domain, o.count, o.rate_hz, o.seed);
 
   run_counts rc;
   memset(&rc, 0, sizeof rc);

@@ -43,17 +43,30 @@ static uint32_t small_count(fuzz_ctx* c) { return 1 + fuzz_rng_below(&c->rng, 4)
 static size_t make_xcdr2(fuzz_ctx* c, uint8_t* buf, size_t cap) {
   curbside_msg_FeatureFrame* f = base_frame(c, small_count(c));
   switch (fuzz_rng_below(&c->rng, 4)) {
-    case 0: return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, true);
-    case 1: return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, true);
-    case 2: return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, false);
-    default: return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, false);
+    case 0:
+      return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, true);
+    case 1:
+      return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, true);
+    case 2:
+      return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, false);
+    default:
+      return frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, false);
   }
 }
 
 static size_t make_encap(fuzz_ctx* c, uint8_t* buf, size_t cap) {
-  static const uint16_t ids[] = {CDR_ENCAP_PL_CDR_BE,   CDR_ENCAP_PL_CDR_LE,   CDR_ENCAP_XML,         0x0005,
-                                 CDR_ENCAP_D_CDR2_BE,   CDR_ENCAP_D_CDR2_LE,   CDR_ENCAP_PL_CDR2_BE,  CDR_ENCAP_PL_CDR2_LE,
-                                 0x000c,                0x0010,                0x0100,                0x8001,
+  static const uint16_t ids[] = {CDR_ENCAP_PL_CDR_BE,
+                                 CDR_ENCAP_PL_CDR_LE,
+                                 CDR_ENCAP_XML,
+                                 0x0005,
+                                 CDR_ENCAP_D_CDR2_BE,
+                                 CDR_ENCAP_D_CDR2_LE,
+                                 CDR_ENCAP_PL_CDR2_BE,
+                                 CDR_ENCAP_PL_CDR2_LE,
+                                 0x000c,
+                                 0x0010,
+                                 0x0100,
+                                 0x8001,
                                  0xffff};
   curbside_msg_FeatureFrame* f = base_frame(c, small_count(c));
   const uint32_t pick = fuzz_rng_below(&c->rng, (uint32_t)(sizeof ids / sizeof ids[0]) + 3);
@@ -84,17 +97,30 @@ static size_t make_oversize(fuzz_ctx* c, uint8_t* buf, size_t cap) {
 static size_t make_huge_length(fuzz_ctx* c, uint8_t* buf, size_t cap) {
   const bool little = fuzz_rng_below(&c->rng, 4) != 0;
   curbside_msg_FeatureFrame* f = base_frame(c, small_count(c));
-  const size_t n = frame_encode(f, buf, cap, little ? CDR_ENCAP_CDR_LE : CDR_ENCAP_CDR_BE, little ? CDR_LITTLE : CDR_BIG, false);
+  const size_t n =
+      frame_encode(f, buf, cap, little ? CDR_ENCAP_CDR_LE : CDR_ENCAP_CDR_BE, little ? CDR_LITTLE : CDR_BIG, false);
   const uint32_t left_after_peds = (uint32_t)(n - 4 - OFF_PEDESTRIANS - 4);
   const uint32_t left_after_stream = (uint32_t)(n - 4 - OFF_FIRST_STREAM - 4);
   static const uint32_t huge[] = {0x7fffffffu, 0xffffffffu, 0x10000000u, 0x00100000u};
   switch (fuzz_rng_below(&c->rng, 6)) {
-    case 0: patch32(buf, n, OFF_PEDESTRIANS, huge[fuzz_rng_below(&c->rng, 4)], little); break;
-    case 1: patch32(buf, n, OFF_PEDESTRIANS, left_after_peds, little); break;         /* = bytes left */
-    case 2: patch32(buf, n, OFF_PEDESTRIANS, left_after_peds / 16 + 1, little); break; /* one too many */
-    case 3: patch32(buf, n, OFF_FIRST_STREAM, huge[fuzz_rng_below(&c->rng, 4)] / 4, little); break;
-    case 4: patch32(buf, n, OFF_FIRST_STREAM, left_after_stream, little); break;      /* = bytes left */
-    default: patch32(buf, n, OFF_FIRST_STREAM, left_after_stream / 4 + 1, little); break;
+    case 0:
+      patch32(buf, n, OFF_PEDESTRIANS, huge[fuzz_rng_below(&c->rng, 4)], little);
+      break;
+    case 1:
+      patch32(buf, n, OFF_PEDESTRIANS, left_after_peds, little);
+      break; /* = bytes left */
+    case 2:
+      patch32(buf, n, OFF_PEDESTRIANS, left_after_peds / 16 + 1, little);
+      break; /* one too many */
+    case 3:
+      patch32(buf, n, OFF_FIRST_STREAM, huge[fuzz_rng_below(&c->rng, 4)] / 4, little);
+      break;
+    case 4:
+      patch32(buf, n, OFF_FIRST_STREAM, left_after_stream, little);
+      break; /* = bytes left */
+    default:
+      patch32(buf, n, OFF_FIRST_STREAM, left_after_stream / 4 + 1, little);
+      break;
   }
   return n;
 }
@@ -167,7 +193,8 @@ static void mutate_once(fuzz_ctx* c, uint8_t* buf, size_t* n, size_t cap) {
 static size_t make_mutated(fuzz_ctx* c, uint8_t* buf, size_t cap) {
   const bool little = fuzz_rng_below(&c->rng, 4) != 0;
   curbside_msg_FeatureFrame* f = base_frame(c, small_count(c));
-  size_t n = frame_encode(f, buf, cap, little ? CDR_ENCAP_CDR_LE : CDR_ENCAP_CDR_BE, little ? CDR_LITTLE : CDR_BIG, false);
+  size_t n =
+      frame_encode(f, buf, cap, little ? CDR_ENCAP_CDR_LE : CDR_ENCAP_CDR_BE, little ? CDR_LITTLE : CDR_BIG, false);
   const uint32_t k = 1 + fuzz_rng_below(&c->rng, 3);
   for (uint32_t i = 0; i < k; ++i) mutate_once(c, buf, &n, cap);
   return n > 0 ? n : 1;
@@ -209,13 +236,16 @@ static size_t make_control(fuzz_ctx* c, uint8_t* buf, size_t cap) {
       cdr_bytes(&w, "", 1);
       break;
     }
-    default: put_string(&w, r, id_chars, id_chars + 1, true); break;
+    default:
+      put_string(&w, r, id_chars, id_chars + 1, true);
+      break;
   }
   cdr_u32(&w, variant == 5 ? 1 + (uint32_t)fuzz_rng_below(r, 0xfffffffeu) : 0); /* 5: no such command */
-  put_string(&w, r, path_chars, variant == 2 ? path_chars + 1 : (fuzz_rng_below(r, 8) ? path_chars + 1 : 0x7fffffffu), true);
+  put_string(&w, r, path_chars, variant == 2 ? path_chars + 1 : (fuzz_rng_below(r, 8) ? path_chars + 1 : 0x7fffffffu),
+             true);
   size_t n = w.overflow ? cap : w.size;
   if (variant == 7) n = 1 + fuzz_rng_below(r, (uint32_t)(n - 1)); /* truncated */
-  if (variant == 8) { /* random bytes behind a valid header */
+  if (variant == 8) {                                             /* random bytes behind a valid header */
     n = 4 + fuzz_rng_below(r, 300);
     for (size_t i = 4; i < n; ++i) buf[i] = (uint8_t)fuzz_rng_next(r);
     buf[4] = 'z'; /* a non-empty first string whatever the length field says: addresses no one */
@@ -227,14 +257,29 @@ static size_t make_control(fuzz_ctx* c, uint8_t* buf, size_t cap) {
 size_t malformed_make(fuzz_ctx* c, int kind, uint8_t* buf, size_t cap) {
   size_t n = 0;
   switch (kind) {
-    case MK_XCDR2: n = make_xcdr2(c, buf, cap); break;
-    case MK_ENCAP: n = make_encap(c, buf, cap); break;
-    case MK_OVERSIZE: n = make_oversize(c, buf, cap); break;
-    case MK_HUGE_LENGTH: n = make_huge_length(c, buf, cap); break;
-    case MK_TRUNCATED: n = make_truncated(c, buf, cap); break;
-    case MK_RANDOM: n = make_random(c, buf, cap); break;
-    case MK_MUTATED: n = make_mutated(c, buf, cap); break;
-    default: return make_control(c, buf, cap);
+    case MK_XCDR2:
+      n = make_xcdr2(c, buf, cap);
+      break;
+    case MK_ENCAP:
+      n = make_encap(c, buf, cap);
+      break;
+    case MK_OVERSIZE:
+      n = make_oversize(c, buf, cap);
+      break;
+    case MK_HUGE_LENGTH:
+      n = make_huge_length(c, buf, cap);
+      break;
+    case MK_TRUNCATED:
+      n = make_truncated(c, buf, cap);
+      break;
+    case MK_RANDOM:
+      n = make_random(c, buf, cap);
+      break;
+    case MK_MUTATED:
+      n = make_mutated(c, buf, cap);
+      break;
+    default:
+      return make_control(c, buf, cap);
   }
   if (n == 0) { /* did not fit: send the prefix that did */
     n = cap;

@@ -16,7 +16,8 @@ static void usage(void) {
       "  --count N               malformed samples (default 100000)\n"
       "  --rate HZ               samples per second, all kinds together (default 4000)\n"
       "  --seed S                (default 1)\n"
-      "  --only a,b              malformed categories: xcdr2 encap oversize huge_length truncated random mutated control\n"
+      "  --only a,b              malformed categories: xcdr2 encap oversize huge_length truncated random mutated "
+      "control\n"
       "                          (default all; 'none' sends only well-formed samples)\n"
       "  --wellformed-every K    one well-formed dds_write after every K malformed (default 8; 0: none)\n"
       "  --wellformed a,b        well-formed kinds: valid extreme seq_jump stamps (default all)\n"
@@ -24,7 +25,8 @@ static void usage(void) {
       "  --vehicles N            distinct fuzz vehicle ids, cycled (default 10000)\n"
       "  --first-vehicle ID      first fuzz vehicle id (default 1000)\n"
       "  --protect-vehicle ID    a vehicle id never sent (default 1)\n"
-      "  --expect-publishers N   before sending, wait until the service's status counts N features writers (default 0)\n"
+      "  --expect-publishers N   before sending, wait until the service's status counts N features writers (default "
+      "0)\n"
       "  --match-timeout-ms MS   (default 30000)\n"
       "  --settle-ms MS          read answers this long after the last write (default 3000)\n"
       "  --max-seconds S         hard bound on the sending phase (default 240)\n"
@@ -105,7 +107,8 @@ bool fuzz_options_parse(int argc, char** argv, fuzz_options* o) {
       ok = parse_u64(strncmp(val, "0x", 2) == 0 ? val + 2 : val, &o->schema.hash, 16);
       have_hash = ok;
     } else if (strcmp(flag, "--dims") == 0) {
-      ok = sscanf(val, "%" SCNu32 ",%" SCNu32 ",%" SCNu32, &o->schema.dims[0], &o->schema.dims[1], &o->schema.dims[2]) == 3 &&
+      ok = sscanf(val, "%" SCNu32 ",%" SCNu32 ",%" SCNu32, &o->schema.dims[0], &o->schema.dims[1],
+                  &o->schema.dims[2]) == 3 &&
            o->schema.dims[0] <= 96 && o->schema.dims[1] <= 96 && o->schema.dims[2] <= 96;
       have_dims = ok;
     } else if (strcmp(flag, "--count") == 0) {
@@ -149,7 +152,9 @@ bool fuzz_options_parse(int argc, char** argv, fuzz_options* o) {
     }
   }
   if (!have_hash || !have_dims || o->domain < 0) {
-    fprintf(stderr, "curbside-foreign-fuzz: --schema-hash, --dims and a domain (--domain or CURBSIDE_DDS_DOMAIN) are required\n");
+    fprintf(
+        stderr,
+        "curbside-foreign-fuzz: --schema-hash, --dims and a domain (--domain or CURBSIDE_DDS_DOMAIN) are required\n");
     return false;
   }
   return true;

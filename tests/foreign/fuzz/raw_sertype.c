@@ -26,7 +26,8 @@ static const struct ddsi_serdata_ops raw_serdata_ops;
 
 static uint32_t key_hash(uint32_t key, uint32_t basehash) { return (key * 0x9e3779b1u) ^ basehash; }
 
-static raw_serdata* serdata_new(const struct ddsi_sertype* type, enum ddsi_serdata_kind kind, size_t size, uint32_t key) {
+static raw_serdata* serdata_new(const struct ddsi_sertype* type, enum ddsi_serdata_kind kind, size_t size,
+                                uint32_t key) {
   raw_serdata* d = calloc(1, sizeof *d);
   if (d == NULL) return NULL;
   ddsi_serdata_init(&d->c, type, kind);

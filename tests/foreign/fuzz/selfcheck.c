@@ -66,7 +66,8 @@ static void send_probe(dds_entity_t writer, const struct ddsi_sertype* type, con
 
 bool selfcheck_run(dds_entity_t participant, fuzz_ctx* c, uint8_t* buf, size_t cap) {
   /* The typed topic first: the raw one then joins its QoS (the other way round is refused). */
-  const dds_entity_t typed_topic = dds_create_topic(participant, &curbside_msg_FeatureFrame_desc, SELFCHECK_TOPIC, NULL, NULL);
+  const dds_entity_t typed_topic =
+      dds_create_topic(participant, &curbside_msg_FeatureFrame_desc, SELFCHECK_TOPIC, NULL, NULL);
   struct ddsi_sertype* st = raw_sertype_new("curbside::msg::FeatureFrame", true);
   const dds_entity_t raw_topic = dds_create_topic_sertype(participant, SELFCHECK_TOPIC, &st, NULL, NULL, NULL);
   dds_qos_t* q = dds_create_qos();
@@ -79,11 +80,12 @@ bool selfcheck_run(dds_entity_t participant, fuzz_ctx* c, uint8_t* buf, size_t c
     fprintf(stderr, "curbside-foreign-fuzz: selfcheck entities: %s\n", dds_strretcode(writer < 0 ? writer : reader));
     return false;
   }
-  printf("foreign-fuzz: selfcheck: Cyclone now logs 3 'deserialization ... failed in type conversion'"
-         " for the probes it must refuse\n");
-  probe probes[SELFCHECK_PROBES] = {{"xcdr1-le", true, 0, NULL},     {"xcdr1-be", true, 0, NULL},
-                                    {"xcdr2-le", true, 0, NULL},     {"xcdr2-be", true, 0, NULL},
-                                    {"oversize", false, 0, NULL},    {"huge_length", false, 0, NULL},
+  printf(
+      "foreign-fuzz: selfcheck: Cyclone now logs 3 'deserialization ... failed in type conversion'"
+      " for the probes it must refuse\n");
+  probe probes[SELFCHECK_PROBES] = {{"xcdr1-le", true, 0, NULL},  {"xcdr1-be", true, 0, NULL},
+                                    {"xcdr2-le", true, 0, NULL},  {"xcdr2-be", true, 0, NULL},
+                                    {"oversize", false, 0, NULL}, {"huge_length", false, 0, NULL},
                                     {"random", false, 0, NULL}};
   for (int i = 0; i < SELFCHECK_PROBES; ++i) {
     uint32_t vehicle;
@@ -92,13 +94,27 @@ bool selfcheck_run(dds_entity_t participant, fuzz_ctx* c, uint8_t* buf, size_t c
     curbside_msg_FeatureFrame* f = frame_valid(c->ws, &c->rng, &c->schema, vehicle, seq, c->now_ns, 2 + (uint32_t)i);
     size_t n = 0;
     switch (i) {
-      case 0: n = frame_encode(f, buf, cap, CDR_ENCAP_CDR_LE, CDR_LITTLE, false); break;
-      case 1: n = frame_encode(f, buf, cap, CDR_ENCAP_CDR_BE, CDR_BIG, false); break;
-      case 2: n = frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, true); break;
-      case 3: n = frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, true); break;
-      case 4: n = malformed_make(c, MK_OVERSIZE, buf, cap); break;
-      case 5: n = malformed_make(c, MK_HUGE_LENGTH, buf, cap); break;
-      default: n = malformed_make(c, MK_RANDOM, buf, cap); break;
+      case 0:
+        n = frame_encode(f, buf, cap, CDR_ENCAP_CDR_LE, CDR_LITTLE, false);
+        break;
+      case 1:
+        n = frame_encode(f, buf, cap, CDR_ENCAP_CDR_BE, CDR_BIG, false);
+        break;
+      case 2:
+        n = frame_encode(f, buf, cap, CDR_ENCAP_CDR2_LE, CDR_LITTLE, true);
+        break;
+      case 3:
+        n = frame_encode(f, buf, cap, CDR_ENCAP_CDR2_BE, CDR_BIG, true);
+        break;
+      case 4:
+        n = malformed_make(c, MK_OVERSIZE, buf, cap);
+        break;
+      case 5:
+        n = malformed_make(c, MK_HUGE_LENGTH, buf, cap);
+        break;
+      default:
+        n = malformed_make(c, MK_RANDOM, buf, cap);
+        break;
     }
     if (probes[i].valid) probes[i].expected = copy_frame(f);
     probes[i].size = n;
@@ -135,7 +151,8 @@ bool selfcheck_run(dds_entity_t participant, fuzz_ctx* c, uint8_t* buf, size_t c
   for (int i = 0; i < SELFCHECK_PROBES; ++i) {
     const bool good = probes[i].valid ? arrived[i] && intact[i] : true;
     ok = ok && good;
-    printf(" %s=%s", probes[i].name, probes[i].valid ? (arrived[i] ? (intact[i] ? "intact" : "ALTERED") : "REFUSED") : "refused");
+    printf(" %s=%s", probes[i].name,
+           probes[i].valid ? (arrived[i] ? (intact[i] ? "intact" : "ALTERED") : "REFUSED") : "refused");
     if (probes[i].expected != NULL) curbside_msg_FeatureFrame_free(probes[i].expected, DDS_FREE_ALL);
   }
   printf("%s\n", unexpected ? " (AN INVALID PROBE WAS DELIVERED)" : "");

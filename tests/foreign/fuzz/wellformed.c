@@ -18,10 +18,17 @@ static curbside_msg_FeatureFrame* jump_frame(fuzz_ctx* c) {
   static const uint64_t far[] = {1ull << 62, 1ull << 63, UINT64_MAX, 0};
   uint64_t seq = (*next)++;
   switch (round % 6) {
-    case 1: seq = far[fuzz_rng_below(&c->rng, 4)]; break;              /* far ahead, or back to 0 */
-    case 3: seq = *next + 1001; break;                                  /* just past max_seq_jump = 1000 */
-    case 5: seq = *next > 5000 ? *next - 5000 : 1ull << 62; break;      /* backwards */
-    default: break;                                                     /* in order */
+    case 1:
+      seq = far[fuzz_rng_below(&c->rng, 4)];
+      break; /* far ahead, or back to 0 */
+    case 3:
+      seq = *next + 1001;
+      break; /* just past max_seq_jump = 1000 */
+    case 5:
+      seq = *next > 5000 ? *next - 5000 : 1ull << 62;
+      break; /* backwards */
+    default:
+      break; /* in order */
   }
   return frame_valid(c->ws, &c->rng, &c->schema, fuzz_jump_vehicle(c, j), seq, c->now_ns,
                      1 + fuzz_rng_below(&c->rng, 3));
@@ -42,7 +49,8 @@ const curbside_msg_FeatureFrame* wellformed_make(fuzz_ctx* c, int kind) {
       frame_put_extremes(c->ws, &c->rng);
       return f;
     }
-    case WK_SEQ_JUMP: return jump_frame(c);
+    case WK_SEQ_JUMP:
+      return jump_frame(c);
     default: {
       curbside_msg_FeatureFrame* f = cycling_frame(c);
       const uint64_t hour = 3600ull * 1000000000ull;
