@@ -4,12 +4,14 @@ add_library(curbside_train
   intent_module.cpp
   training_data.cpp
   trainer.cpp
+  checkpoint.cpp
   input_noise.cpp
   epoch_selection.cpp
   seed_result.cpp
   toy_dataset.cpp
   bundle_export.cpp
   report.cpp
+  report_figures.cpp
 )
 add_library(curbside::train ALIAS curbside_train)
 curbside_project_target(curbside_train)

@@ -1,19 +1,19 @@
 #include "curbside/train/report.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <ostream>
 #include <utility>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
 #include "curbside/eval/selective.hpp"
+#include "curbside/train/report_figures.hpp"
 
 namespace curbside::train {
 namespace {
@@ -39,149 +39,6 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 
 double get(const nlohmann::json& j, const std::string& k) {
   return j.contains(k) && j[k].is_number() ? j[k].get<double>() : kNaN;
-}
-
-// ---- plotting (OpenCV drawing) ----
-struct Plot {
-  cv::Mat img;
-  cv::Rect area;  // plotting area in pixels
-  double x0, x1, y0, y1;
-  Plot(const std::string& title, const std::string& xlabel, const std::string& ylabel, double xa = 0, double xb = 1,
-       double ya = 0, double yb = 1)
-      : img(520, 640, CV_8UC3, cv::Scalar(255, 255, 255)), area(70, 40, 540, 400), x0(xa), x1(xb), y0(ya), y1(yb) {
-    cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
-    cv::putText(img, title, {70, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, xlabel, {area.x + area.width / 2 - 60, 505}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1,
-                cv::LINE_AA);
-    cv::putText(img, ylabel, {5, 30 + area.y + area.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
-                cv::LINE_AA);
-    for (int k = 0; k <= 5; ++k) {
-      const double fx = x0 + (x1 - x0) * k / 5.0, fy = y0 + (y1 - y0) * k / 5.0;
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%.2f", fx);
-      const cv::Point px = at(fx, y0);
-      cv::line(img, px, px + cv::Point(0, 5), {0, 0, 0});
-      cv::putText(img, buf, px + cv::Point(-16, 22), cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
-      std::snprintf(buf, sizeof buf, "%.2f", fy);
-      const cv::Point py = at(x0, fy);
-      cv::line(img, py, py - cv::Point(5, 0), {0, 0, 0});
-      cv::putText(img, buf, py + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
-      cv::line(img, at(fx, y0), at(fx, y1), {230, 230, 230});
-      cv::line(img, at(x0, fy), at(x1, fy), {230, 230, 230});
-    }
-    cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
-  }
-  cv::Point at(double x, double y) const {
-    const double fx = (x - x0) / (x1 - x0), fy = (y - y0) / (y1 - y0);
-    return {area.x + static_cast<int>(std::lround(fx * area.width)),
-            area.y + area.height - static_cast<int>(std::lround(fy * area.height))};
-  }
-  void line(const std::vector<double>& xs, const std::vector<double>& ys, cv::Scalar color, int thick = 2) {
-    std::vector<cv::Point> pts;
-    for (size_t i = 0; i < xs.size(); ++i) pts.push_back(at(xs[i], ys[i]));
-    if (pts.size() >= 2) cv::polylines(img, pts, false, color, thick, cv::LINE_AA);
-  }
-  void legend(int row, const std::string& text, cv::Scalar color) {
-    const cv::Point p(area.x + 12, area.y + 22 + 20 * row);
-    cv::line(img, p, p + cv::Point(24, 0), color, 3);
-    cv::putText(img, text, p + cv::Point(30, 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  }
-  bool save(const fs::path& p) const { return cv::imwrite(p.string(), img); }
-};
-
-const cv::Scalar kBlue(200, 90, 30), kOrange(30, 130, 240), kGray(150, 150, 150), kGreen(60, 160, 60);
-
-bool plot_reliability(const SeedResult& r, const std::vector<int>& y, const fs::path& file) {
-  Plot pl("Reliability (class-1 probability, 15 bins, test, best seed)", "predicted probability", "observed");
-  pl.line({0, 1}, {0, 1}, kGray, 1);
-  const auto raw = eval::reliability_class1(sigmoid_all(r.test.logit), y);
-  const auto cal = eval::reliability_class1(r.test.p_cal, y);
-  auto draw = [&](const std::vector<eval::ReliabilityBin>& bins, cv::Scalar c) {
-    std::vector<double> xs, ys;
-    for (const auto& b : bins) {
-      if (b.count == 0) continue;
-      xs.push_back(b.mean_confidence);
-      ys.push_back(b.mean_outcome);
-      cv::circle(pl.img, pl.at(b.mean_confidence, b.mean_outcome), 4, c, cv::FILLED, cv::LINE_AA);
-    }
-    pl.line(xs, ys, c);
-  };
-  draw(raw, kOrange);
-  draw(cal, kBlue);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "raw (ECE %.3f)", eval::ece(raw));
-  pl.legend(0, buf, kOrange);
-  std::snprintf(buf, sizeof buf, "tau-scaled, tau=%.2f (ECE %.3f)", r.tau, eval::ece(cal));
-  pl.legend(1, buf, kBlue);
-  return pl.save(file);
-}
-
-bool plot_risk_coverage(const SeedResult& r, const std::vector<int>& y, const fs::path& file) {
-  const auto pred = predictions_at(r.test.p_cal, r.threshold);
-  std::vector<int> correct(y.size());
-  for (size_t i = 0; i < y.size(); ++i) correct[i] = pred[i] == y[i];
-  const auto curve = eval::risk_coverage_curve(r.test.d2_cc, correct);
-  double ymax = 0.05;
-  for (const auto& p : curve) ymax = std::max(ymax, p.risk);
-  Plot pl("Risk-coverage (ranked by class-conditional D2, test, best seed)", "coverage", "risk (error rate)", 0, 1, 0,
-          std::min(1.0, ymax * 1.1));
-  std::vector<double> xs, ys;
-  for (const auto& p : curve) {
-    xs.push_back(p.coverage);
-    ys.push_back(p.risk);
-  }
-  pl.line(xs, ys, kBlue);
-  const double full = curve.empty() ? 0 : curve.back().risk;
-  pl.line({0, 1}, {full, full}, kGray, 1);
-  pl.legend(0, "selective risk", kBlue);
-  pl.legend(1, "risk at full coverage", kGray);
-  return pl.save(file);
-}
-
-bool plot_roc(const SeedResult& r, const std::vector<int>& y, const std::vector<float>& bayes, const fs::path& file) {
-  Plot pl("ROC (test, best seed)", "false positive rate", "true positive rate");
-  pl.line({0, 1}, {0, 1}, kGray, 1);
-  const auto roc = eval::roc_curve(r.test.p_cal, y);
-  pl.line(roc.fpr, roc.tpr, kBlue);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "model (AUC %.3f)", eval::auc_roc(r.test.p_cal, y));
-  pl.legend(0, buf, kBlue);
-  if (!bayes.empty()) {
-    const std::vector<double> b(bayes.begin(), bayes.end());
-    const auto rb = eval::roc_curve(b, y);
-    pl.line(rb.fpr, rb.tpr, kGreen);
-    std::snprintf(buf, sizeof buf, "Bayes posterior (AUC %.3f)", eval::auc_roc(b, y));
-    pl.legend(1, buf, kGreen);
-  }
-  return pl.save(file);
-}
-
-bool plot_attention(const float* a, const std::string& title, const fs::path& file) {
-  cv::Mat img(520, 520, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
-  const char* names[4] = {"att", "pos", "sit", "int"};
-  const int x0 = 80, y0 = 70, cell = 100;
-  cv::Mat v(1, 1, CV_8UC1), c;
-  for (int r = 0; r < 4; ++r) {
-    for (int k = 0; k < 4; ++k) {
-      const float w = a[r * 4 + k];
-      v.at<uint8_t>(0, 0) = static_cast<uint8_t>(std::lround(std::clamp(w, 0.0f, 1.0f) * 255));
-      cv::applyColorMap(v, c, cv::COLORMAP_VIRIDIS);
-      const cv::Vec3b col = c.at<cv::Vec3b>(0, 0);
-      const cv::Rect rect(x0 + k * cell, y0 + r * cell, cell, cell);
-      cv::rectangle(img, rect, cv::Scalar(col[0], col[1], col[2]), cv::FILLED);
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%.2f", w);
-      cv::putText(img, buf, rect.tl() + cv::Point(28, 56), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-                  w > 0.5f ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    }
-    cv::putText(img, names[r], {x0 - 45, y0 + r * cell + 56}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-    cv::putText(img, names[r], {x0 + r * cell + 35, y0 + 4 * cell + 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1,
-                cv::LINE_AA);
-  }
-  cv::putText(img, "rows: query token, columns: key token (head-averaged)", {40, 510}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              {0, 0, 0}, 1, cv::LINE_AA);
-  return cv::imwrite(file.string(), img);
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -347,67 +204,59 @@ nlohmann::json mean_std(const std::vector<nlohmann::json>& per_seed) {
   return out;
 }
 
-Status write_report(const std::vector<SeedResult>& seeds, size_t best, const TrainingData& data,
-                    const nlohmann::json& run, const std::string& dir_name) {
-  const fs::path dir(dir_name);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return invalid_argument(dir_name + ": cannot create report directory: " + ec.message());
-  const ScaledSplit& test = data.test;
-  if (test.n == 0) return not_found("report: the dataset has no test split");
-  std::vector<nlohmann::json> per_seed;
-  for (const auto& s : seeds) per_seed.push_back(summarise_seed(s, test));
-  const nlohmann::json ms = mean_std(per_seed);
-  const SeedResult& b = seeds[best];
+namespace {
 
-  // The label base rate of each split: a validation split whose rate differs from test's moves
-  // the intercept fitted there (--fit-bias) away from what test needs.
+// The label base rate of each split: a validation split whose rate differs from test's moves
+// the intercept fitted there (--fit-bias) away from what test needs.
+nlohmann::json split_base_rates(const TrainingData& data) {
   nlohmann::json splits = nlohmann::json::object();
   for (const ScaledSplit* sp : {&data.train, &data.val, &data.test}) {
     splits[sp->name] = {{"n", sp->n}, {"base_rate", num(mean_of(sp->label))}};
   }
-  nlohmann::json metrics_json = {
-      {"run", run},       {"best_seed", b.seed}, {"selection", "max val F1, ties max val AUC"},
-      {"splits", splits}, {"test_mean_std", ms}, {"test_per_seed", per_seed}};
-  {
-    std::ofstream out(dir / "metrics.json");
-    out << metrics_json.dump(2) << "\n";
-    if (!out) return internal_error((dir / "metrics.json").string() + ": write failed");
-  }
+  return splits;
+}
 
-  // Per-sample CSV of the best seed.
-  {
-    std::ofstream csv(dir / "predictions_test.csv");
-    const bool synth = !test.bayes_posterior.empty(), roles = synth && !test.bystander.empty();
-    csv << "video,track,frame,label,soft_label,p_raw,p_cal,kl_score,d2,d2_cc,abstain";
-    if (synth) csv << ",bayes_posterior,shifted";
-    if (roles) csv << ",bystander";
-    csv << "\n";
-    char buf[256];
-    for (int64_t i = 0; i < test.n; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      const auto& key = k < test.keys.size() ? test.keys[k] : data::SampleKey{};
-      std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%d", key.video.c_str(),
-                    key.track.c_str(), key.frame, test.label[k],
-                    k < test.soft_label.size() ? test.soft_label[k] : static_cast<float>(test.label[k]),
-                    1.0 / (1.0 + std::exp(-b.test.logit[k])), b.test.p_cal[k], b.test.kl_score[k], b.test.d2[k],
-                    b.test.d2_cc[k], static_cast<int>(b.test.abstain[k]));
+Status write_json(const nlohmann::json& j, const fs::path& file) {
+  std::ofstream out(file);
+  out << j.dump(2) << "\n";
+  if (!out) return internal_error(file.string() + ": write failed");
+  return Status();
+}
+
+// predictions_test.csv: one row per test sample of the best seed `b`; the synthetic data's
+// columns (bayes_posterior, shifted, bystander) only where the split has them.
+Status write_predictions_csv(const SeedResult& b, const ScaledSplit& test, const fs::path& file) {
+  std::ofstream csv(file);
+  const bool synth = !test.bayes_posterior.empty(), roles = synth && !test.bystander.empty();
+  csv << "video,track,frame,label,soft_label,p_raw,p_cal,kl_score,d2,d2_cc,abstain";
+  if (synth) csv << ",bayes_posterior,shifted";
+  if (roles) csv << ",bystander";
+  csv << "\n";
+  char buf[256];
+  for (int64_t i = 0; i < test.n; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const auto& key = k < test.keys.size() ? test.keys[k] : data::SampleKey{};
+    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%d", key.video.c_str(), key.track.c_str(),
+                  key.frame, test.label[k],
+                  k < test.soft_label.size() ? test.soft_label[k] : static_cast<float>(test.label[k]),
+                  1.0 / (1.0 + std::exp(-b.test.logit[k])), b.test.p_cal[k], b.test.kl_score[k], b.test.d2[k],
+                  b.test.d2_cc[k], static_cast<int>(b.test.abstain[k]));
+    csv << buf;
+    if (synth) {
+      std::snprintf(buf, sizeof buf, ",%.9g,%d", test.bayes_posterior[k],
+                    k < test.shifted.size() ? static_cast<int>(test.shifted[k]) : 0);
       csv << buf;
-      if (synth) {
-        std::snprintf(buf, sizeof buf, ",%.9g,%d", test.bayes_posterior[k],
-                      k < test.shifted.size() ? static_cast<int>(test.shifted[k]) : 0);
-        csv << buf;
-      }
-      if (roles) csv << ',' << static_cast<int>(test.bystander[k]);
-      csv << "\n";
     }
-    if (!csv) return internal_error((dir / "predictions_test.csv").string() + ": write failed");
+    if (roles) csv << ',' << static_cast<int>(test.bystander[k]);
+    csv << "\n";
   }
+  if (!csv) return internal_error(file.string() + ": write failed");
+  return Status();
+}
 
-  // Figures.
-  bool ok = plot_reliability(b, test.label, dir / "reliability.png");
-  ok = plot_risk_coverage(b, test.label, dir / "risk_coverage.png") && ok;
-  ok = plot_roc(b, test.label, test.bayes_posterior, dir / "roc.png") && ok;
+// attention_low_risk.png and attention_high_risk.png: the test samples of the lowest and the
+// highest p_cal (the first of ties).
+bool write_attention_figures(const SeedResult& b, const ScaledSplit& test, const fs::path& dir) {
   size_t lo = 0, hi = 0;
   for (size_t i = 0; i < b.test.p_cal.size(); ++i) {
     if (b.test.p_cal[i] < b.test.p_cal[lo]) lo = i;
@@ -416,21 +265,38 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   char title[160];
   std::snprintf(title, sizeof title, "Low-risk test sample #%zu: p_cal %.3f, label %d", lo, b.test.p_cal[lo],
                 test.label[lo]);
-  ok = plot_attention(b.test.attn.data() + lo * 16, title, dir / "attention_low_risk.png") && ok;
+  const bool ok = plot_attention(b.test.attn.data() + lo * 16, title, dir / "attention_low_risk.png");
   std::snprintf(title, sizeof title, "High-risk test sample #%zu: p_cal %.3f, label %d", hi, b.test.p_cal[hi],
                 test.label[hi]);
-  ok = plot_attention(b.test.attn.data() + hi * 16, title, dir / "attention_high_risk.png") && ok;
-  if (!ok) return internal_error(dir_name + ": writing a PNG figure failed");
+  return plot_attention(b.test.attn.data() + hi * 16, title, dir / "attention_high_risk.png") && ok;
+}
 
-  // report.md
-  std::ofstream md(dir / "report.md");
+// Every PNG figure of the best seed `b`; false if one could not be written (all are tried).
+bool write_figures(const SeedResult& b, const ScaledSplit& test, const fs::path& dir) {
+  const std::vector<int>& y = test.label;
+  const auto pred = predictions_at(b.test.p_cal, b.threshold);
+  std::vector<int> correct(y.size());
+  for (size_t i = 0; i < y.size(); ++i) correct[i] = pred[i] == y[i];
+  bool ok = plot_reliability(sigmoid_all(b.test.logit), b.test.p_cal, b.tau, y, dir / "reliability.png");
+  ok = plot_risk_coverage(b.test.d2_cc, correct, dir / "risk_coverage.png") && ok;
+  ok = plot_roc(b.test.p_cal, y, test.bayes_posterior, dir / "roc.png") && ok;
+  return write_attention_figures(b, test, dir) && ok;
+}
+
+// ---- report.md, one function per section; `ms` is mean_std() over the seeds ----
+
+void md_header(std::ostream& md, size_t n_seeds, uint64_t best_seed, const TrainingData& data,
+               const nlohmann::json& run) {
   md << "# Curbside training report\n\n";
-  md << "Preset `" << run.value("preset", "?") << "`, " << seeds.size() << " seed(s), data `" << run.value("data", "?")
+  md << "Preset `" << run.value("preset", "?") << "`, " << n_seeds << " seed(s), data `" << run.value("data", "?")
      << "`";
   if (data.ablated_stream >= 0)
     md << ", **ablated stream: " << to_string(static_cast<Stream>(data.ablated_stream)) << "**";
-  md << ". Test split n = " << test.n << ". Best seed (by validation F1, never test): " << b.seed
+  md << ". Test split n = " << data.test.n << ". Best seed (by validation F1, never test): " << best_seed
      << ". Values are mean ± sample std over seeds on the test split (metrics.json has every seed).\n\n";
+}
+
+void md_classification(std::ostream& md, const nlohmann::json& ms) {
   md << "## Classification (threshold chosen on validation, applied to p_cal)\n\n";
   md << "| metric | value |\n|---|---|\n";
   for (const char* k : {"accuracy", "f1", "auc", "ap", "mcc"}) md << "| " << k << " | " << pm(ms, k) << " |\n";
@@ -440,6 +306,12 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
     md << "| " << (k ? "crossing (1)" : "not crossing (0)") << " | " << pm(ms, s + "precision") << " | "
        << pm(ms, s + "recall") << " | " << pm(ms, s + "f1") << " |\n";
   }
+}
+
+// The calibration table, tau, the base rates of the splits (`splits`: split_base_rates) and the
+// test-fitted ECE bound.
+void md_calibration(std::ostream& md, const nlohmann::json& ms, const nlohmann::json& splits,
+                    const TrainingData& data) {
   md << "\n## Calibration (raw vs tau-scaled; ECE with 15 equal-width bins)\n\n";
   md << "| metric | raw | tau-scaled |\n|---|---|---|\n";
   md << "| Brier | " << pm(ms, "brier_raw") << " | " << pm(ms, "brier_cal") << " |\n";
@@ -458,42 +330,53 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
      << ". Class-1 ECE after a bias and tau fitted on the test "
         "split itself (a bound on what temperature scaling can reach; never used): "
      << pm(ms, "ece_class1_test_fit_bound") << ".\n\n";
-  if (ms.contains("ece_class1_cal_shifted")) {
-    std::vector<std::pair<const char*, const char*>> groups = {{"non-shifted", "_in_distribution"},
-                                                               {"shifted", "_shifted"}};
-    if (ms.contains("ece_class1_cal_bystander")) {
-      groups.insert(groups.end(),
-                    {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
-    }
-    md << "| by scene family and role |";
-    for (const auto& g : groups) md << " " << g.first << " |";
-    md << "\n|---|";
-    for (size_t k = 0; k < groups.size(); ++k) md << "---|";
-    md << "\n";
-    for (const auto& [label, key] : std::initializer_list<std::pair<const char*, const char*>>{
-             {"test windows", "n"},
-             {"label base rate", "base_rate"},
-             {"mean tau-scaled p", "mean_p_cal"},
-             {"ECE (class-1 prob., tau-scaled)", "ece_class1_cal"},
-             {"ECE bound (bias and tau fitted on this group of test)", "ece_class1_test_fit_bound"},
-             {"abstain rate", "abstain_rate"}}) {
-      md << "| " << label << " |";
-      for (const auto& g : groups) {
-        const std::string k = std::string(key) + g.second;
-        // The window count is the same for every seed: no "± 0".
-        const bool count = std::string(key) == "n" && ms.contains(k) && ms[k]["mean"].is_number();
-        md << " " << (count ? std::to_string(std::lround(ms[k]["mean"].get<double>())) : pm(ms, k)) << " |";
-      }
-      md << "\n";
+}
+
+// Calibration by scene family (and role, where the data has bystanders); only for data with
+// shifted scenes.
+void md_calibration_by_group(std::ostream& md, const nlohmann::json& ms) {
+  if (!ms.contains("ece_class1_cal_shifted")) return;
+  std::vector<std::pair<const char*, const char*>> groups = {{"non-shifted", "_in_distribution"},
+                                                             {"shifted", "_shifted"}};
+  if (ms.contains("ece_class1_cal_bystander")) {
+    groups.insert(groups.end(),
+                  {{"non-shifted ego-relevant", "_ego_relevant"}, {"non-shifted bystanders", "_bystander"}});
+  }
+  md << "| by scene family and role |";
+  for (const auto& g : groups) md << " " << g.first << " |";
+  md << "\n|---|";
+  for (size_t k = 0; k < groups.size(); ++k) md << "---|";
+  md << "\n";
+  for (const auto& [label, key] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"test windows", "n"},
+           {"label base rate", "base_rate"},
+           {"mean tau-scaled p", "mean_p_cal"},
+           {"ECE (class-1 prob., tau-scaled)", "ece_class1_cal"},
+           {"ECE bound (bias and tau fitted on this group of test)", "ece_class1_test_fit_bound"},
+           {"abstain rate", "abstain_rate"}}) {
+    md << "| " << label << " |";
+    for (const auto& g : groups) {
+      const std::string k = std::string(key) + g.second;
+      // The window count is the same for every seed: no "± 0".
+      const bool count = std::string(key) == "n" && ms.contains(k) && ms[k]["mean"].is_number();
+      md << " " << (count ? std::to_string(std::lround(ms[k]["mean"].get<double>())) : pm(ms, k)) << " |";
     }
     md << "\n";
   }
+  md << "\n";
+}
+
+// What *raw* means when an intercept was folded into the logit layer (--fit-bias).
+void md_fit_bias_note(std::ostream& md, const nlohmann::json& ms) {
   if (ms.contains("logit_bias") && ms["logit_bias"]["mean"].is_number() &&
       ms["logit_bias"]["mean"].get<double>() != 0.0) {
     md << "Trained with `--fit-bias`: an intercept (" << pm(ms, "logit_bias")
        << ") was fitted with tau on validation and folded into the logit layer, so *raw* here is "
           "the exported logit with that intercept, before tau.\n\n";
   }
+}
+
+void md_error_detection(std::ostream& md, const nlohmann::json& ms) {
   md << "## Error detection and selective prediction\n\n";
   md << "| score | AUROC (flags wrong predictions) | AUPRC |\n|---|---|---|\n";
   for (const char* k : {"kl_score", "d2", "d2_cc"}) {
@@ -504,30 +387,38 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   for (int cov : {100, 90, 80}) md << "| " << cov << " % | " << pm(ms, "acc_at_" + std::to_string(cov)) << " |\n";
   md << "\nAbstain rate on test at the validation threshold (target coverage 0.9): " << pm(ms, "abstain_rate")
      << ". ![risk-coverage](risk_coverage.png) ![roc](roc.png)\n\n";
-  if (ms.contains("bayes_auc")) {
-    md << "## Against the generator's Bayes posterior (synthetic data)\n\n";
-    md << "| | model | Bayes posterior |\n|---|---|---|\n";
-    md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
-    if (ms.contains("auc_in_distribution")) {
-      md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | "
-         << pm(ms, "bayes_auc_in_distribution") << " |\n";
-      md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
-    }
-    if (ms.contains("auc_bystander")) {
-      md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
-         << pm(ms, "bayes_auc_ego_relevant") << " |\n";
-      md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
-         << " |\n";
-    }
-    if (ms.contains("auc_within_segment_in_distribution")) {
-      // Ranking a pedestrian's own windows over time: does the score follow the label's changes?
-      md << "| AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels) | "
-         << pm(ms, "auc_within_segment_in_distribution") << " | " << pm(ms, "bayes_auc_within_segment_in_distribution")
-         << " |\n";
-    }
-    md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
-       << " (best 0.01-grid threshold on test: an upper reference) |\n\n";
+}
+
+// The model against the generator's Bayes posterior; only for synthetic data.
+void md_bayes(std::ostream& md, const nlohmann::json& ms) {
+  if (!ms.contains("bayes_auc")) return;
+  md << "## Against the generator's Bayes posterior (synthetic data)\n\n";
+  md << "| | model | Bayes posterior |\n|---|---|---|\n";
+  md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
+  if (ms.contains("auc_in_distribution")) {
+    md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution")
+       << " |\n";
+    md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
   }
+  if (ms.contains("auc_bystander")) {
+    md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
+       << pm(ms, "bayes_auc_ego_relevant") << " |\n";
+    md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
+       << " |\n";
+  }
+  if (ms.contains("auc_within_segment_in_distribution")) {
+    // Ranking a pedestrian's own windows over time: does the score follow the label's changes?
+    md << "| AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels) | "
+       << pm(ms, "auc_within_segment_in_distribution") << " | " << pm(ms, "bayes_auc_within_segment_in_distribution")
+       << " |\n";
+  }
+  md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
+     << " (best 0.01-grid threshold on test: an upper reference) |\n\n";
+}
+
+// Out-of-distribution detection of shifted scenes (only for data with them), the attention
+// figures and where the per-sample predictions are.
+void md_ood_and_attention(std::ostream& md, const nlohmann::json& ms) {
   if (ms.contains("ood_auroc_d2")) {
     md << "Out-of-distribution AUROC for `shifted` scenes: D2 " << pm(ms, "ood_auroc_d2") << ", D2_cc "
        << pm(ms, "ood_auroc_d2_cc") << ".\n\n";
@@ -535,8 +426,46 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   md << "## Attention (4×4, head-averaged cross-stream attention of the best seed)\n\n"
         "![low](attention_low_risk.png) ![high](attention_high_risk.png)\n\n";
   md << "Per-sample predictions: `predictions_test.csv` (best seed).\n";
-  if (!md) return internal_error((dir / "report.md").string() + ": write failed");
+}
+
+Status write_markdown(const fs::path& file, const nlohmann::json& ms, const nlohmann::json& splits, size_t n_seeds,
+                      uint64_t best_seed, const TrainingData& data, const nlohmann::json& run) {
+  std::ofstream md(file);
+  md_header(md, n_seeds, best_seed, data, run);
+  md_classification(md, ms);
+  md_calibration(md, ms, splits, data);
+  md_calibration_by_group(md, ms);
+  md_fit_bias_note(md, ms);
+  md_error_detection(md, ms);
+  md_bayes(md, ms);
+  md_ood_and_attention(md, ms);
+  if (!md) return internal_error(file.string() + ": write failed");
   return Status();
+}
+
+}  // namespace
+
+Status write_report(const std::vector<SeedResult>& seeds, size_t best, const TrainingData& data,
+                    const nlohmann::json& run, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return invalid_argument(dir_name + ": cannot create report directory: " + ec.message());
+  const ScaledSplit& test = data.test;
+  if (test.n == 0) return not_found("report: the dataset has no test split");
+  std::vector<nlohmann::json> per_seed;
+  per_seed.reserve(seeds.size());
+  for (const auto& s : seeds) per_seed.push_back(summarise_seed(s, test));
+  const nlohmann::json ms = mean_std(per_seed);
+  const SeedResult& b = seeds[best];
+  const nlohmann::json splits = split_base_rates(data);
+  const nlohmann::json metrics_json = {
+      {"run", run},       {"best_seed", b.seed}, {"selection", "max val F1, ties max val AUC"},
+      {"splits", splits}, {"test_mean_std", ms}, {"test_per_seed", per_seed}};
+  CURBSIDE_RETURN_IF_ERROR(write_json(metrics_json, dir / "metrics.json"));
+  CURBSIDE_RETURN_IF_ERROR(write_predictions_csv(b, test, dir / "predictions_test.csv"));
+  if (!write_figures(b, test, dir)) return internal_error(dir_name + ": writing a PNG figure failed");
+  return write_markdown(dir / "report.md", ms, splits, seeds.size(), b.seed, data, run);
 }
 
 }  // namespace curbside::train

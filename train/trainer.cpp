@@ -6,25 +6,21 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
-
-#include <ATen/CPUGeneratorImpl.h>
 
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
 #include "curbside/eval/selective.hpp"
+#include "curbside/train/checkpoint.hpp"
 #include "curbside/train/epoch_selection.hpp"
 #include "curbside/train/input_noise.hpp"
 
 namespace curbside::train {
 namespace {
 
-namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 torch::Tensor to_tensor(const std::vector<float>& v, int64_t n, int cols) {
@@ -62,15 +58,6 @@ std::string fmt_duration(double s) {
     std::snprintf(buf, sizeof buf, "%dm%02ds", sec / 60, sec % 60);
   return buf;
 }
-
-// The checkpoint is a directory `ckpt` holding module.pt, optim.pt, rng.pt and state.json;
-// a new one is written as `ckpt.next` and swapped in, so a kill never leaves a torn checkpoint.
-struct Checkpoint {
-  fs::path dir;
-  fs::path current() const { return dir / "ckpt"; }
-  fs::path next() const { return dir / "ckpt.next"; }
-  fs::path old() const { return dir / "ckpt.old"; }
-};
 
 std::string fingerprint(const TrainOptions& opt, const TrainingData& data) {
   nlohmann::json j = opt.to_json();
@@ -289,9 +276,39 @@ Predictions predict(IntentModule& module, const ScaledSplit& split) {
   return p;
 }
 
-Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt) {
-  at::set_num_threads(1);
-  CURBSIDE_RETURN_IF_ERROR(opt.validate());
+namespace {
+
+// What the optimiser steps draw from: the training split as tensors, each sample's target (its
+// soft label with soft_targets, else its 0/1 label) and the indices of each class's samples.
+struct TrainingSet {
+  std::array<torch::Tensor, 4> x;
+  torch::Tensor y;
+  std::array<std::vector<int64_t>, 2> by_class;  // by the 0/1 label
+};
+
+// One training batch: the mixed, noised scaled inputs and the mixed, smoothed targets.
+struct Batch {
+  std::array<torch::Tensor, 4> x;
+  torch::Tensor target;
+};
+
+// Optimiser steps per epoch (the epoch's draws floor-divided into batches, at least 1), of the
+// warm-up and of the whole run.
+struct Schedule {
+  int64_t per_epoch = 1, warm = 0, total = 1;
+};
+
+// The clock of one train_seed call: its start, and the wall and CPU time of the optimiser steps
+// alone (no evaluation, no checkpoint) over the epochs it ran.
+struct RunClock {
+  Clock::time_point t0 = Clock::now();
+  double step_seconds = 0, step_cpu_seconds = 0;
+  int epochs_run = 0;
+};
+
+// What the options need of the data: 2 training samples, soft labels for soft_targets, sample
+// keys in validation for select_within_se.
+Status check_data(const TrainingData& data, const TrainOptions& opt) {
   if (data.train.n < 2) return invalid_argument("train split: needs at least 2 samples");
   if (opt.soft_targets && data.train.soft_label.size() != data.train.label.size()) {
     return invalid_argument("--soft-targets: the training split has no soft_label values");
@@ -300,243 +317,242 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
     return invalid_argument(
         "--select-within-se: the validation split has no sample keys (videos are the jackknife's groups)");
   }
-  std::vector<int64_t> by_class[2];
-  for (int64_t i = 0; i < data.train.n; ++i) by_class[data.train.label[static_cast<size_t>(i)]].push_back(i);
-  if (by_class[0].empty() || by_class[1].empty()) {
+  return Status();
+}
+
+// invalid_argument unless the split has both classes (class-balanced sampling needs them).
+Result<TrainingSet> training_set(const ScaledSplit& train, bool soft_targets) {
+  TrainingSet set;
+  for (int64_t i = 0; i < train.n; ++i) set.by_class[train.label[static_cast<size_t>(i)]].push_back(i);
+  if (set.by_class[0].empty() || set.by_class[1].empty()) {
     return invalid_argument("train split: label: both classes are needed for class-balanced sampling");
   }
-  module->train();
-  torch::optim::AdamW optim(module->parameters(), torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay));
-  std::mt19937_64 rng(opt.seed * 0x9E3779B97F4A7C15ULL + 1);
-  int start_epoch = 0;
-  // Candidate weights by validation AUC (select_every > 0), serialised in memory; checkpoints
-  // carry them so a resumed run selects exactly as an uninterrupted one.
-  EpochSelection selection;
+  set.x = split_tensors(train);
+  const torch::Tensor hard = torch::tensor(std::vector<float>(train.label.begin(), train.label.end()));
+  set.y = soft_targets ? torch::tensor(train.soft_label) : hard;
+  return set;
+}
 
-  const Checkpoint ck{opt.checkpoint_dir};
-  const std::string fp = fingerprint(opt, data);
-  if (!opt.checkpoint_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(ck.dir, ec);
-    fs::path use = fs::exists(ck.current() / "state.json") ? ck.current()
-                   : fs::exists(ck.old() / "state.json")   ? ck.old()
-                                                           : fs::path();
-    if (!use.empty()) {
-      try {
-        std::ifstream in(use / "state.json");
-        const nlohmann::json st = nlohmann::json::parse(in);
-        if (st.at("fingerprint").get<std::string>() != fp) {
-          return invalid_argument((use / "state.json").string() +
-                                  ": fingerprint: checkpoint was written with other options or data; "
-                                  "delete the directory to start afresh");
-        }
-        torch::load(module, (use / "module.pt").string());
-        torch::load(optim, (use / "optim.pt").string());
-        torch::Tensor rng_state;
-        torch::load(rng_state, (use / "rng.pt").string());
-        at::Generator gen = at::detail::getDefaultCPUGenerator();  // a handle sharing the default
-        gen.set_state(rng_state);
-        std::istringstream rs(st.at("mt19937_64").get<std::string>());
-        rs >> rng;
-        start_epoch = st.at("epoch").get<int>();
-        if (st.contains("selection")) {
-          std::vector<EpochRecord> records;
-          for (const auto& e : st.at("selection")) {
-            EpochRecord rec{e.at("epoch").get<int>(), e.at("val_auc").get<double>(), {}};
-            const std::string file = "record_" + std::to_string(rec.epoch) + ".pt";
-            std::ifstream bin(use / file, std::ios::binary);
-            rec.weights.assign(std::istreambuf_iterator<char>(bin), std::istreambuf_iterator<char>());
-            if (rec.weights.empty()) throw std::runtime_error(file + ": missing or empty");
-            records.push_back(std::move(rec));
-          }
-          selection.restore(std::move(records));
-        }
-        if (opt.progress)
-          std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), use.string().c_str(),
-                       start_epoch);
-      } catch (const std::exception& e) {
-        return invalid_argument((use / "state.json").string() + ": cannot resume: " + e.what());
-      }
+Schedule schedule_of(const TrainOptions& opt, int64_t n_train) {
+  const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : n_train;
+  Schedule sc;
+  sc.per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
+  sc.total = sc.per_epoch * opt.epochs;
+  sc.warm = sc.per_epoch * opt.warmup_epochs;
+  return sc;
+}
+
+// Class-balanced sampling with replacement: each draw picks a class with probability 1/2, then
+// a sample of that class uniformly (= weights 1 / n_class).
+std::vector<int64_t> balanced_draws(const std::array<std::vector<int64_t>, 2>& by_class, int n, std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> coin(0, 1);
+  std::vector<int64_t> idx(static_cast<size_t>(n));
+  for (auto& i : idx) {
+    const auto& pool = by_class[coin(rng)];
+    i = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)];
+  }
+  return idx;
+}
+
+// A batch of balanced draws, each MixUp-mixed with a random partner in the batch by one
+// lambda ~ Beta(alpha, alpha), input noise added, targets label-smoothed (MODEL.md §7).
+Batch draw_batch(const TrainingSet& set, const TrainOptions& opt, std::mt19937_64& rng) {
+  const std::vector<int64_t> idx = balanced_draws(set.by_class, opt.batch, rng);
+  std::vector<int64_t> perm(idx.size());
+  std::iota(perm.begin(), perm.end(), int64_t{0});
+  std::shuffle(perm.begin(), perm.end(), rng);
+  const double lam = beta_sample(rng, opt.mixup_alpha);
+  const torch::Tensor it = torch::tensor(idx);
+  const torch::Tensor pt = torch::tensor(perm);
+  Batch b;
+  for (int j = 0; j < 4; ++j) {
+    const torch::Tensor a = set.x[j].index_select(0, it);
+    b.x[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
+  }
+  add_input_noise(b.x, opt.input_noise);
+  const torch::Tensor yb = set.y.index_select(0, it);
+  const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
+  b.target = (1.0 - opt.label_smoothing) * ymix + opt.label_smoothing / 2;
+  return b;
+}
+
+// One AdamW step on `b` at optimiser step `step` of the run: lr by warm-up and cosine,
+// lambda_KL and lambda_div annealed linearly over the run, gradients clipped. Returns the loss.
+double optimiser_step(IntentModule& module, torch::optim::AdamW& optim, const Batch& b, const TrainOptions& opt,
+                      const Schedule& sc, int64_t step) {
+  const double frac = sc.total > 1 ? static_cast<double>(step) / static_cast<double>(sc.total - 1) : 1.0;
+  const double lambda_kl = opt.kl_start + (opt.kl_end - opt.kl_start) * frac;
+  const double lambda_div = opt.div_start + (opt.div_end - opt.div_start) * frac;
+  const double lr = lr_at(step, sc.warm, sc.total, opt.lr);
+  for (auto& g : optim.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+
+  const IntentOutput o = module->forward(b.x);
+  const torch::Tensor bce = torch::binary_cross_entropy_with_logits(o.logit, b.target);
+  const torch::Tensor kl = kl_divergence(o.mu, o.logvar).mean();
+  const torch::Tensor div = -o.z0.std(/*dim=*/0, /*unbiased=*/false).mean();
+  const torch::Tensor loss = bce + lambda_kl * kl + lambda_div * div;
+  optim.zero_grad();
+  loss.backward();
+  torch::nn::utils::clip_grad_norm_(module->parameters(), opt.clip_norm);
+  optim.step();
+  return loss.item<double>();
+}
+
+// Epoch `epoch` (0-based) of the run in training mode; returns its mean loss.
+double train_epoch(IntentModule& module, TrainingState& st, const TrainingSet& set, const Schedule& sc,
+                   const TrainOptions& opt, int epoch) {
+  module->train();
+  double loss_sum = 0;
+  for (int64_t s = 0; s < sc.per_epoch; ++s) {
+    const int64_t step = static_cast<int64_t>(epoch) * sc.per_epoch + s;
+    const Batch b = draw_batch(set, opt, st.rng);
+    loss_sum += optimiser_step(module, st.optim, b, opt, sc, step);
+  }
+  return loss_sum / static_cast<double>(sc.per_epoch);
+}
+
+// Progress lines on stderr (opt.progress): at most every 5 s, and after the last epoch. Their
+// F1 is measured on a fixed stride subset of at most 2048 validation samples, at most every
+// 30 s, so monitoring costs little; the post-training fits use the full split.
+class ProgressLine {
+ public:
+  explicit ProgressLine(const ScaledSplit& val) : probe_(stride_subset(val, 2048)) {}
+
+  // After epoch `epoch` (0-based) with mean loss `loss`; `last`: the last epoch of this call.
+  void epoch_done(IntentModule& module, const TrainOptions& opt, const Schedule& sc, const RunClock& clock, int epoch,
+                  double loss, bool last) {
+    const auto now = Clock::now();
+    if (!opt.progress || !(last || due(last_print_, now, std::chrono::seconds(5)))) return;
+    last_print_ = now;
+    if (last || due(last_eval_, now, std::chrono::seconds(30))) {
+      last_eval_ = now;
+      const Predictions pv = predict(module, probe_);
+      val_f1_ = eval::search_threshold(pv.p_raw, probe_.label).f1;
     }
+    const double el = std::chrono::duration<double>(Clock::now() - clock.t0).count();
+    const double eta = el / clock.epochs_run * (opt.epochs - epoch - 1);
+    const double sps = static_cast<double>(clock.epochs_run * sc.per_epoch * opt.batch) / clock.step_seconds;
+    std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n", opt.label.c_str(),
+                 epoch + 1, opt.epochs, loss, val_f1_,
+                 lr_at(std::min(sc.total - 1, (epoch + 1) * sc.per_epoch), sc.warm, sc.total, opt.lr), sps,
+                 fmt_duration(eta).c_str());
   }
 
-  const auto x = split_tensors(data.train);
-  const torch::Tensor hard = torch::tensor(std::vector<float>(data.train.label.begin(), data.train.label.end()));
-  const torch::Tensor y = opt.soft_targets ? torch::tensor(data.train.soft_label) : hard;
-  const int64_t per_epoch = opt.samples_per_epoch > 0 ? opt.samples_per_epoch : data.train.n;
-  const int64_t steps_per_epoch = std::max<int64_t>(1, per_epoch / opt.batch);
-  const int64_t total_steps = steps_per_epoch * opt.epochs;
-  const int64_t warm_steps = steps_per_epoch * opt.warmup_epochs;
-  std::uniform_int_distribution<int> coin(0, 1);
+ private:
+  // Whether `every` has passed since `last` (always, before the first time).
+  static bool due(const std::optional<Clock::time_point>& last, Clock::time_point now, Clock::duration every) {
+    return !last || now - *last >= every;
+  }
 
-  // Progress F1 is measured on a fixed stride subset of at most 2048 validation samples, at most
-  // every 30 s, so monitoring costs little; the post-training fits use the full split.
-  const ScaledSplit val_probe = stride_subset(data.val, 2048);
-  const auto t0 = Clock::now();
-  auto last_print = t0 - std::chrono::seconds(60);
-  auto last_eval = last_print;
-  double last_loss = 0, last_val_f1 = 0;
-  double step_seconds = 0, step_cpu_seconds = 0;  // optimiser steps only (no eval, no checkpoint)
-  int epochs_run = 0;
-  for (int epoch = start_epoch; epoch < opt.epochs; ++epoch) {
-    module->train();
+  ScaledSplit probe_;
+  std::optional<Clock::time_point> last_print_, last_eval_;
+  double val_f1_ = 0;
+};
+
+// The epoch this call starts at: 0, or with a checkpoint directory the epochs done by the
+// checkpoint it resumes (restoring module and st from it).
+Result<int> start_epoch(const CheckpointDir& ck, IntentModule& module, TrainingState& st, const TrainOptions& opt) {
+  if (opt.checkpoint_dir.empty()) return 0;
+  const Result<Resumed> resumed = ck.resume(module, st);
+  if (!resumed) return resumed.status();
+  if (opt.progress && !resumed->from.empty()) {
+    std::fprintf(stderr, "[%s] resumed from %s at epoch %d\n", opt.label.c_str(), resumed->from.string().c_str(),
+                 resumed->epochs_done);
+  }
+  return resumed->epochs_done;
+}
+
+// Trains epochs [start, opt.epochs), or the first opt.stop_after_epochs of them. After each, every
+// select_every-th and the last epoch are scored on the full validation split and offered to the
+// selection, every checkpoint_every-th and the last of this call are checkpointed, and progress
+// is printed. Returns the clock of the optimiser steps.
+RunClock run_epochs(IntentModule& module, TrainingState& st, const TrainingSet& set, const Schedule& sc,
+                    const TrainingData& data, const TrainOptions& opt, const CheckpointDir& ck, int start) {
+  ProgressLine progress(data.val);
+  RunClock clock;
+  for (int epoch = start; epoch < opt.epochs; ++epoch) {
     const auto e0 = Clock::now();
     const std::clock_t c0 = std::clock();
-    double loss_sum = 0;
-    for (int64_t s = 0; s < steps_per_epoch; ++s) {
-      const int64_t step = static_cast<int64_t>(epoch) * steps_per_epoch + s;
-      // Class-balanced sampling with replacement: each draw picks a class with probability 1/2,
-      // then a sample of that class uniformly (= weights 1 / n_class).
-      std::vector<int64_t> idx(static_cast<size_t>(opt.batch));
-      for (auto& i : idx) {
-        const auto& pool = by_class[coin(rng)];
-        i = pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)];
-      }
-      std::vector<int64_t> perm(idx.size());
-      std::iota(perm.begin(), perm.end(), int64_t{0});
-      std::shuffle(perm.begin(), perm.end(), rng);
-      const double lam = beta_sample(rng, opt.mixup_alpha);
-      const torch::Tensor it = torch::tensor(idx);
-      const torch::Tensor pt = torch::tensor(perm);
-      std::array<torch::Tensor, 4> xb;
-      for (int j = 0; j < 4; ++j) {
-        const torch::Tensor a = x[j].index_select(0, it);
-        xb[j] = lam * a + (1.0 - lam) * a.index_select(0, pt);
-      }
-      add_input_noise(xb, opt.input_noise);
-      const torch::Tensor yb = y.index_select(0, it);
-      const torch::Tensor ymix = lam * yb + (1.0 - lam) * yb.index_select(0, pt);
-      const torch::Tensor target = (1.0 - opt.label_smoothing) * ymix + opt.label_smoothing / 2;
-
-      const double frac = total_steps > 1 ? static_cast<double>(step) / static_cast<double>(total_steps - 1) : 1.0;
-      const double lambda_kl = opt.kl_start + (opt.kl_end - opt.kl_start) * frac;
-      const double lambda_div = opt.div_start + (opt.div_end - opt.div_start) * frac;
-      const double lr = lr_at(step, warm_steps, total_steps, opt.lr);
-      for (auto& g : optim.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
-
-      const IntentOutput o = module->forward(xb);
-      const torch::Tensor bce = torch::binary_cross_entropy_with_logits(o.logit, target);
-      const torch::Tensor kl = kl_divergence(o.mu, o.logvar).mean();
-      const torch::Tensor div = -o.z0.std(/*dim=*/0, /*unbiased=*/false).mean();
-      const torch::Tensor loss = bce + lambda_kl * kl + lambda_div * div;
-      optim.zero_grad();
-      loss.backward();
-      torch::nn::utils::clip_grad_norm_(module->parameters(), opt.clip_norm);
-      optim.step();
-      loss_sum += loss.item<double>();
-    }
-    last_loss = loss_sum / static_cast<double>(steps_per_epoch);
-    step_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
-    step_cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    ++epochs_run;
-    const bool last = epoch + 1 == opt.epochs || (opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs);
+    const double loss = train_epoch(module, st, set, sc, opt, epoch);
+    clock.step_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
+    clock.step_cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    ++clock.epochs_run;
+    const bool stop = opt.stop_after_epochs > 0 && clock.epochs_run >= opt.stop_after_epochs;
+    const bool last = epoch + 1 == opt.epochs || stop;
     if (opt.select_every > 0 && ((epoch + 1) % opt.select_every == 0 || epoch + 1 == opt.epochs)) {
       const Predictions pv = predict(module, data.val);
-      selection.offer(epoch + 1, eval::auc_roc(pv.p_raw, data.val.label), [&] { return serialise(module); });
+      st.selection.offer(epoch + 1, eval::auc_roc(pv.p_raw, data.val.label), [&] { return serialise(module); });
     }
     if (!opt.checkpoint_dir.empty() && (last || (epoch + 1) % opt.checkpoint_every == 0)) {
-      std::error_code ec;
-      fs::remove_all(ck.next(), ec);
-      fs::create_directories(ck.next());
-      torch::save(module, (ck.next() / "module.pt").string());
-      torch::save(optim, (ck.next() / "optim.pt").string());
-      torch::save(at::detail::getDefaultCPUGenerator().get_state(), (ck.next() / "rng.pt").string());
-      std::ostringstream rs;
-      rs << rng;
-      {
-        std::ofstream out(ck.next() / "state.json");
-        nlohmann::json st{{"fingerprint", fp}, {"epoch", epoch + 1}, {"mt19937_64", rs.str()}};
-        if (!selection.empty()) {
-          nlohmann::json recs = nlohmann::json::array();
-          for (const EpochRecord& rec : selection.records()) {
-            recs.push_back({{"epoch", rec.epoch}, {"val_auc", rec.val_auc}});
-            std::ofstream(ck.next() / ("record_" + std::to_string(rec.epoch) + ".pt"), std::ios::binary) << rec.weights;
-          }
-          st["selection"] = recs;
-        }
-        out << st.dump();
-      }
-      fs::remove_all(ck.old(), ec);
-      if (fs::exists(ck.current())) fs::rename(ck.current(), ck.old());
-      fs::rename(ck.next(), ck.current());
-      fs::remove_all(ck.old(), ec);
+      ck.save(epoch + 1, module, st);
     }
-    const auto now = Clock::now();
-    const bool stop = opt.stop_after_epochs > 0 && epochs_run >= opt.stop_after_epochs;
-    if (opt.progress && (last || now - last_print >= std::chrono::seconds(5))) {
-      last_print = now;
-      if (last || now - last_eval >= std::chrono::seconds(30)) {
-        last_eval = now;
-        const Predictions pv = predict(module, val_probe);
-        last_val_f1 = eval::search_threshold(pv.p_raw, val_probe.label).f1;
-      }
-      const double vf1 = last_val_f1;
-      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double eta = el / epochs_run * (opt.epochs - epoch - 1);
-      const double sps = static_cast<double>(epochs_run * steps_per_epoch * opt.batch) / step_seconds;
-      std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f val_f1 %.4f lr %.2e %.0f samples/s ETA %s\n", opt.label.c_str(),
-                   epoch + 1, opt.epochs, last_loss, vf1,
-                   lr_at(std::min(total_steps - 1, (epoch + 1) * steps_per_epoch), warm_steps, total_steps, opt.lr),
-                   sps, fmt_duration(eta).c_str());
-    }
+    progress.epoch_done(module, opt, sc, clock, epoch, loss, last);
     if (stop) break;
   }
-  SeedResult r;
-  r.seed = opt.seed;
-  r.epochs_run = epochs_run;
-  r.best_epoch = start_epoch + epochs_run;  // the last epoch, unless selection keeps another
-  const bool finished = start_epoch + epochs_run == opt.epochs;
-  if (opt.select_every > 0 && finished && !selection.empty()) {
-    const std::vector<int> video = video_ids(data.val);
-    const EpochSelection::Choice pick =
-        selection.choose(opt.select_within_se, data.val.label, video, [&](const EpochRecord& rec) {
-          deserialise(module, rec.weights);
-          return predict(module, data.val).p_raw;
-        });
-    const EpochRecord& kept = selection.records()[pick.index];
-    deserialise(module, kept.weights);
-    r.best_epoch = kept.epoch;
-    r.best_epoch_val_auc = kept.val_auc;
-    r.selection = pick.candidates;
-    if (opt.progress) {
-      const EpochRecord& top = selection.records().back();
-      std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f; best epoch %d, %.4f)\n", opt.label.c_str(),
-                   kept.epoch, kept.val_auc, top.epoch, top.val_auc);
-    }
-  }
-  r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double draws = static_cast<double>(epochs_run * steps_per_epoch * opt.batch);
-  r.samples_per_s = step_seconds > 0 ? draws / step_seconds : 0.0;
-  r.samples_per_cpu_s = step_cpu_seconds > 0 ? draws / step_cpu_seconds : 0.0;
+  return clock;
+}
 
-  // Post-training fits (MODEL.md §5–§7): tau on val NLL, threshold on val p_cal, Mahalanobis on
-  // train mu, abstain threshold = val quantile of D2_cc at the target coverage.
-  Predictions ptr = predict(module, data.train);
-  r.val = predict(module, data.val);
-  r.test = predict(module, data.test);
-  if (opt.fit_bias) {
-    // The class-balanced sampler trains at a 50 % prior; tau alone cannot move the intercept.
-    const eval::BiasTemperature bt = eval::fit_bias_temperature(r.val.logit, data.val.label);
-    {
-      torch::NoGradGuard no_grad;
-      module->head->c2->bias.add_(bt.bias);
-    }
-    for (Predictions* p : {&r.val, &r.test}) {  // train predictions are used for mu only
-      for (size_t i = 0; i < p->logit.size(); ++i) {
-        p->logit[i] += bt.bias;
-        p->p_raw[i] = 1.0 / (1.0 + std::exp(-p->logit[i]));
-      }
-    }
-    r.logit_bias = bt.bias;
-    r.tau = bt.tau;
-  } else {
-    r.tau = eval::fit_temperature(r.val.logit, data.val.label);
+// Ends training on the weights the epoch selection chooses and records the choice in r.
+void keep_selected(IntentModule& module, const EpochSelection& selection, const ScaledSplit& val,
+                   const TrainOptions& opt, SeedResult& r) {
+  const std::vector<int> video = video_ids(val);
+  const EpochSelection::Choice pick =
+      selection.choose(opt.select_within_se, val.label, video, [&](const EpochRecord& rec) {
+        deserialise(module, rec.weights);
+        return predict(module, val).p_raw;
+      });
+  const EpochRecord& kept = selection.records()[pick.index];
+  deserialise(module, kept.weights);
+  r.best_epoch = kept.epoch;
+  r.best_epoch_val_auc = kept.val_auc;
+  r.selection = pick.candidates;
+  if (opt.progress) {
+    const EpochRecord& top = selection.records().back();
+    std::fprintf(stderr, "[%s] kept the weights of epoch %d (val AUC %.4f; best epoch %d, %.4f)\n", opt.label.c_str(),
+                 kept.epoch, kept.val_auc, top.epoch, top.val_auc);
   }
-  auto maha = eval::fit_mahalanobis(ptr.mu, data.train.label);
+}
+
+// The wall time of this call's training, and its draws per wall and per CPU second of steps.
+void record_timing(const RunClock& clock, const Schedule& sc, int batch, SeedResult& r) {
+  r.train_seconds = std::chrono::duration<double>(Clock::now() - clock.t0).count();
+  const double draws = static_cast<double>(clock.epochs_run * sc.per_epoch * batch);
+  r.samples_per_s = clock.step_seconds > 0 ? draws / clock.step_seconds : 0.0;
+  r.samples_per_cpu_s = clock.step_cpu_seconds > 0 ? draws / clock.step_cpu_seconds : 0.0;
+}
+
+// tau on validation NLL (MODEL.md §5). With fit_bias, an intercept fitted with it is folded
+// into the logit layer's bias and into r's validation and test logits: the class-balanced
+// sampler trains at a 50 % prior, and tau alone cannot move the intercept.
+void fit_tau(IntentModule& module, const std::vector<int>& val_label, bool fit_bias, SeedResult& r) {
+  if (!fit_bias) {
+    r.tau = eval::fit_temperature(r.val.logit, val_label);
+    return;
+  }
+  const eval::BiasTemperature bt = eval::fit_bias_temperature(r.val.logit, val_label);
+  {
+    torch::NoGradGuard no_grad;
+    module->head->c2->bias.add_(bt.bias);
+  }
+  for (Predictions* p : {&r.val, &r.test}) {  // train predictions are used for mu only
+    for (size_t i = 0; i < p->logit.size(); ++i) {
+      p->logit[i] += bt.bias;
+      p->p_raw[i] = 1.0 / (1.0 + std::exp(-p->logit[i]));
+    }
+  }
+  r.logit_bias = bt.bias;
+  r.tau = bt.tau;
+}
+
+// Mahalanobis statistics on train mu, abstain threshold = validation quantile of D2_cc at the
+// target coverage, then the threshold searched on validation p_cal and the validation scores.
+Status fit_ood_and_threshold(const Predictions& train, const TrainingData& data, double target_coverage,
+                             SeedResult& r) {
+  auto maha = eval::fit_mahalanobis(train.mu, data.train.label);
   if (!maha) return maha.status();
   r.maha = std::move(maha.value());
   apply_fits(r.val, r.tau, r.maha, 0.0);
-  r.abstain_threshold = eval::quantile(r.val.d2_cc, opt.target_coverage);
+  r.abstain_threshold = eval::quantile(r.val.d2_cc, target_coverage);
   apply_fits(r.val, r.tau, r.maha, r.abstain_threshold);
   apply_fits(r.test, r.tau, r.maha, r.abstain_threshold);
   const eval::ThresholdChoice th = eval::search_threshold(r.val.p_cal, data.val.label);
@@ -544,8 +560,48 @@ Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, co
   r.val_f1 = th.f1;
   r.val_mcc = th.mcc;
   r.val_auc = eval::auc_roc(r.val.p_cal, data.val.label);
+  return Status();
+}
+
+// The post-training fits (MODEL.md §5–§7) on the trained module: tau (and intercept) on val NLL,
+// Mahalanobis on train mu, abstain threshold and threshold on val; fills r.val and r.test.
+Status fit_post_training(IntentModule& module, const TrainingData& data, const TrainOptions& opt, SeedResult& r) {
+  const Predictions ptr = predict(module, data.train);
+  r.val = predict(module, data.val);
+  r.test = predict(module, data.test);
+  fit_tau(module, data.val.label, opt.fit_bias, r);
+  CURBSIDE_RETURN_IF_ERROR(fit_ood_and_threshold(ptr, data, opt.target_coverage, r));
   r.val.mu.resize(0, 0);
   r.test.mu.resize(0, 0);
+  return Status();
+}
+
+}  // namespace
+
+Result<SeedResult> train_seed(IntentModule& module, const TrainingData& data, const TrainOptions& opt) {
+  at::set_num_threads(1);
+  CURBSIDE_RETURN_IF_ERROR(opt.validate());
+  CURBSIDE_RETURN_IF_ERROR(check_data(data, opt));
+  const Result<TrainingSet> set = training_set(data.train, opt.soft_targets);
+  if (!set) return set.status();
+  module->train();
+  TrainingState st{
+      torch::optim::AdamW(module->parameters(), torch::optim::AdamWOptions(opt.lr).weight_decay(opt.weight_decay)),
+      std::mt19937_64(opt.seed * 0x9E3779B97F4A7C15ULL + 1), EpochSelection()};
+  const CheckpointDir ck(opt.checkpoint_dir, fingerprint(opt, data));
+  const Result<int> start = start_epoch(ck, module, st, opt);
+  if (!start) return start.status();
+
+  const Schedule sc = schedule_of(opt, data.train.n);
+  const RunClock clock = run_epochs(module, st, *set, sc, data, opt, ck, *start);
+  SeedResult r;
+  r.seed = opt.seed;
+  r.epochs_run = clock.epochs_run;
+  r.best_epoch = *start + clock.epochs_run;  // the last epoch, unless selection keeps another
+  const bool finished = *start + clock.epochs_run == opt.epochs;
+  if (opt.select_every > 0 && finished && !st.selection.empty()) keep_selected(module, st.selection, data.val, opt, r);
+  record_timing(clock, sc, opt.batch, r);
+  CURBSIDE_RETURN_IF_ERROR(fit_post_training(module, data, opt, r));
   return r;
 }
 
