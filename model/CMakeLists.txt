@@ -22,7 +22,7 @@ set(CURBSIDE_MODEL_SOURCES
   sample_csv.cpp
 )
 # The fixture generator must give the same bytes for every CURBSIDE_ARCH: no FMA contraction.
-set_source_files_properties(random_bundle.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(random_bundle.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(curbside_model ${CURBSIDE_MODEL_SOURCES})
 add_library(curbside::model ALIAS curbside_model)
 curbside_project_target(curbside_model)
