@@ -48,7 +48,7 @@ TEST(ClientsViz, DrawsOnFrameImagesAndWritesAnMp4OfTheTrack) {
   ::mkdir((frames + "/video_0001").c_str(), 0755);
   const cv::Mat green(180, 320, CV_8UC3, cv::Scalar(0, 200, 0));  // BGR; any size is scaled to the panel
   for (int id = 0; id < 120; ++id) {  // covers the first windows of the tiny tree, not all of them
-    char name[16];
+    char name[32];
     std::snprintf(name, sizeof name, "/%03d.jpg", id);
     ASSERT_TRUE(cv::imwrite(frames + "/video_0001" + name, green));
   }
