@@ -11,4 +11,4 @@
 #include "curbside/clients/replay_plan.hpp"
 #include "curbside/clients/subscription.hpp"
 #include "curbside/data/psi_reader.hpp"
-#include "curbside/dds/probe_frames.hpp"
+#include "curbside/dds/stamp_clock.hpp"

@@ -16,12 +16,6 @@ constexpr int kValuesPerStream = 8;
 
 }  // namespace
 
-uint64_t now_ns() {
-  return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count());
-}
-
 msg::FeatureFrame make_probe_frame(uint32_t vehicle_id, uint64_t frame_seq, int n_pedestrians) {
   msg::FeatureFrame f;
   f.vehicle_id(vehicle_id);

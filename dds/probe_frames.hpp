@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "curbside/base/status.hpp"
+#include "curbside/dds/stamp_clock.hpp"
 #include "curbside/idl/curbside.h"
 
 namespace curbside::dds {
@@ -17,7 +18,6 @@ namespace curbside::dds {
 inline constexpr const char* kProbeFramesTopic = "curbside/probe/frames";
 inline constexpr const char* kProbeEchoTopic = "curbside/probe/echo";
 
-uint64_t now_ns();
 msg::FeatureFrame make_probe_frame(uint32_t vehicle_id, uint64_t frame_seq, int n_pedestrians);
 bool probe_frame_is_intact(const msg::FeatureFrame& frame, int n_pedestrians);
 
