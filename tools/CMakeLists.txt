@@ -20,4 +20,7 @@ if(CURBSIDE_BUILD_TESTS)
             --output ${PROJECT_BINARY_DIR}/test-tmp/never_written.csv)
 endif()
 
-add_subdirectory(research)
+# Not product code: the sanitizer trees leave the research tools out.
+if(NOT CURBSIDE_SANITIZE)
+  add_subdirectory(research)
+endif()
