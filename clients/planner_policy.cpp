@@ -20,6 +20,8 @@ const char* to_string(Rule r) noexcept {
       return "crossing";
     case Rule::abstained:
       return "abstained";
+    case Rule::ambiguous:
+      return "ambiguous";
     case Rule::uncertain:
       return "uncertain";
     case Rule::anomalous:
@@ -45,13 +47,13 @@ bool is_fallback(Rule r) noexcept {
 }
 
 PedestrianVerdict decide_pedestrian(const msg::PedestrianIntent& p, const PolicyThresholds& th) {
-  if (p.decision() == msg::DECISION_ABSTAIN) return {Action::yield, Rule::abstained};
+  if (p.decision() == msg::DECISION_ABSTAIN) {
+    return {Action::yield, p.reason() == msg::REASON_AMBIGUOUS ? Rule::ambiguous : Rule::abstained};
+  }
   if (p.decision() == msg::DECISION_CROSS) return {Action::yield, Rule::crossing};
   if (p.p_cal() >= th.caution_p_cal) return {Action::caution, Rule::uncertain};
-  if (p.kl_score() >= th.caution_kl_score) return {Action::caution, Rule::anomalous};
-  if (th.abstain_threshold > 0.0f && p.d2_class() >= th.caution_d2_fraction * th.abstain_threshold) {
-    return {Action::caution, Rule::anomalous};
-  }
+  if (p.kl_percentile() >= th.caution_kl_percentile) return {Action::caution, Rule::anomalous};
+  if (p.d2_class_percentile() >= th.caution_d2_class_percentile) return {Action::caution, Rule::anomalous};
   return {Action::go, Rule::clear};
 }
 

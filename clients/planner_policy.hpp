@@ -1,7 +1,9 @@
 // The planner's risk-aware policy: one action per pedestrian (GO / CAUTION / YIELD) from the
 // service's answer, and the fallbacks that force YIELD when the answer cannot be trusted.
-// docs/clients.md has the table; every threshold is a PolicyThresholds field.
-//   PolicyThresholds th;  th.abstain_threshold = bundle.config.calibration.abstain_threshold;
+// docs/clients.md has the table; every threshold is a PolicyThresholds field. The anomaly rules
+// read the percentile fields (each score's percentile of the bundle's validation windows), so
+// their thresholds mean the same for every bundle and need nothing from it.
+//   PolicyThresholds th;  th.caution_kl_percentile = 0.99f;
 //   PedestrianVerdict v = decide_pedestrian(ped, th);               // from a msg::PedestrianIntent
 //   Action worst = vehicle_action(frame, th).action;                // most cautious over pedestrians
 // Thread safety: pure functions.
@@ -19,11 +21,12 @@ enum class Action : int { go = 0, caution = 1, yield = 2 };  // ordered: larger 
 
 // Why the action was taken (the first rule of the table that fired).
 enum class Rule : int {
-  crossing,        // decision CROSS (p_cal >= the model's threshold)                -> YIELD
-  abstained,       // decision ABSTAIN (out of distribution)                         -> YIELD
-  uncertain,       // p_cal >= caution_p_cal                                         -> CAUTION
-  anomalous,       // kl_score >= caution_kl_score or d2_class >= caution_d2_fraction x abstain threshold -> CAUTION
-  clear,           // none of the above                                              -> GO
+  crossing,   // decision CROSS (p_cal >= the model's threshold)                -> YIELD
+  abstained,  // decision ABSTAIN, reason OUT_OF_DISTRIBUTION                    -> YIELD
+  ambiguous,  // decision ABSTAIN, reason AMBIGUOUS (in distribution, low confidence) -> YIELD
+  uncertain,  // p_cal >= caution_p_cal                                         -> CAUTION
+  anomalous,  // kl_percentile >= caution_kl_percentile or d2_class_percentile >= caution_d2_class_percentile -> CAUTION
+  clear,      // none of the above                                              -> GO
   frame_status,    // the frame's status is not OK (EXPIRED, OVERLOADED, INVALID...)  -> YIELD
   stale,           // no fresh answer for this vehicle within stale_ms                -> YIELD
   service_down,    // no alive intent writer (liveliness lost)                        -> YIELD
@@ -34,11 +37,14 @@ enum class Rule : int {
 [[nodiscard]] bool is_fallback(Rule r) noexcept;       // frame_status, stale, service_down, service_state
 
 struct PolicyThresholds {
-  float caution_p_cal = 0.25f;       // NO_CROSS but p_cal at least this: CAUTION
-  float caution_kl_score = 0.75f;    // sigmoid(KL) at least this (KL >= 1.1 nats): CAUTION
-  float caution_d2_fraction = 0.8f;  // d2_class >= this x abstain_threshold: CAUTION (near the OOD edge)
-  float abstain_threshold = 0.0f;    // the bundle's calibration.abstain_threshold; <= 0 disables the D2 rule
-  int64_t stale_ms = 300;            // older answers (by receipt time) no longer count
+  float caution_p_cal = 0.25f;  // NO_CROSS but p_cal at least this: CAUTION
+  // KL above that of 99 % of the bundle's validation windows: CAUTION (> 1 disables the rule).
+  float caution_kl_percentile = 0.99f;
+  // d2_class above that of 80 % of the validation windows: CAUTION. The service abstains (out of
+  // distribution) above the bundle's target coverage, 0.9 for model/default, so this is the band
+  // just below that edge (> 1 disables the rule).
+  float caution_d2_class_percentile = 0.8f;
+  int64_t stale_ms = 300;  // older answers (by receipt time) no longer count
 };
 
 struct PedestrianVerdict {

@@ -7,19 +7,19 @@
 namespace curbside::client {
 namespace {
 
-msg::PedestrianIntent ped(msg::Decision d, float p_cal, float kl_score = 0.5f, float d2_class = 0.0f) {
+msg::PedestrianIntent ped(msg::Decision d, float p_cal, float kl_percentile = 0.5f, float d2_class_percentile = 0.5f,
+                          msg::DecisionReason reason = msg::REASON_CONFIDENT) {
   msg::PedestrianIntent p;
   p.decision(d);
+  p.reason(d == msg::DECISION_ABSTAIN && reason == msg::REASON_CONFIDENT ? msg::REASON_OUT_OF_DISTRIBUTION : reason);
   p.p_cal(p_cal);
-  p.kl_score(kl_score);
-  p.d2_class(d2_class);
+  p.kl_percentile(kl_percentile);
+  p.d2_class_percentile(d2_class_percentile);
   return p;
 }
 
 PolicyThresholds thresholds() {
-  PolicyThresholds th;  // caution_p_cal 0.25, caution_kl_score 0.75, caution_d2_fraction 0.8
-  th.abstain_threshold = 10.0f;
-  return th;
+  return PolicyThresholds();  // caution_p_cal 0.25, caution_kl_percentile 0.99, caution_d2_class_percentile 0.8
 }
 
 TEST(PlannerPolicy, FollowsTheDocumentedTableInOrder) {
@@ -31,14 +31,17 @@ TEST(PlannerPolicy, FollowsTheDocumentedTableInOrder) {
   };
   const Case cases[] = {
       {ped(msg::DECISION_CROSS, 0.9f), Action::yield, Rule::crossing},
-      {ped(msg::DECISION_CROSS, 0.51f, 0.99f, 9.9f), Action::yield, Rule::crossing},  // crossing wins over anomaly
+      {ped(msg::DECISION_CROSS, 0.51f, 0.999f, 0.99f), Action::yield, Rule::crossing},  // crossing wins over anomaly
       {ped(msg::DECISION_ABSTAIN, 0.05f), Action::yield, Rule::abstained},
+      {ped(msg::DECISION_ABSTAIN, 0.05f, 0.5f, 0.5f, msg::REASON_OUT_OF_DISTRIBUTION), Action::yield, Rule::abstained},
+      {ped(msg::DECISION_ABSTAIN, 0.45f, 0.5f, 0.5f, msg::REASON_AMBIGUOUS), Action::yield, Rule::ambiguous},
       {ped(msg::DECISION_NO_CROSS, 0.25f), Action::caution, Rule::uncertain},  // boundary: >= caution_p_cal
       {ped(msg::DECISION_NO_CROSS, 0.2499f), Action::go, Rule::clear},
-      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.75f), Action::caution, Rule::anomalous},  // kl_score boundary
-      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.7499f), Action::go, Rule::clear},
-      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 8.0f), Action::caution, Rule::anomalous},  // 0.8 x 10
-      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 7.99f), Action::go, Rule::clear},
+      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.99f), Action::caution, Rule::anomalous},  // kl_percentile boundary
+      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.9899f), Action::go, Rule::clear},
+      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 0.8f), Action::caution,
+       Rule::anomalous},  // d2_class_percentile boundary
+      {ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 0.7999f), Action::go, Rule::clear},
   };
   for (size_t i = 0; i < std::size(cases); ++i) {
     const PedestrianVerdict v = decide_pedestrian(cases[i].p, th);
@@ -47,10 +50,11 @@ TEST(PlannerPolicy, FollowsTheDocumentedTableInOrder) {
   }
 }
 
-TEST(PlannerPolicy, D2RuleIsOffWithoutAnAbstainThreshold) {
+TEST(PlannerPolicy, APercentileRuleAboveOneIsOff) {
   PolicyThresholds th;
-  th.abstain_threshold = 0.0f;
-  EXPECT_EQ(decide_pedestrian(ped(msg::DECISION_NO_CROSS, 0.1f, 0.5f, 1e6f), th).action, Action::go);
+  th.caution_kl_percentile = 1.01f;
+  th.caution_d2_class_percentile = 1.01f;
+  EXPECT_EQ(decide_pedestrian(ped(msg::DECISION_NO_CROSS, 0.1f, 1.0f, 1.0f), th).action, Action::go);
 }
 
 TEST(PlannerPolicy, VehicleTakesTheMostCautiousPedestrianAndYieldsOnBadStatus) {
@@ -83,6 +87,7 @@ TEST(PlannerPolicy, FallbacksInPriorityOrder) {
   EXPECT_TRUE(is_fallback(Rule::service_down));
   EXPECT_FALSE(is_fallback(Rule::anomalous));
   EXPECT_STREQ(to_string(Action::caution), "CAUTION");
+  EXPECT_STREQ(to_string(Rule::ambiguous), "ambiguous");
 }
 
 TEST(FrameDedup, AcceptsEachNewerFrameOncePerVehicle) {

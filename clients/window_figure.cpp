@@ -92,7 +92,10 @@ void draw_attention(cv::Mat& img, const PedestrianOutput& o) {
 void draw_numbers(cv::Mat& img, const WindowFigureInputs& in) {
   const PedestrianOutput& o = in.output;
   const Calibration& cal = in.calibration;
-  const char* decision = o.abstain ? "ABSTAIN (out of distribution)" : o.crossing ? "CROSS" : "NO_CROSS";
+  const char* decision = o.reason == AbstainReason::ambiguous ? "ABSTAIN (ambiguous)"
+                         : o.abstain                          ? "ABSTAIN (out of distribution)"
+                         : o.crossing                         ? "CROSS"
+                                                              : "NO_CROSS";
   char line[256];
   const int y = 470;
   std::snprintf(line, sizeof line, "p_cal %.3f  (p_raw %.3f, tau %.2f, threshold %.2f)  decision %s",
@@ -103,9 +106,11 @@ void draw_numbers(cv::Mat& img, const WindowFigureInputs& in) {
   cv::rectangle(img, cv::Rect(10, y + 12, static_cast<int>(400 * o.p_cal), 16), cv::Scalar(0, 0, 210), cv::FILLED);
   const int tx = 10 + static_cast<int>(400 * cal.threshold);
   cv::line(img, {tx, y + 8}, {tx, y + 32}, cv::Scalar(0, 0, 0), 2);
-  std::snprintf(line, sizeof line, "KL %.3f (score %.3f)   D2 %.2f   class-conditional D2 %.2f  (abstain above %.2f)",
-                static_cast<double>(o.kl), static_cast<double>(o.kl_score), static_cast<double>(o.d2),
-                static_cast<double>(o.d2_cc), static_cast<double>(cal.abstain_threshold));
+  std::snprintf(line, sizeof line,
+                "KL %.3f (pct %.3f)   D2 %.2f (pct %.3f)   class-conditional D2 %.2f (pct %.3f, abstain above %.2f)",
+                static_cast<double>(o.kl), static_cast<double>(o.kl_percentile), static_cast<double>(o.d2),
+                static_cast<double>(o.d2_percentile), static_cast<double>(o.d2_cc),
+                static_cast<double>(o.d2_cc_percentile), static_cast<double>(cal.abstain_threshold));
   text(img, line, {10, y + 60}, 0.55);
   std::snprintf(line, sizeof line, "label at f15: %d (soft %.2f)", in.window.label,
                 static_cast<double>(in.window.soft_label));

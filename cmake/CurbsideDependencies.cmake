@@ -12,6 +12,20 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 # whose pkg-config file carries the feature macros the library was built with.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+if(CURBSIDE_BUILD_TRAINING)
+  # XGBoost (baselines/: the gradient-boosted-trees reference learner; built with the trainer, so
+  # the serving-only build does not need it). Debian's libxgboost-dev
+  # ships the C API header and the shared library but no CMake package or pkg-config file.
+  find_path(XGBOOST_INCLUDE_DIR xgboost/c_api.h)
+  find_library(XGBOOST_LIBRARY xgboost)
+  if(NOT XGBOOST_INCLUDE_DIR OR NOT XGBOOST_LIBRARY)
+    message(FATAL_ERROR "XGBoost not found (xgboost/c_api.h and libxgboost): install Debian's libxgboost-dev "
+                        "(scripts/debian-packages.txt; docs/building.md says why it is needed)")
+  endif()
+  add_library(Curbside::XGBoost UNKNOWN IMPORTED)
+  set_target_properties(Curbside::XGBoost PROPERTIES IMPORTED_LOCATION "${XGBOOST_LIBRARY}"
+                                                     INTERFACE_INCLUDE_DIRECTORIES "${XGBOOST_INCLUDE_DIR}")
+endif()
 
 if(CURBSIDE_BUILD_TESTS)
   find_package(GTest REQUIRED)

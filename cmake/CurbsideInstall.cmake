@@ -11,7 +11,7 @@ set(CURBSIDE_INSTALL_MODEL "${CMAKE_INSTALL_DATADIR}/curbside/model")
 # Programs a user runs; the research tools and test helpers are not installed.
 set(_programs curbsided curbside-dds-probe curbside-replay curbside-planner curbside-load
     curbside-demo-bundle curbside-model curbside-infer curbside-data curbside-eval-psi curbside-synth)
-foreach(optional curbside-viz curbside-train)
+foreach(optional curbside-viz curbside-train curbside-baselines)
   if(TARGET ${optional})
     list(APPEND _programs ${optional})
   endif()

@@ -133,6 +133,43 @@ TEST(CurbsideDataExtract, SyntheticTreeCarriesTheBayesPosterior) {
   fs::remove_all(out);
 }
 
+// --state: a second tree featurised with the first tree's extractor state carries that state,
+// not one fitted on its own train split; the tree itself with its own state gives its features.
+TEST(CurbsideDataExtract, StateReusesAnotherDatasetsExtractor) {
+  const fs::path tmp = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp";
+  const fs::path tree_a = tmp / "state_tree_a", tree_b = tmp / "state_tree_b";
+  const fs::path feat_a = tmp / "state_features_a", feat_b = tmp / "state_features_b", again = tmp / "state_again";
+  for (const auto& p : {tree_a, tree_b, feat_a, feat_b, again}) fs::remove_all(p);
+  int rc = -1;
+  const std::string synth = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth";
+  ASSERT_EQ((run(synth + " --out " + tree_a.string() + " --preset tiny --seed 3", &rc), rc), 0);
+  ASSERT_EQ((run(synth + " --out " + tree_b.string() + " --preset tiny --seed 4", &rc), rc), 0);
+  std::string text = run(kTool + " extract " + tree_a.string() + " --out " + feat_a.string() + " --threads 1", &rc);
+  ASSERT_EQ(rc, 0) << text;
+  text = run(
+      kTool + " extract " + tree_b.string() + " --out " + feat_b.string() + " --threads 1 --state " + feat_a.string(),
+      &rc);
+  ASSERT_EQ(rc, 0) << text;
+  text = run(
+      kTool + " extract " + tree_a.string() + " --out " + again.string() + " --threads 1 --state " + feat_a.string(),
+      &rc);
+  ASSERT_EQ(rc, 0) << text;
+  auto a = load_feature_dataset(feat_a.string());
+  auto b = load_feature_dataset(feat_b.string());
+  auto a2 = load_feature_dataset(again.string());
+  ASSERT_TRUE(a.ok() && b.ok() && a2.ok());
+  EXPECT_EQ(b->extractor_state, a->extractor_state);
+  EXPECT_EQ(a2->split("train").situational, a->split("train").situational);
+  EXPECT_EQ(a2->split("test").situational, a->split("test").situational);
+  // A directory without an extractor state is refused, naming the file.
+  text = run(kTool + " extract " + tree_b.string() + " --out " + (tmp / "never").string() + " --state " +
+                 (tmp / "state_nothing_here").string(),
+             &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(text.find("state_nothing_here/model.json"), std::string::npos) << text;
+  for (const auto& p : {tree_a, tree_b, feat_a, feat_b, again}) fs::remove_all(p);
+}
+
 TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
   int rc = -1;
   EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("curbside-data: --out is required (see --help)\n"),

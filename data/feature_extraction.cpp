@@ -98,16 +98,21 @@ Result<FeatureSplit> extract_split(const PsiDataset& ds, const FeatureExtractor&
 Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& opt) {
   auto fx = FeatureExtractor::fit(ds, Split::train, opt.extractor);
   if (!fx) return fx.status();
+  return extract_feature_dataset(ds, opt, *fx);
+}
+
+Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& opt,
+                                               const FeatureExtractor& fx) {
   FeatureDataset out;
-  out.schema = fx->schema();
-  out.extractor_state = fx->state();
+  out.schema = fx.schema();
+  out.extractor_state = fx.state();
   size_t total = 0, base = 0;
   for (const auto& w : ds.windows) total += w.split != Split::none;
   for (Split s : {Split::train, Split::val, Split::test}) {
     auto progress = [&](size_t d, size_t) {
       if (opt.progress) opt.progress(base + d, total);
     };
-    auto split = extract_split(ds, *fx, s, opt.synthetic_truth, opt.threads, progress);
+    auto split = extract_split(ds, fx, s, opt.synthetic_truth, opt.threads, progress);
     if (!split) return split.status();
     base += static_cast<size_t>(split->n);
     if (split->n > 0) out.splits.push_back(std::move(*split));

@@ -6,6 +6,7 @@
 //   ExtractionOptions opt; opt.synthetic_truth = truth->has_value() ? &**truth : nullptr;
 //   Result<FeatureDataset> fd = extract_feature_dataset(*ds, opt);
 //   save_feature_dataset(*fd, out_dir);
+//   Result<FeatureDataset> held = extract_feature_dataset(*other, opt, FeatureExtractor::from_state(state).value());
 // Thread safety: reentrant; uses opt.threads worker threads internally.
 #pragma once
 
@@ -36,5 +37,10 @@ struct ExtractionOptions {
 
 // Fits on train, extracts train, val and test (splits without windows are left out).
 [[nodiscard]] Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& options);
+// The same with an extractor fitted elsewhere (FeatureExtractor::from_state of a training
+// dataset's or a bundle's extractor_state): a held-out tree featurised exactly as the training
+// tree was, so its inputs mean the same; options.extractor is not used.
+[[nodiscard]] Result<FeatureDataset> extract_feature_dataset(const PsiDataset& ds, const ExtractionOptions& options,
+                                                             const FeatureExtractor& fitted);
 
 }  // namespace curbside::data

@@ -2,6 +2,7 @@
 # No DDS, no dataset code and no LibTorch in here (docs/architecture.md).
 set(CURBSIDE_MODEL_SOURCES
   feature_schema.cpp
+  quantile_table.cpp
   model_config.cpp
   tensor_names.cpp
   bundle.cpp
@@ -18,6 +19,7 @@ set(CURBSIDE_MODEL_SOURCES
   inference_types.cpp
   workspace.cpp
   model.cpp
+  uncertainty_fit.cpp
   reference_forward.cpp
   sample_csv.cpp
 )
@@ -36,8 +38,8 @@ add_subdirectory(cli)
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME model_unit_tests LABEL unit
-    SOURCES feature_schema_test.cpp tensor_names_test.cpp bundle_test.cpp
-            gelu_test.cpp packed_linear_test.cpp model_test.cpp input_range_test.cpp
+    SOURCES feature_schema_test.cpp tensor_names_test.cpp bundle_test.cpp quantile_table_test.cpp
+            gelu_test.cpp packed_linear_test.cpp model_test.cpp input_range_test.cpp uncertainty_fit_test.cpp
     LIBS curbside::model)
   curbside_add_test(NAME model_golden_test LABEL golden
     SOURCES golden_test.cpp

@@ -66,6 +66,60 @@ Result<ModelDims> dims_from_json(const nlohmann::json& j, const std::string& whe
   return m;
 }
 
+nlohmann::json table_to_json(const QuantileTable& t) {
+  nlohmann::json a = nlohmann::json::array();
+  for (float v : t.knots) a.push_back(float_for_json(v));
+  return a;
+}
+
+nlohmann::json uncertainty_to_json(const UncertaintyReference& u) {
+  return {{"split", u.split},
+          {"n", u.n},
+          {"ambiguity",
+           {{"threshold", float_for_json(u.ambiguity_threshold)}, {"coverage", float_for_json(u.ambiguity_coverage)}}},
+          {"quantiles", {{"kl", table_to_json(u.kl)}, {"d2", table_to_json(u.d2)}, {"d2_cc", table_to_json(u.d2_cc)}}}};
+}
+
+Result<QuantileTable> table_from_json(const nlohmann::json& j, const char* key, const std::string& where) {
+  const std::string field = where + "." + key;
+  if (!j.contains(key) || !j[key].is_array()) return invalid_argument(field + " must be an array of numbers");
+  QuantileTable t;
+  for (size_t k = 0; k < j[key].size(); ++k) {
+    const auto& v = j[key][k];
+    if (!v.is_number()) return invalid_argument(field + "[" + std::to_string(k) + "] must be a number");
+    t.knots.push_back(static_cast<float>(v.get<double>()));
+  }
+  return t;
+}
+
+// `where` is "<json path>: uncertainty"; every message names the field under it.
+Result<UncertaintyReference> uncertainty_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) return invalid_argument(where + " must be an object");
+  UncertaintyReference u;
+  if (!j.contains("split") || !j["split"].is_string()) return invalid_argument(where + ".split must be a string");
+  u.split = j["split"].get<std::string>();
+  if (!j.contains("n") || !j["n"].is_number_integer()) return invalid_argument(where + ".n must be an integer");
+  u.n = j["n"].get<int64_t>();
+  if (!j.contains("ambiguity") || !j["ambiguity"].is_object())
+    return invalid_argument(where + ".ambiguity must be an object");
+  auto th = get_number(j["ambiguity"], "threshold", where + ".ambiguity");
+  if (!th) return th.status();
+  auto cov = get_number(j["ambiguity"], "coverage", where + ".ambiguity");
+  if (!cov) return cov.status();
+  u.ambiguity_threshold = static_cast<float>(*th);
+  u.ambiguity_coverage = static_cast<float>(*cov);
+  if (!j.contains("quantiles") || !j["quantiles"].is_object())
+    return invalid_argument(where + ".quantiles must be an object");
+  QuantileTable* tables[] = {&u.kl, &u.d2, &u.d2_cc};
+  const char* names[] = {"kl", "d2", "d2_cc"};
+  for (int k = 0; k < 3; ++k) {
+    auto t = table_from_json(j["quantiles"], names[k], where + ".quantiles");
+    if (!t) return t.status();
+    *tables[k] = std::move(t.value());
+  }
+  return u;
+}
+
 Status check_schema_matches_dims(const FeatureSchema& schema, const ModelDims& dims, const std::string& where) {
   for (int s = 0; s < kNumStreams; ++s) {
     const auto st = static_cast<Stream>(s);
@@ -131,6 +185,7 @@ nlohmann::json bundle_json(const Bundle& b) {
                       {"threshold", float_for_json(c.threshold)},
                       {"abstain_threshold", float_for_json(c.abstain_threshold)},
                       {"target_coverage", float_for_json(c.target_coverage)}};
+  j["uncertainty"] = uncertainty_to_json(b.config.uncertainty);
   j["mahalanobis"] = {{"lambda", c.maha_lambda},
                       {"class_lambda", c.maha_class_lambda},
                       {"tensors", {"maha.mean", "maha.precision", "maha.class_means", "maha.class_precision"}}};
@@ -143,6 +198,11 @@ nlohmann::json bundle_json(const Bundle& b) {
 Status check_bundle(const Bundle& b) {
   if (auto st = validate(b.config.dims); !st.ok()) return st;
   if (auto st = validate(b.config.calibration); !st.ok()) return st;
+  if (b.config.uncertainty.empty()) {
+    return invalid_argument(
+        "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity threshold; fit_uncertainty)");
+  }
+  if (auto st = validate(b.config.uncertainty); !st.ok()) return invalid_argument("bundle: " + st.message());
   CURBSIDE_RETURN_IF_ERROR(check_schema_matches_dims(b.schema, b.config.dims, "bundle"));
   return check_tensors(b.config.dims, b.tensors, "bundle");
 }
@@ -166,7 +226,21 @@ Status save_bundle(const Bundle& bundle, const std::string& dir, std::string* sh
   return Status();
 }
 
-Result<Bundle> load_bundle(const std::string& dir) {
+Status save_bundle_json(const Bundle& bundle, const std::string& dir) {
+  CURBSIDE_RETURN_IF_ERROR(check_bundle(bundle));
+  const std::string weights_path = dir + "/" + kBundleWeightsFile;
+  auto bytes = read_file_bytes(weights_path);
+  if (!bytes) return bytes.status();
+  const std::string got_sha = sha256_hex(*bytes);
+  if (got_sha != bundle.weights_sha256) {
+    return invalid_argument(weights_path + ": SHA-256 " + got_sha + " is not the bundle's weights_sha256 " +
+                            bundle.weights_sha256 + ": these are not the weights this model.json describes");
+  }
+  nlohmann::json j = bundle_json(bundle);
+  return write_file_bytes(dir + "/" + kBundleJsonFile, j.dump(2) + "\n");
+}
+
+Result<Bundle> load_bundle(const std::string& dir, UncertaintySection uncertainty) {
   const std::string json_path = dir + "/" + kBundleJsonFile;
   const std::string weights_path = dir + "/" + kBundleWeightsFile;
   auto text = read_file_bytes(json_path);
@@ -183,9 +257,16 @@ Result<Bundle> load_bundle(const std::string& dir) {
   }
   auto version = get_int(j, "format_version", json_path);
   if (!version) return version.status();
-  if (*version != kBundleFormatVersion) {
+  const bool refit = uncertainty == UncertaintySection::ignored;
+  if (*version != kBundleFormatVersion && !(refit && *version == 1)) {
+    std::string why;
+    if (*version == 1) {
+      why =
+          ": a version-1 bundle has no uncertainty section (reference quantiles, ambiguity threshold); "
+          "`curbside-model fit-uncertainty BUNDLE --features DIR` adds it";
+    }
     return invalid_argument(json_path + ": format_version " + std::to_string(*version) +
-                            " is not supported (this build reads " + std::to_string(kBundleFormatVersion) + ")");
+                            " is not supported (this build reads " + std::to_string(kBundleFormatVersion) + ")" + why);
   }
 
   Bundle b;
@@ -213,6 +294,17 @@ Result<Bundle> load_bundle(const std::string& dir) {
   b.config.calibration.maha_lambda = *lam;
   b.config.calibration.maha_class_lambda = *clam;
   if (auto st = validate(b.config.calibration); !st.ok()) return invalid_argument(json_path + ": " + st.message());
+
+  if (!refit) {
+    if (!j.contains("uncertainty")) {
+      return invalid_argument(json_path + ": uncertainty is missing (format_version " +
+                              std::to_string(kBundleFormatVersion) + " needs the reference quantiles and thresholds)");
+    }
+    auto u = uncertainty_from_json(j["uncertainty"], json_path + ": uncertainty");
+    if (!u) return u.status();
+    if (auto st = validate(*u); !st.ok()) return invalid_argument(json_path + ": " + st.message());
+    b.config.uncertainty = std::move(u.value());
+  }
 
   if (!j.contains("feature_schema")) return invalid_argument(json_path + ": feature_schema is missing");
   auto schema = FeatureSchema::from_json(j["feature_schema"]);

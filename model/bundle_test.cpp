@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -167,10 +168,90 @@ TEST(Bundle, RejectsMissingAndExtraTensors) {
 
 TEST(Bundle, RejectsUnsupportedFormatVersion) {
   const std::string dir = temp_dir("version");
-  write_unchecked(tiny(), dir, [](nlohmann::json& j) { j["format_version"] = 2; });
+  write_unchecked(tiny(), dir, [](nlohmann::json& j) { j["format_version"] = 3; });
   auto r = load_bundle(dir);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().message(), dir + "/model.json: format_version 2 is not supported (this build reads 1)");
+  EXPECT_EQ(r.status().message(), dir + "/model.json: format_version 3 is not supported (this build reads 2)");
+}
+
+TEST(Bundle, RefusesAVersion1BundleSayingWhatItLacks) {
+  const std::string dir = temp_dir("version1");
+  write_unchecked(tiny(), dir, [](nlohmann::json& j) {
+    j["format_version"] = 1;
+    j.erase("uncertainty");
+  });
+  auto r = load_bundle(dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
+  EXPECT_EQ(r.status().message(), dir +
+                                      "/model.json: format_version 1 is not supported (this build reads 2): a "
+                                      "version-1 bundle has no uncertainty section (reference quantiles, ambiguity "
+                                      "threshold); `curbside-model fit-uncertainty BUNDLE --features DIR` adds it");
+  // A refit reads it, with no uncertainty section.
+  auto refit = load_bundle(dir, UncertaintySection::ignored);
+  ASSERT_TRUE(refit.ok()) << refit.status().to_string();
+  EXPECT_TRUE(refit->config.uncertainty.empty());
+  EXPECT_EQ(check_bundle(*refit).message(),
+            "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity threshold; fit_uncertainty)");
+}
+
+TEST(Bundle, RejectsAMissingOrCorruptUncertaintySectionNamingTheField) {
+  struct Case {
+    const char* what;
+    std::function<void(nlohmann::json&)> edit;
+    std::string message;  // after "<dir>/model.json: "
+  };
+  const std::vector<Case> cases = {
+      {"missing", [](nlohmann::json& j) { j.erase("uncertainty"); },
+       "uncertainty is missing (format_version 2 needs the reference quantiles and thresholds)"},
+      {"not an object", [](nlohmann::json& j) { j["uncertainty"] = 3; }, "uncertainty must be an object"},
+      {"no split", [](nlohmann::json& j) { j["uncertainty"].erase("split"); }, "uncertainty.split must be a string"},
+      {"n zero", [](nlohmann::json& j) { j["uncertainty"]["n"] = 0; }, "uncertainty.n: 0 must be >= 1"},
+      {"no ambiguity threshold", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"].erase("threshold"); },
+       "uncertainty.ambiguity.threshold must be a number"},
+      {"ambiguity threshold below 0.5", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"]["threshold"] = 0.2; },
+       "uncertainty.ambiguity.threshold: 0.200000 must be in [0.5, 1] (a confidence)"},
+      {"coverage 0", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"]["coverage"] = 0; },
+       "uncertainty.ambiguity.coverage: 0.000000 must be in (0, 1]"},
+      {"no d2 table", [](nlohmann::json& j) { j["uncertainty"]["quantiles"].erase("d2"); },
+       "uncertainty.quantiles.d2 must be an array of numbers"},
+      {"a knot that is text", [](nlohmann::json& j) { j["uncertainty"]["quantiles"]["kl"][7] = "NaN"; },
+       "uncertainty.quantiles.kl[7] must be a number"},
+      {"one knot", [](nlohmann::json& j) { j["uncertainty"]["quantiles"]["d2_cc"] = {1.0}; },
+       "uncertainty.quantiles.d2_cc: 1 knots, expected 2..4097"},
+      {"knots out of order", [](nlohmann::json& j) { j["uncertainty"]["quantiles"]["d2"][5] = -1.0; },
+       "uncertainty.quantiles.d2: knot 5 = -1.000000 is below knot 4 = 0.096000 (knots must be non-decreasing)"},
+  };
+  for (const auto& c : cases) {
+    const std::string dir = temp_dir("uncertainty");
+    write_unchecked(tiny(), dir, c.edit);
+    auto r = load_bundle(dir);
+    ASSERT_FALSE(r.ok()) << c.what;
+    EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument) << c.what;
+    EXPECT_EQ(r.status().message(), dir + "/model.json: " + c.message) << c.what;
+  }
+}
+
+TEST(Bundle, SaveBundleJsonRewritesModelJsonAndKeepsTheWeights) {
+  const std::string dir = temp_dir("json_only");
+  std::string sha;
+  ASSERT_TRUE(save_bundle(tiny(), dir, &sha).ok());
+  auto weights_before = read_file_bytes(dir + "/model.safetensors");
+  auto b = load_bundle(dir);
+  ASSERT_TRUE(b.ok());
+  b->config.uncertainty.ambiguity_threshold = 0.75f;
+  ASSERT_TRUE(save_bundle_json(*b, dir).ok());
+  auto again = load_bundle(dir);
+  ASSERT_TRUE(again.ok()) << again.status().to_string();
+  EXPECT_EQ(again->config.uncertainty.ambiguity_threshold, 0.75f);
+  EXPECT_EQ(again->weights_sha256, sha);
+  EXPECT_EQ(*read_file_bytes(dir + "/model.safetensors"), *weights_before);
+  // Weights that are not the bundle's: refused, nothing written.
+  Bundle other = *b;
+  other.weights_sha256 = std::string(64, '0');
+  const Status st = save_bundle_json(other, dir);
+  EXPECT_EQ(st.code(), ErrorCode::invalid_argument);
+  EXPECT_NE(st.message().find("is not the bundle's weights_sha256 0000"), std::string::npos) << st.message();
 }
 
 TEST(Bundle, RejectsSchemaHashMismatch) {

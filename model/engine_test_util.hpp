@@ -55,9 +55,11 @@ inline bool overflows_float(const ReferenceOutput& ref) {
   return std::abs(ref.d2) > fmax || std::abs(ref.d2_cc) > fmax;
 }
 
-inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceOutput& ref, const Calibration& cal,
+inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceOutput& ref, const ModelConfig& config,
                                      const std::string& where, Tolerance tol = Tolerance()) {
   const double fmax = 3.4028234663852886e38;
+  const Calibration& cal = config.calibration;
+  const UncertaintyReference& unc = config.uncertainty;
   if (overflows_float(ref)) {
     EXPECT_EQ(o.status, ErrorCode::internal) << where << ": " << describe(o.error);
     EXPECT_EQ(o.error.problem, InputProblem::non_finite_output) << where;
@@ -80,8 +82,21 @@ inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceO
   EXPECT_NEAR(o.kl_score, ref.kl_score, tol.p) << where;
   EXPECT_NEAR(o.d2, ref.d2, tol.d2_rel * std::max(1.0, std::abs(ref.d2))) << where << " d2";
   EXPECT_NEAR(o.d2_cc, ref.d2_cc, tol.d2_rel * std::max(1.0, std::abs(ref.d2_cc))) << where << " d2_cc";
-  if (std::abs(ref.d2_cc - cal.abstain_threshold) > 1e-3 * std::max(1.0, ref.d2_cc)) {
+  // Percentiles: the engine's lies between the reference's at the score minus and plus its
+  // tolerance (the map is monotone), so a steep table stretches the bound with it.
+  auto expect_bracketed = [&](const QuantileTable& t, float got, double x, const char* name) {
+    const double delta = tol.d2_rel * std::max(1.0, std::abs(x));
+    const float lo = t.percentile(static_cast<float>(x - delta)), hi = t.percentile(static_cast<float>(x + delta));
+    EXPECT_GE(got, lo - 1e-6f) << where << " " << name;
+    EXPECT_LE(got, hi + 1e-6f) << where << " " << name;
+  };
+  expect_bracketed(unc.kl, o.kl_percentile, ref.kl, "kl_percentile");
+  expect_bracketed(unc.d2, o.d2_percentile, ref.d2, "d2_percentile");
+  expect_bracketed(unc.d2_cc, o.d2_cc_percentile, ref.d2_cc, "d2_cc_percentile");
+  if (std::abs(ref.d2_cc - cal.abstain_threshold) > 1e-3 * std::max(1.0, ref.d2_cc) &&
+      std::abs(ref.confidence - unc.ambiguity_threshold) > tol.p) {
     EXPECT_EQ(o.abstain, ref.abstain) << where;
+    EXPECT_EQ(o.reason, ref.reason) << where;
   }
   for (int t = 0; t < 4; ++t) {
     double row = 0;

@@ -61,11 +61,25 @@ std::string describe(const InputError& e) {
   return "unknown input error";
 }
 
+const char* to_string(AbstainReason r) noexcept {
+  switch (r) {
+    case AbstainReason::none:
+      return "none";
+    case AbstainReason::out_of_distribution:
+      return "out_of_distribution";
+    case AbstainReason::ambiguous:
+      return "ambiguous";
+  }
+  return "?";
+}
+
 void set_rejected_outputs(PedestrianOutput& o) noexcept {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   o.logit = o.p_raw = o.p_cal = o.confidence = o.kl = o.kl_score = o.d2 = o.d2_cc = nan;
+  o.kl_percentile = o.d2_percentile = o.d2_cc_percentile = nan;
   o.crossing = false;
   o.abstain = true;
+  o.reason = AbstainReason::none;
   for (auto& row : o.attention) {
     for (float& a : row) a = nan;
   }

@@ -67,25 +67,40 @@ inline constexpr int kNumOutputs = 8 + 16;
 // "output kl is infinite (inputs finite and in range)". Allocates: not for the hot path.
 [[nodiscard]] std::string describe(const InputError& e);
 
+// Why an answered row abstains (docs/model.md, "Uncertainty"). Out of distribution wins when both
+// hold: off the training distribution the confidence itself is not calibrated.
+enum class AbstainReason : uint8_t {
+  none = 0,             // decided: CROSS / NO_CROSS (and every rejected row, which is no decision)
+  out_of_distribution,  // d2_cc > calibration.abstain_threshold (MODEL.md §6)
+  ambiguous,            // in distribution, confidence < uncertainty.ambiguity_threshold
+};
+[[nodiscard]] const char* to_string(AbstainReason r) noexcept;  // "none", "out_of_distribution", "ambiguous"
+
 struct PedestrianOutput {
   ErrorCode status = ErrorCode::ok;  // ok; invalid_argument (input refused) or internal
                                      // (non_finite_output) with `error` set
   InputError error;
-  float logit = 0.0f;          // §5; NaN when status != ok (as are all floats below)
-  float p_raw = 0.0f;          // sigmoid(logit)
-  float p_cal = 0.0f;          // sigmoid(logit / tau)
-  bool crossing = false;       // p_cal >= threshold
-  float confidence = 0.0f;     // max(p_cal, 1 - p_cal)
-  float kl = 0.0f;             // §6
-  float kl_score = 0.0f;       // sigmoid(kl)
-  float d2 = 0.0f;             // class-agnostic Mahalanobis D²
-  float d2_cc = 0.0f;          // class-conditional D² (min over classes)
-  bool abstain = false;        // d2_cc > abstain_threshold (true for rejected rows)
+  float logit = 0.0f;       // §5; NaN when status != ok (as are all floats below)
+  float p_raw = 0.0f;       // sigmoid(logit)
+  float p_cal = 0.0f;       // sigmoid(logit / tau)
+  bool crossing = false;    // p_cal >= threshold
+  float confidence = 0.0f;  // max(p_cal, 1 - p_cal)
+  float kl = 0.0f;          // §6
+  float kl_score = 0.0f;    // sigmoid(kl)
+  float d2 = 0.0f;          // class-agnostic Mahalanobis D²
+  float d2_cc = 0.0f;       // class-conditional D² (min over classes)
+  // Percentiles in [0, 1] of the bundle's reference distributions (uncertainty.quantiles,
+  // QuantileTable::percentile): the fraction of reference windows with a score at most this one.
+  float kl_percentile = 0.0f;
+  float d2_percentile = 0.0f;
+  float d2_cc_percentile = 0.0f;
+  bool abstain = false;  // reason != none (true for rejected rows)
+  AbstainReason reason = AbstainReason::none;
   float attention[4][4] = {};  // head-averaged cross-stream attention, rows sum to 1 (a,p,s,i)
 };
 
-// A rejected row's outputs: every float NaN, crossing false, abstain true (status and error are
-// the caller's). Hot-path safe.
+// A rejected row's outputs: every float NaN, crossing false, abstain true with reason none
+// (status and error are the caller's). Hot-path safe.
 void set_rejected_outputs(PedestrianOutput& o) noexcept;
 
 // The engine's last step for an answered row: if o.status is ok and any output float is not

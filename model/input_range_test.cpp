@@ -151,8 +151,7 @@ TEST(InputRange, AValueAtExactlyTheBoundIsAcceptedWithFiniteOutputs) {
     testing::Tolerance tol;
     tol.logit = 1e-4 * std::max(1.0, std::abs(ref->logit));
     tol.d2_rel = 1e-3;
-    testing::expect_matches_reference(out[r], *ref, b.config.calibration, "at the bound, row " + std::to_string(r),
-                                      tol);
+    testing::expect_matches_reference(out[r], *ref, b.config, "at the bound, row " + std::to_string(r), tol);
   }
 }
 

@@ -219,6 +219,7 @@ void Model::forward_chunk(const RawSample* samples, int rows, Workspace& ws, Ped
   const ModelDims& dm = config_.dims;
   const int d = dm.d;
   const Calibration& cal = config_.calibration;
+  const UncertaintyReference& unc = config_.uncertainty;
 
   // §1 inputs. A rejected row is computed on zeros (keeps the batch dense) and overwritten below.
   for (int r = 0; r < rows; ++r) {
@@ -292,7 +293,19 @@ void Model::forward_chunk(const RawSample* samples, int rows, Workspace& ws, Ped
     o.kl_score = 1.0f / (1.0f + std::exp(-o.kl));
     o.d2 = ws.d2_[r];
     o.d2_cc = ws.d2cc_[r];
-    o.abstain = o.d2_cc > cal.abstain_threshold;
+    // Percentiles of the reference distributions, then the two abstain reasons (docs/model.md,
+    // "Uncertainty"): out of distribution (MODEL.md §6) wins over ambiguous.
+    o.kl_percentile = unc.kl.percentile(o.kl);
+    o.d2_percentile = unc.d2.percentile(o.d2);
+    o.d2_cc_percentile = unc.d2_cc.percentile(o.d2_cc);
+    if (o.d2_cc > cal.abstain_threshold) {
+      o.reason = AbstainReason::out_of_distribution;
+    } else if (o.confidence < unc.ambiguity_threshold) {
+      o.reason = AbstainReason::ambiguous;
+    } else {
+      o.reason = AbstainReason::none;
+    }
+    o.abstain = o.reason != AbstainReason::none;
     std::memcpy(o.attention, ws.attn_ + r * 16, sizeof(o.attention));
     // Never ok with a NaN or an infinity (an input far out of distribution can still overflow
     // float elsewhere): such a row is answered internal / non_finite_output.

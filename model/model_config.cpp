@@ -54,4 +54,21 @@ Status validate(const Calibration& c) {
   return Status();
 }
 
+Status validate(const UncertaintyReference& u) {
+  if (u.split.empty()) return invalid_argument("uncertainty.split: must name the reference split");
+  if (u.n < 1) return invalid_argument("uncertainty.n: " + std::to_string(u.n) + " must be >= 1");
+  CURBSIDE_RETURN_IF_ERROR(validate(u.kl, "uncertainty.quantiles.kl"));
+  CURBSIDE_RETURN_IF_ERROR(validate(u.d2, "uncertainty.quantiles.d2"));
+  CURBSIDE_RETURN_IF_ERROR(validate(u.d2_cc, "uncertainty.quantiles.d2_cc"));
+  if (!std::isfinite(u.ambiguity_threshold) || u.ambiguity_threshold < 0.5f || u.ambiguity_threshold > 1.0f) {
+    return invalid_argument("uncertainty.ambiguity.threshold: " + std::to_string(u.ambiguity_threshold) +
+                            " must be in [0.5, 1] (a confidence)");
+  }
+  if (!std::isfinite(u.ambiguity_coverage) || u.ambiguity_coverage <= 0.0f || u.ambiguity_coverage > 1.0f) {
+    return invalid_argument("uncertainty.ambiguity.coverage: " + std::to_string(u.ambiguity_coverage) +
+                            " must be in (0, 1]");
+  }
+  return Status();
+}
+
 }  // namespace curbside

@@ -7,9 +7,12 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <string>
 
 #include "curbside/base/status.hpp"
 #include "curbside/model/feature_schema.hpp"
+#include "curbside/model/quantile_table.hpp"
 
 namespace curbside {
 
@@ -35,7 +38,8 @@ ModelDims default_dims(int n_att, int n_pos, int n_sit, int n_int);
 // input width > 0. The message names the offending field ("dims.heads: 3 does not divide d = 128").
 [[nodiscard]] Status validate(const ModelDims& dims);
 
-// Post-hoc calibration and selective prediction (MODEL.md §5, §6).
+// Post-hoc calibration and selective prediction (MODEL.md §5, §6). abstain_threshold is the
+// out-of-distribution gate of the two abstain reasons (AbstainReason, inference_types.hpp).
 struct Calibration {
   float tau = 1.0f;                // temperature: p_cal = sigmoid(logit / tau); > 0
   float threshold = 0.5f;          // crossing = p_cal >= threshold; in [0, 1]
@@ -49,9 +53,31 @@ struct Calibration {
 
 [[nodiscard]] Status validate(const Calibration& c);
 
+// Where MODEL.md is silent (docs/model.md, "Uncertainty"): the reference distribution of each
+// anomaly score, which the engine publishes each score's percentile of, and the ambiguity gate,
+// the second abstain reason. Fitted by fit_uncertainty (uncertainty_fit.hpp) on the reference
+// split with the serving engine; model.json `uncertainty`.
+struct UncertaintyReference {
+  std::string split;            // the reference windows: "val" (a feature dataset's validation split)
+  int64_t n = 0;                // windows answered ok in it, the population of every table and threshold
+  QuantileTable kl, d2, d2_cc;  // the engine's kl, d2 and d2_cc over those windows
+  // In distribution (d2_cc <= abstain_threshold) with confidence < ambiguity_threshold: abstain,
+  // ambiguous. The (1 - ambiguity_coverage) quantile of the confidence of the reference windows
+  // that are in distribution; in [0.5, 1] (confidence is max(p_cal, 1 - p_cal)).
+  float ambiguity_threshold = 0.5f;
+  float ambiguity_coverage = 0.9f;  // the target it was chosen for; in (0, 1]
+
+  bool empty() const noexcept { return kl.empty() && d2.empty() && d2_cc.empty(); }
+};
+
+// split non-empty, n >= 1, the three tables valid (validate(QuantileTable)), the threshold and
+// coverage in range. Messages name the field ("uncertainty.quantiles.kl: 1 knots, ...").
+[[nodiscard]] Status validate(const UncertaintyReference& u);
+
 struct ModelConfig {
   ModelDims dims;
   Calibration calibration;
+  UncertaintyReference uncertainty;
 };
 
 }  // namespace curbside

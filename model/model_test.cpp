@@ -29,8 +29,7 @@ void check_batch(const Bundle& b, const Model& model, Workspace& ws, int n, unsi
   for (int i = 0; i < n; ++i) {
     auto ref = reference_forward(b, rows.att[i], rows.pos[i], rows.sit[i]);
     ASSERT_TRUE(ref.ok()) << ref.status().to_string();
-    expect_matches_reference(out[i], *ref, b.config.calibration,
-                             "batch " + std::to_string(n) + " row " + std::to_string(i), tol);
+    expect_matches_reference(out[i], *ref, b.config, "batch " + std::to_string(n) + " row " + std::to_string(i), tol);
   }
 }
 
@@ -122,7 +121,7 @@ TEST(Engine, ExtremeInputsAndLargeWeightsStillMatchReference) {
     // Saturated inputs give logits of large magnitude: compare the logit relatively.
     testing::Tolerance tol = loose;
     tol.logit = 1e-4 * std::max(1.0, std::abs(ref->logit));
-    expect_matches_reference(out[i], *ref, b.config.calibration, "extreme row " + std::to_string(i), tol);
+    expect_matches_reference(out[i], *ref, b.config, "extreme row " + std::to_string(i), tol);
   }
 }
 
@@ -163,7 +162,7 @@ TEST(Engine, BadRowsAreRejectedIndividuallyAndTheRestAnswered) {
   EXPECT_TRUE(out[5].abstain);
   auto ref = reference_forward(b, r.att[0], r.pos[0], r.sit[0]);
   ASSERT_TRUE(ref.ok());
-  expect_matches_reference(out[0], *ref, b.config.calibration, "good row");
+  expect_matches_reference(out[0], *ref, b.config, "good row");
 }
 
 TEST(Engine, MuOnRequestMatchesReference) {

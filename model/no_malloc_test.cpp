@@ -7,6 +7,7 @@
 //     replaced in this binary and counted on the test thread while a Guard lives.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <limits>
@@ -117,6 +118,51 @@ TEST(NoMalloc, TheNonFiniteOutputGuardNeverAllocates) {
   EXPECT_TRUE(rejected);
   EXPECT_EQ(o.status, ErrorCode::internal);
   EXPECT_EQ(allocations, 0);
+}
+
+TEST(NoMalloc, PercentilesAndBothAbstainReasonsNeverAllocate) {
+  // The abstain threshold at the rows' median d2_cc and the ambiguity threshold at their median
+  // confidence put rows on every branch of the decision: decided, ambiguous, out of distribution.
+  Bundle b = make_random_bundle(RandomBundleOptions{});
+  const auto rows = testing::random_rows(b.config.dims, 64, 9);
+  const auto samples = rows.samples();
+  std::vector<PedestrianOutput> out(64);
+  {
+    auto first = Model::from_bundle(b);
+    ASSERT_TRUE(first.ok()) << first.status().to_string();
+    auto ws = Workspace::create(**first, 64);
+    ASSERT_EQ((*first)->infer(samples.data(), 64, *ws, out.data()), ErrorCode::ok);
+    std::vector<float> d2cc, conf;
+    for (const auto& o : out) {
+      d2cc.push_back(o.d2_cc);
+      conf.push_back(o.confidence);
+    }
+    std::sort(d2cc.begin(), d2cc.end());
+    std::sort(conf.begin(), conf.end());
+    b.config.calibration.abstain_threshold = d2cc[32];
+    b.config.uncertainty.ambiguity_threshold = conf[32];
+  }
+  auto model = Model::from_bundle(b);
+  ASSERT_TRUE(model.ok()) << model.status().to_string();
+  auto ws = Workspace::create(**model, 64);
+  ASSERT_TRUE(ws.ok());
+  long allocations = -1;
+  {
+    Guard g;
+    ASSERT_EQ((*model)->infer(samples.data(), 64, *ws, out.data()), ErrorCode::ok);
+    allocations = g.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  int seen[3] = {0, 0, 0};
+  for (const auto& o : out) {
+    ASSERT_EQ(o.status, ErrorCode::ok);
+    ++seen[static_cast<int>(o.reason)];
+    ASSERT_GE(o.d2_cc_percentile, 0.0f);
+    ASSERT_LE(o.d2_cc_percentile, 1.0f);
+  }
+  EXPECT_GT(seen[static_cast<int>(AbstainReason::none)], 0);
+  EXPECT_GT(seen[static_cast<int>(AbstainReason::ambiguous)], 0);
+  EXPECT_GT(seen[static_cast<int>(AbstainReason::out_of_distribution)], 0);
 }
 
 TEST(NoMalloc, TinyModelInferNeverAllocatesForBatch1To64) { run_all_batch_sizes(RandomBundleOptions{}, 64, 1); }

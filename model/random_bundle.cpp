@@ -80,6 +80,20 @@ Bundle make_random_bundle(const RandomBundleOptions& o) {
   c.target_coverage = 0.9f;
   c.maha_lambda = 1e-6;
   c.maha_class_lambda = 1e-6;
+  // A synthetic uncertainty reference (no engine run, so the bytes do not depend on the ISA):
+  // 101 knots spanning the scores a tiny random model gives, KL's curved, and an ambiguity
+  // threshold some random rows fall below (their confidence lies near 0.5).
+  auto& u = b.config.uncertainty;
+  u.split = "synthetic";
+  u.n = 1000;
+  u.ambiguity_threshold = 0.52f;
+  u.ambiguity_coverage = 0.9f;
+  for (int k = 0; k < kQuantileKnots; ++k) {
+    const float q = static_cast<float>(k) / static_cast<float>(kQuantileKnots - 1);
+    u.kl.knots.push_back(0.5f * q * q);
+    u.d2.knots.push_back(0.6f * static_cast<float>(o.d_z) * q);
+    u.d2_cc.knots.push_back(0.5f * static_cast<float>(o.d_z) * q);
+  }
   b.provenance = {{"generator", "make_random_bundle"}, {"seed", o.seed}, {"weight_scale", o.weight_scale}};
   b.metrics = nlohmann::json::object();
   b.extractor_state = {{"note", "random test bundle: no extractor"}};

@@ -51,6 +51,19 @@ Vec gelu(Vec x) {
 }
 double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
+// The percentile of x in a quantile table, the plain way: a linear scan for the last knot at or
+// below x, then linear interpolation to the next (0 below the first knot, 1 from the last on).
+double table_percentile(const std::vector<float>& knots, double x) {
+  const std::size_t n = knots.size();
+  if (n < 2 || std::isnan(x)) return std::nan("");
+  if (x < knots[0]) return 0.0;
+  if (x >= knots[n - 1]) return 1.0;
+  std::size_t k = 0;
+  while (k + 1 < n && knots[k + 1] <= x) ++k;
+  return (static_cast<double>(k) + (x - knots[k]) / (static_cast<double>(knots[k + 1]) - knots[k])) /
+         static_cast<double>(n - 1);
+}
+
 // PyTorch MultiheadAttention over 4 tokens: returns per-token outputs and head-averaged weights.
 std::vector<Vec> mha(const Ref& r, const std::string& p, const std::vector<Vec>& x, int heads, double A[4][4]) {
   const int d = static_cast<int>(x[0].size());
@@ -204,7 +217,17 @@ Result<ReferenceOutput> reference_forward(const Bundle& bundle, const std::vecto
   const double c0 = mahalanobis(out.mu, r.w("maha.class_means"), 0, r.w("maha.class_precision"));
   const double c1 = mahalanobis(out.mu, r.w("maha.class_means"), out.mu.size(), r.w("maha.class_precision"));
   out.d2_cc = std::min(c0, c1);
-  out.abstain = out.d2_cc > cal.abstain_threshold;
+  // Percentiles and abstain reasons (docs/model.md, "Uncertainty"), in double.
+  const UncertaintyReference& u = bundle.config.uncertainty;
+  out.kl_percentile = table_percentile(u.kl.knots, out.kl);
+  out.d2_percentile = table_percentile(u.d2.knots, out.d2);
+  out.d2_cc_percentile = table_percentile(u.d2_cc.knots, out.d2_cc);
+  if (out.d2_cc > cal.abstain_threshold) {
+    out.reason = AbstainReason::out_of_distribution;
+  } else if (out.confidence < u.ambiguity_threshold) {
+    out.reason = AbstainReason::ambiguous;
+  }
+  out.abstain = out.reason != AbstainReason::none;
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "curbside/model/bundle.hpp"
+#include "curbside/model/inference_types.hpp"
 
 namespace curbside {
 
@@ -15,7 +16,9 @@ struct ReferenceOutput {
   double logit = 0, p_raw = 0, p_cal = 0;
   bool crossing = false;
   double confidence = 0, kl = 0, kl_score = 0, d2 = 0, d2_cc = 0;
+  double kl_percentile = 0, d2_percentile = 0, d2_cc_percentile = 0;  // of the bundle's uncertainty tables
   bool abstain = false;
+  AbstainReason reason = AbstainReason::none;
   double attention[4][4] = {};
   std::vector<double> mu;
 };

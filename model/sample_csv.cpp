@@ -147,8 +147,10 @@ std::string describe(const InputError& e, const FeatureSchema& schema) {
 }
 
 std::vector<std::string> output_columns(int d_z_mu) {
-  std::vector<std::string> c = {"row",      "id",         "status", "error",    "logit", "p_raw", "p_cal",
-                                "crossing", "confidence", "kl",     "kl_score", "d2",    "d2_cc", "abstain"};
+  std::vector<std::string> c = {
+      "row",        "id",    "status",   "error", "logit", "p_raw",         "p_cal",         "crossing",
+      "confidence", "kl",    "kl_score", "d2",    "d2_cc", "kl_percentile", "d2_percentile", "d2_cc_percentile",
+      "abstain",    "reason"};
   for (int t = 0; t < 4; ++t) {
     for (int u = 0; u < 4; ++u) {
       c.push_back(std::string("A_") + short_name(static_cast<Stream>(t)) + "_" + short_name(static_cast<Stream>(u)));
@@ -180,9 +182,10 @@ std::string output_csv_row(int row, const std::string& id, const PedestrianOutpu
   const float vals[] = {o.logit, o.p_raw, o.p_cal};
   for (float v : vals) s += "," + fmt(v);
   s += std::string(",") + (o.crossing ? "1" : "0");
-  const float vals2[] = {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc};
+  const float vals2[] = {o.confidence,      o.kl, o.kl_score, o.d2, o.d2_cc, o.kl_percentile, o.d2_percentile,
+                         o.d2_cc_percentile};
   for (float v : vals2) s += "," + fmt(v);
-  s += std::string(",") + (o.abstain ? "1" : "0");
+  s += std::string(",") + (o.abstain ? "1" : "0") + "," + to_string(o.reason);
   for (int t = 0; t < 4; ++t)
     for (int u = 0; u < 4; ++u) s += "," + fmt(o.attention[t][u]);
   for (int k = 0; k < d_z_mu && mu; ++k) s += "," + fmt(mu[k]);

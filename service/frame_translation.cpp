@@ -214,6 +214,20 @@ void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentF
   intent.pedestrians().clear();
 }
 
+msg::DecisionReason decision_reason(const PedestrianOutput& o) noexcept {
+  switch (o.reason) {
+    case AbstainReason::out_of_distribution:
+      return msg::REASON_OUT_OF_DISTRIBUTION;
+    case AbstainReason::ambiguous:
+      return msg::REASON_AMBIGUOUS;
+    case AbstainReason::none:
+      break;
+  }
+  // An abstaining row always has a reason (the engine's rule); a rejected one is never an OK
+  // pedestrian. Out of distribution is the conservative reading of an abstain without one.
+  return o.abstain ? msg::REASON_OUT_OF_DISTRIBUTION : msg::REASON_CONFIDENT;
+}
+
 void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept {
   auto& peds = intent.pedestrians();
   peds.resize(static_cast<size_t>(slot.n_pedestrians));  // within the reserved capacity
@@ -224,16 +238,14 @@ void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out,
     d.p_raw(o.p_raw);
     d.p_cal(o.p_cal);
     d.confidence(o.confidence);
-    if (o.abstain) {
-      d.decision(msg::DECISION_ABSTAIN);
-      d.reason(msg::REASON_OUT_OF_DISTRIBUTION);
-    } else {
-      d.decision(o.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS);
-      d.reason(msg::REASON_CONFIDENT);
-    }
+    d.decision(o.abstain ? msg::DECISION_ABSTAIN : (o.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+    d.reason(decision_reason(o));
     d.kl_score(o.kl_score);
     d.d2(o.d2);
     d.d2_class(o.d2_cc);
+    d.kl_percentile(o.kl_percentile);
+    d.d2_percentile(o.d2_percentile);
+    d.d2_class_percentile(o.d2_cc_percentile);
     for (int t = 0; t < 4; ++t) {
       for (int u = 0; u < 4; ++u) d.attention()[static_cast<size_t>(t * 4 + u)] = o.attention[t][u];
     }
@@ -265,6 +277,9 @@ void mirror_intent(const msg::IntentFrame& in, curbside_msgs::msg::dds_::IntentF
     d.kl_score(s.kl_score());
     d.d2(s.d2());
     d.d2_class(s.d2_class());
+    d.kl_percentile(s.kl_percentile());
+    d.d2_percentile(s.d2_percentile());
+    d.d2_class_percentile(s.d2_class_percentile());
     d.attention() = s.attention();
   }
 }

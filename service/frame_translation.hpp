@@ -47,7 +47,11 @@ void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent);
 void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept;
 // A non-OK answer: status and message, no pedestrians.
 void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentFrame& intent) noexcept;
-// An OK answer: one PedestrianIntent per slot pedestrian from out[0..slot.n_pedestrians).
+// The IDL reason of an answered row: AbstainReason out_of_distribution / ambiguous map to
+// REASON_OUT_OF_DISTRIBUTION / REASON_AMBIGUOUS, none to REASON_CONFIDENT.
+msg::DecisionReason decision_reason(const PedestrianOutput& out) noexcept;
+// An OK answer: one PedestrianIntent per slot pedestrian from out[0..slot.n_pedestrians)
+// (decision, reason, scores, their percentiles, attention).
 void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept;
 
 // The unkeyed ROS 2 mirror of an answer.

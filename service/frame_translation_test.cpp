@@ -149,9 +149,9 @@ TEST_F(FrameTranslation, HeaderAndDecodeErrorsNameTheirField) {
 }
 
 TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {
-  const auto f = frame(2);
+  const auto f = frame(3);
   translate_frame(f, *model_, 42, *slot_);
-  PedestrianOutput out[2];
+  PedestrianOutput out[3];
   out[0].p_raw = 0.25f;
   out[0].p_cal = 0.3f;
   out[0].crossing = false;
@@ -159,15 +159,22 @@ TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {
   out[0].kl_score = 0.5f;
   out[0].d2 = 3.0f;
   out[0].d2_cc = 2.0f;
+  out[0].kl_percentile = 0.125f;
+  out[0].d2_percentile = 0.5f;
+  out[0].d2_cc_percentile = 0.875f;
   out[0].attention[1][2] = 0.75f;
   out[1] = out[0];
   out[1].crossing = true;
   out[1].abstain = true;
+  out[1].reason = AbstainReason::out_of_distribution;
+  out[2] = out[0];
+  out[2].abstain = true;
+  out[2].reason = AbstainReason::ambiguous;
   msg::IntentFrame intent;
   prepare_intent(intent);
   fill_intent_header(*slot_, *model_, intent);
   fill_intent_pedestrians(*slot_, out, intent);
-  ASSERT_EQ(intent.pedestrians().size(), 2u);
+  ASSERT_EQ(intent.pedestrians().size(), 3u);
   EXPECT_EQ(intent.vehicle_id(), 7u);
   EXPECT_EQ(intent.model().name().to_string(), model_->name);
   EXPECT_EQ(intent.pedestrians()[0].decision(), msg::DECISION_NO_CROSS);
@@ -176,13 +183,22 @@ TEST_F(FrameTranslation, IntentCarriesEngineOutputsAndDecision) {
   EXPECT_EQ(intent.pedestrians()[1].decision(), msg::DECISION_ABSTAIN);
   EXPECT_EQ(intent.pedestrians()[1].reason(), msg::REASON_OUT_OF_DISTRIBUTION);
   EXPECT_EQ(intent.pedestrians()[1].track_id(), 1001u);
+  EXPECT_EQ(intent.pedestrians()[2].decision(), msg::DECISION_ABSTAIN);
+  EXPECT_EQ(intent.pedestrians()[2].reason(), msg::REASON_AMBIGUOUS);
+  EXPECT_EQ(intent.pedestrians()[0].kl_percentile(), 0.125f);
+  EXPECT_EQ(intent.pedestrians()[0].d2_percentile(), 0.5f);
+  EXPECT_EQ(intent.pedestrians()[0].d2_class_percentile(), 0.875f);
 
   curbside_msgs::msg::dds_::IntentFrame_ ros;
   mirror_intent(intent, ros);
   EXPECT_EQ(ros.vehicle_id(), 7u);
-  ASSERT_EQ(ros.pedestrians().size(), 2u);
+  ASSERT_EQ(ros.pedestrians().size(), 3u);
   EXPECT_EQ(ros.pedestrians()[1].decision(), static_cast<uint8_t>(msg::DECISION_ABSTAIN));
+  EXPECT_EQ(ros.pedestrians()[2].reason(), static_cast<uint8_t>(msg::REASON_AMBIGUOUS));
   EXPECT_EQ(ros.pedestrians()[0].d2_class(), 2.0f);
+  EXPECT_EQ(ros.pedestrians()[0].kl_percentile(), 0.125f);
+  EXPECT_EQ(ros.pedestrians()[0].d2_percentile(), 0.5f);
+  EXPECT_EQ(ros.pedestrians()[0].d2_class_percentile(), 0.875f);
 }
 
 TEST(Ros2Mirror, TypeNameFollowsTheRos2Convention) {

@@ -59,6 +59,9 @@ Status self_test(const Model& model) {
       if (!std::isfinite(o.kl_score) || !std::isfinite(o.d2) || !std::isfinite(o.d2_cc)) {
         return internal_error(row + "kl_score, d2 or d2_cc not finite");
       }
+      for (float pct : {o.kl_percentile, o.d2_percentile, o.d2_cc_percentile}) {
+        if (!(pct >= 0.0f && pct <= 1.0f)) return internal_error(row + "a percentile outside [0, 1]");
+      }
       for (int t = 0; t < 4; ++t) {
         float sum = 0.0f;
         for (int u = 0; u < 4; ++u) sum += o.attention[t][u];

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/service/frame_translation.hpp"
 #include "curbside/service/service_test_util.hpp"
 
 namespace curbside::service {
@@ -83,8 +84,12 @@ TEST_F(WorkerTest, AnswersEqualTheEngineOnTheSameRows) {
       EXPECT_NEAR(d.kl_score(), ref.kl_score, 1e-6);
       EXPECT_NEAR(d.d2(), ref.d2, 1e-5 * std::max(1.0f, std::fabs(ref.d2)));
       EXPECT_NEAR(d.d2_class(), ref.d2_cc, 1e-5 * std::max(1.0f, std::fabs(ref.d2_cc)));
+      EXPECT_NEAR(d.kl_percentile(), ref.kl_percentile, 1e-6);
+      EXPECT_NEAR(d.d2_percentile(), ref.d2_percentile, 1e-6);
+      EXPECT_NEAR(d.d2_class_percentile(), ref.d2_cc_percentile, 1e-6);
       EXPECT_EQ(d.decision(),
                 ref.abstain ? msg::DECISION_ABSTAIN : (ref.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      EXPECT_EQ(d.reason(), decision_reason(ref));
       for (int c = 0; c < 16; ++c)
         EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], ref.attention[c / 4][c % 4], 1e-6);
     }

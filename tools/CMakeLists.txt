@@ -20,7 +20,8 @@ if(CURBSIDE_BUILD_TESTS)
             --output ${PROJECT_BINARY_DIR}/test-tmp/never_written.csv)
 endif()
 
-# Not product code: the sanitizer trees leave the research tools out.
-if(NOT CURBSIDE_SANITIZE)
+# Not product code: the sanitizer trees leave the research tools out. They use the reference
+# learners of baselines/, which come with the trainer.
+if(NOT CURBSIDE_SANITIZE AND CURBSIDE_BUILD_TRAINING)
   add_subdirectory(research)
 endif()

@@ -103,7 +103,7 @@ TEST(InferCli, AHugeFiniteValueIsReportedOutOfRangeNamingTheFeature) {
   const auto rows = lines(dir + "/out.csv");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[1].rfind("1,ped_a,ok,,", 0), 0u) << rows[1];
-  EXPECT_EQ(rows[2], "2,ped_b,invalid_argument,row 2: " + message + std::string(16 + 10, ',')) << rows[2];
+  EXPECT_EQ(rows[2], "2,ped_b,invalid_argument,row 2: " + message + std::string(16 + 14, ',')) << rows[2];
   const auto err = lines(dir + "/stderr.txt");
   ASSERT_EQ(err.size(), 2u);
   EXPECT_EQ(err[0], "curbside-infer: " + csv + ": row 2: " + message);

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
       "--input FILE.csv: header = the schema's raw feature names (any order), optional 'id'.\n"
       "--input DIR: a feature dataset; all splits unless --split; its schema hash must be the model's.\n"
       "Output columns: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,kl_score,d2,\n"
-      "d2_cc,abstain,A_<t>_<u> (16 cross-stream attention weights)[,mu_k]\n"
+      "d2_cc,kl_percentile,d2_percentile,d2_cc_percentile,abstain,reason,A_<t>_<u> (16 cross-stream\n"
+      "attention weights)[,mu_k]\n"
       "Exit codes: 0 done (even with bad rows), 1 bad or missing file, 2 bad arguments.");
   std::string model_dir, input, output, split;
   int batch = 256;

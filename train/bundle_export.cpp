@@ -1,5 +1,7 @@
 #include "curbside/train/bundle_export.hpp"
 
+#include <cmath>
+#include <random>
 #include <set>
 
 #include "curbside/model/tensor_names.hpp"
@@ -23,6 +25,40 @@ Tensor from_matrix(const Eigen::MatrixXd& m) {
       t.data[static_cast<size_t>(r * m.cols() + c)] = static_cast<float>(m(r, c));
   }
   return t;
+}
+
+// Raw windows of the validation split, or the scaler probe (bundle_export.hpp), as engine
+// inputs; `storage` holds the probe's values.
+std::vector<RawSample> reference_windows(const Bundle& b, const ExportStats& stats, std::vector<float>& storage,
+                                         std::string& split) {
+  const int na = b.config.dims.in[0], np = b.config.dims.in[1], ns = b.config.dims.in[2];
+  std::vector<RawSample> samples;
+  if (stats.validation != nullptr) {
+    const data::FeatureSplit& v = *stats.validation;
+    split = v.name.empty() ? "val" : v.name;
+    for (int64_t i = 0; i < v.n; ++i) {
+      samples.push_back(
+          {v.attention.data() + i * na, na, v.positional.data() + i * np, np, v.situational.data() + i * ns, ns});
+    }
+    return samples;
+  }
+  split = "scaler_probe";
+  const int row = na + np + ns;
+  storage.resize(static_cast<size_t>(kScalerProbeWindows) * static_cast<size_t>(row));
+  std::mt19937 gen(2026);
+  std::normal_distribution<float> z(0.0f, 1.0f);
+  for (int r = 0; r < kScalerProbeWindows; ++r) {
+    float* x = storage.data() + static_cast<size_t>(r) * static_cast<size_t>(row);
+    int k = 0;
+    for (int s = 0; s < kNumRawStreams; ++s) {
+      const std::string sn = short_name(static_cast<Stream>(s));
+      const auto& med = b.tensors.at("scaler." + sn + ".median").data;
+      const auto& iqr = b.tensors.at("scaler." + sn + ".iqr").data;
+      for (size_t i = 0; i < med.size(); ++i) x[k++] = med[i] + (iqr[i] == 0.0f ? 1.0f : iqr[i]) * z(gen);
+    }
+    samples.push_back({x, na, x + na, np, x + na + np, ns});
+  }
+  return samples;
 }
 
 }  // namespace
@@ -82,6 +118,12 @@ Result<Bundle> make_bundle(IntentModule& module, const FeatureSchema& schema, co
   for (const auto& kv : params) {
     if (used.count(kv.key()) == 0) return internal_error("export: parameter " + kv.key() + " is not in the §8 table");
   }
+  std::vector<float> probe;
+  UncertaintyFitOptions fo = stats.uncertainty;
+  const std::vector<RawSample> windows = reference_windows(b, stats, probe, fo.split);
+  auto fit = fit_uncertainty(b, windows.data(), static_cast<int64_t>(windows.size()), fo);
+  if (!fit) return Status(fit.status().code(), "export: " + fit.status().message());
+  b.config.uncertainty = fit->reference;
   CURBSIDE_RETURN_IF_ERROR(check_bundle(b));
   return b;
 }

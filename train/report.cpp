@@ -13,6 +13,7 @@
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
 #include "curbside/eval/selective.hpp"
+#include "curbside/train/report_comparison.hpp"
 #include "curbside/train/report_figures.hpp"
 
 namespace curbside::train {
@@ -119,6 +120,8 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   j["seed"] = r.seed;
   j["accuracy"] = num(eval::accuracy(c));
   j["f1"] = num(eval::f1(c));
+  // PSI's ranking score: the mean of both classes' F1 (data/psi_eval.hpp).
+  j["macro_f1"] = num((eval::per_class(c).cls[0].f1 + eval::per_class(c).cls[1].f1) / 2);
   j["ap"] = num(eval::average_precision(r.test.p_cal, y));
   j["mcc"] = num(eval::mcc(c));
   const auto pc = eval::per_class(c);
@@ -161,7 +164,12 @@ nlohmann::json summarise_seed(const SeedResult& r, const ScaledSplit& test) {
   const std::vector<int> segment = test.keys.size() == y.size() ? segment_ids(test) : std::vector<int>{};
   const Group all = gather(r, test, segment, [](size_t) { return true; });
   add_group_metrics(all, "", j);
-  if (!all.bayes.empty()) j["bayes_f1_best_threshold"] = num(eval::search_threshold(all.bayes, y).f1);
+  if (!all.bayes.empty()) {
+    const eval::ThresholdChoice best = eval::search_threshold(all.bayes, y);
+    const eval::PerClassReport bc = eval::per_class(eval::confusion_at(all.bayes, y, best.threshold));
+    j["bayes_f1_best_threshold"] = num(best.f1);
+    j["bayes_macro_f1_best_threshold"] = num((bc.cls[0].f1 + bc.cls[1].f1) / 2);
+  }
   if (!test.shifted.empty()) {
     std::vector<int> sh(test.shifted.begin(), test.shifted.end());
     j["ood_auroc_d2"] = num(eval::auc_roc(r.test.d2, sh));
@@ -299,7 +307,9 @@ void md_header(std::ostream& md, size_t n_seeds, uint64_t best_seed, const Train
 void md_classification(std::ostream& md, const nlohmann::json& ms) {
   md << "## Classification (threshold chosen on validation, applied to p_cal)\n\n";
   md << "| metric | value |\n|---|---|\n";
-  for (const char* k : {"accuracy", "f1", "auc", "ap", "mcc"}) md << "| " << k << " | " << pm(ms, k) << " |\n";
+  for (const char* k : {"accuracy", "f1", "macro_f1", "auc", "ap", "mcc"}) {
+    md << "| " << (std::string(k) == "f1" ? "f1 (class 1)" : k) << " | " << pm(ms, k) << " |\n";
+  }
   md << "\n| class | precision | recall | F1 |\n|---|---|---|---|\n";
   for (int k = 0; k < 2; ++k) {
     const std::string s = "class" + std::to_string(k) + "_";
@@ -389,31 +399,47 @@ void md_error_detection(std::ostream& md, const nlohmann::json& ms) {
      << ". ![risk-coverage](risk_coverage.png) ![roc](roc.png)\n\n";
 }
 
-// The model against the generator's Bayes posterior; only for synthetic data.
-void md_bayes(std::ostream& md, const nlohmann::json& ms) {
+// One row of the Bayes table: the model and the posterior on test, and on the holdout when `hs`
+// (the holdout's mean_std) is not null.
+void md_bayes_row(std::ostream& md, const char* label, const nlohmann::json& ms, const nlohmann::json& hs,
+                  const std::string& model_key, const std::string& bayes_key) {
+  md << "| " << label << " | " << pm(ms, model_key) << " | " << pm(ms, bayes_key) << " |";
+  if (!hs.is_null()) md << " " << pm(hs, model_key) << " | " << pm(hs, bayes_key) << " |";
+  md << "\n";
+}
+
+// The model against the generator's Bayes posterior; only for synthetic data. `hs`: the
+// holdout's mean_std over seeds, or null.
+void md_bayes(std::ostream& md, const nlohmann::json& ms, const nlohmann::json& hs) {
   if (!ms.contains("bayes_auc")) return;
   md << "## Against the generator's Bayes posterior (synthetic data)\n\n";
-  md << "| | model | Bayes posterior |\n|---|---|---|\n";
-  md << "| AUC (all test) | " << pm(ms, "auc") << " | " << pm(ms, "bayes_auc") << " |\n";
+  md << "| | model | Bayes posterior |";
+  if (!hs.is_null()) md << " model, holdout | Bayes posterior, holdout |";
+  md << "\n|---|---|---|" << (hs.is_null() ? "" : "---|---|") << "\n";
+  md_bayes_row(md, "AUC (all test)", ms, hs, "auc", "bayes_auc");
   if (ms.contains("auc_in_distribution")) {
-    md << "| AUC (non-shifted test) | " << pm(ms, "auc_in_distribution") << " | " << pm(ms, "bayes_auc_in_distribution")
-       << " |\n";
-    md << "| AUC (shifted test) | " << pm(ms, "auc_shifted") << " | " << pm(ms, "bayes_auc_shifted") << " |\n";
+    md_bayes_row(md, "AUC (non-shifted test)", ms, hs, "auc_in_distribution", "bayes_auc_in_distribution");
+    md_bayes_row(md, "AUC (shifted test)", ms, hs, "auc_shifted", "bayes_auc_shifted");
   }
   if (ms.contains("auc_bystander")) {
-    md << "| AUC (non-shifted, ego-relevant targets) | " << pm(ms, "auc_ego_relevant") << " | "
-       << pm(ms, "bayes_auc_ego_relevant") << " |\n";
-    md << "| AUC (non-shifted, bystanders) | " << pm(ms, "auc_bystander") << " | " << pm(ms, "bayes_auc_bystander")
-       << " |\n";
+    md_bayes_row(md, "AUC (non-shifted, ego-relevant targets)", ms, hs, "auc_ego_relevant", "bayes_auc_ego_relevant");
+    md_bayes_row(md, "AUC (non-shifted, bystanders)", ms, hs, "auc_bystander", "bayes_auc_bystander");
   }
   if (ms.contains("auc_within_segment_in_distribution")) {
     // Ranking a pedestrian's own windows over time: does the score follow the label's changes?
-    md << "| AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels) | "
-       << pm(ms, "auc_within_segment_in_distribution") << " | " << pm(ms, "bayes_auc_within_segment_in_distribution")
-       << " |\n";
+    md_bayes_row(md,
+                 "AUC within a pedestrian segment (non-shifted; window-weighted mean over segments with both labels)",
+                 ms, hs, "auc_within_segment_in_distribution", "bayes_auc_within_segment_in_distribution");
   }
-  md << "| F1 | " << pm(ms, "f1") << " | " << pm(ms, "bayes_f1_best_threshold")
-     << " (best 0.01-grid threshold on test: an upper reference) |\n\n";
+  md_bayes_row(md, "F1 (class 1; Bayes: best 0.01-grid threshold on the split, an upper reference)", ms, hs, "f1",
+               "bayes_f1_best_threshold");
+  md_bayes_row(md, "macro F1 (PSI's score; Bayes at the same threshold)", ms, hs, "macro_f1",
+               "bayes_macro_f1_best_threshold");
+  md << "\n";
+  if (!hs.is_null()) {
+    md << "The holdout is a second dataset featurised with the training dataset's extractor state (`--holdout`); "
+          "the model keeps the threshold, tau and abstain threshold fitted on validation.\n\n";
+  }
 }
 
 // Out-of-distribution detection of shifted scenes (only for data with them), the attention
@@ -428,7 +454,9 @@ void md_ood_and_attention(std::ostream& md, const nlohmann::json& ms) {
   md << "Per-sample predictions: `predictions_test.csv` (best seed).\n";
 }
 
-Status write_markdown(const fs::path& file, const nlohmann::json& ms, const nlohmann::json& splits, size_t n_seeds,
+// `hs`: the holdout's mean_std (or null); `comparison`: {"model", "references"} (or null).
+Status write_markdown(const fs::path& file, const nlohmann::json& ms, const nlohmann::json& hs,
+                      const nlohmann::json& comparison, const nlohmann::json& splits, size_t n_seeds,
                       uint64_t best_seed, const TrainingData& data, const nlohmann::json& run) {
   std::ofstream md(file);
   md_header(md, n_seeds, best_seed, data, run);
@@ -437,7 +465,8 @@ Status write_markdown(const fs::path& file, const nlohmann::json& ms, const nloh
   md_calibration_by_group(md, ms);
   md_fit_bias_note(md, ms);
   md_error_detection(md, ms);
-  md_bayes(md, ms);
+  md_bayes(md, ms, hs);
+  if (comparison.is_object()) md_reference_learners(md, comparison["model"], comparison["references"]);
   md_ood_and_attention(md, ms);
   if (!md) return internal_error(file.string() + ": write failed");
   return Status();
@@ -446,7 +475,7 @@ Status write_markdown(const fs::path& file, const nlohmann::json& ms, const nloh
 }  // namespace
 
 Status write_report(const std::vector<SeedResult>& seeds, size_t best, const TrainingData& data,
-                    const nlohmann::json& run, const std::string& dir_name) {
+                    const nlohmann::json& run, const std::string& dir_name, const ReportComparisons& comparisons) {
   const fs::path dir(dir_name);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -459,13 +488,30 @@ Status write_report(const std::vector<SeedResult>& seeds, size_t best, const Tra
   const nlohmann::json ms = mean_std(per_seed);
   const SeedResult& b = seeds[best];
   const nlohmann::json splits = split_base_rates(data);
-  const nlohmann::json metrics_json = {
+  nlohmann::json metrics_json = {
       {"run", run},       {"best_seed", b.seed}, {"selection", "max val F1, ties max val AUC"},
       {"splits", splits}, {"test_mean_std", ms}, {"test_per_seed", per_seed}};
+  nlohmann::json hs;  // the holdout's mean_std, null without one
+  if (comparisons.holdout != nullptr && comparisons.holdout_predictions.size() == seeds.size()) {
+    std::vector<nlohmann::json> holdout_per_seed;
+    for (size_t k = 0; k < seeds.size(); ++k) {
+      SeedResult on_holdout = seeds[k];
+      on_holdout.test = comparisons.holdout_predictions[k];
+      holdout_per_seed.push_back(summarise_seed(on_holdout, *comparisons.holdout));
+    }
+    hs = mean_std(holdout_per_seed);
+    metrics_json["holdout"] = {{"n", comparisons.holdout->n}, {"mean_std", hs}, {"per_seed", holdout_per_seed}};
+  }
+  nlohmann::json comparison;  // null without reference learners
+  if (comparisons.references.is_object()) {
+    comparison = {{"model", model_group_scores(seeds, best, data, comparisons)},
+                  {"references", comparisons.references}};
+    metrics_json["comparison"] = comparison;
+  }
   CURBSIDE_RETURN_IF_ERROR(write_json(metrics_json, dir / "metrics.json"));
   CURBSIDE_RETURN_IF_ERROR(write_predictions_csv(b, test, dir / "predictions_test.csv"));
   if (!write_figures(b, test, dir)) return internal_error(dir_name + ": writing a PNG figure failed");
-  return write_markdown(dir / "report.md", ms, splits, seeds.size(), b.seed, data, run);
+  return write_markdown(dir / "report.md", ms, hs, comparison, splits, seeds.size(), b.seed, data, run);
 }
 
 }  // namespace curbside::train

@@ -6,11 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "curbside/baselines/group_scores.hpp"
 #include "curbside/eval/classification.hpp"
+#include "curbside/train/report_comparison.hpp"
 
 namespace curbside::train {
 namespace {
@@ -135,6 +140,77 @@ TEST(SummariseSeed, RealDataHasNoFamilyKeys) {
   EXPECT_FALSE(j.contains("ece_class1_cal_shifted"));
   EXPECT_FALSE(j.contains("auc_shifted"));
   EXPECT_FALSE(j.contains("auc_bystander"));
+}
+
+TEST(SummariseSeed, MacroF1IsTheMeanOfBothClassesF1) {
+  const Draw d = draw(2000);
+  const nlohmann::json j = summarise_seed(d.r, d.test);
+  EXPECT_DOUBLE_EQ(j["macro_f1"].get<double>(), (j["class0_f1"].get<double>() + j["class1_f1"].get<double>()) / 2);
+  EXPECT_NE(j["macro_f1"].get<double>(), j["f1"].get<double>());
+}
+
+// A run with the reference learners and a holdout: metrics.json carries both and the model's
+// scores on the same groups, and report.md puts them side by side and prints the holdout.
+TEST(WriteReport, IncludesTheReferenceLearnersAndTheHoldout) {
+  Draw d = draw(1500);
+  for (size_t i = 0; i < d.test.label.size(); ++i) {
+    d.test.bystander.push_back(i % 3 == 0 ? 1 : 0);
+    d.test.keys.push_back({"video_" + std::to_string(i / 60), "track_" + std::to_string(i / 20 % 3), 0});
+    d.test.bayes_posterior.push_back(static_cast<float>(d.r.test.p_cal[i]));
+    d.r.test.attn.insert(d.r.test.attn.end(), 16, 1.0f / 16);
+  }
+  d.test.x[0].assign(d.test.label.size(), 0.0f);
+  d.test.dim = {1, 0, 0, 0};
+  TrainingData data;
+  data.test = d.test;
+  data.val = d.test;
+  data.val.name = "val";
+  data.train.name = "train";
+  d.r.val = d.r.test;
+  const std::vector<SeedResult> seeds = {d.r, d.r};
+  ReportComparisons c;
+  ScaledSplit holdout = d.test;
+  holdout.name = "holdout";
+  c.holdout = &holdout;
+  c.holdout_predictions = {d.r.test, d.r.test};
+  // Stand-ins for baselines::evaluate_references: the posterior as one learner, noise as the other.
+  const baselines::WindowSet w{d.test.label, d.test.shifted, d.test.bystander, d.test.keys};
+  std::vector<double> noise(d.test.label.size());
+  for (size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<double>((i * 7919) % 101);
+  const std::vector<double> bayes(d.test.bayes_posterior.begin(), d.test.bayes_posterior.end());
+  for (const char* split : {"val", "test", "holdout"}) {
+    c.references["splits"][split] = {{"n", d.test.n},
+                                     {"logistic", baselines::score_groups(bayes, w, {20, 1, 0.95})},
+                                     {"boosted_trees", baselines::score_groups(noise, w, {20, 1, 0.95})}};
+  }
+  const std::string dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/report_with_references";
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(write_report(seeds, 0, data, {{"preset", "test"}}, dir, c).ok());
+  std::ifstream mj(dir + "/metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(mj);
+  ASSERT_TRUE(m.contains("comparison"));
+  EXPECT_EQ(m["comparison"]["references"], c.references);
+  const nlohmann::json& model = m["comparison"]["model"]["holdout"];
+  EXPECT_EQ(model["per_seed"].size(), 2u);
+  EXPECT_DOUBLE_EQ(model["best_seed"]["non_shifted"]["auc"]["value"].get<double>(),
+                   c.references["splits"]["holdout"]["logistic"]["non_shifted"]["auc"]["value"].get<double>());
+  EXPECT_TRUE(model["best_seed"]["bystanders"]["auc_within_segment"]["lo"].is_number());
+  EXPECT_EQ(m["holdout"]["n"], d.test.n);
+  EXPECT_TRUE(m["holdout"]["mean_std"]["macro_f1"]["mean"].is_number());
+  std::ifstream md_file(dir + "/report.md");
+  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("## Against reference learners"), std::string::npos);
+  EXPECT_NE(md.find("| holdout | bystanders (n "), std::string::npos) << md;
+  EXPECT_NE(md.find("model, holdout"), std::string::npos);
+  EXPECT_NE(md.find("| macro_f1 |"), std::string::npos);
+  // Without comparisons the report has neither section.
+  const std::string plain = dir + "_plain";
+  std::filesystem::remove_all(plain);
+  ASSERT_TRUE(write_report(seeds, 0, data, {{"preset", "test"}}, plain).ok());
+  std::ifstream plain_md(plain + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(plain_md)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("reference learners"), std::string::npos);
+  EXPECT_EQ(text.find("model, holdout"), std::string::npos);
 }
 
 }  // namespace

@@ -158,6 +158,9 @@ Status TrainOptions::validate() const {
   if (!(select_within_se >= 0 && std::isfinite(select_within_se))) {
     return expected("--select-within-se", "a finite number >= 0", select_within_se);
   }
+  if (holdout && holdout->find_first_not_of(" \t") == std::string::npos) {
+    return invalid_argument("--holdout: expected a feature dataset directory, got an empty path");
+  }
   // Dependencies.
   if (select_within_se > 0 && select_every <= 0) {
     return invalid_argument("--select-within-se: needs --select-every > 0 (it chooses among scored epochs)");

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,11 @@ struct TrainOptions {
   bool progress = true;        // progress lines on stderr
   std::string label;           // prefix of progress lines, e.g. "seed 2"
   int stop_after_epochs = 0;   // >0: return after this many epochs in this call (tests of resume)
+  // curbside-train --holdout: a second feature dataset the report scores (model and reference
+  // learners), never used for a choice. Not part of what a seed is trained with, so neither
+  // to_json() nor the checkpoints' fingerprint carry it. nullopt: none; given, it must name a
+  // directory (validate()).
+  std::optional<std::string> holdout;
 
   // The one check of these options, for curbside-train's command line and train_seed alike:
   // ranges and dependencies (select_within_se needs select_every). invalid_argument naming the

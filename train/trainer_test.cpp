@@ -173,6 +173,18 @@ TEST(TrainOptions, ValidateRefusesAnOptionWithoutTheOneItNeeds) {
   EXPECT_TRUE(o.validate().ok());
 }
 
+// --holdout is scored only: a given path must be one, and it is not part of the options a
+// seed's fingerprint and identity are made of (adding it reuses finished seeds).
+TEST(TrainOptions, HoldoutMustNameADirectoryAndStaysOutOfTheFingerprint) {
+  TrainOptions o = preset_options("shipped").value();
+  const nlohmann::json before = o.to_json();
+  o.holdout = " ";
+  EXPECT_EQ(o.validate().message(), "--holdout: expected a feature dataset directory, got an empty path");
+  o.holdout = "held_out_features";
+  EXPECT_TRUE(o.validate().ok());
+  EXPECT_EQ(o.to_json(), before);
+}
+
 TrainOptions tiny_options(uint64_t seed) {
   TrainOptions o = preset_options("quick").value();
   o.model.d = 16;

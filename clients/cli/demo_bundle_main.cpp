@@ -15,6 +15,7 @@
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/model.hpp"
 #include "curbside/model/random_bundle.hpp"
+#include "curbside/model/uncertainty_fit.hpp"
 #include "curbside/model/workspace.hpp"
 
 namespace {
@@ -136,11 +137,21 @@ int main(int argc, char** argv) {
     cal.threshold = quantile(p_cal, 1.0 - positives / static_cast<double>(train.size()));
     cal.abstain_threshold = quantile(d2cc, 0.9);
     cal.target_coverage = 0.9f;
+    // The uncertainty reference (percentile tables, ambiguity threshold) on the same windows.
+    std::vector<curbside::RawSample> all;
+    for (size_t r = 0; r < train.size(); ++r) {
+      all.push_back({&rows[0][r * dims[0]], dims[0], &rows[1][r * dims[1]], dims[1], &rows[2][r * dims[2]], dims[2]});
+    }
+    curbside::UncertaintyFitOptions fo;
+    fo.split = "train";
+    auto fit = curbside::fit_uncertainty(b, all.data(), static_cast<int64_t>(all.size()), fo);
+    if (!fit) return std::fprintf(stderr, "curbside-demo-bundle: %s\n", fit.status().to_string().c_str()), 1;
+    b.config.uncertainty = fit->reference;
   }
   b.provenance = {{"kind", "RANDOM WEIGHTS (curbside-demo-bundle): predictions are meaningless"},
                   {"post_hoc",
-                   "scaler, decision threshold (training positive rate) and abstain threshold (90% coverage) fitted on "
-                   "the training windows"},
+                   "scaler, decision threshold (training positive rate), abstain threshold (90% coverage) and "
+                   "uncertainty reference fitted on the training windows"},
                   {"extractor_fitted_on", data},
                   {"seed", seed}};
   std::string sha;

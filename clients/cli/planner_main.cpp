@@ -57,6 +57,9 @@ const char* status_name(msg::StatusCode c) {
 const char* decision_name(msg::Decision d) {
   return d == msg::DECISION_CROSS ? "CROSS" : d == msg::DECISION_NO_CROSS ? "NO_CROSS" : "ABSTAIN";
 }
+const char* reason_name(msg::DecisionReason r) {
+  return r == msg::REASON_CONFIDENT ? "CONFIDENT" : r == msg::REASON_AMBIGUOUS ? "AMBIGUOUS" : "OUT_OF_DISTRIBUTION";
+}
 
 int64_t steady_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -74,7 +77,7 @@ struct VehicleState {
   struct Ped {
     uint32_t track;
     const char* decision;
-    float p_cal, kl_score, d2_class;
+    float p_cal, kl_percentile, d2_class_percentile;
     PedestrianVerdict v;
   };
   std::vector<Ped> peds;  // of the newest answer (table view)
@@ -140,7 +143,8 @@ struct Planner {
     for (const auto& p : f.pedestrians()) {
       const PedestrianVerdict pv = decide_pedestrian(p, th);
       if (!json)
-        v.peds.push_back({p.track_id(), decision_name(p.decision()), p.p_cal(), p.kl_score(), p.d2_class(), pv});
+        v.peds.push_back(
+            {p.track_id(), decision_name(p.decision()), p.p_cal(), p.kl_percentile(), p.d2_class_percentile(), pv});
       ++pedestrians;
       if (p.decision() == msg::DECISION_ABSTAIN) ++abstentions;
       const Action effective = is_fallback(fb) ? Action::yield : pv.action;
@@ -153,8 +157,11 @@ struct Planner {
                         {"action", to_string(effective)},
                         {"decision", decision_name(p.decision())},
                         {"p_cal", p.p_cal()},
+                        {"reason", reason_name(p.reason())},
                         {"kl_score", p.kl_score()},
-                        {"d2_class", p.d2_class()}});
+                        {"d2_class", p.d2_class()},
+                        {"kl_percentile", p.kl_percentile()},
+                        {"d2_class_percentile", p.d2_class_percentile()}});
       }
     }
     if (json) {
@@ -219,9 +226,10 @@ struct Planner {
           std::printf("           ... %zu more\n", v.peds.size() - 6);
           break;
         }
-        std::printf("  track %-6u %-8s p_cal %.3f  kl_score %.3f  d2_class %7.2f  -> %s (%s)\n", p.track, p.decision,
-                    static_cast<double>(p.p_cal), static_cast<double>(p.kl_score), static_cast<double>(p.d2_class),
-                    fb ? "YIELD" : to_string(p.v.action), fb ? to_string(v.fallback) : to_string(p.v.rule));
+        std::printf("  track %-6u %-8s p_cal %.3f  KL pct %.3f  D2_class pct %.3f  -> %s (%s)\n", p.track, p.decision,
+                    static_cast<double>(p.p_cal), static_cast<double>(p.kl_percentile),
+                    static_cast<double>(p.d2_class_percentile), fb ? "YIELD" : to_string(p.v.action),
+                    fb ? to_string(v.fallback) : to_string(p.v.rule));
       }
     }
     (void)now;
@@ -237,15 +245,17 @@ int main(int argc, char** argv) {
   int domain = -1;
   double duration_s = 0;
   Planner planner;
-  app.add_option("--model", model, "model bundle (its abstain threshold scales the D2 caution rule)");
+  app.add_option("--model", model,
+                 "model bundle the answers come from (checked to load; its uncertainty reference is logged)");
   app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
   app.add_option("--format", format, "auto (table on a TTY, else JSON lines), table or json")
       ->check(CLI::IsMember({"auto", "table", "json"}));
   app.add_option("--stale-ms", planner.th.stale_ms, "answers older than this force YIELD");
   app.add_option("--caution-p-cal", planner.th.caution_p_cal, "NO_CROSS with p_cal >= this is CAUTION");
-  app.add_option("--caution-kl-score", planner.th.caution_kl_score, "kl_score >= this is CAUTION");
-  app.add_option("--caution-d2-fraction", planner.th.caution_d2_fraction,
-                 "d2_class >= this x abstain threshold is CAUTION");
+  app.add_option("--caution-kl-percentile", planner.th.caution_kl_percentile,
+                 "kl_percentile >= this is CAUTION (> 1: off)");
+  app.add_option("--caution-d2-class-percentile", planner.th.caution_d2_class_percentile,
+                 "d2_class_percentile >= this is CAUTION (> 1: off)");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
   std::vector<std::string> partitions;
@@ -264,7 +274,13 @@ int main(int argc, char** argv) {
   if (!model.empty()) {
     auto b = load_bundle(model);
     if (!b) return std::fprintf(stderr, "curbside-planner: %s\n", b.status().to_string().c_str()), 1;
-    planner.th.abstain_threshold = b->config.calibration.abstain_threshold;
+    const UncertaintyReference& u = b->config.uncertainty;
+    std::fprintf(stderr,
+                 "curbside-planner: %s: percentiles of %lld %s windows; the service abstains out of distribution "
+                 "above d2_class %.4g, ambiguous below confidence %.4g\n",
+                 model.c_str(), static_cast<long long>(u.n), u.split.c_str(),
+                 static_cast<double>(b->config.calibration.abstain_threshold),
+                 static_cast<double>(u.ambiguity_threshold));
   }
   planner.json = format == "json" || (format == "auto" && isatty(STDOUT_FILENO) == 0);
   std::signal(SIGINT, on_signal);

@@ -1,13 +1,15 @@
 // curbside-data: PSI trees and feature datasets from the command line.
 //   curbside-data scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]
-//   curbside-data extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N]
+//   curbside-data extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--state DIR]
 //   curbside-data inspect DIR
 // Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "curbside/data/dataset_report.hpp"
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/data/feature_extraction.hpp"
+#include "curbside/data/json_file.hpp"
 #include "curbside/data/prediction_json.hpp"
 #include "curbside/data/progress_bar.hpp"
 #include "curbside/data/psi_reader.hpp"
@@ -41,6 +44,7 @@ std::string non_empty(const std::string& value) { return value.empty() ? "must n
 
 struct TreeArgs {
   std::string root, split_file, out;
+  std::string state;  // extract --state: a feature dataset or bundle whose extractor state is reused
   std::vector<Split> splits = {Split::train, Split::val, Split::test};
   bool skip_bad = false;
   bool from_key_frames = false;
@@ -121,11 +125,30 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// --state DIR: the extractor state of a feature dataset (DIR/manifest.json) or of a bundle
+// (DIR/model.json), restored; errors name the file and field.
+Result<FeatureExtractor> extractor_from(const std::string& dir) {
+  const bool features = std::ifstream(dir + "/manifest.json").good();
+  const std::string file = dir + (features ? "/manifest.json" : "/model.json");
+  auto j = read_json_file(file);
+  if (!j) return Status(j.status().code(), "--state: " + j.status().message());
+  if (!j->contains("extractor_state")) return invalid_argument(file + ": extractor_state: missing");
+  auto fx = FeatureExtractor::from_state((*j)["extractor_state"]);
+  if (!fx) return Status(fx.status().code(), file + ": " + fx.status().message());
+  return fx;
+}
+
 int extract(const TreeArgs& a) {
-  if (std::find(a.splits.begin(), a.splits.end(), Split::train) == a.splits.end()) {
-    return usage_error("extract needs the train split in --splits (the text embedding is fitted on it)");
+  if (a.state.empty() && std::find(a.splits.begin(), a.splits.end(), Split::train) == a.splits.end()) {
+    return usage_error("extract needs the train split in --splits (the text embedding is fitted on it), or --state");
   }
   const auto t0 = std::chrono::steady_clock::now();
+  std::optional<FeatureExtractor> fitted;
+  if (!a.state.empty()) {
+    auto fx = extractor_from(a.state);
+    if (!fx) return fail(fx.status());
+    fitted = std::move(fx.value());
+  }
   auto ds = read_tree(a);
   if (!ds) return fail(ds.status());
   const double t_read_s = seconds_since(t0);
@@ -142,7 +165,7 @@ int extract(const TreeArgs& a) {
     bar->update(done);
   };
   const auto t1 = std::chrono::steady_clock::now();
-  auto features = extract_feature_dataset(*ds, opt);
+  auto features = fitted ? extract_feature_dataset(*ds, opt, *fitted) : extract_feature_dataset(*ds, opt);
   if (bar) bar->finish();
   if (!features) return fail(features.status());
   const double t_extract_s = seconds_since(t1);
@@ -195,12 +218,19 @@ int main(int argc, char** argv) {
   extract_cmd->footer(
       "The feature extractor (text embedding) is fitted on the train split, then the feature streams of\n"
       "every window of every split are written to DIR (docs/data.md). A synthetic tree's\n"
-      "ROOT/synthetic_truth.json adds the Bayes posterior and shifted flag per sample.\n" +
+      "ROOT/synthetic_truth.json adds the Bayes posterior and shifted flag per sample. --state DIR\n"
+      "reuses DIR's extractor state (DIR/manifest.json, or a bundle's DIR/model.json) instead.\n" +
       exit_codes);
   add_tree_options(*extract_cmd, extract_args);
   extract_cmd->add_option("--out", extract_args.out, "directory the feature dataset is written to")
       ->type_name("DIR")
       ->required()
+      ->check(non_empty);
+  extract_cmd
+      ->add_option("--state", extract_args.state,
+                   "reuse the extractor state of this feature dataset or bundle instead of fitting one on train "
+                   "(a held-out tree featurised as the training tree was)")
+      ->type_name("DIR")
       ->check(non_empty);
 
   std::string inspect_dir;

@@ -76,7 +76,8 @@ bool out_of_range(const curbside::Bundle& b, const curbside::RawSample& s, curbs
   return false;
 }
 
-// golden/: bundle d=16 h=4 L=2 ff=64 d_z=4; 24 input rows: 18 random, 3 extreme, 3 bad. Rows 19
+// golden/: bundle d=16 h=4 L=2 ff=64 d_z=4, abstain threshold 1.2; 24 input rows: 18 random, 3
+// extreme, 3 bad. Rows 19
 // (±1e4, thousands of IQRs) and 24 (1e30) are refused as out of range (kMaxScaledInput).
 curbside::Status write_golden(const std::string& dir) {
   using namespace curbside;
@@ -91,7 +92,11 @@ curbside::Status write_golden(const std::string& dir) {
   o.n_sit = 6;
   o.n_int = 3;
   o.seed = 5;
-  const Bundle b = make_random_bundle(o);
+  Bundle b = make_random_bundle(o);
+  // An abstain threshold inside the rows' class-conditional D² (0.28..1.54) and the random
+  // bundle's ambiguity threshold (0.52, inside their confidence 0.50..0.56): the golden rows take
+  // every decision path, CROSS / NO_CROSS, ambiguous and out of distribution.
+  b.config.calibration.abstain_threshold = 1.2f;
   CURBSIDE_RETURN_IF_ERROR(save_bundle(b, dir + "/bundle"));
 
   std::mt19937 gen(2026);
@@ -151,7 +156,7 @@ curbside::Status write_golden(const std::string& dir) {
       if (ref.ok() && r != 22 && !refused) {
         return internal_error("golden row " + std::to_string(r + 1) + " should be rejected");
       }
-      out += "invalid_argument," + expected_error[r] + std::string(16 + 10, ',') + "\n";
+      out += "invalid_argument," + expected_error[r] + std::string(16 + 14, ',') + "\n";
       continue;
     }
     if (!ref.ok()) return ref.status();
@@ -159,8 +164,11 @@ curbside::Status write_golden(const std::string& dir) {
     out += "ok,";
     for (double v : {o.logit, o.p_raw, o.p_cal}) out += "," + g17(v);
     out += std::string(",") + (o.crossing ? "1" : "0");
-    for (double v : {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc}) out += "," + g17(v);
-    out += std::string(",") + (o.abstain ? "1" : "0");
+    for (double v :
+         {o.confidence, o.kl, o.kl_score, o.d2, o.d2_cc, o.kl_percentile, o.d2_percentile, o.d2_cc_percentile}) {
+      out += "," + g17(v);
+    }
+    out += std::string(",") + (o.abstain ? "1" : "0") + "," + to_string(o.reason);
     for (int t = 0; t < 4; ++t)
       for (int u = 0; u < 4; ++u) out += "," + g17(o.attention[t][u]);
     out += "\n";

@@ -1,16 +1,25 @@
-// curbside-model: inspect a model bundle.
+// curbside-model: inspect a model bundle, or fit its uncertainty reference.
 //   curbside-model inspect BUNDLE_DIR
-// Prints format, dims, parameter count, weights checksum, schema, calibration, Mahalanobis
-// ridge, provenance and metrics. Exit: 0 ok, 1 bad or missing bundle, 2 bad arguments.
+//   curbside-model fit-uncertainty BUNDLE_DIR --features FEATURE_DATASET_DIR [--split val]
+//                  [--ambiguity-coverage 0.9] [--knots 101]
+// inspect prints format, dims, parameter count, weights checksum, schema, calibration, the
+// uncertainty reference, Mahalanobis ridge, provenance and metrics. fit-uncertainty runs the
+// engine over the feature dataset's split (its schema hash must be the bundle's) and rewrites
+// BUNDLE_DIR/model.json with the fitted `uncertainty` section (fit_uncertainty), format version
+// 2; model.safetensors is not touched, so weights.sha256 stays valid. It also reads a version-1
+// bundle. Exit: 0 ok, 1 bad or missing bundle or dataset, 2 bad arguments.
+// Links curbside::data for the feature dataset reader (a tool spans the layers it reads).
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "curbside/data/feature_dataset.hpp"
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/model.hpp"
 #include "curbside/model/tensor_names.hpp"
+#include "curbside/model/uncertainty_fit.hpp"
 
 namespace {
 
@@ -21,6 +30,56 @@ int usage_error(const std::string& what) {
   return 2;
 }
 
+// The table's middle knot (the reference median when it has an odd knot count, as fitted).
+float median_knot(const QuantileTable& t) { return t.knots[t.knots.size() / 2]; }
+
+int file_error(const Status& st) {
+  std::cerr << "curbside-model: " << st.to_string() << "\n";
+  return 1;
+}
+
+struct FitArgs {
+  std::string bundle_dir, features, split = "val";
+  UncertaintyFitOptions options;
+};
+
+int fit(const FitArgs& a) {
+  auto b = load_bundle(a.bundle_dir, UncertaintySection::ignored);
+  if (!b) return file_error(b.status());
+  auto ds = data::load_feature_dataset(a.features);
+  if (!ds) return file_error(ds.status());
+  if (ds->schema.hash() != b->schema.hash()) {
+    return file_error(invalid_argument(a.features + ": feature schema hash " + std::to_string(ds->schema.hash()) +
+                                       " (" + ds->schema.version() + ") differs from the bundle's " +
+                                       std::to_string(b->schema.hash()) + " (" + b->schema.version() + ")"));
+  }
+  const data::FeatureSplit& sp = ds->split(a.split);
+  if (sp.n == 0) return file_error(invalid_argument(a.features + ": split '" + a.split + "' is missing or empty"));
+  const int na = ds->schema.dim(Stream::attention), np = ds->schema.dim(Stream::positional),
+            ns = ds->schema.dim(Stream::situational);
+  std::vector<RawSample> samples(static_cast<size_t>(sp.n));
+  for (int64_t i = 0; i < sp.n; ++i) {
+    samples[static_cast<size_t>(i)] = {sp.attention.data() + i * na,   na, sp.positional.data() + i * np, np,
+                                       sp.situational.data() + i * ns, ns};
+  }
+  UncertaintyFitOptions o = a.options;
+  o.split = a.split;
+  auto f = fit_uncertainty(*b, samples.data(), sp.n, o);
+  if (!f) return file_error(f.status());
+  b->config.uncertainty = f->reference;
+  if (Status st = save_bundle_json(*b, a.bundle_dir); !st.ok()) return file_error(st);
+  const UncertaintyReference& u = f->reference;
+  std::cout << "fitted       " << a.features << " split " << a.split << ": " << f->rows << " windows, " << f->refused
+            << " refused, " << u.n << " in the tables (" << u.kl.knots.size() << " knots)\n"
+            << "out of dist. " << f->out_of_distribution << " (d2_cc > abstain_threshold "
+            << b->config.calibration.abstain_threshold << ")\n"
+            << "ambiguity    threshold " << u.ambiguity_threshold << " (coverage " << u.ambiguity_coverage
+            << "): " << f->ambiguous << " in-distribution windows below it\n"
+            << "wrote        " << a.bundle_dir << "/" << kBundleJsonFile << " (weights sha256 " << b->weights_sha256
+            << " unchanged)\n";
+  return 0;
+}
+
 int inspect(const std::string& dir) {
   auto b = load_bundle(dir);
   if (!b) {
@@ -29,6 +88,7 @@ int inspect(const std::string& dir) {
   }
   const ModelDims& m = b->config.dims;
   const Calibration& c = b->config.calibration;
+  const UncertaintyReference& u = b->config.uncertainty;
   std::cout << "bundle       " << dir << " (format " << kBundleFormatName << " v" << kBundleFormatVersion << ")\n"
             << "weights      " << kBundleWeightsFile << " sha256 " << b->weights_sha256 << "\n"
             << "dims         d=" << m.d << " heads=" << m.heads << " layers=" << m.layers << " ff=" << m.ff
@@ -52,6 +112,11 @@ int inspect(const std::string& dir) {
   std::cout << "\n"
             << "calibration  tau=" << c.tau << " threshold=" << c.threshold
             << " abstain_threshold=" << c.abstain_threshold << " target_coverage=" << c.target_coverage << "\n"
+            << "uncertainty  split=" << u.split << " n=" << u.n << " knots=" << u.kl.knots.size()
+            << " ambiguity_threshold=" << u.ambiguity_threshold << " ambiguity_coverage=" << u.ambiguity_coverage
+            << "\n"
+            << "  medians    kl=" << median_knot(u.kl) << " d2=" << median_knot(u.d2)
+            << " d2_cc=" << median_knot(u.d2_cc) << "\n"
             << "mahalanobis  lambda=" << c.maha_lambda << " class_lambda=" << c.maha_class_lambda << "\n"
             << "provenance   " << b->provenance.dump() << "\n"
             << "metrics      " << b->metrics.dump() << "\n"
@@ -65,7 +130,7 @@ int inspect(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"curbside-model: inspect a model bundle.", "curbside-model"};
+  CLI::App app{"curbside-model: inspect a model bundle, or fit its uncertainty reference.", "curbside-model"};
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a repeated option: the last wins
   app.footer("Exit codes: 0 ok, 1 bad or missing bundle, 2 bad arguments.");
   app.require_subcommand(0, 1);  // none is reported below as "missing command"
@@ -74,8 +139,28 @@ int main(int argc, char** argv) {
       "inspect", "Print dims, parameter count, checksum, feature schema, calibration and provenance.");
   inspect_cmd->add_option("BUNDLE_DIR", bundle_dir, "model bundle directory (model.json, model.safetensors)")
       ->required();
+  FitArgs fa;
+  CLI::App* fit_cmd = app.add_subcommand(
+      "fit-uncertainty",
+      "Fit the reference quantile tables and the ambiguity threshold on a feature dataset's split with the "
+      "serving engine; rewrite model.json only.");
+  fit_cmd->add_option("BUNDLE_DIR", fa.bundle_dir, "model bundle directory (model.json is rewritten)")->required();
+  fit_cmd->add_option("--features", fa.features, "feature dataset written by `curbside-data extract`")
+      ->type_name("DIR")
+      ->required();
+  fit_cmd->add_option("--split", fa.split, "the reference split (validation: it never chose anything on test)")
+      ->capture_default_str();
+  fit_cmd
+      ->add_option("--ambiguity-coverage", fa.options.ambiguity_coverage,
+                   "fraction of the split's in-distribution windows that stay decided, in (0, 1]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
+  fit_cmd->add_option("--knots", fa.options.knots, "knots per quantile table")
+      ->capture_default_str()
+      ->check(CLI::Range(kMinQuantileKnots, kMaxQuantileKnots));
   // Extras are allowed at the top only, so that an unknown command is reported as one.
   inspect_cmd->allow_extras(false);
+  fit_cmd->allow_extras(false);
   app.allow_extras();
   try {
     app.parse(argc, argv);
@@ -89,5 +174,9 @@ int main(int argc, char** argv) {
     return usage_error("unknown command '" + unknown[0] + "'");
   }
   if (*inspect_cmd) return inspect(bundle_dir);
-  return usage_error("missing command (inspect)");
+  if (*fit_cmd) {
+    if (!(fa.options.ambiguity_coverage > 0.0f)) return usage_error("--ambiguity-coverage: must be in (0, 1]");
+    return fit(fa);
+  }
+  return usage_error("missing command (inspect, fit-uncertainty)");
 }

@@ -52,8 +52,7 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
       << out;
 
   // Expected per (vehicle:seq:track): the policy on curbside-infer's outputs.
-  client::PolicyThresholds th;
-  th.abstain_threshold = bundle->config.calibration.abstain_threshold;
+  const client::PolicyThresholds th;  // the planner's defaults: percentile rules, nothing from the bundle
   std::map<std::string, std::string> expected;
   std::ifstream in(infer_out);
   std::string line;
@@ -69,9 +68,14 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
     p.p_cal(std::stof(c[col("p_cal")]));
     p.kl_score(std::stof(c[col("kl_score")]));
     p.d2_class(std::stof(c[col("d2_cc")]));
+    p.kl_percentile(std::stof(c[col("kl_percentile")]));
+    p.d2_class_percentile(std::stof(c[col("d2_cc_percentile")]));
     p.decision(c[col("abstain")] == "1"    ? msg::DECISION_ABSTAIN
                : c[col("crossing")] == "1" ? msg::DECISION_CROSS
                                            : msg::DECISION_NO_CROSS);
+    p.reason(c[col("reason")] == "ambiguous"             ? msg::REASON_AMBIGUOUS
+             : c[col("reason")] == "out_of_distribution" ? msg::REASON_OUT_OF_DISTRIBUTION
+                                                         : msg::REASON_CONFIDENT);
     expected[c[col("id")]] = client::to_string(client::decide_pedestrian(p, th).action);
   }
   ASSERT_GE(expected.size(), 180u);  // at least one pedestrian per frame

@@ -57,11 +57,23 @@ std::map<std::string, std::string> fuzz_summary(const std::string& output) {
 std::string nonfinite_field(const msg::IntentFrame& a) {
   for (size_t p = 0; p < a.pedestrians().size(); ++p) {
     const auto& d = a.pedestrians()[p];
-    const std::pair<const char*, float> fields[] = {
-        {"p_raw", d.p_raw()},       {"p_cal", d.p_cal()}, {"confidence", d.confidence()},
-        {"kl_score", d.kl_score()}, {"d2", d.d2()},       {"d2_class", d.d2_class()}};
+    const std::pair<const char*, float> fields[] = {{"p_raw", d.p_raw()},
+                                                    {"p_cal", d.p_cal()},
+                                                    {"confidence", d.confidence()},
+                                                    {"kl_score", d.kl_score()},
+                                                    {"d2", d.d2()},
+                                                    {"d2_class", d.d2_class()},
+                                                    {"kl_percentile", d.kl_percentile()},
+                                                    {"d2_percentile", d.d2_percentile()},
+                                                    {"d2_class_percentile", d.d2_class_percentile()}};
     for (const auto& [name, v] : fields) {
       if (!std::isfinite(v)) return "pedestrians[" + std::to_string(p) + "]." + name + " = " + std::to_string(v);
+    }
+    for (const float v : {d.kl_percentile(), d.d2_percentile(), d.d2_class_percentile()}) {
+      if (v < 0.0f || v > 1.0f) return "pedestrians[" + std::to_string(p) + "]: a percentile " + std::to_string(v);
+    }
+    if ((d.decision() == msg::DECISION_ABSTAIN) != (d.reason() != msg::REASON_CONFIDENT)) {
+      return "pedestrians[" + std::to_string(p) + "]: decision and reason disagree";
     }
     for (size_t c = 0; c < d.attention().size(); ++c) {
       if (!std::isfinite(d.attention()[c]))
@@ -258,6 +270,9 @@ class ForeignFuzz : public ::testing::Test {
     }
     EXPECT_EQ(nonfinite, 0u);
     EXPECT_EQ(summary_.count("nonfinite") ? summary_.at("nonfinite") : "missing", "0");
+    // The Cyclone reader decoded the percentiles and reasons within their contract, and saw decided pedestrians.
+    EXPECT_EQ(summary_.count("inconsistent") ? summary_.at("inconsistent") : "missing", "0");
+    EXPECT_GT(summary_count("confident") + summary_count("ambiguous") + summary_count("out_of_distribution"), 0u);
     EXPECT_GT(summary_count("intents"), 0u) << "the Cyclone reader read no answer";
     EXPECT_GE(summary_count("malformed"), static_cast<uint64_t>(kMalformed));
   }

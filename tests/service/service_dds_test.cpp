@@ -21,7 +21,9 @@ using testing::ServiceHarness;
 struct InferRow {
   std::string status;
   double p_raw = 0, p_cal = 0, confidence = 0, kl_score = 0, d2 = 0, d2_cc = 0;
+  double kl_percentile = 0, d2_percentile = 0, d2_cc_percentile = 0;
   bool crossing = false, abstain = false;
+  std::string reason;             // none, out_of_distribution, ambiguous
   std::vector<double> attention;  // A_att_att .. A_int_int, row-major
 };
 
@@ -62,6 +64,10 @@ std::map<int, InferRow> run_curbside_infer(const ServiceHarness& h) {
       r.d2_cc = num("d2_cc");
       r.crossing = f[col.at("crossing")] == "1";
       r.abstain = f[col.at("abstain")] == "1";
+      r.kl_percentile = num("kl_percentile");
+      r.d2_percentile = num("d2_percentile");
+      r.d2_cc_percentile = num("d2_cc_percentile");
+      r.reason = f[col.at("reason")];
       const char* streams[] = {"att", "pos", "sit", "int"};
       for (const char* t : streams) {
         for (const char* u : streams) r.attention.push_back(num((std::string("A_") + t + "_" + u).c_str()));
@@ -94,6 +100,7 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   std::map<std::pair<uint32_t, uint64_t>, msg::IntentFrame> by_key;
   for (const auto& a : h.answers()) by_key[{a.vehicle_id(), a.frame_seq()}] = a;
   ASSERT_EQ(by_key.size(), sent.size());
+  std::map<int, int> reasons;  // DecisionReason -> pedestrians seen on the wire
   for (const auto& s : sent) {
     const auto& a = by_key[{s.vehicle, s.seq}];
     ASSERT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
@@ -113,6 +120,14 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
       EXPECT_NEAR(d.d2_class(), r.d2_cc, 1e-6 * std::max(1.0, std::fabs(r.d2_cc)));
       EXPECT_EQ(d.decision(),
                 r.abstain ? msg::DECISION_ABSTAIN : (r.crossing ? msg::DECISION_CROSS : msg::DECISION_NO_CROSS));
+      EXPECT_NEAR(d.kl_percentile(), r.kl_percentile, 1e-6);
+      EXPECT_NEAR(d.d2_percentile(), r.d2_percentile, 1e-6);
+      EXPECT_NEAR(d.d2_class_percentile(), r.d2_cc_percentile, 1e-6);
+      const msg::DecisionReason want = r.reason == "ambiguous"             ? msg::REASON_AMBIGUOUS
+                                       : r.reason == "out_of_distribution" ? msg::REASON_OUT_OF_DISTRIBUTION
+                                                                           : msg::REASON_CONFIDENT;
+      EXPECT_EQ(d.reason(), want) << "row " << h.row(s.first + k) << " reason " << r.reason;
+      ++reasons[static_cast<int>(d.reason())];
       for (int c = 0; c < 16; ++c)
         EXPECT_NEAR(d.attention()[static_cast<size_t>(c)], r.attention[static_cast<size_t>(c)], 1e-6);
     }
@@ -121,6 +136,10 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
     EXPECT_GE(a.publish_stamp_ns(), a.infer_stamp_ns());
     EXPECT_EQ(a.model().name().to_string(), "bundle");
   }
+  // The golden bundle's thresholds put its rows on every path: each reason crossed the wire.
+  EXPECT_GT(reasons[msg::REASON_CONFIDENT], 0);
+  EXPECT_GT(reasons[msg::REASON_AMBIGUOUS], 0);
+  EXPECT_GT(reasons[msg::REASON_OUT_OF_DISTRIBUTION], 0);
   // The unkeyed ROS 2 mirror carries the same answers.
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while (h.mirror_count() < sent.size() && std::chrono::steady_clock::now() < deadline)
@@ -132,6 +151,11 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
     ASSERT_EQ(m.pedestrians().size(), a.pedestrians().size());
     EXPECT_EQ(m.status(), static_cast<uint8_t>(msg::STATUS_OK));
     EXPECT_EQ(m.pedestrians()[0].p_cal(), a.pedestrians()[0].p_cal());
+    for (size_t k = 0; k < m.pedestrians().size(); ++k) {
+      EXPECT_EQ(m.pedestrians()[k].reason(), static_cast<uint8_t>(a.pedestrians()[k].reason()));
+      EXPECT_EQ(m.pedestrians()[k].d2_class_percentile(), a.pedestrians()[k].d2_class_percentile());
+      EXPECT_EQ(m.pedestrians()[k].kl_percentile(), a.pedestrians()[k].kl_percentile());
+    }
   }
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();

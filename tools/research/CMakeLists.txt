@@ -1,11 +1,11 @@
 # curbside::research — analysis tools that are not part of the product: the synthetic generator's
-# label statistics and a logistic-regression reference on the same features (docs/data.md).
+# label statistics (docs/data.md); the logistic-regression reference they use is curbside::baselines.
 # Nothing of the product links this library.
-add_library(curbside_research logistic_baseline.cpp label_statistics.cpp)
+add_library(curbside_research label_statistics.cpp)
 add_library(curbside::research ALIAS curbside_research)
 curbside_project_target(curbside_research)
 curbside_public_headers(curbside_research research)
-target_link_libraries(curbside_research PUBLIC curbside::data curbside::model Eigen3::Eigen
+target_link_libraries(curbside_research PUBLIC curbside::baselines curbside::data curbside::model Eigen3::Eigen
                                                PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(curbside_research PRIVATE ${CURBSIDE_NO_MAYBE_UNINITIALIZED})  # GCC 12 avx512 false positive under Eigen
 

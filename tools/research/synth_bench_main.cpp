@@ -12,11 +12,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "curbside/baselines/logistic_regression.hpp"
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/eval/calibration.hpp"
 #include "curbside/eval/classification.hpp"
-#include "curbside/research/logistic_baseline.hpp"
 #include "curbside/synth/synth_tree.hpp"
 
 using namespace curbside;
@@ -85,7 +85,7 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
   }
   const struct {
     const char* name;
-    data::synth::StreamSelection use;
+    baselines::StreamSelection use;
   } configs[] = {{"all streams", {true, true, true, true}},
                  {"attention only", {true, false, false, false}},
                  {"positional only", {false, true, false, false}},
@@ -93,7 +93,7 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
                  {"attention + situational", {true, false, true, false}}};
   std::vector<std::vector<double>> pooled;  // per config, fitted on all of train, for every row of s
   for (const auto& c : configs)
-    pooled.push_back(data::synth::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
+    pooled.push_back(baselines::fit_logistic(train, fd.schema, c.use, l2).predict(s, fd.schema));
   for (int role = 0; role < 2; ++role) {
     const auto train_rows = rows_where(train, [&](size_t i) { return train.bystander[i] == role; });
     const auto rows = rows_where(s, [&](size_t i) { return s.bystander[i] == role && normal_family(s, i); });
@@ -115,7 +115,7 @@ void print_roles(const FeatureDataset& fd, const FeatureSplit& s, double l2) {
                   b.empty() ? 0.0 : mean_b / static_cast<double>(b.size()), eval::ece_class1(b, y));
     }
     for (size_t k = 0; k < std::size(configs); ++k) {
-      const auto own = data::synth::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(s, fd.schema);
+      const auto own = baselines::fit_logistic(role_train, fd.schema, configs[k].use, l2).predict(s, fd.schema);
       std::printf("    logistic %-24s AUC %.4f (all train), %.4f (this role's train)\n", configs[k].name,
                   eval::auc_roc(values_at(pooled[k], rows), y), eval::auc_roc(values_at(own, rows), y));
     }
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
   }
   const struct {
     const char* name;
-    data::synth::StreamSelection use;
+    baselines::StreamSelection use;
   } configs[] = {{"all streams", {true, true, true, true}},        {"-attention", {false, true, true, true}},
                  {"-positional", {true, false, true, true}},       {"-situational", {true, true, false, true}},
                  {"-interaction", {true, true, true, false}},      {"attention only", {true, false, false, false}},
@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
                   eval::auc_roc(values_at(s.bayes_posterior, keep), y));
     }
     for (const auto& c : configs) {
-      const auto p = data::synth::fit_logistic(train, fd->schema, c.use, l2).predict(s, fd->schema);
+      const auto p = baselines::fit_logistic(train, fd->schema, c.use, l2).predict(s, fd->schema);
       std::printf("  logistic %-17s AUC %.4f\n", c.name, eval::auc_roc(values_at(p, keep), y));
     }
     std::printf("%s by role (normal family):\n", split_name);

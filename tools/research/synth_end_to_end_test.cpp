@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/baselines/logistic_regression.hpp"
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/eval/classification.hpp"
-#include "curbside/research/logistic_baseline.hpp"
 #include "curbside/synth/synth_tree.hpp"
 
 namespace curbside::data::synth {
@@ -50,8 +50,8 @@ TEST(SynthEndToEnd, LogisticBaselineBeatsChanceBelowTheBayesCeiling) {
   for (const auto* v : {&train.attention, &train.positional, &train.situational}) {
     for (float x : *v) ASSERT_TRUE(std::isfinite(x));
   }
-  const LogisticBaseline lr =
-      fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
+  const baselines::LogisticBaseline lr =
+      baselines::fit_logistic(train, fd->schema, {true, true, true, true}, 300.0);  // strong L2: ~70 training tracks
   const double auc_lr = eval::auc_roc(lr.predict(val, fd->schema), labels_of(val));
   std::vector<double> bayes(val.bayes_posterior.begin(), val.bayes_posterior.end());
   const double auc_bayes = eval::auc_roc(bayes, labels_of(val));

@@ -28,6 +28,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "curbside/baselines/holdout.hpp"
+#include "curbside/baselines/reference_learners.hpp"
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/model/bundle.hpp"
 #include "curbside/train/bundle_export.hpp"
@@ -182,6 +184,13 @@ int parse_args(int argc, char** argv, Args& a) {
   app.add_option("--work", a.work,
                  "checkpoints and per-seed results (default BUNDLE.work); a rerun resumes killed seeds");
   app.add_option("--report", a.report, "report directory (default BUNDLE/report)");
+  std::string holdout;
+  CLI::Option* o_holdout =
+      app.add_option("--holdout", holdout,
+                     "a second feature dataset, extracted with --data's extractor state (curbside-data extract "
+                     "--state): the report scores the model (every seed) and the reference learners on it; it "
+                     "chooses nothing")
+          ->type_name("DIR");
   app.add_option("--data-label", a.data_label,
                  "how provenance and the report name the data (default: the --data path)");
   CLI::Option* o_no_progress = app.add_flag("--no-progress", "no progress lines on stderr");
@@ -222,7 +231,9 @@ int parse_args(int argc, char** argv, Args& a) {
   if (*o_within_se) opt.select_within_se = select_within_se;
   if (*o_fit_bias) opt.fit_bias = true;
   if (*o_soft) opt.soft_targets = true;
+  if (*o_holdout) opt.holdout = holdout;
   if (Status s = opt.validate(); !s.ok()) return usage_error(s.message());
+  if (opt.holdout && a.toy > 0) return usage_error("--holdout: needs --data (the toy dataset has no extractor state)");
   a.progress = !*o_no_progress;
   if (a.work.empty()) a.work = a.out + ".work";
   if (a.report.empty()) a.report = (fs::path(a.out) / "report").string();
@@ -336,6 +347,54 @@ int run_workers(const Args& a, int argc, char** argv, const std::vector<int>& pe
 
 }  // namespace
 
+// The held-out dataset (--holdout), raw for the reference learners and scaled for the model.
+struct Holdout {
+  data::FeatureSplit raw;
+  TrainingData scaled;  // scaled.test is the holdout; train and val are the training dataset's
+};
+
+// Checked against the training features (baselines::load_holdout) and scaled with the training
+// scalers: prepare_training_data on {train, val, holdout as test} fits the same scalers again.
+Result<Holdout> load_scaled_holdout(const std::string& dir, const data::FeatureDataset& ds, int ablate) {
+  auto raw = baselines::load_holdout(dir, ds);
+  if (!raw) return Status(raw.status().code(), "--holdout: " + raw.status().message());
+  data::FeatureDataset with{ds.schema, ds.extractor_state, {ds.split("train"), ds.split("val"), *raw}};
+  with.splits[2].name = "test";
+  auto td = prepare_training_data(with, ablate);
+  if (!td) return Status(td.status().code(), "--holdout " + dir + ": " + td.status().message());
+  td->test.name = "holdout";
+  return Holdout{std::move(*raw), std::move(*td)};
+}
+
+// Each seed's predictions on the holdout, from its module.pt, with its own fits.
+Status predict_holdout(const Args& a, const TrainingData& td, const ScaledSplit& holdout,
+                       const std::vector<SeedResult>& results, std::vector<Predictions>& out) {
+  for (size_t k = 0; k < results.size(); ++k) {
+    const fs::path file = seed_dir(a, static_cast<int>(k)) / "module.pt";
+    IntentModule module(model_config(a.opt, td));
+    try {
+      torch::load(module, file.string());
+    } catch (const std::exception& e) {
+      return not_found(file.string() + ": " + e.what());
+    }
+    module->eval();
+    Predictions p = predict(module, holdout);
+    apply_fits(p, results[k].tau, results[k].maha, results[k].abstain_threshold);
+    p.mu.resize(0, 0);
+    p.attn.clear();
+    out.push_back(std::move(p));
+  }
+  return Status();
+}
+
+// The reference learners fitted on the training split, scored on val, test and the holdout.
+Result<nlohmann::json> reference_learners(const data::FeatureDataset& ds, const data::FeatureSplit* holdout_raw) {
+  const baselines::ReferenceParams params;
+  auto refs = baselines::ReferenceLearners::fit(ds.split("train"), ds.schema, params);
+  if (!refs) return refs.status();
+  return baselines::evaluate_references(*refs, {&ds.split("val"), &ds.split("test"), holdout_raw}, params);
+}
+
 int main(int argc, char** argv) {
   Args a;
   if (const int rc = parse_args(argc, argv, a); rc >= 0) return rc;
@@ -364,6 +423,15 @@ int main(int argc, char** argv) {
   }
   const TrainOptions& opt = a.opt;
   if (a.worker >= 0) return run_worker(a, *td, opt);
+  std::optional<Holdout> holdout;  // loaded before training, so that a bad one fails at once
+  if (opt.holdout) {
+    auto h = load_scaled_holdout(*opt.holdout, ds, parse_stream_name(a.ablate).value());
+    if (!h) {
+      std::fprintf(stderr, "curbside-train: %s\n", h.status().to_string().c_str());
+      return 1;
+    }
+    holdout = std::move(h.value());
+  }
 
   std::error_code ec;
   fs::create_directories(a.work, ec);
@@ -431,6 +499,10 @@ int main(int argc, char** argv) {
   st.calibration.target_coverage = static_cast<float>(opt.target_coverage);
   st.calibration.maha_lambda = br.maha.lambda;
   st.calibration.maha_class_lambda = br.maha.class_lambda;
+  // The percentile tables and the ambiguity threshold come from the engine on the raw validation
+  // windows; an ablated model sees other inputs than the engine would give it, so it keeps the
+  // scaler probe (recorded in the bundle as uncertainty.split).
+  if (td->ablated_stream < 0) st.validation = &ds.split("val");
   auto bundle = make_bundle(module, td->schema, st);
   if (!bundle) {
     std::fprintf(stderr, "curbside-train: %s\n", bundle.status().to_string().c_str());
@@ -466,6 +538,7 @@ int main(int argc, char** argv) {
       {"n_train", td->train.n},
       {"n_val", td->val.n},
       {"n_test", td->test.n}};
+  if (opt.holdout) run["holdout"] = *opt.holdout;  // only when given: the default bundle's provenance is unchanged
   run["options"].erase("checkpoint_dir");
   run["options"].erase("label");
   run["options"].erase("progress");
@@ -479,8 +552,25 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
     return 1;
   }
+  ReportComparisons comparisons;
+  if (a.toy == 0) {  // the reference learners, and the model on the holdout
+    if (a.progress) std::fprintf(stderr, "curbside-train: fitting the reference learners (curbside::baselines)\n");
+    auto refs = reference_learners(ds, holdout ? &holdout->raw : nullptr);
+    if (!refs) {
+      std::fprintf(stderr, "curbside-train: reference learners: %s\n", refs.status().to_string().c_str());
+      return 1;
+    }
+    comparisons.references = std::move(refs.value());
+  }
+  if (holdout) {
+    comparisons.holdout = &holdout->scaled.test;
+    if (Status s = predict_holdout(a, *td, holdout->scaled.test, results, comparisons.holdout_predictions); !s.ok()) {
+      std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
+      return 1;
+    }
+  }
   if (td->test.n > 0) {
-    if (Status s = write_report(results, best, *td, run, a.report); !s.ok()) {
+    if (Status s = write_report(results, best, *td, run, a.report, comparisons); !s.ok()) {
       std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
       return 1;
     }

@@ -50,8 +50,15 @@ static bool intent_nonfinite(answer_stats* st, const curbside_msg_IntentFrame* f
     const struct {
       const char* name;
       float v;
-    } fields[] = {{"p_raw", d->p_raw},       {"p_cal", d->p_cal}, {"confidence", d->confidence},
-                  {"kl_score", d->kl_score}, {"d2", d->d2},       {"d2_class", d->d2_class}};
+    } fields[] = {{"p_raw", d->p_raw},
+                  {"p_cal", d->p_cal},
+                  {"confidence", d->confidence},
+                  {"kl_score", d->kl_score},
+                  {"d2", d->d2},
+                  {"d2_class", d->d2_class},
+                  {"kl_percentile", d->kl_percentile},
+                  {"d2_percentile", d->d2_percentile},
+                  {"d2_class_percentile", d->d2_class_percentile}};
     for (size_t k = 0; k < sizeof fields / sizeof fields[0]; ++k) {
       if (isfinite(fields[k].v)) continue;
       snprintf(field, sizeof field,
@@ -66,6 +73,28 @@ static bool intent_nonfinite(answer_stats* st, const curbside_msg_IntentFrame* f
                f->vehicle_id, f->frame_seq, p, c);
       bad = report(st, field, d->attention[c]);
     }
+  }
+  return bad;
+}
+
+/* Percentiles in [0, 1]; reason one of the three; ABSTAIN exactly when the reason is not CONFIDENT
+ * (docs/idl.md, "Answer semantics"). Counts each pedestrian's reason. */
+static bool intent_inconsistent(answer_stats* st, const curbside_msg_IntentFrame* f) {
+  bool bad = false;
+  for (uint32_t p = 0; p < f->pedestrians._length; ++p) {
+    const curbside_msg_PedestrianIntent* d = &f->pedestrians._buffer[p];
+    const float pct[3] = {d->kl_percentile, d->d2_percentile, d->d2_class_percentile};
+    bool ok = d->reason == curbside_msg_REASON_CONFIDENT || d->reason == curbside_msg_REASON_OUT_OF_DISTRIBUTION ||
+              d->reason == curbside_msg_REASON_AMBIGUOUS;
+    if (ok) ++st->reasons[d->reason];
+    for (int k = 0; k < 3; ++k) ok = ok && pct[k] >= 0.0f && pct[k] <= 1.0f;
+    ok = ok && ((d->decision == curbside_msg_DECISION_ABSTAIN) == (d->reason != curbside_msg_REASON_CONFIDENT));
+    if (!ok && st->reported++ < REPORT_FIRST) {
+      printf("foreign-fuzz: INCONSISTENT IntentFrame{vehicle %" PRIu32 ", frame_seq %" PRIu64 "}.pedestrians[%" PRIu32
+             "]: decision %d reason %d percentiles %g %g %g\n",
+             f->vehicle_id, f->frame_seq, p, (int)d->decision, (int)d->reason, pct[0], pct[1], pct[2]);
+    }
+    bad = bad || !ok;
   }
   return bad;
 }
@@ -116,6 +145,7 @@ void answer_readers_poll(answer_readers* a) {
         }
       }
       if (intent_nonfinite(st, f)) ++st->nonfinite_intents;
+      if (intent_inconsistent(st, f)) ++st->inconsistent_intents;
     }
     if (n > 0) dds_return_loan(a->intent, samples, n);
   } while (n == TAKE_BATCH);

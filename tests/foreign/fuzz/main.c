@@ -131,9 +131,11 @@ static void print_summary(const run_counts* rc, const answer_stats* a, double se
   print_status("last", a);
   printf("foreign-fuzz: summary malformed=%" PRIu64 " wellformed=%" PRIu64 " write_errors=%" PRIu64
          " seconds=%.1f intents=%" PRIu64 " intents_ok=%" PRIu64 " watched=%" PRIu64 " watched_ok=%" PRIu64
-         " statuses=%" PRIu64 " nonfinite=%" PRIu64 "\n",
+         " statuses=%" PRIu64 " nonfinite=%" PRIu64 " inconsistent=%" PRIu64 " confident=%" PRIu64
+         " out_of_distribution=%" PRIu64 " ambiguous=%" PRIu64 "\n",
          malformed, wellformed, rc->write_errors, seconds, a->intents, a->intents_ok, a->watched, a->watched_ok,
-         a->statuses, a->nonfinite_intents + a->nonfinite_statuses);
+         a->statuses, a->nonfinite_intents + a->nonfinite_statuses, a->inconsistent_intents, a->reasons[0],
+         a->reasons[1], a->reasons[2]);
 }
 
 int main(int argc, char** argv) {
@@ -194,7 +196,7 @@ int main(int argc, char** argv) {
             o.max_seconds, i, total);
     return 5;
   }
-  if (stats.nonfinite_intents + stats.nonfinite_statuses > 0) return 3;
+  if (stats.nonfinite_intents + stats.nonfinite_statuses + stats.inconsistent_intents > 0) return 3;
   if (stats.intents == 0) return 4;
   return 0;
 }

@@ -9,8 +9,12 @@ uint8 DECISION_ABSTAIN=2
 uint8 decision
 uint8 REASON_CONFIDENT=0
 uint8 REASON_OUT_OF_DISTRIBUTION=1
+uint8 REASON_AMBIGUOUS=2
 uint8 reason
 float32 kl_score
 float32 d2
 float32 d2_class
+float32 kl_percentile
+float32 d2_percentile
+float32 d2_class_percentile
 float32[16] attention
