@@ -1,5 +1,6 @@
 #include "curbside/baselines/group_scores.hpp"
 
+#include <cstdio>
 #include <numeric>
 
 namespace curbside::baselines {
@@ -27,6 +28,17 @@ nlohmann::json score_groups(const std::vector<double>& score, const WindowSet& w
     out[g.name] = bootstrap_auc(s, y, v, seg, options).to_json();
   }
   return out;
+}
+
+std::string format_estimate(const nlohmann::json& e) {
+  if (!e.is_object() || !e.contains("value") || !e["value"].is_number()) return "n/a";
+  char buf[64];
+  if (e.contains("lo") && e["lo"].is_number())
+    std::snprintf(buf, sizeof buf, "%.3f [%.3f, %.3f]", e["value"].get<double>(), e["lo"].get<double>(),
+                  e["hi"].get<double>());
+  else
+    std::snprintf(buf, sizeof buf, "%.3f", e["value"].get<double>());
+  return buf;
 }
 
 }  // namespace curbside::baselines

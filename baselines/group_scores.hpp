@@ -3,9 +3,11 @@
 // model are compared on.
 //   nlohmann::json j = score_groups(p, window_set(split), {});   // {"non_shifted": {...}, ...}
 //   double auc = j["non_shifted"]["auc"]["value"];
+//   std::string text = format_estimate(j["non_shifted"]["auc"]);  // "0.931 [0.899, 0.959]"
 // Thread safety: pure function.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,5 +21,9 @@ namespace curbside::baselines {
 // window of `windows`; windows without keys count as a video and a segment each.
 nlohmann::json score_groups(const std::vector<double>& score, const WindowSet& windows,
                             const BootstrapOptions& options);
+
+// One estimate of score_groups() as text for a report table: "value [lo, hi]" to three
+// decimals, "value" without an interval, "n/a" when there is no value.
+std::string format_estimate(const nlohmann::json& estimate);
 
 }  // namespace curbside::baselines

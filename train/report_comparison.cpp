@@ -27,17 +27,6 @@ nlohmann::json split_scores(const std::vector<const std::vector<double>*>& p_cal
   return {{"n", split.n}, {"per_seed", per_seed}, {"best_seed", baselines::score_groups(*p_cal[best], w, {})}};
 }
 
-std::string interval(const nlohmann::json& e) {
-  if (!e.is_object() || !e["value"].is_number()) return "n/a";
-  char buf[64];
-  if (e["lo"].is_number())
-    std::snprintf(buf, sizeof buf, "%.3f [%.3f, %.3f]", e["value"].get<double>(), e["lo"].get<double>(),
-                  e["hi"].get<double>());
-  else
-    std::snprintf(buf, sizeof buf, "%.3f", e["value"].get<double>());
-  return buf;
-}
-
 // mean ± sample std over seeds of per_seed[k][group][metric].value.
 std::string over_seeds(const nlohmann::json& per_seed, const std::string& group, const std::string& metric) {
   std::vector<double> v;
@@ -96,9 +85,9 @@ void md_reference_learners(std::ostream& md, const nlohmann::json& model, const 
       for (const char* metric : {"auc", "auc_within_segment"}) {
         md << "| " << split << " | " << group << " (n " << best["n"] << ") | "
            << (std::string(metric) == "auc" ? "pooled" : "within segment") << " | "
-           << over_seeds(m["per_seed"], group, metric) << " | " << interval(best[metric]) << " | "
-           << interval(ref["logistic"][group][metric]) << " | " << interval(ref["boosted_trees"][group][metric])
-           << " |\n";
+           << over_seeds(m["per_seed"], group, metric) << " | " << baselines::format_estimate(best[metric]) << " | "
+           << baselines::format_estimate(ref["logistic"][group][metric]) << " | "
+           << baselines::format_estimate(ref["boosted_trees"][group][metric]) << " |\n";
       }
     }
   }

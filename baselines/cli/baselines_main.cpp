@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "curbside/baselines/group_scores.hpp"
 #include "curbside/baselines/holdout.hpp"
 #include "curbside/baselines/reference_learners.hpp"
 #include "curbside/data/feature_dataset.hpp"
@@ -39,17 +40,6 @@ int fail(const Status& s) {
 
 std::string non_empty(const std::string& value) { return value.empty() ? "must not be empty" : ""; }
 
-std::string cell(const nlohmann::json& e) {
-  if (!e.contains("value") || !e["value"].is_number()) return "n/a";
-  char buf[64];
-  if (e["lo"].is_number())
-    std::snprintf(buf, sizeof buf, "%.3f [%.3f, %.3f]", e["value"].get<double>(), e["lo"].get<double>(),
-                  e["hi"].get<double>());
-  else
-    std::snprintf(buf, sizeof buf, "%.3f", e["value"].get<double>());
-  return buf;
-}
-
 // One markdown table: a row per split (val, test, holdout) and learner, pooled and
 // within-segment AUC per group in evaluation order.
 void print_table(const nlohmann::json& result) {
@@ -74,7 +64,8 @@ void print_table(const nlohmann::json& result) {
       std::cout << "| " << name << " (n " << split["n"] << ") | " << learner << " |";
       for (const auto& g : groups) {
         const nlohmann::json& e = split[learner][g];
-        std::cout << " " << cell(e["auc"]) << " | " << cell(e["auc_within_segment"]) << " |";
+        std::cout << " " << baselines::format_estimate(e["auc"]) << " | "
+                  << baselines::format_estimate(e["auc_within_segment"]) << " |";
       }
       std::cout << "\n";
     }
