@@ -345,8 +345,6 @@ int run_workers(const Args& a, int argc, char** argv, const std::vector<int>& pe
   return failures == 0 ? 0 : 1;
 }
 
-}  // namespace
-
 // The held-out dataset (--holdout), raw for the reference learners and scaled for the model.
 struct Holdout {
   data::FeatureSplit raw;
@@ -395,121 +393,81 @@ Result<nlohmann::json> reference_learners(const data::FeatureDataset& ds, const 
   return baselines::evaluate_references(*refs, {&ds.split("val"), &ds.split("test"), holdout_raw}, params);
 }
 
-int main(int argc, char** argv) {
-  Args a;
-  if (const int rc = parse_args(argc, argv, a); rc >= 0) return rc;
-  at::set_num_threads(1);
-  const auto t0 = std::chrono::steady_clock::now();
-
-  data::FeatureDataset ds;
+// The training features: --data's dataset, or --toy's built-in one.
+Result<data::FeatureDataset> load_dataset(const Args& a) {
   if (a.toy > 0) {
     ToyDatasetOptions o;
     o.n_train = a.toy;
     o.n_val = std::max<int64_t>(40, a.toy / 4);
     o.n_test = std::max<int64_t>(40, a.toy / 4);
-    ds = make_toy_dataset(o);
-  } else {
-    auto r = data::load_feature_dataset(a.data);
-    if (!r) {
-      std::fprintf(stderr, "curbside-train: %s\n", r.status().to_string().c_str());
-      return 1;
-    }
-    ds = std::move(r.value());
+    return make_toy_dataset(o);
   }
-  auto td = prepare_training_data(ds, parse_stream_name(a.ablate).value());
-  if (!td) {
-    std::fprintf(stderr, "curbside-train: %s: %s\n", a.data.c_str(), td.status().to_string().c_str());
-    return 1;
-  }
-  const TrainOptions& opt = a.opt;
-  if (a.worker >= 0) return run_worker(a, *td, opt);
-  std::optional<Holdout> holdout;  // loaded before training, so that a bad one fails at once
-  if (opt.holdout) {
-    auto h = load_scaled_holdout(*opt.holdout, ds, parse_stream_name(a.ablate).value());
-    if (!h) {
-      std::fprintf(stderr, "curbside-train: %s\n", h.status().to_string().c_str());
-      return 1;
-    }
-    holdout = std::move(h.value());
-  }
+  return data::load_feature_dataset(a.data);
+}
 
-  std::error_code ec;
-  fs::create_directories(a.work, ec);
-  if (ec) {
-    std::fprintf(stderr, "curbside-train: %s: cannot create: %s\n", a.work.c_str(), ec.message().c_str());
-    return 1;
-  }
-  std::vector<int> pending;
-  for (int k = 0; k < opt.n_seeds; ++k) {
-    if (!fs::exists(seed_dir(a, k) / "result.json")) pending.push_back(k);
-  }
-  std::fprintf(
-      stderr,
-      "curbside-train: %zu train / %zu val / %zu test samples, %d seed(s) (%zu to train), preset %s, %d worker(s)\n",
-      static_cast<size_t>(td->train.n), static_cast<size_t>(td->val.n), static_cast<size_t>(td->test.n), opt.n_seeds,
-      pending.size(), opt.preset.c_str(), a.threads);
-  if (!pending.empty() && run_workers(a, argc, argv, pending) != 0) return 1;
-
+// Every seed's result.json, refused when it was trained with other options or data.
+Result<std::vector<SeedResult>> load_seed_results(const Args& a, const TrainingData& td) {
   std::vector<SeedResult> results;
-  for (int k = 0; k < opt.n_seeds; ++k) {
+  for (int k = 0; k < a.opt.n_seeds; ++k) {
     const fs::path p = seed_dir(a, k) / "result.json";
     std::ifstream in(p);
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(in);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "curbside-train: %s: %s\n", p.c_str(), e.what());
-      return 1;
+      return invalid_argument(p.string() + ": " + e.what());
     }
-    if (!j.contains("identity") || j["identity"] != run_identity(opt, *td)) {
-      std::fprintf(stderr,
-                   "curbside-train: %s: identity: this seed was trained with other options or data; "
-                   "delete %s or use another --work\n",
-                   p.c_str(), a.work.c_str());
-      return 1;
-    }
+    if (!j.contains("identity") || j["identity"] != run_identity(a.opt, td))
+      return invalid_argument(p.string() + ": identity: this seed was trained with other options or data; delete " +
+                              a.work + " or use another --work");
     auto r = SeedResult::from_json(j);
-    if (!r) {
-      std::fprintf(stderr, "curbside-train: %s: %s\n", p.c_str(), r.status().to_string().c_str());
-      return 1;
-    }
+    if (!r) return Status(r.status().code(), p.string() + ": " + r.status().message());
     results.push_back(std::move(r.value()));
   }
+  return results;
+}
+
+// The shipped seed: the highest validation F1, ties to the higher validation AUC (never test).
+size_t best_seed(const std::vector<SeedResult>& results) {
   size_t best = 0;
   for (size_t k = 1; k < results.size(); ++k) {
     const auto& b = results[best];
     const auto& c = results[k];
     if (c.val_f1 > b.val_f1 || (c.val_f1 == b.val_f1 && c.val_auc > b.val_auc)) best = k;
   }
-  const SeedResult& br = results[best];
-  IntentModule module(model_config(opt, *td));
+  return best;
+}
+
+// The shipped seed's module and fits as a bundle (provenance and metrics filled by the caller).
+Result<Bundle> export_seed(const Args& a, const data::FeatureDataset& ds, const TrainingData& td, const SeedResult& br,
+                           size_t best) {
+  IntentModule module(model_config(a.opt, td));
+  const fs::path file = seed_dir(a, static_cast<int>(best)) / "module.pt";
   try {
-    torch::load(module, (seed_dir(a, static_cast<int>(best)) / "module.pt").string());
+    torch::load(module, file.string());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "curbside-train: %s: %s\n", (seed_dir(a, static_cast<int>(best)) / "module.pt").c_str(),
-                 e.what());
-    return 1;
+    return not_found(file.string() + ": " + e.what());
   }
   ExportStats st;
-  st.scalers = td->scalers;
+  st.scalers = td.scalers;
   st.maha = br.maha;
   st.calibration.tau = static_cast<float>(br.tau);
   st.calibration.threshold = static_cast<float>(br.threshold);
   st.calibration.abstain_threshold = static_cast<float>(br.abstain_threshold);
-  st.calibration.target_coverage = static_cast<float>(opt.target_coverage);
+  st.calibration.target_coverage = static_cast<float>(a.opt.target_coverage);
   st.calibration.maha_lambda = br.maha.lambda;
   st.calibration.maha_class_lambda = br.maha.class_lambda;
   // The percentile tables and the ambiguity threshold come from the engine on the raw validation
   // windows; an ablated model sees other inputs than the engine would give it, so it keeps the
   // scaler probe (recorded in the bundle as uncertainty.split).
-  if (td->ablated_stream < 0) st.validation = &ds.split("val");
-  auto bundle = make_bundle(module, td->schema, st);
-  if (!bundle) {
-    std::fprintf(stderr, "curbside-train: %s\n", bundle.status().to_string().c_str());
-    return 1;
-  }
+  if (td.ablated_stream < 0) st.validation = &ds.split("val");
+  return make_bundle(module, td.schema, st);
+}
 
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// model.json's provenance: the run's options, data, seeds and timing.
+nlohmann::json provenance_json(const Args& a, const TrainingData& td, const std::vector<SeedResult>& results,
+                               const SeedResult& br, double wall_s) {
+  const TrainOptions& opt = a.opt;
   nlohmann::json seeds_info = nlohmann::json::array();
   for (const auto& r : results) {
     seeds_info.push_back({{"seed", r.seed},
@@ -535,45 +493,100 @@ int main(int argc, char** argv) {
       {"best_seed", br.seed},
       {"wall_seconds_this_run", wall_s},
       {"workers", a.threads},
-      {"n_train", td->train.n},
-      {"n_val", td->val.n},
-      {"n_test", td->test.n}};
+      {"n_train", td.train.n},
+      {"n_val", td.val.n},
+      {"n_test", td.test.n}};
   if (opt.holdout) run["holdout"] = *opt.holdout;  // only when given: the default bundle's provenance is unchanged
   run["options"].erase("checkpoint_dir");
   run["options"].erase("label");
   run["options"].erase("progress");
-  bundle->provenance = run;
-  bundle->extractor_state = ds.extractor_state.is_null() ? nlohmann::json::object() : ds.extractor_state;
-  nlohmann::json test_summary = summarise_seed(br, td->test);
-  bundle->metrics = {{"validation", {{"f1", br.val_f1}, {"mcc", br.val_mcc}, {"auc", br.val_auc}}},
-                     {"test_best_seed", test_summary}};
-  std::string sha;
-  if (Status s = save_bundle(*bundle, a.out, &sha); !s.ok()) {
-    std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
-    return 1;
-  }
-  ReportComparisons comparisons;
-  if (a.toy == 0) {  // the reference learners, and the model on the holdout
+  return run;
+}
+
+// What the report sets beside the model: the reference learners, and every seed on the holdout.
+Status comparisons_for_report(const Args& a, const data::FeatureDataset& ds, const TrainingData& td,
+                              const std::optional<Holdout>& holdout, const std::vector<SeedResult>& results,
+                              ReportComparisons& out) {
+  if (a.toy == 0) {
     if (a.progress) std::fprintf(stderr, "curbside-train: fitting the reference learners (curbside::baselines)\n");
     auto refs = reference_learners(ds, holdout ? &holdout->raw : nullptr);
-    if (!refs) {
-      std::fprintf(stderr, "curbside-train: reference learners: %s\n", refs.status().to_string().c_str());
-      return 1;
-    }
-    comparisons.references = std::move(refs.value());
+    if (!refs) return Status(refs.status().code(), "reference learners: " + refs.status().message());
+    out.references = std::move(refs.value());
   }
   if (holdout) {
-    comparisons.holdout = &holdout->scaled.test;
-    if (Status s = predict_holdout(a, *td, holdout->scaled.test, results, comparisons.holdout_predictions); !s.ok()) {
-      std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
-      return 1;
-    }
+    out.holdout = &holdout->scaled.test;
+    return predict_holdout(a, td, holdout->scaled.test, results, out.holdout_predictions);
   }
+  return Status();
+}
+
+int fail(const Status& s) {
+  std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  if (const int rc = parse_args(argc, argv, a); rc >= 0) return rc;
+  at::set_num_threads(1);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  auto loaded = load_dataset(a);
+  if (!loaded) return fail(loaded.status());
+  const data::FeatureDataset ds = std::move(loaded.value());
+  auto td = prepare_training_data(ds, parse_stream_name(a.ablate).value());
+  if (!td) {
+    std::fprintf(stderr, "curbside-train: %s: %s\n", a.data.c_str(), td.status().to_string().c_str());
+    return 1;
+  }
+  const TrainOptions& opt = a.opt;
+  if (a.worker >= 0) return run_worker(a, *td, opt);
+  std::optional<Holdout> holdout;  // loaded before training, so that a bad one fails at once
+  if (opt.holdout) {
+    auto h = load_scaled_holdout(*opt.holdout, ds, parse_stream_name(a.ablate).value());
+    if (!h) return fail(h.status());
+    holdout = std::move(h.value());
+  }
+
+  std::error_code ec;
+  fs::create_directories(a.work, ec);
+  if (ec) {
+    std::fprintf(stderr, "curbside-train: %s: cannot create: %s\n", a.work.c_str(), ec.message().c_str());
+    return 1;
+  }
+  std::vector<int> pending;
+  for (int k = 0; k < opt.n_seeds; ++k) {
+    if (!fs::exists(seed_dir(a, k) / "result.json")) pending.push_back(k);
+  }
+  std::fprintf(
+      stderr,
+      "curbside-train: %zu train / %zu val / %zu test samples, %d seed(s) (%zu to train), preset %s, %d worker(s)\n",
+      static_cast<size_t>(td->train.n), static_cast<size_t>(td->val.n), static_cast<size_t>(td->test.n), opt.n_seeds,
+      pending.size(), opt.preset.c_str(), a.threads);
+  if (!pending.empty() && run_workers(a, argc, argv, pending) != 0) return 1;
+
+  auto seeds = load_seed_results(a, *td);
+  if (!seeds) return fail(seeds.status());
+  const std::vector<SeedResult>& results = *seeds;
+  const size_t best = best_seed(results);
+  const SeedResult& br = results[best];
+  auto bundle = export_seed(a, ds, *td, br, best);
+  if (!bundle) return fail(bundle.status());
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json run = provenance_json(a, *td, results, br, wall_s);
+  bundle->provenance = run;
+  bundle->extractor_state = ds.extractor_state.is_null() ? nlohmann::json::object() : ds.extractor_state;
+  bundle->metrics = {{"validation", {{"f1", br.val_f1}, {"mcc", br.val_mcc}, {"auc", br.val_auc}}},
+                     {"test_best_seed", summarise_seed(br, td->test)}};
+  std::string sha;
+  if (Status s = save_bundle(*bundle, a.out, &sha); !s.ok()) return fail(s);
+  ReportComparisons comparisons;
+  if (Status s = comparisons_for_report(a, ds, *td, holdout, results, comparisons); !s.ok()) return fail(s);
   if (td->test.n > 0) {
-    if (Status s = write_report(results, best, *td, run, a.report, comparisons); !s.ok()) {
-      std::fprintf(stderr, "curbside-train: %s\n", s.to_string().c_str());
-      return 1;
-    }
+    if (Status s = write_report(results, best, *td, run, a.report, comparisons); !s.ok()) return fail(s);
   }
   std::fprintf(stderr, "curbside-train: wrote %s (best seed %llu, val F1 %.4f, sha256 %s) and %s in %.1f s\n",
                a.out.c_str(), static_cast<unsigned long long>(br.seed), br.val_f1, sha.c_str(), a.report.c_str(),
