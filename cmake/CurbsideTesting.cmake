@@ -80,6 +80,12 @@ function(_curbside_test_executable name)
     CURBSIDE_TEST_DATA_DIR="${CURBSIDE_TEST_DATA_DIR}"
     CURBSIDE_SHARED_DIR="${CURBSIDE_SHARED_DIR}"
     CURBSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # Tests that bound memory or time skip those bounds under instrumentation. The compilers'
+  # own macros disagree (clang 14 defines neither __SANITIZE_ADDRESS__ nor __SANITIZE_THREAD__),
+  # so the build says it.
+  if(CURBSIDE_SANITIZE)
+    target_compile_definitions(${name} PRIVATE CURBSIDE_SANITIZED=1)
+  endif()
 endfunction()
 
 function(curbside_add_test)

@@ -21,7 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ServiceHarness;
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef CURBSIDE_SANITIZED          // set by the build in sanitizer trees (cmake/CurbsideTesting.cmake)
 constexpr bool kSanitized = true;  // instrumented memory: the RSS bound is checked uninstrumented only
 #else
 constexpr bool kSanitized = false;

@@ -17,7 +17,7 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ServiceHarness;
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef CURBSIDE_SANITIZED  // set by the build in sanitizer trees (cmake/CurbsideTesting.cmake)
 // ASan's quarantine keeps freed memory resident and TSan's shadow memory and history grow with
 // every access: the RSS plateau is asserted in uninstrumented builds only.
 constexpr bool kSanitized = true;
