@@ -1,10 +1,9 @@
 // curbside-model: inspect a model bundle, or fit its uncertainty reference.
 //   curbside-model inspect BUNDLE_DIR
-//   curbside-model fit-uncertainty BUNDLE_DIR --features FEATURE_DATASET_DIR [--split val]
-//                  [--ambiguity-coverage 0.9] [--knots 101]
+//   curbside-model fit-uncertainty BUNDLE_DIR --features FEATURE_DATASET_DIR [--ambiguity-coverage 0.9]
 // inspect prints format, dims, parameter count, weights checksum, schema, calibration, the
 // uncertainty reference, Mahalanobis ridge, provenance and metrics. fit-uncertainty runs the
-// engine over the feature dataset's split (its schema hash must be the bundle's) and rewrites
+// engine over the feature dataset's validation split (its schema hash must be the bundle's) and rewrites
 // BUNDLE_DIR/model.json with the fitted `uncertainty` section (fit_uncertainty), format version
 // 2; model.safetensors is not touched, so weights.sha256 stays valid. It also reads a version-1
 // bundle. Exit: 0 ok, 1 bad or missing bundle or dataset, 2 bad arguments.
@@ -39,7 +38,9 @@ int file_error(const Status& st) {
 }
 
 struct FitArgs {
-  std::string bundle_dir, features, split = "val";
+  std::string bundle_dir, features;
+  // The reference is always validation, which holds no shifted scene; test never chooses anything.
+  const std::string split = "val";
   UncertaintyFitOptions options;
 };
 
@@ -148,16 +149,11 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--features", fa.features, "feature dataset written by `curbside-data extract`")
       ->type_name("DIR")
       ->required();
-  fit_cmd->add_option("--split", fa.split, "the reference split (validation: it never chose anything on test)")
-      ->capture_default_str();
   fit_cmd
       ->add_option("--ambiguity-coverage", fa.options.ambiguity_coverage,
                    "fraction of the split's in-distribution windows that stay decided, in (0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1.0f));
-  fit_cmd->add_option("--knots", fa.options.knots, "knots per quantile table")
-      ->capture_default_str()
-      ->check(CLI::Range(kMinQuantileKnots, kMaxQuantileKnots));
   // Extras are allowed at the top only, so that an unknown command is reported as one.
   inspect_cmd->allow_extras(false);
   fit_cmd->allow_extras(false);
