@@ -4,6 +4,7 @@ add_library(curbside_data
   dataset_report.cpp
   feature_dataset.cpp
   json_file.cpp
+  perception_only.cpp
   prediction_json.cpp
   progress_bar.cpp
   psi_eval.cpp
@@ -40,5 +41,5 @@ if(CURBSIDE_BUILD_TESTS)
 endif()
 set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS ${CURBSIDE_NO_MAYBE_UNINITIALIZED})  # GCC 12 avx512 intrinsics false positive under Eigen
 if(CURBSIDE_BUILD_TESTS)
-  curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp text_embedding_test.cpp LIBS curbside::data)
+  curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp perception_only_test.cpp text_embedding_test.cpp LIBS curbside::data)
 endif()

@@ -1,6 +1,7 @@
 // curbside-data: PSI trees and feature datasets from the command line.
 //   curbside-data scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]
 //   curbside-data extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--state DIR]
+//                        [--perception-only]
 //   curbside-data inspect DIR
 // Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/json_file.hpp"
+#include "curbside/data/perception_only.hpp"
 #include "curbside/data/prediction_json.hpp"
 #include "curbside/data/progress_bar.hpp"
 #include "curbside/data/psi_reader.hpp"
@@ -44,7 +46,8 @@ std::string non_empty(const std::string& value) { return value.empty() ? "must n
 
 struct TreeArgs {
   std::string root, split_file, out;
-  std::string state;  // extract --state: a feature dataset or bundle whose extractor state is reused
+  std::string state;             // extract --state: a feature dataset or bundle whose extractor state is reused
+  bool perception_only = false;  // extract --perception-only: no descriptions, no driving decisions
   std::vector<Split> splits = {Split::train, Split::val, Split::test};
   bool skip_bad = false;
   bool from_key_frames = false;
@@ -153,6 +156,17 @@ int extract(const TreeArgs& a) {
   if (!ds) return fail(ds.status());
   const double t_read_s = seconds_since(t0);
   std::cout << format_psi_report(*ds);
+  if (a.perception_only) {
+    // The text embedding is the one the annotated tree fits, so these features feed the same
+    // bundles; only then are the annotators' inputs dropped.
+    if (!fitted) {
+      auto fx = FeatureExtractor::fit(*ds, Split::train, ExtractionOptions{}.extractor);
+      if (!fx) return fail(fx.status());
+      fitted = std::move(fx.value());
+    }
+    drop_annotator_inputs(*ds);
+    std::cout << "perception only: descriptions and driving decisions dropped\n";
+  }
 
   auto truth = read_synthetic_truth(a.root);  // nullopt for real PSI
   if (!truth) return fail(truth.status());
@@ -219,7 +233,9 @@ int main(int argc, char** argv) {
       "The feature extractor (text embedding) is fitted on the train split, then the feature streams of\n"
       "every window of every split are written to DIR (docs/data.md). A synthetic tree's\n"
       "ROOT/synthetic_truth.json adds the Bayes posterior and shifted flag per sample. --state DIR\n"
-      "reuses DIR's extractor state (DIR/manifest.json, or a bundle's DIR/model.json) instead.\n" +
+      "reuses DIR's extractor state (DIR/manifest.json, or a bundle's DIR/model.json) instead.\n"
+      "--perception-only writes what a vehicle without human annotators sends: every description and\n"
+      "driving decision is dropped before extraction (the embedding is still fitted on annotated train).\n" +
       exit_codes);
   add_tree_options(*extract_cmd, extract_args);
   extract_cmd->add_option("--out", extract_args.out, "directory the feature dataset is written to")
@@ -232,6 +248,8 @@ int main(int argc, char** argv) {
                    "(a held-out tree featurised as the training tree was)")
       ->type_name("DIR")
       ->check(non_empty);
+  extract_cmd->add_flag("--perception-only", extract_args.perception_only,
+                        "drop every description and driving decision: the features of a vehicle without annotators");
 
   std::string inspect_dir;
   CLI::App* inspect_cmd =

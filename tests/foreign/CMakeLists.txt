@@ -34,14 +34,21 @@ endif()
 # The send rate and the RSS bound per build flavour, from runs on this 2-vCPU machine (the test
 # prints both every run). Release: 112,500 samples in 28 s at 4000/s, the whole test 38-39 s;
 # curbsided's RSS grew by 7.9-10.7 MiB over its post-start-up RSS (36.4 MiB) in five runs, so
-# +64 MiB leaves a 6x margin for a busier machine. Sanitizer builds send the same samples at
-# 1000/s (TIMEOUTs are tripled there). ThreadSanitizer: +60 MiB in one run (150 -> 212 MiB), bound
+# +64 MiB leaves a 6x margin for a busier machine. Sanitizer builds send a quarter of the samples
+# (25,000 malformed, every kind still thousands of times: main.c deals the kinds round-robin) at
+# 1000/s: the full set took 112 s there, the long pole of each sanitizer stage (TIMEOUTs are
+# tripled there). The RSS figures below are for the full set. ThreadSanitizer: +60 MiB in one run (150 -> 212 MiB), bound
 # +256 MiB. AddressSanitizer: +449 MiB in one run (57 -> 506 MiB): it keeps 256 MiB of freed
 # memory in quarantine and its allocator's slabs on top, so its bound, +768 MiB, checks only that
 # nothing grows without limit; the Release bound is the one that measures the service.
 # Under a sanitizer the two cores are slower than the hostile load: vehicle 1 may then be
 # answered OVERLOADED (an older frame shed for its newer one) and later, so those runs allow
 # both (every second must still have OK answers); Release allows neither.
+if(CURBSIDE_SANITIZE)
+  set(foreign_malformed 25000)
+else()
+  set(foreign_malformed 100000)
+endif()
 if(CURBSIDE_SANITIZE MATCHES "address")
   set(foreign_fuzz_rate_hz 1000)
   set(foreign_rss_growth_mib 768)
@@ -65,6 +72,7 @@ curbside_add_dds_test(NAME foreign_fuzz_test SOURCES foreign_fuzz_test.cpp
 add_dependencies(foreign_fuzz_test curbsided curbside-foreign-fuzz)
 target_compile_definitions(foreign_fuzz_test PRIVATE
   CURBSIDE_FOREIGN_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml"
+  CURBSIDE_FOREIGN_MALFORMED=${foreign_malformed}
   CURBSIDE_FOREIGN_FUZZ_RATE_HZ=${foreign_fuzz_rate_hz}
   CURBSIDE_FOREIGN_RSS_GROWTH_MIB=${foreign_rss_growth_mib}
   CURBSIDE_FOREIGN_MAX_LATENCY_S=${foreign_max_latency_s}

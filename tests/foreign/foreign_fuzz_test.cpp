@@ -1,10 +1,11 @@
 // foreign_fuzz_test: curbsided against a participant that is not ours (issue 23). While a
 // well-behaved Fast DDS vehicle sends valid frames at 30 Hz through the ServiceHarness, the Cyclone
 // DDS program curbside-foreign-fuzz (tests/foreign/fuzz: idlc types, no Curbside code) sends
-// 100,000 malformed samples (XCDR2 and unknown encapsulations, oversize and lying lengths up to
-// ~1 MiB, truncation, random and mutated bytes, ControlRequest garbage) and 12,500 well-formed
-// hostile ones (extreme values, frame_seq jumps, odd stamps, 10,000 vehicles), and reads our
-// answers with Cyclone. The pass criteria (README.md) are the steps of the test below.
+// 100,000 malformed samples, 25,000 in sanitizer builds (XCDR2 and unknown encapsulations,
+// oversize and lying lengths up to ~1 MiB, truncation, random and mutated bytes, ControlRequest
+// garbage) and one well-formed hostile sample per 8 (extreme values, frame_seq jumps, odd stamps,
+// 10,000 vehicles), and reads our answers with Cyclone. The pass criteria (README.md) are the
+// steps of the test below.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -34,7 +35,8 @@ constexpr int kFramesAfterFuzz = 30;  // one more second of valid frames, all an
 // (OVERLOADED), per build flavour (CMakeLists.txt).
 constexpr double kMaxLatencyS = CURBSIDE_FOREIGN_MAX_LATENCY_S;
 constexpr bool kAllowShed = CURBSIDE_FOREIGN_ALLOW_SHED != 0;
-constexpr int kMalformed = 100000;                      // plus one well-formed sample per 8 (--wellformed-every 8)
+// Per build flavour (CMakeLists.txt); plus one well-formed sample per 8 (--wellformed-every 8).
+constexpr int kMalformed = CURBSIDE_FOREIGN_MALFORMED;
 constexpr int kRateHz = CURBSIDE_FOREIGN_FUZZ_RATE_HZ;  // per build flavour (CMakeLists.txt)
 // Bound on the service's RSS growth over its RSS after start-up and warm-up (per build flavour;
 // CMakeLists.txt says what was measured).
