@@ -7,6 +7,7 @@ add_library(curbside_eval
   ledoit_wolf.cpp
   selective.cpp
   resampling.cpp
+  group_bootstrap.cpp
 )
 add_library(curbside::eval ALIAS curbside_eval)
 curbside_project_target(curbside_eval)
@@ -17,7 +18,8 @@ curbside_public_headers(curbside_eval eval)
 target_link_libraries(curbside_eval PUBLIC curbside::base Eigen3::Eigen)
 
 if(CURBSIDE_BUILD_TESTS)
-  set(_eval_tests classification_test.cpp calibration_test.cpp ledoit_wolf_test.cpp selective_test.cpp resampling_test.cpp)
+  set(_eval_tests classification_test.cpp calibration_test.cpp ledoit_wolf_test.cpp selective_test.cpp resampling_test.cpp
+                group_bootstrap_test.cpp)
   curbside_add_test(NAME eval_unit_tests LABEL unit SOURCES ${_eval_tests} LIBS curbside::eval)
   set_source_files_properties(${_eval_tests} PROPERTIES COMPILE_OPTIONS ${CURBSIDE_NO_MAYBE_UNINITIALIZED})
 endif()
