@@ -48,6 +48,10 @@ if(CURBSIDE_BUILD_TESTS)
     curbside_add_test(NAME planning_policy_tests LABEL unit
       SOURCES cli/curbside_policy_decisions_test.cpp
       LIBS curbside_policy_decisions)
+    curbside_add_test(NAME planning_cli_tests LABEL golden TIMEOUT 180
+      SOURCES cli/eval_planner_cli_test.cpp
+      LIBS nlohmann_json::nlohmann_json
+      DEPENDS curbside-eval-planner curbside-synth curbside-demo-bundle curbside-data curbside-infer)
     file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/test-tmp")
     curbside_add_cli_test(NAME eval_planner_cli.bad_argument LABEL unit EXIT 2 MATCH "--target-false-yield"
       COMMAND $<TARGET_FILE:curbside-eval-planner> --features x --predictions y --out z --target-false-yield 2)

@@ -120,7 +120,7 @@ Status check_sidecar(const std::string& tree, const data::FeatureDataset& ds) {
     }
     for (size_t i = 0; i < sp.keys.size(); ++i) {
       auto p = (*truth)->p_label(sp.keys[i].video, sp.keys[i].track, sp.keys[i].frame);
-      if (!p) return p.status();
+      if (!p) return Status(p.status().code(), tree + "/" + p.status().message() + " (another draw?)");
       if (std::fabs(*p - sp.bayes_posterior[i]) > 1e-6) {
         return invalid_argument(tree + "/synthetic_truth.json: " + sp.keys[i].video + "/" + sp.keys[i].track + "/" +
                                 std::to_string(sp.keys[i].frame) + ": p_label " + std::to_string(*p) +

@@ -1,0 +1,88 @@
+// curbside-eval-planner end to end on a tiny synthetic draw: curbside-synth, a random-weights
+// bundle (curbside-demo-bundle), curbside-data extract with its state, curbside-infer, then the
+// scorer. It writes the report, the JSON and both figures; the constant policies score as they
+// must; a sidecar of another draw is refused (exit 1).
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace curbside::planning {
+namespace {
+
+const std::string kBin = std::string(CURBSIDE_BINARY_DIR) + "/bin/";
+const std::string kDir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/eval_planner_cli";
+
+int run(const std::string& command, const std::string& log) {
+  const int rc = std::system((command + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// One tiny draw, featurised and answered once for every test of this file.
+const std::string& draw() {
+  static const std::string ready = [] {
+    std::filesystem::remove_all(kDir);
+    std::filesystem::create_directories(kDir);
+    const std::string log = kDir + "/prepare.log";
+    for (const std::string& c :
+         {kBin + "curbside-synth --preset tiny --seed 3 --out " + kDir + "/tree",
+          kBin + "curbside-synth --preset tiny --seed 4 --out " + kDir + "/other",
+          kBin + "curbside-demo-bundle --data " + kDir + "/tree --out " + kDir + "/bundle",
+          kBin + "curbside-data extract " + kDir + "/tree --out " + kDir + "/features --state " + kDir + "/bundle",
+          kBin + "curbside-infer --model " + kDir + "/bundle --input " + kDir + "/features --output " + kDir +
+              "/infer.csv"}) {
+      if (run(c, log) != 0) return c + ": " + text_of(log);
+    }
+    return std::string();
+  }();
+  return ready;
+}
+
+TEST(EvalPlannerCli, ScoresEveryPolicyAndWritesTheReportAndFigures) {
+  ASSERT_EQ(draw(), "");
+  const std::string out = kDir + "/out", log = kDir + "/run.log";
+  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
+                    "/infer.csv --tree " + kDir + "/tree --out " + out + " --replicates 20",
+                log),
+            0)
+      << text_of(log);
+  for (const char* f : {"report.md", "report.json", "tradeoff_ego_normal.png", "tradeoff_all.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  const nlohmann::json j = nlohmann::json::parse(text_of(out + "/report.json"));
+  const nlohmann::json& all = j["groups"]["all"];
+  for (const char* p :
+       {"Curbside policy (bundle threshold)", "Curbside policy", "Curbside p_cal alone", "kinematic: time to midline",
+        "kinematic: distance to path", "logistic regression", "Bayes posterior", "always YIELD", "always GO"}) {
+    EXPECT_TRUE(all.contains(p)) << p;
+  }
+  EXPECT_EQ(all["always YIELD"]["recall"]["value"], 1.0);
+  EXPECT_EQ(all["always YIELD"]["false_yield"]["value"], 1.0);
+  EXPECT_EQ(all["always GO"]["recall"]["value"], 0.0);
+  EXPECT_LE(all["Bayes posterior"]["val_false_yield"].get<double>(), 0.10);
+  EXPECT_TRUE(all["logistic regression"]["recall"].contains("lo"));
+  EXPECT_GT(all["Curbside policy (bundle threshold)"]["frames"].get<double>(), 0);
+  EXPECT_NE(text_of(log).find("**test, ego/normal**"), std::string::npos) << text_of(log);
+}
+
+TEST(EvalPlannerCli, RefusesTheSidecarOfAnotherDraw) {
+  ASSERT_EQ(draw(), "");
+  const std::string log = kDir + "/other.log";
+  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
+                    "/infer.csv --tree " + kDir + "/other --out " + kDir + "/never --replicates 0",
+                log),
+            1);
+  EXPECT_NE(text_of(log).find(kDir + "/other/synthetic_truth.json"), std::string::npos) << text_of(log);
+  EXPECT_NE(text_of(log).find("(another draw?)"), std::string::npos) << text_of(log);
+}
+
+}  // namespace
+}  // namespace curbside::planning
