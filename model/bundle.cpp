@@ -73,11 +73,11 @@ nlohmann::json table_to_json(const QuantileTable& t) {
 }
 
 nlohmann::json uncertainty_to_json(const UncertaintyReference& u) {
-  return {{"split", u.split},
-          {"n", u.n},
-          {"ambiguity",
-           {{"threshold", float_for_json(u.ambiguity_threshold)}, {"coverage", float_for_json(u.ambiguity_coverage)}}},
-          {"quantiles", {{"kl", table_to_json(u.kl)}, {"d2", table_to_json(u.d2)}, {"d2_cc", table_to_json(u.d2_cc)}}}};
+  return {
+      {"split", u.split},
+      {"n", u.n},
+      {"ambiguity", {{"margin", float_for_json(u.ambiguity_margin)}, {"coverage", float_for_json(u.decided_coverage)}}},
+      {"quantiles", {{"kl", table_to_json(u.kl)}, {"d2", table_to_json(u.d2)}, {"d2_cc", table_to_json(u.d2_cc)}}}};
 }
 
 Result<QuantileTable> table_from_json(const nlohmann::json& j, const char* key, const std::string& where) {
@@ -102,12 +102,18 @@ Result<UncertaintyReference> uncertainty_from_json(const nlohmann::json& j, cons
   u.n = j["n"].get<int64_t>();
   if (!j.contains("ambiguity") || !j["ambiguity"].is_object())
     return invalid_argument(where + ".ambiguity must be an object");
-  auto th = get_number(j["ambiguity"], "threshold", where + ".ambiguity");
+  // Bundles fitted before the gate read the decision margin have ambiguity.threshold instead.
+  if (!j["ambiguity"].contains("margin") && j["ambiguity"].contains("threshold")) {
+    return invalid_argument(where +
+                            ".ambiguity.margin: missing (the bundle's ambiguity gate predates the decision "
+                            "margin; refit it: curbside-model fit-uncertainty BUNDLE --features DIR)");
+  }
+  auto th = get_number(j["ambiguity"], "margin", where + ".ambiguity");
   if (!th) return th.status();
   auto cov = get_number(j["ambiguity"], "coverage", where + ".ambiguity");
   if (!cov) return cov.status();
-  u.ambiguity_threshold = static_cast<float>(*th);
-  u.ambiguity_coverage = static_cast<float>(*cov);
+  u.ambiguity_margin = static_cast<float>(*th);
+  u.decided_coverage = static_cast<float>(*cov);
   if (!j.contains("quantiles") || !j["quantiles"].is_object())
     return invalid_argument(where + ".quantiles must be an object");
   QuantileTable* tables[] = {&u.kl, &u.d2, &u.d2_cc};
@@ -200,7 +206,7 @@ Status check_bundle(const Bundle& b) {
   if (auto st = validate(b.config.calibration); !st.ok()) return st;
   if (b.config.uncertainty.empty()) {
     return invalid_argument(
-        "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity threshold; fit_uncertainty)");
+        "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity margin; fit_uncertainty)");
   }
   if (auto st = validate(b.config.uncertainty); !st.ok()) return invalid_argument("bundle: " + st.message());
   CURBSIDE_RETURN_IF_ERROR(check_schema_matches_dims(b.schema, b.config.dims, "bundle"));
@@ -262,7 +268,7 @@ Result<Bundle> load_bundle(const std::string& dir, UncertaintySection uncertaint
     std::string why;
     if (*version == 1) {
       why =
-          ": a version-1 bundle has no uncertainty section (reference quantiles, ambiguity threshold); "
+          ": a version-1 bundle has no uncertainty section (reference quantiles, ambiguity margin); "
           "`curbside-model fit-uncertainty BUNDLE --features DIR` adds it";
     }
     return invalid_argument(json_path + ": format_version " + std::to_string(*version) +

@@ -186,13 +186,13 @@ TEST(Bundle, RefusesAVersion1BundleSayingWhatItLacks) {
   EXPECT_EQ(r.status().message(), dir +
                                       "/model.json: format_version 1 is not supported (this build reads 2): a "
                                       "version-1 bundle has no uncertainty section (reference quantiles, ambiguity "
-                                      "threshold); `curbside-model fit-uncertainty BUNDLE --features DIR` adds it");
+                                      "margin); `curbside-model fit-uncertainty BUNDLE --features DIR` adds it");
   // A refit reads it, with no uncertainty section.
   auto refit = load_bundle(dir, UncertaintySection::ignored);
   ASSERT_TRUE(refit.ok()) << refit.status().to_string();
   EXPECT_TRUE(refit->config.uncertainty.empty());
   EXPECT_EQ(check_bundle(*refit).message(),
-            "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity threshold; fit_uncertainty)");
+            "bundle: uncertainty: not fitted (no reference quantile tables or ambiguity margin; fit_uncertainty)");
 }
 
 TEST(Bundle, RejectsAMissingOrCorruptUncertaintySectionNamingTheField) {
@@ -207,10 +207,17 @@ TEST(Bundle, RejectsAMissingOrCorruptUncertaintySectionNamingTheField) {
       {"not an object", [](nlohmann::json& j) { j["uncertainty"] = 3; }, "uncertainty must be an object"},
       {"no split", [](nlohmann::json& j) { j["uncertainty"].erase("split"); }, "uncertainty.split must be a string"},
       {"n zero", [](nlohmann::json& j) { j["uncertainty"]["n"] = 0; }, "uncertainty.n: 0 must be >= 1"},
-      {"no ambiguity threshold", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"].erase("threshold"); },
-       "uncertainty.ambiguity.threshold must be a number"},
-      {"ambiguity threshold below 0.5", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"]["threshold"] = 0.2; },
-       "uncertainty.ambiguity.threshold: 0.200000 must be in [0.5, 1] (a confidence)"},
+      {"no ambiguity margin", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"].erase("margin"); },
+       "uncertainty.ambiguity.margin must be a number"},
+      {"a confidence threshold of the gate before the margin",
+       [](nlohmann::json& j) {
+         j["uncertainty"]["ambiguity"].erase("margin");
+         j["uncertainty"]["ambiguity"]["threshold"] = 0.64;
+       },
+       "uncertainty.ambiguity.margin: missing (the bundle's ambiguity gate predates the decision margin; refit it: "
+       "curbside-model fit-uncertainty BUNDLE --features DIR)"},
+      {"negative ambiguity margin", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"]["margin"] = -0.2; },
+       "uncertainty.ambiguity.margin: -0.200000 must be in [0, 1] (a distance of p_cal from the decision threshold)"},
       {"coverage 0", [](nlohmann::json& j) { j["uncertainty"]["ambiguity"]["coverage"] = 0; },
        "uncertainty.ambiguity.coverage: 0.000000 must be in (0, 1]"},
       {"no d2 table", [](nlohmann::json& j) { j["uncertainty"]["quantiles"].erase("d2"); },
@@ -239,11 +246,11 @@ TEST(Bundle, SaveBundleJsonRewritesModelJsonAndKeepsTheWeights) {
   auto weights_before = read_file_bytes(dir + "/model.safetensors");
   auto b = load_bundle(dir);
   ASSERT_TRUE(b.ok());
-  b->config.uncertainty.ambiguity_threshold = 0.75f;
+  b->config.uncertainty.ambiguity_margin = 0.25f;
   ASSERT_TRUE(save_bundle_json(*b, dir).ok());
   auto again = load_bundle(dir);
   ASSERT_TRUE(again.ok()) << again.status().to_string();
-  EXPECT_EQ(again->config.uncertainty.ambiguity_threshold, 0.75f);
+  EXPECT_EQ(again->config.uncertainty.ambiguity_margin, 0.25f);
   EXPECT_EQ(again->weights_sha256, sha);
   EXPECT_EQ(*read_file_bytes(dir + "/model.safetensors"), *weights_before);
   // Weights that are not the bundle's: refused, nothing written.

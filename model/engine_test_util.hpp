@@ -94,7 +94,7 @@ inline void expect_matches_reference(const PedestrianOutput& o, const ReferenceO
   expect_bracketed(unc.d2, o.d2_percentile, ref.d2, "d2_percentile");
   expect_bracketed(unc.d2_cc, o.d2_cc_percentile, ref.d2_cc, "d2_cc_percentile");
   if (std::abs(ref.d2_cc - cal.abstain_threshold) > 1e-3 * std::max(1.0, ref.d2_cc) &&
-      std::abs(ref.confidence - unc.ambiguity_threshold) > tol.p) {
+      std::abs(std::abs(ref.p_cal - cal.threshold) - unc.ambiguity_margin) > tol.p) {
     EXPECT_EQ(o.abstain, ref.abstain) << where;
     EXPECT_EQ(o.reason, ref.reason) << where;
   }

@@ -100,8 +100,9 @@ TEST(Golden, EngineReproducesTheReferenceOutputs) {
     EXPECT_NEAR(o.kl_percentile, num(e, "kl_percentile"), 1e-4) << where;
     EXPECT_NEAR(o.d2_percentile, num(e, "d2_percentile"), 1e-4) << where;
     EXPECT_NEAR(o.d2_cc_percentile, num(e, "d2_cc_percentile"), 1e-4) << where;
-    const float ambiguity = (*model)->config().uncertainty.ambiguity_threshold;
-    if (std::abs(num(e, "d2_cc") - cal.abstain_threshold) > 1e-3 && std::abs(num(e, "confidence") - ambiguity) > 1e-5) {
+    const float margin = (*model)->config().uncertainty.ambiguity_margin;
+    if (std::abs(num(e, "d2_cc") - cal.abstain_threshold) > 1e-3 &&
+        std::abs(std::abs(num(e, "p_cal") - cal.threshold) - margin) > 1e-5) {
       EXPECT_EQ(o.abstain, e.at("abstain") == "1") << where;
       EXPECT_EQ(to_string(o.reason), e.at("reason")) << where;
     }

@@ -68,11 +68,11 @@ inline constexpr int kNumOutputs = 8 + 16;
 [[nodiscard]] std::string describe(const InputError& e);
 
 // Why an answered row abstains (docs/model.md, "Uncertainty"). Out of distribution wins when both
-// hold: off the training distribution the confidence itself is not calibrated.
+// hold: off the training distribution the probability itself is not calibrated.
 enum class AbstainReason : uint8_t {
   none = 0,             // decided: CROSS / NO_CROSS (and every rejected row, which is no decision)
   out_of_distribution,  // d2_cc > calibration.abstain_threshold (MODEL.md §6)
-  ambiguous,            // in distribution, confidence < uncertainty.ambiguity_threshold
+  ambiguous,            // in distribution, |p_cal - calibration.threshold| < uncertainty.ambiguity_margin
 };
 [[nodiscard]] const char* to_string(AbstainReason r) noexcept;  // "none", "out_of_distribution", "ambiguous"
 

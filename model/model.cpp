@@ -300,7 +300,7 @@ void Model::forward_chunk(const RawSample* samples, int rows, Workspace& ws, Ped
     o.d2_cc_percentile = unc.d2_cc.percentile(o.d2_cc);
     if (o.d2_cc > cal.abstain_threshold) {
       o.reason = AbstainReason::out_of_distribution;
-    } else if (o.confidence < unc.ambiguity_threshold) {
+    } else if (std::fabs(o.p_cal - cal.threshold) < unc.ambiguity_margin) {
       o.reason = AbstainReason::ambiguous;
     } else {
       o.reason = AbstainReason::none;

@@ -60,12 +60,12 @@ Status validate(const UncertaintyReference& u) {
   CURBSIDE_RETURN_IF_ERROR(validate(u.kl, "uncertainty.quantiles.kl"));
   CURBSIDE_RETURN_IF_ERROR(validate(u.d2, "uncertainty.quantiles.d2"));
   CURBSIDE_RETURN_IF_ERROR(validate(u.d2_cc, "uncertainty.quantiles.d2_cc"));
-  if (!std::isfinite(u.ambiguity_threshold) || u.ambiguity_threshold < 0.5f || u.ambiguity_threshold > 1.0f) {
-    return invalid_argument("uncertainty.ambiguity.threshold: " + std::to_string(u.ambiguity_threshold) +
-                            " must be in [0.5, 1] (a confidence)");
+  if (!std::isfinite(u.ambiguity_margin) || u.ambiguity_margin < 0.0f || u.ambiguity_margin > 1.0f) {
+    return invalid_argument("uncertainty.ambiguity.margin: " + std::to_string(u.ambiguity_margin) +
+                            " must be in [0, 1] (a distance of p_cal from the decision threshold)");
   }
-  if (!std::isfinite(u.ambiguity_coverage) || u.ambiguity_coverage <= 0.0f || u.ambiguity_coverage > 1.0f) {
-    return invalid_argument("uncertainty.ambiguity.coverage: " + std::to_string(u.ambiguity_coverage) +
+  if (!std::isfinite(u.decided_coverage) || u.decided_coverage <= 0.0f || u.decided_coverage > 1.0f) {
+    return invalid_argument("uncertainty.ambiguity.coverage: " + std::to_string(u.decided_coverage) +
                             " must be in (0, 1]");
   }
   return Status();

@@ -61,11 +61,11 @@ struct UncertaintyReference {
   std::string split;            // the reference windows: "val" (a feature dataset's validation split)
   int64_t n = 0;                // windows answered ok in it, the population of every table and threshold
   QuantileTable kl, d2, d2_cc;  // the engine's kl, d2 and d2_cc over those windows
-  // In distribution (d2_cc <= abstain_threshold) with confidence < ambiguity_threshold: abstain,
-  // ambiguous. The (1 - ambiguity_coverage) quantile of the confidence of the reference windows
-  // that are in distribution; in [0.5, 1] (confidence is max(p_cal, 1 - p_cal)).
-  float ambiguity_threshold = 0.5f;
-  float ambiguity_coverage = 0.9f;  // the target it was chosen for; in (0, 1]
+  // In distribution (d2_cc <= abstain_threshold) and |p_cal - calibration.threshold| <
+  // ambiguity_margin: abstain, ambiguous (too close to the decision to call). Chosen so that
+  // decided_coverage of the reference windows are decided (neither reason); in [0, 1].
+  float ambiguity_margin = 0.0f;
+  float decided_coverage = 0.8f;  // the target it was chosen for, in (0, 1]; model.json "coverage"
 
   bool empty() const noexcept { return kl.empty() && d2.empty() && d2_cc.empty(); }
 };

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -121,8 +122,9 @@ TEST(NoMalloc, TheNonFiniteOutputGuardNeverAllocates) {
 }
 
 TEST(NoMalloc, PercentilesAndBothAbstainReasonsNeverAllocate) {
-  // The abstain threshold at the rows' median d2_cc and the ambiguity threshold at their median
-  // confidence put rows on every branch of the decision: decided, ambiguous, out of distribution.
+  // The abstain threshold at the rows' median d2_cc and the ambiguity margin at their median
+  // distance from the decision threshold put rows on every branch of the decision: decided, ambiguous, out of
+  // distribution.
   Bundle b = make_random_bundle(RandomBundleOptions{});
   const auto rows = testing::random_rows(b.config.dims, 64, 9);
   const auto samples = rows.samples();
@@ -132,15 +134,15 @@ TEST(NoMalloc, PercentilesAndBothAbstainReasonsNeverAllocate) {
     ASSERT_TRUE(first.ok()) << first.status().to_string();
     auto ws = Workspace::create(**first, 64);
     ASSERT_EQ((*first)->infer(samples.data(), 64, *ws, out.data()), ErrorCode::ok);
-    std::vector<float> d2cc, conf;
+    std::vector<float> d2cc, margin;
     for (const auto& o : out) {
       d2cc.push_back(o.d2_cc);
-      conf.push_back(o.confidence);
+      margin.push_back(std::fabs(o.p_cal - b.config.calibration.threshold));
     }
     std::sort(d2cc.begin(), d2cc.end());
-    std::sort(conf.begin(), conf.end());
+    std::sort(margin.begin(), margin.end());
     b.config.calibration.abstain_threshold = d2cc[32];
-    b.config.uncertainty.ambiguity_threshold = conf[32];
+    b.config.uncertainty.ambiguity_margin = margin[32];
   }
   auto model = Model::from_bundle(b);
   ASSERT_TRUE(model.ok()) << model.status().to_string();

@@ -82,12 +82,12 @@ Bundle make_random_bundle(const RandomBundleOptions& o) {
   c.maha_class_lambda = 1e-6;
   // A synthetic uncertainty reference (no engine run, so the bytes do not depend on the ISA):
   // 101 knots spanning the scores a tiny random model gives, KL's curved, and an ambiguity
-  // threshold some random rows fall below (their confidence lies near 0.5).
+  // margin some random rows fall within (their p_cal lies near the 0.45 threshold).
   auto& u = b.config.uncertainty;
   u.split = "synthetic";
   u.n = 1000;
-  u.ambiguity_threshold = 0.52f;
-  u.ambiguity_coverage = 0.9f;
+  u.ambiguity_margin = 0.02f;
+  u.decided_coverage = 0.9f;
   for (int k = 0; k < kQuantileKnots; ++k) {
     const float q = static_cast<float>(k) / static_cast<float>(kQuantileKnots - 1);
     u.kl.knots.push_back(0.5f * q * q);

@@ -3,7 +3,7 @@
 // float conversion). Weights follow PyTorch's default init scale (U(±1/sqrt(fan_in))), LayerNorm
 // gains near 1, Mahalanobis precisions symmetric positive definite, one scaler IQR of 0 per
 // stream (exercising the "IQR 0 -> 1" rule), and a synthetic uncertainty reference (linear and
-// quadratic quantile tables, ambiguity threshold 0.52; no engine run).
+// quadratic quantile tables, ambiguity margin 0.02; no engine run).
 //   Bundle b = make_random_bundle(RandomBundleOptions{});   // tiny dims by default
 // Thread safety: pure function.
 #pragma once

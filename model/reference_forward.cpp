@@ -224,7 +224,7 @@ Result<ReferenceOutput> reference_forward(const Bundle& bundle, const std::vecto
   out.d2_cc_percentile = table_percentile(u.d2_cc.knots, out.d2_cc);
   if (out.d2_cc > cal.abstain_threshold) {
     out.reason = AbstainReason::out_of_distribution;
-  } else if (out.confidence < u.ambiguity_threshold) {
+  } else if (std::fabs(out.p_cal - cal.threshold) < u.ambiguity_margin) {
     out.reason = AbstainReason::ambiguous;
   }
   out.abstain = out.reason != AbstainReason::none;

@@ -32,8 +32,8 @@ UncertaintyReference placeholder() {
 Result<UncertaintyFit> fit_uncertainty(const Bundle& bundle, const RawSample* samples, int64_t n,
                                        const UncertaintyFitOptions& o) {
   if (o.split.empty()) return invalid_argument("fit_uncertainty: split must name the reference split");
-  if (!(o.ambiguity_coverage > 0.0f && o.ambiguity_coverage <= 1.0f)) {
-    return invalid_argument("fit_uncertainty: ambiguity_coverage " + std::to_string(o.ambiguity_coverage) +
+  if (!(o.decided_coverage > 0.0f && o.decided_coverage <= 1.0f)) {
+    return invalid_argument("fit_uncertainty: decided_coverage " + std::to_string(o.decided_coverage) +
                             " must be in (0, 1]");
   }
   if (o.knots < kMinQuantileKnots || o.knots > kMaxQuantileKnots) {
@@ -52,9 +52,10 @@ Result<UncertaintyFit> fit_uncertainty(const Bundle& bundle, const RawSample* sa
 
   UncertaintyFit fit;
   fit.rows = n;
-  std::vector<double> kl, d2, d2_cc, confidence_in;
+  std::vector<double> kl, d2, d2_cc, margin_in;
   std::vector<PedestrianOutput> out(static_cast<std::size_t>(o.batch));
   const float abstain_threshold = b.config.calibration.abstain_threshold;
+  const float decision_threshold = b.config.calibration.threshold;
   for (int64_t i0 = 0; i0 < n; i0 += o.batch) {
     const int rows = static_cast<int>(std::min<int64_t>(o.batch, n - i0));
     if ((*model)->infer(samples + i0, rows, *ws, out.data()) != ErrorCode::ok) {
@@ -69,11 +70,11 @@ Result<UncertaintyFit> fit_uncertainty(const Bundle& bundle, const RawSample* sa
       kl.push_back(p.kl);
       d2.push_back(p.d2);
       d2_cc.push_back(p.d2_cc);
-      // The same comparison as the engine's out-of-distribution gate, in float.
+      // The same comparisons as the engine's two gates, in float.
       if (p.d2_cc > abstain_threshold) {
         ++fit.out_of_distribution;
       } else {
-        confidence_in.push_back(p.confidence);
+        margin_in.push_back(std::fabs(p.p_cal - decision_threshold));
       }
     }
   }
@@ -87,13 +88,18 @@ Result<UncertaintyFit> fit_uncertainty(const Bundle& bundle, const RawSample* sa
   u.kl = QuantileTable::from_values(std::move(kl), o.knots);
   u.d2 = QuantileTable::from_values(std::move(d2), o.knots);
   u.d2_cc = QuantileTable::from_values(std::move(d2_cc), o.knots);
-  u.ambiguity_coverage = o.ambiguity_coverage;
-  u.ambiguity_threshold = 0.5f;
-  if (!confidence_in.empty()) {
-    std::sort(confidence_in.begin(), confidence_in.end());
-    const auto q = static_cast<float>(sorted_quantile(confidence_in, 1.0 - static_cast<double>(o.ambiguity_coverage)));
-    u.ambiguity_threshold = std::clamp(q, 0.5f, 1.0f);
-    for (double c : confidence_in) fit.ambiguous += static_cast<float>(c) < u.ambiguity_threshold;
+  u.decided_coverage = o.decided_coverage;
+  u.ambiguity_margin = 0.0f;
+  // Of the n_in windows in distribution, all but decided_coverage * n are to be ambiguous: the
+  // margin is the quantile of their distances from the decision threshold that leaves that many
+  // at or beyond it.
+  const double n_in = static_cast<double>(margin_in.size());
+  const double decided = static_cast<double>(o.decided_coverage) * static_cast<double>(u.n);
+  if (n_in > decided) {
+    std::sort(margin_in.begin(), margin_in.end());
+    const auto q = static_cast<float>(sorted_quantile(margin_in, 1.0 - decided / n_in));
+    u.ambiguity_margin = std::clamp(q, 0.0f, 1.0f);
+    for (double m : margin_in) fit.ambiguous += static_cast<float>(m) < u.ambiguity_margin;
   }
   if (auto st = validate(u); !st.ok()) return internal_error("fit_uncertainty: " + st.message());
   return fit;

@@ -1,8 +1,9 @@
 // Fits a bundle's uncertainty reference (model.json `uncertainty`; docs/model.md "Uncertainty"):
 // runs the serving engine over the raw windows of a reference split (a feature dataset's
 // validation split) and computes the quantile table of each anomaly score (kl, d2, d2_cc) and the
-// ambiguity threshold, the (1 - coverage) quantile of the confidence of the windows that are in
-// distribution by the bundle's abstain_threshold. The bundle's own uncertainty section, if any,
+// ambiguity margin: windows in distribution (by the bundle's abstain_threshold) whose p_cal lies
+// within it of the decision threshold abstain, closest first, so that both reasons together leave
+// decided_coverage of the windows decided. The bundle's own uncertainty section, if any,
 // plays no part. Used by the trainer's export and `curbside-model fit-uncertainty`.
 //   auto fit = fit_uncertainty(bundle, samples.data(), n, UncertaintyFitOptions{});  // Result<UncertaintyFit>
 //   if (fit) bundle.config.uncertainty = fit->reference;
@@ -18,10 +19,10 @@
 namespace curbside {
 
 struct UncertaintyFitOptions {
-  std::string split = "val";        // recorded as uncertainty.split: which windows these are
-  float ambiguity_coverage = 0.9f;  // fraction of in-distribution windows kept decided, in (0, 1]
-  int knots = kQuantileKnots;       // per table, kMinQuantileKnots..kMaxQuantileKnots
-  int batch = 256;                  // engine batch size (does not change the result)
+  std::string split = "val";      // recorded as uncertainty.split: which windows these are
+  float decided_coverage = 0.8f;  // fraction of the windows left decided by both gates, in (0, 1]
+  int knots = kQuantileKnots;     // per table, kMinQuantileKnots..kMaxQuantileKnots
+  int batch = 256;                // engine batch size (does not change the result)
 };
 
 struct UncertaintyFit {
@@ -29,12 +30,13 @@ struct UncertaintyFit {
   int64_t rows = 0;                 // windows given
   int64_t refused = 0;              // answered with a status other than ok (not in any table)
   int64_t out_of_distribution = 0;  // ok windows with d2_cc > abstain_threshold
-  int64_t ambiguous = 0;            // in-distribution windows below the fitted ambiguity threshold
+  int64_t ambiguous = 0;            // in-distribution windows within the fitted ambiguity margin
 };
 
 // invalid_argument (naming the option) for bad options; invalid_argument if the bundle fails
 // check_bundle (uncertainty aside) or no window is answered ok. If every ok window is out of
-// distribution, the ambiguity threshold is 0.5: no window is ever ambiguous.
+// distribution, or the out-of-distribution gate alone leaves no more than decided_coverage
+// decided, the ambiguity margin is 0: no window is ever ambiguous.
 [[nodiscard]] Result<UncertaintyFit> fit_uncertainty(const Bundle& bundle, const RawSample* samples, int64_t n,
                                                      const UncertaintyFitOptions& options);
 

@@ -1,6 +1,7 @@
 #include "curbside/model/uncertainty_fit.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -26,9 +27,9 @@ std::vector<PedestrianOutput> run(const Bundle& b, const testing::RawRows& rows)
 }
 
 // One row of the tiny bundle under thresholds set around its own outputs.
-PedestrianOutput answer_with(Bundle b, const testing::RawRows& row, float abstain_threshold, float ambiguity) {
+PedestrianOutput answer_with(Bundle b, const testing::RawRows& row, float abstain_threshold, float margin) {
   b.config.calibration.abstain_threshold = abstain_threshold;
-  b.config.uncertainty.ambiguity_threshold = ambiguity;
+  b.config.uncertainty.ambiguity_margin = margin;
   return run(b, row)[0];
 }
 
@@ -37,27 +38,27 @@ TEST(AbstainReason, OutOfDistributionAmbiguousBothAndNeither) {
   const auto row = random_rows(b.config.dims, 1, 77);
   const PedestrianOutput o = run(b, row)[0];
   ASSERT_EQ(o.status, ErrorCode::ok);
-  const float d2_cc = o.d2_cc, conf = o.confidence;
-  ASSERT_LT(conf, 0.99f);  // room above it for an ambiguity threshold
+  const float d2_cc = o.d2_cc, margin = std::fabs(o.p_cal - b.config.calibration.threshold);
+  ASSERT_LT(margin, 0.99f);  // room above it for an ambiguity margin
 
-  // d2_cc above the abstain threshold, confidence above the ambiguity threshold.
-  const PedestrianOutput ood = answer_with(b, row, d2_cc * 0.5f, 0.5f);
+  // d2_cc above the abstain threshold, p_cal beyond the ambiguity margin.
+  const PedestrianOutput ood = answer_with(b, row, d2_cc * 0.5f, 0.0f);
   EXPECT_TRUE(ood.abstain);
   EXPECT_EQ(ood.reason, AbstainReason::out_of_distribution);
-  // In distribution, confidence below the ambiguity threshold.
-  const PedestrianOutput amb = answer_with(b, row, d2_cc * 2.0f, conf + 0.005f);
+  // In distribution, p_cal within the ambiguity margin of the decision threshold.
+  const PedestrianOutput amb = answer_with(b, row, d2_cc * 2.0f, margin + 0.005f);
   EXPECT_TRUE(amb.abstain);
   EXPECT_EQ(amb.reason, AbstainReason::ambiguous);
   // Both hold: out of distribution wins.
-  const PedestrianOutput both = answer_with(b, row, d2_cc * 0.5f, conf + 0.005f);
+  const PedestrianOutput both = answer_with(b, row, d2_cc * 0.5f, margin + 0.005f);
   EXPECT_TRUE(both.abstain);
   EXPECT_EQ(both.reason, AbstainReason::out_of_distribution);
-  // Neither: decided. Confidence equal to the threshold is not below it.
-  const PedestrianOutput decided = answer_with(b, row, d2_cc * 2.0f, conf);
+  // Neither: decided. A distance equal to the margin is not within it.
+  const PedestrianOutput decided = answer_with(b, row, d2_cc * 2.0f, margin);
   EXPECT_FALSE(decided.abstain);
   EXPECT_EQ(decided.reason, AbstainReason::none);
   // d2_cc equal to the abstain threshold is not above it (MODEL.md §6: D2_cc > threshold).
-  EXPECT_EQ(answer_with(b, row, d2_cc, 0.5f).reason, AbstainReason::none);
+  EXPECT_EQ(answer_with(b, row, d2_cc, 0.0f).reason, AbstainReason::none);
   // The thresholds change only the decision, never a score or percentile.
   EXPECT_EQ(both.d2_cc_percentile, decided.d2_cc_percentile);
   EXPECT_EQ(both.p_cal, decided.p_cal);
@@ -91,8 +92,10 @@ TEST(UncertaintyFit, FitsTablesAndTheAmbiguityThresholdOnTheEnginesOutputs) {
   b.config.calibration.abstain_threshold = d2cc[d2cc.size() / 2];
   b.config.uncertainty = UncertaintyReference();  // the fit needs no section of its own
 
+  // Both reasons together leave 40 % decided: of the 200 in distribution, the 40 (20 %) of lowest
+  // confidence are ambiguous.
   UncertaintyFitOptions o;
-  o.ambiguity_coverage = 0.8f;
+  o.decided_coverage = 0.4f;
   o.batch = 7;  // chunks of 7: the result does not depend on it
   auto fit = fit_uncertainty(b, samples.data(), static_cast<int64_t>(samples.size()), o);
   ASSERT_TRUE(fit.ok()) << fit.status().to_string();
@@ -104,9 +107,11 @@ TEST(UncertaintyFit, FitsTablesAndTheAmbiguityThresholdOnTheEnginesOutputs) {
   EXPECT_EQ(u.kl.knots.size(), static_cast<size_t>(kQuantileKnots));
   EXPECT_TRUE(validate(u).ok());
   EXPECT_EQ(fit->out_of_distribution, 399 - 200);  // strictly above the median: 199 of 399
-  // About 20 % of the in-distribution windows are below the ambiguity threshold.
+  // About 20 % of the in-distribution windows are within the ambiguity margin.
   const double in_dist = static_cast<double>(u.n - fit->out_of_distribution);
   EXPECT_NEAR(static_cast<double>(fit->ambiguous) / in_dist, 0.2, 0.01);
+  EXPECT_NEAR(static_cast<double>(u.n - fit->out_of_distribution - fit->ambiguous) / static_cast<double>(u.n), 0.4,
+              0.01);
   EXPECT_FLOAT_EQ(u.d2_cc.knots[50], d2cc[d2cc.size() / 2]);  // the median of the 399
 
   // The fitted bundle serves: its own windows' percentiles are spread over [0, 1].
@@ -128,7 +133,24 @@ TEST(UncertaintyFit, FitsTablesAndTheAmbiguityThresholdOnTheEnginesOutputs) {
   auto again = fit_uncertainty(b, samples.data(), static_cast<int64_t>(samples.size()), o);
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->reference.d2.knots, u.d2.knots);
-  EXPECT_EQ(again->reference.ambiguity_threshold, u.ambiguity_threshold);
+  EXPECT_EQ(again->reference.ambiguity_margin, u.ambiguity_margin);
+}
+
+TEST(UncertaintyFit, NoWindowIsAmbiguousWhenTheOutOfDistributionGateLeavesTooFewDecided) {
+  Bundle b = make_random_bundle(RandomBundleOptions{});
+  const auto rows = random_rows(b.config.dims, 100, 3);
+  const auto samples = rows.samples();
+  std::vector<float> d2cc;
+  for (const auto& o : run(b, rows)) d2cc.push_back(o.d2_cc);
+  std::sort(d2cc.begin(), d2cc.end());
+  b.config.calibration.abstain_threshold = d2cc[49];  // half out of distribution
+  UncertaintyFitOptions o;
+  o.decided_coverage = 0.8f;  // more than the 50 % the gate leaves
+  auto fit = fit_uncertainty(b, samples.data(), static_cast<int64_t>(samples.size()), o);
+  ASSERT_TRUE(fit.ok()) << fit.status().to_string();
+  EXPECT_EQ(fit->out_of_distribution, 50);
+  EXPECT_EQ(fit->ambiguous, 0);
+  EXPECT_EQ(fit->reference.ambiguity_margin, 0.0f);
 }
 
 TEST(UncertaintyFit, RefusesBadOptionsAndEmptyInputNamingThem) {
@@ -136,9 +158,9 @@ TEST(UncertaintyFit, RefusesBadOptionsAndEmptyInputNamingThem) {
   const auto rows = random_rows(b.config.dims, 4, 1);
   const auto s = rows.samples();
   UncertaintyFitOptions o;
-  o.ambiguity_coverage = 0.0f;
+  o.decided_coverage = 0.0f;
   EXPECT_EQ(fit_uncertainty(b, s.data(), 4, o).status().message(),
-            "fit_uncertainty: ambiguity_coverage 0.000000 must be in (0, 1]");
+            "fit_uncertainty: decided_coverage 0.000000 must be in (0, 1]");
   o = UncertaintyFitOptions();
   o.knots = 1;
   EXPECT_EQ(fit_uncertainty(b, s.data(), 4, o).status().message(), "fit_uncertainty: knots 1 must be in 2..4097");

@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     cal.threshold = quantile(p_cal, 1.0 - positives / static_cast<double>(train.size()));
     cal.abstain_threshold = quantile(d2cc, 0.9);
     cal.target_coverage = 0.9f;
-    // The uncertainty reference (percentile tables, ambiguity threshold) on the same windows.
+    // The uncertainty reference (percentile tables, ambiguity margin) on the same windows.
     std::vector<curbside::RawSample> all;
     for (size_t r = 0; r < train.size(); ++r) {
       all.push_back({&rows[0][r * dims[0]], dims[0], &rows[1][r * dims[1]], dims[1], &rows[2][r * dims[2]], dims[2]});

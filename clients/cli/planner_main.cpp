@@ -277,10 +277,10 @@ int main(int argc, char** argv) {
     const UncertaintyReference& u = b->config.uncertainty;
     std::fprintf(stderr,
                  "curbside-planner: %s: percentiles of %lld %s windows; the service abstains out of distribution "
-                 "above d2_class %.4g, ambiguous below confidence %.4g\n",
+                 "above d2_class %.4g, ambiguous within %.4g of p_cal threshold %.4g\n",
                  model.c_str(), static_cast<long long>(u.n), u.split.c_str(),
-                 static_cast<double>(b->config.calibration.abstain_threshold),
-                 static_cast<double>(u.ambiguity_threshold));
+                 static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
+                 static_cast<double>(b->config.calibration.threshold));
   }
   planner.json = format == "json" || (format == "auto" && isatty(STDOUT_FILENO) == 0);
   std::signal(SIGINT, on_signal);

@@ -25,7 +25,7 @@ endif()
 if(CURBSIDE_BUILD_TESTS)
   set(_tiny "${PROJECT_SOURCE_DIR}/tests/fixtures/model/tiny")
   curbside_add_cli_test(NAME model_cli.inspect_tiny_uncertainty LABEL unit EXIT 0
-    MATCH "uncertainty  split=synthetic n=1000 knots=101 ambiguity_threshold=0.52"
+    MATCH "uncertainty  split=synthetic n=1000 knots=101 ambiguity_margin=0.02 decided_coverage=0.9"
     COMMAND $<TARGET_FILE:curbside-model> inspect ${_tiny})
   # Refused before anything is written (the fixture is never modified): a dataset that is not there.
   curbside_add_cli_test(NAME model_cli.fit_uncertainty_missing_dataset LABEL unit EXIT 1 MATCH "no_such_features"

@@ -93,10 +93,12 @@ curbside::Status write_golden(const std::string& dir) {
   o.n_int = 3;
   o.seed = 5;
   Bundle b = make_random_bundle(o);
-  // An abstain threshold inside the rows' class-conditional D² (0.28..1.54) and the random
-  // bundle's ambiguity threshold (0.52, inside their confidence 0.50..0.56): the golden rows take
-  // every decision path, CROSS / NO_CROSS, ambiguous and out of distribution.
+  // An abstain threshold inside the rows' class-conditional D² (0.28..1.54), and a
+  // decision threshold 0.48 with an ambiguity margin of 0.005 (their p_cal lie in 0.44..0.53): the
+  // golden rows take every decision path, CROSS / NO_CROSS, ambiguous and out of distribution.
   b.config.calibration.abstain_threshold = 1.2f;
+  b.config.calibration.threshold = 0.48f;
+  b.config.uncertainty.ambiguity_margin = 0.005f;
   CURBSIDE_RETURN_IF_ERROR(save_bundle(b, dir + "/bundle"));
 
   std::mt19937 gen(2026);

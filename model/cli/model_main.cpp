@@ -1,6 +1,6 @@
 // curbside-model: inspect a model bundle, or fit its uncertainty reference.
 //   curbside-model inspect BUNDLE_DIR
-//   curbside-model fit-uncertainty BUNDLE_DIR --features FEATURE_DATASET_DIR [--ambiguity-coverage 0.9]
+//   curbside-model fit-uncertainty BUNDLE_DIR --features FEATURE_DATASET_DIR [--decided-coverage 0.8]
 // inspect prints format, dims, parameter count, weights checksum, schema, calibration, the
 // uncertainty reference, Mahalanobis ridge, provenance and metrics. fit-uncertainty runs the
 // engine over the feature dataset's validation split (its schema hash must be the bundle's) and rewrites
@@ -74,8 +74,9 @@ int fit(const FitArgs& a) {
             << " refused, " << u.n << " in the tables (" << u.kl.knots.size() << " knots)\n"
             << "out of dist. " << f->out_of_distribution << " (d2_cc > abstain_threshold "
             << b->config.calibration.abstain_threshold << ")\n"
-            << "ambiguity    threshold " << u.ambiguity_threshold << " (coverage " << u.ambiguity_coverage
-            << "): " << f->ambiguous << " in-distribution windows below it\n"
+            << "ambiguity    margin " << u.ambiguity_margin << " of p_cal from the decision threshold "
+            << b->config.calibration.threshold << ": " << f->ambiguous << " in-distribution windows within it; decided "
+            << u.n - f->out_of_distribution - f->ambiguous << " (target coverage " << u.decided_coverage << ")\n"
             << "wrote        " << a.bundle_dir << "/" << kBundleJsonFile << " (weights sha256 " << b->weights_sha256
             << " unchanged)\n";
   return 0;
@@ -114,8 +115,7 @@ int inspect(const std::string& dir) {
             << "calibration  tau=" << c.tau << " threshold=" << c.threshold
             << " abstain_threshold=" << c.abstain_threshold << " target_coverage=" << c.target_coverage << "\n"
             << "uncertainty  split=" << u.split << " n=" << u.n << " knots=" << u.kl.knots.size()
-            << " ambiguity_threshold=" << u.ambiguity_threshold << " ambiguity_coverage=" << u.ambiguity_coverage
-            << "\n"
+            << " ambiguity_margin=" << u.ambiguity_margin << " decided_coverage=" << u.decided_coverage << "\n"
             << "  medians    kl=" << median_knot(u.kl) << " d2=" << median_knot(u.d2)
             << " d2_cc=" << median_knot(u.d2_cc) << "\n"
             << "mahalanobis  lambda=" << c.maha_lambda << " class_lambda=" << c.maha_class_lambda << "\n"
@@ -143,15 +143,15 @@ int main(int argc, char** argv) {
   FitArgs fa;
   CLI::App* fit_cmd = app.add_subcommand(
       "fit-uncertainty",
-      "Fit the reference quantile tables and the ambiguity threshold on a feature dataset's split with the "
+      "Fit the reference quantile tables and the ambiguity margin on a feature dataset's split with the "
       "serving engine; rewrite model.json only.");
   fit_cmd->add_option("BUNDLE_DIR", fa.bundle_dir, "model bundle directory (model.json is rewritten)")->required();
   fit_cmd->add_option("--features", fa.features, "feature dataset written by `curbside-data extract`")
       ->type_name("DIR")
       ->required();
   fit_cmd
-      ->add_option("--ambiguity-coverage", fa.options.ambiguity_coverage,
-                   "fraction of the split's in-distribution windows that stay decided, in (0, 1]")
+      ->add_option("--decided-coverage", fa.options.decided_coverage,
+                   "fraction of the split's windows left decided by both abstain reasons together, in (0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1.0f));
   // Extras are allowed at the top only, so that an unknown command is reported as one.
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
   }
   if (*inspect_cmd) return inspect(bundle_dir);
   if (*fit_cmd) {
-    if (!(fa.options.ambiguity_coverage > 0.0f)) return usage_error("--ambiguity-coverage: must be in (0, 1]");
+    if (!(fa.options.decided_coverage > 0.0f)) return usage_error("--decided-coverage: must be in (0, 1]");
     return fit(fa);
   }
   return usage_error("missing command (inspect, fit-uncertainty)");

@@ -457,7 +457,7 @@ Result<Bundle> export_seed(const Args& a, const data::FeatureDataset& ds, const 
   st.calibration.target_coverage = static_cast<float>(a.opt.target_coverage);
   st.calibration.maha_lambda = br.maha.lambda;
   st.calibration.maha_class_lambda = br.maha.class_lambda;
-  // The percentile tables and the ambiguity threshold come from the engine on the raw validation
+  // The percentile tables and the ambiguity margin come from the engine on the raw validation
   // windows; an ablated model sees other inputs than the engine would give it, so it keeps the
   // scaler probe (recorded in the bundle as uncertainty.split).
   if (td.ablated_stream < 0) st.validation = &ds.split("val");
