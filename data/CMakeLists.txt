@@ -12,6 +12,7 @@ add_library(curbside_data
   psi_reader.cpp
   psi_sample.cpp
   psi_segments.cpp
+  streaming_extractor.cpp
   synthetic_truth.cpp
 )
 add_library(curbside::data ALIAS curbside_data)
@@ -42,4 +43,13 @@ endif()
 set_source_files_properties(text_embedding.cpp text_embedding_test.cpp PROPERTIES COMPILE_OPTIONS ${CURBSIDE_NO_MAYBE_UNINITIALIZED})  # GCC 12 avx512 intrinsics false positive under Eigen
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME data_feature_unit_tests LABEL unit SOURCES description_cues_test.cpp feature_table_test.cpp feature_extractor_test.cpp perception_only_test.cpp text_embedding_test.cpp LIBS curbside::data)
+endif()
+if(CURBSIDE_BUILD_TESTS)
+  curbside_add_test(NAME data_streaming_unit_tests LABEL unit SOURCES streaming_extractor_test.cpp LIBS curbside::data)
+  # The allocation counter replaces malloc, as a sanitizer runtime does: skipped under CURBSIDE_SANITIZE.
+  if(NOT CURBSIDE_SANITIZE)
+    curbside_add_test(NAME data_streaming_no_malloc_test LABEL unit
+      SOURCES streaming_extractor_no_malloc_test.cpp
+      LIBS curbside::data curbside::malloc_counter)
+  endif()
 endif()

@@ -23,19 +23,18 @@ double slope(const double* y, int n) {
   return num / den;
 }
 
-// Least-squares slope over given (t, y) points.
-double slope_points(const std::vector<double>& t, const std::vector<double>& y) {
-  const size_t n = t.size();
+// Least-squares slope over given (t[i], y[i]) points, i < n.
+double slope_points(const double* t, const double* y, int n) {
   if (n < 2) return 0.0;
   double tm = 0, ym = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i) {
     tm += t[i];
     ym += y[i];
   }
   tm /= static_cast<double>(n);
   ym /= static_cast<double>(n);
   double num = 0, den = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i) {
     num += (t[i] - tm) * (y[i] - ym);
     den += (t[i] - tm) * (t[i] - tm);
   }
@@ -45,6 +44,17 @@ double slope_points(const std::vector<double>& t, const std::vector<double>& y) 
 bool counts_as_vehicle(ObjectType t) { return is_vehicle(t) || t == ObjectType::bicycle; }
 
 }  // namespace
+
+RoadUserCounts count_road_users(const RoadUser* objects, int n_objects, int target_track_id) noexcept {
+  RoadUserCounts c;
+  for (int i = 0; i < n_objects; ++i) {
+    const RoadUser& u = objects[i];
+    if (u.type == ObjectType::pedestrian && u.track_id == target_track_id) continue;
+    c.pedestrians += u.type == ObjectType::pedestrian;
+    c.vehicles += counts_as_vehicle(u.type);
+  }
+  return c;
+}
 
 Result<FeatureExtractor> FeatureExtractor::fit_texts(const std::vector<std::string>& texts,
                                                      const FeatureExtractorOptions& opt) {
@@ -109,23 +119,86 @@ FeatureExtractor::VideoCache FeatureExtractor::prepare(const PsiVideo& video) co
   return c;
 }
 
+FeatureExtractor::Workspace FeatureExtractor::make_workspace(int max_window_texts) const {
+  Workspace ws;
+  const size_t n = static_cast<size_t>(std::max(0, max_window_texts));
+  ws.ids.reserve(n);
+  ws.acc.assign(text_.vocabulary().size(), 0.0f);
+  ws.touched.reserve(text_.vocabulary().size());
+  ws.counts.reserve(text_.vocabulary().size());
+  return ws;
+}
+
+WindowTextCache FeatureExtractor::make_text_cache(int max_window_texts) const {
+  WindowTextCache c;
+  c.ids.reserve(static_cast<size_t>(std::max(0, max_window_texts)));
+  c.embedding.assign(static_cast<size_t>(text_.dims()), 0.0f);
+  return c;
+}
+
 void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, float* att, float* pos, float* sit) const {
+  const PedestrianSegment& seg = w.segment();
+  const int start = w.window().start;
+  WindowInputs in;
+  in.boxes = w.boxes();
+  in.target_track_id = seg.track_id;
+  in.track_age_frames = w.frame_id(kObservedFrames - 1) - seg.frame_ids.front();
+  const size_t dash = seg.name.rfind('-');
+  in.later_segment = dash != std::string::npos && seg.name.substr(dash + 1) != "0";
+  for (int t = 0; t < kObservedFrames; ++t) {
+    const VideoFrame& f = w.frame(t);
+    WindowFrame& o = in.frames[static_cast<size_t>(t)];
+    o.speed_kmh = f.speed_kmh;
+    o.driving = f.driving.data();
+    o.n_driving = static_cast<int>(f.driving.size());
+    o.objects = f.objects.data();
+    o.n_objects = static_cast<int>(f.objects.size());
+    const RoadUserCounts others = count_road_users(o.objects, o.n_objects, seg.track_id);
+    o.n_other_pedestrians = others.pedestrians;
+    o.n_other_vehicles = others.vehicles;
+  }
+  std::vector<const TextId*> rows;
+  rows.reserve(seg.annotators.size());
+  for (const AnnotatorLabels& a : seg.annotators) rows.push_back(a.description.data() + start);
+  in.description_rows = rows.data();
+  in.n_description_rows = static_cast<int>(rows.size());
+  in.cues = cache.cues.data();
+  in.counts = cache.counts.data();
+  Workspace ws;  // acc is sized on first use, as before the streaming path existed
+  extract(in, ws, nullptr, att, pos, sit);
+}
+
+namespace {
+
+// The attention stream; `ids` receives the window's distinct descriptions.
+void attention_stream(const WindowInputs& in, std::vector<TextId>& ids, float* att) {
   constexpr int T = kObservedFrames;
   // ---- attention: cue counts over each annotator's distinct descriptions of the window.
-  std::vector<TextId> ids;
-  w.descriptions(ids);
+  // The window's distinct descriptions, in order of first appearance (t outer, annotator inner).
+  ids.clear();
+  for (int t = 0; t < T; ++t) {
+    for (int a = 0; a < in.n_description_rows; ++a) {
+      const TextId id = in.description_rows[a][t];
+      // A description usually holds for many frames: the same id as at t - 1 was seen then.
+      if (id == kNoText || (t > 0 && id == in.description_rows[a][t - 1])) continue;
+      if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+    }
+  }
   for (int i = 0; i < kNumAttentionFeatures; ++i) att[i] = 0.0f;
   std::array<int, kNumDescriptionCues> stated{}, negated{};
   int n_descriptions = 0, n_annotators = 0;
-  for (int a = 0; a < w.num_annotators(); ++a) {
+  for (int a = 0; a < in.n_description_rows; ++a) {
     // An annotator's description changes only after its key frames, so a window holds few.
     std::array<TextId, kObservedFrames> seen{};
     int n_seen = 0;
+    const TextId* row = in.description_rows[a];
     for (int t = 0; t < T; ++t) {
-      const TextId id = w.description(a, t);
-      if (id == kNoText || std::find(seen.begin(), seen.begin() + n_seen, id) != seen.begin() + n_seen) continue;
+      const TextId id = row[t];
+      if (id == kNoText || (t > 0 && id == row[t - 1]) ||
+          std::find(seen.begin(), seen.begin() + n_seen, id) != seen.begin() + n_seen)
+        continue;
       seen[static_cast<size_t>(n_seen++)] = id;
-      const CueFlags& f = cache.cues[id];
+      const CueFlags& f = in.cues[id];
       for (size_t c = 0; c < kNumDescriptionCues; ++c) {
         stated[c] += f.stated[c];
         negated[c] += f.negated[c];
@@ -154,12 +227,15 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
     att[kAttNumDescriptions] = static_cast<float>(n_descriptions);
     att[kAttNumAnnotators] = static_cast<float>(n_annotators);
   }
+}
 
+void positional_stream(const WindowInputs& in, float* pos) {
+  constexpr int T = kObservedFrames;
   // ---- positional: the target's boxes.
   double cx[T], yb[T], h[T];
   double h_mean = 0;
   for (int t = 0; t < T; ++t) {
-    const Box& b = w.box(t);
+    const Box& b = in.boxes[t];
     cx[t] = b.cx();
     yb[t] = b.y2;
     h[t] = std::max(1.0, static_cast<double>(b.height()));  // a degenerate box counts as 1 px
@@ -182,10 +258,8 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
   if (toward > 1e-9) ttm = std::min<double>(kTimeToMidlineCapS, std::abs(offset) / toward / 30.0);
   pos[kPosTimeToMidline] = static_cast<float>(ttm);
   pos[kPosHeightGrowth] = static_cast<float>(slope(h, T) / h_mean);
-  const auto& seg = w.segment();
-  pos[kPosTrackAge] = std::min(kTrackAgeCapS, static_cast<float>(w.frame_id(T - 1) - seg.frame_ids.front()) / 30.0f);
-  const size_t dash = seg.name.rfind('-');
-  pos[kPosLaterSegment] = dash != std::string::npos && seg.name.substr(dash + 1) != "0" ? 1.0f : 0.0f;
+  pos[kPosTrackAge] = std::min(kTrackAgeCapS, static_cast<float>(in.track_age_frames) / 30.0f);
+  pos[kPosLaterSegment] = in.later_segment ? 1.0f : 0.0f;
   // Second differences cancel a linear path and see a kink in it only once, so their rms is
   // the frame-to-frame jitter (sd sqrt(6) sigma for independent jitter sigma).
   double offset_h[T];
@@ -196,29 +270,35 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
     jitter_sq += d2 * d2;
   }
   pos[kPosLateralJitterH] = static_cast<float>(std::sqrt(jitter_sq / (T - 2) / 6.0));
+}
 
+// The situational stream but its text embedding (and text_missing).
+void situational_stream(const WindowInputs& in, int n_sit, float* sit) {
+  constexpr int T = kObservedFrames;
   // ---- situational: ego speed, driving decisions, road users, text embedding.
-  const int n_sit = schema_.dim(Stream::situational);
   for (int i = 0; i < n_sit; ++i) sit[i] = 0.0f;
-  std::vector<double> st, sv;
+  double st[T], sv[T];
+  int n_speed = 0;
   for (int t = 0; t < T; ++t) {
-    if (auto s = w.speed_kmh(t)) {
+    if (const auto& s = in.frames[static_cast<size_t>(t)].speed_kmh) {
       if (std::isfinite(*s)) {
-        st.push_back(t);
-        sv.push_back(*s);
+        st[n_speed] = t;
+        sv[n_speed] = *s;
+        ++n_speed;
       }
     }
   }
-  if (sv.size() >= 2) {
-    sit[kSitEgoSpeed] = static_cast<float>(sv.back());
-    sit[kSitEgoAccel] = static_cast<float>(slope_points(st, sv) * 30.0);
+  if (n_speed >= 2) {
+    sit[kSitEgoSpeed] = static_cast<float>(sv[n_speed - 1]);
+    sit[kSitEgoAccel] = static_cast<float>(slope_points(st, sv, n_speed) * 30.0);
   } else {
-    sit[kSitEgoSpeed] = sv.empty() ? 0.0f : static_cast<float>(sv.back());
+    sit[kSitEgoSpeed] = n_speed == 0 ? 0.0f : static_cast<float>(sv[n_speed - 1]);
     sit[kSitSpeedMissing] = 1.0f;
   }
   int votes = 0, decrease = 0, increase = 0, turn = 0;
-  for (int t = 0; t < T; ++t) {
-    for (const DrivingVote& d : w.driving(t)) {
+  for (const WindowFrame& f : in.frames) {
+    for (int i = 0; i < f.n_driving; ++i) {
+      const DrivingVote& d = f.driving[i];
       ++votes;
       decrease += d.speed == SpeedDecision::decrease;
       increase += d.speed == SpeedDecision::increase;
@@ -232,47 +312,77 @@ void FeatureExtractor::extract(const WindowView& w, const VideoCache& cache, flo
   } else {
     sit[kSitDecisionMissing] = 1.0f;
   }
-  std::vector<const RoadUser*> others;
+  auto is_target = [&](const RoadUser& u) {
+    return u.type == ObjectType::pedestrian && u.track_id == in.target_track_id;
+  };
   int n_ped = 0, n_veh = 0;
-  for (int t = 0; t < T; ++t) {
-    w.other_road_users(t, others);
-    for (const RoadUser* u : others) {
-      n_ped += u->type == ObjectType::pedestrian;
-      n_veh += counts_as_vehicle(u->type);
-    }
+  for (const WindowFrame& f : in.frames) {
+    n_ped += f.n_other_pedestrians;
+    n_veh += f.n_other_vehicles;
   }
   sit[kSitNumPedestrians] = static_cast<float>(n_ped) / T;
   sit[kSitNumVehicles] = static_cast<float>(n_veh) / T;
-  w.other_road_users(T - 1, others);
   double nearest = 0;
   int near = 0;
-  const double tcy = 0.5 * (w.box(T - 1).y1 + w.box(T - 1).y2);
-  for (const RoadUser* u : others) {
-    if (counts_as_vehicle(u->type)) nearest = std::max(nearest, static_cast<double>(u->box.height()));
-    const double dx = std::abs(u->box.cx() - cx[T - 1]), dy = std::abs(0.5 * (u->box.y1 + u->box.y2) - tcy);
-    if (dx <= 2.0 * h[T - 1] && dy <= h[T - 1]) ++near;
+  const Box& last = in.boxes[T - 1];
+  const double tcy = 0.5 * (last.y1 + last.y2);
+  const double last_cx = last.cx();
+  const double last_h = std::max(1.0, static_cast<double>(last.height()));  // as the positional stream's
+  const WindowFrame& lf = in.frames[T - 1];
+  for (int i = 0; i < lf.n_objects; ++i) {
+    const RoadUser& u = lf.objects[i];
+    if (is_target(u)) continue;
+    if (counts_as_vehicle(u.type)) nearest = std::max(nearest, static_cast<double>(u.box.height()));
+    const double dx = std::abs(u.box.cx() - last_cx), dy = std::abs(0.5 * (u.box.y1 + u.box.y2) - tcy);
+    if (dx <= 2.0 * last_h && dy <= last_h) ++near;
   }
   sit[kSitNearestVehicleHeight] = static_cast<float>(nearest);
   sit[kSitNoVehicle] = nearest > 0 ? 0.0f : 1.0f;
   sit[kSitLocalDensity] = static_cast<float>(near);
-  if (ids.empty()) {
+}
+
+}  // namespace
+
+void FeatureExtractor::embed_window_text(const WindowInputs& in, Workspace& ws, WindowTextCache* text_cache,
+                                         float* sit) const {
+  float* emb = sit + kSitTextFirst;
+  if (ws.ids.empty()) {
     sit[kSitTextMissing] = 1.0f;
+  } else if (text_cache != nullptr && text_cache->valid && text_cache->ids == ws.ids) {
+    std::copy(text_cache->embedding.begin(), text_cache->embedding.end(), emb);
   } else {
-    // The window's document: all its distinct descriptions together (term counts summed).
-    std::vector<float> acc(text_.vocabulary().size(), 0.0f);
-    std::vector<int> touched;
-    for (TextId id : ids) {
-      for (const auto& [v, c] : cache.counts[id]) {
-        if (acc[static_cast<size_t>(v)] == 0.0f) touched.push_back(v);
-        acc[static_cast<size_t>(v)] += c;
+    // The window's document: all its distinct descriptions together (term counts summed; the
+    // counts are small integers, so the sum is exact in any order).
+    const size_t V = text_.vocabulary().size();
+    if (ws.acc.size() != V) ws.acc.assign(V, 0.0f);
+    ws.touched.clear();
+    for (TextId id : ws.ids) {
+      for (const auto& [v, c] : in.counts[id]) {
+        if (ws.acc[static_cast<size_t>(v)] == 0.0f) ws.touched.push_back(v);
+        ws.acc[static_cast<size_t>(v)] += c;
       }
     }
-    std::sort(touched.begin(), touched.end());
-    TermCounts counts;
-    counts.reserve(touched.size());
-    for (int v : touched) counts.emplace_back(v, acc[static_cast<size_t>(v)]);
-    text_.embed_counts(counts, sit + kSitTextFirst);
+    std::sort(ws.touched.begin(), ws.touched.end());
+    ws.counts.clear();
+    for (int v : ws.touched) {
+      ws.counts.emplace_back(v, ws.acc[static_cast<size_t>(v)]);
+      ws.acc[static_cast<size_t>(v)] = 0.0f;
+    }
+    text_.embed_counts(ws.counts, emb);
+    if (text_cache != nullptr) {
+      text_cache->ids = ws.ids;
+      text_cache->embedding.assign(emb, emb + text_.dims());
+      text_cache->valid = true;
+    }
   }
+}
+
+void FeatureExtractor::extract(const WindowInputs& in, Workspace& ws, WindowTextCache* text_cache, float* att,
+                               float* pos, float* sit) const {
+  attention_stream(in, ws.ids, att);
+  positional_stream(in, pos);
+  situational_stream(in, schema_.dim(Stream::situational), sit);
+  embed_window_text(in, ws, text_cache, sit);
 }
 
 }  // namespace curbside::data

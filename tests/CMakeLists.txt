@@ -2,6 +2,7 @@
 add_subdirectory(support)
 add_subdirectory(dds)
 add_subdirectory(parity)
+add_subdirectory(streaming)
 add_subdirectory(service)
 add_subdirectory(clients)
 add_subdirectory(deploy)
