@@ -9,6 +9,7 @@ add_library(curbside_client
   frame_validation.cpp
   load_step.cpp
   planner_policy.cpp
+  reader_match.cpp
   replay_plan.cpp
 )
 add_library(curbside::client ALIAS curbside_client)
@@ -41,6 +42,6 @@ curbside_client_tool(curbside-example-publish-and-listen examples/publish_and_li
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME client_unit_tests LABEL unit
     SOURCES planner_policy_test.cpp frame_validation_test.cpp frame_builder_test.cpp
-            latency_stats_test.cpp answer_tally_test.cpp load_step_test.cpp
+            latency_stats_test.cpp answer_tally_test.cpp load_step_test.cpp reader_match_test.cpp
     LIBS curbside::client curbside::synth)
 endif()

@@ -15,7 +15,9 @@
 #include "curbside/clients/client_participant.hpp"
 #include "curbside/clients/feature_publisher.hpp"
 #include "curbside/clients/frame_builder.hpp"
+#include "curbside/clients/reader_match.hpp"
 #include "curbside/clients/replay_plan.hpp"
+#include "curbside/clients/subscription.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/dds/probe_frames.hpp"
 #include "curbside/model/bundle.hpp"
@@ -59,6 +61,20 @@ void write_csv_rows(std::ofstream& out, const curbside::msg::FeatureFrame& f) {
     }
     out << '\n';
   }
+}
+
+// Polls the services' statuses until every one that reports after `matched_ns` counts this
+// writer (ReaderMatch), or the timeout passes.
+bool wait_for_reader_match(curbside::client::StatusSubscriber::Handle& statuses, curbside::client::ReaderMatch& match,
+                           uint64_t matched_ns, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::vector<curbside::msg::ServiceStatus> got;
+  while (!match.done() && std::chrono::steady_clock::now() < deadline && !g_stop) {
+    got.clear();
+    statuses.poll(got, std::chrono::milliseconds(100));
+    for (const auto& st : got) match.after(st, matched_ns);
+  }
+  return match.done();
 }
 
 }  // namespace
@@ -125,15 +141,26 @@ int main(int argc, char** argv) {
 
   auto participant = curbside::client::make_client_participant({"curbside-replay", profile, domain, partitions});
   if (!participant) return fail(participant.status());
+  const auto wait_match = std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000));
+  auto statuses = curbside::client::StatusSubscriber::create(**participant);
+  if (!statuses) return fail(statuses.status());
+  curbside::client::ReaderMatch reader_match;
+  // The services' statuses before our writer exists (TRANSIENT_LOCAL: the latest arrives on match).
+  std::vector<curbside::msg::ServiceStatus> seen;
+  (*statuses)->poll(seen, std::chrono::milliseconds(1500));
+  for (const auto& st : seen) reader_match.before(st);
   auto pub = curbside::client::FeaturePublisher::create(**participant, &builder->schema());
   if (!pub) return fail(pub.status());
-  if (!(*pub)->wait_for_matched(1, std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000)))) {
+  if (!(*pub)->wait_for_matched(1, wait_match)) {
     return fail(
         curbside::unavailable("no service matched curbside/features within " + std::to_string(wait_match_s) + " s"));
   }
-  // The writer can see the match before the service's reader has matched it back; a VOLATILE
-  // sample written at once could be lost (shared/dds/NOTES.md). Give discovery a moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  if (!wait_for_reader_match(**statuses, reader_match, curbside::dds::now_ns(), wait_match)) {
+    std::fprintf(stderr,
+                 "curbside-replay: no status within --wait-match-s says the service's reader matched this writer "
+                 "(waiting for: %s); the first frames may be lost\n",
+                 reader_match.waiting_for().empty() ? "any status" : reader_match.waiting_for().c_str());
+  }
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::vector<size_t> pos(plan.timelines.size(), 0);
