@@ -129,8 +129,11 @@ function(curbside_add_dds_test)
   _curbside_next_domain(domain)
   _curbside_test_executable(${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS} curbside::dds_test_support)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  # COST: started before the unit tests (ctest runs higher costs first). They are the long ones,
+  # mostly waiting on DDS and timers, so the short unit tests fill the other job slot around them;
+  # a clean clone has no CTestCostData and would start them in declaration order, at the end.
   set_tests_properties(${T_NAME} PROPERTIES
-    LABELS integration TIMEOUT ${T_TIMEOUT}
+    LABELS integration TIMEOUT ${T_TIMEOUT} COST 60
     ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${domain};CURBSIDE_REQUIRE_LOOPBACK=1;${CURBSIDE_SANITIZER_ENV}")
 endfunction()
 
