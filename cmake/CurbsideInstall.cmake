@@ -53,7 +53,8 @@ install(FILES idl/curbside.idl idl/curbside_ros2.idl DESTINATION "${CMAKE_INSTAL
 # Data: the DDS profiles, the default bundle, the deployment files and the user docs.
 install(DIRECTORY deploy/profiles/ DESTINATION ${CURBSIDE_INSTALL_PROFILES} COMPONENT runtime
         FILES_MATCHING PATTERN "*.xml")
-install(FILES model/default/model.json model/default/model.safetensors DESTINATION ${CURBSIDE_INSTALL_MODEL}
+install(FILES model/default/model.json model/default/model.safetensors model/default/policy.json
+              DESTINATION ${CURBSIDE_INSTALL_MODEL}
         COMPONENT runtime)
 install(DIRECTORY model/default/report DESTINATION ${CURBSIDE_INSTALL_MODEL} COMPONENT runtime)
 install(FILES deploy/curbsided.example.json DESTINATION "${CMAKE_INSTALL_DATADIR}/curbside" COMPONENT runtime)

@@ -24,7 +24,7 @@ endif()
 set(_eval_planner OFF)
 if(CURBSIDE_BUILD_TRAINING AND CURBSIDE_BUILD_VIZ)
   set(_eval_planner ON)
-  add_library(curbside_policy_decisions STATIC cli/curbside_policy_decisions.cpp)
+  add_library(curbside_policy_decisions STATIC cli/curbside_policy_decisions.cpp cli/policy_search.cpp)
   curbside_project_target(curbside_policy_decisions)
   target_link_libraries(curbside_policy_decisions PUBLIC curbside::planning curbside::client)
   add_executable(curbside-eval-planner cli/eval_planner_main.cpp)
@@ -46,11 +46,11 @@ if(CURBSIDE_BUILD_TESTS)
   endif()
   if(_eval_planner)
     curbside_add_test(NAME planning_policy_tests LABEL unit
-      SOURCES cli/curbside_policy_decisions_test.cpp
+      SOURCES cli/curbside_policy_decisions_test.cpp cli/policy_search_test.cpp
       LIBS curbside_policy_decisions)
     curbside_add_test(NAME planning_cli_tests LABEL golden TIMEOUT 180
       SOURCES cli/eval_planner_cli_test.cpp
-      LIBS nlohmann_json::nlohmann_json
+      LIBS curbside::client nlohmann_json::nlohmann_json
       DEPENDS curbside-eval-planner curbside-synth curbside-demo-bundle curbside-data curbside-infer)
     file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/test-tmp")
     curbside_add_cli_test(NAME eval_planner_cli.bad_argument LABEL unit EXIT 2 MATCH "--target-false-yield"

@@ -14,6 +14,7 @@ void DecisionTally::add(const DecisionTally& o, double w) {
   frames += w * o.frames;
   label1 += w * o.label1;
   yield_label1 += w * o.yield_label1;
+  caution_label1 += w * o.caution_label1;
   label0 += w * o.label0;
   yield_label0 += w * o.yield_label0;
   caution_label0 += w * o.caution_label0;
@@ -31,6 +32,7 @@ PlanningMeasures measures(const DecisionTally& t, double fps) {
   m.label0_frames = t.label0;
   m.onsets = t.onsets;
   m.recall = ratio(t.yield_label1, t.label1);
+  m.caution_label1 = ratio(t.caution_label1, t.label1);
   m.false_yield = ratio(t.yield_label0, t.label0);
   m.false_caution = ratio(t.caution_label0, t.label0);
   m.mean_delay_s = ratio(t.delay_frames, t.detected * fps);
@@ -83,6 +85,7 @@ Result<TallyTable> TallyTable::tally(const PedestrianTimelines& tl, const std::v
     if (e.label == 1) {
       c.label1 += 1;
       if (yield) c.yield_label1 += 1;
+      if (d.action == PlanAction::caution) c.caution_label1 += 1;
     } else {
       c.label0 += 1;
       if (yield) c.yield_label0 += 1;

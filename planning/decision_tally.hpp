@@ -30,6 +30,7 @@ inline constexpr CellMask kAllCells = {true, true, true, true};
 struct DecisionTally {
   double frames = 0;
   double label1 = 0, yield_label1 = 0;                      // frames with label 1, and YIELD among them
+  double caution_label1 = 0;                                // CAUTION among the frames with label 1
   double label0 = 0, yield_label0 = 0, caution_label0 = 0;  // frames with label 0, YIELD / CAUTION among them
   double onsets = 0;                // changes of the label from 0 to 1 between consecutive frames of a segment
   double detected = 0;              // onsets followed by a YIELD before the label leaves 1 or the segment ends
@@ -42,6 +43,7 @@ struct DecisionTally {
 struct PlanningMeasures {
   double frames = 0, label1_frames = 0, label0_frames = 0, onsets = 0;
   double recall = 0;               // yield_label1 / label1
+  double caution_label1 = 0;       // caution_label1 / label1: crossing time the planner slows for but does not yield
   double false_yield = 0;          // yield_label0 / label0
   double false_caution = 0;        // caution_label0 / label0
   double mean_delay_s = 0;         // delay_frames / detected / fps

@@ -33,8 +33,12 @@ TEST(DecisionTally, RatesAreTimeWeightedOverLabelFrames) {
   EXPECT_DOUBLE_EQ(m.recall, 3.0 / 4);         // YIELD at 3 of the 4 label-1 frames
   EXPECT_DOUBLE_EQ(m.false_yield, 1.0 / 4);    // YIELD at 1 of the 4 label-0 frames
   EXPECT_DOUBLE_EQ(m.false_caution, 1.0 / 4);  // CAUTION at 1 of them
+  EXPECT_DOUBLE_EQ(m.caution_label1, 0.0);     // the label-1 frame not yielded is GO
   EXPECT_EQ(m.onsets, 1);
   EXPECT_DOUBLE_EQ(m.mean_delay_s, 1.0 / 30);  // onset at frame 13, first YIELD at 14
+  auto c = TallyTable::tally(tl, acts({G, C, Y, C, Y, Y, Y, G}), 2);
+  ASSERT_TRUE(c);
+  EXPECT_DOUBLE_EQ(measures(c->sum(kAllCells), 30).caution_label1, 1.0 / 4);
   EXPECT_DOUBLE_EQ(m.miss_rate, 0.0);
   EXPECT_DOUBLE_EQ(m.rule_share[1], 4.0 / 8);
 }

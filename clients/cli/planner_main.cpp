@@ -1,13 +1,16 @@
 // curbside-planner: subscribes to curbside/intent and curbside/status and applies the risk-aware
 // policy (clients/planner_policy.hpp, docs/clients.md) per pedestrian and per vehicle. Stale
 // answers, lost liveliness of the intent writer, or a DEGRADED/DRAINING/STOPPED (or silent)
-// service force YIELD. Live table on a TTY, JSON lines otherwise; a summary on exit.
+// service force YIELD. The thresholds come from --policy FILE, else BUNDLE/policy.json, else
+// the built-in policy (said loudly on stderr). Live table on a TTY, JSON lines otherwise; a
+// summary on exit.
 //   curbside-planner --model BUNDLE --duration-s 30
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <map>
@@ -85,6 +88,7 @@ struct VehicleState {
 
 struct Planner {
   PolicyThresholds th;
+  std::string policy_source;
   bool json = true;
   int64_t status_stale_ms = 3000;
   std::mutex mu;
@@ -241,21 +245,27 @@ struct Planner {
 
 int main(int argc, char** argv) {
   CLI::App app{"curbside-planner: risk-aware GO / CAUTION / YIELD per pedestrian from curbside/intent"};
-  std::string model, profile, format = "auto", ownership = "shared";
+  std::string model, policy_file, profile, format = "auto", ownership = "shared";
   int domain = -1;
   double duration_s = 0;
   Planner planner;
   app.add_option("--model", model,
-                 "model bundle the answers come from (checked to load; its uncertainty reference is logged)");
+                 "model bundle the answers come from (checked to load; its uncertainty reference is logged; its "
+                 "policy.json is the default policy)");
+  app.add_option("--policy", policy_file,
+                 "policy file (docs/clients.md); default: the bundle's policy.json, else the built-in policy");
   app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)");
   app.add_option("--format", format, "auto (table on a TTY, else JSON lines), table or json")
       ->check(CLI::IsMember({"auto", "table", "json"}));
-  app.add_option("--stale-ms", planner.th.stale_ms, "answers older than this force YIELD");
-  app.add_option("--caution-p-cal", planner.th.caution_p_cal, "NO_CROSS with p_cal >= this is CAUTION");
-  app.add_option("--caution-kl-percentile", planner.th.caution_kl_percentile,
-                 "kl_percentile >= this is CAUTION (> 1: off)");
-  app.add_option("--caution-d2-class-percentile", planner.th.caution_d2_class_percentile,
-                 "d2_class_percentile >= this is CAUTION (> 1: off)");
+  // Overrides of single policy fields, applied over the policy file.
+  PolicyThresholds over;
+  app.add_option("--stale-ms", over.stale_ms, "answers older than this force YIELD (overrides the policy)");
+  app.add_option("--caution-p-cal", over.caution_p_cal,
+                 "not crossing with p_cal >= this is CAUTION (> 1: off; overrides the policy)");
+  app.add_option("--caution-kl-percentile", over.caution_kl_percentile,
+                 "kl_percentile >= this is CAUTION (> 1: off; overrides the policy)");
+  app.add_option("--caution-d2-class-percentile", over.caution_d2_class_percentile,
+                 "d2_class_percentile >= this is CAUTION (> 1: off; overrides the policy)");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
   std::vector<std::string> partitions;
@@ -282,6 +292,30 @@ int main(int argc, char** argv) {
                  static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
                  static_cast<double>(b->config.calibration.threshold));
   }
+  auto policy = resolve_policy(policy_file, model);
+  if (!policy) return std::fprintf(stderr, "curbside-planner: %s\n", policy.status().to_string().c_str()), 1;
+  planner.th = policy->thresholds;
+  if (app.count("--stale-ms") > 0) planner.th.stale_ms = over.stale_ms;
+  if (app.count("--caution-p-cal") > 0) planner.th.caution_p_cal = over.caution_p_cal;
+  if (app.count("--caution-kl-percentile") > 0) planner.th.caution_kl_percentile = over.caution_kl_percentile;
+  if (app.count("--caution-d2-class-percentile") > 0) {
+    planner.th.caution_d2_class_percentile = over.caution_d2_class_percentile;
+  }
+  planner.policy_source = policy->source;
+  if (policy->built_in) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: no policy file (%s): using the built-in policy, not chosen on any "
+                 "evidence for this bundle; write one with curbside-eval-planner --fit-policy (docs/planning.md)\n",
+                 model.empty() ? "no --model or --policy" : (model + "/" + kPolicyFileName + " absent").c_str());
+  }
+  const PolicyThresholds& th = planner.th;
+  std::fprintf(stderr,
+               "curbside-planner: policy %s: ambiguous %s, CROSS at %s, caution p_cal %.4g, KL percentile %.4g, "
+               "D2_class percentile %.4g, stale %lld ms (> 1: rule off)\n",
+               policy->source.c_str(), to_string(th.ambiguous),
+               std::isnan(th.cross_p_cal) ? "the service's decision" : std::to_string(th.cross_p_cal).c_str(),
+               static_cast<double>(th.caution_p_cal), static_cast<double>(th.caution_kl_percentile),
+               static_cast<double>(th.caution_d2_class_percentile), static_cast<long long>(th.stale_ms));
   planner.json = format == "json" || (format == "auto" && isatty(STDOUT_FILENO) == 0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -329,6 +363,7 @@ int main(int argc, char** argv) {
                             {"non_ok_frames", planner.non_ok},
                             {"duplicates", planner.dedup.rejected()},
                             {"vehicles", planner.vehicles.size()},
+                            {"policy", planner.policy_source},
                             {"pedestrian_decisions", planner.pedestrians},
                             {"actions", planner.actions},
                             {"rules", planner.rules},

@@ -107,13 +107,20 @@ msg::PedestrianIntent to_intent(const InferAnswer& a, std::optional<double> thre
 }
 
 std::vector<FrameDecision> policy_decisions(const InferAnswers& answers, const client::PolicyThresholds& th,
-                                            std::optional<double> threshold) {
+                                            std::optional<double> threshold, OodRule ood) {
+  client::PolicyThresholds t = th;
+  if (threshold) t.cross_p_cal = static_cast<float>(*threshold);
   std::vector<FrameDecision> d(answers.size());
   for (size_t i = 0; i < answers.size(); ++i) {
+    InferAnswer a = answers[i];
+    if (ood == OodRule::falls_through && a.abstain && a.reason == "out_of_distribution") {
+      a.abstain = false;  // as if the service had decided it: CROSS by the bundle's threshold or cross_p_cal
+      a.reason = "none";
+    }
     // A rejected row: the service answers the frame with a status other than OK.
     const client::PedestrianVerdict v =
-        answers[i].ok ? client::decide_pedestrian(to_intent(answers[i], threshold), th)
-                      : client::PedestrianVerdict{client::Action::yield, client::Rule::frame_status};
+        a.ok ? client::decide_pedestrian(to_intent(a, std::nullopt), t)
+             : client::PedestrianVerdict{client::Action::yield, client::Rule::frame_status};
     d[i] = {static_cast<PlanAction>(static_cast<int>(v.action)), static_cast<int>(v.rule)};
   }
   return d;

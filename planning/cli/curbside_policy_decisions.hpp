@@ -3,8 +3,9 @@
 // windows, and passes each through the planner's own decide_pedestrian (clients/planner_policy)
 // as the planner would see it in an IntentFrame. A row the engine rejected is what the service
 // answers with a status other than OK: the planner's frame_status YIELD. The CROSS decision is
-// taken at the bundle's threshold (the `crossing` column, as served) or, to trace the policy's
-// trade-off, at any threshold t on p_cal; abstentions and the CAUTION rules stay as served.
+// taken as the policy says (its cross_p_cal, or the bundle's threshold: the `crossing` column,
+// as served) or, to trace the policy's trade-off, at any threshold t on p_cal; abstentions
+// follow the policy and the CAUTION rules stay as they are.
 //   auto a = read_infer_answers("infer.csv", dataset.split("val"));   // Result<InferAnswers>
 //   std::vector<planning::FrameDecision> d = policy_decisions(*a, client::PolicyThresholds{}, 0.4);
 // Thread safety: immutable values and pure functions.
@@ -37,10 +38,15 @@ using InferAnswers = std::vector<InferAnswer>;  // one per window of the split, 
 // bundle's own decision, the `crossing` column).
 [[nodiscard]] msg::PedestrianIntent to_intent(const InferAnswer& a, std::optional<double> threshold);
 
-// Rule indices are client::Rule's values (rule_names() gives their names).
+// Rule indices are client::Rule's values (rule_names() gives their names). `threshold`, when
+// given, is the policy's cross_p_cal (CROSS at p_cal >= threshold). OodRule::falls_through is
+// the policy without its out-of-distribution rule, for measuring what that rule buys: such a row
+// is decided like one that did not abstain (the planner itself always YIELDs on it).
+enum class OodRule { yield, falls_through };
 [[nodiscard]] std::vector<FrameDecision> policy_decisions(const InferAnswers& answers,
                                                           const client::PolicyThresholds& th,
-                                                          std::optional<double> threshold);
+                                                          std::optional<double> threshold,
+                                                          OodRule ood = OodRule::yield);
 [[nodiscard]] std::vector<std::string> policy_rule_names();  // client::to_string of every Rule, by value
 
 }  // namespace curbside::planning

@@ -1,7 +1,8 @@
 // curbside-eval-planner end to end on a tiny synthetic draw: curbside-synth, a random-weights
 // bundle (curbside-demo-bundle), curbside-data extract with its state, curbside-infer, then the
 // scorer. It writes the report, the JSON and both figures; the constant policies score as they
-// must; a sidecar of another draw is refused (exit 1).
+// must; a sidecar of another draw is refused (exit 1); --fit-policy writes a policy file the
+// planner loads, for any bundle (here the random-weights one), and scores it as served.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "curbside/clients/planner_policy.hpp"
 
 namespace curbside::planning {
 namespace {
@@ -60,7 +63,7 @@ TEST(EvalPlannerCli, ScoresEveryPolicyAndWritesTheReportAndFigures) {
   const nlohmann::json j = nlohmann::json::parse(text_of(out + "/report.json"));
   const nlohmann::json& all = j["groups"]["all"];
   for (const char* p :
-       {"Curbside policy (bundle threshold)", "Curbside policy", "Curbside p_cal alone", "kinematic: time to midline",
+       {"Curbside policy (served)", "Curbside policy", "Curbside p_cal alone", "kinematic: time to midline",
         "kinematic: distance to path", "logistic regression", "Bayes posterior", "always YIELD", "always GO"}) {
     EXPECT_TRUE(all.contains(p)) << p;
   }
@@ -69,8 +72,42 @@ TEST(EvalPlannerCli, ScoresEveryPolicyAndWritesTheReportAndFigures) {
   EXPECT_EQ(all["always GO"]["recall"]["value"], 0.0);
   EXPECT_LE(all["Bayes posterior"]["val_false_yield"].get<double>(), 0.10);
   EXPECT_TRUE(all["logistic regression"]["recall"].contains("lo"));
-  EXPECT_GT(all["Curbside policy (bundle threshold)"]["frames"].get<double>(), 0);
+  EXPECT_GT(all["Curbside policy (served)"]["frames"].get<double>(), 0);
   EXPECT_NE(text_of(log).find("**test, ego/normal**"), std::string::npos) << text_of(log);
+}
+
+TEST(EvalPlannerCli, FitsAPolicyFileThePlannerLoadsAndScoresItWithEachRuleToggled) {
+  ASSERT_EQ(draw(), "");
+  const std::string out = kDir + "/fit", log = kDir + "/fit.log", file = kDir + "/bundle/policy.json";
+  std::filesystem::remove(file);
+  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
+                    "/infer.csv --model " + kDir + "/bundle --fit-policy " + file + " --target-false-yield 0.3 --out " +
+                    out + " --replicates 0",
+                log),
+            0)
+      << text_of(log);
+  auto policy = client::resolve_policy("", kDir + "/bundle");  // what curbside-planner --model BUNDLE reads
+  ASSERT_TRUE(policy) << policy.status().to_string();
+  EXPECT_EQ(policy->source, file);
+  const nlohmann::json f = nlohmann::json::parse(text_of(file));
+  EXPECT_EQ(f["evidence"]["target_false_yield"], 0.3);
+  EXPECT_EQ(f["evidence"]["bundle"], "bundle");
+  EXPECT_EQ(f["evidence"]["features"], "features");  // base names only: no path of the machine
+  const nlohmann::json j = nlohmann::json::parse(text_of(out + "/report.json"));
+  EXPECT_EQ(j["policy"], file);
+  EXPECT_TRUE(j["groups"]["all"].contains("served, without the out-of-distribution rule"));
+  EXPECT_TRUE(j["rules"].contains("Curbside policy (served)"));
+  // --policy FILE scores that file; it and --fit-policy exclude each other (exit 2).
+  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
+                    "/infer.csv --policy " + file + " --out " + out + "2 --replicates 0",
+                log),
+            0)
+      << text_of(log);
+  EXPECT_EQ(run(kBin + "curbside-eval-planner --features x --predictions y --out z --policy " + file +
+                    " --fit-policy " + file,
+                log),
+            2);
+  std::filesystem::remove(file);
 }
 
 TEST(EvalPlannerCli, RefusesTheSidecarOfAnotherDraw) {

@@ -3,7 +3,10 @@
 // planner's policy, beside a kinematic rule, logistic regression, the generator's Bayes
 // posterior, always-YIELD and always-GO, each at the threshold matched on validation to a target
 // false-yield rate, scored on test with bootstrap intervals over videos; trade-off curves as PNG.
+// --fit-policy FILE chooses the planner's policy on validation (planning/cli/policy_search.hpp),
+// writes it, and scores it with each of its rules toggled.
 //   curbside-eval-planner --features FEATURES --predictions infer.csv --out DIR [--tree TREE]
+//   curbside-eval-planner --features FEATURES --predictions infer.csv --out DIR --fit-policy BUNDLE/policy.json
 // Exit codes: 0 done, 1 unreadable/corrupt input or a failed fit (named on stderr), 2 bad command line.
 #include <cmath>
 #include <cstdio>
@@ -24,6 +27,7 @@
 #include "curbside/data/synthetic_truth.hpp"
 #include "curbside/eval/group_bootstrap.hpp"
 #include "curbside/planning/cli/curbside_policy_decisions.hpp"
+#include "curbside/planning/cli/policy_search.hpp"
 #include "curbside/planning/operating_point.hpp"
 #include "curbside/planning/tradeoff_figure.hpp"
 
@@ -33,8 +37,8 @@ using namespace curbside;
 using namespace curbside::planning;
 
 struct Args {
-  std::string features, predictions, out, tree, fit_on;
-  double target = 0.10, fps = 30, level = 0.95, l2 = 10;
+  std::string features, predictions, out, tree, fit_on, policy, fit_policy, model;
+  double target = 0.10, fps = 30, level = 0.95, l2 = 10, caution_budget = 0.15;
   int replicates = 1000, curve_points = 101;
   uint64_t seed = 1;
 };
@@ -79,10 +83,13 @@ struct Policy {
   std::string name, threshold_on;
   std::array<int, 3> rgb{};
   bool matched = false;  // threshold chosen on validation; else fixed decisions
+  bool in_figure = true;
+  std::string rule;  // a variant of the fitted policy: the rule it toggles
   DecisionsAt val_at, test_at;
   std::vector<double> candidates, grid;  // from validation scores (label-0 windows for the grid)
   // Results.
   MatchedThreshold threshold;
+  PlanningMeasures val_measures;  // every validation pedestrian, at the threshold used
   std::optional<TallyTable> test_table;
   std::vector<std::vector<CurvePoint>> curves;  // per group, on test
 };
@@ -134,11 +141,12 @@ Status check_sidecar(const std::string& tree, const data::FeatureDataset& ds) {
 
 // Bootstrap replicates of the five measures: [policy][group][measure][replicate], measures in
 // the order of kMeasures. Every policy uses the same replicate weights, so differences are paired.
-constexpr int kNumMeasures = 5;
-const char* const kMeasures[kNumMeasures] = {"recall", "false_yield", "false_caution", "mean_delay_s", "miss_rate"};
+constexpr int kNumMeasures = 6;
+const char* const kMeasures[kNumMeasures] = {"recall",       "false_yield", "false_caution",
+                                             "mean_delay_s", "miss_rate",   "caution_label1"};
 using Replicates = std::vector<std::vector<std::array<std::vector<double>, kNumMeasures>>>;
 std::array<double, kNumMeasures> pick(const PlanningMeasures& m) {
-  return {m.recall, m.false_yield, m.false_caution, m.mean_delay_s, m.miss_rate};
+  return {m.recall, m.false_yield, m.false_caution, m.mean_delay_s, m.miss_rate, m.caution_label1};
 }
 constexpr size_t kNumGroups = std::size(kGroups);
 
@@ -148,6 +156,8 @@ struct Inputs {
   const data::FeatureSplit *val = nullptr, *test = nullptr, *fit_train = nullptr;
   std::optional<PedestrianTimelines> tl_val, tl_test;
   InferAnswers ans_val, ans_test;
+  client::ResolvedPolicy policy;       // --policy, else the built-in one (replaced by a fit)
+  std::optional<FittedPolicy> fitted;  // --fit-policy
 };
 
 Status load_inputs(const Args& a, Inputs& in) {
@@ -178,6 +188,11 @@ Status load_inputs(const Args& a, Inputs& in) {
   auto ans_test = read_infer_answers(a.predictions, *in.test);
   if (!ans_test) return ans_test.status();
   in.ans_test = std::move(*ans_test);
+  if (a.fit_policy.empty()) {  // a fit replaces it
+    auto policy = client::resolve_policy(a.policy, a.model);
+    if (!policy) return policy.status();
+    in.policy = std::move(*policy);
+  }
   // LR is fitted on --features' train split, or on --fit-on's (e.g. the draw the bundle was trained on).
   if (!a.fit_on.empty()) {
     auto f = data::load_feature_dataset(a.fit_on);
@@ -229,11 +244,11 @@ Policy score_policy(const Args& a, const Rules& rules, const data::FeatureSplit&
 // The planner's own policy on Curbside's answers: at the bundle's threshold (what is served), and
 // with CROSS at a threshold matched on validation.
 void curbside_policies(const Args& a, const Inputs& in, std::vector<Policy>& out) {
-  const client::PolicyThresholds th;  // the planner's defaults (docs/clients.md)
+  const client::PolicyThresholds th = in.policy.thresholds;  // what the planner reads (docs/clients.md)
   const InferAnswers *av = &in.ans_val, *at = &in.ans_test;
   Policy served;
-  served.name = "Curbside policy (bundle threshold)";
-  served.threshold_on = "p_cal (bundle)";
+  served.name = "Curbside policy (served)";
+  served.threshold_on = std::isnan(th.cross_p_cal) ? "p_cal (bundle)" : "p_cal (policy)";
   served.rgb = {120, 0, 160};
   served.val_at = [av, th](double) { return policy_decisions(*av, th, std::nullopt); };
   served.test_at = [at, th](double) { return policy_decisions(*at, th, std::nullopt); };
@@ -249,6 +264,19 @@ void curbside_policies(const Args& a, const Inputs& in, std::vector<Policy>& out
   matched.val_at = [av, th](double t) { return policy_decisions(*av, th, t); };
   matched.test_at = [at, th](double t) { return policy_decisions(*at, th, t); };
   out.push_back(std::move(matched));
+  // The served policy with one rule toggled at a time.
+  for (const PolicyVariant& v : policy_variants(th)) {
+    Policy p;
+    p.name = "served, " + v.name;
+    p.rule = v.rule;
+    p.threshold_on = "—";
+    p.in_figure = false;
+    const client::PolicyThresholds vt = v.thresholds;
+    const OodRule ood = v.ood;
+    p.val_at = [av, vt, ood](double) { return policy_decisions(*av, vt, std::nullopt, ood); };
+    p.test_at = [at, vt, ood](double) { return policy_decisions(*at, vt, std::nullopt, ood); };
+    out.push_back(std::move(p));
+  }
 }
 
 Result<std::vector<Policy>> make_policies(const Args& a, const Inputs& in, const Rules& rules) {
@@ -295,11 +323,11 @@ Status operate(const Args& a, const Inputs& in, const Rules& rules, Policy& p) {
     auto m = match_false_yield(*in.tl_val, p.val_at, p.candidates, a.target, kAllCells, rules.n());
     if (!m) return m.status();
     p.threshold = *m;
-  } else {
-    auto t = TallyTable::tally(*in.tl_val, p.val_at(0), rules.n());
-    if (!t) return t.status();
-    p.threshold = {std::nan(""), measures(t->sum(kAllCells), a.fps).false_yield, true};
   }
+  auto val_table = TallyTable::tally(*in.tl_val, p.val_at(p.matched ? p.threshold.threshold : 0), rules.n());
+  if (!val_table) return val_table.status();
+  p.val_measures = measures(val_table->sum(kAllCells), a.fps);
+  if (!p.matched) p.threshold = {std::nan(""), p.val_measures.false_yield, true};
   auto table = TallyTable::tally(*in.tl_test, p.test_at(p.threshold.threshold), rules.n());
   if (!table) return table.status();
   p.test_table = std::move(*table);
@@ -443,7 +471,7 @@ void write_rule_times(Report& r) {
   for (size_t k = 0; k < planner_rules.size(); ++k) r.md << "---:|";
   r.md << "\n";
   for (size_t g = 0; g < kNumGroups; ++g) {
-    for (size_t pi : {r.index_of("Curbside policy (bundle threshold)"), r.index_of("Curbside policy")}) {
+    for (size_t pi : {r.index_of("Curbside policy (served)"), r.index_of("Curbside policy")}) {
       const PlanningMeasures m = r.at(pi, g);
       r.md << "| " << kGroups[g].name << " | " << r.policies[pi].name << " |";
       for (size_t k = 0; k < planner_rules.size(); ++k) r.md << " " << f3(m.rule_share[k]) << " |";
@@ -458,6 +486,7 @@ Status write_figures(Report& r) {
     std::vector<FigureSeries> series;
     for (size_t pi = 0; pi < r.policies.size(); ++pi) {
       const Policy& p = r.policies[pi];
+      if (!p.in_figure) continue;
       series.push_back({p.name, p.rgb, p.curves[g], {p.threshold.threshold, r.at(pi, g)}});
     }
     const std::string file = g == 0 ? "tradeoff_ego_normal.png" : "tradeoff_all.png";
@@ -469,11 +498,116 @@ Status write_figures(Report& r) {
   return Status::ok_status();
 }
 
+std::string base_name(const std::string& path) {
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/') p.pop_back();
+  return std::filesystem::path(p).filename().string();
+}
+
+// The bundle's weights checksum (model.json weights.sha256), "" when no --model or none there.
+std::string bundle_sha256(const std::string& model) {
+  if (model.empty()) return "";
+  std::ifstream in(std::filesystem::path(model) / "model.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("weights") || !j["weights"].contains("sha256")) return "";
+  return j["weights"]["sha256"].is_string() ? j["weights"]["sha256"].get<std::string>() : "";
+}
+
+nlohmann::json measures_json(const PlanningMeasures& m) {
+  return {{"recall", num(m.recall)},
+          {"false_yield", num(m.false_yield)},
+          {"false_caution", num(m.false_caution)},
+          {"caution_label1", num(m.caution_label1)},
+          {"mean_delay_s", num(m.mean_delay_s)},
+          {"miss_rate", num(m.miss_rate)},
+          {"onsets", m.onsets},
+          {"label0_frames", m.label0_frames},
+          {"label1_frames", m.label1_frames}};
+}
+
+// --fit-policy: choose on validation, write the file, and serve it in this run.
+Status fit_and_write_policy(const Args& a, const Rules& rules, Inputs& in) {
+  const PolicyObjective obj{a.target, a.caution_budget, a.fps};
+  auto fit = fit_policy(*in.tl_val, in.ans_val, obj, rules.n());
+  if (!fit) return fit.status();
+  nlohmann::json ev;
+  ev["chosen_by"] = "curbside-eval-planner --fit-policy (docs/planning.md, \"Choosing the policy\")";
+  ev["chosen_on"] = "validation split, every pedestrian";
+  ev["objective"] =
+      "highest recall with false-yield <= target; then most CAUTION while the label is 1 with false-caution <= "
+      "budget; then fewest CAUTION rules";
+  ev["target_false_yield"] = a.target;
+  ev["false_caution_budget"] = a.caution_budget;
+  ev["target_reached"] = fit->target_reached;
+  ev["budget_met"] = fit->budget_met;
+  ev["policies_evaluated"] = fit->evaluated;
+  ev["features"] = base_name(a.features);
+  ev["feature_schema_hash"] = std::to_string(in.ds.schema.hash());
+  ev["predictions"] = base_name(a.predictions);
+  if (!a.model.empty()) {
+    ev["bundle"] = base_name(a.model);
+    ev["bundle_weights_sha256"] = bundle_sha256(a.model);
+  }
+  ev["validation_windows"] = in.val->n;
+  ev["validation_videos"] = in.tl_val->videos().size();
+  ev["validation"] = measures_json(fit->validation);
+  ev["not_chosen"] = {
+      {"abstained",
+       "OUT_OF_DISTRIBUTION is always YIELD: validation holds no shifted scene, so it cannot show what the "
+       "rule buys; test shows it (docs/planning.md)"},
+      {"stale_ms", "live only (answer age), not measurable offline: the built-in 300 ms, 9 frames at 30 fps"}};
+  auto text = client::policy_file_json(fit->thresholds, ev.dump());
+  if (!text) return text.status();
+  std::ofstream out(a.fit_policy);
+  out << *text;
+  if (!out) return unavailable(a.fit_policy + ": cannot write the policy file");
+  in.policy = {fit->thresholds, a.fit_policy, false};
+  in.fitted = std::move(*fit);
+  std::cerr << "curbside-eval-planner: wrote " << a.fit_policy << " (" << in.fitted->evaluated
+            << " policies scored on validation)\n";
+  return Status::ok_status();
+}
+
+// The served policy and its variants: validation (every pedestrian) and test, per group.
+void write_rule_ablation(Report& r, const Inputs& in) {
+  std::vector<size_t> rows{r.index_of("Curbside policy (served)")};
+  for (size_t pi = 0; pi < r.policies.size(); ++pi) {
+    if (!r.policies[pi].rule.empty()) rows.push_back(pi);
+  }
+  r.md << "\n**Each rule of the served policy, with and without** (policy: " << in.policy.source
+       << ")\n\nValidation, every pedestrian (where the policy is chosen):\n\n"
+       << "| policy | false-yield | false-caution | recall | caution while crossing | mean delay (s) | miss rate |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|\n";
+  for (size_t pi : rows) {
+    const PlanningMeasures& m = r.policies[pi].val_measures;
+    r.md << "| " << r.policies[pi].name << " | " << f3(m.false_yield) << " | " << f3(m.false_caution) << " | "
+         << f3(m.recall) << " | " << f3(m.caution_label1) << " | " << f3(m.mean_delay_s) << " | " << f3(m.miss_rate)
+         << " |\n";
+    r.js["rules"][r.policies[pi].name]["validation"] = measures_json(m);
+  }
+  for (size_t g = 0; g < kNumGroups; ++g) {
+    r.md << "\nTest, " << kGroups[g].name << ":\n\n"
+         << "| policy | false-yield | false-caution | recall | caution while crossing | mean delay (s) | miss rate |\n"
+         << "|---|---:|---:|---:|---:|---:|---:|\n";
+    for (size_t pi : rows) {
+      const auto v = pick(r.at(pi, g));
+      r.md << "| " << r.policies[pi].name << " | " << ci(v[1], r.interval(pi, g, 1)) << " | "
+           << ci(v[2], r.interval(pi, g, 2)) << " | " << ci(v[0], r.interval(pi, g, 0)) << " | "
+           << ci(v[5], r.interval(pi, g, 5)) << " | " << ci(v[3], r.interval(pi, g, 3)) << " | "
+           << ci(v[4], r.interval(pi, g, 4)) << " |\n";
+    }
+  }
+}
+
 int run(const Args& a) {
   Inputs in;
   const Status loaded = load_inputs(a, in);
   if (!loaded.ok()) return fail(loaded);
   const Rules rules;
+  if (!a.fit_policy.empty()) {
+    const Status fitted = fit_and_write_policy(a, rules, in);
+    if (!fitted.ok()) return fail(fitted);
+  }
   auto policies = make_policies(a, in, rules);
   if (!policies) return fail(policies.status());
   for (Policy& p : *policies) {
@@ -487,6 +621,7 @@ int run(const Args& a) {
   r.js["lr_fitted_on"] = a.fit_on.empty() ? a.features : a.fit_on;
   r.js["predictions"] = a.predictions;
   r.js["target_false_yield"] = a.target;
+  r.js["policy"] = in.policy.source;
   r.js["replicates"] = a.replicates;
   r.js["level"] = a.level;
   r.js["test_videos"] = in.tl_test->videos().size();
@@ -499,6 +634,7 @@ int run(const Args& a) {
   write_group_tables(r);
   write_differences(r);
   write_rule_times(r);
+  write_rule_ablation(r, in);
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   const Status figures = write_figures(r);
@@ -546,6 +682,27 @@ int main(int argc, char** argv) {
                  "schema; e.g. the draw the bundle was trained on)")
       ->type_name("DIR")
       ->check(non_empty);
+  CLI::Option* policy_option =
+      app.add_option("--policy", a.policy,
+                     "the planner's policy file to score as served (default: --model's policy.json, else the built-in "
+                     "policy)")
+          ->type_name("FILE")
+          ->check(non_empty);
+  app.add_option("--model", a.model,
+                 "the bundle the predictions came from: its policy.json is the default --policy, and a fitted "
+                 "policy records its weights checksum")
+      ->type_name("BUNDLE")
+      ->check(non_empty);
+  app.add_option("--fit-policy", a.fit_policy,
+                 "choose the planner's policy on validation (docs/planning.md, \"Choosing the policy\"), write it to "
+                 "FILE (e.g. BUNDLE/policy.json) and score it as served")
+      ->type_name("FILE")
+      ->check(non_empty)
+      ->excludes(policy_option);
+  app.add_option("--false-caution-budget", a.caution_budget,
+                 "with --fit-policy: the false-caution rate the CAUTION rules may spend (default 0.15)")
+      ->type_name("RATE")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--target-false-yield", a.target, "false-yield rate the thresholds are matched to (default 0.10)")
       ->type_name("RATE")
       ->check(CLI::Range(0.0, 1.0));

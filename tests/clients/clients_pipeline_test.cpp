@@ -27,7 +27,13 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   auto service = start_service(f.bundle, {"--deadline-ms", "0"});  // correctness, not timing: no expiry
   ASSERT_TRUE(service);
 
-  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--model", f.bundle, "--format", "json"});
+  // The planner reads the default bundle's shipped policy (the demo bundle has none of its own);
+  // the expected decisions below come from the same file, through the same resolution.
+  const std::string policy_file = std::string(CURBSIDE_SOURCE_DIR) + "/model/default/" + client::kPolicyFileName;
+  auto policy = client::resolve_policy(policy_file, f.bundle);
+  ASSERT_TRUE(policy) << policy.status().to_string();
+  auto planner = ChildProcess::spawn(
+      {build_binary("curbside-planner"), "--model", f.bundle, "--policy", policy_file, "--format", "json"});
   ASSERT_TRUE(planner.ok());
   ASSERT_TRUE(wait_for_output(**planner, "service matched", std::chrono::seconds(30))) << (*planner)->output();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the service's writer matches the planner too
@@ -52,7 +58,7 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
       << out;
 
   // Expected per (vehicle:seq:track): the policy on curbside-infer's outputs.
-  const client::PolicyThresholds th;  // the planner's defaults: percentile rules, nothing from the bundle
+  const client::PolicyThresholds th = policy->thresholds;
   std::map<std::string, std::string> expected;
   std::ifstream in(infer_out);
   std::string line;
@@ -104,11 +110,33 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   ASSERT_TRUE(summary.is_object()) << (*planner)->output();
   EXPECT_EQ(summary["frames"], frames_ok);
   EXPECT_EQ(summary["duplicates"], 0);
+  EXPECT_EQ(summary["policy"], policy_file);
   EXPECT_EQ(summary["pedestrian_decisions"], compared);
   std::printf("compared %zu pedestrian decisions: GO %d, CAUTION %d, YIELD %d\n", compared, per_action["GO"],
               per_action["CAUTION"], per_action["YIELD"]);
   service->send_signal(SIGTERM);
   EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
+}
+
+// A bundle without policy.json and no --policy: the built-in policy, said on stderr and in the summary.
+TEST(ClientsPipeline, APlannerWithoutAPolicyFileSaysItRunsTheBuiltInPolicy) {
+  const auto& f = fixtures();
+  auto planner = ChildProcess::spawn(
+      {build_binary("curbside-planner"), "--model", f.bundle, "--format", "json", "--duration-s", "0.5"});
+  ASSERT_TRUE(planner.ok());
+  ASSERT_EQ((*planner)->wait_for_exit(std::chrono::seconds(20)), 0) << (*planner)->output();
+  const std::string out = (*planner)->output();
+  EXPECT_NE(out.find("WARNING: no policy file (" + f.bundle + "/policy.json absent): using the built-in policy"),
+            std::string::npos)
+      << out;
+  bool seen = false;
+  for (const auto& j : json_lines(out)) {
+    if (j["type"] == "summary") seen = j["policy"] == "built-in";
+  }
+  EXPECT_TRUE(seen) << out;
+  std::string bad;
+  EXPECT_EQ(run_tool({build_binary("curbside-planner"), "--policy", f.dir + "/no_such_policy.json"}, &bad), 1) << bad;
+  EXPECT_NE(bad.find("no_such_policy.json: cannot open the policy file"), std::string::npos) << bad;
 }
 
 // The example of docs/clients.md, run for real: one frame of PSI observations in, the answer out.
