@@ -131,7 +131,7 @@ struct PolicyDir {
     std::filesystem::remove_all(dir, ec);
   }
   std::string write(const std::string& text) const {
-    const std::string path = (dir / kPolicyFileName).string();
+    std::string path = (dir / kPolicyFileName).string();
     std::ofstream(path) << text;
     return path;
   }
