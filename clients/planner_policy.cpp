@@ -261,6 +261,12 @@ Result<ResolvedPolicy> resolve_policy(const std::string& policy_file, const std:
   if (!th) return th.status();
   r.thresholds = *th;
   r.source = path;
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);  // it parsed above
+  if (j.is_object() && j.contains("evidence") && j["evidence"].contains("bundle_weights_sha256") &&
+      j["evidence"]["bundle_weights_sha256"].is_string()) {
+    r.fitted_for_weights_sha256 = j["evidence"]["bundle_weights_sha256"].get<std::string>();
+  }
   return r;
 }
 

@@ -85,6 +85,7 @@ struct ResolvedPolicy {
   PolicyThresholds thresholds;
   std::string source;  // the file read, or "built-in"
   bool built_in = false;
+  std::string fitted_for_weights_sha256;  // evidence.bundle_weights_sha256 of the file, "" if none
 };
 [[nodiscard]] Result<ResolvedPolicy> resolve_policy(const std::string& policy_file, const std::string& bundle_dir);
 

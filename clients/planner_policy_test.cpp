@@ -9,6 +9,7 @@
 #include <string>
 
 #include "curbside/clients/frame_dedup.hpp"
+#include "curbside/model/bundle.hpp"
 
 namespace curbside::client {
 namespace {
@@ -238,6 +239,7 @@ TEST(PolicyFile, TheBundlesFileIsReadAndACorruptOneIsAnErrorNotAFallback) {
   EXPECT_FALSE(r->built_in);
   EXPECT_EQ(r->source, path);
   EXPECT_EQ(r->thresholds.ambiguous, AmbiguousAction::caution);
+  EXPECT_EQ(r->fitted_for_weights_sha256, "");  // its evidence names no bundle
   d.write(R"({"format": "curbside-planner-policy", "format_version": 1, "rules": {"ambiguous": "YIELD"}})");
   auto bad = resolve_policy("", d.dir.string());
   ASSERT_FALSE(bad);
@@ -254,6 +256,11 @@ TEST(PolicyFile, TheDefaultBundleShipsOneThatLoads) {
   auto r = resolve_policy("", std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
   ASSERT_TRUE(r) << r.status().to_string();
   EXPECT_FALSE(r->built_in);
+  // Fitted for these weights: a retrained bundle needs its policy refitted (docs/planning.md,
+  // "Choosing the policy", the --fit-policy command).
+  auto bundle = load_bundle(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
+  ASSERT_TRUE(bundle) << bundle.status().to_string();
+  EXPECT_EQ(r->fitted_for_weights_sha256, bundle->weights_sha256);
 }
 
 TEST(FrameDedup, AcceptsEachNewerFrameOncePerVehicle) {

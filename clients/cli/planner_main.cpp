@@ -281,6 +281,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-planner: %s (see --help)\n", e.what());
     return 2;
   }
+  std::string weights_sha256;
   if (!model.empty()) {
     auto b = load_bundle(model);
     if (!b) return std::fprintf(stderr, "curbside-planner: %s\n", b.status().to_string().c_str()), 1;
@@ -291,6 +292,7 @@ int main(int argc, char** argv) {
                  model.c_str(), static_cast<long long>(u.n), u.split.c_str(),
                  static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
                  static_cast<double>(b->config.calibration.threshold));
+    weights_sha256 = b->weights_sha256;
   }
   auto policy = resolve_policy(policy_file, model);
   if (!policy) return std::fprintf(stderr, "curbside-planner: %s\n", policy.status().to_string().c_str()), 1;
@@ -302,6 +304,14 @@ int main(int argc, char** argv) {
     planner.th.caution_d2_class_percentile = over.caution_d2_class_percentile;
   }
   planner.policy_source = policy->source;
+  if (!weights_sha256.empty() && !policy->fitted_for_weights_sha256.empty() &&
+      policy->fitted_for_weights_sha256 != weights_sha256) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: %s was fitted for the bundle with weights %s, not %s's (%s): its "
+                 "thresholds were not chosen for these answers\n",
+                 policy->source.c_str(), policy->fitted_for_weights_sha256.c_str(), model.c_str(),
+                 weights_sha256.c_str());
+  }
   if (policy->built_in) {
     std::fprintf(stderr,
                  "curbside-planner: WARNING: no policy file (%s): using the built-in policy, not chosen on any "

@@ -111,6 +111,9 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   EXPECT_EQ(summary["frames"], frames_ok);
   EXPECT_EQ(summary["duplicates"], 0);
   EXPECT_EQ(summary["policy"], policy_file);
+  // The demo bundle is not the one the file was fitted for, and the planner says so.
+  EXPECT_NE((*planner)->output().find("WARNING: " + policy_file + " was fitted for the bundle with weights"),
+            std::string::npos);
   EXPECT_EQ(summary["pedestrian_decisions"], compared);
   std::printf("compared %zu pedestrian decisions: GO %d, CAUTION %d, YIELD %d\n", compared, per_action["GO"],
               per_action["CAUTION"], per_action["YIELD"]);
