@@ -263,9 +263,19 @@ Result<ResolvedPolicy> resolve_policy(const std::string& policy_file, const std:
   r.source = path;
   std::ifstream in(path);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);  // it parsed above
-  if (j.is_object() && j.contains("evidence") && j["evidence"].contains("bundle_weights_sha256") &&
-      j["evidence"]["bundle_weights_sha256"].is_string()) {
-    r.fitted_for_weights_sha256 = j["evidence"]["bundle_weights_sha256"].get<std::string>();
+  if (!j.is_object() || !j.contains("evidence")) return r;
+  const nlohmann::json& ev = j["evidence"];
+  if (ev.contains("bundle_weights_sha256") && ev["bundle_weights_sha256"].is_string()) {
+    r.fitted_for_weights_sha256 = ev["bundle_weights_sha256"].get<std::string>();
+  }
+  if (ev.contains("bundle_decision") && ev["bundle_decision"].is_object()) {
+    const nlohmann::json& d = ev["bundle_decision"];
+    const auto num = [&d](const char* k, float& out) {
+      if (d.contains(k) && d[k].is_number()) out = d[k].get<float>();
+    };
+    num("threshold", r.fitted_for_threshold);
+    num("abstain_threshold", r.fitted_for_abstain_threshold);
+    num("ambiguity_margin", r.fitted_for_ambiguity_margin);
   }
   return r;
 }

@@ -85,7 +85,11 @@ struct ResolvedPolicy {
   PolicyThresholds thresholds;
   std::string source;  // the file read, or "built-in"
   bool built_in = false;
-  std::string fitted_for_weights_sha256;  // evidence.bundle_weights_sha256 of the file, "" if none
+  // What the file's evidence says it was fitted for ("" / NaN when it does not say).
+  std::string fitted_for_weights_sha256;                                         // evidence.bundle_weights_sha256
+  float fitted_for_threshold = std::numeric_limits<float>::quiet_NaN();          // .bundle_decision.threshold
+  float fitted_for_abstain_threshold = std::numeric_limits<float>::quiet_NaN();  // .abstain_threshold
+  float fitted_for_ambiguity_margin = std::numeric_limits<float>::quiet_NaN();   // .ambiguity_margin
 };
 [[nodiscard]] Result<ResolvedPolicy> resolve_policy(const std::string& policy_file, const std::string& bundle_dir);
 

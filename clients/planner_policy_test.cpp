@@ -240,6 +240,7 @@ TEST(PolicyFile, TheBundlesFileIsReadAndACorruptOneIsAnErrorNotAFallback) {
   EXPECT_EQ(r->source, path);
   EXPECT_EQ(r->thresholds.ambiguous, AmbiguousAction::caution);
   EXPECT_EQ(r->fitted_for_weights_sha256, "");  // its evidence names no bundle
+  EXPECT_TRUE(std::isnan(r->fitted_for_ambiguity_margin));
   d.write(R"({"format": "curbside-planner-policy", "format_version": 1, "rules": {"ambiguous": "YIELD"}})");
   auto bad = resolve_policy("", d.dir.string());
   ASSERT_FALSE(bad);
@@ -261,6 +262,9 @@ TEST(PolicyFile, TheDefaultBundleShipsOneThatLoads) {
   auto bundle = load_bundle(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
   ASSERT_TRUE(bundle) << bundle.status().to_string();
   EXPECT_EQ(r->fitted_for_weights_sha256, bundle->weights_sha256);
+  EXPECT_FLOAT_EQ(r->fitted_for_threshold, bundle->config.calibration.threshold);
+  EXPECT_FLOAT_EQ(r->fitted_for_abstain_threshold, bundle->config.calibration.abstain_threshold);
+  EXPECT_FLOAT_EQ(r->fitted_for_ambiguity_margin, bundle->config.uncertainty.ambiguity_margin);
 }
 
 TEST(FrameDedup, AcceptsEachNewerFrameOncePerVehicle) {

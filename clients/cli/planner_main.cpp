@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -282,6 +283,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string weights_sha256;
+  float threshold = NAN, abstain_threshold = NAN, ambiguity_margin = NAN;
   if (!model.empty()) {
     auto b = load_bundle(model);
     if (!b) return std::fprintf(stderr, "curbside-planner: %s\n", b.status().to_string().c_str()), 1;
@@ -293,6 +295,9 @@ int main(int argc, char** argv) {
                  static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
                  static_cast<double>(b->config.calibration.threshold));
     weights_sha256 = b->weights_sha256;
+    threshold = b->config.calibration.threshold;
+    abstain_threshold = b->config.calibration.abstain_threshold;
+    ambiguity_margin = u.ambiguity_margin;
   }
   auto policy = resolve_policy(policy_file, model);
   if (!policy) return std::fprintf(stderr, "curbside-planner: %s\n", policy.status().to_string().c_str()), 1;
@@ -311,6 +316,22 @@ int main(int argc, char** argv) {
                  "thresholds were not chosen for these answers\n",
                  policy->source.c_str(), policy->fitted_for_weights_sha256.c_str(), model.c_str(),
                  weights_sha256.c_str());
+  }
+  // The same weights with a refitted calibration or uncertainty section abstain elsewhere.
+  const auto differs = [](float fitted, float now) {
+    return !std::isnan(fitted) && std::fabs(fitted - now) > 1e-6f * std::max(1.0f, std::fabs(now));
+  };
+  if (!model.empty() && (differs(policy->fitted_for_threshold, threshold) ||
+                         differs(policy->fitted_for_abstain_threshold, abstain_threshold) ||
+                         differs(policy->fitted_for_ambiguity_margin, ambiguity_margin))) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: %s was fitted for decision threshold %.6g, abstain threshold %.6g and "
+                 "ambiguity margin %.6g; %s has %.6g, %.6g and %.6g: refit the policy\n",
+                 policy->source.c_str(), static_cast<double>(policy->fitted_for_threshold),
+                 static_cast<double>(policy->fitted_for_abstain_threshold),
+                 static_cast<double>(policy->fitted_for_ambiguity_margin), model.c_str(),
+                 static_cast<double>(threshold), static_cast<double>(abstain_threshold),
+                 static_cast<double>(ambiguity_margin));
   }
   if (policy->built_in) {
     std::fprintf(stderr,

@@ -504,13 +504,28 @@ std::string base_name(const std::string& path) {
   return std::filesystem::path(p).filename().string();
 }
 
-// The bundle's weights checksum (model.json weights.sha256), "" when no --model or none there.
-std::string bundle_sha256(const std::string& model) {
-  if (model.empty()) return "";
+// What a policy is fitted to in the bundle (model.json): the weights checksum and the values
+// the served decision and abstentions depend on. Fields model.json lacks are left out.
+void record_bundle(const std::string& model, nlohmann::json& ev) {
   std::ifstream in(std::filesystem::path(model) / "model.json");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("weights") || !j["weights"].contains("sha256")) return "";
-  return j["weights"]["sha256"].is_string() ? j["weights"]["sha256"].get<std::string>() : "";
+  if (j.is_discarded()) return;
+  const auto at = [&j](std::initializer_list<const char*> path) -> const nlohmann::json* {
+    const nlohmann::json* v = &j;
+    for (const char* k : path) {
+      if (!v->is_object() || !v->contains(k)) return nullptr;
+      v = &(*v)[k];
+    }
+    return v;
+  };
+  if (const auto* v = at({"weights", "sha256"}); v && v->is_string()) ev["bundle_weights_sha256"] = *v;
+  if (const auto* v = at({"calibration", "threshold"}); v && v->is_number()) ev["bundle_decision"]["threshold"] = *v;
+  if (const auto* v = at({"calibration", "abstain_threshold"}); v && v->is_number()) {
+    ev["bundle_decision"]["abstain_threshold"] = *v;
+  }
+  if (const auto* v = at({"uncertainty", "ambiguity", "margin"}); v && v->is_number()) {
+    ev["bundle_decision"]["ambiguity_margin"] = *v;
+  }
 }
 
 nlohmann::json measures_json(const PlanningMeasures& m) {
@@ -546,7 +561,7 @@ Status fit_and_write_policy(const Args& a, const Rules& rules, Inputs& in) {
   ev["predictions"] = base_name(a.predictions);
   if (!a.model.empty()) {
     ev["bundle"] = base_name(a.model);
-    ev["bundle_weights_sha256"] = bundle_sha256(a.model);
+    record_bundle(a.model, ev);
   }
   ev["validation_windows"] = in.val->n;
   ev["validation_videos"] = in.tl_val->videos().size();
@@ -561,7 +576,9 @@ Status fit_and_write_policy(const Args& a, const Rules& rules, Inputs& in) {
   std::ofstream out(a.fit_policy);
   out << *text;
   if (!out) return unavailable(a.fit_policy + ": cannot write the policy file");
-  in.policy = {fit->thresholds, a.fit_policy, false};
+  in.policy = client::ResolvedPolicy{};
+  in.policy.thresholds = fit->thresholds;
+  in.policy.source = a.fit_policy;
   in.fitted = std::move(*fit);
   std::cerr << "curbside-eval-planner: wrote " << a.fit_policy << " (" << in.fitted->evaluated
             << " policies scored on validation)\n";
