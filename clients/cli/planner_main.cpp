@@ -242,6 +242,75 @@ struct Planner {
   }
 };
 
+// What a policy file's evidence is checked against.
+struct BundleFacts {
+  std::string weights_sha256;
+  float threshold = NAN, abstain_threshold = NAN, ambiguity_margin = NAN;
+};
+
+// The bundle must load; its uncertainty reference is logged.
+Result<BundleFacts> check_bundle(const std::string& model) {
+  auto b = load_bundle(model);
+  if (!b) return b.status();
+  const UncertaintyReference& u = b->config.uncertainty;
+  std::fprintf(stderr,
+               "curbside-planner: %s: percentiles of %lld %s windows; the service abstains out of distribution "
+               "above d2_class %.4g, ambiguous within %.4g of p_cal threshold %.4g\n",
+               model.c_str(), static_cast<long long>(u.n), u.split.c_str(),
+               static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
+               static_cast<double>(b->config.calibration.threshold));
+  return BundleFacts{b->weights_sha256, b->config.calibration.threshold, b->config.calibration.abstain_threshold,
+                     u.ambiguity_margin};
+}
+
+// The threshold flags given on the command line override single fields of the policy file.
+void apply_overrides(const CLI::App& app, const PolicyThresholds& over, PolicyThresholds& th) {
+  if (app.count("--stale-ms") > 0) th.stale_ms = over.stale_ms;
+  if (app.count("--caution-p-cal") > 0) th.caution_p_cal = over.caution_p_cal;
+  if (app.count("--caution-kl-percentile") > 0) th.caution_kl_percentile = over.caution_kl_percentile;
+  if (app.count("--caution-d2-class-percentile") > 0) th.caution_d2_class_percentile = over.caution_d2_class_percentile;
+}
+
+// A policy fitted for other weights, or for the same weights with another calibration or
+// uncertainty section (they abstain elsewhere), still runs, with a warning.
+void warn_if_fitted_for_another(const ResolvedPolicy& p, const std::string& model, const BundleFacts& b) {
+  if (!p.fitted_for_weights_sha256.empty() && p.fitted_for_weights_sha256 != b.weights_sha256) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: %s was fitted for the bundle with weights %s, not %s's (%s): its "
+                 "thresholds were not chosen for these answers\n",
+                 p.source.c_str(), p.fitted_for_weights_sha256.c_str(), model.c_str(), b.weights_sha256.c_str());
+  }
+  const auto differs = [](float fitted, float now) {
+    return !std::isnan(fitted) && std::fabs(fitted - now) > 1e-6f * std::max(1.0f, std::fabs(now));
+  };
+  if (differs(p.fitted_for_threshold, b.threshold) || differs(p.fitted_for_abstain_threshold, b.abstain_threshold) ||
+      differs(p.fitted_for_ambiguity_margin, b.ambiguity_margin)) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: %s was fitted for decision threshold %.6g, abstain threshold %.6g and "
+                 "ambiguity margin %.6g; %s has %.6g, %.6g and %.6g: refit the policy\n",
+                 p.source.c_str(), static_cast<double>(p.fitted_for_threshold),
+                 static_cast<double>(p.fitted_for_abstain_threshold),
+                 static_cast<double>(p.fitted_for_ambiguity_margin), model.c_str(), static_cast<double>(b.threshold),
+                 static_cast<double>(b.abstain_threshold), static_cast<double>(b.ambiguity_margin));
+  }
+}
+
+void log_policy(const ResolvedPolicy& p, const PolicyThresholds& th, const std::string& model) {
+  if (p.built_in) {
+    std::fprintf(stderr,
+                 "curbside-planner: WARNING: no policy file (%s): using the built-in policy, not chosen on any "
+                 "evidence for this bundle; write one with curbside-eval-planner --fit-policy (docs/planning.md)\n",
+                 model.empty() ? "no --model or --policy" : (model + "/" + kPolicyFileName + " absent").c_str());
+  }
+  std::fprintf(stderr,
+               "curbside-planner: policy %s: ambiguous %s, CROSS at %s, caution p_cal %.4g, KL percentile %.4g, "
+               "D2_class percentile %.4g, stale %lld ms (> 1: rule off)\n",
+               p.source.c_str(), to_string(th.ambiguous),
+               std::isnan(th.cross_p_cal) ? "the service's decision" : std::to_string(th.cross_p_cal).c_str(),
+               static_cast<double>(th.caution_p_cal), static_cast<double>(th.caution_kl_percentile),
+               static_cast<double>(th.caution_d2_class_percentile), static_cast<long long>(th.stale_ms));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -282,71 +351,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-planner: %s (see --help)\n", e.what());
     return 2;
   }
-  std::string weights_sha256;
-  float threshold = NAN, abstain_threshold = NAN, ambiguity_margin = NAN;
+  BundleFacts facts;
   if (!model.empty()) {
-    auto b = load_bundle(model);
+    auto b = check_bundle(model);
     if (!b) return std::fprintf(stderr, "curbside-planner: %s\n", b.status().to_string().c_str()), 1;
-    const UncertaintyReference& u = b->config.uncertainty;
-    std::fprintf(stderr,
-                 "curbside-planner: %s: percentiles of %lld %s windows; the service abstains out of distribution "
-                 "above d2_class %.4g, ambiguous within %.4g of p_cal threshold %.4g\n",
-                 model.c_str(), static_cast<long long>(u.n), u.split.c_str(),
-                 static_cast<double>(b->config.calibration.abstain_threshold), static_cast<double>(u.ambiguity_margin),
-                 static_cast<double>(b->config.calibration.threshold));
-    weights_sha256 = b->weights_sha256;
-    threshold = b->config.calibration.threshold;
-    abstain_threshold = b->config.calibration.abstain_threshold;
-    ambiguity_margin = u.ambiguity_margin;
+    facts = *b;
   }
   auto policy = resolve_policy(policy_file, model);
   if (!policy) return std::fprintf(stderr, "curbside-planner: %s\n", policy.status().to_string().c_str()), 1;
   planner.th = policy->thresholds;
-  if (app.count("--stale-ms") > 0) planner.th.stale_ms = over.stale_ms;
-  if (app.count("--caution-p-cal") > 0) planner.th.caution_p_cal = over.caution_p_cal;
-  if (app.count("--caution-kl-percentile") > 0) planner.th.caution_kl_percentile = over.caution_kl_percentile;
-  if (app.count("--caution-d2-class-percentile") > 0) {
-    planner.th.caution_d2_class_percentile = over.caution_d2_class_percentile;
-  }
+  apply_overrides(app, over, planner.th);
   planner.policy_source = policy->source;
-  if (!weights_sha256.empty() && !policy->fitted_for_weights_sha256.empty() &&
-      policy->fitted_for_weights_sha256 != weights_sha256) {
-    std::fprintf(stderr,
-                 "curbside-planner: WARNING: %s was fitted for the bundle with weights %s, not %s's (%s): its "
-                 "thresholds were not chosen for these answers\n",
-                 policy->source.c_str(), policy->fitted_for_weights_sha256.c_str(), model.c_str(),
-                 weights_sha256.c_str());
-  }
-  // The same weights with a refitted calibration or uncertainty section abstain elsewhere.
-  const auto differs = [](float fitted, float now) {
-    return !std::isnan(fitted) && std::fabs(fitted - now) > 1e-6f * std::max(1.0f, std::fabs(now));
-  };
-  if (!model.empty() && (differs(policy->fitted_for_threshold, threshold) ||
-                         differs(policy->fitted_for_abstain_threshold, abstain_threshold) ||
-                         differs(policy->fitted_for_ambiguity_margin, ambiguity_margin))) {
-    std::fprintf(stderr,
-                 "curbside-planner: WARNING: %s was fitted for decision threshold %.6g, abstain threshold %.6g and "
-                 "ambiguity margin %.6g; %s has %.6g, %.6g and %.6g: refit the policy\n",
-                 policy->source.c_str(), static_cast<double>(policy->fitted_for_threshold),
-                 static_cast<double>(policy->fitted_for_abstain_threshold),
-                 static_cast<double>(policy->fitted_for_ambiguity_margin), model.c_str(),
-                 static_cast<double>(threshold), static_cast<double>(abstain_threshold),
-                 static_cast<double>(ambiguity_margin));
-  }
-  if (policy->built_in) {
-    std::fprintf(stderr,
-                 "curbside-planner: WARNING: no policy file (%s): using the built-in policy, not chosen on any "
-                 "evidence for this bundle; write one with curbside-eval-planner --fit-policy (docs/planning.md)\n",
-                 model.empty() ? "no --model or --policy" : (model + "/" + kPolicyFileName + " absent").c_str());
-  }
-  const PolicyThresholds& th = planner.th;
-  std::fprintf(stderr,
-               "curbside-planner: policy %s: ambiguous %s, CROSS at %s, caution p_cal %.4g, KL percentile %.4g, "
-               "D2_class percentile %.4g, stale %lld ms (> 1: rule off)\n",
-               policy->source.c_str(), to_string(th.ambiguous),
-               std::isnan(th.cross_p_cal) ? "the service's decision" : std::to_string(th.cross_p_cal).c_str(),
-               static_cast<double>(th.caution_p_cal), static_cast<double>(th.caution_kl_percentile),
-               static_cast<double>(th.caution_d2_class_percentile), static_cast<long long>(th.stale_ms));
+  if (!model.empty()) warn_if_fitted_for_another(*policy, model, facts);
+  log_policy(*policy, planner.th, model);
   planner.json = format == "json" || (format == "auto" && isatty(STDOUT_FILENO) == 0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
