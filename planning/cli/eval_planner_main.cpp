@@ -294,7 +294,11 @@ Result<std::vector<Policy>> make_policies(const Args& a, const Inputs& in, const
   for (const auto& k : kinematic) {
     auto sv = kinematic_score(val, schema, k.feature);
     auto st = kinematic_score(test, schema, k.feature);
-    if (!sv || !st) return Status(ErrorCode::invalid_argument, a.features + ": " + sv.status().message());
+    if (!sv || !st) {  // a feature set without it (another bundle's schema): no such baseline
+      std::cerr << "curbside-eval-planner: " << a.features << ": " << sv.status().message() << ": no \"" << k.name
+                << "\" row\n";
+      continue;
+    }
     out.push_back(score_policy(a, rules, val, k.name, k.on, k.rgb, *sv, *st));
   }
   const baselines::LogisticBaseline lr = baselines::fit_logistic(*in.fit_train, schema, baselines::kAllStreams, a.l2);
@@ -447,6 +451,7 @@ void write_differences(Report& r) {
   for (size_t g = 0; g < kNumGroups; ++g) {
     for (size_t pi : ours) {
       for (size_t pj : theirs) {
+        if (pj >= r.policies.size()) continue;  // a baseline this feature set cannot have
         const auto vi = pick(r.at(pi, g)), vj = pick(r.at(pj, g));
         r.md << "| " << kGroups[g].name << " | " << r.policies[pi].name << " | " << r.policies[pj].name << " |";
         nlohmann::json& e = r.js["differences"][kGroups[g].name][r.policies[pi].name + " - " + r.policies[pj].name];
