@@ -7,6 +7,8 @@ include(CMakePackageConfigHelpers)
 set(CURBSIDE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/Curbside")
 set(CURBSIDE_INSTALL_PROFILES "${CMAKE_INSTALL_DATADIR}/curbside/profiles")
 set(CURBSIDE_INSTALL_MODEL "${CMAKE_INSTALL_DATADIR}/curbside/model")
+# The bundle for vehicles without human annotators (docs/model.md, "Perception-only bundle").
+set(CURBSIDE_INSTALL_PERCEPTION_MODEL "${CMAKE_INSTALL_DATADIR}/curbside/model-perception-only")
 
 # Programs a user runs; the research tools and test helpers are not installed.
 set(_programs curbsided curbside-dds-probe curbside-replay curbside-planner curbside-load
@@ -32,7 +34,7 @@ install(EXPORT CurbsideTargets NAMESPACE curbside:: DESTINATION ${CURBSIDE_INSTA
 configure_package_config_file(cmake/CurbsideConfig.cmake.in
   "${PROJECT_BINARY_DIR}/CurbsideConfig.cmake"
   INSTALL_DESTINATION ${CURBSIDE_INSTALL_CMAKEDIR}
-  PATH_VARS CURBSIDE_INSTALL_PROFILES CURBSIDE_INSTALL_MODEL)
+  PATH_VARS CURBSIDE_INSTALL_PROFILES CURBSIDE_INSTALL_MODEL CURBSIDE_INSTALL_PERCEPTION_MODEL)
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/CurbsideConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/CurbsideConfig.cmake" "${PROJECT_BINARY_DIR}/CurbsideConfigVersion.cmake"
@@ -50,13 +52,16 @@ install(DIRECTORY "${PROJECT_BINARY_DIR}/idl/gen/curbside/idl/" DESTINATION "${C
 install(FILES idl/curbside.idl idl/curbside_ros2.idl DESTINATION "${CMAKE_INSTALL_DATADIR}/curbside/idl"
         COMPONENT runtime)
 
-# Data: the DDS profiles, the default bundle, the deployment files and the user docs.
+# Data: the DDS profiles, the two shipped bundles, the deployment files and the user docs.
 install(DIRECTORY deploy/profiles/ DESTINATION ${CURBSIDE_INSTALL_PROFILES} COMPONENT runtime
         FILES_MATCHING PATTERN "*.xml")
 install(FILES model/default/model.json model/default/model.safetensors model/default/policy.json
               DESTINATION ${CURBSIDE_INSTALL_MODEL}
         COMPONENT runtime)
 install(DIRECTORY model/default/report DESTINATION ${CURBSIDE_INSTALL_MODEL} COMPONENT runtime)
+install(FILES model/perception-only/model.json model/perception-only/model.safetensors
+        DESTINATION ${CURBSIDE_INSTALL_PERCEPTION_MODEL} COMPONENT runtime)
+install(DIRECTORY model/perception-only/report DESTINATION ${CURBSIDE_INSTALL_PERCEPTION_MODEL} COMPONENT runtime)
 install(FILES deploy/curbsided.example.json DESTINATION "${CMAKE_INSTALL_DATADIR}/curbside" COMPONENT runtime)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime
         FILES_MATCHING PATTERN "*.md" PATTERN "notes" EXCLUDE)

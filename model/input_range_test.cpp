@@ -213,20 +213,23 @@ TEST(InputRange, ValuesAreCheckedInSchemaOrderEachForFinitenessThenRange) {
   EXPECT_EQ(describe(out[1].error), "attention[0] is infinite");
 }
 
-// Property tests on the shipped bundle, for which K was chosen (docs/model.md, "Input range").
-class DefaultBundleRange : public ::testing::Test {
+// Property tests on the shipped bundles, for which K was chosen (docs/model.md, "Input range"):
+// model/default and the bundle for vehicles without annotators, model/perception-only.
+class ShippedBundleRange : public ::testing::TestWithParam<const char*> {
  protected:
-  static void SetUpTestSuite() {
-    auto m = Model::load(kDefaultBundle);
+  void SetUp() override {
+    auto m = Model::load(std::string(CURBSIDE_SOURCE_DIR) + "/model/" + GetParam());
     ASSERT_TRUE(m.ok()) << m.status().to_string();
     model_ = *m;
   }
-  static void TearDownTestSuite() { model_.reset(); }
-  static std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Model> model_;
 };
-std::shared_ptr<const Model> DefaultBundleRange::model_;
+INSTANTIATE_TEST_SUITE_P(Shipped, ShippedBundleRange, ::testing::Values("default", "perception-only"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           return std::string(i.param) == "default" ? "Default" : "PerceptionOnly";
+                         });
 
-TEST_F(DefaultBundleRange, RandomRowsWithinTheBoundAreNeverOkWithANonFiniteOutput) {
+TEST_P(ShippedBundleRange, RandomRowsWithinTheBoundAreNeverOkWithANonFiniteOutput) {
   const int n = 4096;
   Rows rows(*model_, n);
   std::mt19937 gen(23);
@@ -262,7 +265,7 @@ TEST_F(DefaultBundleRange, RandomRowsWithinTheBoundAreNeverOkWithANonFiniteOutpu
   EXPECT_GT(n_saturated, 0);  // the corners do overflow KL: it is published saturated
 }
 
-TEST_F(DefaultBundleRange, OneFeatureAnywhereWithinTheBoundGivesFiniteOutputs) {
+TEST_P(ShippedBundleRange, OneFeatureAnywhereWithinTheBoundGivesFiniteOutputs) {
   // The others near the median (within one IQR); the first overflow with the others exactly at
   // the median is at 1458 IQRs (KL, positional toward_path_velocity_h).
   const int n = 4096;
@@ -287,7 +290,7 @@ TEST_F(DefaultBundleRange, OneFeatureAnywhereWithinTheBoundGivesFiniteOutputs) {
   }
 }
 
-TEST_F(DefaultBundleRange, EveryFeatureWithinTwentyIqrsGivesFiniteOutputs) {
+TEST_P(ShippedBundleRange, EveryFeatureWithinTwentyIqrsGivesFiniteOutputs) {
   // 20 IQRs: beyond every window of the training data (max 17.07, docs/model.md), corners included.
   const int n = 4096;
   Rows rows(*model_, n);
@@ -307,7 +310,7 @@ TEST_F(DefaultBundleRange, EveryFeatureWithinTwentyIqrsGivesFiniteOutputs) {
   }
 }
 
-TEST_F(DefaultBundleRange, EveryFeatureAtTheBoundSaturatesKlInsteadOfOverflowing) {
+TEST_P(ShippedBundleRange, EveryFeatureAtTheBoundSaturatesKlInsteadOfOverflowing) {
   // A legal but absurd row (every feature K IQRs above its median): exp(logvar) overflows float,
   // so KL is +inf inside the engine. It is published saturated: the largest float, kl_score 1.
   Rows rows(*model_, 1);

@@ -15,6 +15,7 @@ for f in bin/curbsided bin/curbside-planner bin/curbside-replay bin/curbside-syn
          lib/cmake/Curbside/CurbsideConfig.cmake lib/cmake/Curbside/CurbsideTargets.cmake \
          include/curbside/clients/client.hpp include/curbside/idl/curbside.h include/curbside/base/status.hpp \
          share/curbside/model/model.json share/curbside/model/model.safetensors \
+         share/curbside/model-perception-only/model.json share/curbside/model-perception-only/model.safetensors \
          share/curbside/profiles/loopback.xml share/curbside/profiles/qos.xml share/curbside/idl/curbside.idl \
          lib/systemd/system/curbsided.service etc/curbside/curbsided.json; do
   [[ -e "$stage/$f" ]] || fail "installed tree has no $f"

@@ -47,7 +47,7 @@ using namespace curbside::train;
 
 // What the command line asks for beyond the training options.
 struct Args {
-  std::string data, data_label, out, work, report, preset = "paper", ablate;
+  std::string data, data_label, holdout_label, out, work, report, preset = "paper", ablate;
   int64_t toy = 0;
   int threads = 2, worker = -1;
   bool progress = true;
@@ -193,6 +193,7 @@ int parse_args(int argc, char** argv, Args& a) {
           ->type_name("DIR");
   app.add_option("--data-label", a.data_label,
                  "how provenance and the report name the data (default: the --data path)");
+  app.add_option("--holdout-label", a.holdout_label, "how provenance names the --holdout data (default: its path)");
   CLI::Option* o_no_progress = app.add_flag("--no-progress", "no progress lines on stderr");
   CLI::Option* o_show_config =
       app.add_flag("--show-config", "print LibTorch's build configuration (BLAS in use) and exit");
@@ -496,7 +497,8 @@ nlohmann::json provenance_json(const Args& a, const TrainingData& td, const std:
       {"n_train", td.train.n},
       {"n_val", td.val.n},
       {"n_test", td.test.n}};
-  if (opt.holdout) run["holdout"] = *opt.holdout;  // only when given: the default bundle's provenance is unchanged
+  // Only when given: the default bundle's provenance is unchanged.
+  if (opt.holdout) run["holdout"] = a.holdout_label.empty() ? *opt.holdout : a.holdout_label;
   run["options"].erase("checkpoint_dir");
   run["options"].erase("label");
   run["options"].erase("progress");
