@@ -23,6 +23,6 @@ set_target_properties(curbside-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME dds_unit_tests LABEL unit
-    SOURCES guarded_types_test.cpp idl_bounds_test.cpp instance_slots_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
+    SOURCES guarded_types_test.cpp guarded_observation_test.cpp idl_bounds_test.cpp instance_slots_test.cpp loopback_policy_test.cpp probe_frames_test.cpp security_settings_test.cpp
     LIBS curbside::dds)
 endif()

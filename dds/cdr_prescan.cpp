@@ -140,6 +140,63 @@ CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_
   return ok;
 }
 
+CdrVerdict prescan_observation_frame(const uint8_t* data, size_t length, size_t max_length,
+                                     ObservationFrameHeader* header) noexcept {
+  CdrVerdict v;
+  Cursor c;
+  if (!open_sample(data, length, max_length, v, c)) return v;
+  ObservationFrameHeader h;
+  if (!c.u32(h.vehicle_id)) return fail(CdrProblem::truncated, CdrField::vehicle_id, length);
+  if (!c.u64(h.frame_seq)) return fail(CdrProblem::truncated, CdrField::frame_seq, length);
+  if (!c.u64(h.source_stamp_ns)) return fail(CdrProblem::truncated, CdrField::source_stamp_ns, length);
+  if (header) *header = h;
+  v.header_ok = true;
+  auto problem = [&v](CdrProblem what, CdrField field, uint64_t got, uint64_t bound = 0) {
+    v.problem = what;
+    v.field = field;
+    v.got = got;
+    v.bound = bound;
+    return v;
+  };
+  // Reads a sequence length and checks it against its bound.
+  auto elements = [&](CdrField field, uint32_t bound, uint32_t& n) {
+    if (!c.u32(n)) {
+      problem(CdrProblem::truncated, field, length);
+      return false;
+    }
+    if (n > bound) {
+      problem(CdrProblem::elements, field, n, bound);
+      return false;
+    }
+    return true;
+  };
+  uint64_t frame_index = 0;
+  if (!c.u64(frame_index)) return problem(CdrProblem::truncated, CdrField::frame_index, length);
+  // has_ego_speed (1 byte), then ego_speed_kmh aligned to 4.
+  if (!c.skip(1, 1) || !c.skip(1, 4)) return problem(CdrProblem::truncated, CdrField::ego_speed, length);
+  uint32_t n = 0;
+  if (!elements(CdrField::decisions, msg::MAX_DECISION_VOTES, n)) return v;
+  if (!c.skip(2 * uint64_t{n}, 4)) return problem(CdrProblem::truncated, CdrField::decisions, length);
+  if (!elements(CdrField::road_users, msg::MAX_ROAD_USERS, n)) return v;
+  if (!c.skip(6 * uint64_t{n}, 4)) return problem(CdrProblem::truncated, CdrField::road_users, length);
+  if (!elements(CdrField::descriptions, msg::MAX_DESCRIPTIONS, n)) return v;
+  for (uint32_t i = 0; i < n; ++i) {
+    v.pedestrian = static_cast<int>(i);
+    if (!c.skip(2, 4)) return problem(CdrProblem::truncated, CdrField::descriptions, length);
+    if (!bounded_string(c, CdrField::description_text, msg::MAX_DESCRIPTION_CHARS, v, length)) {
+      v.header_ok = true;  // bounded_string's verdict is a fresh one
+      v.pedestrian = static_cast<int>(i);
+      return v;
+    }
+    // has_cues, cues_stated[10], cues_negated[10]: octets.
+    if (!c.skip(1 + 2 * uint64_t{msg::DESCRIPTION_CUES}, 1))
+      return problem(CdrProblem::truncated, CdrField::descriptions, length);
+  }
+  CdrVerdict ok;
+  ok.header_ok = true;
+  return ok;
+}
+
 CdrVerdict prescan_control_request(const uint8_t* data, size_t length, size_t max_length) noexcept {
   CdrVerdict v;
   Cursor c;
@@ -189,10 +246,30 @@ void describe_cdr_verdict(const CdrVerdict& v, char* out, size_t capacity) noexc
     case CdrField::model_path:
       field = "model_path";
       break;
+    case CdrField::frame_index:
+      field = "frame_index";
+      break;
+    case CdrField::ego_speed:
+      field = "ego_speed_kmh";
+      break;
+    case CdrField::decisions:
+      field = "decisions";
+      break;
+    case CdrField::road_users:
+      field = "road_users";
+      break;
+    case CdrField::descriptions:
+      field = "descriptions";
+      break;
+    case CdrField::description_text:
+      field = "text";
+      break;
   }
   char where[64];
   if (v.pedestrian >= 0 && (v.field == CdrField::stream || v.field == CdrField::track_id)) {
     std::snprintf(where, sizeof where, "pedestrians[%d].%s", v.pedestrian, field);
+  } else if (v.pedestrian >= 0 && v.field == CdrField::description_text) {
+    std::snprintf(where, sizeof where, "descriptions[%d].%s", v.pedestrian, field);
   } else {
     std::snprintf(where, sizeof where, "%s", field);
   }
@@ -219,6 +296,9 @@ void describe_cdr_verdict(const CdrVerdict& v, char* out, size_t capacity) noexc
       return;
     case CdrProblem::string_length:
       std::snprintf(out, capacity, "%s: %llu characters, more than its bound %llu", where, got, bound);
+      return;
+    case CdrProblem::elements:
+      std::snprintf(out, capacity, "%s: %llu entries, more than its bound %llu", where, got, bound);
       return;
   }
 }

@@ -15,6 +15,44 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 // key's deserialize() on the same thread, and sends it to the first newcomer bucket.
 thread_local const void* t_refused_key = nullptr;
 
+// Instance handle of an InstanceSlots instance: never all zeros (that is HANDLE_NIL).
+void slot_handle(uint32_t bucket, InstanceHandle_t* handle) noexcept {
+  for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
+  handle->value[0] = 0xcb;
+  handle->value[12] = static_cast<uint8_t>(bucket >> 24);
+  handle->value[13] = static_cast<uint8_t>(bucket >> 16);
+  handle->value[14] = static_cast<uint8_t>(bucket >> 8);
+  handle->value[15] = static_cast<uint8_t>(bucket);
+}
+
+int64_t steady_now_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// createData()/deleteData() bookkeeping of the objects Fast DDS decodes keys into.
+template <size_t N>
+void remember(std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (auto& slot : objects) {
+    const void* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, data)) break;
+  }
+}
+template <size_t N>
+void forget(std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (auto& slot : objects) {
+    const void* expected = data;
+    if (slot.compare_exchange_strong(expected, nullptr)) break;
+  }
+}
+template <size_t N>
+bool holds(const std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (const auto& slot : objects) {
+    if (slot.load(std::memory_order_relaxed) == data) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
@@ -23,27 +61,16 @@ GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcom
 
 void* GuardedFeatureFrameType::createData() {
   void* data = msg::FeatureFramePubSubType::createData();
-  for (auto& slot : key_objects_) {
-    const void* expected = nullptr;
-    if (slot.compare_exchange_strong(expected, data)) break;
-  }
+  remember(key_objects_, data);
   return data;
 }
 
 void GuardedFeatureFrameType::deleteData(void* data) {
-  for (auto& slot : key_objects_) {
-    const void* expected = data;
-    if (slot.compare_exchange_strong(expected, nullptr)) break;
-  }
+  forget(key_objects_, data);
   msg::FeatureFramePubSubType::deleteData(data);
 }
 
-bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept {
-  for (const auto& slot : key_objects_) {
-    if (slot.load(std::memory_order_relaxed) == data) return true;
-  }
-  return false;
-}
+bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
 
 bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* data) {
   auto* frame = static_cast<msg::FeatureFrame*>(data);
@@ -82,17 +109,72 @@ bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* da
 }
 
 bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
-  const int64_t now_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  const uint32_t bucket = data == t_refused_key
-                              ? instances_.slots()
-                              : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), now_ns);
-  for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
-  handle->value[0] = 0xcb;  // never all zeros: that is HANDLE_NIL
-  handle->value[12] = static_cast<uint8_t>(bucket >> 24);
-  handle->value[13] = static_cast<uint8_t>(bucket >> 16);
-  handle->value[14] = static_cast<uint8_t>(bucket >> 8);
-  handle->value[15] = static_cast<uint8_t>(bucket);
+  const uint32_t bucket =
+      data == t_refused_key
+          ? instances_.slots()
+          : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), steady_now_ns());
+  slot_handle(bucket, handle);
+  return true;
+}
+
+GuardedObservationFrameType::GuardedObservationFrameType(uint32_t slots, uint32_t newcomer_buckets,
+                                                         int64_t slot_idle_ns, uint64_t seed)
+    : instances_(slots, newcomer_buckets, slot_idle_ns, seed) {}
+
+void* GuardedObservationFrameType::createData() {
+  void* data = msg::ObservationFramePubSubType::createData();
+  remember(key_objects_, data);
+  return data;
+}
+
+void GuardedObservationFrameType::deleteData(void* data) {
+  forget(key_objects_, data);
+  msg::ObservationFramePubSubType::deleteData(data);
+}
+
+bool GuardedObservationFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
+
+bool GuardedObservationFrameType::deserialize(SerializedPayload_t* payload, void* data) {
+  auto* frame = static_cast<msg::ObservationFrame*>(data);
+  ObservationFrameHeader header;
+  CdrVerdict verdict = prescan_observation_frame(payload->data, payload->length, m_typeSize, &header);
+  if (is_key_object(data)) {
+    frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
+    t_refused_key = verdict.header_ok ? nullptr : data;
+    return true;
+  }
+  last_refusal_ = CdrVerdict{};
+  if (verdict.problem == CdrProblem::none) {
+    try {
+      if (msg::ObservationFramePubSubType::deserialize(payload, data)) return true;
+    } catch (...) {
+      // Fall through: Fast CDR disagreeing with the prescan.
+    }
+    verdict = CdrVerdict{};
+    verdict.problem = CdrProblem::truncated;
+    verdict.got = payload->length;
+  }
+  if (verdict.header_ok) {
+    frame->vehicle_id(header.vehicle_id);
+    frame->frame_seq(header.frame_seq);
+    frame->source_stamp_ns(header.source_stamp_ns);
+    frame->decisions().clear();
+    frame->road_users().clear();
+    frame->descriptions().clear();
+    last_refusal_ = verdict;
+    return true;
+  }
+  last_undecodable_ = verdict;
+  undecodable_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool GuardedObservationFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
+  const uint32_t bucket =
+      data == t_refused_key
+          ? instances_.slots()
+          : instances_.instance_of(static_cast<msg::ObservationFrame*>(data)->vehicle_id(), steady_now_ns());
+  slot_handle(bucket, handle);
   return true;
 }
 

@@ -57,6 +57,34 @@ class GuardedFeatureFrameType : public msg::FeatureFramePubSubType {
   CdrVerdict last_undecodable_;
 };
 
+// The same for curbside/observations: its own InstanceSlots (the observations reader has its own
+// instances), the ObservationFrame prescan, and a sample with an intact header
+// (vehicle_id .. source_stamp_ns) but a broken bound delivered with that header and empty
+// sequences, last_refusal() saying why.
+class GuardedObservationFrameType : public msg::ObservationFramePubSubType {
+ public:
+  GuardedObservationFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns, uint64_t seed);
+
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override;
+  void* createData() override;
+  void deleteData(void* data) override;
+
+  const CdrVerdict& last_refusal() const noexcept { return last_refusal_; }
+  uint64_t undecodable() const noexcept { return undecodable_.load(std::memory_order_relaxed); }
+  const CdrVerdict& last_undecodable() const noexcept { return last_undecodable_; }
+
+ private:
+  bool is_key_object(const void* data) const noexcept;
+
+  InstanceSlots instances_;
+  static constexpr int kKeyObjects = 4;
+  std::atomic<const void*> key_objects_[kKeyObjects] = {};
+  std::atomic<uint64_t> undecodable_{0};
+  CdrVerdict last_refusal_;
+  CdrVerdict last_undecodable_;
+};
+
 class GuardedControlRequestType : public msg::ControlRequestPubSubType {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;

@@ -20,6 +20,12 @@ TEST(IdlBounds, StringLiteralsMatchTheirConstants) {
   EXPECT_EQ(capacity_of<decltype(IntentFrame().status_message())>(), MAX_MESSAGE_CHARS);
   EXPECT_EQ(capacity_of<decltype(ServiceStatus().instance_id())>(), MAX_NAME_CHARS);
   EXPECT_EQ(capacity_of<decltype(ServiceStatus().message())>(), MAX_MESSAGE_CHARS);
+  EXPECT_EQ(capacity_of<decltype(PedestrianDescription().text())>(), MAX_DESCRIPTION_CHARS);
+}
+
+TEST(IdlBounds, CueArraysHoldEveryCue) {
+  EXPECT_EQ(PedestrianDescription().cues_stated().size(), DESCRIPTION_CUES);
+  EXPECT_EQ(PedestrianDescription().cues_negated().size(), DESCRIPTION_CUES);
 }
 
 TEST(IdlBounds, AttentionMatrixIsFourByFour) {

@@ -120,18 +120,32 @@ class Reader {
 
   eprosima::fastdds::dds::DataReader* get() const noexcept { return reader_; }
 
+  // Makes wait_for_data() also wake when `other` has data (one thread waiting on several
+  // readers). Detach before `other` is destroyed.
+  template <typename Other>
+  void wake_also_for(Reader<Other>& other) {
+    waitset_.attach_condition(other.get()->get_statuscondition());
+    ++attached_;
+    active_.reserve(static_cast<size_t>(attached_));  // wait() fills it without allocating
+  }
+  template <typename Other>
+  void stop_waking_for(Reader<Other>& other) {
+    waitset_.detach_condition(other.get()->get_statuscondition());
+  }
+
  private:
   Reader(Participant& participant, eprosima::fastdds::dds::DataReader* reader)
       : participant_(participant), reader_(reader) {
     auto& condition = reader_->get_statuscondition();
     condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
     waitset_.attach_condition(condition);
-    active_.reserve(1);  // the one condition attached
+    active_.reserve(1);  // the one condition attached (wake_also_for adds more)
   }
   Participant& participant_;
   eprosima::fastdds::dds::DataReader* reader_;
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::ConditionSeq active_;
+  int attached_ = 1;
 };
 
 }  // namespace curbside::dds

@@ -7,6 +7,7 @@ add_library(curbside_service
   metrics_endpoint.cpp
   metrics_text.cpp
   model_registry.cpp
+  observation_translation.cpp
   service.cpp
   service_config.cpp
   vehicle_table.cpp
@@ -15,7 +16,7 @@ add_library(curbside_service
 add_library(curbside::service ALIAS curbside_service)
 curbside_project_target(curbside_service)
 curbside_public_headers(curbside_service service)
-target_link_libraries(curbside_service PUBLIC curbside::dds curbside::model curbside::idl Threads::Threads
+target_link_libraries(curbside_service PUBLIC curbside::dds curbside::data curbside::model curbside::idl Threads::Threads
                       PRIVATE CLI11::CLI11 PkgConfig::HTTPLIB)
 
 add_executable(curbsided cli/curbsided_main.cpp)
@@ -25,7 +26,7 @@ set_target_properties(curbsided PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_B
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME service_unit_tests LABEL unit
-    SOURCES service_config_test.cpp frame_translation_test.cpp intake_checks_test.cpp latency_histogram_test.cpp spsc_ring_test.cpp
+    SOURCES service_config_test.cpp frame_translation_test.cpp observation_translation_test.cpp intake_checks_test.cpp latency_histogram_test.cpp spsc_ring_test.cpp
             vehicle_table_test.cpp worker_test.cpp
             metrics_text_test.cpp metrics_endpoint_test.cpp
     LIBS curbside::service PkgConfig::HTTPLIB)

@@ -1,4 +1,6 @@
-// FrameSlot: one preallocated, fixed-size copy of a received FeatureFrame plus the intake verdict.
+// FrameSlot: one preallocated, fixed-size copy of a received FeatureFrame or ObservationFrame
+// plus the intake verdict. An observation's pedestrians get their streams on the worker
+// (Worker featurises it with the vehicle's StreamingExtractor before batching its rows).
 // Slots are created once per worker at start-up and cycle receive thread -> worker -> receive
 // thread through lock-free queues, so taking a frame never allocates.
 //   FrameSlot* s = worker.acquire();  translate_frame(sample, *generation, now_ns, *s);  worker.submit(s);
@@ -9,6 +11,8 @@
 #include <cstdint>
 
 #include "curbside/idl/curbside.h"
+#include "curbside/service/fixed_text.hpp"
+#include "curbside/service/observation_translation.hpp"
 #include "curbside/service/vehicle_table.hpp"
 
 namespace curbside::service {
@@ -21,18 +25,21 @@ inline constexpr int kPedestrianFloats = 3 * kMaxStreamFeatures;  // att | pos |
 // describe_frame_error() without heap allocation.
 enum class FrameField : uint8_t {
   none = 0,
-  schema_hash,        // got / expected hold the two hashes
-  pedestrians,        // got = count (0 = empty frame, > MAX_PEDESTRIANS = oversize)
-  stream_size,        // pedestrian, stream, got = size, expected = model dim
-  non_finite,         // pedestrian, stream, index; value_bits = the float's bits
-  duplicate_track,    // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
-  decode,             // the sample broke an IDL bound (dds::CdrVerdict): pedestrian, stream, got, expected = the
-                      // bound, index = CdrProblem << 8 | CdrField
-  frame_seq,          // got = frame_seq, expected = the vehicle's last accepted, index = max_seq_jump
-  source_stamp,       // got = source_stamp_ns, expected = now; stream 0 too old (index = max age ms),
-                      // 1 in the future (index = max skew ms)
-  out_of_range,       // pedestrian, stream, index; value = the raw value, bound = K (engine, |x - median| / iqr)
-  non_finite_output,  // pedestrian: the engine produced a non-finite output (answered INTERNAL)
+  schema_hash,           // got / expected hold the two hashes
+  pedestrians,           // got = count (0 = empty frame, > MAX_PEDESTRIANS = oversize)
+  stream_size,           // pedestrian, stream, got = size, expected = model dim
+  non_finite,            // pedestrian, stream, index; value_bits = the float's bits
+  duplicate_track,       // pedestrian (the repeat), index = the first pedestrian with that id, got = track id
+  decode,                // the sample broke an IDL bound (dds::CdrVerdict): pedestrian, stream, got, expected = the
+                         // bound, index = CdrProblem << 8 | CdrField
+  frame_seq,             // got = frame_seq, expected = the vehicle's last accepted, index = max_seq_jump
+  source_stamp,          // got = source_stamp_ns, expected = now; stream 0 too old (index = max age ms),
+                         // 1 in the future (index = max skew ms)
+  out_of_range,          // pedestrian, stream, index; value = the raw value, bound = K (engine, |x - median| / iqr)
+  non_finite_output,     // pedestrian: the engine produced a non-finite output (answered INTERNAL)
+  observation,           // translate_observation() refused the sample: FrameSlot::observation_error says why
+  observation_rejected,  // the vehicle's StreamingExtractor refused it: FrameSlot::message says why
+  no_extractor,          // the model has no feature extractor for observations (answered UNAVAILABLE)
 };
 
 struct FrameError {
@@ -57,7 +64,17 @@ struct FrameSlot {
   int n_pedestrians = 0;
   int dims[3] = {0, 0, 0};  // values per stream (equal to the model's when valid)
   uint32_t track_id[kMaxPedestrians] = {};
-  float values[kMaxPedestrians * kPedestrianFloats] = {};  // [ped][stream][feature]
+  float values[kMaxPedestrians * kPedestrianFloats] = {};  // [row][stream][feature]
+  // Engine rows in `values`: n_pedestrians for a FeatureFrame; for an observation, its
+  // pedestrians that have a window, in road-user order (has_window).
+  int n_rows = 0;
+
+  // Observations only.
+  bool is_observation = false;
+  bool has_window[kMaxPedestrians] = {};      // pedestrian p (road-user order) has a 15-frame window
+  ObservationError observation_error;         // FrameField::observation
+  FixedText<msg::MAX_MESSAGE_CHARS> message;  // FrameField::observation_rejected / no_extractor
+  ObservationRecord observation;
 
   const float* stream(int ped, int s) const noexcept {
     return values + ped * kPedestrianFloats + s * kMaxStreamFeatures;

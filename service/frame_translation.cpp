@@ -35,6 +35,8 @@ void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, 
   slot.vehicle = nullptr;
   slot.error = FrameError{};
   slot.n_pedestrians = 0;
+  slot.n_rows = 0;
+  slot.is_observation = false;
   for (int s = 0; s < 3; ++s) slot.dims[s] = model.dims[s];
 
   if (in.schema_hash() != model.schema_hash) {
@@ -79,10 +81,39 @@ void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, 
     slot.track_id[p] = id;
   }
   slot.n_pedestrians = n;
+  slot.n_rows = n;
+}
+
+void translate_observation_frame(const msg::ObservationFrame& in, const ModelGeneration& model,
+                                 uint64_t receive_stamp_ns, FrameSlot& slot) noexcept {
+  slot.vehicle_id = in.vehicle_id();
+  slot.frame_seq = in.frame_seq();
+  slot.source_stamp_ns = in.source_stamp_ns();
+  slot.receive_stamp_ns = receive_stamp_ns;
+  slot.schema_hash = model.schema_hash;  // featurised by this model's extractor on the worker
+  slot.vehicle = nullptr;
+  slot.error = FrameError{};
+  slot.n_pedestrians = 0;
+  slot.n_rows = 0;
+  slot.is_observation = true;
+  slot.message.clear();
+  for (int s = 0; s < 3; ++s) slot.dims[s] = model.dims[s];
+  slot.observation_error = translate_observation(in, slot.observation);
+  if (slot.observation_error.field != ObservationField::none) {
+    slot.error.field = FrameField::observation;
+    return;
+  }
+  // Its pedestrians bound the rows it may add to a batch (the worker knows which have a window).
+  int n = 0;
+  for (int i = 0; i < slot.observation.n_road_users; ++i) {
+    n += slot.observation.road_users[static_cast<size_t>(i)].type == data::ObjectType::pedestrian;
+  }
+  slot.n_pedestrians = n <= kMaxPedestrians ? n : 0;  // more: the extractor refuses it by name
 }
 
 void set_decode_error(const dds::CdrVerdict& v, FrameSlot& slot) noexcept {
   slot.n_pedestrians = 0;
+  slot.n_rows = 0;
   slot.error = FrameError{};
   slot.error.field = FrameField::decode;
   slot.error.pedestrian = v.pedestrian;
@@ -186,6 +217,22 @@ void describe_frame_error(const FrameError& e, ErrorText& t) noexcept {
     case FrameField::non_finite_output:
       t.append("pedestrians[").append_int(e.pedestrian).append("]: the engine's output is not finite");
       return;
+    case FrameField::observation:
+    case FrameField::observation_rejected:
+    case FrameField::no_extractor:
+      t.append("observation refused");  // the slot carries the text (describe_slot_error)
+      return;
+  }
+}
+
+void describe_slot_error(const FrameSlot& slot, ErrorText& t) noexcept {
+  if (slot.error.field == FrameField::observation) {
+    describe_observation_error(slot.observation_error, t);
+  } else if (slot.error.field == FrameField::observation_rejected || slot.error.field == FrameField::no_extractor) {
+    t.clear();
+    t.append(slot.message.c_str());
+  } else {
+    describe_frame_error(slot.error, t);
   }
 }
 
@@ -228,12 +275,33 @@ msg::DecisionReason decision_reason(const PedestrianOutput& o) noexcept {
   return o.abstain ? msg::REASON_OUT_OF_DISTRIBUTION : msg::REASON_CONFIDENT;
 }
 
+void fill_insufficient_history(uint32_t track_id, msg::PedestrianIntent& d) noexcept {
+  d.track_id(track_id);
+  d.p_raw(0.5f);
+  d.p_cal(0.5f);
+  d.confidence(0.5f);
+  d.decision(msg::DECISION_ABSTAIN);
+  d.reason(msg::REASON_INSUFFICIENT_HISTORY);
+  d.kl_score(0.0f);
+  d.d2(0.0f);
+  d.d2_class(0.0f);
+  d.kl_percentile(0.0f);
+  d.d2_percentile(0.0f);
+  d.d2_class_percentile(0.0f);
+  for (float& a : d.attention()) a = 0.25f;
+}
+
 void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept {
   auto& peds = intent.pedestrians();
   peds.resize(static_cast<size_t>(slot.n_pedestrians));  // within the reserved capacity
+  int row = 0;
   for (int p = 0; p < slot.n_pedestrians; ++p) {
-    const PedestrianOutput& o = out[p];
     msg::PedestrianIntent& d = peds[static_cast<size_t>(p)];
+    if (slot.is_observation && !slot.has_window[p]) {
+      fill_insufficient_history(slot.track_id[p], d);
+      continue;
+    }
+    const PedestrianOutput& o = out[row++];
     d.track_id(slot.track_id[p]);
     d.p_raw(o.p_raw);
     d.p_cal(o.p_cal);

@@ -28,6 +28,12 @@ using ErrorText = FixedText<msg::MAX_MESSAGE_CHARS>;
 void translate_frame(const msg::FeatureFrame& in, const ModelGeneration& model, uint64_t receive_stamp_ns,
                      FrameSlot& slot) noexcept;
 
+// An ObservationFrame into a slot: the header, then translate_observation() into
+// slot.observation (a refusal: FrameField::observation). n_pedestrians = its pedestrians among
+// the road users (their rows are filled on the worker, Worker::featurise).
+void translate_observation_frame(const msg::ObservationFrame& in, const ModelGeneration& model,
+                                 uint64_t receive_stamp_ns, FrameSlot& slot) noexcept;
+
 // Marks a frame whose sample broke an IDL bound (the guarded type support delivered only its
 // header): call after translate_frame(), whose header copy it keeps.
 void set_decode_error(const dds::CdrVerdict& verdict, FrameSlot& slot) noexcept;
@@ -38,6 +44,8 @@ FrameError frame_error_from(const PedestrianOutput& out, int ped) noexcept;
 
 // "pedestrians[3].situational[2]: NaN", "schema_hash: 0x12 does not match the model's 0x34", ...
 void describe_frame_error(const FrameError& e, ErrorText& text) noexcept;
+// The same for a slot, whose observation errors carry their own text.
+void describe_slot_error(const FrameSlot& slot, ErrorText& text) noexcept;
 
 // Reserves every sequence of `intent` to its IDL bound (call once per reused object).
 void prepare_intent(msg::IntentFrame& intent);
@@ -50,8 +58,9 @@ void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentF
 // The IDL reason of an answered row: AbstainReason out_of_distribution / ambiguous map to
 // REASON_OUT_OF_DISTRIBUTION / REASON_AMBIGUOUS, none to REASON_CONFIDENT.
 msg::DecisionReason decision_reason(const PedestrianOutput& out) noexcept;
-// An OK answer: one PedestrianIntent per slot pedestrian from out[0..slot.n_pedestrians)
-// (decision, reason, scores, their percentiles, attention).
+// An OK answer: one PedestrianIntent per slot pedestrian from out[0..slot.n_rows) (decision,
+// reason, scores, their percentiles, attention); an observed pedestrian without a window
+// (too short a history) is ABSTAIN / REASON_INSUFFICIENT_HISTORY with no scores (docs/idl.md).
 void fill_intent_pedestrians(const FrameSlot& slot, const PedestrianOutput* out, msg::IntentFrame& intent) noexcept;
 
 // The unkeyed ROS 2 mirror of an answer.

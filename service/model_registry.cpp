@@ -92,6 +92,15 @@ Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string
   g->dims[0] = (*model)->dims().input_dim(Stream::attention);
   g->dims[1] = (*model)->dims().input_dim(Stream::positional);
   g->dims[2] = (*model)->dims().input_dim(Stream::situational);
+  auto fx = data::FeatureExtractor::from_state(bundle->extractor_state);
+  if (!fx) {
+    g->extractor_note = "the model has no feature extractor for observations (" + fx.status().message() + ")";
+  } else if (fx->schema().hash() != g->schema_hash) {
+    g->extractor_note = "the model's feature extractor does not match its schema";
+  } else {
+    g->extractor = std::make_shared<const data::FeatureExtractor>(std::move(*fx));
+  }
+  if (g->extractor_note.size() > 200) g->extractor_note.resize(200);
   for (int s = 0; s < 3; ++s) {
     if (g->dims[s] > 96) {
       return invalid_argument(dir + "/model.json: dims.inputs: stream " + std::to_string(s) + " has " +

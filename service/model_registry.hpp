@@ -17,6 +17,7 @@
 #include <string>
 
 #include "curbside/base/status.hpp"
+#include "curbside/data/feature_extractor.hpp"
 #include "curbside/model/model.hpp"
 
 namespace curbside::service {
@@ -29,6 +30,11 @@ struct ModelGeneration {
   std::string weights_sha256;
   uint64_t schema_hash = 0;
   int dims[3] = {0, 0, 0};  // raw stream sizes att, pos, sit
+  // The bundle's fitted feature extractor (its extractor_state), which featurises observations;
+  // null when the bundle has none or it does not match the model's schema (observations are
+  // then answered UNAVAILABLE, naming why: extractor_note).
+  std::shared_ptr<const data::FeatureExtractor> extractor;
+  std::string extractor_note;
 };
 
 // Loads a bundle into a generation (not yet published) and runs self_test on it.

@@ -87,5 +87,74 @@ TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
   EXPECT_EQ(st.expired.load(), 51u);
 }
 
+// Observations: translate_observation_frame, the worker's StreamingExtractor push and copy into
+// the slot, batching, Model::infer and the answer, once the vehicle's tracks and texts are known
+// (model/default has the fitted extractor the golden fixture lacks). The vehicle's extractor is
+// created on its first observation, in the warm-up.
+TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
+  auto registry = ModelRegistry::create(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
+  ASSERT_TRUE(registry.ok()) << registry.status().to_string();
+  const auto model = (*registry)->current();
+  ASSERT_NE(model->extractor, nullptr);
+  testing::MemorySink sink;
+  sink.set_recording(false);
+  WorkerOptions o;
+  o.max_batch = 128;
+  o.max_delay_us = 50;
+  o.queue_capacity = 8;
+  o.deadline_ms = 0;
+  Worker worker(o, **registry, sink);
+  VehicleState vehicle;
+
+  msg::ObservationFrame ob;
+  ob.vehicle_id(12);
+  ob.has_ego_speed(true);
+  ob.ego_speed_kmh(25.0f);
+  ob.decisions().resize(2);
+  for (uint32_t t = 0; t < 12; ++t) {
+    msg::ObservedRoadUser u;
+    u.track_id(t);
+    u.object_class(t < 10 ? msg::OBJECT_PEDESTRIAN : msg::OBJECT_CAR);
+    u.box().x1(100.0f * static_cast<float>(t));
+    u.box().y1(300.0f);
+    u.box().x2(100.0f * static_cast<float>(t) + 40.0f);
+    u.box().y2(420.0f);
+    ob.road_users().push_back(u);
+  }
+  for (uint32_t t = 0; t < 10; t += 3) {
+    msg::PedestrianDescription d;
+    d.track_id(t);
+    d.describer_id(1);
+    d.text("The pedestrian looks at the car and waits.");
+    ob.descriptions().push_back(d);
+  }
+  const uint64_t t0 = realtime_ns();
+  auto push = [&](int f) {
+    ob.frame_seq(static_cast<uint64_t>(f + 1));
+    ob.frame_index(static_cast<uint64_t>(f));
+    ob.source_stamp_ns(t0 + static_cast<uint64_t>(f) * 33'333'333);
+    for (auto& u : ob.road_users()) {
+      u.box().x1(u.box().x1() + 1.0f);
+      u.box().x2(u.box().x2() + 1.0f);
+    }
+    FrameSlot* s = worker.acquire();
+    if (!s) return false;
+    translate_observation_frame(ob, *model, realtime_ns(), *s);
+    s->vehicle = &vehicle;
+    worker.submit(s);
+    while (worker.step(10ms) == 0) {
+    }
+    return true;
+  };
+  for (int f = 0; f < 30; ++f) ASSERT_TRUE(push(f));  // warm-up: tracks, texts, full windows
+  curbside::testing::begin_counting_allocations();
+  bool ok = true;
+  for (int f = 30; f < 80 && ok; ++f) ok = push(f);
+  const long allocations = curbside::testing::end_counting_allocations();
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(worker.stats().ok.load(), 80u);
+}
+
 }  // namespace
 }  // namespace curbside::service

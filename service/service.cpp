@@ -214,6 +214,19 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   s->features_listener_ = std::make_unique<FeaturesListener>();
   s->features_->get()->set_listener(s->features_listener_.get(),
                                     eprosima::fastdds::dds::StatusMask::subscription_matched());
+  // Observations: the same profile (its payloads are preallocated at the ObservationFrame's own
+  // largest size), the same vehicle slots, a seed of their own.
+  auto observations_type = std::make_unique<dds::GuardedObservationFrameType>(
+      static_cast<uint32_t>(config.max_vehicles), static_cast<uint32_t>(buckets),
+      static_cast<int64_t>(config.vehicle_idle_ms) * 1000000, (uint64_t{entropy()} << 32) | entropy());
+  s->observations_type_ = observations_type.get();
+  auto observations = dds::Reader<dds::GuardedObservationFrameType>::create(
+      *s->participant_, config.observations_topic, config.features_reader_profile, {}, std::move(observations_type));
+  if (!observations) return observations.status();
+  s->observations_ = std::move(*observations);
+  s->observations_->get()->set_listener(s->features_listener_.get(),
+                                        eprosima::fastdds::dds::StatusMask::subscription_matched());
+  s->features_->wake_also_for(*s->observations_);
 
   const auto g = s->registry_->current();
   const size_t slot_bytes =
@@ -261,6 +274,10 @@ Result<std::unique_ptr<Service::IntentWriter>> Service::create_intent_writer() {
 Service::~Service() {
   shutdown();
   if (features_) features_->get()->set_listener(nullptr);
+  if (observations_) {
+    observations_->get()->set_listener(nullptr);
+    if (features_) features_->stop_waking_for(*observations_);
+  }
 }
 
 void Service::start() {
@@ -276,24 +293,36 @@ void Service::start() {
 void Service::receive_loop() {
   msg::FeatureFrame sample;
   sample.pedestrians().reserve(msg::MAX_PEDESTRIANS);
+  msg::ObservationFrame observation;
+  observation.decisions().reserve(msg::MAX_DECISION_VOTES);
+  observation.road_users().reserve(msg::MAX_ROAD_USERS);
+  observation.descriptions().reserve(msg::MAX_DESCRIPTIONS);
   eprosima::fastdds::dds::SampleInfo info;
   auto* reader = features_->get();
+  auto* observations = observations_->get();
   int64_t next_housekeeping = steady_ns() + kHousekeepingPeriodNs;
   bool more = false;  // samples left behind for housekeeping: take them without waiting
   while (intake_open_.load(std::memory_order_acquire)) {
     // data_available fires on arrival only: after a break below, the samples left in the
     // history raise nothing, so the next round takes before it waits.
+    // Both topics wake the one wait (the features reader's WaitSet holds both conditions).
     if (more || features_->wait_for_data(std::chrono::milliseconds(50))) {
-      more = false;
-      while (intake_open_.load(std::memory_order_acquire) &&
-             reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        // Invalid-data samples are instance state changes (a writer left): nothing to answer.
-        if (info.valid_data) intake(sample, info);
-        if (steady_ns() >= next_housekeeping) {
-          more = true;  // a flood must not starve housekeeping
-          break;
+      // One sample of each topic in turn, so neither starves the other.
+      bool got = true;
+      while (got && intake_open_.load(std::memory_order_acquire)) {
+        got = false;
+        if (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+          got = true;
+          // Invalid-data samples are instance state changes (a writer left): nothing to answer.
+          if (info.valid_data) intake(sample, info);
         }
+        if (observations->take_next_sample(&observation, &info) == ReturnCode_t::RETCODE_OK) {
+          got = true;
+          if (info.valid_data) intake(observation, info);
+        }
+        if (got && steady_ns() >= next_housekeeping) break;  // a flood must not starve housekeeping
       }
+      more = got;
     }
     const int64_t now = steady_ns();
     if (now >= next_housekeeping) {
@@ -303,14 +332,14 @@ void Service::receive_loop() {
   }
 }
 
-void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
-  const auto admission = vehicles_->admit(frame.vehicle_id(), writer_key(info.publication_handle), steady_ns());
+FrameSlot* Service::admit(uint32_t vehicle_id, const eprosima::fastdds::dds::SampleInfo& info, VehicleState*& vehicle) {
+  const auto admission = vehicles_->admit(vehicle_id, writer_key(info.publication_handle), steady_ns());
   if (!admission.vehicle) {
     // Not answered: an answer would take an intent instance for a vehicle the service refused.
     refused_vehicles_.fetch_add(1, std::memory_order_relaxed);
     last_vehicle_refusal_ = admission.refusal;
-    last_refused_vehicle_ = frame.vehicle_id();
-    return;
+    last_refused_vehicle_ = vehicle_id;
+    return nullptr;
   }
   VehicleState& v = *admission.vehicle;
   if (admission.is_new) {
@@ -325,23 +354,48 @@ void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dd
     std::this_thread::sleep_for(std::chrono::microseconds(50));
     slot = w.acquire();
   }
+  vehicle = &v;
+  return slot;
+}
+
+void Service::submit(VehicleState& v, FrameSlot& slot) {
+  v.in_flight.fetch_add(1, std::memory_order_relaxed);
+  slot.vehicle = &v;
+  received_.fetch_add(1, std::memory_order_relaxed);
+  workers_[static_cast<size_t>(v.worker)]->submit(&slot);
+}
+
+void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
+  VehicleState* v = nullptr;
+  FrameSlot* slot = admit(frame.vehicle_id(), info, v);
+  if (!slot) return;
   // The model may have been swapped: validate against the newest one.
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
   translate_frame(frame, *model, realtime_ns(), *slot);
   const dds::CdrVerdict& refusal = features_type_->last_refusal();
   if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *slot);
-  check_header(frame, v, *slot);
-  v.in_flight.fetch_add(1, std::memory_order_relaxed);
-  slot->vehicle = &v;
-  received_.fetch_add(1, std::memory_order_relaxed);
-  w.submit(slot);
+  check_header(frame.frame_seq(), frame.source_stamp_ns(), *v, *slot);
+  submit(*v, *slot);
 }
 
-void Service::check_header(const msg::FeatureFrame& frame, VehicleState& v, FrameSlot& slot) noexcept {
+void Service::intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
+  VehicleState* v = nullptr;
+  FrameSlot* slot = admit(frame.vehicle_id(), info, v);
+  if (!slot) return;
+  thread_local std::shared_ptr<const ModelGeneration> model;
+  registry_->refresh(model);
+  translate_observation_frame(frame, *model, realtime_ns(), *slot);
+  const dds::CdrVerdict& refusal = observations_type_->last_refusal();
+  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *slot);
+  check_header(frame.frame_seq(), frame.source_stamp_ns(), *v, *slot);
+  submit(*v, *slot);
+}
+
+void Service::check_header(uint64_t frame_seq, uint64_t source_stamp_ns, VehicleState& v, FrameSlot& slot) noexcept {
   const uint64_t ms = 1000000;
   const StampVerdict stamp =
-      check_stamp(frame.source_stamp_ns(), slot.receive_stamp_ns, static_cast<uint64_t>(config_.max_stamp_age_ms) * ms,
+      check_stamp(source_stamp_ns, slot.receive_stamp_ns, static_cast<uint64_t>(config_.max_stamp_age_ms) * ms,
                   static_cast<uint64_t>(config_.max_stamp_skew_ms) * ms);
   if (stamp != StampVerdict::ok) {
     // A stamp we cannot believe says nothing about the vehicle's sequence either: state untouched.
@@ -350,7 +404,7 @@ void Service::check_header(const msg::FeatureFrame& frame, VehicleState& v, Fram
                             -1,
                             old ? 0 : 1,
                             old ? config_.max_stamp_age_ms : config_.max_stamp_skew_ms,
-                            frame.source_stamp_ns(),
+                            source_stamp_ns,
                             slot.receive_stamp_ns,
                             0.0f,
                             0.0f};
@@ -358,19 +412,19 @@ void Service::check_header(const msg::FeatureFrame& frame, VehicleState& v, Fram
     return;
   }
   const uint64_t last = v.last_seq;
-  const SequenceCheck seq = check_sequence(v, frame.frame_seq(), static_cast<uint64_t>(config_.max_seq_jump));
+  const SequenceCheck seq = check_sequence(v, frame_seq, static_cast<uint64_t>(config_.max_seq_jump));
   switch (seq.verdict) {
     case SequenceVerdict::next:
       if (seq.missing > 0) skipped_.fetch_add(seq.missing, std::memory_order_relaxed);
       [[fallthrough]];
     case SequenceVerdict::first:
     case SequenceVerdict::rebased:
-      v.newest_seq.store(frame.frame_seq(), std::memory_order_relaxed);
+      v.newest_seq.store(frame_seq, std::memory_order_relaxed);
       break;
     case SequenceVerdict::late:
       break;
     case SequenceVerdict::jump:
-      slot.error = FrameError{FrameField::frame_seq, -1, 0, config_.max_seq_jump, frame.frame_seq(), last, 0.0f, 0.0f};
+      slot.error = FrameError{FrameField::frame_seq, -1, 0, config_.max_seq_jump, frame_seq, last, 0.0f, 0.0f};
       slot.n_pedestrians = 0;
       break;
   }
@@ -394,6 +448,11 @@ void Service::housekeeping(int64_t now_ns) {
   const uint64_t refused = refused_vehicles_.load(std::memory_order_relaxed);
   if (undecodable != logged_undecodable_) {
     log_undecodable("features", undecodable, logged_undecodable_, features_type_->last_undecodable());
+  }
+  const uint64_t observations_undecodable = observations_type_->undecodable();
+  if (observations_undecodable != logged_observations_undecodable_) {
+    log_undecodable("observations", observations_undecodable, logged_observations_undecodable_,
+                    observations_type_->last_undecodable());
   }
   if (refused != logged_refused_) {
     std::fprintf(stderr,
@@ -544,6 +603,7 @@ void Service::publish_status(msg::ServiceState state) {
   s.shed(shed);
   s.skipped(skipped_.load());
   s.undecodable((features_type_ ? features_type_->undecodable() : 0) +
+                (observations_type_ ? observations_type_->undecodable() : 0) +
                 (control_type_ ? control_type_->undecodable() : 0));
   s.refused_vehicles(refused_vehicles_.load());
   s.evicted_vehicles(evicted_vehicles_.load());
@@ -553,7 +613,13 @@ void Service::publish_status(msg::ServiceState state) {
     eprosima::fastdds::dds::SampleRejectedStatus rejected;
     features_->get()->get_sample_lost_status(lost);
     features_->get()->get_sample_rejected_status(rejected);
-    s.middleware_dropped(static_cast<uint64_t>(lost.total_count) + static_cast<uint64_t>(rejected.total_count));
+    uint64_t dropped = static_cast<uint64_t>(lost.total_count) + static_cast<uint64_t>(rejected.total_count);
+    if (observations_) {
+      observations_->get()->get_sample_lost_status(lost);
+      observations_->get()->get_sample_rejected_status(rejected);
+      dropped += static_cast<uint64_t>(lost.total_count) + static_cast<uint64_t>(rejected.total_count);
+    }
+    s.middleware_dropped(dropped);
   }
   s.active_vehicles(static_cast<uint32_t>(std::max(0, active_vehicles_.load())));
   s.intent_writer_rotations(static_cast<uint32_t>(intent_rotations_.load()));
@@ -561,6 +627,7 @@ void Service::publish_status(msg::ServiceState state) {
   s.reload_failures(reload_failures_.load());
   s.queue_depth(static_cast<uint32_t>(queued));
   s.features_publishers(features_ ? static_cast<uint32_t>(std::max(0, features_->matched())) : 0u);
+  s.observations_publishers(observations_ ? static_cast<uint32_t>(std::max(0, observations_->matched())) : 0u);
   fill_quantiles(summarize(qc, qmax), s.queue_latency());
   fill_quantiles(summarize(ic, imax), s.inference_latency());
   fill_quantiles(summarize(ec, emax), s.end_to_end_latency());

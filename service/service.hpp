@@ -59,8 +59,13 @@ class Service {
   explicit Service(const ServiceConfig& config);
   void receive_loop();
   void intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
+  void intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
+  // Admits the frame's vehicle and returns a slot of its worker (backing off while none is
+  // free); nullptr when the vehicle is refused (not answered).
+  FrameSlot* admit(uint32_t vehicle_id, const eprosima::fastdds::dds::SampleInfo& info, VehicleState*& vehicle);
+  void submit(VehicleState& v, FrameSlot& slot);
   // Header checks no schema makes (stamp window, sequence window); records the first problem.
-  void check_header(const msg::FeatureFrame& frame, VehicleState& v, FrameSlot& slot) noexcept;
+  void check_header(uint64_t frame_seq, uint64_t source_stamp_ns, VehicleState& v, FrameSlot& slot) noexcept;
   // Every ~100 ms on the receive thread: departed writers, vehicle eviction, the refusal log.
   void housekeeping(int64_t now_ns);
   // The worker of a vehicle (receive thread only): fixed while it is in the table, fewest vehicles first.
@@ -75,7 +80,10 @@ class Service {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Reader<dds::GuardedFeatureFrameType>> features_;
   dds::GuardedFeatureFrameType* features_type_ = nullptr;  // owned by the participant's type registry
-  std::unique_ptr<FeaturesListener> features_listener_;
+  std::unique_ptr<FeaturesListener> features_listener_;    // also hears the observations reader
+  // Observations: the same vehicles, table and workers; its reader wakes the features reader's wait.
+  std::unique_ptr<dds::Reader<dds::GuardedObservationFrameType>> observations_;
+  dds::GuardedObservationFrameType* observations_type_ = nullptr;
   std::unique_ptr<IntentWriter> intent_;           // guarded by intent_mutex_ against the status thread
   std::unique_ptr<IntentWriter> next_intent_;      // receive thread: matching, not yet written to
   std::unique_ptr<IntentWriter> retiring_intent_;  // guarded by intent_mutex_: replaced, deleted when idle
@@ -94,7 +102,7 @@ class Service {
   int64_t next_intent_since_ns_ = 0;         // receive thread only
   std::vector<uint64_t> heartbeat_at_swap_;  // receive thread only
   int64_t last_refusal_log_ns_ = 0;          // receive thread only
-  uint64_t logged_undecodable_ = 0, logged_refused_ = 0;
+  uint64_t logged_undecodable_ = 0, logged_refused_ = 0, logged_observations_undecodable_ = 0;
   VehicleRefusal last_vehicle_refusal_ = VehicleRefusal::none;
   uint32_t last_refused_vehicle_ = 0;
   uint64_t logged_control_undecodable_ = 0;                 // control thread only

@@ -100,6 +100,8 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
       s = read_int(v, where, k, cfg.ownership_strength);
     else if (k == "features_topic")
       s = read_string(v, where, k, cfg.features_topic);
+    else if (k == "observations_topic")
+      s = read_string(v, where, k, cfg.observations_topic);
     else if (k == "features_reader_profile")
       s = read_string(v, where, k, cfg.features_reader_profile);
     else if (k == "intent_topic")
@@ -160,11 +162,10 @@ Status validate(const ServiceConfig& c) {
   if (c.instance_id.empty() || c.instance_id.size() > msg::MAX_NAME_CHARS) {
     return invalid_argument("instance_id: must be 1.." + std::to_string(msg::MAX_NAME_CHARS) + " characters");
   }
-  const std::pair<const char*, const std::string*> topics[] = {{"features_topic", &c.features_topic},
-                                                               {"intent_topic", &c.intent_topic},
-                                                               {"status_topic", &c.status_topic},
-                                                               {"control_topic", &c.control_topic},
-                                                               {"ros2_intent_topic", &c.ros2_intent_topic}};
+  const std::pair<const char*, const std::string*> topics[] = {
+      {"features_topic", &c.features_topic}, {"observations_topic", &c.observations_topic},
+      {"intent_topic", &c.intent_topic},     {"status_topic", &c.status_topic},
+      {"control_topic", &c.control_topic},   {"ros2_intent_topic", &c.ros2_intent_topic}};
   for (const auto& [key, value] : topics) {
     if (value->empty()) return invalid_argument(std::string(key) + ": must not be empty");
   }

@@ -51,6 +51,7 @@ struct ServiceConfig {
   // QoS profile names in `qos` (the bounds of the DDS histories, i.e. the service's memory).
   std::string features_reader_profile = "curbside_features_reader";
   std::string features_topic = "curbside/features";
+  std::string observations_topic = "curbside/observations";  // read with features_reader_profile too
   std::string intent_topic = "curbside/intent";
   std::string status_topic = "curbside/status";
   std::string control_topic = "curbside/control";

@@ -138,6 +138,7 @@ void VehicleTable::remove(int pool_index) noexcept {
     hole = next;
   }
   index_[hole] = -1;
+  v.observed.reset();  // its track history goes with the vehicle (a comeback starts afresh)
   if (v.writer >= 0) release_writer(v.writer);
   v.writer = -1;
   used_[static_cast<size_t>(pool_index)] = 0;

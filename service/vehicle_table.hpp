@@ -18,7 +18,19 @@
 #include <memory>
 #include <vector>
 
+#include "curbside/data/streaming_extractor.hpp"
+
 namespace curbside::service {
+
+struct ModelGeneration;
+
+// The track history of a vehicle that sends observations: created by its worker on its first
+// observation (and again after a model reload: the history is then restarted), used only by that
+// worker, destroyed with the vehicle's table entry (eviction), when nothing of it is in flight.
+struct ObservedVehicle {
+  std::shared_ptr<const ModelGeneration> generation;  // keeps the extractor's FeatureExtractor alive
+  data::StreamingExtractor extractor;
+};
 
 // Which DataWriter sent a frame: the 16 bytes of its SampleInfo::publication_handle.
 struct WriterKey {
@@ -38,6 +50,9 @@ struct VehicleState {
   int jumps_in_a_row = 0;               // consecutive frames beyond the window that agree with each other
   std::atomic<uint64_t> newest_seq{0};  // newest frame_seq queued (workers read it to shed)
   std::atomic<int> in_flight{0};        // frames queued or being answered (workers decrement)
+  // Its worker's only (see ObservedVehicle); the table destroys it on removal (in_flight == 0,
+  // acquire: the worker's last use happened before).
+  std::unique_ptr<ObservedVehicle> observed;
 };
 
 struct VehicleTableOptions {

@@ -71,6 +71,68 @@ void Worker::release(FrameSlot* slot) noexcept {
   in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
 
+void Worker::featurise(FrameSlot& s) {
+  const data::FeatureExtractor* fx = model_->extractor.get();
+  if (!fx || !s.vehicle) {
+    s.error = FrameError{};
+    s.error.field = FrameField::no_extractor;
+    s.message.clear();
+    s.message.append(fx ? "observation: no vehicle state (internal)" : model_->extractor_note.c_str());
+    s.n_pedestrians = 0;
+    return;
+  }
+  if (stream_batch_fx_ != fx) {  // a new model: allocates once per reload
+    stream_batch_.emplace(fx->schema());
+    stream_batch_fx_ = fx;
+  }
+  std::unique_ptr<ObservedVehicle>& ov = s.vehicle->observed;
+  if (!ov || ov->generation.get() != model_.get()) {
+    // The vehicle's first observation, or a reload (the history restarts with the new
+    // extractor): allocates once per vehicle, never in its steady state.
+    auto sx = data::StreamingExtractor::create(*fx, {});
+    if (!sx) {  // only for bad options
+      s.error.field = FrameField::no_extractor;
+      s.message.clear();
+      s.message.append(sx.status().message().c_str());
+      s.n_pedestrians = 0;
+      return;
+    }
+    ov = std::make_unique<ObservedVehicle>(ObservedVehicle{model_, std::move(*sx)});
+  }
+  // Featurised by the model serving this batch, whatever the model at intake was.
+  s.schema_hash = model_->schema_hash;
+  for (int st = 0; st < 3; ++st) s.dims[st] = model_->dims[st];
+  data::StreamingBatch& out = *stream_batch_;
+  const Status pushed = ov->extractor.push(extractor_frame(s.observation, views_), out);
+  if (!pushed.ok()) {
+    s.error = FrameError{};
+    s.error.field = FrameField::observation_rejected;
+    s.message.clear();
+    s.message.append(pushed.message().c_str());
+    s.n_pedestrians = 0;
+    return;
+  }
+  // Pedestrians in road-user order; the rows of those with a window, in the same order.
+  int n = 0, rows = 0;
+  for (int i = 0; i < s.observation.n_road_users; ++i) {
+    const data::RoadUser& u = s.observation.road_users[static_cast<size_t>(i)];
+    if (u.type != data::ObjectType::pedestrian) continue;
+    const int p = n++;
+    s.track_id[p] = static_cast<uint32_t>(u.track_id);
+    s.has_window[p] = false;
+    for (int w = 0; w < out.size(); ++w) {
+      if (out.window(w).track_id != u.track_id) continue;
+      const float* src[3] = {out.attention(w), out.positional(w), out.situational(w)};
+      for (int st = 0; st < 3; ++st) std::copy(src[st], src[st] + s.dims[st], s.stream(rows, st));
+      s.has_window[p] = true;
+      ++rows;
+      break;
+    }
+  }
+  s.n_pedestrians = n;
+  s.n_rows = rows;
+}
+
 void Worker::start() {
   thread_ = std::thread([this] { run(); });
 }
@@ -109,7 +171,7 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   carry_ = nullptr;
   if (!s && !next_frame(s, first_wait.count())) return 0;
   batch_[static_cast<size_t>(n++)] = s;
-  peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;
+  peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;  // an observation's: an upper bound
   const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(options_.max_delay_us);
   // Waiting for company: ONE sleep to the deadline, not a semaphore wait per arriving frame.
   // While asleep the worker is not blocked on ready_, so submit()'s signal() is an atomic add
@@ -159,6 +221,8 @@ void Worker::process(int n_frames) {
   for (int f = 0; f < n_frames; ++f) {
     FrameSlot* s = batch_[static_cast<size_t>(f)];
     row_of_[static_cast<size_t>(f)] = -1;
+    // Before any shedding: every observation taken extends its vehicle's tracks.
+    if (s->is_observation && s->error.field == FrameField::none) featurise(*s);
     if (s->error.field != FrameField::none || past_drain) continue;
     if (s->schema_hash != model_->schema_hash) {  // the model changed since intake
       s->error = FrameError{FrameField::schema_hash, -1, 0, -1, s->schema_hash, model_->schema_hash, 0.0f};
@@ -170,7 +234,7 @@ void Worker::process(int n_frames) {
       continue;  // shed: a newer frame of this vehicle is queued
     }
     row_of_[static_cast<size_t>(f)] = rows;
-    for (int p = 0; p < s->n_pedestrians; ++p) {
+    for (int p = 0; p < s->n_rows; ++p) {
       samples_[static_cast<size_t>(rows++)] =
           RawSample{s->stream(p, 0), s->dims[0], s->stream(p, 1), s->dims[1], s->stream(p, 2), s->dims[2]};
     }
@@ -195,7 +259,7 @@ void Worker::process(int n_frames) {
       intent_.infer_stamp_ns(infer_stamp);
       const PedestrianOutput* out = outputs_.data() + row;
       int bad = -1;
-      for (int p = 0; p < s->n_pedestrians && bad < 0; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
+      for (int p = 0; p < s->n_rows && bad < 0; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
       if (bad < 0) {
         fill_intent_pedestrians(*s, out, intent_);
         counter = &stats_.ok;
@@ -209,8 +273,12 @@ void Worker::process(int n_frames) {
     } else if (row >= 0) {
       fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
       counter = &stats_.unavailable;
+    } else if (s->error.field == FrameField::no_extractor) {
+      describe_slot_error(*s, text_);
+      fill_intent_failure(msg::STATUS_UNAVAILABLE, text_.c_str(), intent_);
+      counter = &stats_.unavailable;
     } else if (s->error.field != FrameField::none) {
-      describe_frame_error(s->error, text_);
+      describe_slot_error(*s, text_);
       fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
       counter = &stats_.invalid;
     } else if (past_drain) {

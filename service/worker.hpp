@@ -11,6 +11,11 @@
 //   Worker w(options, registry, sink);  w.start();
 //   FrameSlot* s = w.acquire();  /* fill */  w.submit(s);
 //   w.stop(drain_until);  w.join();
+// Observations: before batching its rows, the worker pushes an observation into its vehicle's
+// StreamingExtractor (VehicleState::observed, created here on the vehicle's first observation:
+// key affinity, one thread per vehicle, no lock) and copies the windows it completes into the
+// slot. Every observation taken is pushed, even one then shed or expired, so shedding leaves
+// no gap in the tracks.
 // Thread safety: acquire()/submit() from ONE producer thread; stats readable from any thread.
 #pragma once
 
@@ -24,6 +29,7 @@
 
 #include "curbside/service/lightweight_semaphore.hpp"
 
+#include "curbside/data/streaming_extractor.hpp"
 #include "curbside/idl/curbside.h"
 #include "curbside/model/workspace.hpp"
 #include "curbside/service/frame_slot.hpp"
@@ -82,6 +88,8 @@ class Worker {
   int gather(std::chrono::microseconds first_wait);
   void process(int n_frames);
   void release(FrameSlot* slot) noexcept;
+  // Runs the vehicle's StreamingExtractor on an observation slot and fills its rows (or its error).
+  void featurise(FrameSlot& slot);
   bool next_frame(FrameSlot*& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
   // Adds queued frames to batch_ without waiting; true while the batch still has room (no carry_).
   bool take_queued(int& n, int& peds) noexcept;
@@ -106,6 +114,10 @@ class Worker {
   FrameSlot* carry_ = nullptr;  // dequeued but did not fit the previous batch
   msg::IntentFrame intent_;
   ErrorText text_;
+  // Observations: the extractor's output and views, sized for the current model's extractor.
+  std::optional<data::StreamingBatch> stream_batch_;
+  const data::FeatureExtractor* stream_batch_fx_ = nullptr;
+  ObservationViews views_;
 
   std::atomic<bool> stopping_{false};
   std::atomic<int64_t> drain_until_ns_{0};  // steady clock

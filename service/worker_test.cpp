@@ -254,3 +254,167 @@ TEST_F(WorkerTest, ThreadedWorkerDrainsEverythingOnStop) {
 
 }  // namespace
 }  // namespace curbside::service
+
+namespace curbside::service {
+namespace {
+
+msg::ObservationFrame observation(uint32_t vehicle, uint64_t seq) {
+  msg::ObservationFrame o;
+  o.vehicle_id(vehicle);
+  o.frame_seq(seq);
+  o.source_stamp_ns(realtime_ns());
+  o.frame_index(seq);
+  msg::ObservedRoadUser u;
+  u.track_id(3);
+  u.object_class(msg::OBJECT_PEDESTRIAN);
+  u.box().x1(600);
+  u.box().y1(300);
+  u.box().x2(640);
+  u.box().y2(400);
+  o.road_users().push_back(u);
+  return o;
+}
+
+// The golden fixture bundle has no feature extractor: an observation is answered UNAVAILABLE
+// saying so, a malformed one INVALID_ARGUMENT naming the field, and feature frames in the same
+// batch are answered as ever.
+TEST_F(WorkerTest, ObservationsWithoutAModelExtractorAreUnavailableAndBadOnesNamed) {
+  ASSERT_EQ(model_->extractor, nullptr);
+  Worker w(options(), *registry_, sink_);
+  VehicleState v;
+  auto submit_observation = [&](const msg::ObservationFrame& o) {
+    FrameSlot* s = w.acquire();
+    ASSERT_NE(s, nullptr);
+    translate_observation_frame(o, *model_, realtime_ns(), *s);
+    s->vehicle = &v;
+    w.submit(s);
+  };
+  submit_observation(observation(9, 1));
+  msg::ObservationFrame bad = observation(9, 2);
+  bad.road_users()[0].object_class(static_cast<msg::ObjectClass>(99));
+  submit_observation(bad);
+  submit(w, frame(1, 0, 0, 3));
+  EXPECT_EQ(w.step(100ms), 3);
+  const auto got = sink_.got();
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].status(), msg::STATUS_UNAVAILABLE);
+  EXPECT_NE(std::string(got[0].status_message()).find("no feature extractor"), std::string::npos)
+      << got[0].status_message();
+  EXPECT_EQ(got[1].status(), msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_EQ(std::string(got[1].status_message()), "observation.road_users[0].object_class: 99 is not an ObjectClass");
+  EXPECT_EQ(got[2].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[2].pedestrians().size(), 3u);
+  EXPECT_EQ(v.observed, nullptr);  // no track state without an extractor
+}
+
+}  // namespace
+}  // namespace curbside::service
+
+namespace curbside::service {
+namespace {
+
+// model/default carries a fitted feature extractor: a vehicle's observations are featurised on
+// the worker, its pedestrian is ABSTAIN / REASON_INSUFFICIENT_HISTORY for its first 14 frames,
+// then each answer equals a StreamingExtractor and the engine run directly on the same frames;
+// a refused frame (time going backwards) changes nothing for the frames after it.
+TEST(WorkerObservations, ShortHistoryThenTheSameAnswersAsTheExtractorAndTheEngine) {
+  auto registry = ModelRegistry::create(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
+  ASSERT_TRUE(registry.ok()) << registry.status().to_string();
+  const auto model = (*registry)->current();
+  ASSERT_NE(model->extractor, nullptr) << model->extractor_note;
+  testing::MemorySink sink;
+  WorkerOptions o;
+  o.max_delay_us = 0;
+  o.queue_capacity = 4;
+  o.deadline_ms = 0;
+  Worker w(o, **registry, sink);
+  VehicleState v;
+
+  auto reference = data::StreamingExtractor::create(*model->extractor, {});
+  ASSERT_TRUE(reference.ok());
+  data::StreamingBatch ref_out(model->extractor->schema());
+  auto ws = Workspace::create(*model->model, 1);
+  ASSERT_TRUE(ws.ok());
+  auto record = std::make_unique<ObservationRecord>();
+  ObservationViews views;
+
+  const uint64_t t0 = realtime_ns();
+  int answered = 0;
+  for (int f = 0; f < 24; ++f) {
+    msg::ObservationFrame ob = observation(4, static_cast<uint64_t>(f + 1));
+    ob.frame_index(static_cast<uint64_t>(f));
+    ob.source_stamp_ns(t0 + static_cast<uint64_t>(f) * 33'333'333);
+    ob.road_users()[0].box().x1(500.0f + 3.0f * static_cast<float>(f));
+    ob.road_users()[0].box().x2(540.0f + 3.0f * static_cast<float>(f));
+    msg::ObservedRoadUser car;
+    car.track_id(8);
+    car.object_class(msg::OBJECT_CAR);
+    car.box().x1(100);
+    car.box().y1(350);
+    car.box().x2(300);
+    car.box().y2(480);
+    ob.road_users().push_back(car);
+    ob.has_ego_speed(true);
+    ob.ego_speed_kmh(20.0f - 0.2f * static_cast<float>(f));
+    if (f >= 5) {
+      msg::PedestrianDescription d;
+      d.track_id(3);
+      d.describer_id(1);
+      d.text("The pedestrian looks at the car and waits at the curb.");
+      ob.descriptions().push_back(d);
+    }
+    const bool replay_backwards = f == 18;  // also send frame 17 again: time going backwards
+    for (int k = 0; k < (replay_backwards ? 2 : 1); ++k) {
+      msg::ObservationFrame sent = ob;
+      if (k == 1) {
+        sent.frame_seq(100 + static_cast<uint64_t>(f));
+        sent.frame_index(static_cast<uint64_t>(f - 1));
+      }
+      FrameSlot* s = w.acquire();
+      ASSERT_NE(s, nullptr);
+      translate_observation_frame(sent, *model, realtime_ns(), *s);
+      s->vehicle = &v;
+      w.submit(s);
+      ASSERT_EQ(w.step(100ms), 1);
+      ++answered;
+      const auto got = sink.got();
+      ASSERT_EQ(static_cast<int>(got.size()), answered);
+      const msg::IntentFrame& a = got.back();
+      if (k == 1) {
+        EXPECT_EQ(a.status(), msg::STATUS_INVALID_ARGUMENT);
+        EXPECT_NE(std::string(a.status_message()).find("observation.frame_index: 17 does not follow"),
+                  std::string::npos)
+            << a.status_message();
+        continue;
+      }
+      ASSERT_EQ(a.status(), msg::STATUS_OK) << "frame " << f << ": " << a.status_message();
+      ASSERT_EQ(a.pedestrians().size(), 1u);  // the car is not a target
+      const msg::PedestrianIntent& p = a.pedestrians()[0];
+      EXPECT_EQ(p.track_id(), 3u);
+
+      ASSERT_EQ(translate_observation(ob, *record).field, ObservationField::none);
+      ASSERT_TRUE(reference->push(extractor_frame(*record, views), ref_out).ok());
+      if (f < 14) {
+        EXPECT_EQ(ref_out.size(), 0);
+        EXPECT_EQ(p.reason(), msg::REASON_INSUFFICIENT_HISTORY) << "frame " << f;
+        EXPECT_EQ(p.decision(), msg::DECISION_ABSTAIN);
+        continue;
+      }
+      ASSERT_EQ(ref_out.size(), 1);
+      const int dims[3] = {model->dims[0], model->dims[1], model->dims[2]};
+      const RawSample sample{ref_out.attention(0),   dims[0], ref_out.positional(0), dims[1],
+                             ref_out.situational(0), dims[2]};
+      PedestrianOutput out;
+      ASSERT_EQ(model->model->infer(&sample, 1, *ws, &out), ErrorCode::ok);
+      ASSERT_EQ(out.status, ErrorCode::ok);
+      EXPECT_NE(p.reason(), msg::REASON_INSUFFICIENT_HISTORY) << "frame " << f;
+      EXPECT_NEAR(p.p_cal(), out.p_cal, 1e-6f) << "frame " << f;
+      EXPECT_NEAR(p.d2_class(), out.d2_cc, 1e-4f * std::max(1.0f, out.d2_cc)) << "frame " << f;
+    }
+  }
+  ASSERT_NE(v.observed, nullptr);
+  EXPECT_EQ(v.observed->extractor.num_tracks(), 2);
+}
+
+}  // namespace
+}  // namespace curbside::service

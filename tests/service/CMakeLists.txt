@@ -8,3 +8,6 @@ curbside_add_dds_test(NAME service_overload_test SOURCES service_overload_test.c
 add_dependencies(service_overload_test curbsided)
 curbside_add_dds_test(NAME service_intake_test SOURCES service_intake_test.cpp LIBS ${service_test_libs} TIMEOUT 180)
 add_dependencies(service_intake_test curbsided)
+curbside_add_dds_test(NAME service_observations_test SOURCES service_observations_test.cpp
+                      LIBS ${service_test_libs} curbside::data curbside::synth TIMEOUT 180)
+add_dependencies(service_observations_test curbsided)

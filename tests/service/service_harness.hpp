@@ -47,6 +47,12 @@ class ServiceHarness {
     wait_until_unmatched_if_service_ended();
   }
 
+  // Before start(): serve this bundle instead of the golden fixture.
+  void use_model(const std::string& dir) { model_dir_ = dir; }
+  // Before start(): also write observations (write_observation), and wait until the service's
+  // observations reader has matched the writer.
+  void enable_observations() { observations_enabled_ = true; }
+
   // Spawns curbsided with the golden bundle plus `extra` arguments and waits until it is READY
   // and matched both ways.
   // `features_profile` is the test features writer's QoS profile (deploy/profiles/qos.xml).
@@ -56,8 +62,7 @@ class ServiceHarness {
     if (!m) return ::testing::AssertionFailure() << m.status().to_string();
     model_ = *m;
     auto t = read_sample_csv(fixture("model/golden/inputs.csv"), model_->schema());
-    if (!t) return ::testing::AssertionFailure() << t.status().to_string();
-    table_ = std::move(*t);
+    if (t) table_ = std::move(*t);  // the golden rows fit the golden bundle only
     good_rows_.clear();
     for (int r = 0; r < table_.rows(); ++r) {
       bool good = table_.errors[static_cast<size_t>(r)].empty();
@@ -83,6 +88,12 @@ class ServiceHarness {
     auto w = dds::Writer<OversizeFramePubSubType>::create(*participant_, "curbside/features", features_profile);
     if (!w) return ::testing::AssertionFailure() << w.status().to_string();
     features_ = std::move(*w);
+    if (observations_enabled_) {
+      auto o = dds::Writer<msg::ObservationFramePubSubType>::create(*participant_, "curbside/observations",
+                                                                    "curbside_features_test_writer");
+      if (!o) return ::testing::AssertionFailure() << o.status().to_string();
+      observations_ = std::move(*o);
+    }
     auto r = dds::Reader<msg::IntentFramePubSubType>::create(*participant_, "curbside/intent",
                                                              "curbside_intent_test_reader");
     if (!r) return ::testing::AssertionFailure() << r.status().to_string();
@@ -117,6 +128,12 @@ class ServiceHarness {
       return ::testing::AssertionFailure() << "the service's features reader never matched our writer:\n"
                                            << service_->output();
     }
+    if (observations_enabled_ &&
+        (!observations_->wait_for_matched(1, 30s) ||
+         !wait_for_status([](const msg::ServiceStatus& st) { return st.observations_publishers() >= 1; }, 30s))) {
+      return ::testing::AssertionFailure() << "the service's observations reader never matched our writer:\n"
+                                           << service_->output();
+    }
     return ::testing::AssertionSuccess();
   }
 
@@ -140,6 +157,12 @@ class ServiceHarness {
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
             .count()));
     return f;
+  }
+
+  ::testing::AssertionResult write_observation(const msg::ObservationFrame& f) {
+    Status s = observations_->write(f);
+    if (!s.ok()) return ::testing::AssertionFailure() << s.to_string();
+    return ::testing::AssertionSuccess();
   }
 
   ::testing::AssertionResult write(const msg::FeatureFrame& f) {
@@ -236,9 +259,9 @@ class ServiceHarness {
   void wait_until_unmatched_if_service_ended() {
     if (!service_ || !service_->exited() || !participant_) return;
     auto matched = [this] {
-      return (features_ ? features_->matched() : 0) + (control_ ? control_->matched() : 0) +
-             (intent_ ? intent_->matched() : 0) + (mirror_ ? mirror_->matched() : 0) +
-             (status_ ? status_->matched() : 0);
+      return (features_ ? features_->matched() : 0) + (observations_ ? observations_->matched() : 0) +
+             (control_ ? control_->matched() : 0) + (intent_ ? intent_->matched() : 0) +
+             (mirror_ ? mirror_->matched() : 0) + (status_ ? status_->matched() : 0);
     };
     (void)dds::poll_until([&] { return matched() == 0; }, std::chrono::seconds(25));
   }
@@ -275,6 +298,8 @@ class ServiceHarness {
   std::unique_ptr<ChildProcess> service_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<OversizeFramePubSubType>> features_;
+  bool observations_enabled_ = false;
+  std::unique_ptr<dds::Writer<msg::ObservationFramePubSubType>> observations_;
   std::unique_ptr<dds::Reader<msg::IntentFramePubSubType>> intent_;
   std::unique_ptr<dds::Reader<curbside_msgs::msg::dds_::IntentFrame_PubSubType>> mirror_;
   std::unique_ptr<dds::Reader<msg::ServiceStatusPubSubType>> status_;

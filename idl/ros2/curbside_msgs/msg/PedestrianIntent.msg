@@ -10,6 +10,7 @@ uint8 decision
 uint8 REASON_CONFIDENT=0
 uint8 REASON_OUT_OF_DISTRIBUTION=1
 uint8 REASON_AMBIGUOUS=2
+uint8 REASON_INSUFFICIENT_HISTORY=3
 uint8 reason
 float32 kl_score
 float32 d2

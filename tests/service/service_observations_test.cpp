@@ -1,0 +1,297 @@
+// curbsided on curbside/observations over real DDS (loopback): a synthetic video's raw
+// per-frame observations are featurised by the service (the vehicle's StreamingExtractor on its
+// worker) and every p_cal it answers equals the offline pipeline's — FeatureExtractor on the PSI
+// tree's windows, then the engine — within 1e-5; pedestrians with fewer than 15 frames are
+// answered ABSTAIN / REASON_INSUFFICIENT_HISTORY; bad observations are answered
+// INVALID_ARGUMENT naming the field while the vehicle's tracks and another vehicle carry on.
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "curbside/data/feature_extractor.hpp"
+#include "curbside/data/psi_reader.hpp"
+#include "curbside/model/bundle.hpp"
+#include "curbside/model/random_bundle.hpp"
+#include "curbside/model/workspace.hpp"
+#include "curbside/synth/synth_tree.hpp"
+#include "tests/service/service_harness.hpp"
+#include "tests/streaming/psi_video_stream.hpp"
+
+namespace curbside::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string test_dir(const std::string& name) {
+  return std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/service_observations_" + name;
+}
+
+const data::PsiDataset& tiny_dataset() {
+  static const data::PsiDataset ds = [] {
+    const std::string d = test_dir("tiny_tree");
+    if (!std::filesystem::exists(d)) {
+      const std::string mine = d + ".part." + std::to_string(::getpid());
+      data::synth::SynthConfig cfg;
+      cfg.preset = "tiny";
+      cfg.seed = 7;
+      cfg.shared_dir = CURBSIDE_SHARED_DIR;
+      auto s = data::synth::write_synthetic_tree(cfg, mine);
+      EXPECT_TRUE(s.ok()) << s.status().to_string();
+      std::error_code ec;
+      std::filesystem::rename(mine, d, ec);  // another process got there first: use theirs
+      std::filesystem::remove_all(mine, ec);
+    }
+    auto r = data::read_psi_tree(d);
+    EXPECT_TRUE(r.ok()) << r.status().to_string();
+    return r.ok() ? std::move(*r) : data::PsiDataset{};
+  }();
+  return ds;
+}
+
+// A random-weights bundle with the real schema and an extractor fitted on the tree's training
+// split; scalers wide enough that no real feature is out of the engine's input range.
+std::string observations_bundle(const data::FeatureExtractor& fx) {
+  RandomBundleOptions o;
+  o.n_att = fx.schema().dim(Stream::attention);
+  o.n_pos = fx.schema().dim(Stream::positional);
+  o.n_sit = fx.schema().dim(Stream::situational);
+  o.n_int = static_cast<int>(fx.schema().pairs().size());
+  o.seed = 11;
+  Bundle b = make_random_bundle(o);
+  b.schema = fx.schema();
+  b.extractor_state = fx.state();
+  for (const char* s : {"att", "pos", "sit", "int"}) {
+    for (float& m : b.tensors.at(std::string("scaler.") + s + ".median").data) m = 0.0f;
+    for (float& q : b.tensors.at(std::string("scaler.") + s + ".iqr").data) q = std::string(s) == "int" ? 64.0f : 4.0f;
+  }
+  const std::string dir = test_dir("bundle." + std::to_string(::getpid()));
+  const Status st = save_bundle(b, dir);
+  EXPECT_TRUE(st.ok()) << st.to_string();
+  return dir;
+}
+
+uint64_t now_ns() {
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+}
+
+// What a vehicle would publish for one extractor frame (clients/ will own this: issue 24 item 5).
+msg::ObservationFrame to_idl(const data::ObservationFrame& f, uint32_t vehicle, uint64_t seq, uint64_t stamp_ns) {
+  msg::ObservationFrame o;
+  o.vehicle_id(vehicle);
+  o.frame_seq(seq);
+  o.source_stamp_ns(stamp_ns);
+  o.frame_index(static_cast<uint64_t>(f.frame_index));
+  o.has_ego_speed(f.ego_speed_kmh.has_value());
+  o.ego_speed_kmh(f.ego_speed_kmh.value_or(0.0f));
+  for (int i = 0; i < f.n_decisions; ++i) {
+    msg::DecisionVote v;
+    v.speed(static_cast<msg::SpeedVote>(f.decisions[i].speed));
+    v.direction(static_cast<msg::DirectionVote>(f.decisions[i].direction));
+    o.decisions().push_back(v);
+  }
+  for (int i = 0; i < f.n_road_users; ++i) {
+    const data::RoadUser& u = f.road_users[i];
+    msg::ObservedRoadUser r;
+    r.track_id(static_cast<uint32_t>(u.track_id));
+    r.object_class(static_cast<msg::ObjectClass>(u.type));
+    r.box().x1(u.box.x1);
+    r.box().y1(u.box.y1);
+    r.box().x2(u.box.x2);
+    r.box().y2(u.box.y2);
+    o.road_users().push_back(r);
+  }
+  for (int i = 0; i < f.n_descriptions; ++i) {
+    const data::ObservedDescription& d = f.descriptions[i];
+    msg::PedestrianDescription p;
+    p.track_id(static_cast<uint32_t>(d.track_id));
+    p.describer_id(d.describer_id);
+    p.text(std::string(d.text));
+    p.has_cues(d.cues.has_value());
+    if (d.cues) {
+      for (int c = 0; c < data::kNumDescriptionCues; ++c) {
+        p.cues_stated()[static_cast<size_t>(c)] = d.cues->stated[static_cast<size_t>(c)];
+        p.cues_negated()[static_cast<size_t>(c)] = d.cues->negated[static_cast<size_t>(c)];
+      }
+    }
+    o.descriptions().push_back(p);
+  }
+  return o;
+}
+
+class ServiceObservations : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const data::PsiDataset& ds = tiny_dataset();
+    ASSERT_FALSE(ds.videos.empty());
+    auto fx = data::FeatureExtractor::fit(ds, data::Split::train, {});
+    ASSERT_TRUE(fx.ok()) << fx.status().to_string();
+    fx_ = std::make_unique<data::FeatureExtractor>(std::move(*fx));
+    bundle_ = observations_bundle(*fx_);
+    h_.use_model(bundle_);
+    h_.enable_observations();
+    // deadline off: a loaded machine must not turn answers EXPIRED (parity is what is tested).
+    ASSERT_TRUE(h_.start({"--workers", "2", "--deadline-ms", "0"}));
+  }
+  void TearDown() override {
+    EXPECT_TRUE(h_.service().send_signal(SIGTERM));
+    EXPECT_EQ(h_.service().wait_for_exit(30s), 0) << h_.service().output();
+    h_.stop_readers();
+    std::error_code ec;
+    std::filesystem::remove_all(bundle_, ec);
+  }
+
+  // The video with the most offline windows.
+  int busiest_video() const {
+    const data::PsiDataset& ds = tiny_dataset();
+    std::vector<int> n(ds.videos.size(), 0);
+    for (const auto& w : ds.windows) ++n[static_cast<size_t>(w.video)];
+    return static_cast<int>(std::max_element(n.begin(), n.end()) - n.begin());
+  }
+
+  // (track id, newest observed frame) -> the offline pipeline's p_cal, for every window of `video`.
+  std::map<std::pair<int, int>, float> offline_p_cal(int video) const {
+    const data::PsiDataset& ds = tiny_dataset();
+    const auto cache = fx_->prepare(ds.videos[static_cast<size_t>(video)]);
+    const int dims[3] = {fx_->schema().dim(Stream::attention), fx_->schema().dim(Stream::positional),
+                         fx_->schema().dim(Stream::situational)};
+    std::map<std::pair<int, int>, float> out;
+    auto ws = Workspace::create(h_.model(), 1);
+    EXPECT_TRUE(ws.ok());
+    std::vector<float> v[3];
+    for (int s = 0; s < 3; ++s) v[s].resize(static_cast<size_t>(dims[s]));
+    for (const data::SampleWindow& w : ds.windows) {
+      if (w.video != video) continue;
+      fx_->extract(data::WindowView(ds, w), cache, v[0].data(), v[1].data(), v[2].data());
+      const RawSample sample{v[0].data(), dims[0], v[1].data(), dims[1], v[2].data(), dims[2]};
+      PedestrianOutput o;
+      EXPECT_EQ(h_.model().infer(&sample, 1, *ws, &o), ErrorCode::ok);
+      EXPECT_EQ(o.status, ErrorCode::ok) << describe(o.error);
+      const int track = ds.videos[static_cast<size_t>(video)].segments[static_cast<size_t>(w.segment)].track_id;
+      out[{track, w.label_frame - 1}] = o.p_cal;
+    }
+    return out;
+  }
+
+  ServiceHarness h_;
+  std::unique_ptr<data::FeatureExtractor> fx_;
+  std::string bundle_;
+};
+
+TEST_F(ServiceObservations, EveryPCalOfASyntheticVideoEqualsTheOfflinePipelines) {
+  const data::PsiDataset& ds = tiny_dataset();
+  const int video = busiest_video();
+  const auto offline = offline_p_cal(video);
+  ASSERT_FALSE(offline.empty());
+
+  PsiVideoStream stream(ds.videos[static_cast<size_t>(video)]);
+  const int n_frames = stream.num_frames();
+  uint64_t stamp = 0;
+  for (int f = 0; f < n_frames; ++f) {
+    stamp = std::max(stamp + 1, now_ns());
+    ASSERT_TRUE(h_.write_observation(to_idl(stream.frame(f), 5, static_cast<uint64_t>(f + 1), stamp)));
+    std::this_thread::sleep_for(3ms);  // paced: the service's KEEP_LAST 4 reader must lose nothing
+  }
+  ASSERT_TRUE(h_.wait_for_answers(static_cast<size_t>(n_frames), 60s))
+      << h_.answer_count() << " of " << n_frames << " answered\n"
+      << h_.service().output();
+
+  size_t matched = 0, short_history = 0;
+  for (const msg::IntentFrame& a : h_.answers()) {
+    ASSERT_EQ(a.status(), msg::STATUS_OK) << a.status_message();
+    const int f = static_cast<int>(a.frame_seq()) - 1;
+    for (const msg::PedestrianIntent& p : a.pedestrians()) {
+      if (p.reason() == msg::REASON_INSUFFICIENT_HISTORY) {
+        EXPECT_EQ(p.decision(), msg::DECISION_ABSTAIN);
+        EXPECT_EQ(p.p_cal(), 0.5f);
+        ++short_history;
+        continue;
+      }
+      EXPECT_GE(f, 14) << "a window needs 15 frames";
+      const auto it = offline.find({static_cast<int>(p.track_id()), f});
+      if (it == offline.end()) continue;  // streaming-only window (no label frame offline)
+      EXPECT_NEAR(p.p_cal(), it->second, 1e-5) << "track " << p.track_id() << " frame " << f;
+      ++matched;
+    }
+  }
+  EXPECT_EQ(matched, offline.size()) << "every offline window of the video is answered";
+  EXPECT_GT(short_history, 0u);
+  std::printf("video %d: %d frames, %zu offline windows matched, %zu short-history rows\n", video, n_frames, matched,
+              short_history);
+}
+
+TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehicleNorAnother) {
+  const data::PsiDataset& ds = tiny_dataset();
+  const int video = busiest_video();
+  PsiVideoStream stream(ds.videos[static_cast<size_t>(video)]);
+  const int n_frames = std::min(stream.num_frames(), 40);
+  std::map<uint64_t, std::string> expected;  // frame_seq of vehicle 6 -> the message of a refusal
+  uint64_t stamp = 0, seq6 = 0;
+  for (int f = 0; f < n_frames; ++f) {
+    stamp = std::max(stamp + 1, now_ns());
+    const msg::ObservationFrame good = to_idl(stream.frame(f), 6, ++seq6, stamp);
+    if (f == 20 && !good.road_users().empty()) {
+      // Between two good frames: each bad kind once, each answered by name.
+      msg::ObservationFrame nan_box = good;
+      nan_box.frame_seq(++seq6);
+      nan_box.road_users()[0].box().x1(std::nanf(""));
+      expected[seq6] = "observation.road_users[0].box: x1 is not finite";
+      msg::ObservationFrame backwards = good;
+      backwards.frame_seq(++seq6);
+      backwards.frame_index(static_cast<uint64_t>(f - 5));
+      expected[seq6] = "frame_index";
+      msg::ObservationFrame bad_class = good;
+      bad_class.frame_seq(++seq6);
+      bad_class.road_users()[0].object_class(static_cast<msg::ObjectClass>(40));
+      expected[seq6] = "observation.road_users[0].object_class: 40 is not an ObjectClass";
+      msg::ObservationFrame other_class = good;  // a live track id reused by another class
+      other_class.frame_seq(++seq6);
+      const bool was_pedestrian = good.road_users()[0].object_class() == msg::OBJECT_PEDESTRIAN;
+      other_class.road_users()[0].object_class(was_pedestrian ? msg::OBJECT_CAR : msg::OBJECT_PEDESTRIAN);
+      expected[seq6] = "observation.road_users[0].type: track ";
+      for (msg::ObservationFrame* b : {&nan_box, &backwards, &bad_class, &other_class}) {
+        stamp = std::max(stamp + 1, now_ns());
+        b->source_stamp_ns(stamp);
+        ASSERT_TRUE(h_.write_observation(*b));
+        std::this_thread::sleep_for(3ms);
+      }
+      continue;  // frame f itself is not sent: the refused ones took no state, so this is a gap
+    }
+    ASSERT_TRUE(h_.write_observation(good));
+    // Another vehicle, same frames, all good.
+    ASSERT_TRUE(h_.write_observation(to_idl(stream.frame(f), 7, static_cast<uint64_t>(f + 1), stamp)));
+    std::this_thread::sleep_for(3ms);
+  }
+  const size_t total = static_cast<size_t>(seq6) + static_cast<size_t>(n_frames);
+  ASSERT_TRUE(h_.wait_for_answers(total - 1, 60s)) << h_.answer_count() << " of " << total - 1 << "\n"
+                                                   << h_.service().output();
+  size_t refused = 0;
+  for (const msg::IntentFrame& a : h_.answers()) {
+    const auto it = a.vehicle_id() == 6 ? expected.find(a.frame_seq()) : expected.end();
+    if (it != expected.end()) {
+      EXPECT_EQ(a.status(), msg::STATUS_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(a.status_message()).find(it->second), std::string::npos)
+          << a.status_message() << " should name " << it->second;
+      ++refused;
+    } else {
+      EXPECT_EQ(a.status(), msg::STATUS_OK)
+          << "vehicle " << a.vehicle_id() << " seq " << a.frame_seq() << ": " << a.status_message();
+    }
+  }
+  EXPECT_EQ(refused, expected.size());
+}
+
+}  // namespace
+}  // namespace curbside::testing
