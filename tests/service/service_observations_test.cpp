@@ -239,6 +239,7 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
   const int n_frames = std::min(stream.num_frames(), 40);
   std::map<uint64_t, std::string> expected;  // frame_seq of vehicle 6 -> the message of a refusal
   uint64_t stamp = 0, seq6 = 0;
+  size_t sent = 0;
   for (int f = 0; f < n_frames; ++f) {
     stamp = std::max(stamp + 1, now_ns());
     const msg::ObservationFrame good = to_idl(stream.frame(f), 6, ++seq6, stamp);
@@ -265,6 +266,7 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
         stamp = std::max(stamp + 1, now_ns());
         b->source_stamp_ns(stamp);
         ASSERT_TRUE(h_.write_observation(*b));
+        ++sent;
         std::this_thread::sleep_for(3ms);
       }
       continue;  // frame f itself is not sent: the refused ones took no state, so this is a gap
@@ -272,11 +274,10 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
     ASSERT_TRUE(h_.write_observation(good));
     // Another vehicle, same frames, all good.
     ASSERT_TRUE(h_.write_observation(to_idl(stream.frame(f), 7, static_cast<uint64_t>(f + 1), stamp)));
+    sent += 2;
     std::this_thread::sleep_for(3ms);
   }
-  const size_t total = static_cast<size_t>(seq6) + static_cast<size_t>(n_frames);
-  ASSERT_TRUE(h_.wait_for_answers(total - 1, 60s)) << h_.answer_count() << " of " << total - 1 << "\n"
-                                                   << h_.service().output();
+  ASSERT_TRUE(h_.wait_for_answers(sent, 60s)) << h_.answer_count() << " of " << sent << "\n" << h_.service().output();
   size_t refused = 0;
   for (const msg::IntentFrame& a : h_.answers()) {
     const auto it = a.vehicle_id() == 6 ? expected.find(a.frame_seq()) : expected.end();
