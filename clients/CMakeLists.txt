@@ -8,6 +8,7 @@ add_library(curbside_client
   frame_builder.cpp
   frame_validation.cpp
   load_step.cpp
+  observation_publisher.cpp
   planner_policy.cpp
   reader_match.cpp
   replay_plan.cpp
@@ -43,5 +44,6 @@ if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME client_unit_tests LABEL unit
     SOURCES planner_policy_test.cpp frame_validation_test.cpp frame_builder_test.cpp
             latency_stats_test.cpp answer_tally_test.cpp load_step_test.cpp reader_match_test.cpp
+            observation_publisher_test.cpp
     LIBS curbside::client curbside::synth)
 endif()

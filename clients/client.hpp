@@ -8,6 +8,7 @@
 #include "curbside/clients/feature_publisher.hpp"
 #include "curbside/clients/frame_builder.hpp"
 #include "curbside/clients/frame_dedup.hpp"
+#include "curbside/clients/observation_publisher.hpp"
 #include "curbside/clients/replay_plan.hpp"
 #include "curbside/clients/subscription.hpp"
 #include "curbside/data/psi_reader.hpp"

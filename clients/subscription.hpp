@@ -94,6 +94,7 @@ class Subscription {
 };
 
 inline constexpr const char* kFeaturesTopic = "curbside/features";
+inline constexpr const char* kObservationsTopic = "curbside/observations";
 inline constexpr const char* kIntentTopic = "curbside/intent";
 inline constexpr const char* kStatusTopic = "curbside/status";
 

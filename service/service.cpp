@@ -161,6 +161,8 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   wo.max_delay_us = config.max_delay_us;
   wo.queue_capacity = config.queue_capacity;
   wo.deadline_ms = config.deadline_ms;
+  wo.max_observed_vehicles = config.max_observed_vehicles;
+  wo.observed_vehicles = &s->observed_vehicles_;
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
@@ -437,6 +439,7 @@ void Service::housekeeping(int64_t now_ns) {
   const int evicted = vehicles_->evict([&](const VehicleState& v) { return now_ns - v.last_frame_ns > idle_ns; },
                                        [&](const VehicleState& v) {
                                          if (v.worker >= 0) --vehicles_per_worker_[static_cast<size_t>(v.worker)];
+                                         if (v.observed) observed_vehicles_.fetch_sub(1, std::memory_order_relaxed);
                                        });
   if (evicted > 0) {
     evicted_vehicles_.fetch_add(static_cast<uint64_t>(evicted), std::memory_order_relaxed);

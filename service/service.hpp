@@ -116,6 +116,7 @@ class Service {
   std::atomic<uint64_t> received_{0}, skipped_{0}, reloads_{0}, reload_failures_{0};
   std::atomic<uint64_t> refused_vehicles_{0}, evicted_vehicles_{0};
   std::atomic<int> active_vehicles_{0};
+  std::atomic<int> observed_vehicles_{0};  // vehicles with a track history (workers add, eviction subtracts)
   std::atomic<uint64_t> intent_rotations_{0};
 
   std::mutex status_mutex_;  // publish_status() from the status thread and shutdown()

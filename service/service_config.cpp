@@ -90,6 +90,8 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
       s = read_int(v, where, k, cfg.max_vehicles_per_writer);
     else if (k == "vehicle_idle_ms")
       s = read_int(v, where, k, cfg.vehicle_idle_ms);
+    else if (k == "max_observed_vehicles")
+      s = read_int(v, where, k, cfg.max_observed_vehicles);
     else if (k == "max_seq_jump")
       s = read_int(v, where, k, cfg.max_seq_jump);
     else if (k == "max_stamp_age_ms")
@@ -148,6 +150,7 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 0, c.max_vehicles));
   CURBSIDE_RETURN_IF_ERROR(check_range("vehicle_idle_ms", c.vehicle_idle_ms, 100, 3600000));
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_observed_vehicles", c.max_observed_vehicles, 0, c.max_vehicles));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_seq_jump", c.max_seq_jump, 1, 1 << 30));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_age_ms", c.max_stamp_age_ms, 1, 86400000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_skew_ms", c.max_stamp_skew_ms, 0, 86400000));
@@ -200,6 +203,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
+  int max_observed_vehicles = -1;
   int max_stamp_age_ms = -1, max_stamp_skew_ms = -1;
   bool no_mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
@@ -218,6 +222,8 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--max-vehicles", max_vehicles, "vehicles in the table at once");
   app.add_option("--max-vehicles-per-writer", max_vehicles_per_writer, "vehicles one features writer may hold");
   app.add_option("--vehicle-idle-ms", vehicle_idle_ms, "evict a vehicle silent this long");
+  app.add_option("--max-observed-vehicles", max_observed_vehicles,
+                 "vehicles with a track history (observations) at once");
   app.add_option("--max-seq-jump", max_seq_jump, "largest frame_seq step accepted from a vehicle");
   app.add_option("--max-stamp-age-ms", max_stamp_age_ms, "oldest source_stamp_ns accepted");
   app.add_option("--max-stamp-skew-ms", max_stamp_skew_ms, "furthest source_stamp_ns ahead of this clock accepted");
@@ -263,6 +269,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (max_vehicles >= 0) cfg.max_vehicles = max_vehicles;
   if (max_vehicles_per_writer >= 0) cfg.max_vehicles_per_writer = max_vehicles_per_writer;
   if (vehicle_idle_ms >= 0) cfg.vehicle_idle_ms = vehicle_idle_ms;
+  if (max_observed_vehicles >= 0) cfg.max_observed_vehicles = max_observed_vehicles;
   if (max_seq_jump >= 0) cfg.max_seq_jump = max_seq_jump;
   if (max_stamp_age_ms >= 0) cfg.max_stamp_age_ms = max_stamp_age_ms;
   if (max_stamp_skew_ms >= 0) cfg.max_stamp_skew_ms = max_stamp_skew_ms;

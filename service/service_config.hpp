@@ -36,6 +36,7 @@ struct ServiceConfig {
   int max_vehicles = 2048;          // vehicles in the table at once; a new one beyond is refused
   int max_vehicles_per_writer = 0;  // vehicles one features DataWriter may hold; 0 = half of max_vehicles
   int vehicle_idle_ms = 5000;       // a vehicle silent this long is evicted (unregistered on intent)
+  int max_observed_vehicles = 256;  // vehicles with a track history (0.9 MB each) at once; 0 = no observations
   int max_seq_jump = 1000;          // frame_seq further than this from the vehicle's last: INVALID_ARGUMENT
   int max_stamp_age_ms = 10000;     // source_stamp_ns older than this: INVALID_ARGUMENT (0 always is)
   int max_stamp_skew_ms = 1000;     // source_stamp_ns further ahead of our clock: INVALID_ARGUMENT

@@ -86,11 +86,24 @@ void Worker::featurise(FrameSlot& s) {
     stream_batch_fx_ = fx;
   }
   std::unique_ptr<ObservedVehicle>& ov = s.vehicle->observed;
+  const bool counted = !ov && options_.observed_vehicles;  // a new track history takes one of the cap
+  if (counted &&
+      options_.observed_vehicles->fetch_add(1, std::memory_order_relaxed) >= options_.max_observed_vehicles) {
+    options_.observed_vehicles->fetch_sub(1, std::memory_order_relaxed);
+    s.error = FrameError{};
+    s.error.field = FrameField::no_extractor;
+    s.message.clear();
+    s.message.append("observations: max_observed_vehicles = ");
+    s.message.append_int(options_.max_observed_vehicles).append(" vehicles already have a track history");
+    s.n_pedestrians = 0;
+    return;
+  }
   if (!ov || ov->generation.get() != model_.get()) {
     // The vehicle's first observation, or a reload (the history restarts with the new
     // extractor): allocates once per vehicle, never in its steady state.
     auto sx = data::StreamingExtractor::create(*fx, {});
     if (!sx) {  // only for bad options
+      if (counted) options_.observed_vehicles->fetch_sub(1, std::memory_order_relaxed);
       s.error.field = FrameField::no_extractor;
       s.message.clear();
       s.message.append(sx.status().message().c_str());

@@ -47,6 +47,10 @@ struct WorkerOptions {
   int max_delay_us = 200;
   int queue_capacity = 64;  // slots in this worker's pool
   int deadline_ms = 100;    // 0 = off
+  // Observations: vehicles with a track history at once, counted in *observed_vehicles (shared by
+  // every worker; the table's eviction decrements it). Null: no cap (tests).
+  int max_observed_vehicles = 0;
+  std::atomic<int>* observed_vehicles = nullptr;
 };
 
 struct WorkerStats {

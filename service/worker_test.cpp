@@ -418,3 +418,53 @@ TEST(WorkerObservations, ShortHistoryThenTheSameAnswersAsTheExtractorAndTheEngin
 
 }  // namespace
 }  // namespace curbside::service
+
+namespace curbside::service {
+namespace {
+
+// max_observed_vehicles bounds the track histories (0.9 MB each): a further vehicle's
+// observations are answered UNAVAILABLE naming the cap until an observed vehicle leaves.
+TEST(WorkerObservations, TrackHistoriesBeyondMaxObservedVehiclesAreRefusedUntilOneLeaves) {
+  auto registry = ModelRegistry::create(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
+  ASSERT_TRUE(registry.ok()) << registry.status().to_string();
+  const auto model = (*registry)->current();
+  testing::MemorySink sink;
+  std::atomic<int> observed{0};
+  WorkerOptions o;
+  o.max_delay_us = 0;
+  o.queue_capacity = 4;
+  o.deadline_ms = 0;
+  o.max_observed_vehicles = 1;
+  o.observed_vehicles = &observed;
+  Worker w(o, **registry, sink);
+  VehicleState a, b;
+  auto send = [&](VehicleState& v, uint32_t id, uint64_t seq) {
+    FrameSlot* s = w.acquire();
+    ASSERT_NE(s, nullptr);
+    msg::ObservationFrame ob = observation(id, seq);
+    translate_observation_frame(ob, *model, realtime_ns(), *s);
+    s->vehicle = &v;
+    w.submit(s);
+    ASSERT_EQ(w.step(100ms), 1);
+  };
+  send(a, 1, 1);
+  send(b, 2, 1);
+  auto got = sink.got();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].status(), msg::STATUS_OK);
+  EXPECT_EQ(got[1].status(), msg::STATUS_UNAVAILABLE);
+  EXPECT_EQ(std::string(got[1].status_message()),
+            "observations: max_observed_vehicles = 1 vehicles already have a track history");
+  EXPECT_EQ(observed.load(), 1);
+  // Vehicle 1 leaves the table (what VehicleTable's eviction and the service's on_evict do).
+  a.observed.reset();
+  observed.fetch_sub(1);
+  send(b, 2, 2);
+  got = sink.got();
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[2].status(), msg::STATUS_OK) << got[2].status_message();
+  EXPECT_EQ(observed.load(), 1);
+}
+
+}  // namespace
+}  // namespace curbside::service

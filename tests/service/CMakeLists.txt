@@ -9,5 +9,5 @@ add_dependencies(service_overload_test curbsided)
 curbside_add_dds_test(NAME service_intake_test SOURCES service_intake_test.cpp LIBS ${service_test_libs} TIMEOUT 180)
 add_dependencies(service_intake_test curbsided)
 curbside_add_dds_test(NAME service_observations_test SOURCES service_observations_test.cpp
-                      LIBS ${service_test_libs} curbside::data curbside::synth TIMEOUT 180)
+                      LIBS ${service_test_libs} curbside::client curbside::synth TIMEOUT 180)
 add_dependencies(service_observations_test curbsided)

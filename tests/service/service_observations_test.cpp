@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/clients/observation_publisher.hpp"
 #include "curbside/data/feature_extractor.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/model/bundle.hpp"
@@ -87,47 +88,13 @@ uint64_t now_ns() {
           .count());
 }
 
-// What a vehicle would publish for one extractor frame (clients/ will own this: issue 24 item 5).
+// What a vehicle publishes for one extractor frame, stamped now (the service's stamp window).
 msg::ObservationFrame to_idl(const data::ObservationFrame& f, uint32_t vehicle, uint64_t seq, uint64_t stamp_ns) {
+  data::ObservationFrame stamped = f;
+  stamped.stamp_ns = static_cast<int64_t>(stamp_ns);
   msg::ObservationFrame o;
-  o.vehicle_id(vehicle);
-  o.frame_seq(seq);
-  o.source_stamp_ns(stamp_ns);
-  o.frame_index(static_cast<uint64_t>(f.frame_index));
-  o.has_ego_speed(f.ego_speed_kmh.has_value());
-  o.ego_speed_kmh(f.ego_speed_kmh.value_or(0.0f));
-  for (int i = 0; i < f.n_decisions; ++i) {
-    msg::DecisionVote v;
-    v.speed(static_cast<msg::SpeedVote>(f.decisions[i].speed));
-    v.direction(static_cast<msg::DirectionVote>(f.decisions[i].direction));
-    o.decisions().push_back(v);
-  }
-  for (int i = 0; i < f.n_road_users; ++i) {
-    const data::RoadUser& u = f.road_users[i];
-    msg::ObservedRoadUser r;
-    r.track_id(static_cast<uint32_t>(u.track_id));
-    r.object_class(static_cast<msg::ObjectClass>(u.type));
-    r.box().x1(u.box.x1);
-    r.box().y1(u.box.y1);
-    r.box().x2(u.box.x2);
-    r.box().y2(u.box.y2);
-    o.road_users().push_back(r);
-  }
-  for (int i = 0; i < f.n_descriptions; ++i) {
-    const data::ObservedDescription& d = f.descriptions[i];
-    msg::PedestrianDescription p;
-    p.track_id(static_cast<uint32_t>(d.track_id));
-    p.describer_id(d.describer_id);
-    p.text(std::string(d.text));
-    p.has_cues(d.cues.has_value());
-    if (d.cues) {
-      for (int c = 0; c < data::kNumDescriptionCues; ++c) {
-        p.cues_stated()[static_cast<size_t>(c)] = d.cues->stated[static_cast<size_t>(c)];
-        p.cues_negated()[static_cast<size_t>(c)] = d.cues->negated[static_cast<size_t>(c)];
-      }
-    }
-    o.descriptions().push_back(p);
-  }
+  const Status s = client::ObservationPublisher::to_sample(vehicle, seq, stamped, o);
+  EXPECT_TRUE(s.ok()) << s.to_string();
   return o;
 }
 
