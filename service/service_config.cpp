@@ -150,7 +150,8 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 0, c.max_vehicles));
   CURBSIDE_RETURN_IF_ERROR(check_range("vehicle_idle_ms", c.vehicle_idle_ms, 100, 3600000));
-  CURBSIDE_RETURN_IF_ERROR(check_range("max_observed_vehicles", c.max_observed_vehicles, 0, c.max_vehicles));
+  // Above max_vehicles it changes nothing (the table bounds it), so the default fits any table.
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_observed_vehicles", c.max_observed_vehicles, 0, 1 << 20));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_seq_jump", c.max_seq_jump, 1, 1 << 30));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_age_ms", c.max_stamp_age_ms, 1, 86400000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_skew_ms", c.max_stamp_skew_ms, 0, 86400000));

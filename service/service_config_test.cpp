@@ -84,6 +84,17 @@ TEST(ServiceConfig, OutOfRangeValueNamesKeyAndRange) {
   EXPECT_NE(o.message.find("max_batch: 8 is outside 64..4096"), std::string::npos) << o.message;
 }
 
+TEST(ServiceConfig, MaxObservedVehiclesDefaultsTo256AndFitsAnyTable) {
+  LoadOutcome o;
+  auto c = load({"--model", "m", "--profile", "p.xml", "--max-vehicles", "12"}, &o);
+  ASSERT_TRUE(c.ok()) << o.message;  // 256 > 12 is allowed: the table bounds it
+  EXPECT_EQ(c->max_observed_vehicles, 256);
+  EXPECT_EQ(c->observations_topic, "curbside/observations");
+  auto d = load({"--model", "m", "--profile", "p.xml", "--max-observed-vehicles", "3"}, &o);
+  ASSERT_TRUE(d.ok()) << o.message;
+  EXPECT_EQ(d->max_observed_vehicles, 3);
+}
+
 TEST(ServiceConfig, OwnershipStrengthIsSharedUnlessGiven) {
   LoadOutcome o;
   auto plain = load({"--model", "m", "--profile", "p.xml"}, &o);
