@@ -6,12 +6,12 @@ namespace curbside::client {
 
 void ReaderMatch::before(const msg::ServiceStatus& s) {
   uint32_t& b = baseline_[s.instance_id().to_string()];
-  b = std::max(b, s.features_publishers());
+  b = std::max(b, count(s));
 }
 
 void ReaderMatch::after(const msg::ServiceStatus& s, uint64_t matched_ns) {
   if (s.stamp_ns() <= matched_ns) return;
-  latest_[s.instance_id().to_string()] = s.features_publishers();
+  latest_[s.instance_id().to_string()] = count(s);
 }
 
 bool ReaderMatch::done() const { return !latest_.empty() && waiting_for().empty(); }

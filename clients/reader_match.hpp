@@ -18,6 +18,11 @@ namespace curbside::client {
 
 class ReaderMatch {
  public:
+  // Which writers to count: features writers (features_publishers) or, for an
+  // ObservationPublisher, observations writers (observations_publishers).
+  enum class Topic { features, observations };
+  explicit ReaderMatch(Topic topic = Topic::features) : topic_(topic) {}
+
   // A status received before the writer was created: its instance's baseline count.
   void before(const msg::ServiceStatus& s);
   // A status received once the writer saw its match at `matched_ns` (older stamps are ignored).
@@ -31,6 +36,10 @@ class ReaderMatch {
  private:
   std::map<std::string, uint32_t> baseline_;  // instance -> features_publishers before
   std::map<std::string, uint32_t> latest_;    // instance -> features_publishers after the match
+  Topic topic_;
+  uint32_t count(const msg::ServiceStatus& s) const {
+    return topic_ == Topic::features ? s.features_publishers() : s.observations_publishers();
+  }
 };
 
 }  // namespace curbside::client

@@ -49,3 +49,21 @@ TEST(ReaderMatch, TheBaselineIsTheLargestCountSeenBefore) {
 
 }  // namespace
 }  // namespace curbside::client
+
+namespace curbside::client {
+namespace {
+
+TEST(ReaderMatch, AnObservationsWriterCountsObservationsPublishersOnly) {
+  ReaderMatch m(ReaderMatch::Topic::observations);
+  msg::ServiceStatus before = status("a", 100, 5);  // five features writers, no observations writer
+  m.before(before);
+  msg::ServiceStatus after = status("a", 300, 6);  // one more features writer: not ours
+  m.after(after, 200);
+  EXPECT_FALSE(m.done());
+  after.observations_publishers(1);
+  m.after(after, 200);
+  EXPECT_TRUE(m.done());
+}
+
+}  // namespace
+}  // namespace curbside::client

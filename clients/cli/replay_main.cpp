@@ -1,7 +1,10 @@
 // curbside-replay: replays a PSI-format tree (real or synthetic) as live vehicles. Features are
 // computed with the bundle's extractor state; one frame per vehicle per tick at the dataset's
 // 30 fps (x --speed, or --as-fast-as-possible). Progress on stderr, a summary on stdout.
+// --observations sends every video frame's raw observations instead (curbside/observations,
+// ObservationPublisher) and the service computes the features; no bundle is needed.
 //   curbside-replay --model BUNDLE --data TREE --vehicles 2 --speed 1 --duration-s 20
+//   curbside-replay --observations --data TREE --vehicles 2
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -15,9 +18,11 @@
 #include "curbside/clients/client_participant.hpp"
 #include "curbside/clients/feature_publisher.hpp"
 #include "curbside/clients/frame_builder.hpp"
+#include "curbside/clients/observation_publisher.hpp"
 #include "curbside/clients/reader_match.hpp"
 #include "curbside/clients/replay_plan.hpp"
 #include "curbside/clients/subscription.hpp"
+#include "curbside/data/psi_observation_stream.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/dds/probe_frames.hpp"
 #include "curbside/model/bundle.hpp"
@@ -77,6 +82,131 @@ bool wait_for_reader_match(curbside::client::StatusSubscriber::Handle& statuses,
   return match.done();
 }
 
+struct Pacing {
+  double speed = 1.0, duration_s = 0.0;
+  bool afap = false, loop = false, quiet = false;
+  long max_frames = 0;
+};
+
+// --observations: vehicle v plays videos v, v+N, ... (shared when there are fewer videos than
+// vehicles), every frame, restamped with the clock; each new video starts 1000 frame indices
+// after the last one, so the service sees a gap in every track (and evicts the old ones).
+int replay_observations(const curbside::data::PsiDataset& ds, int vehicles, const Pacing& pace,
+                        curbside::client::ObservationPublisher& pub) {
+  using curbside::data::ObservationFrame;
+  const int n_videos = static_cast<int>(ds.videos.size());
+  struct Vehicle {
+    std::vector<int> videos;
+    size_t video = 0;
+    int frame = 0;
+    int64_t base = 0, last_stamp = 0;
+    uint64_t seq = 0;
+    std::unique_ptr<curbside::data::PsiObservationStream> stream;
+  };
+  std::vector<Vehicle> vs(static_cast<size_t>(vehicles));
+  for (int v = 0; v < vehicles; ++v) {
+    for (int i = v % n_videos; i < n_videos; i += vehicles) vs[static_cast<size_t>(v)].videos.push_back(i);
+  }
+  long frames = 0, pedestrians = 0, refused = 0, tick = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0;
+  const auto period = std::chrono::duration<double>(1.0 / (30.0 * pace.speed));
+  bool done = false;
+  while (!done && !g_stop) {
+    done = true;
+    for (size_t v = 0; v < vs.size() && !g_stop; ++v) {
+      Vehicle& x = vs[v];
+      if (!x.stream || x.frame >= x.stream->num_frames()) {
+        if (x.stream) {
+          x.base += x.stream->num_frames() + 1000;
+          ++x.video;
+        }
+        if (x.video >= x.videos.size()) {
+          if (!pace.loop) continue;
+          x.video = 0;
+        }
+        x.stream =
+            std::make_unique<curbside::data::PsiObservationStream>(ds.videos[static_cast<size_t>(x.videos[x.video])]);
+        x.frame = 0;
+      }
+      done = false;
+      ObservationFrame f = x.stream->frame(x.frame++);
+      f.frame_index += x.base;
+      x.last_stamp = std::max(x.last_stamp + 1, static_cast<int64_t>(curbside::dds::now_ns()));
+      f.stamp_ns = x.last_stamp;
+      if (auto st = pub.publish(static_cast<uint32_t>(v), ++x.seq, f); !st.ok()) {
+        ++refused;
+        std::fprintf(stderr, "curbside-replay: vehicle %zu: %s\n", v, st.to_string().c_str());
+        continue;
+      }
+      ++frames;
+      for (int i = 0; i < f.n_road_users; ++i)
+        pedestrians += f.road_users[i].type == curbside::data::ObjectType::pedestrian;
+      if (pace.max_frames > 0 && frames >= pace.max_frames) {
+        done = true;
+        break;
+      }
+    }
+    ++tick;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - t0).count();
+    if (pace.duration_s > 0 && elapsed >= pace.duration_s) break;
+    if (!pace.quiet && now - last_progress > std::chrono::seconds(1)) {
+      last_progress = now;
+      std::fprintf(stderr, "replay: %ld observations, %ld pedestrians, %d vehicles, %.0f s\n", frames, pedestrians,
+                   vehicles, elapsed);
+    }
+    if (!pace.afap && !done) {
+      std::this_thread::sleep_until(t0 +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * tick));
+    }
+  }
+  if (!pub.wait_for_acknowledgments(std::chrono::milliseconds(5000))) {
+    std::fprintf(stderr, "curbside-replay: not every observation was acknowledged within 5 s\n");
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("replay: %ld observations, %ld pedestrians, %d vehicles, %.1f s, %ld refused\n", frames, pedestrians,
+              vehicles, elapsed, refused);
+  return refused > 0 ? 1 : 0;
+}
+
+struct Network {
+  std::string profile;
+  int domain = -1;
+  std::vector<std::string> partitions;
+  double wait_match_s = 15.0;
+};
+
+int replay_observations_main(const std::string& data_root, const curbside::data::ReaderOptions& ro, int vehicles,
+                             const Pacing& pace, const Network& net) {
+  auto ds = curbside::data::read_psi_tree(data_root, ro);
+  if (!ds) return fail(ds.status());
+  if (ds->videos.empty()) return fail(curbside::invalid_argument(data_root + ": no video in the selected splits"));
+  auto participant =
+      curbside::client::make_client_participant({"curbside-replay", net.profile, net.domain, net.partitions});
+  if (!participant) return fail(participant.status());
+  const auto wait_match = std::chrono::milliseconds(static_cast<long>(net.wait_match_s * 1000));
+  auto statuses = curbside::client::StatusSubscriber::create(**participant);
+  if (!statuses) return fail(statuses.status());
+  curbside::client::ReaderMatch reader_match(curbside::client::ReaderMatch::Topic::observations);
+  std::vector<curbside::msg::ServiceStatus> seen;
+  (*statuses)->poll(seen, std::chrono::milliseconds(1500));
+  for (const auto& st : seen) reader_match.before(st);
+  auto pub = curbside::client::ObservationPublisher::create(**participant);
+  if (!pub) return fail(pub.status());
+  if (!(*pub)->wait_for_matched(1, wait_match)) {
+    return fail(curbside::unavailable("no service matched curbside/observations within " +
+                                      std::to_string(net.wait_match_s) + " s"));
+  }
+  if (!wait_for_reader_match(**statuses, reader_match, curbside::dds::now_ns(), wait_match)) {
+    std::fprintf(stderr,
+                 "curbside-replay: no status says the service's observations reader matched this writer "
+                 "(waiting for: %s); the first observations may be lost\n",
+                 reader_match.waiting_for().empty() ? "any status" : reader_match.waiting_for().c_str());
+  }
+  return replay_observations(*ds, vehicles, pace, **pub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,9 +214,11 @@ int main(int argc, char** argv) {
   std::string model, data_root, split = "all", dump_csv, profile;
   int vehicles = 1, domain = -1;
   double speed = 1.0, duration_s = 0.0, wait_match_s = 15.0;
-  bool afap = false, loop = false, quiet = false;
+  bool afap = false, loop = false, quiet = false, observations = false;
   long max_frames = 0;
-  app.add_option("--model", model, "model bundle (extractor state and schema hash)")->required();
+  app.add_option("--model", model, "model bundle (extractor state and schema hash); not with --observations");
+  app.add_flag("--observations", observations,
+               "send raw per-frame observations (curbside/observations); the service computes the features");
   app.add_option("--data", data_root, "PSI-format tree (curbside-synth output or real PSI)")->required();
   app.add_option("--split", split, "train, val, test or all");
   app.add_option("--vehicles", vehicles, "simulated vehicles; videos are mapped onto them round-robin")
@@ -118,6 +250,10 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (observations)
+    return replay_observations_main(data_root, ro, vehicles, {speed, duration_s, afap, loop, quiet, max_frames},
+                                    {profile, domain, partitions, wait_match_s});
+  if (model.empty()) return std::fprintf(stderr, "curbside-replay: --model is required (see --help)\n"), 2;
 
   auto bundle = curbside::load_bundle(model);
   if (!bundle) return fail(bundle.status());

@@ -1,63 +1,8 @@
-// Replays a PSI video as the ObservationFrames a vehicle would have pushed, one per frame id:
-// the frame's cv objects as road users, its speed and driving votes, and for every target
-// pedestrian inside one of its segments the annotators' extended descriptions at that frame
-// (describer id = the annotator's index in the segment). Frame f is stamped f * 1/30 s.
-//   PsiVideoStream stream(dataset.videos[0]);
-//   for (int f = 0; f < stream.num_frames(); ++f) ASSERT_TRUE(sx.push(stream.frame(f), out).ok());
-// Thread safety: one stream per thread; frame()'s result lives until the next call.
+// The streaming tests' name for data::PsiObservationStream (data/psi_observation_stream.hpp).
 #pragma once
 
-#include <vector>
-
-#include "curbside/data/psi_sample.hpp"
-#include "curbside/data/streaming_extractor_frame.hpp"
+#include "curbside/data/psi_observation_stream.hpp"
 
 namespace curbside::testing {
-
-class PsiVideoStream {
- public:
-  explicit PsiVideoStream(const data::PsiVideo& video) : video_(&video) {}
-
-  int num_frames() const { return static_cast<int>(video_->frames.size()); }
-
-  const data::ObservationFrame& frame(int f) {
-    const data::VideoFrame& vf = video_->frames[static_cast<size_t>(f)];
-    users_ = vf.objects;
-    decisions_.clear();
-    for (const data::DrivingVote& d : vf.driving) decisions_.push_back({d.speed, d.direction});
-    descriptions_.clear();
-    for (const data::PedestrianSegment& s : video_->segments) {
-      if (f < s.frame_ids.front() || f > s.frame_ids.back()) continue;
-      const size_t pos = static_cast<size_t>(f - s.frame_ids.front());
-      for (size_t a = 0; a < s.annotators.size(); ++a) {
-        const data::TextId id = s.annotators[a].description[pos];
-        if (id == data::kNoText) continue;
-        data::ObservedDescription d;
-        d.track_id = s.track_id;
-        d.describer_id = static_cast<uint32_t>(a);
-        d.text = video_->text(id);
-        descriptions_.push_back(d);
-      }
-    }
-    frame_ = data::ObservationFrame{};
-    frame_.stamp_ns = static_cast<int64_t>(f) * 33'333'333 + 1;
-    frame_.frame_index = f;
-    frame_.ego_speed_kmh = vf.speed_kmh;
-    frame_.decisions = decisions_.data();
-    frame_.n_decisions = static_cast<int>(decisions_.size());
-    frame_.road_users = users_.data();
-    frame_.n_road_users = static_cast<int>(users_.size());
-    frame_.descriptions = descriptions_.data();
-    frame_.n_descriptions = static_cast<int>(descriptions_.size());
-    return frame_;
-  }
-
- private:
-  const data::PsiVideo* video_;
-  std::vector<data::RoadUser> users_;
-  std::vector<data::ObservedDecision> decisions_;
-  std::vector<data::ObservedDescription> descriptions_;
-  data::ObservationFrame frame_;
-};
-
+using PsiVideoStream = data::PsiObservationStream;
 }  // namespace curbside::testing
