@@ -111,6 +111,43 @@ TEST(ClientsPipeline, PlannerDecisionsEqualThePolicyOverOfflineInference) {
   EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
 }
 
+// replay --observations -> curbsided (which featurises them) -> planner: every observation is
+// answered OK and decided once; its pedestrians are first INSUFFICIENT_HISTORY, later decided.
+TEST(ClientsPipeline, ReplayedObservationsAreAnsweredAndDecidedOnce) {
+  const auto& f = fixtures();
+  auto service = start_service(f.bundle, {"--deadline-ms", "0"});
+  ASSERT_TRUE(service);
+  auto planner = ChildProcess::spawn({build_binary("curbside-planner"), "--model", f.bundle, "--format", "json"});
+  ASSERT_TRUE(planner.ok());
+  ASSERT_TRUE(wait_for_output(**planner, "service matched", std::chrono::seconds(30))) << (*planner)->output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::string replay_out;
+  ASSERT_EQ(run_tool({build_binary("curbside-replay"), "--observations", "--data", f.tree, "--vehicles", "2", "--speed",
+                      "1", "--max-frames", "120", "--quiet"},
+                     &replay_out),
+            0)
+      << replay_out;
+  EXPECT_NE(replay_out.find("replay: 120 observations"), std::string::npos) << replay_out;
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_TRUE((*planner)->send_signal(SIGTERM));
+  ASSERT_EQ((*planner)->wait_for_exit(std::chrono::seconds(20)), 0) << (*planner)->output();
+  size_t frames_ok = 0, pedestrians = 0;
+  nlohmann::json summary;
+  for (const auto& j : json_lines((*planner)->output())) {
+    if (j["type"] == "summary") summary = j;
+    if (j["type"] != "decision") continue;
+    EXPECT_EQ(j["status"], "OK") << j.dump();
+    ++frames_ok;
+    pedestrians += j["pedestrians"].size();
+  }
+  EXPECT_EQ(frames_ok, 120u) << summary.dump();
+  EXPECT_GT(pedestrians, 0u);
+  ASSERT_TRUE(summary.is_object()) << (*planner)->output();
+  EXPECT_EQ(summary["duplicates"], 0);
+  service->send_signal(SIGTERM);
+  EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
+}
+
 // The example of docs/clients.md, run for real: one frame of PSI observations in, the answer out.
 TEST(ClientsPipeline, TheDocumentedExamplePublishesAFrameAndPrintsTheAnswer) {
   const auto& f = fixtures();
