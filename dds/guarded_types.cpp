@@ -53,6 +53,42 @@ bool holds(const std::atomic<const void*> (&objects)[N], const void* data) noexc
   return false;
 }
 
+// The decode path both keyed guarded types share. `verdict` is the prescan's. A key object (Fast
+// DDS computing the instance) gets only the key, from set_key(header_ok); a refused sample goes to
+// the first newcomer bucket (getKey) and is dropped when taken. A well-formed sample is decoded by
+// decode() (the generated code; a throw or false means Fast CDR disagreed with the prescan: dropped).
+// A refused one with an intact header keeps it (keep_header()) and is delivered with
+// last_refusal saying why; anything else is dropped and counted.
+template <typename Decode, typename SetKey, typename KeepHeader>
+bool guarded_decode(CdrVerdict verdict, bool is_key, const void* data, const SerializedPayload_t& payload,
+                    Decode decode, SetKey set_key, KeepHeader keep_header, CdrVerdict& last_refusal,
+                    CdrVerdict& last_undecodable, std::atomic<uint64_t>& undecodable) {
+  if (is_key) {
+    set_key(verdict.header_ok);
+    t_refused_key = verdict.header_ok ? nullptr : data;
+    return true;
+  }
+  last_refusal = CdrVerdict{};
+  if (verdict.problem == CdrProblem::none) {
+    try {
+      if (decode()) return true;
+    } catch (...) {
+      // Fall through: the prescan passed it, so this is Fast CDR disagreeing with it.
+    }
+    verdict = CdrVerdict{};
+    verdict.problem = CdrProblem::truncated;
+    verdict.got = payload.length;
+  }
+  if (verdict.header_ok) {
+    keep_header();
+    last_refusal = verdict;
+    return true;
+  }
+  last_undecodable = verdict;
+  undecodable.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
 }  // namespace
 
 GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
@@ -75,37 +111,19 @@ bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept { r
 bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* data) {
   auto* frame = static_cast<msg::FeatureFrame*>(data);
   FeatureFrameHeader header;
-  CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
-  if (is_key_object(data)) {
-    // Fast DDS needs only the key here, and ignores the result: a refused sample goes to the
-    // first newcomer bucket and is dropped when taken.
-    frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
-    t_refused_key = verdict.header_ok ? nullptr : data;
-    return true;
-  }
-  last_refusal_ = CdrVerdict{};
-  if (verdict.problem == CdrProblem::none) {
-    try {
-      if (msg::FeatureFramePubSubType::deserialize(payload, data)) return true;
-    } catch (...) {
-      // Fall through: the prescan passed it, so this is Fast CDR disagreeing with it.
-    }
-    verdict = CdrVerdict{};
-    verdict.problem = CdrProblem::truncated;
-    verdict.got = payload->length;
-  }
-  if (verdict.header_ok) {
-    frame->vehicle_id(header.vehicle_id);
-    frame->frame_seq(header.frame_seq);
-    frame->source_stamp_ns(header.source_stamp_ns);
-    frame->schema_hash(header.schema_hash);
-    frame->pedestrians().clear();
-    last_refusal_ = verdict;
-    return true;
-  }
-  last_undecodable_ = verdict;
-  undecodable_.fetch_add(1, std::memory_order_relaxed);
-  return false;
+  const CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
+  return guarded_decode(
+      verdict, is_key_object(data), data, *payload,
+      [&] { return msg::FeatureFramePubSubType::deserialize(payload, data); },
+      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
+      [&] {
+        frame->vehicle_id(header.vehicle_id);
+        frame->frame_seq(header.frame_seq);
+        frame->source_stamp_ns(header.source_stamp_ns);
+        frame->schema_hash(header.schema_hash);
+        frame->pedestrians().clear();
+      },
+      last_refusal_, last_undecodable_, undecodable_);
 }
 
 bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
@@ -137,36 +155,20 @@ bool GuardedObservationFrameType::is_key_object(const void* data) const noexcept
 bool GuardedObservationFrameType::deserialize(SerializedPayload_t* payload, void* data) {
   auto* frame = static_cast<msg::ObservationFrame*>(data);
   ObservationFrameHeader header;
-  CdrVerdict verdict = prescan_observation_frame(payload->data, payload->length, m_typeSize, &header);
-  if (is_key_object(data)) {
-    frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
-    t_refused_key = verdict.header_ok ? nullptr : data;
-    return true;
-  }
-  last_refusal_ = CdrVerdict{};
-  if (verdict.problem == CdrProblem::none) {
-    try {
-      if (msg::ObservationFramePubSubType::deserialize(payload, data)) return true;
-    } catch (...) {
-      // Fall through: Fast CDR disagreeing with the prescan.
-    }
-    verdict = CdrVerdict{};
-    verdict.problem = CdrProblem::truncated;
-    verdict.got = payload->length;
-  }
-  if (verdict.header_ok) {
-    frame->vehicle_id(header.vehicle_id);
-    frame->frame_seq(header.frame_seq);
-    frame->source_stamp_ns(header.source_stamp_ns);
-    frame->decisions().clear();
-    frame->road_users().clear();
-    frame->descriptions().clear();
-    last_refusal_ = verdict;
-    return true;
-  }
-  last_undecodable_ = verdict;
-  undecodable_.fetch_add(1, std::memory_order_relaxed);
-  return false;
+  const CdrVerdict verdict = prescan_observation_frame(payload->data, payload->length, m_typeSize, &header);
+  return guarded_decode(
+      verdict, is_key_object(data), data, *payload,
+      [&] { return msg::ObservationFramePubSubType::deserialize(payload, data); },
+      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
+      [&] {
+        frame->vehicle_id(header.vehicle_id);
+        frame->frame_seq(header.frame_seq);
+        frame->source_stamp_ns(header.source_stamp_ns);
+        frame->decisions().clear();
+        frame->road_users().clear();
+        frame->descriptions().clear();
+      },
+      last_refusal_, last_undecodable_, undecodable_);
 }
 
 bool GuardedObservationFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
