@@ -19,13 +19,13 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/clients/client_test_tree.hpp"
 #include "curbside/clients/observation_publisher.hpp"
 #include "curbside/data/feature_extractor.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/model/bundle.hpp"
 #include "curbside/model/random_bundle.hpp"
 #include "curbside/model/workspace.hpp"
-#include "curbside/synth/synth_tree.hpp"
 #include "tests/service/service_harness.hpp"
 #include "tests/streaming/psi_video_stream.hpp"
 
@@ -38,27 +38,8 @@ std::string test_dir(const std::string& name) {
   return std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/service_observations_" + name;
 }
 
-const data::PsiDataset& tiny_dataset() {
-  static const data::PsiDataset ds = [] {
-    const std::string d = test_dir("tiny_tree");
-    if (!std::filesystem::exists(d)) {
-      const std::string mine = d + ".part." + std::to_string(::getpid());
-      data::synth::SynthConfig cfg;
-      cfg.preset = "tiny";
-      cfg.seed = 7;
-      cfg.shared_dir = CURBSIDE_SHARED_DIR;
-      auto s = data::synth::write_synthetic_tree(cfg, mine);
-      EXPECT_TRUE(s.ok()) << s.status().to_string();
-      std::error_code ec;
-      std::filesystem::rename(mine, d, ec);  // another process got there first: use theirs
-      std::filesystem::remove_all(mine, ec);
-    }
-    auto r = data::read_psi_tree(d);
-    EXPECT_TRUE(r.ok()) << r.status().to_string();
-    return r.ok() ? std::move(*r) : data::PsiDataset{};
-  }();
-  return ds;
-}
+// The clients' synthetic tiny tree (written once under the build tree, shared by processes).
+const data::PsiDataset& tiny_dataset() { return client::testing::tiny_dataset(); }
 
 // A random-weights bundle with the real schema and an extractor fitted on the tree's training
 // split; scalers wide enough that no real feature is out of the engine's input range.
