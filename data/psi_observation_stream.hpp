@@ -5,7 +5,7 @@
 // replay restamps it with the clock) and has frame_index f. Used by curbside-replay
 // --observations and the streaming parity tests.
 //   PsiObservationStream stream(dataset.videos[0]);
-//   for (int f = 0; f < stream.num_frames(); ++f) ASSERT_TRUE(sx.push(stream.frame(f), out).ok());
+//   for (int f = 0; f < stream.num_frames(); ++f) Status s = sx.push(stream.frame(f), out);
 // Thread safety: one stream per thread; frame()'s result lives until the next call.
 #pragma once
 
