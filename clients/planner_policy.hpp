@@ -27,7 +27,7 @@ enum class Action : int { go = 0, caution = 1, yield = 2 };  // ordered: larger 
 // Why the action was taken (the first rule of the table that fired).
 enum class Rule : int {
   crossing,   // decision CROSS (p_cal >= the model's threshold)                -> YIELD
-  abstained,  // decision ABSTAIN, reason OUT_OF_DISTRIBUTION                    -> YIELD
+  abstained,  // decision ABSTAIN, reason OUT_OF_DISTRIBUTION or INSUFFICIENT_HISTORY -> YIELD
   ambiguous,  // decision ABSTAIN, reason AMBIGUOUS (in distribution, low confidence) -> YIELD
   uncertain,  // p_cal >= caution_p_cal                                         -> CAUTION
   anomalous,  // kl_percentile >= caution_kl_percentile or d2_class_percentile >= caution_d2_class_percentile -> CAUTION

@@ -15,6 +15,80 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 // key's deserialize() on the same thread, and sends it to the first newcomer bucket.
 thread_local const void* t_refused_key = nullptr;
 
+// Instance handle of an InstanceSlots instance: never all zeros (that is HANDLE_NIL).
+void slot_handle(uint32_t bucket, InstanceHandle_t* handle) noexcept {
+  for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
+  handle->value[0] = 0xcb;
+  handle->value[12] = static_cast<uint8_t>(bucket >> 24);
+  handle->value[13] = static_cast<uint8_t>(bucket >> 16);
+  handle->value[14] = static_cast<uint8_t>(bucket >> 8);
+  handle->value[15] = static_cast<uint8_t>(bucket);
+}
+
+int64_t steady_now_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// createData()/deleteData() bookkeeping of the objects Fast DDS decodes keys into.
+template <size_t N>
+void remember(std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (auto& slot : objects) {
+    const void* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, data)) break;
+  }
+}
+template <size_t N>
+void forget(std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (auto& slot : objects) {
+    const void* expected = data;
+    if (slot.compare_exchange_strong(expected, nullptr)) break;
+  }
+}
+template <size_t N>
+bool holds(const std::atomic<const void*> (&objects)[N], const void* data) noexcept {
+  for (const auto& slot : objects) {
+    if (slot.load(std::memory_order_relaxed) == data) return true;
+  }
+  return false;
+}
+
+// The decode path both keyed guarded types share. `verdict` is the prescan's. A key object (Fast
+// DDS computing the instance) gets only the key, from set_key(header_ok); a refused sample goes to
+// the first newcomer bucket (getKey) and is dropped when taken. A well-formed sample is decoded by
+// decode() (the generated code; a throw or false means Fast CDR disagreed with the prescan: dropped).
+// A refused one with an intact header keeps it (keep_header()) and is delivered with
+// last_refusal saying why; anything else is dropped and counted.
+template <typename Decode, typename SetKey, typename KeepHeader>
+bool guarded_decode(CdrVerdict verdict, bool is_key, const void* data, const SerializedPayload_t& payload,
+                    Decode decode, SetKey set_key, KeepHeader keep_header, CdrVerdict& last_refusal,
+                    CdrVerdict& last_undecodable, std::atomic<uint64_t>& undecodable) {
+  if (is_key) {
+    set_key(verdict.header_ok);
+    t_refused_key = verdict.header_ok ? nullptr : data;
+    return true;
+  }
+  last_refusal = CdrVerdict{};
+  if (verdict.problem == CdrProblem::none) {
+    try {
+      if (decode()) return true;
+    } catch (...) {
+      // Fall through: the prescan passed it, so this is Fast CDR disagreeing with it.
+    }
+    verdict = CdrVerdict{};
+    verdict.problem = CdrProblem::truncated;
+    verdict.got = payload.length;
+  }
+  if (verdict.header_ok) {
+    keep_header();
+    last_refusal = verdict;
+    return true;
+  }
+  last_undecodable = verdict;
+  undecodable.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
 }  // namespace
 
 GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
@@ -23,76 +97,86 @@ GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcom
 
 void* GuardedFeatureFrameType::createData() {
   void* data = msg::FeatureFramePubSubType::createData();
-  for (auto& slot : key_objects_) {
-    const void* expected = nullptr;
-    if (slot.compare_exchange_strong(expected, data)) break;
-  }
+  remember(key_objects_, data);
   return data;
 }
 
 void GuardedFeatureFrameType::deleteData(void* data) {
-  for (auto& slot : key_objects_) {
-    const void* expected = data;
-    if (slot.compare_exchange_strong(expected, nullptr)) break;
-  }
+  forget(key_objects_, data);
   msg::FeatureFramePubSubType::deleteData(data);
 }
 
-bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept {
-  for (const auto& slot : key_objects_) {
-    if (slot.load(std::memory_order_relaxed) == data) return true;
-  }
-  return false;
-}
+bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
 
 bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* data) {
   auto* frame = static_cast<msg::FeatureFrame*>(data);
   FeatureFrameHeader header;
-  CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
-  if (is_key_object(data)) {
-    // Fast DDS needs only the key here, and ignores the result: a refused sample goes to the
-    // first newcomer bucket and is dropped when taken.
-    frame->vehicle_id(verdict.header_ok ? header.vehicle_id : 0u);
-    t_refused_key = verdict.header_ok ? nullptr : data;
-    return true;
-  }
-  last_refusal_ = CdrVerdict{};
-  if (verdict.problem == CdrProblem::none) {
-    try {
-      if (msg::FeatureFramePubSubType::deserialize(payload, data)) return true;
-    } catch (...) {
-      // Fall through: the prescan passed it, so this is Fast CDR disagreeing with it.
-    }
-    verdict = CdrVerdict{};
-    verdict.problem = CdrProblem::truncated;
-    verdict.got = payload->length;
-  }
-  if (verdict.header_ok) {
-    frame->vehicle_id(header.vehicle_id);
-    frame->frame_seq(header.frame_seq);
-    frame->source_stamp_ns(header.source_stamp_ns);
-    frame->schema_hash(header.schema_hash);
-    frame->pedestrians().clear();
-    last_refusal_ = verdict;
-    return true;
-  }
-  last_undecodable_ = verdict;
-  undecodable_.fetch_add(1, std::memory_order_relaxed);
-  return false;
+  const CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
+  return guarded_decode(
+      verdict, is_key_object(data), data, *payload,
+      [&] { return msg::FeatureFramePubSubType::deserialize(payload, data); },
+      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
+      [&] {
+        frame->vehicle_id(header.vehicle_id);
+        frame->frame_seq(header.frame_seq);
+        frame->source_stamp_ns(header.source_stamp_ns);
+        frame->schema_hash(header.schema_hash);
+        frame->pedestrians().clear();
+      },
+      last_refusal_, last_undecodable_, undecodable_);
 }
 
 bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
-  const int64_t now_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  const uint32_t bucket = data == t_refused_key
-                              ? instances_.slots()
-                              : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), now_ns);
-  for (uint8_t i = 0; i < 16; ++i) handle->value[i] = 0;
-  handle->value[0] = 0xcb;  // never all zeros: that is HANDLE_NIL
-  handle->value[12] = static_cast<uint8_t>(bucket >> 24);
-  handle->value[13] = static_cast<uint8_t>(bucket >> 16);
-  handle->value[14] = static_cast<uint8_t>(bucket >> 8);
-  handle->value[15] = static_cast<uint8_t>(bucket);
+  const uint32_t bucket =
+      data == t_refused_key
+          ? instances_.slots()
+          : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), steady_now_ns());
+  slot_handle(bucket, handle);
+  return true;
+}
+
+GuardedObservationFrameType::GuardedObservationFrameType(uint32_t slots, uint32_t newcomer_buckets,
+                                                         int64_t slot_idle_ns, uint64_t seed)
+    : instances_(slots, newcomer_buckets, slot_idle_ns, seed) {}
+
+void* GuardedObservationFrameType::createData() {
+  void* data = msg::ObservationFramePubSubType::createData();
+  remember(key_objects_, data);
+  return data;
+}
+
+void GuardedObservationFrameType::deleteData(void* data) {
+  forget(key_objects_, data);
+  msg::ObservationFramePubSubType::deleteData(data);
+}
+
+bool GuardedObservationFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
+
+bool GuardedObservationFrameType::deserialize(SerializedPayload_t* payload, void* data) {
+  auto* frame = static_cast<msg::ObservationFrame*>(data);
+  ObservationFrameHeader header;
+  const CdrVerdict verdict = prescan_observation_frame(payload->data, payload->length, m_typeSize, &header);
+  return guarded_decode(
+      verdict, is_key_object(data), data, *payload,
+      [&] { return msg::ObservationFramePubSubType::deserialize(payload, data); },
+      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
+      [&] {
+        frame->vehicle_id(header.vehicle_id);
+        frame->frame_seq(header.frame_seq);
+        frame->source_stamp_ns(header.source_stamp_ns);
+        frame->decisions().clear();
+        frame->road_users().clear();
+        frame->descriptions().clear();
+      },
+      last_refusal_, last_undecodable_, undecodable_);
+}
+
+bool GuardedObservationFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
+  const uint32_t bucket =
+      data == t_refused_key
+          ? instances_.slots()
+          : instances_.instance_of(static_cast<msg::ObservationFrame*>(data)->vehicle_id(), steady_now_ns());
+  slot_handle(bucket, handle);
   return true;
 }
 

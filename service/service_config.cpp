@@ -90,6 +90,8 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
       s = read_int(v, where, k, cfg.max_vehicles_per_writer);
     else if (k == "vehicle_idle_ms")
       s = read_int(v, where, k, cfg.vehicle_idle_ms);
+    else if (k == "max_observed_vehicles")
+      s = read_int(v, where, k, cfg.max_observed_vehicles);
     else if (k == "max_seq_jump")
       s = read_int(v, where, k, cfg.max_seq_jump);
     else if (k == "max_stamp_age_ms")
@@ -100,6 +102,8 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
       s = read_int(v, where, k, cfg.ownership_strength);
     else if (k == "features_topic")
       s = read_string(v, where, k, cfg.features_topic);
+    else if (k == "observations_topic")
+      s = read_string(v, where, k, cfg.observations_topic);
     else if (k == "features_reader_profile")
       s = read_string(v, where, k, cfg.features_reader_profile);
     else if (k == "intent_topic")
@@ -146,6 +150,8 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles", c.max_vehicles, 1, 1 << 20));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_vehicles_per_writer", c.max_vehicles_per_writer, 0, c.max_vehicles));
   CURBSIDE_RETURN_IF_ERROR(check_range("vehicle_idle_ms", c.vehicle_idle_ms, 100, 3600000));
+  // Above max_vehicles it changes nothing (the table bounds it), so the default fits any table.
+  CURBSIDE_RETURN_IF_ERROR(check_range("max_observed_vehicles", c.max_observed_vehicles, 0, 1 << 20));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_seq_jump", c.max_seq_jump, 1, 1 << 30));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_age_ms", c.max_stamp_age_ms, 1, 86400000));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_stamp_skew_ms", c.max_stamp_skew_ms, 0, 86400000));
@@ -160,11 +166,10 @@ Status validate(const ServiceConfig& c) {
   if (c.instance_id.empty() || c.instance_id.size() > msg::MAX_NAME_CHARS) {
     return invalid_argument("instance_id: must be 1.." + std::to_string(msg::MAX_NAME_CHARS) + " characters");
   }
-  const std::pair<const char*, const std::string*> topics[] = {{"features_topic", &c.features_topic},
-                                                               {"intent_topic", &c.intent_topic},
-                                                               {"status_topic", &c.status_topic},
-                                                               {"control_topic", &c.control_topic},
-                                                               {"ros2_intent_topic", &c.ros2_intent_topic}};
+  const std::pair<const char*, const std::string*> topics[] = {
+      {"features_topic", &c.features_topic}, {"observations_topic", &c.observations_topic},
+      {"intent_topic", &c.intent_topic},     {"status_topic", &c.status_topic},
+      {"control_topic", &c.control_topic},   {"ros2_intent_topic", &c.ros2_intent_topic}};
   for (const auto& [key, value] : topics) {
     if (value->empty()) return invalid_argument(std::string(key) + ": must not be empty");
   }
@@ -199,6 +204,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
+  int max_observed_vehicles = -1;
   int max_stamp_age_ms = -1, max_stamp_skew_ms = -1;
   bool no_mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
@@ -217,6 +223,8 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--max-vehicles", max_vehicles, "vehicles in the table at once");
   app.add_option("--max-vehicles-per-writer", max_vehicles_per_writer, "vehicles one features writer may hold");
   app.add_option("--vehicle-idle-ms", vehicle_idle_ms, "evict a vehicle silent this long");
+  app.add_option("--max-observed-vehicles", max_observed_vehicles,
+                 "vehicles with a track history (observations) at once");
   app.add_option("--max-seq-jump", max_seq_jump, "largest frame_seq step accepted from a vehicle");
   app.add_option("--max-stamp-age-ms", max_stamp_age_ms, "oldest source_stamp_ns accepted");
   app.add_option("--max-stamp-skew-ms", max_stamp_skew_ms, "furthest source_stamp_ns ahead of this clock accepted");
@@ -262,6 +270,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (max_vehicles >= 0) cfg.max_vehicles = max_vehicles;
   if (max_vehicles_per_writer >= 0) cfg.max_vehicles_per_writer = max_vehicles_per_writer;
   if (vehicle_idle_ms >= 0) cfg.vehicle_idle_ms = vehicle_idle_ms;
+  if (max_observed_vehicles >= 0) cfg.max_observed_vehicles = max_observed_vehicles;
   if (max_seq_jump >= 0) cfg.max_seq_jump = max_seq_jump;
   if (max_stamp_age_ms >= 0) cfg.max_stamp_age_ms = max_stamp_age_ms;
   if (max_stamp_skew_ms >= 0) cfg.max_stamp_skew_ms = max_stamp_skew_ms;

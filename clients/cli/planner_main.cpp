@@ -62,7 +62,16 @@ const char* decision_name(msg::Decision d) {
   return d == msg::DECISION_CROSS ? "CROSS" : d == msg::DECISION_NO_CROSS ? "NO_CROSS" : "ABSTAIN";
 }
 const char* reason_name(msg::DecisionReason r) {
-  return r == msg::REASON_CONFIDENT ? "CONFIDENT" : r == msg::REASON_AMBIGUOUS ? "AMBIGUOUS" : "OUT_OF_DISTRIBUTION";
+  switch (r) {
+    case msg::REASON_CONFIDENT:
+      return "CONFIDENT";
+    case msg::REASON_AMBIGUOUS:
+      return "AMBIGUOUS";
+    case msg::REASON_INSUFFICIENT_HISTORY:
+      return "INSUFFICIENT_HISTORY";
+    default:
+      return "OUT_OF_DISTRIBUTION";
+  }
 }
 
 int64_t steady_ms() {

@@ -17,7 +17,13 @@ namespace curbside::planning {
 namespace {
 
 const std::string kBin = std::string(CURBSIDE_BINARY_DIR) + "/bin/";
-const std::string kDir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/eval_planner_cli";
+// CTest runs each test of this file in a process of its own, in parallel: each gets its own
+// folder, named after the test, so one process never removes another's draw.
+const std::string& work_dir() {
+  static const std::string dir = std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/eval_planner_cli/" +
+                                 ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return dir;
+}
 
 int run(const std::string& command, const std::string& log) {
   const int rc = std::system((command + " > " + log + " 2>&1").c_str());
@@ -32,16 +38,17 @@ std::string text_of(const std::string& path) {
 // One tiny draw, featurised and answered once for every test of this file.
 const std::string& draw() {
   static const std::string ready = [] {
-    std::filesystem::remove_all(kDir);
-    std::filesystem::create_directories(kDir);
-    const std::string log = kDir + "/prepare.log";
+    std::filesystem::remove_all(work_dir());
+    std::filesystem::create_directories(work_dir());
+    const std::string log = work_dir() + "/prepare.log";
     for (const std::string& c :
-         {kBin + "curbside-synth --preset tiny --seed 3 --out " + kDir + "/tree",
-          kBin + "curbside-synth --preset tiny --seed 4 --out " + kDir + "/other",
-          kBin + "curbside-demo-bundle --data " + kDir + "/tree --out " + kDir + "/bundle",
-          kBin + "curbside-data extract " + kDir + "/tree --out " + kDir + "/features --state " + kDir + "/bundle",
-          kBin + "curbside-infer --model " + kDir + "/bundle --input " + kDir + "/features --output " + kDir +
-              "/infer.csv"}) {
+         {kBin + "curbside-synth --preset tiny --seed 3 --out " + work_dir() + "/tree",
+          kBin + "curbside-synth --preset tiny --seed 4 --out " + work_dir() + "/other",
+          kBin + "curbside-demo-bundle --data " + work_dir() + "/tree --out " + work_dir() + "/bundle",
+          kBin + "curbside-data extract " + work_dir() + "/tree --out " + work_dir() + "/features --state " +
+              work_dir() + "/bundle",
+          kBin + "curbside-infer --model " + work_dir() + "/bundle --input " + work_dir() + "/features --output " +
+              work_dir() + "/infer.csv"}) {
       if (run(c, log) != 0) return c + ": " + text_of(log);
     }
     return std::string();
@@ -51,9 +58,9 @@ const std::string& draw() {
 
 TEST(EvalPlannerCli, ScoresEveryPolicyAndWritesTheReportAndFigures) {
   ASSERT_EQ(draw(), "");
-  const std::string out = kDir + "/out", log = kDir + "/run.log";
-  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
-                    "/infer.csv --tree " + kDir + "/tree --out " + out + " --replicates 20",
+  const std::string out = work_dir() + "/out", log = work_dir() + "/run.log";
+  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + work_dir() + "/features --predictions " + work_dir() +
+                    "/infer.csv --tree " + work_dir() + "/tree --out " + out + " --replicates 20",
                 log),
             0)
       << text_of(log);
@@ -78,15 +85,15 @@ TEST(EvalPlannerCli, ScoresEveryPolicyAndWritesTheReportAndFigures) {
 
 TEST(EvalPlannerCli, FitsAPolicyFileThePlannerLoadsAndScoresItWithEachRuleToggled) {
   ASSERT_EQ(draw(), "");
-  const std::string out = kDir + "/fit", log = kDir + "/fit.log", file = kDir + "/bundle/policy.json";
+  const std::string out = work_dir() + "/fit", log = work_dir() + "/fit.log", file = work_dir() + "/bundle/policy.json";
   std::filesystem::remove(file);
-  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
-                    "/infer.csv --model " + kDir + "/bundle --fit-policy " + file + " --target-false-yield 0.3 --out " +
-                    out + " --replicates 0",
+  ASSERT_EQ(run(kBin + "curbside-eval-planner --features " + work_dir() + "/features --predictions " + work_dir() +
+                    "/infer.csv --model " + work_dir() + "/bundle --fit-policy " + file +
+                    " --target-false-yield 0.3 --out " + out + " --replicates 0",
                 log),
             0)
       << text_of(log);
-  auto policy = client::resolve_policy("", kDir + "/bundle");  // what curbside-planner --model BUNDLE reads
+  auto policy = client::resolve_policy("", work_dir() + "/bundle");  // what curbside-planner --model BUNDLE reads
   ASSERT_TRUE(policy) << policy.status().to_string();
   EXPECT_EQ(policy->source, file);
   const nlohmann::json f = nlohmann::json::parse(text_of(file));
@@ -98,7 +105,7 @@ TEST(EvalPlannerCli, FitsAPolicyFileThePlannerLoadsAndScoresItWithEachRuleToggle
   EXPECT_TRUE(j["groups"]["all"].contains("served, without the out-of-distribution rule"));
   EXPECT_TRUE(j["rules"].contains("Curbside policy (served)"));
   // --policy FILE scores that file; it and --fit-policy exclude each other (exit 2).
-  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
+  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + work_dir() + "/features --predictions " + work_dir() +
                     "/infer.csv --policy " + file + " --out " + out + "2 --replicates 0",
                 log),
             0)
@@ -112,12 +119,12 @@ TEST(EvalPlannerCli, FitsAPolicyFileThePlannerLoadsAndScoresItWithEachRuleToggle
 
 TEST(EvalPlannerCli, RefusesTheSidecarOfAnotherDraw) {
   ASSERT_EQ(draw(), "");
-  const std::string log = kDir + "/other.log";
-  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + kDir + "/features --predictions " + kDir +
-                    "/infer.csv --tree " + kDir + "/other --out " + kDir + "/never --replicates 0",
+  const std::string log = work_dir() + "/other.log";
+  EXPECT_EQ(run(kBin + "curbside-eval-planner --features " + work_dir() + "/features --predictions " + work_dir() +
+                    "/infer.csv --tree " + work_dir() + "/other --out " + work_dir() + "/never --replicates 0",
                 log),
             1);
-  EXPECT_NE(text_of(log).find(kDir + "/other/synthetic_truth.json"), std::string::npos) << text_of(log);
+  EXPECT_NE(text_of(log).find(work_dir() + "/other/synthetic_truth.json"), std::string::npos) << text_of(log);
   EXPECT_NE(text_of(log).find("(another draw?)"), std::string::npos) << text_of(log);
 }
 
