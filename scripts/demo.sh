@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # scripts/demo.sh — the Curbside demo (`./curbside demo` calls it): curbsided with the default
-# model, two simulated vehicles replaying synthetic PSI-format scenes, and the planner's live view
+# model, two simulated vehicles replaying synthetic PSI-format scenes as the raw per-frame
+# observations a live vehicle sends (boxes, speed, descriptions; the service computes the
+# features), and the planner's live view
 # (a table on a TTY, JSON lines otherwise), then a summary. Loopback only; stops everything it
 # started (about 30 s) and exits 0 on success.
 #   scripts/demo.sh [BUNDLE_DIR]        (or CURBSIDE_MODEL=BUNDLE_DIR; default model/default)
@@ -62,13 +64,13 @@ PIDS+=($!)
 SVC=$!
 wait_for "$WORK/curbsided.log" "curbsided: READY" 30 || { cat "$WORK/curbsided.log" >&2; exit 1; }
 
-say "starting the planner; then two vehicles replay the scenes at 30 fps for ${SECONDS_REPLAY} s"
+say "starting the planner; then two vehicles stream the scenes' observations at 30 fps for ${SECONDS_REPLAY} s"
 "$BIN/curbside-planner" --model "$MODEL" --duration-s $(( SECONDS_REPLAY + 40 )) 2>"$WORK/planner.err" &
 PLANNER=$!
 PIDS+=($PLANNER)
 wait_for "$WORK/planner.err" "service matched" 30 || { cat "$WORK/planner.err" >&2; exit 1; }
 
-"$BIN/curbside-replay" --model "$MODEL" --data "$WORK/scenes" --vehicles 2 --loop --duration-s "$SECONDS_REPLAY" \
+"$BIN/curbside-replay" --observations --data "$WORK/scenes" --vehicles 2 --loop --duration-s "$SECONDS_REPLAY" \
   >"$WORK/replay.log" 2>&1 &
 REPLAY=$!
 PIDS+=($REPLAY)
@@ -80,7 +82,7 @@ wait "$PLANNER" || rc=$?
 kill -TERM "$SVC" 2>/dev/null || true
 wait "$SVC" || rc=$?
 echo >&2
-grep -v '^replay: .*frames/s per vehicle' "$WORK/replay.log" >&2 || true
+grep -v '^replay: .* s$' "$WORK/replay.log" >&2 || true
 grep 'planner summary' "$WORK/planner.err" >&2 || true
 say "curbsided: $(tail -n 1 "$WORK/curbsided.log")"
 if [[ $rc -eq 0 ]]; then say "done"; else say "FAILED (exit $rc)"; fi
