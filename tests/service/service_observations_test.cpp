@@ -34,6 +34,15 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// One vehicle's observations are paced so that the service's KEEP_LAST 4 reader loses none: 3 ms
+// apart in Release; at the vehicles' own 30 Hz under a sanitizer, where featurising a frame takes
+// many times longer (at 3 ms, ThreadSanitizer's service answered 363 of 434 and 10 of 82).
+#ifdef CURBSIDE_SANITIZED  // set by the build in sanitizer trees (cmake/CurbsideTesting.cmake)
+constexpr auto kObservationPace = 33ms;
+#else
+constexpr auto kObservationPace = 3ms;
+#endif
+
 std::string test_dir(const std::string& name) {
   return std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/service_observations_" + name;
 }
@@ -150,7 +159,7 @@ TEST_F(ServiceObservations, EveryPCalOfASyntheticVideoEqualsTheOfflinePipelines)
   for (int f = 0; f < n_frames; ++f) {
     stamp = std::max(stamp + 1, now_ns());
     ASSERT_TRUE(h_.write_observation(to_idl(stream.frame(f), 5, static_cast<uint64_t>(f + 1), stamp)));
-    std::this_thread::sleep_for(3ms);  // paced: the service's KEEP_LAST 4 reader must lose nothing
+    std::this_thread::sleep_for(kObservationPace);
   }
   ASSERT_TRUE(h_.wait_for_answers(static_cast<size_t>(n_frames), 60s))
       << h_.answer_count() << " of " << n_frames << " answered\n"
@@ -215,7 +224,7 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
         b->source_stamp_ns(stamp);
         ASSERT_TRUE(h_.write_observation(*b));
         ++sent;
-        std::this_thread::sleep_for(3ms);
+        std::this_thread::sleep_for(kObservationPace);
       }
       continue;  // frame f itself is not sent: the refused ones took no state, so this is a gap
     }
@@ -223,7 +232,7 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
     // Another vehicle, same frames, all good.
     ASSERT_TRUE(h_.write_observation(to_idl(stream.frame(f), 7, static_cast<uint64_t>(f + 1), stamp)));
     sent += 2;
-    std::this_thread::sleep_for(3ms);
+    std::this_thread::sleep_for(kObservationPace);
   }
   ASSERT_TRUE(h_.wait_for_answers(sent, 60s)) << h_.answer_count() << " of " << sent << "\n" << h_.service().output();
   size_t refused = 0;
