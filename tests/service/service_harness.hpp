@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -134,6 +135,9 @@ class ServiceHarness {
       return ::testing::AssertionFailure() << "the service's observations reader never matched our writer:\n"
                                            << service_->output();
     }
+    if (observations_enabled_ && !warm_up_observations(30s)) {
+      return ::testing::AssertionFailure() << "no warm-up observation was ever answered:\n" << service_->output();
+    }
     return ::testing::AssertionSuccess();
   }
 
@@ -158,6 +162,9 @@ class ServiceHarness {
             .count()));
     return f;
   }
+
+  // Answers to this vehicle are the warm-up's: they are not among answers().
+  static constexpr uint32_t kWarmUpVehicle = 4000000000u;
 
   ::testing::AssertionResult write_observation(const msg::ObservationFrame& f) {
     Status s = observations_->write(f);
@@ -275,10 +282,38 @@ class ServiceHarness {
       mirrored.clear();
       mirror_->take(mirrored);
       std::lock_guard<std::mutex> lock(mutex_);
-      answers_.insert(answers_.end(), got.begin(), got.end());
+      for (msg::IntentFrame& a : got) {
+        if (a.vehicle_id() == kWarmUpVehicle) {
+          warm_up_answered_ = true;
+        } else {
+          answers_.push_back(std::move(a));
+        }
+      }
       mirror_count_ += mirrored.size();
       if (mirrored_.size() < 10000) mirrored_.insert(mirrored_.end(), mirrored.begin(), mirrored.end());
     }
+  }
+  // Observations of an empty scene on kWarmUpVehicle until one is answered. Under
+  // ThreadSanitizer the first samples on a newly matched link reached the service's reader
+  // together, about 250 ms late, so its KEEP_LAST history kept only the newest and the first
+  // frames of the stream were lost before the service could see them; a test that counts every
+  // frame starts after that.
+  bool warm_up_observations(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    msg::ObservationFrame f;
+    f.vehicle_id(kWarmUpVehicle);
+    for (uint64_t seq = 1; std::chrono::steady_clock::now() < until; ++seq) {
+      f.frame_seq(seq);
+      f.frame_index(seq);
+      f.source_stamp_ns(static_cast<uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+              .count()));
+      if (!observations_->write(f).ok()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (warm_up_answered_) return true;
+    }
+    return false;
   }
   void status_loop() {
     std::vector<msg::ServiceStatus> got;
@@ -308,6 +343,7 @@ class ServiceHarness {
   std::thread intent_thread_, status_thread_;
   std::mutex mutex_;
   std::vector<msg::IntentFrame> answers_;
+  bool warm_up_answered_ = false;
   std::vector<curbside_msgs::msg::dds_::IntentFrame_> mirrored_;
   size_t mirror_count_ = 0;
   std::vector<msg::ServiceStatus> statuses_;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -42,6 +43,27 @@ constexpr auto kObservationPace = 33ms;
 #else
 constexpr auto kObservationPace = 3ms;
 #endif
+
+// The frame_seqs of `vehicle` in [1, last] that no answer carries, for a failure message:
+// where in the stream a loss sits (start, middle, tail) tells discovery from intake.
+std::string unanswered(const std::vector<msg::IntentFrame>& answers, uint32_t vehicle, uint64_t last) {
+  std::set<uint64_t> seen;
+  for (const auto& a : answers)
+    if (a.vehicle_id() == vehicle) seen.insert(a.frame_seq());
+  std::string out;
+  for (uint64_t s = 1; s <= last; ++s)
+    if (!seen.count(s)) out += (out.empty() ? "" : " ") + std::to_string(s);
+  return "unanswered frame_seqs of vehicle " + std::to_string(vehicle) + ": " + (out.empty() ? "none" : out);
+}
+
+// The service's own counts, from its latest status: a loss the service saw is `skipped`.
+std::string service_counts(const std::vector<msg::ServiceStatus>& statuses) {
+  if (statuses.empty()) return "no status received";
+  const msg::ServiceStatus& st = statuses.back();
+  return "service: received " + std::to_string(st.received()) + ", answered " + std::to_string(st.answered()) +
+         ", skipped " + std::to_string(st.skipped()) + ", shed " + std::to_string(st.shed()) + ", middleware_dropped " +
+         std::to_string(st.middleware_dropped());
+}
 
 std::string test_dir(const std::string& name) {
   return std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/service_observations_" + name;
@@ -162,7 +184,8 @@ TEST_F(ServiceObservations, EveryPCalOfASyntheticVideoEqualsTheOfflinePipelines)
     std::this_thread::sleep_for(kObservationPace);
   }
   ASSERT_TRUE(h_.wait_for_answers(static_cast<size_t>(n_frames), 60s))
-      << h_.answer_count() << " of " << n_frames << " answered\n"
+      << h_.answer_count() << " of " << n_frames << " answered; "
+      << unanswered(h_.answers(), 5, static_cast<uint64_t>(n_frames)) << "; " << service_counts(h_.statuses()) << "\n"
       << h_.service().output();
 
   size_t matched = 0, short_history = 0;
@@ -234,7 +257,10 @@ TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehi
     sent += 2;
     std::this_thread::sleep_for(kObservationPace);
   }
-  ASSERT_TRUE(h_.wait_for_answers(sent, 60s)) << h_.answer_count() << " of " << sent << "\n" << h_.service().output();
+  ASSERT_TRUE(h_.wait_for_answers(sent, 60s))
+      << h_.answer_count() << " of " << sent << " answered; " << unanswered(h_.answers(), 6, seq6) << "; "
+      << unanswered(h_.answers(), 7, static_cast<uint64_t>(n_frames)) << "; " << service_counts(h_.statuses()) << "\n"
+      << h_.service().output();
   size_t refused = 0;
   for (const msg::IntentFrame& a : h_.answers()) {
     const auto it = a.vehicle_id() == 6 ? expected.find(a.frame_seq()) : expected.end();
