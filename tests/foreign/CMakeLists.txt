@@ -77,3 +77,25 @@ target_compile_definitions(foreign_fuzz_test PRIVATE
   CURBSIDE_FOREIGN_RSS_GROWTH_MIB=${foreign_rss_growth_mib}
   CURBSIDE_FOREIGN_MAX_LATENCY_S=${foreign_max_latency_s}
   CURBSIDE_FOREIGN_ALLOW_SHED=${foreign_allow_shed})
+
+# A producer that is not Curbside (issue 24, README.md "The foreign producer"):
+# curbside-foreign-producer, a Cyclone DDS C program on the same idlc types, publishes a script of
+# raw observations at 30 Hz and logs the answers; foreign_observations_test compares every p_cal
+# with the offline pipeline's. Built like the fuzz program, and uninstrumented under
+# ThreadSanitizer for the same reason.
+add_executable(curbside-foreign-producer producer/main.c producer/script.c producer/answers.c)
+set_target_properties(curbside-foreign-producer PROPERTIES
+  C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON
+  RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+target_compile_options(curbside-foreign-producer PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(curbside-foreign-producer PRIVATE curbside_foreign_idl m)
+if(CURBSIDE_SANITIZE STREQUAL "thread")
+  target_compile_options(curbside-foreign-producer PRIVATE -fno-sanitize=thread)
+  target_link_options(curbside-foreign-producer PRIVATE -fno-sanitize=thread)
+endif()
+
+curbside_add_dds_test(NAME foreign_observations_test SOURCES foreign_observations_test.cpp
+  LIBS curbside::service curbside::model curbside::client curbside::synth TIMEOUT 120)
+add_dependencies(foreign_observations_test curbsided curbside-foreign-producer)
+target_compile_definitions(foreign_observations_test PRIVATE
+  CURBSIDE_FOREIGN_CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclone_loopback.xml")
