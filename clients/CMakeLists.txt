@@ -37,8 +37,9 @@ if(CURBSIDE_BUILD_VIZ)
   curbside_client_tool(curbside-viz cli/viz_main.cpp curbside_window_figure opencv_imgcodecs opencv_videoio)
 endif()
 
-# The example of docs/clients.md (included there verbatim): built in CI so it stays true.
+# The examples of docs/clients.md (included there verbatim): built in CI so they stay true.
 curbside_client_tool(curbside-example-publish-and-listen examples/publish_and_listen.cpp)
+curbside_client_tool(curbside-example-live-observations examples/live_observations.cpp)
 
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME client_unit_tests LABEL unit

@@ -15,5 +15,7 @@ add_subdirectory(package)
 if(NOT CURBSIDE_SANITIZE)
   add_test(NAME lint_format COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-format")
   add_test(NAME lint_usage_lines COMMAND python3 "${PROJECT_SOURCE_DIR}/scripts/check-usage-lines" "${PROJECT_SOURCE_DIR}")
-  set_tests_properties(lint_format lint_usage_lines PROPERTIES LABELS lint TIMEOUT 120)
+  # docs/clients.md shows the example programs of clients/examples/ verbatim.
+  add_test(NAME lint_doc_examples COMMAND python3 "${PROJECT_SOURCE_DIR}/scripts/check-doc-examples" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(lint_format lint_usage_lines lint_doc_examples PROPERTIES LABELS lint TIMEOUT 120)
 endif()

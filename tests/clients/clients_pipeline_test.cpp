@@ -193,5 +193,21 @@ TEST(ClientsPipeline, TheDocumentedExamplePublishesAFrameAndPrintsTheAnswer) {
   EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
 }
 
+// The live producer of docs/clients.md: raw observations of one walking pedestrian at 30 Hz; the
+// service answers ABSTAIN / INSUFFICIENT_HISTORY until the track holds 15 frames, then decides.
+TEST(ClientsPipeline, TheDocumentedLiveProducerGetsDecisionsOnceTheTrackHoldsAWindow) {
+  const auto& f = fixtures();
+  auto service = start_service(f.bundle);
+  ASSERT_TRUE(service);
+  std::string out;
+  EXPECT_EQ(run_tool({build_binary("curbside-example-live-observations")}, &out), 0) << out;
+  EXPECT_NE(out.find("track 7: p_cal 0.500 ABSTAIN (INSUFFICIENT_HISTORY)"), std::string::npos)
+      << "short history first:\n"
+      << out;
+  EXPECT_NE(out.find("frame 90 track 7: p_cal"), std::string::npos) << "the last frame answered:\n" << out;
+  service->send_signal(SIGTERM);
+  EXPECT_EQ(service->wait_for_exit(std::chrono::seconds(20)), 0);
+}
+
 }  // namespace
 }  // namespace curbside::testing
