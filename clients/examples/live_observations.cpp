@@ -18,7 +18,8 @@ int main() {
   std::atomic<int> decided{0};  // answers once the track holds a window (15 frames)
   auto intent = client::IntentSubscriber::create(**net, [&decided](const msg::IntentFrame& f) {
     for (const auto& p : f.pedestrians()) {
-      if (p.decision() > msg::DECISION_ABSTAIN || p.reason() > msg::REASON_INSUFFICIENT_HISTORY) continue;  // any peer may write
+      // Any peer may write on the topic: print only what the enums hold.
+      if (p.decision() > msg::DECISION_ABSTAIN || p.reason() > msg::REASON_INSUFFICIENT_HISTORY) continue;
       std::printf("frame %llu track %u: p_cal %.3f %s (%s)\n", static_cast<unsigned long long>(f.frame_seq()),
                   p.track_id(), p.p_cal(), kDecision[p.decision()], kReason[p.reason()]);
       if (p.reason() != msg::REASON_INSUFFICIENT_HISTORY) ++decided;
@@ -29,7 +30,7 @@ int main() {
   if (!intent || !pub || !(*pub)->wait_for_matched(1, patience) || !(*intent)->wait_for_matched(1, patience)) {
     return std::fprintf(stderr, "no service\n"), 1;
   }
-  for (int64_t n = 0; n < 90; ++n) {  // 3 s of camera frames, as a tracker reports them
+  for (int64_t n = 0; n < 90; ++n) {                        // 3 s of camera frames, as a tracker reports them
     const float x = 300.0f + 4.0f * static_cast<float>(n);  // walking right, toward the lane
     const data::RoadUser walker{data::ObjectType::pedestrian, /*track_id=*/7, {x, 400.0f, x + 40.0f, 520.0f}};
     data::ObservationFrame f;  // no descriptions, no driving decision: what a vehicle alone has
