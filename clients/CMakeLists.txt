@@ -12,6 +12,7 @@ add_library(curbside_client
   planner_policy.cpp
   reader_match.cpp
   replay_plan.cpp
+  walking_pedestrians.cpp
 )
 add_library(curbside::client ALIAS curbside_client)
 curbside_project_target(curbside_client)
@@ -45,6 +46,6 @@ if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME client_unit_tests LABEL unit
     SOURCES planner_policy_test.cpp frame_validation_test.cpp frame_builder_test.cpp
             latency_stats_test.cpp answer_tally_test.cpp load_step_test.cpp reader_match_test.cpp
-            observation_publisher_test.cpp
+            observation_publisher_test.cpp walking_pedestrians_test.cpp
     LIBS curbside::client curbside::synth)
 endif()

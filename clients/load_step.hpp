@@ -48,7 +48,8 @@ struct LoadShape {
   std::string schedule;  // "spread" or "burst"
   int vehicles = 0;
   int pedestrians = 0;
-  const char* mode() const { return echo ? "echo" : "service"; }
+  bool observations = false;  // raw observations on curbside/observations instead of feature frames
+  const char* mode() const { return echo ? "echo" : observations ? "observations" : "service"; }
 };
 
 // The header line ("mode,schedule,...,svc_skipped\n") and one row, with the stream's formatting.

@@ -1,12 +1,15 @@
 // curbside-load: the multi-vehicle load generator. V vehicles x P pedestrians x R Hz for T
 // seconds against curbsided (or, with --echo, against `curbside-dds-probe echo`, a bare DDS echo
 // with no inference). Features are drawn from the bundle's training distribution
-// (clients/feature_sampler.hpp), or with --replay TREE computed from a PSI-format tree's windows. Measures end-to-end
+// (clients/feature_sampler.hpp), or with --replay TREE computed from a PSI-format tree's windows; with
+// --observations the vehicles send raw observations of walking pedestrians instead
+// (clients/walking_pedestrians.hpp) and the service featurises them. Measures end-to-end
 // latency (source stamp -> answer receipt), loss, non-OK answers, client and service CPU, and the service's own status
 // counters over the same interval. --find-max ramps the rate until p99 exceeds a bound.
 //   curbside-load --model BUNDLE --vehicles 10 --pedestrians 20 --rate-hz 30 --duration-s 10 --csv out.csv
 // The pieces, in the order main() runs them: LoadOptions (parse_options), LoadPeer (the DDS
-// connection and where the answers go: AnswerTally), VehicleFrames (build_frames), warm_up(),
+// connection and where the answers go: AnswerTally), a VehicleSource (VehicleFrames from
+// build_frames, or VehicleObservations), warm_up(),
 // StepRunner (one step: LoadStep), StepReporter (its stdout line and CSV row), run_find_max().
 #include <sys/resource.h>
 #include <unistd.h>
@@ -32,7 +35,9 @@
 #include "curbside/clients/feature_sampler.hpp"
 #include "curbside/clients/frame_builder.hpp"
 #include "curbside/clients/load_step.hpp"
+#include "curbside/clients/observation_publisher.hpp"
 #include "curbside/clients/subscription.hpp"
+#include "curbside/clients/walking_pedestrians.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/dds/probe_frames.hpp"
 #include "curbside/dds/writer.hpp"
@@ -86,7 +91,7 @@ struct LoadOptions {
   std::string model, profile, csv_path, replay_tree;
   int vehicles = 10, pedestrians = 20, domain = -1, service_pid = 0, max_steps = 8;
   double rate_hz = 30, duration_s = 10, p99_bound_us = 3000, ramp = 1.5, wait_match_s = 15;
-  bool find_max = false, echo = false;
+  bool find_max = false, echo = false, observations = false;
   std::string schedule = "spread";
   uint32_t seed = 1;
   std::vector<std::string> partitions;
@@ -94,7 +99,7 @@ struct LoadOptions {
   std::chrono::milliseconds wait_match() const {
     return std::chrono::milliseconds(static_cast<long>(wait_match_s * 1000));
   }
-  LoadShape shape() const { return {echo, schedule, vehicles, pedestrians}; }
+  LoadShape shape() const { return {echo, schedule, vehicles, pedestrians, observations}; }
 };
 
 // The exit code when the tool should stop here (0 after --help, 2 for a bad command line).
@@ -115,16 +120,22 @@ std::optional<int> parse_options(int argc, char** argv, LoadOptions& o) {
   app.add_option("--p99-bound-us", o.p99_bound_us, "p99 bound for --find-max");
   app.add_option("--ramp", o.ramp, "rate factor between --find-max steps")->check(CLI::Range(1.05, 10.0));
   app.add_option("--max-steps", o.max_steps, "steps of --find-max");
-  app.add_flag("--echo", o.echo, "measure against `curbside-dds-probe echo` (no inference) instead of curbsided");
+  auto* echo =
+      app.add_flag("--echo", o.echo, "measure against `curbside-dds-probe echo` (no inference) instead of curbsided");
   app.add_option("--service-pid", o.service_pid, "pid of curbsided (or the echo) for its CPU use");
   app.add_option("--csv", o.csv_path, "append one row per step");
   app.add_option("--seed", o.seed, "feature sampler seed");
-  app.add_option("--replay", o.replay_tree,
-                 "take the features from this PSI-format tree's windows (bundle extractor) instead");
+  auto* replay = app.add_option("--replay", o.replay_tree,
+                                "take the features from this PSI-format tree's windows (bundle extractor) instead");
+  auto* observations =
+      app.add_flag("--observations", o.observations,
+                   "send raw observations of pedestrians walking across the image on curbside/observations "
+                   "(the service featurises them; each track holds a window from its 15th frame on)");
   app.add_option("--wait-match-s", o.wait_match_s, "wait this long for the peer");
   app.add_option("--profile", o.profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", o.domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
   app.add_option("--partition", o.partitions, "DDS partition of this client's shard (repeatable; default: none)");
+  observations->excludes(replay)->excludes(echo);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -145,16 +156,20 @@ class LoadPeer {
  public:
   // Creates the writer and readers and waits up to `wait` for the peer to match them.
   [[nodiscard]] static Result<std::unique_ptr<LoadPeer>> connect(curbside::dds::Participant& participant,
-                                                                 const Bundle& bundle, bool echo,
+                                                                 const Bundle& bundle, const LoadShape& shape,
                                                                  std::chrono::milliseconds wait, AnswerTally& tally) {
     std::unique_ptr<LoadPeer> peer(new LoadPeer(tally));
-    Status s = echo ? peer->connect_echo(participant, wait) : peer->connect_service(participant, bundle, wait);
+    Status s = shape.echo ? peer->connect_echo(participant, wait)
+                          : peer->connect_service(participant, bundle, shape.observations, wait);
     if (!s.ok()) return s;
     return peer;
   }
 
   [[nodiscard]] Status send(const msg::FeatureFrame& f) {
     return echo_writer_ ? echo_writer_->write(f) : pub_->publish(f);
+  }
+  [[nodiscard]] Status send(uint32_t vehicle, uint64_t frame_seq, const data::ObservationFrame& f) {
+    return observations_->publish(vehicle, frame_seq, f);
   }
 
   // The service's counters from the first status stamped after `after_ns`, or the latest one
@@ -192,11 +207,17 @@ class LoadPeer {
     return {};
   }
 
-  Status connect_service(curbside::dds::Participant& participant, const Bundle& bundle,
+  Status connect_service(curbside::dds::Participant& participant, const Bundle& bundle, bool observations,
                          std::chrono::milliseconds wait) {
-    auto p = FeaturePublisher::create(participant, &bundle.schema);
-    if (!p) return p.status();
-    pub_ = std::move(*p);
+    if (observations) {
+      auto o = ObservationPublisher::create(participant);
+      if (!o) return o.status();
+      observations_ = std::move(*o);
+    } else {
+      auto p = FeaturePublisher::create(participant, &bundle.schema);
+      if (!p) return p.status();
+      pub_ = std::move(*p);
+    }
     auto s = IntentSubscriber::create(participant, [this](const msg::IntentFrame& f) {
       tally_.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), f.status(), curbside::dds::now_ns());
     });
@@ -208,8 +229,11 @@ class LoadPeer {
     });
     if (!st) return st.status();
     status_sub_ = std::move(*st);
-    if (!pub_->wait_for_matched(1, wait) || !intent_sub_->wait_for_matched(1, wait)) {
-      return unavailable("no curbsided matched curbside/features and curbside/intent");
+    const bool writer_matched =
+        observations ? observations_->wait_for_matched(1, wait) : pub_->wait_for_matched(1, wait);
+    if (!writer_matched || !intent_sub_->wait_for_matched(1, wait)) {
+      return unavailable(std::string("no curbsided matched ") +
+                         (observations ? "curbside/observations" : "curbside/features") + " and curbside/intent");
     }
     return {};
   }
@@ -219,6 +243,7 @@ class LoadPeer {
   ServiceCounters status_;  // the latest curbside/status sample
   // Writers before readers: the readers' threads, which use everything above, are joined first.
   std::unique_ptr<FeaturePublisher> pub_;
+  std::unique_ptr<ObservationPublisher> observations_;
   std::unique_ptr<ProbeWriter> echo_writer_;
   std::unique_ptr<IntentSubscriber::Handle> intent_sub_;
   std::unique_ptr<ProbeSubscription> echo_sub_;
@@ -227,15 +252,25 @@ class LoadPeer {
 
 // ---- the frames ---------------------------------------------------------------------------------
 
+// What the vehicles send, one frame per call. A frame the peer's writer refused does not use up
+// its seq.
+class VehicleSource {
+ public:
+  virtual ~VehicleSource() = default;
+  virtual bool send(int v, LoadPeer& peer) = 0;
+  virtual int vehicles() const = 0;
+  // Per vehicle, the frame_seq its next frame carries.
+  virtual const std::vector<uint64_t>& next_seq() const = 0;
+};
+
 // One pre-built frame per vehicle; each send refreshes seq and stamp (the features stay fixed
-// per vehicle: the service's cost does not depend on the values). A frame the peer's writer
-// refused does not use up its seq.
-class VehicleFrames {
+// per vehicle: the service's cost does not depend on the values).
+class VehicleFrames final : public VehicleSource {
  public:
   explicit VehicleFrames(std::vector<msg::FeatureFrame> frames)
       : frames_(std::move(frames)), next_seq_(frames_.size(), 0) {}
 
-  bool send(int v, LoadPeer& peer) {
+  bool send(int v, LoadPeer& peer) override {
     auto& f = frames_[static_cast<size_t>(v)];
     f.frame_seq(next_seq_[static_cast<size_t>(v)]);
     f.source_stamp_ns(curbside::dds::now_ns());
@@ -243,12 +278,35 @@ class VehicleFrames {
     if (s.ok()) ++next_seq_[static_cast<size_t>(v)];
     return s.ok();
   }
-  int vehicles() const { return static_cast<int>(frames_.size()); }
-  // Per vehicle, the frame_seq its next frame carries.
-  const std::vector<uint64_t>& next_seq() const { return next_seq_; }
+  int vehicles() const override { return static_cast<int>(frames_.size()); }
+  const std::vector<uint64_t>& next_seq() const override { return next_seq_; }
 
  private:
   std::vector<msg::FeatureFrame> frames_;
+  std::vector<uint64_t> next_seq_;
+};
+
+// --observations: each vehicle's walking pedestrians (seeded by --seed and the vehicle), one
+// camera frame further at every send, so the service keeps real track histories. A frame the
+// writer refused is skipped on the camera's grid too, as a dropped camera frame would be.
+class VehicleObservations final : public VehicleSource {
+ public:
+  VehicleObservations(int vehicles, int pedestrians, uint32_t seed) : next_seq_(static_cast<size_t>(vehicles), 0) {
+    for (int v = 0; v < vehicles; ++v) walkers_.emplace_back(pedestrians, seed * 7919u + static_cast<uint32_t>(v));
+  }
+
+  bool send(int v, LoadPeer& peer) override {
+    const auto i = static_cast<size_t>(v);
+    const data::ObservationFrame& f = walkers_[i].next(static_cast<int64_t>(curbside::dds::now_ns()));
+    const bool ok = peer.send(static_cast<uint32_t>(v), next_seq_[i], f).ok();
+    if (ok) ++next_seq_[i];
+    return ok;
+  }
+  int vehicles() const override { return static_cast<int>(walkers_.size()); }
+  const std::vector<uint64_t>& next_seq() const override { return next_seq_; }
+
+ private:
+  std::vector<WalkingPedestrians> walkers_;
   std::vector<uint64_t> next_seq_;
 };
 
@@ -304,7 +362,7 @@ Result<VehicleFrames> build_frames(const LoadOptions& o, const Bundle& bundle, F
 // ---- the warm-up --------------------------------------------------------------------------------
 
 // One warm-up frame to every vehicle not warm yet; returns how many were cold.
-int send_to_cold_vehicles(VehicleFrames& frames, LoadPeer& peer, const AnswerTally& tally) {
+int send_to_cold_vehicles(VehicleSource& frames, LoadPeer& peer, const AnswerTally& tally) {
   const std::vector<uint8_t> warm = tally.warm();
   int cold = 0;
   for (int v = 0; v < frames.vehicles(); ++v) {
@@ -320,7 +378,7 @@ int send_to_cold_vehicles(VehicleFrames& frames, LoadPeer& peer, const AnswerTal
 // (shared/dds/NOTES.md). So every vehicle sends warm-up frames, every 100 ms, until one is
 // answered: then both directions are known to work for it. Warm-up answers are never counted:
 // the tally measures from the frames sent after this.
-Status warm_up(VehicleFrames& frames, LoadPeer& peer, AnswerTally& tally, std::chrono::milliseconds wait) {
+Status warm_up(VehicleSource& frames, LoadPeer& peer, AnswerTally& tally, std::chrono::milliseconds wait) {
   const auto until = std::chrono::steady_clock::now() + wait;
   int cold = frames.vehicles();
   while (cold > 0 && !g_stop) {
@@ -341,7 +399,7 @@ Status warm_up(VehicleFrames& frames, LoadPeer& peer, AnswerTally& tally, std::c
 // are drained and the step's numbers collected.
 class StepRunner {
  public:
-  StepRunner(const LoadOptions& o, LoadPeer& peer, VehicleFrames& frames, AnswerTally& tally, uint64_t warm_ns)
+  StepRunner(const LoadOptions& o, LoadPeer& peer, VehicleSource& frames, AnswerTally& tally, uint64_t warm_ns)
       : o_(o), peer_(peer), frames_(frames), tally_(tally), warm_ns_(warm_ns) {}
 
   LoadStep run(double hz) {
@@ -414,7 +472,7 @@ class StepRunner {
 
   const LoadOptions& o_;
   LoadPeer& peer_;
-  VehicleFrames& frames_;
+  VehicleSource& frames_;
   AnswerTally& tally_;
   uint64_t warm_ns_;  // a status stamped after this was sent after the warm-up
 };
@@ -521,12 +579,18 @@ int run_load(const LoadOptions& o) {
   auto participant = make_client_participant({"curbside-load", o.profile, o.domain, o.partitions});
   if (!participant) return fail(participant.status());
   AnswerTally tally(static_cast<size_t>(o.vehicles));
-  auto peer = LoadPeer::connect(**participant, *bundle, o.echo, o.wait_match(), tally);
+  auto peer = LoadPeer::connect(**participant, *bundle, o.shape(), o.wait_match(), tally);
   if (!peer) return fail(peer.status());
-  auto frames = build_frames(o, *bundle, *sampler);
-  if (!frames) return fail(frames.status());
-  if (Status s = warm_up(*frames, **peer, tally, o.wait_match()); !s.ok()) return fail(s);
-  StepRunner runner(o, **peer, *frames, tally, curbside::dds::now_ns());
+  std::unique_ptr<VehicleSource> source;
+  if (o.observations) {
+    source = std::make_unique<VehicleObservations>(o.vehicles, o.pedestrians, o.seed);
+  } else {
+    auto frames = build_frames(o, *bundle, *sampler);
+    if (!frames) return fail(frames.status());
+    source = std::make_unique<VehicleFrames>(std::move(*frames));
+  }
+  if (Status s = warm_up(*source, **peer, tally, o.wait_match()); !s.ok()) return fail(s);
+  StepRunner runner(o, **peer, *source, tally, curbside::dds::now_ns());
   StepReporter reporter(o.shape());
   if (Status s = reporter.open_csv(o.csv_path); !s.ok()) return fail(s);
   if (o.find_max) return run_find_max(o, runner, reporter);
