@@ -1,6 +1,8 @@
 /* answer_check: see answer_check.h. The first REPORT_FIRST non-finite numbers are printed with their field. */
 #include "answer_check.h"
 
+#include "../common/peer_endpoints.h"
+
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -8,32 +10,18 @@
 
 enum { TAKE_BATCH = 64, REPORT_FIRST = 10 };
 
-static dds_return_t make_reader(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* name,
-                                bool transient_local, dds_entity_t* out) {
-  const dds_entity_t topic = dds_create_topic(pp, desc, name, NULL, NULL);
-  if (topic < 0) return topic;
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(q, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
-  dds_qset_data_representation(q, 1, (dds_data_representation_id_t[]){DDS_DATA_REPRESENTATION_XCDR1});
-  *out = dds_create_reader(pp, topic, q, NULL);
-  dds_delete_qos(q);
-  return *out < 0 ? *out : 0;
-}
-
 dds_return_t answer_readers_create(dds_entity_t participant, uint32_t watch_vehicle, answer_readers* a) {
   memset(a, 0, sizeof *a);
   a->watch_vehicle = watch_vehicle;
-  dds_return_t rc = make_reader(participant, &curbside_msg_IntentFrame_desc, "curbside/intent", false, &a->intent);
-  if (rc == 0) rc = make_reader(participant, &curbside_msg_ServiceStatus_desc, "curbside/status", true, &a->status);
+  dds_return_t rc =
+      peer_reader_create(participant, &curbside_msg_IntentFrame_desc, "curbside/intent", false, 32, &a->intent);
+  if (rc == 0)
+    rc = peer_reader_create(participant, &curbside_msg_ServiceStatus_desc, "curbside/status", true, 32, &a->status);
   return rc;
 }
 
 bool answer_readers_matched(const answer_readers* a) {
-  dds_subscription_matched_status_t i, s;
-  return dds_get_subscription_matched_status(a->intent, &i) == 0 &&
-         dds_get_subscription_matched_status(a->status, &s) == 0 && i.current_count > 0 && s.current_count > 0;
+  return peer_reader_matched(a->intent) && peer_reader_matched(a->status);
 }
 
 /* Prints one non-finite number (the first REPORT_FIRST of them): `field` is the IDL path. */

@@ -1,5 +1,6 @@
 /* endpoints: see endpoints.h. */
 #include "endpoints.h"
+#include "../common/peer_endpoints.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -66,16 +67,11 @@ void endpoints_delete(fuzz_endpoints* e) {
   e->participant = 0;
 }
 
-static bool writer_matched(dds_entity_t w) {
-  dds_publication_matched_status_t s;
-  return dds_get_publication_matched_status(w, &s) == 0 && s.current_count > 0;
-}
-
 bool endpoints_wait_matched(fuzz_endpoints* e, uint32_t expect_publishers, uint32_t timeout_ms) {
   for (uint32_t waited = 0; waited <= timeout_ms; waited += 20) {
     answer_readers_poll(&e->answers);
-    const bool all = writer_matched(e->raw_features) && writer_matched(e->typed_features) &&
-                     writer_matched(e->raw_control) && answer_readers_matched(&e->answers);
+    const bool all = peer_writer_matched(e->raw_features) && peer_writer_matched(e->typed_features) &&
+                     peer_writer_matched(e->raw_control) && answer_readers_matched(&e->answers);
     const bool counted =
         expect_publishers == 0 ||
         (e->answers.stats.have_status && e->answers.stats.last_status.features_publishers >= expect_publishers);
@@ -85,8 +81,8 @@ bool endpoints_wait_matched(fuzz_endpoints* e, uint32_t expect_publishers, uint3
   fprintf(stderr,
           "curbside-foreign-fuzz: not matched after %u ms (raw features %d, typed features %d, control %d, readers %d, "
           "service counts %u features writers, expected %u)\n",
-          timeout_ms, writer_matched(e->raw_features), writer_matched(e->typed_features),
-          writer_matched(e->raw_control), answer_readers_matched(&e->answers),
+          timeout_ms, peer_writer_matched(e->raw_features), peer_writer_matched(e->typed_features),
+          peer_writer_matched(e->raw_control), answer_readers_matched(&e->answers),
           e->answers.stats.have_status ? e->answers.stats.last_status.features_publishers : 0u, expect_publishers);
   return false;
 }

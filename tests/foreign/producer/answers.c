@@ -3,6 +3,8 @@
  * round-trips a float; message quoted, quotes doubled). */
 #include "answers.h"
 
+#include "../common/peer_endpoints.h"
+
 #include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
@@ -17,24 +19,6 @@ static const char* const decision_names[] = {"NO_CROSS", "CROSS", "ABSTAIN"};
 static const char* const reason_names[] = {"CONFIDENT", "OUT_OF_DISTRIBUTION", "AMBIGUOUS", "INSUFFICIENT_HISTORY"};
 #define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
 
-static dds_return_t make_reader(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* name,
-                                bool transient_local, dds_entity_t* out) {
-  const dds_entity_t topic = dds_create_topic(pp, desc, name, NULL, NULL);
-  if (topic < 0) return topic;
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(q, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  if (transient_local) {
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-  } else {
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0); /* polled every frame period: nothing is replaced */
-  }
-  dds_qset_data_representation(q, 1, (dds_data_representation_id_t[]){DDS_DATA_REPRESENTATION_XCDR1});
-  *out = dds_create_reader(pp, topic, q, NULL);
-  dds_delete_qos(q);
-  return *out < 0 ? *out : 0;
-}
-
 dds_return_t answer_log_create(dds_entity_t participant, const obs_script* script, uint32_t warm_up_vehicle, FILE* csv,
                                answer_log* a) {
   memset(a, 0, sizeof *a);
@@ -44,8 +28,11 @@ dds_return_t answer_log_create(dds_entity_t participant, const obs_script* scrip
   a->n.state = -1;
   a->answered = calloc(script->n_frames, sizeof *a->answered);
   if (a->answered == NULL) return DDS_RETCODE_OUT_OF_RESOURCES;
-  dds_return_t rc = make_reader(participant, &curbside_msg_IntentFrame_desc, "curbside/intent", false, &a->intent);
-  if (rc == 0) rc = make_reader(participant, &curbside_msg_ServiceStatus_desc, "curbside/status", true, &a->status);
+  /* intent KEEP_ALL: polled every frame period, nothing is replaced; status: the latest only. */
+  dds_return_t rc =
+      peer_reader_create(participant, &curbside_msg_IntentFrame_desc, "curbside/intent", false, 0, &a->intent);
+  if (rc == 0)
+    rc = peer_reader_create(participant, &curbside_msg_ServiceStatus_desc, "curbside/status", true, 1, &a->status);
   fprintf(csv, "vehicle,frame_seq,status,track_id,p_cal,decision,reason,message\n");
   return rc;
 }
@@ -56,9 +43,7 @@ void answer_log_delete(answer_log* a) {
 }
 
 bool answer_log_matched(const answer_log* a) {
-  dds_subscription_matched_status_t i, s;
-  return dds_get_subscription_matched_status(a->intent, &i) == 0 &&
-         dds_get_subscription_matched_status(a->status, &s) == 0 && i.current_count > 0 && s.current_count > 0;
+  return peer_reader_matched(a->intent) && peer_reader_matched(a->status);
 }
 
 /* The script frame (vehicle, frame_seq) answers, or -1. */

@@ -19,6 +19,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../common/peer_endpoints.h"
 #include "answers.h"
 #include "curbside.h"
 #include "dds/dds.h"
@@ -171,16 +172,11 @@ static void producer_write(producer* p, curbside_msg_ObservationFrame* f) {
             f->vehicle_id, f->frame_seq, dds_strretcode(rc));
 }
 
-static bool writer_matched(dds_entity_t w) {
-  dds_publication_matched_status_t s;
-  return dds_get_publication_matched_status(w, &s) == 0 && s.current_count > 0;
-}
-
 /* Our writer and readers matched, and the service's status counts our writer (its reader's half). */
 static bool wait_matched(producer* p, const options* o) {
   for (uint32_t waited = 0; waited <= o->match_timeout_ms; waited += 20) {
     answer_log_poll(&p->answers);
-    if (writer_matched(p->writer) && answer_log_matched(&p->answers) &&
+    if (peer_writer_matched(p->writer) && answer_log_matched(&p->answers) &&
         p->answers.n.observations_publishers >= o->expect_publishers)
       return true;
     dds_sleepfor(DDS_MSECS(20));
@@ -189,7 +185,7 @@ static bool wait_matched(producer* p, const options* o) {
       stderr,
       "curbside-foreign-producer: not matched after %u ms (writer %d, readers %d, the service counts %u observation "
       "writers, expected %u)\n",
-      o->match_timeout_ms, writer_matched(p->writer), answer_log_matched(&p->answers),
+      o->match_timeout_ms, peer_writer_matched(p->writer), answer_log_matched(&p->answers),
       p->answers.n.observations_publishers, o->expect_publishers);
   return false;
 }
