@@ -12,6 +12,7 @@ add_library(curbside_data
   psi_reader.cpp
   psi_sample.cpp
   psi_segments.cpp
+  observed_rate.cpp
   streaming_extractor.cpp
   synthetic_truth.cpp
 )

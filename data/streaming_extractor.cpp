@@ -277,6 +277,66 @@ void StreamingExtractor::observe(Track& t, const RoadUser& u, int64_t fi) {
   t.last_seen = fi;
 }
 
+namespace {
+
+Box lerp(const Box& a, const Box& b, float w) {
+  return Box{a.x1 + (b.x1 - a.x1) * w, a.y1 + (b.y1 - a.y1) * w, a.x2 + (b.x2 - a.x2) * w, a.y2 + (b.y2 - a.y2) * w};
+}
+
+}  // namespace
+
+void StreamingExtractor::resample(const ObservationFrame& f) {
+  // The grid frames last_frame_ + 1 .. f.frame_index - 1 were not observed. Each is the last
+  // observed frame held (votes, road users, counts, descriptions: discrete states a planner or a
+  // describer holds until it says otherwise), with what moves continuously interpolated linearly
+  // between the two observations: the box of every road user in both, and the ego speed when
+  // both have one.
+  Scratch& s = *scratch_;
+  const int64_t fi = f.frame_index, last = last_frame_, n = fi - last;
+  const VehicleFrame& prev = frames_[static_cast<size_t>(last % kObservedFrames)];
+  for (int i = 0; i < f.n_road_users; ++i) s.current[static_cast<size_t>(i)] = {f.road_users[i].track_id, i};
+  std::sort(s.current.begin(), s.current.begin() + f.n_road_users);
+  const auto current_end = s.current.begin() + f.n_road_users;
+  auto now_box = [&](int32_t id) -> const Box* {
+    const auto it =
+        std::lower_bound(s.current.begin(), current_end, std::make_pair(id, std::numeric_limits<int>::min()));
+    return it != current_end && it->first == id ? &f.road_users[it->second].box : nullptr;
+  };
+  for (int64_t k = 1; k < n; ++k) {
+    const float w = static_cast<float>(k) / static_cast<float>(n);
+    VehicleFrame& g = frames_[static_cast<size_t>((last + k) % kObservedFrames)];
+    g = prev;  // fixed-size arrays: no allocation
+    g.frame_index = last + k;
+    g.stamp_ns = prev.stamp_ns + (f.stamp_ns - prev.stamp_ns) / n * k;
+    if (prev.speed_kmh && f.ego_speed_kmh) g.speed_kmh = *prev.speed_kmh + (*f.ego_speed_kmh - *prev.speed_kmh) * w;
+    for (int j = 0; j < g.n_objects; ++j) {
+      RoadUser& u = g.objects[static_cast<size_t>(j)];
+      if (const Box* b = now_box(u.track_id)) u.box = lerp(prev.objects[static_cast<size_t>(j)].box, *b, w);
+    }
+  }
+  // Pedestrians seen at both ends: their segment goes on through the filled frames, boxes
+  // interpolated, each describer's description at the last observation held.
+  for (int i = 0; i < f.n_road_users; ++i) {
+    const RoadUser& u = f.road_users[i];
+    const int slot = find_track(u.track_id);
+    if (slot < 0) continue;
+    Track& t = tracks_[static_cast<size_t>(slot)];
+    if (t.type != ObjectType::pedestrian || u.type != ObjectType::pedestrian || t.last_seen != last) continue;
+    const Box from = t.boxes[static_cast<size_t>(last % kObservedFrames)];
+    for (int64_t k = 1; k < n; ++k) {
+      const int64_t g = last + k;
+      observe(t, RoadUser{u.type, u.track_id, lerp(from, u.box, static_cast<float>(k) / static_cast<float>(n))}, g);
+      const int pos = static_cast<int>(g % kObservedFrames);
+      for (Describer& d : t.describers) {
+        if (!d.used) continue;
+        const TextId held = d.cells[static_cast<size_t>(last % kObservedFrames)];
+        if (held != kNoText) ++t.entries[held].refs;
+        set_cell(t, d, pos, held);
+      }
+    }
+  }
+}
+
 TextId StreamingExtractor::intern(Track& t, const Describer& d, const ObservedDescription& o) {
   auto matches = [&](const TextEntry& e) {
     return e.refs > 0 && e.has_cues == o.cues.has_value() && (!e.has_cues || same_flags(e.given, *o.cues)) &&
@@ -431,6 +491,7 @@ Status StreamingExtractor::push(const ObservationFrame& f, StreamingBatch& out) 
     const int slot = index_[i].second;
     if (evictable(tracks_[static_cast<size_t>(slot)], fi)) evict(slot);
   }
+  if (last_frame_ >= 0 && fi - last_frame_ >= 2 && fi - last_frame_ <= kMaxResampledStepFrames) resample(f);
   VehicleFrame& vf = frames_[static_cast<size_t>(fi % kObservedFrames)];
   vf.frame_index = fi;
   vf.stamp_ns = f.stamp_ns;

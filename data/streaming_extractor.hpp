@@ -6,6 +6,12 @@
 //   auto sx = StreamingExtractor::create(fx, {});   // Result<StreamingExtractor>; fx outlives it
 //   StreamingBatch out(fx.schema());               // caller-owned, sized once
 //   Status s = sx->push(frame, out);               // out.size() windows, out.attention(i), ...
+// Lower rates: when frame_index steps by 2 .. kMaxResampledStepFrames (10, 15, 20 Hz on the 30 fps
+// grid), the grid frames between are filled before the frame is taken: the last observed frame
+// held (driving votes, road users, descriptions), with the boxes of road users in both frames
+// and the ego speed (when both have one) interpolated linearly; a pedestrian seen at both ends
+// goes on through them as if observed. A step of 1 fills nothing, so a 30 Hz stream is exactly
+// the offline extractor's; a longer step fills nothing either and is a gap.
 // Segments follow the offline reader's (FORMAT.md §6.1, psi_segments.hpp): a frame index not
 // following a track's last one is a gap, the first frame after a gap is dropped, and a run
 // after an earlier run of more than 16 frames (an offline segment) is a later segment;
@@ -129,6 +135,7 @@ class StreamingExtractor {
     std::array<std::array<TextId, kObservedFrames>, kMaxDescribersPerTrack> rows{};
     std::array<const TextId*, kMaxDescribersPerTrack> row_ptrs{};
     std::array<Box, kObservedFrames> boxes{};
+    std::array<std::pair<int32_t, int>, kMaxRoadUsersPerFrame> current{};  // (track id, road user) of the frame, sorted
   };
 
   StreamingExtractor(const FeatureExtractor& fx, const StreamingExtractorOptions& options);
@@ -145,6 +152,7 @@ class StreamingExtractor {
   void record_descriptions(Track& t, int64_t frame);
   TextId intern(Track& t, const Describer& d, const ObservedDescription& o);
   void set_cell(Track& t, Describer& d, int pos, TextId id);
+  void resample(const ObservationFrame& f);  // fills the grid frames between last_frame_ and f's
   void emit(Track& t, const VehicleFrame& vf, StreamingBatch& out);
 
   const FeatureExtractor* fx_;

@@ -45,11 +45,17 @@ struct ObservedDescription {
   std::optional<CueFlags> cues;
 };
 
+// The model's grid is 30 frames per second (PSI's rate). A producer at a lower rate R numbers
+// its observations on that grid, frame_index = round(capture time in s x 30): 0, 3, 6, ... at
+// 10 Hz, 0, 2, 4, ... at 15 Hz, 0, 2, 3, 5, 6, ... at 20 Hz. A step of frame_index of at most
+// kMaxResampledStepFrames is resampled: the grid frames between are filled (streaming_extractor.hpp);
+// a longer step is a gap in every track.
+inline constexpr int kMaxResampledStepFrames = 4;  // 133 ms: 10 Hz (3) plus one frame of capture jitter
+
 struct ObservationFrame {
-  int64_t stamp_ns = 0;                         // strictly increasing per vehicle
-  int64_t frame_index = 0;                      // >= 0, strictly increasing; 30 frames per second (PSI's rate);
-                                                // a skipped index is a gap in every track
-  std::optional<float> ego_speed_kmh;           // finite when set
+  int64_t stamp_ns = 0;                // strictly increasing per vehicle; places nothing on the grid (frame_index does)
+  int64_t frame_index = 0;             // >= 0, strictly increasing: the observation's frame on the 30 fps grid (above)
+  std::optional<float> ego_speed_kmh;  // finite when set
   const ObservedDecision* decisions = nullptr;  // none: the decision is missing
   int n_decisions = 0;                          // <= kMaxDecisionsPerFrame
   // Track id >= 0, unique in the frame, one class per id while the track lives; box finite,

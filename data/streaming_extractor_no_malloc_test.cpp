@@ -1,5 +1,5 @@
 // StreamingExtractor::push() allocates nothing per tick in steady state (every track's texts
-// unchanged over its window, track churn included), and allocates again only when a
+// unchanged over its window, track churn included, at 30 Hz and at 10 Hz resampled), and allocates again only when a
 // description changes: the text embedding is then recomputed, once on the change and once when
 // the old text leaves the 15-frame window. Counted with tests/support/malloc_counter.hpp, so
 // this program is not built under a sanitizer.
@@ -75,10 +75,11 @@ void bind(Tick& t) {
   t.view.n_descriptions = static_cast<int>(t.descriptions.size());
 }
 
-std::vector<Tick> ticks(int64_t from, int64_t to, int changed_from = -1) {
+// Frames from .. to - 1, every `step`-th (3: a 10 Hz producer on the 30 fps grid).
+std::vector<Tick> ticks(int64_t from, int64_t to, int changed_from = -1, int64_t step = 1) {
   std::vector<Tick> out;
   out.reserve(static_cast<size_t>(to - from));
-  for (int64_t f = from; f < to; ++f) out.push_back(scene(f, changed_from));
+  for (int64_t f = from; f < to; f += step) out.push_back(scene(f, changed_from));
   for (Tick& t : out) bind(t);
   return out;
 }
@@ -102,6 +103,25 @@ TEST(StreamingExtractorNoMalloc, PushAllocatesNothingInSteadyStateWithTrackChurn
   const long allocations = curbside::testing::end_counting_allocations();
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(windows, 8 * 300);
+}
+
+TEST(StreamingExtractorNoMalloc, A10HzStreamResampledOntoTheGridAllocatesNothingInSteadyState) {
+  const FeatureExtractor fx = fitted();
+  auto sx = StreamingExtractor::create(fx, {});
+  ASSERT_TRUE(sx.ok());
+  StreamingBatch out(fx.schema());
+  std::vector<Tick> warm = ticks(0, 700, -1, /*step=*/3);
+  for (const Tick& t : warm) ASSERT_TRUE(sx->push(t.view, out).ok());
+  std::vector<Tick> steady = ticks(702, 1002, -1, /*step=*/3);  // 702 = 234 x 3: the same grid
+  int windows = 0;
+  curbside::testing::begin_counting_allocations();
+  for (const Tick& t : steady) {
+    if (!sx->push(t.view, out).ok()) break;
+    windows += out.size();
+  }
+  const long allocations = curbside::testing::end_counting_allocations();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(windows, 8 * 100);  // every pedestrian at every observed frame
 }
 
 TEST(StreamingExtractorNoMalloc, OnlyADescriptionChangeRecomputesTheEmbedding) {

@@ -198,11 +198,18 @@ TEST(StreamingExtractor, AGapDropsTheNextFrameAndALongEarlierRunMakesALaterSegme
     Tick t = walking(f);
     ASSERT_TRUE(sx.push(t.get(), out).ok());
   };
-  // Run 1: frames 0..16 (17 frames > 16: an offline segment). Gap at 17..18.
+  // Run 1: frames 0..16 (17 frames > 16: an offline segment). Gap at 17..18: the vehicle
+  // still sends those frames (a skipped frame_index would be resampled), without the pedestrian.
   for (int f = 0; f <= 16; ++f) push(f);
   ASSERT_EQ(out.size(), 1);
   EXPECT_EQ(out.window(0).segment_first_frame, 0);
   EXPECT_FLOAT_EQ(out.positional(0)[kPosTrackAge], 16.0f / 30.0f);
+  for (int f = 17; f <= 18; ++f) {
+    Tick t;
+    t.frame = f;
+    t.car(7);
+    ASSERT_TRUE(sx.push(t.get(), out).ok());
+  }
   // Frame 19 follows the gap and is dropped, so run 2 starts at 20: its first window is at 34.
   for (int f = 19; f <= 33; ++f) {
     push(f);
@@ -220,9 +227,15 @@ TEST(StreamingExtractor, AShortEarlierRunIsNoSegmentSoTheNextOneIsNotLater) {
   const FeatureExtractor fx = fitted();
   StreamingExtractor sx = make(fx);
   StreamingBatch out(fx.schema());
-  // Run 1: frames 0..15 (16 frames: not > 16, no offline segment). Gap at 16.
+  // Run 1: frames 0..15 (16 frames: not > 16, no offline segment). Gap at 16 (the car only).
   for (int f = 0; f <= 15; ++f) {
     Tick t = walking(f);
+    ASSERT_TRUE(sx.push(t.get(), out).ok());
+  }
+  {
+    Tick t;
+    t.frame = 16;
+    t.car(7);
     ASSERT_TRUE(sx.push(t.get(), out).ok());
   }
   for (int f = 17; f <= 32; ++f) {
@@ -308,6 +321,145 @@ TEST(StreamingExtractor, TheSameTextFromTwoDescribersCountsTwiceAndStructuredCue
   std::vector<float> e(static_cast<size_t>(fx.text_embedding().dims()));
   fx.text_embedding().embed("He is looking at my car and steps back.", e.data());
   for (size_t k = 0; k < e.size(); ++k) EXPECT_EQ(out.situational(0)[kSitTextFirst + k], e[k]) << k;
+}
+
+// ---- Lower rates: frame_index steps of 2 .. kMaxResampledStepFrames are resampled onto the grid.
+
+// walking(f) observed only at the frames `keep` accepts, with stamps moved by jitter_ns(f).
+template <typename Keep, typename Jitter>
+std::vector<Rows> stream_walking(const FeatureExtractor& fx, int64_t n_frames, Keep keep, Jitter jitter_ns) {
+  StreamingExtractor sx = make(fx);
+  StreamingBatch out(fx.schema());
+  std::vector<Rows> per_frame(static_cast<size_t>(n_frames));
+  for (int64_t f = 0; f < n_frames; ++f) {
+    if (!keep(f)) continue;
+    Tick t = walking(f);
+    ObservationFrame v = t.get();
+    v.stamp_ns += jitter_ns(f);
+    const Status s = sx.push(v, out);
+    EXPECT_TRUE(s.ok()) << "frame " << f << ": " << s.to_string();
+    per_frame[static_cast<size_t>(f)] = rows(fx, out);
+  }
+  return per_frame;
+}
+
+int64_t no_jitter(int64_t) { return 0; }
+
+TEST(StreamingExtractor, A10HzStreamIsResampledAndGetsItsFirstWindowAtFrame15) {
+  const FeatureExtractor fx = fitted();
+  const auto at_10hz = stream_walking(
+      fx, 60, [](int64_t f) { return f % 3 == 0; }, no_jitter);
+  for (int64_t f = 0; f < 15; f += 3) EXPECT_TRUE(at_10hz[static_cast<size_t>(f)].windows.empty()) << "frame " << f;
+  for (int64_t f = 15; f < 60; f += 3) {
+    const Rows& r = at_10hz[static_cast<size_t>(f)];
+    ASSERT_EQ(r.windows.size(), 1u) << "frame " << f;
+    EXPECT_EQ(r.windows[0].track_id, 5);
+    EXPECT_EQ(r.windows[0].frame_index, f);
+    EXPECT_EQ(r.windows[0].segment_first_frame, 0);  // the filled frames belong to the segment
+    EXPECT_FALSE(r.windows[0].later_segment);
+  }
+}
+
+TEST(StreamingExtractor, ALinearScene10HzMatchesItsOwn30HzWindowsUpToRounding) {
+  // walking(): box and ego speed linear in the frame, votes and description constant, so the
+  // interpolated frames are the frames a 30 Hz stream would have sent.
+  const FeatureExtractor fx = fitted();
+  const auto at_30hz = stream_walking(
+      fx, 60, [](int64_t) { return true; }, no_jitter);
+  const auto at_10hz = stream_walking(
+      fx, 60, [](int64_t f) { return f % 3 == 0; }, no_jitter);
+  for (int64_t f = 15; f < 60; f += 3) {
+    const Rows &a = at_30hz[static_cast<size_t>(f)], &b = at_10hz[static_cast<size_t>(f)];
+    ASSERT_EQ(a.values.size(), 1u);
+    ASSERT_EQ(b.values.size(), 1u);
+    for (size_t k = 0; k < a.values[0].size(); ++k)
+      EXPECT_NEAR(b.values[0][k], a.values[0][k], 1e-3 * (1.0 + std::fabs(a.values[0][k])))
+          << "frame " << f << " value " << k;
+  }
+}
+
+TEST(StreamingExtractor, At15And20HzEveryObservedFrameAfterTheFirst15GridFramesHasAWindow) {
+  const FeatureExtractor fx = fitted();
+  // 20 Hz: frame_index = round(capture time x 30) = 0, 2, 3, 5, 6, 8, ... (steps 2 and 1).
+  auto at_20hz = [](int64_t f) { return f % 3 != 1; };
+  auto at_15hz = [](int64_t f) { return f % 2 == 0; };
+  const auto r20 = stream_walking(fx, 60, at_20hz, no_jitter);
+  const auto r15 = stream_walking(fx, 60, at_15hz, no_jitter);
+  for (int64_t f = 14; f < 60; ++f) {
+    EXPECT_EQ(r20[static_cast<size_t>(f)].windows.size(), at_20hz(f) ? 1u : 0u) << "frame " << f;
+    EXPECT_EQ(r15[static_cast<size_t>(f)].windows.size(), at_15hz(f) ? 1u : 0u) << "frame " << f;
+  }
+}
+
+TEST(StreamingExtractor, JitteredStampsChangeNothingTheGridIsFrameIndex) {
+  const FeatureExtractor fx = fitted();
+  auto every_3rd = [](int64_t f) { return f % 3 == 0; };
+  const auto plain = stream_walking(fx, 60, every_3rd, no_jitter);
+  // Up to +-15 ms either way (stamps still increasing), as a capture clock with jitter stamps them.
+  const auto jittered =
+      stream_walking(fx, 60, every_3rd, [](int64_t f) { return ((f * 7919) % 31 - 15) * int64_t{1'000'000}; });
+  for (size_t f = 0; f < plain.size(); ++f) {
+    EXPECT_EQ(jittered[f].values, plain[f].values) << "frame " << f;
+    ASSERT_EQ(jittered[f].windows.size(), plain[f].windows.size());
+  }
+}
+
+TEST(StreamingExtractor, AStepOfFourIsResampledAndAStepOfFiveIsAGap) {
+  const FeatureExtractor fx = fitted();
+  const auto step4 = stream_walking(
+      fx, 80, [](int64_t f) { return f % 4 == 0; }, no_jitter);
+  EXPECT_EQ(step4[16].windows.size(), 1u);
+  EXPECT_EQ(step4[76].windows.size(), 1u);
+  // 6 Hz: every step is a gap, so no track ever holds 15 frames (a stream too slow for the model
+  // is answered REASON_INSUFFICIENT_HISTORY, as before).
+  const auto step5 = stream_walking(
+      fx, 80, [](int64_t f) { return f % 5 == 0; }, no_jitter);
+  for (size_t f = 0; f < step5.size(); ++f) EXPECT_TRUE(step5[f].windows.empty()) << "frame " << f;
+}
+
+TEST(StreamingExtractor, AResampledStepFillsOnlyTracksSeenAtBothEndsAndHoldsDescriptionsAndVotes) {
+  const FeatureExtractor fx = fitted();
+  StreamingExtractor sx = make(fx);
+  StreamingBatch out(fx.schema());
+  // Track 5 at 10 Hz from frame 0; track 9 first seen at frame 3, absent at 6, seen again from 9
+  // (a gap of its own: frame 9 is dropped, its segment starts at 10, filled from 9 to 12).
+  for (int64_t f = 0; f <= 27; f += 3) {
+    Tick t = walking(f);
+    if (f != 0 && f != 6) t.pedestrian(9, 400);
+    ASSERT_TRUE(sx.push(t.get(), out).ok()) << "frame " << f;
+    if (f == 24) {
+      ASSERT_EQ(out.size(), 2);  // track 5 (from 0) and track 9 (10 .. 24: 15 frames)
+      EXPECT_EQ(out.window(1).track_id, 9);
+      EXPECT_EQ(out.window(1).segment_first_frame, 10);
+      // One describer, one text: the held description is the same distinct description.
+      EXPECT_EQ(out.attention(0)[kAttNumDescriptions], 1.0f);
+      EXPECT_EQ(out.attention(0)[kAttNoDescription], 0.0f);
+      EXPECT_EQ(out.attention(1)[kAttNoDescription], 1.0f);
+      EXPECT_EQ(out.situational(0)[kSitDecisionMissing], 0.0f);
+    }
+  }
+}
+
+TEST(StreamingExtractor, TwoObservationsOnOneGridFrameAreRefusedByFrameIndex) {
+  // A 10 Hz producer that numbers its own frames 0, 1, 2 at 100 ms is not refused (frame_index
+  // counts grid frames; the stamp is not read for placement), but one that sends the same grid
+  // frame twice is.
+  const FeatureExtractor fx = fitted();
+  StreamingExtractor sx = make(fx);
+  StreamingBatch out(fx.schema());
+  for (int64_t f = 0; f <= 9; f += 3) {
+    Tick t = walking(f);
+    ASSERT_TRUE(sx.push(t.get(), out).ok());
+  }
+  Tick again = walking(9);
+  ObservationFrame v = again.get();
+  v.stamp_ns += 20'000'000;  // later in time, the same grid frame
+  const Status s = sx.push(v, out);
+  EXPECT_EQ(s.code(), ErrorCode::invalid_argument);
+  EXPECT_NE(s.message().find("observation.frame_index: 9 does not follow the last frame 9"), std::string::npos)
+      << s.message();
+  Tick next = walking(12);
+  EXPECT_TRUE(sx.push(next.get(), out).ok());
 }
 
 // ---- Bad input: each frame is rejected with invalid_argument naming the field, and the

@@ -1,7 +1,7 @@
 // curbside-data: PSI trees and feature datasets from the command line.
 //   curbside-data scan ROOT [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--gt-out DIR]
 //   curbside-data extract ROOT --out DIR [--split FILE] [--splits LIST] [--skip-bad] [--threads N] [--state DIR]
-//                        [--perception-only]
+//                        [--perception-only] [--observed-rate-hz R [--full-rate-features]]
 //   curbside-data inspect DIR
 // Exit codes: 0 done, 1 unreadable/corrupt input (named on stderr), 2 bad command line.
 #include <algorithm>
@@ -20,6 +20,7 @@
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/data/feature_extraction.hpp"
 #include "curbside/data/json_file.hpp"
+#include "curbside/data/observed_rate.hpp"
 #include "curbside/data/perception_only.hpp"
 #include "curbside/data/prediction_json.hpp"
 #include "curbside/data/progress_bar.hpp"
@@ -46,8 +47,10 @@ std::string non_empty(const std::string& value) { return value.empty() ? "must n
 
 struct TreeArgs {
   std::string root, split_file, out;
-  std::string state;             // extract --state: a feature dataset or bundle whose extractor state is reused
-  bool perception_only = false;  // extract --perception-only: no descriptions, no driving decisions
+  std::string state;                // extract --state: a feature dataset or bundle whose extractor state is reused
+  bool perception_only = false;     // extract --perception-only: no descriptions, no driving decisions
+  int observed_rate_hz = 0;         // extract --observed-rate-hz: windows as a vehicle at this rate sends them (0: off)
+  bool full_rate_features = false;  // extract --full-rate-features: those windows with their 30 Hz features
   std::vector<Split> splits = {Split::train, Split::val, Split::test};
   bool skip_bad = false;
   bool from_key_frames = false;
@@ -168,6 +171,13 @@ int extract(const TreeArgs& a) {
     std::cout << "perception only: descriptions and driving decisions dropped\n";
   }
 
+  if (a.observed_rate_hz != 0 && !fitted) {
+    // The streams need the extractor the dataset is made with: fit it here, as extract would.
+    auto fx = FeatureExtractor::fit(*ds, Split::train, ExtractionOptions{}.extractor);
+    if (!fx) return fail(fx.status());
+    fitted = std::move(fx.value());
+  }
+
   auto truth = read_synthetic_truth(a.root);  // nullopt for real PSI
   if (!truth) return fail(truth.status());
   ExtractionOptions opt;
@@ -182,6 +192,13 @@ int extract(const TreeArgs& a) {
   auto features = fitted ? extract_feature_dataset(*ds, opt, *fitted) : extract_feature_dataset(*ds, opt);
   if (bar) bar->finish();
   if (!features) return fail(features.status());
+  if (a.observed_rate_hz != 0) {
+    auto n = observe_at_rate(*ds, *fitted, a.observed_rate_hz, a.full_rate_features, *features);
+    if (!n) return fail(n.status());
+    std::cout << "observed at " << a.observed_rate_hz << " Hz: " << n->reproduced << " of " << n->windows
+              << " windows produced by the stream (the others dropped), with "
+              << (a.full_rate_features ? "their 30 Hz features" : "the resampled features") << "\n";
+  }
   const double t_extract_s = seconds_since(t1);
   const auto t2 = std::chrono::steady_clock::now();
   const Status saved = save_feature_dataset(*features, a.out);
@@ -248,6 +265,16 @@ int main(int argc, char** argv) {
                    "(a held-out tree featurised as the training tree was)")
       ->type_name("DIR")
       ->check(non_empty);
+  extract_cmd
+      ->add_option("--observed-rate-hz", extract_args.observed_rate_hz,
+                   "write the windows as a vehicle observing at this rate gets them: every 30/R-th frame streamed "
+                   "through the streaming extractor, the frames between resampled (10, 15 or 30)")
+      ->type_name("R")
+      ->check(CLI::IsMember({10, 15, 30}));
+  extract_cmd
+      ->add_flag("--full-rate-features", extract_args.full_rate_features,
+                 "with --observed-rate-hz: the same windows, with their 30 Hz (offline) features")
+      ->needs("--observed-rate-hz");
   extract_cmd->add_flag("--perception-only", extract_args.perception_only,
                         "drop every description and driving decision: the features of a vehicle without annotators");
 
