@@ -12,6 +12,7 @@ add_library(curbside_baselines
   group_scores.cpp
   reference_learners.cpp
   holdout.cpp
+  model_predictions.cpp
 )
 add_library(curbside::baselines ALIAS curbside_baselines)
 curbside_project_target(curbside_baselines)
@@ -28,7 +29,8 @@ set_target_properties(curbside-baselines PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 
 if(CURBSIDE_BUILD_TESTS)
   set(_baselines_tests logistic_regression_test.cpp boosted_trees_test.cpp video_bootstrap_test.cpp
-                       window_groups_test.cpp holdout_test.cpp baselines_cli_test.cpp)
+                       window_groups_test.cpp holdout_test.cpp baselines_cli_test.cpp
+                       model_predictions_test.cpp)
   curbside_add_test(NAME baselines_unit_tests LABEL unit
     SOURCES ${_baselines_tests}
     LIBS curbside::baselines

@@ -1,8 +1,11 @@
 // curbside-baselines: fits the reference learners (L2 logistic regression, gradient-boosted
 // trees; baselines/README.md) on a feature dataset's train split and prints their pooled and
 // within-segment AUC, with 95 % bootstrap intervals over videos, on val, test and optionally a
-// held-out dataset, by group (non-shifted windows, ego-relevant targets, bystanders).
+// held-out dataset, by group (non-shifted windows, ego-relevant targets, bystanders). Given the
+// model's answers (curbside-infer --input on the same datasets), it scores the model's p_cal in
+// the same table, on the same groups and bootstrap.
 //   curbside-baselines --data FEATURES [--holdout FEATURES2] [--out FILE.json] [--replicates N]
+//                      [--predictions INFER.csv [--holdout-predictions INFER2.csv]]
 // Exit codes: 0 done, 1 unreadable/corrupt input or a failed fit (named on stderr), 2 bad command line.
 #include <chrono>
 #include <cmath>
@@ -16,6 +19,7 @@
 
 #include "curbside/baselines/group_scores.hpp"
 #include "curbside/baselines/holdout.hpp"
+#include "curbside/baselines/model_predictions.hpp"
 #include "curbside/baselines/reference_learners.hpp"
 #include "curbside/data/feature_dataset.hpp"
 
@@ -24,7 +28,7 @@ namespace {
 using namespace curbside;
 
 struct Args {
-  std::string data, holdout, out;
+  std::string data, holdout, out, predictions, holdout_predictions;
   int replicates = 1000;
 };
 
@@ -60,7 +64,8 @@ void print_table(const nlohmann::json& result) {
   for (const char* name : {"val", "test", "holdout"}) {
     if (!result["splits"].contains(name)) continue;
     const nlohmann::json& split = result["splits"][name];
-    for (const char* learner : {"logistic", "boosted_trees"}) {
+    for (const char* learner : {"model", "logistic", "boosted_trees"}) {
+      if (!split.contains(learner)) continue;
       std::cout << "| " << name << " (n " << split["n"] << ") | " << learner << " |";
       for (const auto& g : groups) {
         const nlohmann::json& e = split[learner][g];
@@ -70,6 +75,22 @@ void print_table(const nlohmann::json& result) {
       std::cout << "\n";
     }
   }
+}
+
+// The model's p_cal on `split` (curbside-infer's CSV) beside the references: splits[name].model,
+// and model_rejected when the engine refused windows (scored 0.5).
+Status score_model(const std::string& csv, const data::FeatureSplit& split,
+                   const baselines::BootstrapOptions& bootstrap, nlohmann::json& result) {
+  if (split.n == 0 || !result["splits"].contains(split.name)) return {};
+  auto m = baselines::read_model_predictions(csv, split);
+  if (!m) return m.status();
+  result["splits"][split.name]["model"] = baselines::score_groups(m->p_cal, baselines::window_set(split), bootstrap);
+  result["splits"][split.name]["model_rejected"] = m->rejected;
+  if (m->rejected > 0) {
+    std::fprintf(stderr, "curbside-baselines: %s: %lld of %lld %s windows refused by the engine, scored 0.5\n",
+                 csv.c_str(), static_cast<long long>(m->rejected), static_cast<long long>(split.n), split.name.c_str());
+  }
+  return {};
 }
 
 int run(const Args& a) {
@@ -91,6 +112,16 @@ int run(const Args& a) {
   if (!result) return fail(result.status());
   (*result)["data"] = a.data;
   if (!a.holdout.empty()) (*result)["holdout"] = a.holdout;
+  if (!a.predictions.empty()) {
+    for (const data::FeatureSplit* s : {&ds->split("val"), &ds->split("test")}) {
+      if (Status st = score_model(a.predictions, *s, params.bootstrap, *result); !st.ok()) return fail(st);
+    }
+    (*result)["predictions"] = a.predictions;
+  }
+  if (!a.holdout_predictions.empty()) {
+    if (Status st = score_model(a.holdout_predictions, holdout, params.bootstrap, *result); !st.ok()) return fail(st);
+    (*result)["holdout_predictions"] = a.holdout_predictions;
+  }
   print_table(*result);
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n%lld training windows, %d features; load and fit %.1f s, total %.1f s (one thread)\n",
@@ -123,6 +154,17 @@ int main(int argc, char** argv) {
       ->type_name("DIR")
       ->check(non_empty);
   app.add_option("--out", a.out, "also write the results as JSON")->type_name("FILE")->check(non_empty);
+  auto* predictions = app.add_option("--predictions", a.predictions,
+                                     "the model's answers for --data (curbside-infer --input FEATURES): its p_cal "
+                                     "is scored on val and test beside the references")
+                          ->type_name("FILE")
+                          ->check(non_empty);
+  app.add_option("--holdout-predictions", a.holdout_predictions,
+                 "the model's answers for --holdout (curbside-infer --input FEATURES2)")
+      ->type_name("FILE")
+      ->check(non_empty)
+      ->needs(predictions)
+      ->needs("--holdout");
   app.add_option("--replicates", a.replicates, "bootstrap replicates over videos (default 1000; 0: no intervals)")
       ->type_name("N")
       ->check(CLI::Range(0, 100000));
