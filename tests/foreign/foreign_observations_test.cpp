@@ -28,8 +28,8 @@
 #include "curbside/clients/client_test_tree.hpp"
 #include "curbside/data/psi_observation_stream.hpp"
 #include "tests/foreign/observation_script.hpp"
-#include "tests/foreign/offline_pipeline.hpp"
 #include "tests/service/service_harness.hpp"
+#include "tests/streaming/offline_pipeline.hpp"
 
 namespace curbside::testing {
 namespace {

@@ -24,10 +24,8 @@
 #include "curbside/clients/observation_publisher.hpp"
 #include "curbside/data/feature_extractor.hpp"
 #include "curbside/data/psi_reader.hpp"
-#include "curbside/model/bundle.hpp"
-#include "curbside/model/random_bundle.hpp"
-#include "curbside/model/workspace.hpp"
 #include "tests/service/service_harness.hpp"
+#include "tests/streaming/offline_pipeline.hpp"
 #include "tests/streaming/psi_video_stream.hpp"
 
 namespace curbside::testing {
@@ -65,34 +63,8 @@ std::string service_counts(const std::vector<msg::ServiceStatus>& statuses) {
          std::to_string(st.middleware_dropped());
 }
 
-std::string test_dir(const std::string& name) {
-  return std::string(CURBSIDE_BINARY_DIR) + "/test-tmp/service_observations_" + name;
-}
-
 // The clients' synthetic tiny tree (written once under the build tree, shared by processes).
 const data::PsiDataset& tiny_dataset() { return client::testing::tiny_dataset(); }
-
-// A random-weights bundle with the real schema and an extractor fitted on the tree's training
-// split; scalers wide enough that no real feature is out of the engine's input range.
-std::string observations_bundle(const data::FeatureExtractor& fx) {
-  RandomBundleOptions o;
-  o.n_att = fx.schema().dim(Stream::attention);
-  o.n_pos = fx.schema().dim(Stream::positional);
-  o.n_sit = fx.schema().dim(Stream::situational);
-  o.n_int = static_cast<int>(fx.schema().pairs().size());
-  o.seed = 11;
-  Bundle b = make_random_bundle(o);
-  b.schema = fx.schema();
-  b.extractor_state = fx.state();
-  for (const char* s : {"att", "pos", "sit", "int"}) {
-    for (float& m : b.tensors.at(std::string("scaler.") + s + ".median").data) m = 0.0f;
-    for (float& q : b.tensors.at(std::string("scaler.") + s + ".iqr").data) q = std::string(s) == "int" ? 64.0f : 4.0f;
-  }
-  const std::string dir = test_dir("bundle." + std::to_string(::getpid()));
-  const Status st = save_bundle(b, dir);
-  EXPECT_TRUE(st.ok()) << st.to_string();
-  return dir;
-}
 
 uint64_t now_ns() {
   return static_cast<uint64_t>(
@@ -118,7 +90,7 @@ class ServiceObservations : public ::testing::Test {
     auto fx = data::FeatureExtractor::fit(ds, data::Split::train, {});
     ASSERT_TRUE(fx.ok()) << fx.status().to_string();
     fx_ = std::make_unique<data::FeatureExtractor>(std::move(*fx));
-    bundle_ = observations_bundle(*fx_);
+    bundle_ = observations_bundle(*fx_, "service_observations");
     h_.use_model(bundle_);
     h_.enable_observations();
     // deadline off: a loaded machine must not turn answers EXPIRED (parity is what is tested).
@@ -132,38 +104,6 @@ class ServiceObservations : public ::testing::Test {
     std::filesystem::remove_all(bundle_, ec);
   }
 
-  // The video with the most offline windows.
-  int busiest_video() const {
-    const data::PsiDataset& ds = tiny_dataset();
-    std::vector<int> n(ds.videos.size(), 0);
-    for (const auto& w : ds.windows) ++n[static_cast<size_t>(w.video)];
-    return static_cast<int>(std::max_element(n.begin(), n.end()) - n.begin());
-  }
-
-  // (track id, newest observed frame) -> the offline pipeline's p_cal, for every window of `video`.
-  std::map<std::pair<int, int>, float> offline_p_cal(int video) const {
-    const data::PsiDataset& ds = tiny_dataset();
-    const auto cache = fx_->prepare(ds.videos[static_cast<size_t>(video)]);
-    const int dims[3] = {fx_->schema().dim(Stream::attention), fx_->schema().dim(Stream::positional),
-                         fx_->schema().dim(Stream::situational)};
-    std::map<std::pair<int, int>, float> out;
-    auto ws = Workspace::create(h_.model(), 1);
-    EXPECT_TRUE(ws.ok());
-    std::vector<float> v[3];
-    for (int s = 0; s < 3; ++s) v[s].resize(static_cast<size_t>(dims[s]));
-    for (const data::SampleWindow& w : ds.windows) {
-      if (w.video != video) continue;
-      fx_->extract(data::WindowView(ds, w), cache, v[0].data(), v[1].data(), v[2].data());
-      const RawSample sample{v[0].data(), dims[0], v[1].data(), dims[1], v[2].data(), dims[2]};
-      PedestrianOutput o;
-      EXPECT_EQ(h_.model().infer(&sample, 1, *ws, &o), ErrorCode::ok);
-      EXPECT_EQ(o.status, ErrorCode::ok) << describe(o.error);
-      const int track = ds.videos[static_cast<size_t>(video)].segments[static_cast<size_t>(w.segment)].track_id;
-      out[{track, w.label_frame - 1}] = o.p_cal;
-    }
-    return out;
-  }
-
   ServiceHarness h_;
   std::unique_ptr<data::FeatureExtractor> fx_;
   std::string bundle_;
@@ -171,8 +111,8 @@ class ServiceObservations : public ::testing::Test {
 
 TEST_F(ServiceObservations, EveryPCalOfASyntheticVideoEqualsTheOfflinePipelines) {
   const data::PsiDataset& ds = tiny_dataset();
-  const int video = busiest_video();
-  const auto offline = offline_p_cal(video);
+  const int video = busiest_video(ds);
+  const auto offline = offline_p_cal(ds, *fx_, h_.model(), video);
   ASSERT_FALSE(offline.empty());
 
   PsiVideoStream stream(ds.videos[static_cast<size_t>(video)]);
@@ -214,7 +154,7 @@ TEST_F(ServiceObservations, EveryPCalOfASyntheticVideoEqualsTheOfflinePipelines)
 
 TEST_F(ServiceObservations, BadObservationsAreRefusedByNameAndHarmNeitherTheVehicleNorAnother) {
   const data::PsiDataset& ds = tiny_dataset();
-  const int video = busiest_video();
+  const int video = busiest_video(ds);
   PsiVideoStream stream(ds.videos[static_cast<size_t>(video)]);
   const int n_frames = std::min(stream.num_frames(), 40);
   std::map<uint64_t, std::string> expected;  // frame_seq of vehicle 6 -> the message of a refusal

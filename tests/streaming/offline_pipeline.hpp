@@ -1,8 +1,8 @@
 // offline_pipeline: what the observation tests compare curbsided's streamed answers with — a
 // random-weights bundle carrying an extractor fitted on the synthetic tree, and the offline
 // pipeline's p_cal for every window of a video (FeatureExtractor on the PSI tree's windows, then
-// the engine, as `curbside-infer` runs it on the extracted features). The same steps as
-// tests/service/service_observations_test.cpp's helpers, shared here for tests/foreign.
+// the engine, as `curbside-infer` runs it on the extracted features). Shared by
+// tests/service/service_observations_test.cpp and tests/foreign/foreign_observations_test.cpp.
 //   auto fx = data::FeatureExtractor::fit(ds, data::Split::train, {});
 //   const std::string dir = observations_bundle(*fx, "foreign_observations");
 //   auto p_cal = offline_p_cal(ds, *fx, model, busiest_video(ds));   // {track, frame} -> p_cal
