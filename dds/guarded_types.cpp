@@ -91,94 +91,69 @@ bool guarded_decode(CdrVerdict verdict, bool is_key, const void* data, const Ser
 
 }  // namespace
 
-GuardedFeatureFrameType::GuardedFeatureFrameType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
+void FeatureFrameGuard::keep_header(const Header& h, Sample& f) {
+  f.vehicle_id(h.vehicle_id);
+  f.frame_seq(h.frame_seq);
+  f.source_stamp_ns(h.source_stamp_ns);
+  f.schema_hash(h.schema_hash);
+  f.pedestrians().clear();
+}
+
+void ObservationFrameGuard::keep_header(const Header& h, Sample& f) {
+  f.vehicle_id(h.vehicle_id);
+  f.frame_seq(h.frame_seq);
+  f.source_stamp_ns(h.source_stamp_ns);
+  f.decisions().clear();
+  f.road_users().clear();
+  f.descriptions().clear();
+}
+
+template <typename Base, typename Traits>
+GuardedKeyedType<Base, Traits>::GuardedKeyedType(uint32_t slots, uint32_t newcomer_buckets, int64_t slot_idle_ns,
                                                  uint64_t seed)
     : instances_(slots, newcomer_buckets, slot_idle_ns, seed) {}
 
-void* GuardedFeatureFrameType::createData() {
-  void* data = msg::FeatureFramePubSubType::createData();
+template <typename Base, typename Traits>
+void* GuardedKeyedType<Base, Traits>::createData() {
+  void* data = Base::createData();
   remember(key_objects_, data);
   return data;
 }
 
-void GuardedFeatureFrameType::deleteData(void* data) {
+template <typename Base, typename Traits>
+void GuardedKeyedType<Base, Traits>::deleteData(void* data) {
   forget(key_objects_, data);
-  msg::FeatureFramePubSubType::deleteData(data);
+  Base::deleteData(data);
 }
 
-bool GuardedFeatureFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
+template <typename Base, typename Traits>
+bool GuardedKeyedType<Base, Traits>::is_key_object(const void* data) const noexcept {
+  return holds(key_objects_, data);
+}
 
-bool GuardedFeatureFrameType::deserialize(SerializedPayload_t* payload, void* data) {
-  auto* frame = static_cast<msg::FeatureFrame*>(data);
-  FeatureFrameHeader header;
-  const CdrVerdict verdict = prescan_feature_frame(payload->data, payload->length, m_typeSize, &header);
+template <typename Base, typename Traits>
+bool GuardedKeyedType<Base, Traits>::deserialize(SerializedPayload_t* payload, void* data) {
+  auto* sample = static_cast<typename Traits::Sample*>(data);
+  typename Traits::Header header;
+  const CdrVerdict verdict = Traits::prescan(payload->data, payload->length, this->m_typeSize, &header);
   return guarded_decode(
-      verdict, is_key_object(data), data, *payload,
-      [&] { return msg::FeatureFramePubSubType::deserialize(payload, data); },
-      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
-      [&] {
-        frame->vehicle_id(header.vehicle_id);
-        frame->frame_seq(header.frame_seq);
-        frame->source_stamp_ns(header.source_stamp_ns);
-        frame->schema_hash(header.schema_hash);
-        frame->pedestrians().clear();
-      },
-      last_refusal_, last_undecodable_, undecodable_);
+      verdict, is_key_object(data), data, *payload, [&] { return Base::deserialize(payload, data); },
+      [&](bool header_ok) { sample->vehicle_id(header_ok ? header.vehicle_id : 0u); },
+      [&] { Traits::keep_header(header, *sample); }, last_refusal_, last_undecodable_, undecodable_);
 }
 
-bool GuardedFeatureFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
+template <typename Base, typename Traits>
+bool GuardedKeyedType<Base, Traits>::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
   const uint32_t bucket =
       data == t_refused_key
           ? instances_.slots()
-          : instances_.instance_of(static_cast<msg::FeatureFrame*>(data)->vehicle_id(), steady_now_ns());
+          : instances_.instance_of(static_cast<typename Traits::Sample*>(data)->vehicle_id(), steady_now_ns());
   slot_handle(bucket, handle);
   return true;
 }
 
-GuardedObservationFrameType::GuardedObservationFrameType(uint32_t slots, uint32_t newcomer_buckets,
-                                                         int64_t slot_idle_ns, uint64_t seed)
-    : instances_(slots, newcomer_buckets, slot_idle_ns, seed) {}
-
-void* GuardedObservationFrameType::createData() {
-  void* data = msg::ObservationFramePubSubType::createData();
-  remember(key_objects_, data);
-  return data;
-}
-
-void GuardedObservationFrameType::deleteData(void* data) {
-  forget(key_objects_, data);
-  msg::ObservationFramePubSubType::deleteData(data);
-}
-
-bool GuardedObservationFrameType::is_key_object(const void* data) const noexcept { return holds(key_objects_, data); }
-
-bool GuardedObservationFrameType::deserialize(SerializedPayload_t* payload, void* data) {
-  auto* frame = static_cast<msg::ObservationFrame*>(data);
-  ObservationFrameHeader header;
-  const CdrVerdict verdict = prescan_observation_frame(payload->data, payload->length, m_typeSize, &header);
-  return guarded_decode(
-      verdict, is_key_object(data), data, *payload,
-      [&] { return msg::ObservationFramePubSubType::deserialize(payload, data); },
-      [&](bool header_ok) { frame->vehicle_id(header_ok ? header.vehicle_id : 0u); },
-      [&] {
-        frame->vehicle_id(header.vehicle_id);
-        frame->frame_seq(header.frame_seq);
-        frame->source_stamp_ns(header.source_stamp_ns);
-        frame->decisions().clear();
-        frame->road_users().clear();
-        frame->descriptions().clear();
-      },
-      last_refusal_, last_undecodable_, undecodable_);
-}
-
-bool GuardedObservationFrameType::getKey(void* data, InstanceHandle_t* handle, bool /*force_md5*/) {
-  const uint32_t bucket =
-      data == t_refused_key
-          ? instances_.slots()
-          : instances_.instance_of(static_cast<msg::ObservationFrame*>(data)->vehicle_id(), steady_now_ns());
-  slot_handle(bucket, handle);
-  return true;
-}
+template class GuardedKeyedType<msg::FeatureFramePubSubType, FeatureFrameGuard>;
+template class GuardedKeyedType<msg::ObservationFramePubSubType, ObservationFrameGuard>;
 
 bool GuardedControlRequestType::deserialize(SerializedPayload_t* payload, void* data) {
   CdrVerdict verdict = prescan_control_request(payload->data, payload->length, m_typeSize);
