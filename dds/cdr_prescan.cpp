@@ -94,6 +94,16 @@ bool bounded_string(Cursor& c, CdrField field, uint32_t max_chars, CdrVerdict& v
   return true;
 }
 
+// A problem found after the header was read: the verdict keeps header_ok and the position
+// (pedestrian, stream) already set, and says what and where.
+CdrVerdict after_header(CdrVerdict& v, CdrProblem what, CdrField field, uint64_t got, uint64_t bound) noexcept {
+  v.problem = what;
+  v.field = field;
+  v.got = got;
+  v.bound = bound;
+  return v;
+}
+
 }  // namespace
 
 CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_length,
@@ -111,11 +121,7 @@ CdrVerdict prescan_feature_frame(const uint8_t* data, size_t length, size_t max_
 
   // From here on the header is kept: the verdict says where (pedestrian, stream) it went wrong.
   auto problem = [&v](CdrProblem what, CdrField field, uint64_t got, uint64_t bound = 0) {
-    v.problem = what;
-    v.field = field;
-    v.got = got;
-    v.bound = bound;
-    return v;
+    return after_header(v, what, field, got, bound);
   };
   uint32_t n_peds = 0;
   if (!c.u32(n_peds)) return problem(CdrProblem::truncated, CdrField::pedestrians, length);
@@ -152,11 +158,7 @@ CdrVerdict prescan_observation_frame(const uint8_t* data, size_t length, size_t 
   if (header) *header = h;
   v.header_ok = true;
   auto problem = [&v](CdrProblem what, CdrField field, uint64_t got, uint64_t bound = 0) {
-    v.problem = what;
-    v.field = field;
-    v.got = got;
-    v.bound = bound;
-    return v;
+    return after_header(v, what, field, got, bound);
   };
   // Reads a sequence length and checks it against its bound.
   auto elements = [&](CdrField field, uint32_t bound, uint32_t& n) {
