@@ -20,6 +20,7 @@
 #include "curbside/clients/frame_builder.hpp"
 #include "curbside/clients/observation_publisher.hpp"
 #include "curbside/clients/reader_match.hpp"
+#include "curbside/clients/replay_manifest.hpp"
 #include "curbside/clients/replay_plan.hpp"
 #include "curbside/clients/subscription.hpp"
 #include "curbside/data/psi_observation_stream.hpp"
@@ -92,7 +93,7 @@ struct Pacing {
 // vehicles), every frame, restamped with the clock; each new video starts 1000 frame indices
 // after the last one, so the service sees a gap in every track (and evicts the old ones).
 int replay_observations(const curbside::data::PsiDataset& ds, int vehicles, const Pacing& pace,
-                        curbside::client::ObservationPublisher& pub) {
+                        curbside::client::ObservationPublisher& pub, curbside::client::ReplayManifest& manifest) {
   using curbside::data::ObservationFrame;
   const int n_videos = static_cast<int>(ds.videos.size());
   struct Vehicle {
@@ -131,6 +132,7 @@ int replay_observations(const curbside::data::PsiDataset& ds, int vehicles, cons
       }
       done = false;
       ObservationFrame f = x.stream->frame(x.frame++);
+      const int64_t video_frame = f.frame_index;
       f.frame_index += x.base;
       x.last_stamp = std::max(x.last_stamp + 1, static_cast<int64_t>(curbside::dds::now_ns()));
       f.stamp_ns = x.last_stamp;
@@ -139,6 +141,8 @@ int replay_observations(const curbside::data::PsiDataset& ds, int vehicles, cons
         std::fprintf(stderr, "curbside-replay: vehicle %zu: %s\n", v, st.to_string().c_str());
         continue;
       }
+      manifest.add(static_cast<uint32_t>(v), x.seq, ds.videos[static_cast<size_t>(x.videos[x.video])].name,
+                   video_frame);
       ++frames;
       for (int i = 0; i < f.n_road_users; ++i)
         pedestrians += f.road_users[i].type == curbside::data::ObjectType::pedestrian;
@@ -178,7 +182,7 @@ struct Network {
 };
 
 int replay_observations_main(const std::string& data_root, const curbside::data::ReaderOptions& ro, int vehicles,
-                             const Pacing& pace, const Network& net) {
+                             const Pacing& pace, const Network& net, const std::string& manifest_path) {
   auto ds = curbside::data::read_psi_tree(data_root, ro);
   if (!ds) return fail(ds.status());
   if (ds->videos.empty()) return fail(curbside::invalid_argument(data_root + ": no video in the selected splits"));
@@ -204,14 +208,20 @@ int replay_observations_main(const std::string& data_root, const curbside::data:
                  "(waiting for: %s); the first observations may be lost\n",
                  reader_match.waiting_for().empty() ? "any status" : reader_match.waiting_for().c_str());
   }
-  return replay_observations(*ds, vehicles, pace, **pub);
+  curbside::client::ReplayManifest manifest;
+  if (!manifest_path.empty()) {
+    if (auto s = manifest.open(manifest_path); !s.ok()) return fail(s);
+  }
+  const int rc = replay_observations(*ds, vehicles, pace, **pub, manifest);
+  if (auto s = manifest.close(manifest_path); !s.ok()) return fail(s);
+  return rc;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"curbside-replay: replay a PSI-format tree as vehicles publishing curbside/features"};
-  std::string model, data_root, split = "all", dump_csv, profile;
+  std::string model, data_root, split = "all", dump_csv, profile, manifest;
   int vehicles = 1, domain = -1;
   double speed = 1.0, duration_s = 0.0, wait_match_s = 15.0;
   bool afap = false, loop = false, quiet = false, observations = false;
@@ -229,6 +239,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-frames", max_frames, "stop after this many frames in total (0: no limit)");
   app.add_option("--duration-s", duration_s, "stop after this many seconds (0: no limit)");
   app.add_option("--dump-csv", dump_csv, "also write every published pedestrian's raw features (curbside-infer input)");
+  app.add_option("--manifest", manifest,
+                 "with --observations: write vehicle,frame_seq,video,frame_index for every observation sent (CSV)");
   app.add_option("--wait-match-s", wait_match_s, "wait this long for a service to match before publishing");
   app.add_option("--profile", profile, "participant profile XML (default $CURBSIDE_DDS_PROFILE)");
   app.add_option("--domain", domain, "DDS domain (default $CURBSIDE_DDS_DOMAIN)");
@@ -242,6 +254,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curbside-replay: %s (see --help)\n", e.what());
     return 2;
   }
+  if (!manifest.empty() && !observations)
+    return std::fprintf(stderr, "curbside-replay: --manifest needs --observations (see --help)\n"), 2;
   curbside::data::ReaderOptions ro;
   if (split != "all") {
     auto s = parse_split(split);
@@ -252,7 +266,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   if (observations)
     return replay_observations_main(data_root, ro, vehicles, {speed, duration_s, afap, loop, quiet, max_frames},
-                                    {profile, domain, partitions, wait_match_s});
+                                    {profile, domain, partitions, wait_match_s}, manifest);
   if (model.empty()) return std::fprintf(stderr, "curbside-replay: --model is required (see --help)\n"), 2;
 
   auto bundle = curbside::load_bundle(model);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# planning_live_scoring_test (integration): scripts/curbside-sim.sh end to end on a tiny
+# synthetic tree — curbsided with model/default, the planner and 2 replaying vehicles over
+# loopback (the environment CTest sets: the loopback profile and a domain of its own) — then:
+# every window of a replayed frame has one outcome, at least 90 % are answered, the comparison
+# with the offline answers is made and reported, and windows whose answers are taken out of the
+# log are counted as no_answer, not dropped. Parity of the answered windows' p_cal with offline
+# is NOT asserted: it does not hold today (docs/planning.md, "Live scoring").
+#   bash planning/cli/live_scoring_test.sh BUILD_DIR
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+BUILD="$1"
+WORK="$BUILD/test-tmp/live_scoring.$$"
+rm -rf "$WORK"
+mkdir -p "$WORK"
+trap 'rm -rf "$WORK"' EXIT
+: "${CURBSIDE_DDS_DOMAIN:?set by CTest}"
+[[ "${CURBSIDE_REQUIRE_LOOPBACK:-}" == 1 ]] || { echo "live_scoring_test: run through ctest (loopback)" >&2; exit 1; }
+
+"$BUILD/bin/curbside-synth" --preset tiny --seed 7 --out "$WORK/tree" >"$WORK/synth.log" 2>&1 || { cat "$WORK/synth.log"; exit 1; }
+CURBSIDE_BUILD_DIR="$BUILD" "$ROOT/scripts/curbside-sim.sh" --data "$WORK/tree" --vehicles 2 --speed 2 \
+  --model "$ROOT/model/default" --work "$WORK/sim" | tee "$WORK/sim.out"
+
+# The same log without vehicle 1's answers: its windows become no_answer, none disappears.
+grep -Ev '"vehicle":1[,}]' "$WORK/sim/planner.jsonl" >"$WORK/cut.jsonl"
+"$BUILD/bin/curbside-eval-live" --features "$WORK/sim/features" --predictions "$WORK/sim/infer.csv" \
+  --model "$ROOT/model/default" --planner-log "$WORK/cut.jsonl" --manifest "$WORK/sim/manifest.csv" \
+  --json "$WORK/cut.json" >/dev/null
+
+python3 - "$WORK/sim/live.json" "$WORK/cut.json" <<'PY'
+import json, sys
+full, cut = (json.load(open(p)) for p in sys.argv[1:3])
+def check(ok, what):
+    if not ok:
+        sys.exit("live_scoring_test: " + what)
+for r in (full, cut):
+    check(sum(r["outcomes"].values()) == r["windows"], "outcomes do not add up to the split's windows")
+    check(r["windows"] - r["outcomes"]["not_sent"] == r["windows_replayed"], "a replayed window has no outcome")
+    check(r["p_cal_differs"] <= r["windows_answered"] and r["action_differs"] <= r["p_cal_differs"] + r["windows_answered"],
+          "the comparison with offline is missing")
+check(full["windows_replayed"] == full["windows"], "the replay did not cover the whole test split")
+check(full["windows_answered"] > 0.9 * full["windows_replayed"],
+      "fewer than 90 %% of the windows answered live (%d of %d)" % (full["windows_answered"], full["windows_replayed"]))
+check(full["frames_answered"] == full["frames_replayed"], "a replayed frame has no decision line")
+check(cut["windows_replayed"] == full["windows_replayed"], "cutting answers dropped windows")
+check(cut["windows_answered"] < full["windows_answered"], "vehicle 1's answers were not cut")
+gained = cut["outcomes"]["no_answer"] - full["outcomes"]["no_answer"]
+lost = sum(full["outcomes"][k] - cut["outcomes"][k] for k in full["outcomes"] if k not in ("no_answer", "not_sent"))
+check(gained > 0 and gained == lost, "the cut answers are not all counted as no_answer")
+print("live_scoring_test: %d windows, %d answered live (%d with p_cal beyond 1e-5 of offline, %d with another "
+      "action or rule); %d counted as no_answer once vehicle 1's lines are cut"
+      % (full["windows_replayed"], full["windows_answered"], full["p_cal_differs"], full["action_differs"],
+         cut["outcomes"]["no_answer"]))
+PY
