@@ -69,9 +69,17 @@ Status ObservationPublisher::to_sample(uint32_t vehicle_id, uint64_t frame_seq, 
           at("descriptions", i) + ".text: " + std::to_string(d.text.size()) +
           " bytes, more than MAX_DESCRIPTION_CHARS = " + std::to_string(msg::MAX_DESCRIPTION_CHARS));
     }
+    if (const size_t nul = d.text.find('\0'); nul != std::string_view::npos) {
+      // The IDL's string ends at its first NUL: the service would read a shorter text.
+      return invalid_argument(at("descriptions", i) + ".text: a NUL byte at offset " + std::to_string(nul));
+    }
     msg::PedestrianDescription& p = o.descriptions()[static_cast<size_t>(i)];
     p.track_id(static_cast<uint32_t>(d.track_id));
     p.describer_id(d.describer_id);
+    // fixed_string::assign(data, n) copies n bytes and writes no terminator, while the generated
+    // serialiser sends c_str(): in a reused sample a text shorter than the one before would go
+    // out with that one's tail. A zeroed string first (512 bytes) keeps it terminated.
+    p.text() = eprosima::fastrtps::fixed_string<msg::MAX_DESCRIPTION_CHARS>();
     p.text().assign(d.text.data(), d.text.size());
     p.has_cues(d.cues.has_value());
     for (size_t c = 0; c < msg::DESCRIPTION_CUES; ++c) {

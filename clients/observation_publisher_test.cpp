@@ -82,12 +82,36 @@ TEST(ObservationPublisher, EveryFieldReachesTheSample) {
   EXPECT_TRUE(o.decisions().empty());
 }
 
+// The sample is reused frame after frame: a shorter text after a longer one must go out as
+// itself (the serialiser sends c_str(), so a missing terminator would send the old tail too).
+TEST(ObservationPublisher, AShorterTextInAReusedSampleIsSentWithoutTheOldTail) {
+  Frame fr;
+  msg::ObservationFrame o;
+  fr.text = "She waits at the curb, looking at the traffic, then at her phone, then at the car.";
+  ASSERT_TRUE(ObservationPublisher::to_sample(5, 1, fr.view(), o).ok());
+  fr.text = "She waits.";
+  ASSERT_TRUE(ObservationPublisher::to_sample(5, 2, fr.view(), o).ok());
+  EXPECT_STREQ(o.descriptions()[0].text().c_str(), "She waits.");
+  EXPECT_EQ(o.descriptions()[0].text().size(), 10u);
+  // What the wire carries: serialised and read back, the text is the short one.
+  msg::ObservationFramePubSubType wire;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(wire.getSerializedSizeProvider(&o)());
+  ASSERT_TRUE(wire.serialize(&o, &payload)) << "the size provider counts size(), the serialiser c_str()";
+  msg::ObservationFrame back;
+  ASSERT_TRUE(wire.deserialize(&payload, &back));
+  EXPECT_EQ(std::string(back.descriptions()[0].text().c_str()), "She waits.");
+}
+
 TEST(ObservationPublisher, WhatTheIdlCannotCarryIsRefusedByName) {
   Frame fr;
   msg::ObservationFrame o;
   fr.text.assign(msg::MAX_DESCRIPTION_CHARS + 1, 'x');
   EXPECT_EQ(ObservationPublisher::to_sample(1, 1, fr.view(), o).message(),
             "observation.descriptions[0].text: 512 bytes, more than MAX_DESCRIPTION_CHARS = 511");
+  Frame nul;
+  nul.text = std::string("She waits", 9) + '\0' + "at the curb.";
+  EXPECT_EQ(ObservationPublisher::to_sample(1, 1, nul.view(), o).message(),
+            "observation.descriptions[0].text: a NUL byte at offset 9");
   Frame many;
   many.users.resize(msg::MAX_ROAD_USERS + 1);
   EXPECT_EQ(ObservationPublisher::to_sample(1, 1, many.view(), o).message(),
