@@ -4,8 +4,8 @@
 # loopback (the environment CTest sets: the loopback profile and a domain of its own) — then:
 # every window of a replayed frame has one outcome, at least 90 % are answered, the comparison
 # with the offline answers is made and reported, and windows whose answers are taken out of the
-# log are counted as no_answer, not dropped. Parity of the answered windows' p_cal with offline
-# is NOT asserted: it does not hold today (docs/planning.md, "Live scoring").
+# log are counted as no_answer, not dropped; and every answered window's p_cal is the offline
+# pipeline's within 1e-5 (--require-parity, so its action and rule are the offline ones too).
 #   bash planning/cli/live_scoring_test.sh BUILD_DIR
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -19,7 +19,7 @@ trap 'rm -rf "$WORK"' EXIT
 
 "$BUILD/bin/curbside-synth" --preset tiny --seed 7 --out "$WORK/tree" >"$WORK/synth.log" 2>&1 || { cat "$WORK/synth.log"; exit 1; }
 CURBSIDE_BUILD_DIR="$BUILD" "$ROOT/scripts/curbside-sim.sh" --data "$WORK/tree" --vehicles 2 --speed 2 \
-  --model "$ROOT/model/default" --work "$WORK/sim" | tee "$WORK/sim.out"
+  --model "$ROOT/model/default" --work "$WORK/sim" --require-parity | tee "$WORK/sim.out"
 
 # The same log without vehicle 1's answers: its windows become no_answer, none disappears.
 grep -Ev '"vehicle":1[,}]' "$WORK/sim/planner.jsonl" >"$WORK/cut.jsonl"
@@ -42,6 +42,8 @@ check(full["windows_replayed"] == full["windows"], "the replay did not cover the
 check(full["windows_answered"] > 0.9 * full["windows_replayed"],
       "fewer than 90 %% of the windows answered live (%d of %d)" % (full["windows_answered"], full["windows_replayed"]))
 check(full["frames_answered"] == full["frames_replayed"], "a replayed frame has no decision line")
+check(full["p_cal_differs"] == 0 and full["action_differs"] == 0,
+      "answered windows differ from offline: %d in p_cal, %d in action or rule" % (full["p_cal_differs"], full["action_differs"]))
 check(cut["windows_replayed"] == full["windows_replayed"], "cutting answers dropped windows")
 check(cut["windows_answered"] < full["windows_answered"], "vehicle 1's answers were not cut")
 gained = cut["outcomes"]["no_answer"] - full["outcomes"]["no_answer"]
