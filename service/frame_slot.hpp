@@ -82,4 +82,23 @@ struct FrameSlot {
   float* stream(int ped, int s) noexcept { return values + ped * kPedestrianFloats + s * kMaxStreamFeatures; }
 };
 
+// ShedNotice: the reserved path of a frame shed at intake because every FrameSlot of its
+// vehicle's worker was in use. It carries only what the answer needs (a few dozen bytes, no
+// pedestrians), travels the same queue as the worker's FrameSlots (so the OVERLOADED answer keeps
+// its vehicle's order) and comes from a second preallocated pool of the worker.
+struct ShedNotice {
+  uint32_t vehicle_id = 0;
+  uint64_t frame_seq = 0;
+  uint64_t source_stamp_ns = 0;
+  uint64_t receive_stamp_ns = 0;
+  VehicleState* vehicle = nullptr;  // its in-flight count; null for a test's bare notice
+  FrameError error;                 // a header check failed (frame_seq, source_stamp): INVALID_ARGUMENT, not OVERLOADED
+};
+
+// One entry of a worker's queue: exactly one of the two is set.
+struct WorkItem {
+  FrameSlot* slot = nullptr;
+  ShedNotice* notice = nullptr;
+};
+
 }  // namespace curbside::service

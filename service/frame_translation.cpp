@@ -241,11 +241,14 @@ void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent) {
   intent.pedestrians().reserve(msg::MAX_PEDESTRIANS);
 }
 
-void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
-  intent.vehicle_id(slot.vehicle_id);
-  intent.frame_seq(slot.frame_seq);
-  intent.source_stamp_ns(slot.source_stamp_ns);
-  intent.receive_stamp_ns(slot.receive_stamp_ns);
+namespace {
+
+void fill_intent_header(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_stamp_ns, uint64_t receive_stamp_ns,
+                        const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
+  intent.vehicle_id(vehicle_id);
+  intent.frame_seq(frame_seq);
+  intent.source_stamp_ns(source_stamp_ns);
+  intent.receive_stamp_ns(receive_stamp_ns);
   intent.infer_stamp_ns(0);
   intent.publish_stamp_ns(0);
   intent.model().name() = model.name.c_str();
@@ -253,6 +256,17 @@ void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg
   intent.status(msg::STATUS_OK);
   intent.status_message() = "";
   intent.pedestrians().clear();
+}
+
+}  // namespace
+
+void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
+  fill_intent_header(slot.vehicle_id, slot.frame_seq, slot.source_stamp_ns, slot.receive_stamp_ns, model, intent);
+}
+
+void fill_intent_header(const ShedNotice& notice, const ModelGeneration& model, msg::IntentFrame& intent) noexcept {
+  fill_intent_header(notice.vehicle_id, notice.frame_seq, notice.source_stamp_ns, notice.receive_stamp_ns, model,
+                     intent);
 }
 
 void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentFrame& intent) noexcept {

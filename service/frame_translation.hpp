@@ -53,6 +53,7 @@ void prepare_intent(curbside_msgs::msg::dds_::IntentFrame_& intent);
 
 // Header of an answer: vehicle, frame, stamps, model id; status OK, empty message, no pedestrians.
 void fill_intent_header(const FrameSlot& slot, const ModelGeneration& model, msg::IntentFrame& intent) noexcept;
+void fill_intent_header(const ShedNotice& notice, const ModelGeneration& model, msg::IntentFrame& intent) noexcept;
 // A non-OK answer: status and message, no pedestrians.
 void fill_intent_failure(msg::StatusCode code, const char* message, msg::IntentFrame& intent) noexcept;
 // The IDL reason of an answered row: AbstainReason out_of_distribution / ambiguous map to

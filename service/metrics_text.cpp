@@ -110,7 +110,11 @@ std::string render_prometheus_metrics(const msg::ServiceStatus& s) {
   w.single("curbside_frames_expired_total", "counter", "Frames answered EXPIRED (older than deadline_ms at dequeue).",
            static_cast<double>(s.expired()));
   w.single("curbside_frames_shed_total", "counter",
-           "Frames answered OVERLOADED (a newer frame of the vehicle was queued).", static_cast<double>(s.shed()));
+           "Frames answered OVERLOADED (a newer frame of the vehicle was queued, or its worker's slots were full).",
+           static_cast<double>(s.shed()));
+  w.single("curbside_frames_internal_total", "counter",
+           "Frames answered INTERNAL (the engine refused the batch or produced a non-finite output).",
+           static_cast<double>(s.internal()));
   w.single("curbside_frames_skipped_total", "counter",
            "frame_seq gaps within max_seq_jump seen at intake (never received).", static_cast<double>(s.skipped()));
   w.single("curbside_samples_undecodable_total", "counter",

@@ -22,6 +22,7 @@ msg::ServiceStatus sample_status() {
   s.invalid(3);
   s.expired(2);
   s.shed(7);
+  s.internal(5);
   s.skipped(11);
   s.undecodable(12);
   s.refused_vehicles(13);
@@ -55,6 +56,7 @@ TEST(MetricsText, CountersGaugesAndQuantilesCarryTheStatusNumbers) {
   EXPECT_TRUE(has_line(m, "curbside_frames_invalid_total 3"));
   EXPECT_TRUE(has_line(m, "curbside_frames_expired_total 2"));
   EXPECT_TRUE(has_line(m, "curbside_frames_shed_total 7"));
+  EXPECT_TRUE(has_line(m, "curbside_frames_internal_total 5"));
   EXPECT_TRUE(has_line(m, "curbside_frames_skipped_total 11"));
   EXPECT_TRUE(has_line(m, "curbside_samples_undecodable_total 12"));
   EXPECT_TRUE(has_line(m, "curbside_frames_refused_vehicle_total 13"));

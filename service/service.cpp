@@ -160,19 +160,26 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   wo.max_batch = config.max_batch;
   wo.max_delay_us = config.max_delay_us;
   wo.queue_capacity = config.queue_capacity;
+  wo.shed_capacity = config.queue_capacity * kShedNoticesPerSlot;
   wo.deadline_ms = config.deadline_ms;
   wo.max_observed_vehicles = config.max_observed_vehicles;
   wo.observed_vehicles = &s->observed_vehicles_;
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
-    s->vehicles_per_worker_.push_back(0);
   }
   s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
-  s->vehicles_ = std::make_unique<VehicleTable>(VehicleTableOptions{
+  DispatcherOptions dispatch;
+  dispatch.table = VehicleTableOptions{
       config.max_vehicles,
       config.max_vehicles_per_writer > 0 ? config.max_vehicles_per_writer : std::max(1, config.max_vehicles / 2),
-      config.max_vehicles});
+      config.max_vehicles};
+  dispatch.max_seq_jump = static_cast<uint64_t>(config.max_seq_jump);
+  dispatch.max_stamp_age_ms = static_cast<uint64_t>(config.max_stamp_age_ms);
+  dispatch.max_stamp_skew_ms = static_cast<uint64_t>(config.max_stamp_skew_ms);
+  std::vector<Worker*> pool;
+  for (auto& w : s->workers_) pool.push_back(w.get());
+  s->dispatcher_ = std::make_unique<Dispatcher>(dispatch, std::move(pool));
   s->last_busy_ns_.assign(static_cast<size_t>(config.workers), 0);
   s->last_heartbeat_.assign(static_cast<size_t>(config.workers), 0);
   s->status_sample_.workers().reserve(msg::MAX_WORKERS);
@@ -334,121 +341,53 @@ void Service::receive_loop() {
   }
 }
 
-FrameSlot* Service::admit(uint32_t vehicle_id, const eprosima::fastdds::dds::SampleInfo& info, VehicleState*& vehicle) {
-  const auto admission = vehicles_->admit(vehicle_id, writer_key(info.publication_handle), steady_ns());
-  if (!admission.vehicle) {
-    // Not answered: an answer would take an intent instance for a vehicle the service refused.
-    refused_vehicles_.fetch_add(1, std::memory_order_relaxed);
-    last_vehicle_refusal_ = admission.refusal;
-    last_refused_vehicle_ = vehicle_id;
-    return nullptr;
-  }
-  VehicleState& v = *admission.vehicle;
-  if (admission.is_new) {
-    active_vehicles_.store(vehicles_->size(), std::memory_order_relaxed);
-    ++intent_instances_;  // an upper bound: the writer registers it with its first answer
-  }
-  Worker& w = *workers_[static_cast<size_t>(assign_worker(v))];
-  FrameSlot* slot = w.acquire();
-  while (!slot) {
-    // Every slot of this worker is queued: back off. Meanwhile the reader's KEEP_LAST history
-    // replaces the oldest frames of each vehicle (counted as `skipped` from the sequence gaps).
-    std::this_thread::sleep_for(std::chrono::microseconds(50));
-    slot = w.acquire();
-  }
-  vehicle = &v;
-  return slot;
-}
-
-void Service::submit(VehicleState& v, FrameSlot& slot) {
-  v.in_flight.fetch_add(1, std::memory_order_relaxed);
-  slot.vehicle = &v;
-  received_.fetch_add(1, std::memory_order_relaxed);
-  workers_[static_cast<size_t>(v.worker)]->submit(&slot);
+bool Service::admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_stamp_ns,
+                    const eprosima::fastdds::dds::SampleInfo& info, Dispatcher::Ticket& t) {
+  t = dispatcher_->admit(vehicle_id, writer_key(info.publication_handle), steady_ns());
+  if (!t.vehicle) return false;       // refused: not answered
+  if (t.is_new) ++intent_instances_;  // an upper bound: the writer registers it with its first answer
+  if (t.slot) return true;
+  // Back-pressure: the worker has no free slot. Shed now (its worker answers OVERLOADED through
+  // the reserved notice pool) instead of waiting, so the next vehicle's frame is not held up.
+  (void)dispatcher_->shed(t, frame_seq, source_stamp_ns, realtime_ns());
+  return false;
 }
 
 void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
-  VehicleState* v = nullptr;
-  FrameSlot* slot = admit(frame.vehicle_id(), info, v);
-  if (!slot) return;
+  Dispatcher::Ticket t;
+  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, t)) return;
   // The model may have been swapped: validate against the newest one.
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
-  translate_frame(frame, *model, realtime_ns(), *slot);
+  translate_frame(frame, *model, realtime_ns(), *t.slot);
   const dds::CdrVerdict& refusal = features_type_->last_refusal();
-  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *slot);
-  check_header(frame.frame_seq(), frame.source_stamp_ns(), *v, *slot);
-  submit(*v, *slot);
+  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *t.slot);
+  dispatcher_->submit(t, frame.frame_seq(), frame.source_stamp_ns());
 }
 
 void Service::intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
-  VehicleState* v = nullptr;
-  FrameSlot* slot = admit(frame.vehicle_id(), info, v);
-  if (!slot) return;
+  Dispatcher::Ticket t;
+  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, t)) return;
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
-  translate_observation_frame(frame, *model, realtime_ns(), *slot);
+  translate_observation_frame(frame, *model, realtime_ns(), *t.slot);
   const dds::CdrVerdict& refusal = observations_type_->last_refusal();
-  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *slot);
-  check_header(frame.frame_seq(), frame.source_stamp_ns(), *v, *slot);
-  submit(*v, *slot);
-}
-
-void Service::check_header(uint64_t frame_seq, uint64_t source_stamp_ns, VehicleState& v, FrameSlot& slot) noexcept {
-  const uint64_t ms = 1000000;
-  const StampVerdict stamp =
-      check_stamp(source_stamp_ns, slot.receive_stamp_ns, static_cast<uint64_t>(config_.max_stamp_age_ms) * ms,
-                  static_cast<uint64_t>(config_.max_stamp_skew_ms) * ms);
-  if (stamp != StampVerdict::ok) {
-    // A stamp we cannot believe says nothing about the vehicle's sequence either: state untouched.
-    const bool old = stamp == StampVerdict::too_old;
-    slot.error = FrameError{FrameField::source_stamp,
-                            -1,
-                            old ? 0 : 1,
-                            old ? config_.max_stamp_age_ms : config_.max_stamp_skew_ms,
-                            source_stamp_ns,
-                            slot.receive_stamp_ns,
-                            0.0f,
-                            0.0f};
-    slot.n_pedestrians = 0;
-    return;
-  }
-  const uint64_t last = v.last_seq;
-  const SequenceCheck seq = check_sequence(v, frame_seq, static_cast<uint64_t>(config_.max_seq_jump));
-  switch (seq.verdict) {
-    case SequenceVerdict::next:
-      if (seq.missing > 0) skipped_.fetch_add(seq.missing, std::memory_order_relaxed);
-      [[fallthrough]];
-    case SequenceVerdict::first:
-    case SequenceVerdict::rebased:
-      v.newest_seq.store(frame_seq, std::memory_order_relaxed);
-      break;
-    case SequenceVerdict::late:
-      break;
-    case SequenceVerdict::jump:
-      slot.error = FrameError{FrameField::frame_seq, -1, 0, config_.max_seq_jump, frame_seq, last, 0.0f, 0.0f};
-      slot.n_pedestrians = 0;
-      break;
-  }
+  if (refusal.problem != dds::CdrProblem::none) set_decode_error(refusal, *t.slot);
+  dispatcher_->submit(t, frame.frame_seq(), frame.source_stamp_ns());
 }
 
 void Service::housekeeping(int64_t now_ns) {
-  features_listener_->drain([&](const WriterKey& k) { vehicles_->writer_left(k); });
+  features_listener_->drain([&](const WriterKey& k) { dispatcher_->writer_left(k); });
   rotate_intent_writer(now_ns);
   const int64_t idle_ns = static_cast<int64_t>(config_.vehicle_idle_ms) * 1000000;
-  const int evicted = vehicles_->evict([&](const VehicleState& v) { return now_ns - v.last_frame_ns > idle_ns; },
-                                       [&](const VehicleState& v) {
-                                         if (v.worker >= 0) --vehicles_per_worker_[static_cast<size_t>(v.worker)];
-                                         if (v.observed) observed_vehicles_.fetch_sub(1, std::memory_order_relaxed);
-                                       });
-  if (evicted > 0) {
-    evicted_vehicles_.fetch_add(static_cast<uint64_t>(evicted), std::memory_order_relaxed);
-    active_vehicles_.store(vehicles_->size(), std::memory_order_relaxed);
-  }
+  (void)dispatcher_->evict(now_ns, idle_ns, [&](const VehicleState& v) {
+    if (v.observed) observed_vehicles_.fetch_sub(1, std::memory_order_relaxed);
+  });
   // What peers sent that the service would not take, at most once a second, naming the field.
   if (now_ns - last_refusal_log_ns_ < kRefusalLogPeriodNs) return;
   const uint64_t undecodable = features_type_->undecodable();
-  const uint64_t refused = refused_vehicles_.load(std::memory_order_relaxed);
+  const uint64_t refused = dispatcher_->stats().refused_vehicles.load(std::memory_order_relaxed);
+  const uint64_t dropped = dispatcher_->stats().dropped.load(std::memory_order_relaxed);
   if (undecodable != logged_undecodable_) {
     log_undecodable("features", undecodable, logged_undecodable_, features_type_->last_undecodable());
   }
@@ -461,8 +400,15 @@ void Service::housekeeping(int64_t now_ns) {
     std::fprintf(stderr,
                  "curbsided: refused %llu frames of unadmitted vehicles (%llu in all); the latest: vehicle %u, %s\n",
                  static_cast<unsigned long long>(refused - logged_refused_), static_cast<unsigned long long>(refused),
-                 last_refused_vehicle_, refusal_name(last_vehicle_refusal_));
+                 dispatcher_->last_refused_vehicle(), refusal_name(dispatcher_->last_refusal()));
     logged_refused_ = refused;
+  }
+  if (dropped != logged_dropped_) {
+    std::fprintf(stderr,
+                 "curbsided: dropped %llu frames unanswered (%llu in all): their worker had no free frame slot and "
+                 "no shed notice left (counted as skipped at the vehicle's next frame)\n",
+                 static_cast<unsigned long long>(dropped - logged_dropped_), static_cast<unsigned long long>(dropped));
+    logged_dropped_ = dropped;
   }
   last_refusal_log_ns_ = now_ns;
 }
@@ -492,11 +438,11 @@ void Service::rotate_intent_writer(int64_t now_ns) {
       retiring_intent_ = std::move(intent_);
       intent_ = std::move(next_intent_);
     }
-    intent_instances_ = vehicles_->size();  // the active vehicles re-register on the new writer
+    intent_instances_ = dispatcher_->vehicles();  // the active vehicles re-register on the new writer
     intent_rotations_.fetch_add(1, std::memory_order_relaxed);
     std::fprintf(stderr,
                  "curbsided: intent writer replaced (its instances were running out); %d vehicles carried over\n",
-                 vehicles_->size());
+                 dispatcher_->vehicles());
     return;
   }
   if (intent_instances_ < threshold) return;
@@ -508,21 +454,6 @@ void Service::rotate_intent_writer(int64_t now_ns) {
   }
   next_intent_ = std::move(*w);
   next_intent_since_ns_ = now_ns;
-}
-
-int Service::assign_worker(VehicleState& v) noexcept {
-  if (v.worker < 0) {
-    // Key affinity: a vehicle stays on the worker it first lands on, so its answers keep their
-    // order. New vehicles go to the worker with the fewest, so V vehicles split V/n exactly
-    // (a hash put 6 of vehicles 0..9 on one of 2 workers, which then saturated first).
-    int best = 0;
-    for (int i = 1; i < static_cast<int>(workers_.size()); ++i) {
-      if (vehicles_per_worker_[static_cast<size_t>(i)] < vehicles_per_worker_[static_cast<size_t>(best)]) best = i;
-    }
-    v.worker = best;
-    ++vehicles_per_worker_[static_cast<size_t>(best)];
-  }
-  return v.worker;
 }
 
 bool Service::workers_alive() {
@@ -567,7 +498,7 @@ void Service::publish_status(msg::ServiceState state) {
   const auto g = registry_->current();
   const int64_t now = steady_ns();
   const double period_ns = last_status_ns_ > 0 ? static_cast<double>(now - last_status_ns_) : 0.0;
-  uint64_t ok = 0, invalid = 0, expired = 0, shed = 0, unavailable = 0, queued = 0, publish_failures = 0;
+  uint64_t ok = 0, invalid = 0, expired = 0, shed = 0, unavailable = 0, internal = 0, queued = 0, publish_failures = 0;
   LatencyHistogram::Counts qc{}, ic{}, ec{};
   double qmax = 0, imax = 0, emax = 0;
   s.workers().resize(workers_.size());
@@ -578,6 +509,7 @@ void Service::publish_status(msg::ServiceState state) {
     expired += w.expired;
     shed += w.shed;
     unavailable += w.unavailable;
+    internal += w.internal;
     publish_failures += w.publish_failures;
     queued += static_cast<uint64_t>(std::max(0, workers_[i]->queued()));
     qmax = std::max(qmax, w.queue_latency.add_to(qc));
@@ -599,17 +531,18 @@ void Service::publish_status(msg::ServiceState state) {
   s.model().name() = g->name.c_str();
   s.model().weights_sha256() = g->weights_sha256.c_str();
   s.schema_hash(g->schema_hash);
-  s.received(received_.load());
-  s.answered(ok + invalid + expired + shed + unavailable);
+  const DispatcherStats& d = dispatcher_->stats();
+  s.received(d.received.load());
+  s.answered(ok + invalid + expired + shed + unavailable + internal);
   s.invalid(invalid);
   s.expired(expired);
   s.shed(shed);
-  s.skipped(skipped_.load());
+  s.skipped(d.skipped.load());
   s.undecodable((features_type_ ? features_type_->undecodable() : 0) +
                 (observations_type_ ? observations_type_->undecodable() : 0) +
                 (control_type_ ? control_type_->undecodable() : 0));
-  s.refused_vehicles(refused_vehicles_.load());
-  s.evicted_vehicles(evicted_vehicles_.load());
+  s.refused_vehicles(d.refused_vehicles.load());
+  s.evicted_vehicles(d.evicted_vehicles.load());
   s.publish_failures(publish_failures);
   if (features_) {
     eprosima::fastdds::dds::SampleLostStatus lost;
@@ -624,10 +557,11 @@ void Service::publish_status(msg::ServiceState state) {
     }
     s.middleware_dropped(dropped);
   }
-  s.active_vehicles(static_cast<uint32_t>(std::max(0, active_vehicles_.load())));
+  s.active_vehicles(static_cast<uint32_t>(std::max(0, d.active_vehicles.load())));
   s.intent_writer_rotations(static_cast<uint32_t>(intent_rotations_.load()));
   s.reloads(reloads_.load());
   s.reload_failures(reload_failures_.load());
+  s.internal(internal);
   s.queue_depth(static_cast<uint32_t>(queued));
   s.features_publishers(features_ ? static_cast<uint32_t>(std::max(0, features_->matched())) : 0u);
   s.observations_publishers(observations_ ? static_cast<uint32_t>(std::max(0, observations_->matched())) : 0u);

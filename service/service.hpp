@@ -1,7 +1,8 @@
 // Service: curbsided's DDS shell around the worker pool. It owns the participant, the features
 // reader, the intent / ROS 2 mirror / status writers and the control reader (QoS from named XML
 // profiles), one receive thread that takes samples through a WaitSet, translates them into
-// FrameSlots and hands them to the worker of their vehicle, and a status thread (~1 Hz).
+// FrameSlots and hands them to the Dispatcher (vehicle affinity, header checks, back-pressure:
+// no DDS in it), and a status thread (~1 Hz).
 //   auto s = Service::create(config);      // Result<unique_ptr<Service>>; loads + self-tests the model
 //   (*s)->start();  ...  (*s)->request_reload("");  ...  (*s)->shutdown();   // drains, STOPPED
 // Thread safety: start()/shutdown()/request_reload()/poll_control() from one control thread.
@@ -22,6 +23,7 @@
 #include "curbside/dds/writer.hpp"
 #include "curbside/idl/curbsidePubSubTypes.h"
 #include "curbside/idl/curbside_ros2PubSubTypes.h"
+#include "curbside/service/dispatcher.hpp"
 #include "curbside/service/intent_sink.hpp"
 #include "curbside/service/metrics_endpoint.hpp"
 #include "curbside/service/model_registry.hpp"
@@ -60,16 +62,12 @@ class Service {
   void receive_loop();
   void intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
   void intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
-  // Admits the frame's vehicle and returns a slot of its worker (backing off while none is
-  // free); nullptr when the vehicle is refused (not answered).
-  FrameSlot* admit(uint32_t vehicle_id, const eprosima::fastdds::dds::SampleInfo& info, VehicleState*& vehicle);
-  void submit(VehicleState& v, FrameSlot& slot);
-  // Header checks no schema makes (stamp window, sequence window); records the first problem.
-  void check_header(uint64_t frame_seq, uint64_t source_stamp_ns, VehicleState& v, FrameSlot& slot) noexcept;
+  // Hands the frame's vehicle to the dispatcher; false when it needs no slot filled (refused,
+  // or shed at intake by back-pressure: answered OVERLOADED by its worker).
+  [[nodiscard]] bool admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_stamp_ns,
+                           const eprosima::fastdds::dds::SampleInfo& info, Dispatcher::Ticket& ticket);
   // Every ~100 ms on the receive thread: departed writers, vehicle eviction, the refusal log.
   void housekeeping(int64_t now_ns);
-  // The worker of a vehicle (receive thread only): fixed while it is in the table, fewest vehicles first.
-  int assign_worker(VehicleState& v) noexcept;
   void status_loop();
   void publish_status(msg::ServiceState state);
   bool workers_alive();
@@ -95,16 +93,14 @@ class Service {
   std::unique_ptr<DdsIntentSink> sink_;
   std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
   std::vector<std::unique_ptr<Worker>> workers_;
-  std::unique_ptr<VehicleTable> vehicles_;   // receive thread only
-  std::vector<int> vehicles_per_worker_;     // receive thread only (assign_worker)
+  std::unique_ptr<Dispatcher> dispatcher_;   // receive thread only (its stats: any thread)
   int intent_instances_ = 0;                 // receive thread only: vehicles admitted on the current writer
   int intent_capacity_ = 0;                  // the intent writer profile's max_instances
   int64_t next_intent_since_ns_ = 0;         // receive thread only
   std::vector<uint64_t> heartbeat_at_swap_;  // receive thread only
   int64_t last_refusal_log_ns_ = 0;          // receive thread only
   uint64_t logged_undecodable_ = 0, logged_refused_ = 0, logged_observations_undecodable_ = 0;
-  VehicleRefusal last_vehicle_refusal_ = VehicleRefusal::none;
-  uint32_t last_refused_vehicle_ = 0;
+  uint64_t logged_dropped_ = 0;
   uint64_t logged_control_undecodable_ = 0;                 // control thread only
   std::chrono::steady_clock::time_point last_control_log_;  // control thread only
 
@@ -113,9 +109,7 @@ class Service {
   std::atomic<bool> intake_open_{true};
   std::atomic<bool> status_running_{true};
   std::atomic<int> state_{0};  // msg::ServiceState
-  std::atomic<uint64_t> received_{0}, skipped_{0}, reloads_{0}, reload_failures_{0};
-  std::atomic<uint64_t> refused_vehicles_{0}, evicted_vehicles_{0};
-  std::atomic<int> active_vehicles_{0};
+  std::atomic<uint64_t> reloads_{0}, reload_failures_{0};
   std::atomic<int> observed_vehicles_{0};  // vehicles with a track history (workers add, eviction subtracts)
   std::atomic<uint64_t> intent_rotations_{0};
 

@@ -206,7 +206,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
   int max_observed_vehicles = -1;
   int max_stamp_age_ms = -1, max_stamp_skew_ms = -1;
-  bool no_mirror = false;
+  bool mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
   app.add_option("--model", model, "model bundle directory (required, here or in the config)");
   app.add_option("--profile", profile, "DDS participant/transport profile XML");
@@ -230,7 +230,9 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--max-stamp-skew-ms", max_stamp_skew_ms, "furthest source_stamp_ns ahead of this clock accepted");
   auto* strength_opt = app.add_option("--ownership-strength", ownership_strength,
                                       "EXCLUSIVE ownership of curbside/intent with this strength (HA; default SHARED)");
-  app.add_flag("--no-ros2-mirror", no_mirror, "do not publish the ROS 2 mirror topic");
+  // Opt-in (issue 27): the mirror doubles every intent write. --no-ros2-mirror overrides a file's true.
+  auto* mirror_opt = app.add_flag("--ros2-mirror,!--no-ros2-mirror", mirror,
+                                  "also publish the unkeyed ROS 2 mirror topic (default off)");
   app.add_option("--metrics-listen", metrics_listen, "serve /metrics and /healthz on HOST:PORT (port 0: any free)");
   app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
   try {
@@ -275,7 +277,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (max_stamp_age_ms >= 0) cfg.max_stamp_age_ms = max_stamp_age_ms;
   if (max_stamp_skew_ms >= 0) cfg.max_stamp_skew_ms = max_stamp_skew_ms;
   if (strength_opt->count() > 0) cfg.ownership_strength = ownership_strength;
-  if (no_mirror) cfg.ros2_mirror = false;
+  if (mirror_opt->count() > 0) cfg.ros2_mirror = mirror;
   if (!metrics_listen.empty()) cfg.metrics_listen = metrics_listen;
   if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
 

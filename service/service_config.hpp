@@ -14,6 +14,11 @@
 
 namespace curbside::service {
 
+// Shed notices per frame slot: each worker preallocates queue_capacity x this many ShedNotices
+// (~100 bytes each), the reserved path that answers frames shed at intake OVERLOADED while all
+// its slots are in use (service/README.md, "Overload").
+inline constexpr int kShedNoticesPerSlot = 4;
+
 struct ServiceConfig {
   std::string config_file;  // where the file settings came from ("" = none)
   std::string model;        // model bundle directory (required)
@@ -29,6 +34,7 @@ struct ServiceConfig {
   int max_batch = 64;           // pedestrians per engine call; >= MAX_PEDESTRIANS so any frame fits
   int max_delay_us = 200;       // how long a worker waits for more frames before running a batch
   int queue_capacity = 64;      // frames queued per worker (preallocated slots)
+                                // (+ kShedNoticesPerSlot x this many shed notices: see above)
   int deadline_ms = 100;        // older than this (source stamp) at dequeue -> EXPIRED; 0 = off
   int drain_timeout_ms = 2000;  // SIGTERM: longest time spent answering queued frames
   int status_period_ms = 1000;  // status sample period
@@ -40,7 +46,7 @@ struct ServiceConfig {
   int max_seq_jump = 1000;          // frame_seq further than this from the vehicle's last: INVALID_ARGUMENT
   int max_stamp_age_ms = 10000;     // source_stamp_ns older than this: INVALID_ARGUMENT (0 always is)
   int max_stamp_skew_ms = 1000;     // source_stamp_ns further ahead of our clock: INVALID_ARGUMENT
-  bool ros2_mirror = true;          // also publish the unkeyed ROS 2 mirror of intent
+  bool ros2_mirror = false;         // also publish the unkeyed ROS 2 mirror of intent (opt-in: it doubles every write)
   // High availability (docs/deploy.md (High availability)): -1 = SHARED ownership of curbside/intent (one instance
   // per shard; every reader matches). >= 0 = EXCLUSIVE ownership with this strength: replicas of
   // a shard (primary high, standby low) all answer, a reader keeps only the strongest live
@@ -71,7 +77,7 @@ struct LoadOutcome {
 // --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
 // --status-period-ms N --max-vehicles N --max-vehicles-per-writer N --vehicle-idle-ms N --max-seq-jump N
 // --max-stamp-age-ms N --max-stamp-skew-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N
-// --no-ros2-mirror --help. On failure returns the exit code and the message to print.
+// --ros2-mirror / --no-ros2-mirror --help. On failure returns the exit code and the message to print.
 [[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
 
 // Applies a parsed JSON config file over `cfg` (unknown keys and wrong types are errors naming the

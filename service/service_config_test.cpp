@@ -23,11 +23,26 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
+TEST(ServiceConfig, TheRos2MirrorIsOffUnlessAskedFor) {
+  LoadOutcome o;
+  auto off = load({"--model", "m", "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(off.ok()) << o.message;
+  EXPECT_FALSE(off->ros2_mirror);
+  auto on = load({"--model", "m", "--profile", "p.xml", "--ros2-mirror"}, &o);
+  ASSERT_TRUE(on.ok()) << o.message;
+  EXPECT_TRUE(on->ros2_mirror);
+  const auto file = write_file("cfg_mirror.json", R"({"model": "m", "profile": "p.xml", "ros2_mirror": true})");
+  auto from_file = load({"--config", file}, &o);
+  ASSERT_TRUE(from_file.ok()) << o.message;
+  EXPECT_TRUE(from_file->ros2_mirror);
+}
+
 TEST(ServiceConfig, CommandLineOverridesTheFile) {
   const auto file = write_file("cfg_ok.json", R"({"model": "from-file", "workers": 3, "deadline_ms": 50,
-      "partitions": ["east"], "ros2_mirror": false})");
+      "partitions": ["east"], "ros2_mirror": true})");
   LoadOutcome o;
-  auto c = load({"--config", file, "--model", "from-cli", "--profile", "p.xml", "--max-batch", "128"}, &o);
+  auto c = load(
+      {"--config", file, "--model", "from-cli", "--profile", "p.xml", "--max-batch", "128", "--no-ros2-mirror"}, &o);
   ASSERT_TRUE(c.ok()) << o.message;
   EXPECT_EQ(c->model, "from-cli");
   EXPECT_EQ(c->workers, 3);

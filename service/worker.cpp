@@ -20,16 +20,21 @@ Worker::Worker(const WorkerOptions& options, const ModelRegistry& registry, Inte
       registry_(registry),
       sink_(sink),
       slots_(std::make_unique<FrameSlot[]>(static_cast<size_t>(options.queue_capacity))),
-      work_(static_cast<size_t>(options.queue_capacity)),
-      free_(static_cast<size_t>(options.queue_capacity)) {
+      notices_(std::make_unique<ShedNotice[]>(static_cast<size_t>(options.shed_capacity))),
+      work_(static_cast<size_t>(options.queue_capacity + options.shed_capacity)),
+      free_(static_cast<size_t>(options.queue_capacity)),
+      free_notices_(static_cast<size_t>(std::max(1, options.shed_capacity))) {
   for (int i = 0; i < options.queue_capacity; ++i) {
     // Touch every slot once so its pages are resident before the first frame (no page faults
     // counted as latency later).
     std::fill(std::begin(slots_[i].values), std::end(slots_[i].values), 0.0f);
     (void)free_.push(&slots_[i]);  // capacity >= queue_capacity: cannot fail
   }
-  batch_.resize(static_cast<size_t>(options.queue_capacity));
-  row_of_.resize(static_cast<size_t>(options.queue_capacity));
+  for (int i = 0; i < options.shed_capacity; ++i) (void)free_notices_.push(&notices_[i]);
+  const auto items = static_cast<size_t>(options.queue_capacity + options.shed_capacity);
+  batch_.resize(items);
+  row_of_.resize(items);
+  disposition_.resize(items);
   samples_.resize(static_cast<size_t>(options.max_batch));
   outputs_.resize(static_cast<size_t>(options.max_batch));
   prepare_intent(intent_);
@@ -53,12 +58,25 @@ FrameSlot* Worker::acquire() noexcept {
 }
 
 void Worker::submit(FrameSlot* slot) noexcept {
-  // Cannot fail: at most queue_capacity slots exist and the ring has room for all of them.
-  (void)work_.push(slot);
+  // Cannot fail: at most queue_capacity slots and shed_capacity notices exist and the ring has
+  // room for all of them.
+  (void)work_.push(WorkItem{slot, nullptr});
   ready_.signal();
 }
 
-bool Worker::next_frame(FrameSlot*& out, int64_t wait_us) noexcept {
+ShedNotice* Worker::acquire_notice() noexcept {
+  ShedNotice* n = nullptr;
+  if (!free_notices_.pop(n)) return nullptr;
+  notices_in_use_.fetch_add(1, std::memory_order_relaxed);
+  return n;
+}
+
+void Worker::submit(ShedNotice* notice) noexcept {
+  (void)work_.push(WorkItem{nullptr, notice});  // cannot fail, as above
+  ready_.signal();
+}
+
+bool Worker::next_frame(WorkItem& out, int64_t wait_us) noexcept {
   const bool counted = wait_us < 0 ? ready_.tryWait() : ready_.wait(wait_us);
   return counted && work_.pop(out);  // a count is only ever signalled after its push
 }
@@ -69,6 +87,13 @@ void Worker::release(FrameSlot* slot) noexcept {
   slot->vehicle = nullptr;
   (void)free_.push(slot);  // capacity >= queue_capacity: cannot fail
   in_use_.fetch_sub(1, std::memory_order_relaxed);
+}
+
+void Worker::release(ShedNotice* notice) noexcept {
+  if (notice->vehicle) notice->vehicle->in_flight.fetch_sub(1, std::memory_order_release);
+  notice->vehicle = nullptr;
+  (void)free_notices_.push(notice);  // capacity >= shed_capacity: cannot fail
+  notices_in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
 
 void Worker::featurise(FrameSlot& s) {
@@ -180,18 +205,20 @@ int Worker::step(std::chrono::microseconds wait) {
 int Worker::gather(std::chrono::microseconds first_wait) {
   int n = 0;
   int peds = 0;
-  FrameSlot* s = carry_;
-  carry_ = nullptr;
-  if (!s && !next_frame(s, first_wait.count())) return 0;
-  batch_[static_cast<size_t>(n++)] = s;
-  peds += s->error.field == FrameField::none ? s->n_pedestrians : 0;  // an observation's: an upper bound
+  WorkItem item = carry_;
+  carry_ = WorkItem{};
+  if (!item.slot && !item.notice && !next_frame(item, first_wait.count())) return 0;
+  batch_[static_cast<size_t>(n++)] = item;
+  // A notice has no rows; an observation's count is an upper bound.
+  if (item.slot && item.slot->error.field == FrameField::none) peds += item.slot->n_pedestrians;
   const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(options_.max_delay_us);
   // Waiting for company: ONE sleep to the deadline, not a semaphore wait per arriving frame.
   // While asleep the worker is not blocked on ready_, so submit()'s signal() is an atomic add
   // with no futex post. Latency: a lone frame waits max_delay_us, as before; a batch that fills
   // during the sleep no longer closes early but waits out the same bound. No sleep when the
-  // queue already fills the batch, or while stopping (no waiting for company when draining).
-  if (take_queued(n, peds) && options_.max_delay_us > 0 && !stopping_.load(std::memory_order_relaxed)) {
+  // queue already fills the batch, or while stopping (no waiting for company when draining),
+  // or when the first item is a notice (nothing to infer yet: answer it now).
+  if (take_queued(n, peds) && item.slot && options_.max_delay_us > 0 && !stopping_.load(std::memory_order_relaxed)) {
     std::this_thread::sleep_until(until);
     (void)take_queued(n, peds);
   }
@@ -201,10 +228,11 @@ int Worker::gather(std::chrono::microseconds first_wait) {
 // One tryWait per frame (inside next_frame), not one tryWaitMany: a frame that does not fit
 // stays as carry_, and counts taken for frames left in work_ would break "one count per queued frame".
 bool Worker::take_queued(int& n, int& peds) noexcept {
-  while (peds < options_.max_batch && n < options_.queue_capacity) {
-    FrameSlot* next = nullptr;
+  const int max_items = options_.queue_capacity + options_.shed_capacity;
+  while (peds < options_.max_batch && n < max_items) {
+    WorkItem next;
     if (!next_frame(next, -1)) return true;  // queue empty, room left
-    const int p = next->error.field == FrameField::none ? next->n_pedestrians : 0;
+    const int p = next.slot && next.slot->error.field == FrameField::none ? next.slot->n_pedestrians : 0;
     if (peds + p > options_.max_batch) {
       carry_ = next;  // runs first in the next batch: per-vehicle order holds
       return false;
@@ -213,6 +241,39 @@ bool Worker::take_queued(int& n, int& peds) noexcept {
     peds += p;
   }
   return false;
+}
+
+Worker::Disposition Worker::decide(const FrameSlot& s, uint64_t now_ns, bool past_drain, bool overloaded,
+                                   bool draining) const noexcept {
+  if (s.error.field == FrameField::no_extractor) return Disposition::no_extractor;
+  if (s.error.field != FrameField::none) return Disposition::invalid;
+  if (past_drain) return Disposition::drain_timeout;
+  const uint64_t deadline_ns = static_cast<uint64_t>(options_.deadline_ms) * 1000000ULL;
+  if (deadline_ns > 0 && now_ns > s.source_stamp_ns && now_ns - s.source_stamp_ns > deadline_ns) {
+    return Disposition::expired;
+  }
+  if (overloaded && !draining && s.vehicle && s.frame_seq < s.vehicle->newest_seq.load(std::memory_order_relaxed)) {
+    return Disposition::shed;  // a newer frame of this vehicle is queued
+  }
+  return Disposition::infer;
+}
+
+void Worker::answer_notice(ShedNotice& n) {
+  fill_intent_header(n, *model_, intent_);
+  std::atomic<uint64_t>* counter = &stats_.shed;
+  if (n.error.field != FrameField::none) {
+    describe_frame_error(n.error, text_);
+    fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+    counter = &stats_.invalid;
+  } else {
+    fill_intent_failure(msg::STATUS_OVERLOADED, "shed at intake: every frame slot of its worker was in use", intent_);
+  }
+  intent_.publish_stamp_ns(realtime_ns());
+  if (sink_.publish(intent_)) {
+    counter->fetch_add(1, std::memory_order_relaxed);
+  } else {
+    stats_.publish_failures.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 
 void Worker::process(int n_frames) {
@@ -227,25 +288,27 @@ void Worker::process(int n_frames) {
   const uint64_t now = realtime_ns();
   const bool draining = stopping_.load(std::memory_order_acquire);
   const bool past_drain = draining && steady_ns() > drain_until_ns_.load(std::memory_order_relaxed);
-  const bool overloaded = queued() >= std::max(2, options_.queue_capacity / 2);
-  const uint64_t deadline_ns = static_cast<uint64_t>(options_.deadline_ms) * 1000000ULL;
+  const bool overloaded = in_use_.load(std::memory_order_relaxed) >= std::max(2, options_.queue_capacity / 2);
 
+  // Each frame's disposition is decided here, once; the answer loop below only carries it out.
   int rows = 0;
   for (int f = 0; f < n_frames; ++f) {
-    FrameSlot* s = batch_[static_cast<size_t>(f)];
+    const WorkItem& item = batch_[static_cast<size_t>(f)];
     row_of_[static_cast<size_t>(f)] = -1;
-    // Before any shedding: every observation taken extends its vehicle's tracks.
-    if (s->is_observation && s->error.field == FrameField::none) featurise(*s);
-    if (s->error.field != FrameField::none || past_drain) continue;
-    if (s->schema_hash != model_->schema_hash) {  // the model changed since intake
-      s->error = FrameError{FrameField::schema_hash, -1, 0, -1, s->schema_hash, model_->schema_hash, 0.0f};
+    if (item.notice) {
+      disposition_[static_cast<size_t>(f)] = Disposition::notice;
       continue;
     }
-    if (deadline_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) continue;
-    if (overloaded && !draining && s->vehicle &&
-        s->frame_seq < s->vehicle->newest_seq.load(std::memory_order_relaxed)) {
-      continue;  // shed: a newer frame of this vehicle is queued
+    FrameSlot* s = item.slot;
+    // Before any shedding: every observation taken extends its vehicle's tracks.
+    if (s->is_observation && s->error.field == FrameField::none) featurise(*s);
+    if (s->error.field == FrameField::none && !past_drain && s->schema_hash != model_->schema_hash) {
+      // The model changed since intake.
+      s->error = FrameError{FrameField::schema_hash, -1, 0, -1, s->schema_hash, model_->schema_hash, 0.0f};
     }
+    const Disposition d = decide(*s, now, past_drain, overloaded, draining);
+    disposition_[static_cast<size_t>(f)] = d;
+    if (d != Disposition::infer) continue;
     row_of_[static_cast<size_t>(f)] = rows;
     for (int p = 0; p < s->n_rows; ++p) {
       samples_[static_cast<size_t>(rows++)] =
@@ -262,46 +325,62 @@ void Worker::process(int n_frames) {
   const uint64_t infer_stamp = realtime_ns();
 
   for (int f = 0; f < n_frames; ++f) {
-    FrameSlot* s = batch_[static_cast<size_t>(f)];
+    const WorkItem& item = batch_[static_cast<size_t>(f)];
+    if (item.notice) {
+      answer_notice(*item.notice);
+      release(item.notice);
+      continue;
+    }
+    FrameSlot* s = item.slot;
     fill_intent_header(*s, *model_, intent_);
-    const int row = row_of_[static_cast<size_t>(f)];
     // Each frame's answer and the counter it adds to; the counter moves only once the answer
     // is published (a refused write is a publish failure, never an answer).
     std::atomic<uint64_t>* counter = &stats_.shed;
-    if (row >= 0 && infer_ok) {
-      intent_.infer_stamp_ns(infer_stamp);
-      const PedestrianOutput* out = outputs_.data() + row;
-      int bad = -1;
-      for (int p = 0; p < s->n_rows && bad < 0; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
-      if (bad < 0) {
-        fill_intent_pedestrians(*s, out, intent_);
-        counter = &stats_.ok;
-      } else {
-        const FrameError e = frame_error_from(out[bad], bad);
-        describe_frame_error(e, text_);
-        const bool internal = e.field == FrameField::non_finite_output;
-        fill_intent_failure(internal ? msg::STATUS_INTERNAL : msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
-        counter = internal ? &stats_.unavailable : &stats_.invalid;
+    switch (disposition_[static_cast<size_t>(f)]) {
+      case Disposition::infer: {
+        const PedestrianOutput* out = outputs_.data() + row_of_[static_cast<size_t>(f)];
+        int bad = -1;
+        for (int p = 0; p < s->n_rows && bad < 0 && infer_ok; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
+        if (!infer_ok) {
+          fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
+          counter = &stats_.internal;
+        } else if (bad < 0) {
+          intent_.infer_stamp_ns(infer_stamp);
+          fill_intent_pedestrians(*s, out, intent_);
+          counter = &stats_.ok;
+        } else {
+          intent_.infer_stamp_ns(infer_stamp);
+          const FrameError e = frame_error_from(out[bad], bad);
+          describe_frame_error(e, text_);
+          const bool internal = e.field == FrameField::non_finite_output;
+          fill_intent_failure(internal ? msg::STATUS_INTERNAL : msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+          counter = internal ? &stats_.internal : &stats_.invalid;
+        }
+        break;
       }
-    } else if (row >= 0) {
-      fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
-      counter = &stats_.unavailable;
-    } else if (s->error.field == FrameField::no_extractor) {
-      describe_slot_error(*s, text_);
-      fill_intent_failure(msg::STATUS_UNAVAILABLE, text_.c_str(), intent_);
-      counter = &stats_.unavailable;
-    } else if (s->error.field != FrameField::none) {
-      describe_slot_error(*s, text_);
-      fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
-      counter = &stats_.invalid;
-    } else if (past_drain) {
-      fill_intent_failure(msg::STATUS_UNAVAILABLE, "service stopping: drain timeout reached", intent_);
-      counter = &stats_.unavailable;
-    } else if (deadline_ns > 0 && now > s->source_stamp_ns && now - s->source_stamp_ns > deadline_ns) {
-      fill_intent_failure(msg::STATUS_EXPIRED, "older than deadline_ms at dequeue", intent_);
-      counter = &stats_.expired;
-    } else {
-      fill_intent_failure(msg::STATUS_OVERLOADED, "shed: a newer frame of this vehicle was queued", intent_);
+      case Disposition::no_extractor:
+        describe_slot_error(*s, text_);
+        fill_intent_failure(msg::STATUS_UNAVAILABLE, text_.c_str(), intent_);
+        counter = &stats_.unavailable;
+        break;
+      case Disposition::invalid:
+        describe_slot_error(*s, text_);
+        fill_intent_failure(msg::STATUS_INVALID_ARGUMENT, text_.c_str(), intent_);
+        counter = &stats_.invalid;
+        break;
+      case Disposition::drain_timeout:
+        fill_intent_failure(msg::STATUS_UNAVAILABLE, "service stopping: drain timeout reached", intent_);
+        counter = &stats_.unavailable;
+        break;
+      case Disposition::expired:
+        fill_intent_failure(msg::STATUS_EXPIRED, "older than deadline_ms at dequeue", intent_);
+        counter = &stats_.expired;
+        break;
+      case Disposition::shed:
+      case Disposition::notice:  // handled above
+        fill_intent_failure(msg::STATUS_OVERLOADED, "shed: a newer frame of this vehicle was queued", intent_);
+        counter = &stats_.shed;
+        break;
     }
     const uint64_t publish_stamp = realtime_ns();
     intent_.publish_stamp_ns(publish_stamp);

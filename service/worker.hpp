@@ -8,8 +8,12 @@
 // lock-free rings (SpscRing) preallocated at start-up, and the worker waits for a first frame on
 // moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev), one count per queued frame;
 // the steady state allocates nothing and takes no lock.
+// Reserved path: when every slot is in use the producer takes a ShedNotice (a second, small
+// preallocated pool, shed_capacity of them) and submits it into the same queue; the worker answers
+// it OVERLOADED (or INVALID_ARGUMENT if its header was refused) in queue order, without inference.
 //   Worker w(options, registry, sink);  w.start();
 //   FrameSlot* s = w.acquire();  /* fill */  w.submit(s);
+//   ShedNotice* n = w.acquire_notice();  /* fill */  w.submit(n);   // when acquire() said full
 //   w.stop(drain_until);  w.join();
 // Observations: before batching its rows, the worker pushes an observation into its vehicle's
 // StreamingExtractor (VehicleState::observed, created here on the vehicle's first observation:
@@ -46,6 +50,7 @@ struct WorkerOptions {
   int max_batch = 64;  // pedestrians per engine call (>= MAX_PEDESTRIANS)
   int max_delay_us = 200;
   int queue_capacity = 64;  // slots in this worker's pool
+  int shed_capacity = 64;   // ShedNotices in its reserved pool (answers of frames shed at intake)
   int deadline_ms = 100;    // 0 = off
   // Observations: vehicles with a track history at once, counted in *observed_vehicles (shared by
   // every worker; the table's eviction decrements it). Null: no cap (tests).
@@ -54,11 +59,14 @@ struct WorkerOptions {
 };
 
 struct WorkerStats {
-  std::atomic<uint64_t> ok{0}, invalid{0}, expired{0}, shed{0}, unavailable{0};
+  // Answers by disposition, each frame counted in exactly one (once its answer was published).
+  // shed: OVERLOADED, both an older frame shed on dequeue and a frame shed at intake (ShedNotice).
+  // internal: INTERNAL (the engine refused the batch or produced a non-finite output).
+  std::atomic<uint64_t> ok{0}, invalid{0}, expired{0}, shed{0}, unavailable{0}, internal{0};
   std::atomic<uint64_t> frames{0}, batches{0}, busy_ns{0}, publish_failures{0};
   std::atomic<uint64_t> heartbeat{0};  // advances every loop iteration (idle or busy)
   LatencyHistogram queue_latency, inference_latency, end_to_end_latency;
-  uint64_t answered() const noexcept { return ok + invalid + expired + shed + unavailable; }
+  uint64_t answered() const noexcept { return ok + invalid + expired + shed + unavailable + internal; }
 };
 
 class Worker {
@@ -68,10 +76,13 @@ class Worker {
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
 
-  // Producer side (one thread). acquire() returns nullptr when every slot is in use (the caller
-  // backs off: the DDS reader's KEEP_LAST history then sheds the oldest frames per vehicle).
+  // Producer side (one thread). acquire() returns nullptr when every slot is in use; the caller
+  // then sheds the frame through acquire_notice(), which returns nullptr when the reserved pool
+  // is exhausted too. Neither waits.
   FrameSlot* acquire() noexcept;
   void submit(FrameSlot* slot) noexcept;
+  ShedNotice* acquire_notice() noexcept;
+  void submit(ShedNotice* notice) noexcept;
 
   void start();
   // Stop after answering everything queued; frames still queued after `drain_until` are answered
@@ -83,7 +94,10 @@ class Worker {
   // Returns the number of frames answered.
   int step(std::chrono::microseconds wait);
 
-  int queued() const noexcept { return in_use_.load(std::memory_order_relaxed); }
+  // Frames queued or being answered: slots and notices.
+  int queued() const noexcept {
+    return in_use_.load(std::memory_order_relaxed) + notices_in_use_.load(std::memory_order_relaxed);
+  }
   const WorkerStats& stats() const noexcept { return stats_; }
   int index() const noexcept { return options_.index; }
 
@@ -92,9 +106,12 @@ class Worker {
   int gather(std::chrono::microseconds first_wait);
   void process(int n_frames);
   void release(FrameSlot* slot) noexcept;
+  void release(ShedNotice* notice) noexcept;
+  // Answers a notice (OVERLOADED, or INVALID_ARGUMENT for a refused header) and counts it.
+  void answer_notice(ShedNotice& notice);
   // Runs the vehicle's StreamingExtractor on an observation slot and fills its rows (or its error).
   void featurise(FrameSlot& slot);
-  bool next_frame(FrameSlot*& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
+  bool next_frame(WorkItem& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
   // Adds queued frames to batch_ without waiting; true while the batch still has room (no carry_).
   bool take_queued(int& n, int& peds) noexcept;
 
@@ -103,19 +120,35 @@ class Worker {
   IntentSink& sink_;
 
   std::unique_ptr<FrameSlot[]> slots_;
-  SpscRing<FrameSlot*> work_;               // receive thread -> worker
+  std::unique_ptr<ShedNotice[]> notices_;
+  SpscRing<WorkItem> work_;                 // receive thread -> worker (slots and notices, in order)
   SpscRing<FrameSlot*> free_;               // worker -> receive thread
-  moodycamel::LightweightSemaphore ready_;  // one count per frame in work_
-  std::atomic<int> in_use_{0};
+  SpscRing<ShedNotice*> free_notices_;      // worker -> receive thread
+  moodycamel::LightweightSemaphore ready_;  // one count per item in work_
+  std::atomic<int> in_use_{0};              // slots
+  std::atomic<int> notices_in_use_{0};
 
   // Worker-thread state, sized at construction.
   std::shared_ptr<const ModelGeneration> model_;
   std::optional<Workspace> workspace_;
-  std::vector<FrameSlot*> batch_;
+  // How each frame of a batch is answered, decided once before inference (Worker::process).
+  enum class Disposition : uint8_t {
+    infer,          // its rows go to the engine: OK, or INVALID_ARGUMENT / INTERNAL from the engine's verdict
+    invalid,        // refused at intake or by its extractor: INVALID_ARGUMENT
+    no_extractor,   // an observation the model cannot featurise: UNAVAILABLE
+    drain_timeout,  // still queued past drain_timeout_ms: UNAVAILABLE
+    expired,        // older than deadline_ms at dequeue: EXPIRED
+    shed,           // a newer frame of its vehicle is queued: OVERLOADED
+    notice,         // a ShedNotice (shed at intake): OVERLOADED or INVALID_ARGUMENT
+  };
+  Disposition decide(const FrameSlot& s, uint64_t now_ns, bool past_drain, bool overloaded,
+                     bool draining) const noexcept;
+  std::vector<WorkItem> batch_;
   std::vector<int> row_of_;  // first engine row of each frame in batch_, -1 = not inferred
+  std::vector<Disposition> disposition_;
   std::vector<RawSample> samples_;
   std::vector<PedestrianOutput> outputs_;
-  FrameSlot* carry_ = nullptr;  // dequeued but did not fit the previous batch
+  WorkItem carry_;  // dequeued but did not fit the previous batch (slot null: none)
   msg::IntentFrame intent_;
   ErrorText text_;
   // Observations: the extractor's output and views, sized for the current model's extractor.

@@ -80,7 +80,8 @@ std::map<int, InferRow> run_curbside_infer(const ServiceHarness& h) {
 
 TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
+  // The ROS 2 mirror is opt-in: this test checks it, so it asks for it.
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--ros2-mirror"}));
   // 12 frames from 6 vehicles with 1..12 pedestrians, cycling through the golden input rows.
   struct Sent {
     uint32_t vehicle;
@@ -198,6 +199,9 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
   EXPECT_EQ(st.received(), kTotal);
   EXPECT_EQ(st.shed(), 0u);
   EXPECT_EQ(st.skipped(), 0u);
+  EXPECT_EQ(st.internal(), 0u);
+  // Without --ros2-mirror there is no mirror writer: 600 answers, none of them mirrored.
+  EXPECT_EQ(h.mirror_count(), 0u);
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 }

@@ -67,10 +67,11 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   std::this_thread::sleep_for(300ms);
   const auto answers = h.answers();
 
-  size_t ok = 0, shed = 0;
+  size_t ok = 0, shed = 0, shed_at_intake = 0;
   for (const auto& a : answers) {
     ok += a.status() == msg::STATUS_OK ? 1 : 0;
     shed += a.status() == msg::STATUS_OVERLOADED ? 1 : 0;
+    shed_at_intake += a.status_message().to_string().rfind("shed at intake", 0) == 0 ? 1 : 0;
   }
   const double offered_hz = static_cast<double>(written) / seconds;
   const double served_hz = static_cast<double>(ok) / seconds;
@@ -86,6 +87,11 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   // keeps 16 answers per vehicle so that a slow reader never blocks a worker: this reader may
   // miss answers, never see more than were written.
   EXPECT_GE(st.shed(), shed);
+  // The receive thread never waits for the full worker: frames it cannot queue are answered
+  // OVERLOADED at intake (issue 27), and this reader saw some of those answers.
+  EXPECT_GT(shed_at_intake, 0u) << "no frame was shed at intake";
+  std::printf("answers seen: OK %zu, OVERLOADED %zu (shed at intake %zu)\n", ok, shed, shed_at_intake);
+  EXPECT_EQ(st.internal(), 0u);
   // Every accepted frame was answered; frames never taken in are the skipped ones.
   EXPECT_EQ(st.answered(), st.received());
   EXPECT_LE(answers.size(), st.answered());
