@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -179,8 +180,26 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
           << h.service().output();
     }
   }
-  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 30s)) << "got " << h.answer_count() << "\n"
-                                                            << h.service().output();
+  if (!h.wait_for_answers(kVehicles * kFrames, 30s)) {
+    // Name what is missing and what the service counted, so a failure says where frames went.
+    std::set<std::pair<uint32_t, uint64_t>> got;
+    for (const auto& a : h.answers()) got.insert({a.vehicle_id(), a.frame_seq()});
+    std::string missing;
+    for (int v = 0; v < kVehicles; ++v) {
+      for (int seq = 0; seq < kFrames; ++seq) {
+        if (!got.count({static_cast<uint32_t>(v), static_cast<uint64_t>(seq)})) {
+          missing += " " + std::to_string(v) + "/" + std::to_string(seq);
+        }
+      }
+    }
+    msg::ServiceStatus last;
+    (void)h.wait_for_status([](const msg::ServiceStatus&) { return true; }, 2s, &last);
+    FAIL() << "got " << h.answer_count() << "; unanswered (vehicle/frame_seq):" << missing << "; service: received "
+           << last.received() << " answered " << last.answered() << " skipped " << last.skipped() << " shed "
+           << last.shed() << " publish_failures " << last.publish_failures() << " middleware_dropped "
+           << last.middleware_dropped() << "\n"
+           << h.service().output();
+  }
   std::map<uint32_t, uint64_t> next;
   for (const auto& a : h.answers()) {
     EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
