@@ -1,5 +1,6 @@
 #include "curbside/service/dispatcher.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "curbside/service/intake_checks.hpp"
@@ -10,7 +11,9 @@ Dispatcher::Dispatcher(const DispatcherOptions& options, std::vector<Worker*> wo
     : options_(options),
       workers_(std::move(workers)),
       table_(options.table),
-      vehicles_per_worker_(workers_.size(), 0) {}
+      vehicles_per_worker_(workers_.size(), 0),
+      writer_slots_(std::make_unique<std::atomic<int>[]>(static_cast<size_t>(std::max(1, options.table.max_writers)) *
+                                                         std::max<size_t>(1, workers_.size()))) {}
 
 int Dispatcher::assign_worker(VehicleState& v) noexcept {
   if (v.worker < 0) {
@@ -42,7 +45,16 @@ Dispatcher::Ticket Dispatcher::admit(uint32_t vehicle_id, const WriterKey& write
   t.is_new = admission.is_new;
   if (admission.is_new) stats_.active_vehicles.store(table_.size(), std::memory_order_relaxed);
   t.worker = assign_worker(*t.vehicle);
+  std::atomic<int>* held = nullptr;
+  if (options_.max_slots_per_writer > 0 && t.vehicle->writer >= 0) {
+    held = &writer_slots_[static_cast<size_t>(t.vehicle->writer) * workers_.size() + static_cast<size_t>(t.worker)];
+    if (held->load(std::memory_order_acquire) >= options_.max_slots_per_writer) return t;  // over its share: shed
+  }
   t.slot = workers_[static_cast<size_t>(t.worker)]->acquire();  // nullptr: full, the caller sheds
+  if (t.slot && held) {
+    held->fetch_add(1, std::memory_order_relaxed);
+    t.slot->writer_slots = held;
+  }
   return t;
 }
 

@@ -3,7 +3,8 @@
 // checks each frame's header (sequence window and gaps, stamp window) and hands the frame to its
 // worker; when that worker has no free FrameSlot it sheds the frame at once through the worker's
 // reserved ShedNotice pool (answered OVERLOADED in the vehicle's order) instead of waiting, so
-// no vehicle waits behind another vehicle's full worker.
+// no vehicle waits behind another vehicle's full worker, and no writer may hold more than
+// max_slots_per_writer of a worker's slots (a flooding writer cannot starve another's vehicles).
 //   Dispatcher d(options, {&w0, &w1});
 //   Dispatcher::Ticket t = d.admit(vehicle_id, writer, steady_now_ns);
 //   if (t.slot) { translate_frame(sample, model, now, *t.slot); d.submit(t, frame_seq, source_stamp_ns); }
@@ -15,6 +16,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "curbside/service/frame_slot.hpp"
@@ -28,6 +30,11 @@ struct DispatcherOptions {
   uint64_t max_seq_jump = 1000;  // a frame_seq further from the vehicle's last accepted one is refused
   uint64_t max_stamp_age_ms = 10000;
   uint64_t max_stamp_skew_ms = 1000;
+  // Frame slots of one worker that the vehicles of one features writer may hold at once (0: no
+  // cap). Beyond it that writer's frames are shed at intake, so a writer flooding a worker
+  // cannot take every slot from another writer's vehicles on it. The service sets half of
+  // queue_capacity, as max_vehicles_per_writer defaults to half of the table.
+  int max_slots_per_writer = 0;
 };
 
 struct DispatcherStats {
@@ -101,6 +108,8 @@ class Dispatcher {
   std::vector<Worker*> workers_;
   VehicleTable table_;
   std::vector<int> vehicles_per_worker_;
+  // [writer index × workers + worker]: slots held; the receive thread adds, the worker subtracts.
+  std::unique_ptr<std::atomic<int>[]> writer_slots_;
   VehicleRefusal last_refusal_ = VehicleRefusal::none;
   uint32_t last_refused_vehicle_ = 0;
   DispatcherStats stats_;

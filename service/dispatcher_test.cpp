@@ -33,7 +33,7 @@ class DispatcherTest : public ::testing::Test {
     table_ = std::move(*t);
   }
   // n workers of `slots` frame slots and `notices` shed notices each, and a dispatcher over them.
-  void make(int n_workers, int slots, int notices, int max_vehicles = 64) {
+  void make(int n_workers, int slots, int notices, int max_vehicles = 64, int max_slots_per_writer = 0) {
     WorkerOptions o;
     o.max_batch = 64;
     o.max_delay_us = 0;
@@ -49,6 +49,7 @@ class DispatcherTest : public ::testing::Test {
     DispatcherOptions d;
     d.table = VehicleTableOptions{max_vehicles, max_vehicles, max_vehicles};
     d.max_seq_jump = 1000;
+    d.max_slots_per_writer = max_slots_per_writer;
     dispatcher_ = std::make_unique<Dispatcher>(d, pool);
   }
   // What the service's receive thread does with one sample: admit, translate, submit or shed.
@@ -160,6 +161,29 @@ TEST_F(DispatcherTest, AFullWorkerShedsItsOwnVehicleAtIntakeAndNoOtherVehicleWai
 
   // Once worker 0 has answered, vehicle 1 is queued again.
   EXPECT_EQ(offer(1, 4), Offer::queued);
+}
+
+TEST_F(DispatcherTest, AFloodingWriterHoldsAtMostItsShareOfAWorkersSlots) {
+  make(1, 4, 8, 64, /*max_slots_per_writer=*/2);
+  WriterKey flooder;
+  flooder.bytes[0] = 1;
+  const WriterKey other = writer_;
+  writer_ = flooder;
+  EXPECT_EQ(offer(100, 1), Offer::queued);
+  EXPECT_EQ(offer(101, 1), Offer::queued);
+  EXPECT_EQ(offer(102, 1), Offer::shed);  // the flooder's share (2 of 4 slots) is used
+  EXPECT_EQ(offer(103, 1), Offer::shed);
+  writer_ = other;
+  EXPECT_EQ(offer(7, 1), Offer::queued);  // another writer's vehicle still finds a slot
+  EXPECT_EQ(offer(7, 2), Offer::queued);
+  EXPECT_EQ(workers_[0]->queued(), 6);  // 4 slots + 2 notices
+  EXPECT_EQ(drain(0), 6);
+  int ok_7 = 0;
+  for (const auto& a : sink_.got()) ok_7 += a.vehicle_id() == 7 && a.status() == msg::STATUS_OK;
+  EXPECT_GE(ok_7, 1);
+  // Its slots released, the flooder is queued again.
+  writer_ = flooder;
+  EXPECT_EQ(offer(104, 1), Offer::queued);
 }
 
 TEST_F(DispatcherTest, WithTheReservedPoolExhaustedTooAFrameIsDroppedAndCountedAsAGap) {

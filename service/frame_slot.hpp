@@ -60,7 +60,9 @@ struct FrameSlot {
   uint64_t receive_stamp_ns = 0;
   uint64_t schema_hash = 0;
   VehicleState* vehicle = nullptr;  // for shedding and its in-flight count; null for a test's bare slot
-  FrameError error;                 // field != none: answer INVALID_ARGUMENT, no inference
+  std::atomic<int>* writer_slots =
+      nullptr;       // its writer's slot count on this worker (Dispatcher); released with the slot
+  FrameError error;  // field != none: answer INVALID_ARGUMENT, no inference
   int n_pedestrians = 0;
   int dims[3] = {0, 0, 0};  // values per stream (equal to the model's when valid)
   uint32_t track_id[kMaxPedestrians] = {};

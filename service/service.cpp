@@ -177,6 +177,7 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   dispatch.max_seq_jump = static_cast<uint64_t>(config.max_seq_jump);
   dispatch.max_stamp_age_ms = static_cast<uint64_t>(config.max_stamp_age_ms);
   dispatch.max_stamp_skew_ms = static_cast<uint64_t>(config.max_stamp_skew_ms);
+  dispatch.max_slots_per_writer = std::max(1, config.queue_capacity / 2);
   std::vector<Worker*> pool;
   for (auto& w : s->workers_) pool.push_back(w.get());
   s->dispatcher_ = std::make_unique<Dispatcher>(dispatch, std::move(pool));

@@ -85,6 +85,8 @@ void Worker::release(FrameSlot* slot) noexcept {
   // The vehicle may be evicted (and its state reused) once nothing of it is in flight.
   if (slot->vehicle) slot->vehicle->in_flight.fetch_sub(1, std::memory_order_release);
   slot->vehicle = nullptr;
+  if (slot->writer_slots) slot->writer_slots->fetch_sub(1, std::memory_order_release);
+  slot->writer_slots = nullptr;
   (void)free_.push(slot);  // capacity >= queue_capacity: cannot fail
   in_use_.fetch_sub(1, std::memory_order_relaxed);
 }
