@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -80,7 +81,8 @@ std::map<int, InferRow> run_curbside_infer(const ServiceHarness& h) {
 
 TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
   ServiceHarness h;
-  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0"}));
+  // The ROS 2 mirror is opt-in: this test checks it, so it asks for it.
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--ros2-mirror"}));
   // 12 frames from 6 vehicles with 1..12 pedestrians, cycling through the golden input rows.
   struct Sent {
     uint32_t vehicle;
@@ -178,8 +180,26 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
           << h.service().output();
     }
   }
-  ASSERT_TRUE(h.wait_for_answers(kVehicles * kFrames, 30s)) << "got " << h.answer_count() << "\n"
-                                                            << h.service().output();
+  if (!h.wait_for_answers(kVehicles * kFrames, 30s)) {
+    // Name what is missing and what the service counted, so a failure says where frames went.
+    std::set<std::pair<uint32_t, uint64_t>> got;
+    for (const auto& a : h.answers()) got.insert({a.vehicle_id(), a.frame_seq()});
+    std::string missing;
+    for (int v = 0; v < kVehicles; ++v) {
+      for (int seq = 0; seq < kFrames; ++seq) {
+        if (!got.count({static_cast<uint32_t>(v), static_cast<uint64_t>(seq)})) {
+          missing += " " + std::to_string(v) + "/" + std::to_string(seq);
+        }
+      }
+    }
+    msg::ServiceStatus last;
+    (void)h.wait_for_status([](const msg::ServiceStatus&) { return true; }, 2s, &last);
+    FAIL() << "got " << h.answer_count() << "; unanswered (vehicle/frame_seq):" << missing << "; service: received "
+           << last.received() << " answered " << last.answered() << " skipped " << last.skipped() << " shed "
+           << last.shed() << " publish_failures " << last.publish_failures() << " middleware_dropped "
+           << last.middleware_dropped() << "\n"
+           << h.service().output();
+  }
   std::map<uint32_t, uint64_t> next;
   for (const auto& a : h.answers()) {
     EXPECT_EQ(a.status(), msg::STATUS_OK) << a.status_message().to_string();
@@ -198,6 +218,9 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
   EXPECT_EQ(st.received(), kTotal);
   EXPECT_EQ(st.shed(), 0u);
   EXPECT_EQ(st.skipped(), 0u);
+  EXPECT_EQ(st.internal(), 0u);
+  // Without --ros2-mirror there is no mirror writer: 600 answers, none of them mirrored.
+  EXPECT_EQ(h.mirror_count(), 0u);
   ASSERT_TRUE(h.service().send_signal(SIGTERM));
   EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
 }
