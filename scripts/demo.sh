@@ -3,8 +3,10 @@
 # model, two simulated vehicles replaying synthetic PSI-format scenes as the raw per-frame
 # observations a live vehicle sends (boxes, speed, descriptions; the service computes the
 # features), and the planner's live view
-# (a table on a TTY, JSON lines otherwise), then a summary. Loopback only; stops everything it
-# started (about 30 s) and exits 0 on success.
+# (a table on a TTY, JSON lines otherwise), then a summary, and the planner's decisions on the
+# frames replayed scored against the scenes' truth beside the offline answers of the same windows
+# (curbside-eval-live, docs/planning.md "Live scoring"). Loopback only; stops everything it
+# started (about 45 s) and exits 0 on success.
 #   scripts/demo.sh [BUNDLE_DIR]        (or CURBSIDE_MODEL=BUNDLE_DIR; default model/default)
 # Environment: CURBSIDE_BUILD_DIR (default ./build), CURBSIDE_DDS_DOMAIN (default 42),
 # CURBSIDE_DEMO_SECONDS (replay length, default 15).
@@ -64,26 +66,52 @@ PIDS+=($!)
 SVC=$!
 wait_for "$WORK/curbsided.log" "curbsided: READY" 30 || { cat "$WORK/curbsided.log" >&2; exit 1; }
 
-say "starting the planner; then two vehicles stream the scenes' observations at 30 fps for ${SECONDS_REPLAY} s"
+say "starting the planner; then two vehicles stream the test scenes' observations at 30 fps for ${SECONDS_REPLAY} s"
 "$BIN/curbside-planner" --model "$MODEL" --duration-s $(( SECONDS_REPLAY + 40 )) 2>"$WORK/planner.err" &
 PLANNER=$!
 PIDS+=($PLANNER)
+# A second planner logs the same decisions as JSON lines for the scorer.
+"$BIN/curbside-planner" --model "$MODEL" --format json --duration-s $(( SECONDS_REPLAY + 40 )) \
+  >"$WORK/planner.jsonl" 2>"$WORK/planner-log.err" &
+LOGGER=$!
+PIDS+=($LOGGER)
 wait_for "$WORK/planner.err" "service matched" 30 || { cat "$WORK/planner.err" >&2; exit 1; }
+wait_for "$WORK/planner-log.err" "service matched" 30 || { cat "$WORK/planner-log.err" >&2; exit 1; }
 
-"$BIN/curbside-replay" --observations --data "$WORK/scenes" --vehicles 2 --loop --duration-s "$SECONDS_REPLAY" \
-  >"$WORK/replay.log" 2>&1 &
+"$BIN/curbside-replay" --observations --data "$WORK/scenes" --split test --vehicles 2 --loop \
+  --duration-s "$SECONDS_REPLAY" --manifest "$WORK/manifest.csv" >"$WORK/replay.log" 2>&1 &
 REPLAY=$!
 PIDS+=($REPLAY)
 rc=0
 wait "$REPLAY" || rc=$?
 sleep 1.5   # the last answers arrive; then the planner sees the vehicles go stale (fallback YIELD)
-kill -TERM "$PLANNER" 2>/dev/null || true
+kill -TERM "$PLANNER" "$LOGGER" 2>/dev/null || true
 wait "$PLANNER" || rc=$?
+wait "$LOGGER" || rc=$?
 kill -TERM "$SVC" 2>/dev/null || true
 wait "$SVC" || rc=$?
 echo >&2
 grep -v '^replay: .* s$' "$WORK/replay.log" >&2 || true
 grep 'planner summary' "$WORK/planner.err" >&2 || true
 say "curbsided: $(tail -n 1 "$WORK/curbsided.log")"
+
+# The scorer's summary for the frames replayed: the same windows' offline answers, then the
+# planner's logged decisions against the scenes' truth (docs/planning.md, "Live scoring").
+if [[ $rc -eq 0 && -x "$BIN/curbside-eval-live" ]]; then
+  say "scoring the planner's decisions on the replayed frames (curbside-eval-live)"
+  if "$BIN/curbside-data" extract "$WORK/scenes" --out "$WORK/features" --splits test --state "$MODEL" \
+       >"$WORK/extract.log" 2>&1 &&
+     "$BIN/curbside-infer" --model "$MODEL" --input "$WORK/features" --output "$WORK/infer.csv" >"$WORK/infer.log" 2>&1 &&
+     "$BIN/curbside-eval-live" --features "$WORK/features" --predictions "$WORK/infer.csv" --model "$MODEL" \
+       --planner-log "$WORK/planner.jsonl" --manifest "$WORK/manifest.csv" >"$WORK/score.md" 2>&1; then
+    # The outcome counts, the comparison with offline, and the measures over every group.
+    grep -E '^(Live scoring|Answered windows)' "$WORK/score.md" >&2 || true
+    awk '/^\*\*all\*\*/ { on = 1 } on && /^\|/ { print }' "$WORK/score.md" >&2
+  else
+    cat "$WORK/extract.log" "$WORK/infer.log" "$WORK/score.md" 2>/dev/null >&2 || true
+    say "scoring FAILED"
+    rc=1
+  fi
+fi
 if [[ $rc -eq 0 ]]; then say "done"; else say "FAILED (exit $rc)"; fi
 exit $rc
