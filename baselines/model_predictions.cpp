@@ -1,5 +1,7 @@
 #include "curbside/baselines/model_predictions.hpp"
 
+#include "curbside/model/sample_csv.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -10,15 +12,6 @@
 
 namespace curbside::baselines {
 namespace {
-
-std::vector<std::string> split_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 std::string window_id(const data::SampleKey& k) { return k.video + "/" + k.track + "/" + std::to_string(k.frame); }
 
@@ -31,7 +24,7 @@ Result<ModelPredictions> read_model_predictions(const std::string& path, const d
   if (!in) return not_found(path + ": cannot open (curbside-infer --output)");
   std::string line;
   if (!std::getline(in, line)) return invalid_argument(path + ": empty file, expected curbside-infer's header");
-  const std::vector<std::string> header = split_line(line);
+  const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, size_t> col;
   for (size_t c = 0; c < header.size(); ++c) col[header[c]] = c;
   for (const char* name : {"id", "status", "p_cal"}) {
@@ -41,7 +34,7 @@ Result<ModelPredictions> read_model_predictions(const std::string& path, const d
   // "video/track/frame" -> p_cal, or NaN for a refused row.
   std::unordered_map<std::string, double> by_window;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
-    const std::vector<std::string> c = split_line(line);
+    const std::vector<std::string> c = split_csv_line(line);
     if (c.size() < header.size()) {
       return invalid_argument(path + ": line " + std::to_string(line_no) + ": " + std::to_string(c.size()) +
                               " cells, the header has " + std::to_string(header.size()));

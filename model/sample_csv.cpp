@@ -12,15 +12,6 @@
 namespace curbside {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 std::string trim(std::string s) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
   size_t i = 0;
@@ -35,6 +26,15 @@ std::string fmt(float v) {
 }
 
 }  // namespace
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
 
 RawSample SampleTable::sample(int r) const noexcept {
   RawSample s;
@@ -51,7 +51,7 @@ Result<SampleTable> parse_sample_csv(const std::string& text, const FeatureSchem
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) return invalid_argument(where + ": empty file, expected a header line");
-  const auto header = split(trim(line));
+  const auto header = split_csv_line(trim(line));
   // column -> (stream, index) or id (-1)
   struct Col {
     int stream;
@@ -94,7 +94,7 @@ Result<SampleTable> parse_sample_csv(const std::string& text, const FeatureSchem
     line = trim(line);
     if (line.empty()) continue;
     ++row;
-    const auto cells = split(line);
+    const auto cells = split_csv_line(line);
     std::string error;
     for (int s = 0; s < kNumRawStreams; ++s) t.values[s].resize(t.values[s].size() + t.dims[s], 0.0f);
     if (cells.size() != header.size()) {

@@ -38,6 +38,9 @@ struct SampleTable {
 // Output columns, in order: row,id,status,error,logit,p_raw,p_cal,crossing,confidence,kl,
 // kl_score,d2,d2_cc,abstain,A_<t>_<u> for t,u in att,pos,sit,int, then mu_0.. if d_z_mu > 0.
 [[nodiscard]] std::vector<std::string> output_columns(int d_z_mu);
+// The cells of one line of these files (no quoting; a trailing comma is an empty last cell): what
+// readers of curbside-infer's CSV (baselines, planning) split it with too.
+[[nodiscard]] std::vector<std::string> split_csv_line(const std::string& line);
 [[nodiscard]] std::string output_csv_header(int d_z_mu);
 // One line (with '\n'). A row is written as rejected if `error` is non-empty (a parse error, or
 // the caller's describe(o.error, schema)) or o.status is not ok.

@@ -1,5 +1,7 @@
 #include "curbside/planning/cli/curbside_policy_decisions.hpp"
 
+#include "curbside/model/sample_csv.hpp"
+
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -12,15 +14,6 @@ namespace {
 
 constexpr int kNumRules = static_cast<int>(client::Rule::no_pedestrians) + 1;
 
-std::vector<std::string> split_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 }  // namespace
 
 Result<InferAnswers> read_infer_answers(const std::string& path, const data::FeatureSplit& split) {
@@ -28,7 +21,7 @@ Result<InferAnswers> read_infer_answers(const std::string& path, const data::Fea
   if (!in) return not_found(path + ": cannot open (curbside-infer --output)");
   std::string line;
   if (!std::getline(in, line)) return invalid_argument(path + ": empty file, expected curbside-infer's header");
-  const auto header = split_line(line);
+  const auto header = split_csv_line(line);
   std::map<std::string, size_t> col;
   for (size_t c = 0; c < header.size(); ++c) col[header[c]] = c;
   const char* needed[] = {"id",       "status", "p_cal",         "crossing",
@@ -40,7 +33,7 @@ Result<InferAnswers> read_infer_answers(const std::string& path, const data::Fea
   const std::string prefix = split.name + "/";
   std::unordered_map<std::string, InferAnswer> by_id;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
-    const auto c = split_line(line);
+    const auto c = split_csv_line(line);
     if (c.size() < header.size()) {
       return invalid_argument(path + ": line " + std::to_string(line_no) + ": " + std::to_string(c.size()) +
                               " cells, the header has " + std::to_string(header.size()));
