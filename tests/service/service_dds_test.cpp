@@ -166,15 +166,6 @@ TEST(ServiceDds, AnswersOverDdsEqualOfflineInferenceOnTheSameRows) {
 TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsLost) {
   ServiceHarness h;
   ASSERT_TRUE(h.start({"--workers", "2", "--queue-capacity", "256", "--deadline-ms", "0"}));
-  // The link's first samples can reach the reader late and together (docs/idl.md, "What we
-  // measured"): under ThreadSanitizer some first frames were lost before the service saw them.
-  ASSERT_TRUE(h.warm_up_features(30s));
-  // The counters before the test's frames: the warm-up vehicle's, once every frame of it that
-  // reached the service is answered.
-  msg::ServiceStatus before;
-  std::this_thread::sleep_for(300ms);
-  ASSERT_TRUE(h.wait_for_status(
-      [](const msg::ServiceStatus& s) { return s.received() > 0 && s.answered() == s.received(); }, 10s, &before));
   constexpr int kVehicles = 50, kFrames = 12;
   // Sustainable by construction at any speed (also under a sanitizer's slowdown): a round of one
   // frame per vehicle is written only when the round before the previous one is answered, so
@@ -220,15 +211,13 @@ TEST(ServiceDds, PerVehicleOrderHoldsWithTwoWorkersAndFiftyVehiclesAndNothingIsL
   // Key affinity splits the vehicles evenly: each worker serves 25 of the 50, all their frames.
   msg::ServiceStatus st;
   constexpr uint64_t kTotal = kVehicles * kFrames;
-  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.answered() >= before.answered() + kTotal; },
-                                10s, &st));
+  ASSERT_TRUE(h.wait_for_status([&](const msg::ServiceStatus& s) { return s.answered() >= kTotal; }, 10s, &st));
   ASSERT_EQ(st.workers().size(), 2u);
-  ASSERT_EQ(before.workers().size(), 2u);
-  EXPECT_EQ(st.workers()[0].frames() - before.workers()[0].frames(), kTotal / 2);
-  EXPECT_EQ(st.workers()[1].frames() - before.workers()[1].frames(), kTotal / 2);
-  EXPECT_EQ(st.received() - before.received(), kTotal);
+  EXPECT_EQ(st.workers()[0].frames(), kTotal / 2);
+  EXPECT_EQ(st.workers()[1].frames(), kTotal / 2);
+  EXPECT_EQ(st.received(), kTotal);
   EXPECT_EQ(st.shed(), 0u);
-  EXPECT_EQ(st.skipped(), before.skipped());
+  EXPECT_EQ(st.skipped(), 0u);
   EXPECT_EQ(st.internal(), 0u);
   // Without --ros2-mirror there is no mirror writer: 600 answers, none of them mirrored.
   EXPECT_EQ(h.mirror_count(), 0u);

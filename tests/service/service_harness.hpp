@@ -166,24 +166,6 @@ class ServiceHarness {
   // Answers to this vehicle are the warm-up's: they are not among answers().
   static constexpr uint32_t kWarmUpVehicle = 4000000000u;
 
-  // Feature frames of one golden row on kWarmUpVehicle until one is answered (see
-  // warm_up_observations): for a test that counts every frame of a burst written at once. The
-  // service's counters then include the warm-up frames.
-  bool warm_up_features(std::chrono::milliseconds timeout) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      warm_up_answered_ = false;
-    }
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    for (uint64_t seq = 0; std::chrono::steady_clock::now() < until; ++seq) {
-      if (!write(frame(kWarmUpVehicle, seq, 0, 1))) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (warm_up_answered_) return true;
-    }
-    return false;
-  }
-
   ::testing::AssertionResult write_observation(const msg::ObservationFrame& f) {
     Status s = observations_->write(f);
     if (!s.ok()) return ::testing::AssertionFailure() << s.to_string();
