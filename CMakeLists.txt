@@ -12,6 +12,11 @@ set_property(CACHE CURBSIDE_SANITIZE PROPERTY STRINGS "" address thread undefine
 set(CURBSIDE_ARCH "native" CACHE STRING "Target ISA for project code: native, x86-64-v3 or x86-64")
 set_property(CACHE CURBSIDE_ARCH PROPERTY STRINGS native x86-64-v3 x86-64)
 
+# Unity builds: CMake compiles up to 8 of a target's sources as one file, so their headers
+# (Eigen, Fast DDS, LibTorch, GoogleTest) are parsed once per batch instead of once per file
+# (docs/notes/build-times.md). The ThreadSanitizer tree turns it off (./curbside), so every file
+# still compiles on its own in each test run.
+set(CMAKE_UNITY_BUILD ON CACHE BOOL "Compile each target's sources in batches of 8 (unity build)")
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

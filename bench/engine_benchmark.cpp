@@ -16,7 +16,12 @@
 
 namespace {
 
-using namespace curbside;
+// Named one by one: a using-directive here would reach torch_benchmark.cpp's LibTorch headers
+// when CMake's unity build joins the two files (curbside::Tensor against at::Tensor).
+using curbside::ErrorCode;
+using curbside::PedestrianOutput;
+using curbside::Workspace;
+namespace bench = curbside::bench;
 using curbside::bench::fixture;
 using curbside::bench::Fixture;
 using curbside::bench::kPeakGflopsPerCore;

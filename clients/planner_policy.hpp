@@ -38,6 +38,7 @@ enum class Rule : int {
   service_state,   // the service reports DEGRADED, DRAINING or STOPPED, or no status -> YIELD
   no_pedestrians,  // an OK answer with no pedestrians                                 -> GO
 };
+inline constexpr int kNumRules = static_cast<int>(Rule::no_pedestrians) + 1;
 [[nodiscard]] const char* to_string(Rule r) noexcept;  // "crossing", "abstained", ...
 [[nodiscard]] bool is_fallback(Rule r) noexcept;       // frame_status, stale, service_down, service_state
 

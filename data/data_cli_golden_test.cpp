@@ -1,5 +1,4 @@
 // Golden: curbside-data on the fixture trees and on a saved feature dataset.
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,24 +8,16 @@
 
 #include "curbside/data/feature_dataset.hpp"
 #include "curbside/data/prediction_json.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace curbside::data {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string run(const std::string& command, int* exit_code) {
-  std::string out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (p == nullptr) return out;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int rc = pclose(p);
-  *exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
-}
+using curbside::testing::run_command;
 
-const std::string kTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-data";
+const std::string kDataTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-data";
 const std::string kFixtures = std::string(CURBSIDE_TEST_DATA_DIR) + "/psi/";
 
 TEST(CurbsideDataScan, ReportsTheFixtureTreeAndWritesOfficialGt) {
@@ -34,7 +25,7 @@ TEST(CurbsideDataScan, ReportsTheFixtureTreeAndWritesOfficialGt) {
   fs::remove_all(out);
   fs::create_directories(out);
   int rc = -1;
-  const std::string text = run(kTool + " scan " + kFixtures + "good --gt-out " + out.string(), &rc);
+  const std::string text = run_command(kDataTool + " scan " + kFixtures + "good --gt-out " + out.string(), &rc);
   EXPECT_EQ(rc, 0) << text;
   // train: video_0001 (4 segments, 13 samples) + video_0002 (2 segments, 12 samples).
   EXPECT_NE(text.find("train: 2 videos, 6 segments, 25 samples"), std::string::npos) << text;
@@ -51,7 +42,7 @@ TEST(CurbsideDataScan, ReportsTheFixtureTreeAndWritesOfficialGt) {
   // The exported GT is a valid competition file: scored against itself it is perfect.
   const std::string eval = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval-psi";
   const std::string gt_file = (out / "train_intent_gt.json").string();
-  const std::string score = run(eval + " --gt " + gt_file + " --pred " + gt_file, &rc);
+  const std::string score = run_command(eval + " --gt " + gt_file + " --pred " + gt_file, &rc);
   EXPECT_EQ(rc, 0) << score;
   EXPECT_NE(score.find("samples 25\nAcc 1.000000\nmacro_F1 1.000000\nmAcc 1.000000\n"), std::string::npos) << score;
   fs::remove_all(out);
@@ -59,7 +50,7 @@ TEST(CurbsideDataScan, ReportsTheFixtureTreeAndWritesOfficialGt) {
 
 TEST(CurbsideDataScan, SkipBadListsDamagedVideosAndExitsZero) {
   int rc = -1;
-  const std::string text = run(kTool + " scan " + kFixtures + "bad --skip-bad", &rc);
+  const std::string text = run_command(kDataTool + " scan " + kFixtures + "bad --skip-bad", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(text.find("skipped: 8 video(s)"), std::string::npos) << text;
   EXPECT_NE(text.find("video_0104: invalid_argument: "), std::string::npos) << text;
@@ -67,7 +58,7 @@ TEST(CurbsideDataScan, SkipBadListsDamagedVideosAndExitsZero) {
 
 TEST(CurbsideDataScan, DamagedTreeWithoutSkipBadExitsOne) {
   int rc = -1;
-  const std::string text = run(kTool + " scan " + kFixtures + "bad", &rc);
+  const std::string text = run_command(kDataTool + " scan " + kFixtures + "bad", &rc);
   EXPECT_EQ(rc, 1);
   EXPECT_NE(text.find("video_0101/pedestrian_intent.json: cannot open file"), std::string::npos) << text;
 }
@@ -76,7 +67,8 @@ TEST(CurbsideDataExtract, FixtureTreeGivesOneRowPerWindowWithItsKeyAndLabel) {
   const fs::path out = fs::path(CURBSIDE_BINARY_DIR) / "test_tmp" / "extract_fixture";
   fs::remove_all(out);
   int rc = -1;
-  const std::string text = run(kTool + " extract " + kFixtures + "good --out " + out.string() + " --threads 2", &rc);
+  const std::string text =
+      run_command(kDataTool + " extract " + kFixtures + "good --out " + out.string() + " --threads 2", &rc);
   ASSERT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("wrote train: 25 samples\n"), std::string::npos) << text;  // no sidecar: no posterior
   auto ds = load_feature_dataset(out.string());
@@ -99,7 +91,7 @@ TEST(CurbsideDataExtract, FixtureTreeGivesOneRowPerWindowWithItsKeyAndLabel) {
   for (float v : train.situational) ASSERT_TRUE(std::isfinite(v));
   EXPECT_FALSE(ds->extractor_state.is_null());
   // inspect reads what extract wrote.
-  const std::string report = run(kTool + " inspect " + out.string(), &rc);
+  const std::string report = run_command(kDataTool + " inspect " + out.string(), &rc);
   EXPECT_EQ(rc, 0) << report;
   EXPECT_NE(report.find("split val: 6 samples, 6 cross (100.0 %)"), std::string::npos) << report;
   fs::remove_all(out);
@@ -112,9 +104,9 @@ TEST(CurbsideDataExtract, SyntheticTreeCarriesTheBayesPosterior) {
   fs::remove_all(out);
   int rc = -1;
   const std::string synth = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth";
-  const std::string made = run(synth + " --out " + root.string() + " --preset tiny --seed 3", &rc);
+  const std::string made = run_command(synth + " --out " + root.string() + " --preset tiny --seed 3", &rc);
   ASSERT_EQ(rc, 0) << made;
-  const std::string text = run(kTool + " extract " + root.string() + " --out " + out.string(), &rc);
+  const std::string text = run_command(kDataTool + " extract " + root.string() + " --out " + out.string(), &rc);
   ASSERT_EQ(rc, 0) << text;
   auto ds = load_feature_dataset(out.string());
   ASSERT_TRUE(ds.ok()) << ds.status().to_string();
@@ -142,17 +134,18 @@ TEST(CurbsideDataExtract, StateReusesAnotherDatasetsExtractor) {
   for (const auto& p : {tree_a, tree_b, feat_a, feat_b, again}) fs::remove_all(p);
   int rc = -1;
   const std::string synth = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-synth";
-  ASSERT_EQ((run(synth + " --out " + tree_a.string() + " --preset tiny --seed 3", &rc), rc), 0);
-  ASSERT_EQ((run(synth + " --out " + tree_b.string() + " --preset tiny --seed 4", &rc), rc), 0);
-  std::string text = run(kTool + " extract " + tree_a.string() + " --out " + feat_a.string() + " --threads 1", &rc);
+  ASSERT_EQ((run_command(synth + " --out " + tree_a.string() + " --preset tiny --seed 3", &rc), rc), 0);
+  ASSERT_EQ((run_command(synth + " --out " + tree_b.string() + " --preset tiny --seed 4", &rc), rc), 0);
+  std::string text =
+      run_command(kDataTool + " extract " + tree_a.string() + " --out " + feat_a.string() + " --threads 1", &rc);
   ASSERT_EQ(rc, 0) << text;
-  text = run(
-      kTool + " extract " + tree_b.string() + " --out " + feat_b.string() + " --threads 1 --state " + feat_a.string(),
-      &rc);
+  text = run_command(kDataTool + " extract " + tree_b.string() + " --out " + feat_b.string() + " --threads 1 --state " +
+                         feat_a.string(),
+                     &rc);
   ASSERT_EQ(rc, 0) << text;
-  text = run(
-      kTool + " extract " + tree_a.string() + " --out " + again.string() + " --threads 1 --state " + feat_a.string(),
-      &rc);
+  text = run_command(kDataTool + " extract " + tree_a.string() + " --out " + again.string() + " --threads 1 --state " +
+                         feat_a.string(),
+                     &rc);
   ASSERT_EQ(rc, 0) << text;
   auto a = load_feature_dataset(feat_a.string());
   auto b = load_feature_dataset(feat_b.string());
@@ -162,9 +155,9 @@ TEST(CurbsideDataExtract, StateReusesAnotherDatasetsExtractor) {
   EXPECT_EQ(a2->split("train").situational, a->split("train").situational);
   EXPECT_EQ(a2->split("test").situational, a->split("test").situational);
   // A directory without an extractor state is refused, naming the file.
-  text = run(kTool + " extract " + tree_b.string() + " --out " + (tmp / "never").string() + " --state " +
-                 (tmp / "state_nothing_here").string(),
-             &rc);
+  text = run_command(kDataTool + " extract " + tree_b.string() + " --out " + (tmp / "never").string() + " --state " +
+                         (tmp / "state_nothing_here").string(),
+                     &rc);
   EXPECT_EQ(rc, 1);
   EXPECT_NE(text.find("state_nothing_here/model.json"), std::string::npos) << text;
   for (const auto& p : {tree_a, tree_b, feat_a, feat_b, again}) fs::remove_all(p);
@@ -172,11 +165,13 @@ TEST(CurbsideDataExtract, StateReusesAnotherDatasetsExtractor) {
 
 TEST(CurbsideDataExtract, MissingOutIsAUsageError) {
   int rc = -1;
-  EXPECT_NE(run(kTool + " extract " + kFixtures + "good", &rc).find("curbside-data: --out is required (see --help)\n"),
+  EXPECT_NE(run_command(kDataTool + " extract " + kFixtures + "good", &rc)
+                .find("curbside-data: --out is required (see --help)\n"),
             std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " extract " + kFixtures + "good --out x --splits val", &rc).find("needs the train split"),
-            std::string::npos);
+  EXPECT_NE(
+      run_command(kDataTool + " extract " + kFixtures + "good --out x --splits val", &rc).find("needs the train split"),
+      std::string::npos);
   EXPECT_EQ(rc, 2);
 }
 
@@ -184,7 +179,7 @@ TEST(CurbsideDataScan, FromKeyFramesIgnoresExtendedFiles) {
   // video_0003 ships only an extended pedestrian_intent.json: forcing the key-frame files makes
   // it a missing file (named), which --skip-bad reports.
   int rc = -1;
-  const std::string text = run(kTool + " scan " + kFixtures + "good --from-key-frames --skip-bad", &rc);
+  const std::string text = run_command(kDataTool + " scan " + kFixtures + "good --from-key-frames --skip-bad", &rc);
   EXPECT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("video_0003: not_found: PSI2.0_TrainVal/annotations/cognitive_annotation_key_frame/video_0003/"
                       "pedestrian_intent.json: cannot open file"),
@@ -195,28 +190,29 @@ TEST(CurbsideDataScan, FromKeyFramesIgnoresExtendedFiles) {
 
 TEST(CurbsideDataScan, SplitsOptionReadsOnlyThoseLists) {
   int rc = -1;
-  const std::string text = run(kTool + " scan " + kFixtures + "good --splits val", &rc);
+  const std::string text = run_command(kDataTool + " scan " + kFixtures + "good --splits val", &rc);
   EXPECT_EQ(rc, 0) << text;
   EXPECT_EQ(text.find("train:"), std::string::npos) << text;
   EXPECT_NE(text.find("val: 1 videos"), std::string::npos) << text;
-  EXPECT_NE(run(kTool + " scan " + kFixtures + "good --splits val,dev", &rc).find("unknown split 'dev'"),
+  EXPECT_NE(run_command(kDataTool + " scan " + kFixtures + "good --splits val,dev", &rc).find("unknown split 'dev'"),
             std::string::npos);
   EXPECT_EQ(rc, 2);
 }
 
 TEST(CurbsideDataCli, BadArgumentsExitTwo) {
   int rc = -1;
-  EXPECT_NE(run(kTool, &rc).find("missing command"), std::string::npos);
+  EXPECT_NE(run_command(kDataTool, &rc).find("missing command"), std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " scan", &rc).find("curbside-data: ROOT is required (see --help)\n"), std::string::npos);
+  EXPECT_NE(run_command(kDataTool + " scan", &rc).find("curbside-data: ROOT is required (see --help)\n"),
+            std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " scan x --threads 0", &rc)
+  EXPECT_NE(run_command(kDataTool + " scan x --threads 0", &rc)
                 .find("curbside-data: --threads: Value 0 not in range 1 to 64 (see --help)\n"),
             std::string::npos);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(run(kTool + " frobnicate", &rc).find("unknown command 'frobnicate'"), std::string::npos);
+  EXPECT_NE(run_command(kDataTool + " frobnicate", &rc).find("unknown command 'frobnicate'"), std::string::npos);
   EXPECT_EQ(rc, 2);
-  run(kTool + " --help", &rc);
+  run_command(kDataTool + " --help", &rc);
   EXPECT_EQ(rc, 0);
 }
 
@@ -244,13 +240,13 @@ TEST(CurbsideDataInspect, PrintsCountsAndFeatureStats) {
   fs::remove_all(dir);
   ASSERT_TRUE(save_feature_dataset(ds, dir.string()).ok());
   int rc = -1;
-  std::string text = run(kTool + " inspect " + dir.string(), &rc);
+  std::string text = run_command(kDataTool + " inspect " + dir.string(), &rc);
   EXPECT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("split val: 2 samples, 1 cross (50.0 %)"), std::string::npos) << text;
   EXPECT_NE(text.find("height"), std::string::npos) << text;  // mean 75 of 100 and 50
   EXPECT_NE(text.find("75"), std::string::npos) << text;
   fs::resize_file(dir / "val.situational.f32", 4);
-  text = run(kTool + " inspect " + dir.string(), &rc);
+  text = run_command(kDataTool + " inspect " + dir.string(), &rc);
   EXPECT_EQ(rc, 1);
   EXPECT_NE(text.find("val.situational.f32: 4 bytes"), std::string::npos) << text;
   fs::remove_all(dir);

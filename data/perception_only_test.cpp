@@ -65,7 +65,7 @@ Streams extract(const FeatureExtractor& fx, const PsiDataset& ds) {
   return s;
 }
 
-FeatureExtractor fitted() {
+FeatureExtractor fitted_two_dims() {
   FeatureExtractorOptions o;
   o.text.dims = 2;
   o.text.min_df = 1;
@@ -77,7 +77,7 @@ FeatureExtractor fitted() {
 }
 
 TEST(DropAnnotatorInputs, LeavesWhatAVehicleWithoutAnnotatorsSends) {
-  const FeatureExtractor fx = fitted();
+  const FeatureExtractor fx = fitted_two_dims();
   PsiDataset ds = annotated_dataset();
   const Streams before = extract(fx, ds);
   ASSERT_EQ(before.att[kAttNoDescription], 0.0f);  // the fixture is annotated

@@ -1,6 +1,5 @@
 // Golden: the official val prediction scored against the official val GT (FORMAT.md §9.1 [DATA]).
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <string>
 
@@ -8,6 +7,7 @@
 
 #include "curbside/data/prediction_json.hpp"
 #include "curbside/data/psi_eval.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace curbside::data {
 namespace {
@@ -75,23 +75,14 @@ TEST(OfficialValFiles, GtSegmentsAreContiguousRunsLabelledByTheMeanRule) {
   EXPECT_EQ(half, 1522u);   // FORMAT.md §6.1: 1,522 samples with prob 0.5 and disagreement 1
 }
 
-std::string run(const std::string& command, int* exit_code) {
-  std::string out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (p == nullptr) return out;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int rc = pclose(p);
-  *exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
-}
+using curbside::testing::run_command;
 
-const std::string kTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval-psi";
+const std::string kEvalPsiTool = std::string(CURBSIDE_BINARY_DIR) + "/bin/curbside-eval-psi";
 
 TEST(EvalPsiCli, PrintsTheOfficialNumbers) {
   int rc = -1;
-  const std::string out =
-      run(kTool + " --gt " + kData + "val_intent_gt.json --pred " + kData + "val_intent_prediction.json", &rc);
+  const std::string out = run_command(
+      kEvalPsiTool + " --gt " + kData + "val_intent_gt.json --pred " + kData + "val_intent_prediction.json", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(out.find("macro_F1 0.527039\n"), std::string::npos) << out;
   EXPECT_NE(out.find("Acc 0.544498\n"), std::string::npos) << out;
@@ -101,14 +92,14 @@ TEST(EvalPsiCli, PrintsTheOfficialNumbers) {
 
 TEST(EvalPsiCli, MissingArgumentExitsTwo) {
   int rc = -1;
-  const std::string out = run(kTool + " --gt x.json", &rc);
+  const std::string out = run_command(kEvalPsiTool + " --gt x.json", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("curbside-eval-psi: --pred is required (see --help)\n"), std::string::npos) << out;
 }
 
 TEST(EvalPsiCli, MissingFileExitsOneNamingIt) {
   int rc = -1;
-  const std::string out = run(kTool + " --gt /nonexistent/gt.json --pred x.json", &rc);
+  const std::string out = run_command(kEvalPsiTool + " --gt /nonexistent/gt.json --pred x.json", &rc);
   EXPECT_EQ(rc, 1);
   EXPECT_NE(out.find("/nonexistent/gt.json: cannot open file"), std::string::npos) << out;
 }

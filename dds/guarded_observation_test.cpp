@@ -66,17 +66,17 @@ std::vector<uint8_t> serialize(msg::ObservationFrame f, bool little = true) {
   return bytes;
 }
 
-struct Decoded {
+struct DecodedObservation {
   bool delivered = false;
   CdrVerdict refusal;
   msg::ObservationFrame frame;
 };
 
-Decoded decode(GuardedObservationFrameType& type, const std::vector<uint8_t>& bytes) {
+DecodedObservation decode(GuardedObservationFrameType& type, const std::vector<uint8_t>& bytes) {
   SerializedPayload_t payload(static_cast<uint32_t>(bytes.size() + 8));
   if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());
   payload.length = static_cast<uint32_t>(bytes.size());
-  Decoded d;
+  DecodedObservation d;
   d.delivered = type.deserialize(&payload, &d.frame);
   d.refusal = type.last_refusal();
   return d;
@@ -94,7 +94,7 @@ TEST(GuardedObservationFrame, DecodesAWellFormedObservationInEitherByteOrder) {
   for (const bool little : {true, false}) {
     auto type = make_type();
     const msg::ObservationFrame sent = make_observation(5, 3);
-    const Decoded d = decode(type, serialize(sent, little));
+    const DecodedObservation d = decode(type, serialize(sent, little));
     ASSERT_TRUE(d.delivered);
     EXPECT_EQ(d.refusal.problem, CdrProblem::none);
     EXPECT_EQ(d.frame, sent);
@@ -106,7 +106,7 @@ TEST(GuardedObservationFrame, TheLargestValidObservationPasses) {
   auto type = make_type();
   const msg::ObservationFrame sent =
       make_observation(msg::MAX_ROAD_USERS, msg::MAX_DESCRIPTIONS, msg::MAX_DESCRIPTION_CHARS);
-  const Decoded d = decode(type, serialize(sent));
+  const DecodedObservation d = decode(type, serialize(sent));
   ASSERT_TRUE(d.delivered);
   EXPECT_EQ(d.refusal.problem, CdrProblem::none);
   EXPECT_EQ(d.frame.descriptions().size(), msg::MAX_DESCRIPTIONS);
@@ -128,7 +128,7 @@ TEST(GuardedObservationFrame, SequencesBeyondTheirBoundsAreRefusedWithTheHeaderK
     auto type = make_type();
     const std::vector<uint8_t> bytes = serialize(c.frame);
     ASSERT_LT(bytes.size(), type.m_typeSize) << c.message;  // within the size cap: the bound is what refuses it
-    const Decoded d = decode(type, bytes);
+    const DecodedObservation d = decode(type, bytes);
     ASSERT_TRUE(d.delivered) << c.message;
     EXPECT_EQ(text_of(d.refusal), c.message);
     EXPECT_EQ(d.frame.vehicle_id(), 31u);
@@ -159,7 +159,7 @@ TEST(GuardedObservationFrame, AnOversizeTextIsRefusedByName) {
   ASSERT_GT(at, 0u);
   bytes[at] = 600 & 0xff;
   bytes[at + 1] = 600 >> 8;
-  const Decoded d = decode(type, bytes);
+  const DecodedObservation d = decode(type, bytes);
   ASSERT_TRUE(d.delivered);
   EXPECT_EQ(text_of(d.refusal), "descriptions[1].text: 599 characters, more than its bound 511");
 }
@@ -174,7 +174,7 @@ TEST(GuardedObservationFrame, OtherEncapsulationsTruncationsAndRandomBytesAreDro
   EXPECT_FALSE(decode(type, std::vector<uint8_t>(bytes.begin(), bytes.begin() + 10)).delivered);
   EXPECT_EQ(type.undecodable(), 2u);
   // Cut after the header: delivered with the header, refused by name.
-  const Decoded cut = decode(type, std::vector<uint8_t>(bytes.begin(), bytes.begin() + 40));
+  const DecodedObservation cut = decode(type, std::vector<uint8_t>(bytes.begin(), bytes.begin() + 40));
   ASSERT_TRUE(cut.delivered);
   EXPECT_EQ(cut.refusal.problem, CdrProblem::truncated);
 
@@ -182,7 +182,7 @@ TEST(GuardedObservationFrame, OtherEncapsulationsTruncationsAndRandomBytesAreDro
   for (int round = 0; round < 2000; ++round) {
     std::vector<uint8_t> m = bytes;
     for (int k = 0; k < 6; ++k) m[4 + rng() % (m.size() - 4)] = static_cast<uint8_t>(rng());
-    const Decoded d = decode(type, m);  // must not throw
+    const DecodedObservation d = decode(type, m);  // must not throw
     if (d.delivered) {
       EXPECT_LE(d.frame.road_users().size(), msg::MAX_ROAD_USERS);
       EXPECT_LE(d.frame.descriptions().size(), msg::MAX_DESCRIPTIONS);

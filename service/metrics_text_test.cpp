@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/run_command.hpp"
+
 namespace curbside::service {
 namespace {
 
@@ -103,13 +105,9 @@ TEST(MetricsText, PromtoolAcceptsTheExposition) {
   }
   ASSERT_EQ(std::system("command -v promtool >/dev/null 2>&1"), 0)
       << "promtool not found: install the Debian package 'prometheus' (scripts/debian-packages.txt)";
-  const std::string cmd = "promtool check metrics < '" + path + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  EXPECT_EQ(pclose(p), 0) << out;
+  int rc = -1;
+  const std::string out = curbside::testing::run_command("promtool check metrics < '" + path + "'", &rc);
+  EXPECT_EQ(rc, 0) << out;
   EXPECT_EQ(out, "") << "promtool reported problems (lint included):\n" << out;
 }
 

@@ -10,11 +10,6 @@
 #include <utility>
 
 namespace curbside::planning {
-namespace {
-
-constexpr int kNumRules = static_cast<int>(client::Rule::no_pedestrians) + 1;
-
-}  // namespace
 
 Result<InferAnswers> read_infer_answers(const std::string& path, const data::FeatureSplit& split) {
   std::ifstream in(path);
@@ -121,8 +116,8 @@ std::vector<FrameDecision> policy_decisions(const InferAnswers& answers, const c
 
 std::vector<std::string> policy_rule_names() {
   std::vector<std::string> names;
-  names.reserve(kNumRules);
-  for (int r = 0; r < kNumRules; ++r) names.emplace_back(client::to_string(static_cast<client::Rule>(r)));
+  names.reserve(client::kNumRules);
+  for (int r = 0; r < client::kNumRules; ++r) names.emplace_back(client::to_string(static_cast<client::Rule>(r)));
   return names;
 }
 

@@ -13,8 +13,6 @@
 namespace curbside::planning {
 namespace {
 
-constexpr int kNumRules = static_cast<int>(client::Rule::no_pedestrians) + 1;
-
 // "track_13" or "track_13-0" -> 13; -1 for any other name.
 int track_number(const std::string& name) {
   const std::string prefix = "track_";
@@ -26,7 +24,7 @@ int track_number(const std::string& name) {
 }
 
 bool parse_rule(const std::string& s, int& out) {
-  for (int r = 0; r < kNumRules; ++r) {
+  for (int r = 0; r < client::kNumRules; ++r) {
     if (s == client::to_string(static_cast<client::Rule>(r))) return out = r, true;
   }
   return false;

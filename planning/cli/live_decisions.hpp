@@ -60,7 +60,7 @@ inline constexpr int kNumLiveOutcomes = static_cast<int>(LiveOutcome::not_sent) 
 [[nodiscard]] const char* to_string(LiveOutcome o) noexcept;  // "answered", "no_answer", ...
 
 // The scorer's rule index of a window answered by no line: after client::Rule's values.
-inline constexpr int kNoAnswerRule = static_cast<int>(client::Rule::no_pedestrians) + 1;
+inline constexpr int kNoAnswerRule = client::kNumRules;
 [[nodiscard]] std::vector<std::string> live_rule_names();  // policy_rule_names() + "no_answer"
 
 struct LiveWindow {

@@ -7,8 +7,6 @@
 namespace curbside::planning {
 namespace {
 
-constexpr int kNumPlannerRules = static_cast<int>(client::Rule::no_pedestrians) + 1;
-
 // One ego pedestrian of the normal family: ten label-0 frames, then ten label-1 frames.
 PedestrianTimelines timeline() {
   std::vector<data::SampleKey> keys;
@@ -44,7 +42,7 @@ InferAnswers answers() {
 }
 
 TEST(PolicySearch, MatchesCrossToTheTargetAndSpendsTheCautionBudgetOnCrossingTime) {
-  auto fit = fit_policy(timeline(), answers(), {0.10, 0.15, 30}, kNumPlannerRules);
+  auto fit = fit_policy(timeline(), answers(), {0.10, 0.15, 30}, client::kNumRules);
   ASSERT_TRUE(fit) << fit.status().to_string();
   EXPECT_TRUE(fit->target_reached);
   EXPECT_TRUE(fit->budget_met);
@@ -63,14 +61,14 @@ TEST(PolicySearch, MatchesCrossToTheTargetAndSpendsTheCautionBudgetOnCrossingTim
 }
 
 TEST(PolicySearch, AnUnreachableTargetIsSaidAndCrossIsOff) {
-  auto fit = fit_policy(timeline(), answers(), {0.05, 0.15, 30}, kNumPlannerRules);
+  auto fit = fit_policy(timeline(), answers(), {0.05, 0.15, 30}, client::kNumRules);
   ASSERT_TRUE(fit);
   EXPECT_FALSE(fit->target_reached);  // the OOD abstention alone is 10 % of label-0 frames
   EXPECT_FLOAT_EQ(fit->thresholds.cross_p_cal, 1.0f);
 }
 
 TEST(PolicySearch, RefusesAnswersThatDoNotMatchTheTimelines) {
-  auto fit = fit_policy(timeline(), InferAnswers(3), {0.10, 0.15, 30}, kNumPlannerRules);
+  auto fit = fit_policy(timeline(), InferAnswers(3), {0.10, 0.15, 30}, client::kNumRules);
   ASSERT_FALSE(fit);
   EXPECT_EQ(fit.status().code(), ErrorCode::invalid_argument);
   EXPECT_NE(fit.status().message().find("3 for 20 validation windows"), std::string::npos);

@@ -14,7 +14,7 @@ target_compile_options(curbside_foreign_idl PRIVATE -w)
 
 add_executable(curbside-foreign-fuzz
   fuzz/main.c fuzz/options.c fuzz/endpoints.c fuzz/raw_sertype.c fuzz/cdr_writer.c fuzz/frame_gen.c
-  fuzz/fuzz_ctx.c fuzz/malformed.c fuzz/wellformed.c fuzz/answer_check.c fuzz/selfcheck.c common/peer_endpoints.c)
+  fuzz/fuzz_ctx.c fuzz/malformed.c fuzz/wellformed.c fuzz/answer_check.c fuzz/selfcheck.c common/peer_endpoints.c common/parse_number.c)
 # C11 with GNU extensions: Cyclone's headers use `asm`. Not curbside_project_target(): its flag
 # set is C++'s (-Wnon-virtual-dtor ...), and this program must not see the project's include root.
 set_target_properties(curbside-foreign-fuzz PROPERTIES
@@ -84,7 +84,7 @@ target_compile_definitions(foreign_fuzz_test PRIVATE
 # with the offline pipeline's. Built like the fuzz program, and uninstrumented under
 # ThreadSanitizer for the same reason.
 add_executable(curbside-foreign-producer producer/main.c producer/script.c producer/answers.c
-  common/peer_endpoints.c)
+  common/peer_endpoints.c common/parse_number.c)
 set_target_properties(curbside-foreign-producer PROPERTIES
   C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

@@ -1,11 +1,12 @@
 /* options: see options.h. */
 #include "options.h"
 
-#include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "../common/parse_number.h"
 
 static void usage(void) {
   printf(
@@ -32,22 +33,6 @@ static void usage(void) {
       "  --max-seconds S         hard bound on the sending phase (default 240)\n"
       "  --progress-s S          print progress and the service's counters every S seconds (default 0: never)\n"
       "Needs CYCLONEDDS_URI naming a loopback-only configuration (tests/foreign/cyclone_loopback.xml).\n");
-}
-
-static bool parse_u64(const char* s, uint64_t* out, int base) {
-  char* end = NULL;
-  errno = 0;
-  const unsigned long long v = strtoull(s, &end, base);
-  if (errno != 0 || end == s || *end != '\0' || s[0] == '-') return false;
-  *out = v;
-  return true;
-}
-
-static bool parse_u32(const char* s, uint32_t* out) {
-  uint64_t v;
-  if (!parse_u64(s, &v, 10) || v > UINT32_MAX) return false;
-  *out = (uint32_t)v;
-  return true;
 }
 
 /* A comma-separated subset of `names` (n of them) into `on`; "none" selects nothing. */
@@ -86,7 +71,7 @@ bool fuzz_options_parse(int argc, char** argv, fuzz_options* o) {
   o->max_seconds = 240;
   const char* env_domain = getenv("CURBSIDE_DDS_DOMAIN");
   uint64_t v = 0;
-  if (env_domain != NULL && parse_u64(env_domain, &v, 10) && v <= 232) o->domain = (int32_t)v;
+  if (env_domain != NULL && parse_unsigned(env_domain, 10, UINT64_MAX, &v) && v <= 232) o->domain = (int32_t)v;
   bool have_hash = false, have_dims = false;
   for (int i = 1; i < argc; ++i) {
     const char* flag = argv[i];
@@ -101,10 +86,10 @@ bool fuzz_options_parse(int argc, char** argv, fuzz_options* o) {
     const char* val = argv[++i];
     bool ok = true;
     if (strcmp(flag, "--domain") == 0) {
-      ok = parse_u64(val, &v, 10) && v <= 232;
+      ok = parse_unsigned(val, 10, UINT64_MAX, &v) && v <= 232;
       o->domain = (int32_t)v;
     } else if (strcmp(flag, "--schema-hash") == 0) {
-      ok = parse_u64(strncmp(val, "0x", 2) == 0 ? val + 2 : val, &o->schema.hash, 16);
+      ok = parse_unsigned(strncmp(val, "0x", 2) == 0 ? val + 2 : val, 16, UINT64_MAX, &o->schema.hash);
       have_hash = ok;
     } else if (strcmp(flag, "--dims") == 0) {
       ok = sscanf(val, "%" SCNu32 ",%" SCNu32 ",%" SCNu32, &o->schema.dims[0], &o->schema.dims[1],
@@ -112,12 +97,12 @@ bool fuzz_options_parse(int argc, char** argv, fuzz_options* o) {
            o->schema.dims[0] <= 96 && o->schema.dims[1] <= 96 && o->schema.dims[2] <= 96;
       have_dims = ok;
     } else if (strcmp(flag, "--count") == 0) {
-      ok = parse_u64(val, &o->count, 10);
+      ok = parse_unsigned(val, 10, UINT64_MAX, &o->count);
     } else if (strcmp(flag, "--rate") == 0) {
       o->rate_hz = strtod(val, NULL);
       ok = o->rate_hz > 0;
     } else if (strcmp(flag, "--seed") == 0) {
-      ok = parse_u64(val, &o->seed, 10);
+      ok = parse_unsigned(val, 10, UINT64_MAX, &o->seed);
     } else if (strcmp(flag, "--only") == 0) {
       ok = parse_list(flag, val, malformed_names, MK_COUNT, o->only);
     } else if (strcmp(flag, "--wellformed") == 0) {

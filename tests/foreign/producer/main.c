@@ -19,6 +19,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../common/parse_number.h"
 #include "../common/peer_endpoints.h"
 #include "answers.h"
 #include "curbside.h"
@@ -49,15 +50,6 @@ static void usage(void) {
       "  --match-timeout-ms MS     for discovery, and then for the warm-up (default 30000)\n"
       "  --answer-timeout-ms MS    after the last frame, for the last answers (default 30000)\n"
       "Needs CYCLONEDDS_URI naming a loopback-only configuration (tests/foreign/cyclone_loopback.xml).\n");
-}
-
-static bool parse_u32(const char* s, uint32_t* out) {
-  char* end = NULL;
-  errno = 0;
-  const unsigned long long v = strtoull(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0' || s[0] == '-' || v > UINT32_MAX) return false;
-  *out = (uint32_t)v;
-  return true;
 }
 
 static bool parse_options(int argc, char** argv, options* o) {

@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/parse_number.h"
+
 enum { MAX_TOKENS = 10 };
 
 typedef struct parser {
@@ -48,22 +50,6 @@ static bool next_record(parser* p) {
     if (p->n_tok > 0 && p->tok[0][0] != '#') return true;
   }
   return false;
-}
-
-static bool parse_u64(const char* s, uint64_t max, uint64_t* out) {
-  char* end = NULL;
-  errno = 0;
-  const unsigned long long v = strtoull(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0' || s[0] == '-' || v > max) return false;
-  *out = v;
-  return true;
-}
-
-static bool parse_u32(const char* s, uint32_t max, uint32_t* out) {
-  uint64_t v;
-  if (!parse_u64(s, max, &v)) return false;
-  *out = (uint32_t)v;
-  return true;
 }
 
 static bool parse_float(const char* s, float* out) {
@@ -112,7 +98,7 @@ static bool record_is(const parser* p, const char* kind, int n_tok) {
 static bool parse_vote(parser* p, curbside_msg_DecisionVote* v) {
   uint32_t speed, direction;
   if (!next_record(p) || !record_is(p, "V", 3)) return fail(p, "expected 'V speed direction'");
-  if (!parse_u32(p->tok[1], UINT32_MAX, &speed) || !parse_u32(p->tok[2], UINT32_MAX, &direction))
+  if (!parse_u32(p->tok[1], &speed) || !parse_u32(p->tok[2], &direction))
     return fail(p, "a vote's speed and direction are enum values (unsigned integers)");
   v->speed = (curbside_msg_SpeedVote)speed;
   v->direction = (curbside_msg_DirectionVote)direction;
@@ -122,9 +108,8 @@ static bool parse_vote(parser* p, curbside_msg_DecisionVote* v) {
 static bool parse_user(parser* p, curbside_msg_ObservedRoadUser* u) {
   uint32_t cls;
   if (!next_record(p) || !record_is(p, "U", 7)) return fail(p, "expected 'U track_id object_class x1 y1 x2 y2'");
-  if (!parse_u32(p->tok[1], UINT32_MAX, &u->track_id) || !parse_u32(p->tok[2], UINT32_MAX, &cls) ||
-      !parse_float(p->tok[3], &u->box.x1) || !parse_float(p->tok[4], &u->box.y1) ||
-      !parse_float(p->tok[5], &u->box.x2) || !parse_float(p->tok[6], &u->box.y2))
+  if (!parse_u32(p->tok[1], &u->track_id) || !parse_u32(p->tok[2], &cls) || !parse_float(p->tok[3], &u->box.x1) ||
+      !parse_float(p->tok[4], &u->box.y1) || !parse_float(p->tok[5], &u->box.x2) || !parse_float(p->tok[6], &u->box.y2))
     return fail(p, "a road user needs two unsigned integers and four floats");
   u->object_class = (curbside_msg_ObjectClass)cls;
   return true;
@@ -132,7 +117,7 @@ static bool parse_user(parser* p, curbside_msg_ObservedRoadUser* u) {
 
 static bool parse_description(parser* p, curbside_msg_PedestrianDescription* d) {
   if (!next_record(p) || !record_is(p, "D", 5)) return fail(p, "expected 'D track_id describer_id cues|- text_hex|-'");
-  if (!parse_u32(p->tok[1], UINT32_MAX, &d->track_id) || !parse_u32(p->tok[2], UINT32_MAX, &d->describer_id))
+  if (!parse_u32(p->tok[1], &d->track_id) || !parse_u32(p->tok[2], &d->describer_id))
     return fail(p, "a description's track_id and describer_id are unsigned integers");
   d->has_cues = strcmp(p->tok[3], "-") != 0;
   if (d->has_cues && !parse_cues(p->tok[3], d->cues_stated, d->cues_negated))
@@ -146,14 +131,14 @@ static bool parse_frame(parser* p, curbside_msg_ObservationFrame* f, uint32_t* n
   memset(f, 0, sizeof *f);
   if (!record_is(p, "F", 8))
     return fail(p, "expected 'F vehicle frame_seq frame_index ego_speed|- n_votes n_users n_descriptions'");
-  if (!parse_u32(p->tok[1], UINT32_MAX, &f->vehicle_id) || !parse_u64(p->tok[2], UINT64_MAX, &f->frame_seq) ||
-      !parse_u64(p->tok[3], UINT64_MAX, &f->frame_index))
+  if (!parse_u32(p->tok[1], &f->vehicle_id) || !parse_unsigned(p->tok[2], 10, UINT64_MAX, &f->frame_seq) ||
+      !parse_unsigned(p->tok[3], 10, UINT64_MAX, &f->frame_index))
     return fail(p, "vehicle, frame_seq and frame_index are unsigned integers");
   f->has_ego_speed = strcmp(p->tok[4], "-") != 0;
   if (f->has_ego_speed && !parse_float(p->tok[4], &f->ego_speed_kmh)) return fail(p, "ego_speed: '-' or a float");
-  if (!parse_u32(p->tok[5], curbside_msg_MAX_DECISION_VOTES, &n_votes) ||
-      !parse_u32(p->tok[6], curbside_msg_MAX_ROAD_USERS, &n_users) ||
-      !parse_u32(p->tok[7], curbside_msg_MAX_DESCRIPTIONS, &n_desc))
+  if (!parse_u32_max(p->tok[5], curbside_msg_MAX_DECISION_VOTES, &n_votes) ||
+      !parse_u32_max(p->tok[6], curbside_msg_MAX_ROAD_USERS, &n_users) ||
+      !parse_u32_max(p->tok[7], curbside_msg_MAX_DESCRIPTIONS, &n_desc))
     return fail(p, "counts over the IDL's bounds (MAX_DECISION_VOTES 8, MAX_ROAD_USERS 128, MAX_DESCRIPTIONS 64)");
   /* calloc(0) may return NULL: allocate at least one entry, length 0. */
   f->decisions._buffer = calloc(n_votes + 1u, sizeof *f->decisions._buffer);
