@@ -147,6 +147,8 @@ TEST(DeployConfig, HostConfigExampleIsAValidCurbsidedConfig) {
   ASSERT_TRUE(s.ok()) << s.to_string();
   EXPECT_EQ(cfg.participant_profile, "curbside_host");
   EXPECT_EQ(cfg.profile, "/etc/curbside/profiles/host.xml");  // where deploy/systemd/curbsided.service installs it
+  EXPECT_EQ(cfg.perception_model,
+            "/usr/local/share/curbside/model-perception-only");  // CURBSIDE_INSTALL_PERCEPTION_MODEL
   // The profile it names exists in deploy/profiles under that participant profile name.
   auto qos = qos_of("host.xml", cfg.participant_profile);
   EXPECT_TRUE(check_loopback_only(qos).ok());

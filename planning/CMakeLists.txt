@@ -65,7 +65,7 @@ if(CURBSIDE_BUILD_TESTS)
     _curbside_next_domain(_live_domain)
     add_test(NAME planning_live_scoring_test
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/live_scoring_test.sh ${PROJECT_BINARY_DIR})
-    set_tests_properties(planning_live_scoring_test PROPERTIES LABELS integration TIMEOUT 120
+    set_tests_properties(planning_live_scoring_test PROPERTIES LABELS integration TIMEOUT 180
       ENVIRONMENT "SKIP_DEFAULT_XML=1;CURBSIDE_DDS_PROFILE=${CURBSIDE_LOOPBACK_PROFILE};CURBSIDE_DDS_DOMAIN=${_live_domain};CURBSIDE_REQUIRE_LOOPBACK=1")
     curbside_add_cli_test(NAME eval_planner_cli.bad_argument LABEL unit EXIT 2 MATCH "--target-false-yield"
       COMMAND $<TARGET_FILE:curbside-eval-planner> --features x --predictions y --out z --target-false-yield 2)

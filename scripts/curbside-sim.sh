@@ -6,7 +6,11 @@
 # curbside-eval-live beside the offline answers of the same windows (curbside-data extract with
 # the bundle's state, then curbside-infer, through the same policy), with the counts of windows
 # not answered in time. Every participant uses the loopback profile and a domain of its own.
+# curbsided runs with model/perception-only beside the bundle, as the product does; with
+# --perception-only the vehicles send no descriptions and no driving decisions, so that bundle
+# answers them, and the offline answers are its own on perception-only windows.
 #   scripts/curbside-sim.sh --data TREE [--vehicles 10] [--model BUNDLE] [--split test] \
+#     [--perception-model BUNDLE] [--perception-only] \
 #     [--workers 2] [--speed 1] [--work DIR] [--require-parity] [--features DIR --predictions CSV]
 # --features/--predictions: the offline step's outputs from an earlier run (same tree and bundle).
 # Environment: CURBSIDE_BUILD_DIR (default ./build), CURBSIDE_DDS_DOMAIN (default 44).
@@ -21,12 +25,14 @@ export CURBSIDE_DDS_PROFILE="$ROOT/deploy/profiles/loopback.xml"
 export CURBSIDE_REQUIRE_LOOPBACK=1
 export CURBSIDE_DDS_DOMAIN="${CURBSIDE_DDS_DOMAIN:-44}"
 
-DATA="" VEHICLES=10 MODEL="$ROOT/model/default" SPLIT=test WORKERS=2 SPEED=1 WORK="" PARITY=() FEATURES="" PRED=""
+DATA="" VEHICLES=10 MODEL="$ROOT/model/default" PERCEPTION_MODEL="$ROOT/model/perception-only" BARE=0 SPLIT=test WORKERS=2 SPEED=1 WORK="" PARITY=() FEATURES="" PRED=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --data) DATA="$2"; shift 2 ;;
     --vehicles) VEHICLES="$2"; shift 2 ;;
     --model) MODEL="$2"; shift 2 ;;
+    --perception-model) PERCEPTION_MODEL="$2"; shift 2 ;;
+    --perception-only) BARE=1; shift ;;
     --split) SPLIT="$2"; shift 2 ;;
     --workers) WORKERS="$2"; shift 2 ;;
     --speed) SPEED="$2"; shift 2 ;;
@@ -34,11 +40,19 @@ while [[ $# -gt 0 ]]; do
     --require-parity) PARITY=(--require-parity); shift ;;
     --features) FEATURES="$2"; shift 2 ;;
     --predictions) PRED="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "curbside-sim: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ -n "$DATA" ]] || { echo "curbside-sim: --data TREE is required (see --help)" >&2; exit 2; }
+if ((BARE)) && [[ -z "$PERCEPTION_MODEL" ]]; then
+  echo "curbside-sim: --perception-only needs a --perception-model" >&2; exit 2
+fi
+REPLAY_INPUTS=() EXTRACT_INPUTS=() OFFLINE_MODEL="$MODEL" SERVICE_MODELS=(--model "$MODEL")
+[[ -z "$PERCEPTION_MODEL" ]] || SERVICE_MODELS+=(--perception-model "$PERCEPTION_MODEL")
+if ((BARE)); then
+  REPLAY_INPUTS=(--perception-only) EXTRACT_INPUTS=(--perception-only) OFFLINE_MODEL="$PERCEPTION_MODEL"
+fi
 for tool in curbsided curbside-replay curbside-planner curbside-data curbside-infer curbside-eval-live; do
   [[ -x "$BIN/$tool" ]] || { echo "curbside-sim: $BIN/$tool is not built" >&2; exit 1; }
 done
@@ -72,12 +86,13 @@ step() {  # step LOG command...: runs it, or prints its log and fails
 if [[ -z "$FEATURES" || -z "$PRED" ]]; then
   say "offline: the windows' features (the bundle's extractor state) and curbside-infer's answers"
   FEATURES="$WORK/features" PRED="$WORK/infer.csv"
-  step "$WORK/extract.log" "$BIN/curbside-data" extract "$DATA" --out "$FEATURES" --state "$MODEL"
-  step "$WORK/infer.log" "$BIN/curbside-infer" --model "$MODEL" --input "$FEATURES" --output "$PRED"
+  step "$WORK/extract.log" "$BIN/curbside-data" extract "$DATA" --out "$FEATURES" --state "$MODEL" \
+    ${EXTRACT_INPUTS[@]+"${EXTRACT_INPUTS[@]}"}
+  step "$WORK/infer.log" "$BIN/curbside-infer" --model "$OFFLINE_MODEL" --input "$FEATURES" --output "$PRED"
 fi
 
 say "curbsided ($WORKERS workers) on domain $CURBSIDE_DDS_DOMAIN, loopback only"
-"$BIN/curbsided" --model "$MODEL" --workers "$WORKERS" --instance-id curbside-sim >"$WORK/curbsided.log" 2>&1 &
+"$BIN/curbsided" "${SERVICE_MODELS[@]}" --workers "$WORKERS" --instance-id curbside-sim >"$WORK/curbsided.log" 2>&1 &
 SVC=$!
 PIDS+=($SVC)
 wait_for "$WORK/curbsided.log" "curbsided: READY" 60 || { cat "$WORK/curbsided.log" >&2; exit 1; }
@@ -89,7 +104,7 @@ wait_for "$WORK/planner.err" "service matched" 30 || { cat "$WORK/planner.err" >
 say "replay: the $SPLIT split as $VEHICLES vehicles at ${SPEED}x its 30 fps (load average: $(cut -d' ' -f1-3 /proc/loadavg))"
 rc=0
 "$BIN/curbside-replay" --observations --data "$DATA" --split "$SPLIT" --vehicles "$VEHICLES" --speed "$SPEED" \
-  --quiet --manifest "$WORK/manifest.csv" >"$WORK/replay.log" 2>&1 || rc=$?
+  --quiet --manifest "$WORK/manifest.csv" ${REPLAY_INPUTS[@]+"${REPLAY_INPUTS[@]}"} >"$WORK/replay.log" 2>&1 || rc=$?
 sleep 1.5   # the last answers arrive
 kill -TERM "$PLANNER" 2>/dev/null || true
 wait "$PLANNER" || rc=$?

@@ -61,7 +61,7 @@ fi
 say "model: $MODEL"
 
 say "starting curbsided (2 workers) on domain $CURBSIDE_DDS_DOMAIN, loopback only"
-"$BIN/curbsided" --model "$MODEL" --workers 2 --instance-id curbside-demo >"$WORK/curbsided.log" 2>&1 &
+"$BIN/curbsided" --model "$MODEL" --perception-model "$ROOT/model/perception-only" --workers 2 --instance-id curbside-demo >"$WORK/curbsided.log" 2>&1 &
 PIDS+=($!)
 SVC=$!
 wait_for "$WORK/curbsided.log" "curbsided: READY" 30 || { cat "$WORK/curbsided.log" >&2; exit 1; }

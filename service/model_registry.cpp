@@ -110,10 +110,44 @@ Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string
   return std::shared_ptr<const ModelGeneration>(std::move(g));
 }
 
-Result<std::unique_ptr<ModelRegistry>> ModelRegistry::create(const std::string& dir) {
-  auto g = load_generation(dir, 1);
+Result<std::shared_ptr<const ModelGeneration>> load_generation(const std::string& dir,
+                                                               const std::string& perception_dir, uint64_t generation) {
+  auto main = load_generation(dir, generation);
+  if (!main || perception_dir.empty()) return main;
+  auto companion = load_generation(perception_dir, generation);
+  if (!companion) return invalid_argument("perception_model: " + companion.status().message());
+  const ModelGeneration& m = **main;
+  const ModelGeneration& c = **companion;
+  const std::string which = "perception_model: " + perception_dir + " ";
+  if (!m.extractor) return invalid_argument(which + "is given, but " + dir + " has no extractor: " + m.extractor_note);
+  if (!c.extractor) return invalid_argument(which + "has no extractor: " + c.extractor_note);
+  if (c.schema_hash != m.schema_hash) {
+    return invalid_argument(which + "has schema hash " + std::to_string(c.schema_hash) + ", " + dir + " has " +
+                            std::to_string(m.schema_hash));
+  }
+  // Both answer from the windows one extractor made, so its fitted state must be the same.
+  if (c.extractor->state() != m.extractor->state()) {
+    return invalid_argument(which + "has another extractor_state than " + dir);
+  }
+  const FeatureSchema& schema = m.model->schema();
+  auto g = std::make_shared<ModelGeneration>(m);
+  g->no_description_index = schema.index_of(Stream::attention, "no_description");
+  g->decision_missing_index = schema.index_of(Stream::situational, "decision_missing");
+  if (g->no_description_index < 0 || g->decision_missing_index < 0) {
+    return invalid_argument(which +
+                            "is given, but the schema has no no_description (attention) or "
+                            "decision_missing (situational) feature to route by");
+  }
+  g->perception = *companion;
+  return std::shared_ptr<const ModelGeneration>(std::move(g));
+}
+
+Result<std::unique_ptr<ModelRegistry>> ModelRegistry::create(const std::string& dir,
+                                                             const std::string& perception_dir) {
+  auto g = load_generation(dir, perception_dir, 1);
   if (!g) return g.status();
   std::unique_ptr<ModelRegistry> r(new ModelRegistry());
+  r->perception_dir_ = perception_dir;
   r->current_ = *g;
   r->generation_.store(1, std::memory_order_release);
   return r;
@@ -135,7 +169,7 @@ std::shared_ptr<const ModelGeneration> ModelRegistry::current() const {
 Status ModelRegistry::reload(const std::string& dir) {
   std::lock_guard<std::mutex> serial(reload_mutex_);
   const std::string from = dir.empty() ? current()->dir : dir;
-  auto g = load_generation(from, generation_.load() + 1);
+  auto g = load_generation(from, perception_dir_, generation_.load() + 1);
   if (!g) return g.status();
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -90,9 +90,11 @@ TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
 // Observations: translate_observation_frame, the worker's StreamingExtractor push and copy into
 // the slot, batching, Model::infer and the answer, once the vehicle's tracks and texts are known
 // (model/default has the fitted extractor the golden fixture lacks). The vehicle's extractor is
-// created on its first observation, in the warm-up.
+// created on its first observation, in the warm-up. A second vehicle sends no descriptions and
+// no decisions, so the perception-only companion answers it in the same batches.
 TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
-  auto registry = ModelRegistry::create(std::string(CURBSIDE_SOURCE_DIR) + "/model/default");
+  auto registry = ModelRegistry::create(std::string(CURBSIDE_SOURCE_DIR) + "/model/default",
+                                        std::string(CURBSIDE_SOURCE_DIR) + "/model/perception-only");
   ASSERT_TRUE(registry.ok()) << registry.status().to_string();
   const auto model = (*registry)->current();
   ASSERT_NE(model->extractor, nullptr);
@@ -104,7 +106,7 @@ TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
   o.queue_capacity = 8;
   o.deadline_ms = 0;
   Worker worker(o, **registry, sink);
-  VehicleState vehicle;
+  VehicleState vehicle, bare_vehicle;
 
   msg::ObservationFrame ob;
   ob.vehicle_id(12);
@@ -128,22 +130,28 @@ TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
     d.text("The pedestrian looks at the car and waits.");
     ob.descriptions().push_back(d);
   }
+  msg::ObservationFrame bare = ob;
+  bare.vehicle_id(13);
+  bare.decisions().clear();
+  bare.descriptions().clear();
   const uint64_t t0 = realtime_ns();
   auto push = [&](int f) {
-    ob.frame_seq(static_cast<uint64_t>(f + 1));
-    ob.frame_index(static_cast<uint64_t>(f));
-    ob.source_stamp_ns(t0 + static_cast<uint64_t>(f) * 33'333'333);
-    for (auto& u : ob.road_users()) {
-      u.box().x1(u.box().x1() + 1.0f);
-      u.box().x2(u.box().x2() + 1.0f);
+    for (auto [frame, v] : {std::pair{&ob, &vehicle}, std::pair{&bare, &bare_vehicle}}) {
+      frame->frame_seq(static_cast<uint64_t>(f + 1));
+      frame->frame_index(static_cast<uint64_t>(f));
+      frame->source_stamp_ns(t0 + static_cast<uint64_t>(f) * 33'333'333);
+      for (auto& u : frame->road_users()) {
+        u.box().x1(u.box().x1() + 1.0f);
+        u.box().x2(u.box().x2() + 1.0f);
+      }
+      FrameSlot* s = worker.acquire();
+      if (!s) return false;
+      translate_observation_frame(*frame, *model, realtime_ns(), *s);
+      s->vehicle = v;
+      worker.submit(s);
     }
-    FrameSlot* s = worker.acquire();
-    if (!s) return false;
-    translate_observation_frame(ob, *model, realtime_ns(), *s);
-    s->vehicle = &vehicle;
-    worker.submit(s);
-    while (worker.step(10ms) == 0) {
-    }
+    int answered = 0;
+    while (answered < 2) answered += worker.step(10ms);
     return true;
   };
   for (int f = 0; f < 30; ++f) ASSERT_TRUE(push(f));  // warm-up: tracks, texts, full windows
@@ -153,7 +161,14 @@ TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
   const long allocations = curbside::testing::end_counting_allocations();
   ASSERT_TRUE(ok);
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(worker.stats().ok.load(), 80u);
+  EXPECT_EQ(worker.stats().ok.load(), 160u);
+  // The counted frames took both paths: the same frames, recorded, name both bundles.
+  sink.set_recording(true);
+  ASSERT_TRUE(push(80));
+  const auto got = sink.got();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].model().name().to_string(), "default");
+  EXPECT_EQ(got[1].model().name().to_string(), "perception-only");
 }
 
 }  // namespace

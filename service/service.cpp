@@ -120,7 +120,7 @@ class Service::FeaturesListener : public eprosima::fastdds::dds::DataReaderListe
 Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   CURBSIDE_RETURN_IF_ERROR(validate(config));
   std::unique_ptr<Service> s(new Service(config));
-  auto registry = ModelRegistry::create(config.model);
+  auto registry = ModelRegistry::create(config.model, config.perception_model);
   if (!registry) return registry.status();
   s->registry_ = std::move(*registry);
 
@@ -249,6 +249,12 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
                config.ownership_strength < 0
                    ? "SHARED"
                    : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
+  if (g->perception) {
+    std::fprintf(stderr,
+                 "curbsided: observation frames without descriptions or driving decisions: model %s (sha256 "
+                 "%.12s...)\n",
+                 g->perception->name.c_str(), g->perception->weights_sha256.c_str());
+  }
   return s;
 }
 

@@ -60,6 +60,8 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     Status s;
     if (k == "model")
       s = read_string(v, where, k, cfg.model);
+    else if (k == "perception_model")
+      s = read_string(v, where, k, cfg.perception_model);
     else if (k == "profile")
       s = read_string(v, where, k, cfg.profile);
     else if (k == "qos")
@@ -200,7 +202,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
 
   // 2. Command line, parsed first so --config is known; its values are applied after the file.
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
-  std::string config_file, model, profile, qos, instance_id, features_reader_profile, metrics_listen;
+  std::string config_file, model, perception_model, profile, qos, instance_id, features_reader_profile, metrics_listen;
   int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
@@ -209,6 +211,9 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   bool mirror = false;
   app.add_option("--config", config_file, "JSON config file (keys = the option names with '_')");
   app.add_option("--model", model, "model bundle directory (required, here or in the config)");
+  auto* perception_opt =
+      app.add_option("--perception-model", perception_model,
+                     "bundle for vehicles that send no descriptions and no driving decisions (\"\": none)");
   app.add_option("--profile", profile, "DDS participant/transport profile XML");
   app.add_option("--qos", qos, "DDS QoS profile XML (default: qos.xml beside --profile)");
   app.add_option("--domain", domain, "DDS domain id");
@@ -258,6 +263,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
 
   // 4. Command-line overrides.
   if (!model.empty()) cfg.model = model;
+  if (perception_opt->count() > 0) cfg.perception_model = perception_model;
   if (!profile.empty()) cfg.profile = profile;
   if (!qos.empty()) cfg.qos = qos;
   if (!instance_id.empty()) cfg.instance_id = instance_id;

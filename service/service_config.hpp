@@ -22,8 +22,11 @@ inline constexpr int kShedNoticesPerSlot = 4;
 struct ServiceConfig {
   std::string config_file;  // where the file settings came from ("" = none)
   std::string model;        // model bundle directory (required)
-  std::string profile;      // DDS participant/transport XML (default: $CURBSIDE_DDS_PROFILE)
-  std::string qos;          // QoS XML (default: qos.xml beside `profile`)
+  // The bundle for observation frames with no annotator input (service/perception_routing.hpp);
+  // "" = none. It must share `model`'s schema and extractor state.
+  std::string perception_model;
+  std::string profile;  // DDS participant/transport XML (default: $CURBSIDE_DDS_PROFILE)
+  std::string qos;      // QoS XML (default: qos.xml beside `profile`)
   std::string participant_profile = "curbside_loopback";
   int domain = 0;                       // DDS domain id (default: $CURBSIDE_DDS_DOMAIN or 0)
   bool require_loopback = false;        // refuse a non-loopback participant ($CURBSIDE_REQUIRE_LOOPBACK=1)
@@ -73,7 +76,8 @@ struct LoadOutcome {
   std::string message;  // help text or the error line
 };
 
-// Parses argv (CLI11): --config FILE --model DIR --profile FILE --qos FILE --domain N --workers N
+// Parses argv (CLI11): --config FILE --model DIR --perception-model DIR --profile FILE --qos FILE --domain N --workers
+// N
 // --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
 // --status-period-ms N --max-vehicles N --max-vehicles-per-writer N --vehicle-idle-ms N --max-seq-jump N
 // --max-stamp-age-ms N --max-stamp-skew-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N

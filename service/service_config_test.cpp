@@ -37,6 +37,24 @@ TEST(ServiceConfig, TheRos2MirrorIsOffUnlessAskedFor) {
   EXPECT_TRUE(from_file->ros2_mirror);
 }
 
+TEST(ServiceConfig, ThePerceptionModelComesFromFileOrCommandLineAndAnEmptyOneTurnsItOff) {
+  LoadOutcome o;
+  auto none = load({"--model", "m", "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(none.ok()) << o.message;
+  EXPECT_EQ(none->perception_model, "");
+  const auto file =
+      write_file("cfg_perception.json", R"({"model": "m", "profile": "p.xml", "perception_model": "po"})");
+  auto from_file = load({"--config", file}, &o);
+  ASSERT_TRUE(from_file.ok()) << o.message;
+  EXPECT_EQ(from_file->perception_model, "po");
+  auto from_cli = load({"--config", file, "--perception-model", "other"}, &o);
+  ASSERT_TRUE(from_cli.ok()) << o.message;
+  EXPECT_EQ(from_cli->perception_model, "other");
+  auto off = load({"--config", file, "--perception-model", ""}, &o);
+  ASSERT_TRUE(off.ok()) << o.message;
+  EXPECT_EQ(off->perception_model, "");
+}
+
 TEST(ServiceConfig, CommandLineOverridesTheFile) {
   const auto file = write_file("cfg_ok.json", R"({"model": "from-file", "workers": 3, "deadline_ms": 50,
       "partitions": ["east"], "ros2_mirror": true})");
@@ -189,6 +207,7 @@ TEST(ServiceConfig, TheShippedExampleConfigIsValid) {
   ASSERT_TRUE(apply_config_json(text.str(), "curbsided.example.json", c).ok());
   EXPECT_EQ(c.workers, 2);
   EXPECT_EQ(c.max_batch, 128);
+  EXPECT_EQ(c.perception_model, "model/perception-only");
   EXPECT_TRUE(validate(c).ok()) << validate(c).message();
 }
 

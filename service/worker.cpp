@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "curbside/service/perception_routing.hpp"
+
 namespace curbside::service {
 
 uint64_t realtime_ns() noexcept {
@@ -35,12 +37,23 @@ Worker::Worker(const WorkerOptions& options, const ModelRegistry& registry, Inte
   batch_.resize(items);
   row_of_.resize(items);
   disposition_.resize(items);
+  answering_.resize(items);
   samples_.resize(static_cast<size_t>(options.max_batch));
   outputs_.resize(static_cast<size_t>(options.max_batch));
   prepare_intent(intent_);
   registry_.refresh(model_);
+  make_workspaces();
+}
+
+void Worker::make_workspaces() {
+  // create() only fails for max_batch < 1.
   auto ws = Workspace::create(*model_->model, options_.max_batch);
-  if (ws) workspace_.emplace(std::move(*ws));  // create() only fails for max_batch < 1
+  if (ws) workspace_.emplace(std::move(*ws));
+  perception_workspace_.reset();
+  if (model_->perception) {
+    auto pws = Workspace::create(*model_->perception->model, options_.max_batch);
+    if (pws) perception_workspace_.emplace(std::move(*pws));
+  }
 }
 
 Worker::~Worker() {
@@ -283,20 +296,19 @@ void Worker::process(int n_frames) {
   // Between batches only: pick up a reloaded model. Frames of this batch were validated against
   // the old one; a changed schema hash is caught below. Building the new Workspace allocates
   // (once per reload, never in the steady state).
-  if (registry_.refresh(model_)) {
-    auto ws = Workspace::create(*model_->model, options_.max_batch);
-    if (ws) workspace_.emplace(std::move(*ws));
-  }
+  if (registry_.refresh(model_)) make_workspaces();
   const uint64_t now = realtime_ns();
   const bool draining = stopping_.load(std::memory_order_acquire);
   const bool past_drain = draining && steady_ns() > drain_until_ns_.load(std::memory_order_relaxed);
   const bool overloaded = in_use_.load(std::memory_order_relaxed) >= std::max(2, options_.queue_capacity / 2);
 
   // Each frame's disposition is decided here, once; the answer loop below only carries it out.
-  int rows = 0;
+  int rows = 0;                              // the served bundle's rows: [0, rows)
+  int perception_from = options_.max_batch;  // the companion's rows: [perception_from, max_batch)
   for (int f = 0; f < n_frames; ++f) {
     const WorkItem& item = batch_[static_cast<size_t>(f)];
     row_of_[static_cast<size_t>(f)] = -1;
+    answering_[static_cast<size_t>(f)] = model_.get();
     if (item.notice) {
       disposition_[static_cast<size_t>(f)] = Disposition::notice;
       continue;
@@ -311,19 +323,34 @@ void Worker::process(int n_frames) {
     const Disposition d = decide(*s, now, past_drain, overloaded, draining);
     disposition_[static_cast<size_t>(f)] = d;
     if (d != Disposition::infer) continue;
-    row_of_[static_cast<size_t>(f)] = rows;
+    const ModelGeneration& answering = answering_model(*model_, *s);
+    answering_[static_cast<size_t>(f)] = &answering;
+    int first = rows;
+    if (&answering != model_.get()) {
+      perception_from -= s->n_rows;
+      first = perception_from;
+    } else {
+      rows += s->n_rows;
+    }
+    row_of_[static_cast<size_t>(f)] = first;
     for (int p = 0; p < s->n_rows; ++p) {
-      samples_[static_cast<size_t>(rows++)] =
+      samples_[static_cast<size_t>(first + p)] =
           RawSample{s->stream(p, 0), s->dims[0], s->stream(p, 1), s->dims[1], s->stream(p, 2), s->dims[2]};
     }
   }
-  bool infer_ok = true;
+  bool infer_ok = true, perception_ok = true;
   double infer_us = 0.0;
+  const int64_t t0 = steady_ns();
   if (rows > 0) {
-    const int64_t t0 = steady_ns();
     infer_ok = workspace_ && model_->model->infer(samples_.data(), rows, *workspace_, outputs_.data()) == ErrorCode::ok;
-    infer_us = static_cast<double>(steady_ns() - t0) / 1e3;
   }
+  if (perception_from < options_.max_batch) {
+    const int n = options_.max_batch - perception_from;
+    perception_ok = perception_workspace_ &&
+                    model_->perception->model->infer(samples_.data() + perception_from, n, *perception_workspace_,
+                                                     outputs_.data() + perception_from) == ErrorCode::ok;
+  }
+  if (rows > 0 || perception_from < options_.max_batch) infer_us = static_cast<double>(steady_ns() - t0) / 1e3;
   const uint64_t infer_stamp = realtime_ns();
 
   for (int f = 0; f < n_frames; ++f) {
@@ -334,16 +361,18 @@ void Worker::process(int n_frames) {
       continue;
     }
     FrameSlot* s = item.slot;
-    fill_intent_header(*s, *model_, intent_);
+    const ModelGeneration& answering = *answering_[static_cast<size_t>(f)];
+    fill_intent_header(*s, answering, intent_);
     // Each frame's answer and the counter it adds to; the counter moves only once the answer
     // is published (a refused write is a publish failure, never an answer).
     std::atomic<uint64_t>* counter = &stats_.shed;
     switch (disposition_[static_cast<size_t>(f)]) {
       case Disposition::infer: {
         const PedestrianOutput* out = outputs_.data() + row_of_[static_cast<size_t>(f)];
+        const bool engine_ok = &answering == model_.get() ? infer_ok : perception_ok;
         int bad = -1;
-        for (int p = 0; p < s->n_rows && bad < 0 && infer_ok; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
-        if (!infer_ok) {
+        for (int p = 0; p < s->n_rows && bad < 0 && engine_ok; ++p) bad = out[p].status == ErrorCode::ok ? -1 : p;
+        if (!engine_ok) {
           fill_intent_failure(msg::STATUS_INTERNAL, "engine refused the batch", intent_);
           counter = &stats_.internal;
         } else if (bad < 0) {

@@ -19,7 +19,8 @@
 // StreamingExtractor (VehicleState::observed, created here on the vehicle's first observation:
 // key affinity, one thread per vehicle, no lock) and copies the windows it completes into the
 // slot. Every observation taken is pushed, even one then shed or expired, so shedding leaves
-// no gap in the tracks.
+// no gap in the tracks. With a perception-only companion, the frames answering_model() routes to
+// it run in a second engine call of the same batch, on its own Workspace.
 // Thread safety: acquire()/submit() from ONE producer thread; stats readable from any thread.
 #pragma once
 
@@ -131,6 +132,8 @@ class Worker {
   // Worker-thread state, sized at construction.
   std::shared_ptr<const ModelGeneration> model_;
   std::optional<Workspace> workspace_;
+  std::optional<Workspace> perception_workspace_;  // for model_->perception, when it has one
+  void make_workspaces();
   // How each frame of a batch is answered, decided once before inference (Worker::process).
   enum class Disposition : uint8_t {
     infer,          // its rows go to the engine: OK, or INVALID_ARGUMENT / INTERNAL from the engine's verdict
@@ -146,6 +149,9 @@ class Worker {
   std::vector<WorkItem> batch_;
   std::vector<int> row_of_;  // first engine row of each frame in batch_, -1 = not inferred
   std::vector<Disposition> disposition_;
+  std::vector<const ModelGeneration*> answering_;  // the bundle answering each frame of batch_
+  // Engine rows: the served bundle's from the front, the perception companion's from the back
+  // (a batch has at most max_batch rows in all, so the two never meet).
   std::vector<RawSample> samples_;
   std::vector<PedestrianOutput> outputs_;
   WorkItem carry_;  // dequeued but did not fit the previous batch (slot null: none)

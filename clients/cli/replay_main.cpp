@@ -3,6 +3,8 @@
 // 30 fps (x --speed, or --as-fast-as-possible). Progress on stderr, a summary on stdout.
 // --observations sends every video frame's raw observations instead (curbside/observations,
 // ObservationPublisher) and the service computes the features; no bundle is needed.
+// --perception-only plays a vehicle without human annotators: no descriptions, no driving
+// decisions (data/perception_only.hpp), in either mode.
 //   curbside-replay --model BUNDLE --data TREE --vehicles 2 --speed 1 --duration-s 20
 //   curbside-replay --observations --data TREE --vehicles 2
 #include <unistd.h>
@@ -23,6 +25,7 @@
 #include "curbside/clients/replay_manifest.hpp"
 #include "curbside/clients/replay_plan.hpp"
 #include "curbside/clients/subscription.hpp"
+#include "curbside/data/perception_only.hpp"
 #include "curbside/data/psi_observation_stream.hpp"
 #include "curbside/data/psi_reader.hpp"
 #include "curbside/dds/probe_frames.hpp"
@@ -181,10 +184,12 @@ struct Network {
   double wait_match_s = 15.0;
 };
 
-int replay_observations_main(const std::string& data_root, const curbside::data::ReaderOptions& ro, int vehicles,
-                             const Pacing& pace, const Network& net, const std::string& manifest_path) {
+int replay_observations_main(const std::string& data_root, const curbside::data::ReaderOptions& ro,
+                             bool perception_only, int vehicles, const Pacing& pace, const Network& net,
+                             const std::string& manifest_path) {
   auto ds = curbside::data::read_psi_tree(data_root, ro);
   if (!ds) return fail(ds.status());
+  if (perception_only) curbside::data::drop_annotator_inputs(*ds);
   if (ds->videos.empty()) return fail(curbside::invalid_argument(data_root + ": no video in the selected splits"));
   auto participant =
       curbside::client::make_client_participant({"curbside-replay", net.profile, net.domain, net.partitions});
@@ -224,12 +229,14 @@ int main(int argc, char** argv) {
   std::string model, data_root, split = "all", dump_csv, profile, manifest;
   int vehicles = 1, domain = -1;
   double speed = 1.0, duration_s = 0.0, wait_match_s = 15.0;
-  bool afap = false, loop = false, quiet = false, observations = false;
+  bool afap = false, loop = false, quiet = false, observations = false, perception_only = false;
   long max_frames = 0;
   app.add_option("--model", model, "model bundle (extractor state and schema hash); not with --observations");
   app.add_flag("--observations", observations,
                "send raw per-frame observations (curbside/observations); the service computes the features");
   app.add_option("--data", data_root, "PSI-format tree (curbside-synth output or real PSI)")->required();
+  app.add_flag("--perception-only", perception_only,
+               "send no descriptions and no driving decisions (a vehicle without human annotators)");
   app.add_option("--split", split, "train, val, test or all");
   app.add_option("--vehicles", vehicles, "simulated vehicles; videos are mapped onto them round-robin")
       ->check(CLI::Range(1, 2048));
@@ -265,7 +272,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (observations)
-    return replay_observations_main(data_root, ro, vehicles, {speed, duration_s, afap, loop, quiet, max_frames},
+    return replay_observations_main(data_root, ro, perception_only, vehicles,
+                                    {speed, duration_s, afap, loop, quiet, max_frames},
                                     {profile, domain, partitions, wait_match_s}, manifest);
   if (model.empty()) return std::fprintf(stderr, "curbside-replay: --model is required (see --help)\n"), 2;
 
@@ -275,6 +283,7 @@ int main(int argc, char** argv) {
   if (!builder) return fail(builder.status());
   auto ds = curbside::data::read_psi_tree(data_root, ro);
   if (!ds) return fail(ds.status());
+  if (perception_only) curbside::data::drop_annotator_inputs(*ds);
   const auto plan = curbside::client::make_replay_plan(*ds, vehicles);
   if (plan.scene_frames == 0)
     return fail(curbside::invalid_argument(data_root + ": no 15-frame window in the selected splits"));

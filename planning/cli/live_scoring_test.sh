@@ -6,6 +6,9 @@
 # with the offline answers is made and reported, and windows whose answers are taken out of the
 # log are counted as no_answer, not dropped; and every answered window's p_cal is the offline
 # pipeline's within 1e-5 (--require-parity, so its action and rule are the offline ones too).
+# Then the same vehicles without descriptions and driving decisions (--perception-only): every
+# answered window's p_cal is model/perception-only's offline answer on perception-only windows,
+# which only that bundle answering them live can give.
 #   bash planning/cli/live_scoring_test.sh BUILD_DIR
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -49,8 +52,19 @@ check(cut["windows_answered"] < full["windows_answered"], "vehicle 1's answers w
 gained = cut["outcomes"]["no_answer"] - full["outcomes"]["no_answer"]
 lost = sum(full["outcomes"][k] - cut["outcomes"][k] for k in full["outcomes"] if k not in ("no_answer", "not_sent"))
 check(gained > 0 and gained == lost, "the cut answers are not all counted as no_answer")
-print("live_scoring_test: %d windows, %d answered live (%d with p_cal beyond 1e-5 of offline, %d with another "
+print("live_scoring_test: annotated vehicles: %d windows, %d answered live (%d with p_cal beyond 1e-5 of offline, %d with another "
       "action or rule); %d counted as no_answer once vehicle 1's lines are cut"
       % (full["windows_replayed"], full["windows_answered"], full["p_cal_differs"], full["action_differs"],
          cut["outcomes"]["no_answer"]))
+PY
+
+CURBSIDE_BUILD_DIR="$BUILD" "$ROOT/scripts/curbside-sim.sh" --data "$WORK/tree" --vehicles 2 --speed 2 \
+  --model "$ROOT/model/default" --perception-only --work "$WORK/bare" --require-parity | tee "$WORK/bare.out"
+python3 - "$WORK/bare/live.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+if not (r["windows_replayed"] == r["windows"] and r["windows_answered"] > 0.9 * r["windows_replayed"]):
+    sys.exit("live_scoring_test: perception-only vehicles: %d of %d windows answered" % (r["windows_answered"], r["windows"]))
+print("live_scoring_test: perception-only vehicles: %d windows, %d answered live, all by model/perception-only "
+      "(p_cal within 1e-5 of its offline answers)" % (r["windows_replayed"], r["windows_answered"]))
 PY

@@ -27,6 +27,8 @@ grep -qx "ExecStart=$stage/bin/curbsided --config $stage/etc/curbside/curbsided.
   || fail "the installed unit does not start the installed curbsided with the installed config"
 grep -q "\"model\": \"$stage/share/curbside/model\"" "$stage/etc/curbside/curbsided.json" \
   || fail "the installed host config does not name the installed bundle"
+grep -q "\"perception_model\": \"$stage/share/curbside/model-perception-only\"" "$stage/etc/curbside/curbsided.json" \
+  || fail "the installed host config does not name the installed perception-only bundle"
 grep -q "\"profile\": \"$stage/share/curbside/profiles/host.xml\"" "$stage/etc/curbside/curbsided.json" \
   || fail "the installed host config does not name the installed host profile"
 
