@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "curbside/dds/instance_round_robin.hpp"
 #include "curbside/service/intake_checks.hpp"
 
 namespace curbside::service {
@@ -307,15 +308,14 @@ void Service::start() {
 }
 
 void Service::receive_loop() {
-  msg::FeatureFrame sample;
-  sample.pedestrians().reserve(msg::MAX_PEDESTRIANS);
-  msg::ObservationFrame observation;
-  observation.decisions().reserve(msg::MAX_DECISION_VOTES);
-  observation.road_users().reserve(msg::MAX_ROAD_USERS);
-  observation.descriptions().reserve(msg::MAX_DESCRIPTIONS);
-  eprosima::fastdds::dds::SampleInfo info;
-  auto* reader = features_->get();
-  auto* observations = observations_->get();
+  // Vehicles in turn (dds/instance_round_robin.hpp): take_next_sample() would serve the vehicles
+  // of low instances first and let the others' histories overflow while the thread is behind.
+  dds::InstanceRoundRobin<msg::FeatureFramePubSubType> frames(features_->get());
+  frames.sample().pedestrians().reserve(msg::MAX_PEDESTRIANS);
+  dds::InstanceRoundRobin<msg::ObservationFramePubSubType> observations(observations_->get());
+  observations.sample().decisions().reserve(msg::MAX_DECISION_VOTES);
+  observations.sample().road_users().reserve(msg::MAX_ROAD_USERS);
+  observations.sample().descriptions().reserve(msg::MAX_DESCRIPTIONS);
   int64_t next_housekeeping = steady_ns() + kHousekeepingPeriodNs;
   bool more = false;  // samples left behind for housekeeping: take them without waiting
   while (intake_open_.load(std::memory_order_acquire)) {
@@ -327,14 +327,14 @@ void Service::receive_loop() {
       bool got = true;
       while (got && intake_open_.load(std::memory_order_acquire)) {
         got = false;
-        if (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (frames.take()) {
           got = true;
           // Invalid-data samples are instance state changes (a writer left): nothing to answer.
-          if (info.valid_data) intake(sample, info);
+          if (frames.info().valid_data) intake(frames.sample(), frames.info());
         }
-        if (observations->take_next_sample(&observation, &info) == ReturnCode_t::RETCODE_OK) {
+        if (observations.take()) {
           got = true;
-          if (info.valid_data) intake(observation, info);
+          if (observations.info().valid_data) intake(observations.sample(), observations.info());
         }
         if (got && steady_ns() >= next_housekeeping) break;  // a flood must not starve housekeeping
       }
