@@ -104,7 +104,10 @@ void Dispatcher::submit(const Ticket& t, uint64_t frame_seq, uint64_t source_sta
   t.vehicle->in_flight.fetch_add(1, std::memory_order_relaxed);
   slot.vehicle = t.vehicle;
   stats_.received.fetch_add(1, std::memory_order_relaxed);
-  workers_[static_cast<size_t>(t.worker)]->submit(&slot);
+  Worker& w = *workers_[static_cast<size_t>(t.worker)];
+  w.queue(&slot);
+  // A flood must not hold a worker idle: past this many frames it starts on what it has.
+  if (w.unwoken() >= kMaxUnwokenFrames) w.wake();
 }
 
 bool Dispatcher::shed(const Ticket& t, uint64_t frame_seq, uint64_t source_stamp_ns,

@@ -25,6 +25,10 @@
 
 namespace curbside::service {
 
+// Frames queued to one worker before it is woken even though the receive thread has more to
+// take (Dispatcher::submit; wake_workers() wakes the rest).
+inline constexpr int kMaxUnwokenFrames = 8;
+
 struct DispatcherOptions {
   VehicleTableOptions table;
   uint64_t max_seq_jump = 1000;  // a frame_seq further from the vehicle's last accepted one is refused
@@ -78,6 +82,11 @@ class Dispatcher {
                                         uint64_t receive_stamp_ns, bool queued) noexcept;
 
   void writer_left(const WriterKey& writer) noexcept { table_.writer_left(writer); }
+  // Wakes every worker for the frames submit() queued since the last call: the receive thread
+  // calls it once nothing more is waiting to be taken.
+  void wake_workers() noexcept {
+    for (Worker* w : workers_) w->wake();
+  }
   // Evicts vehicles silent longer than idle_ns (or whose writer left) with nothing in flight;
   // on_evict(v) runs before each goes. Returns how many.
   template <typename OnEvict>

@@ -36,7 +36,6 @@ class DispatcherTest : public ::testing::Test {
   void make(int n_workers, int slots, int notices, int max_vehicles = 64, int max_slots_per_writer = 0) {
     WorkerOptions o;
     o.max_batch = 64;
-    o.max_delay_us = 0;
     o.queue_capacity = slots;
     o.shed_capacity = notices;
     o.deadline_ms = 0;
@@ -53,7 +52,7 @@ class DispatcherTest : public ::testing::Test {
     dispatcher_ = std::make_unique<Dispatcher>(d, pool);
   }
   // What the service's receive thread does with one sample: admit, translate, submit or shed.
-  Offer offer(uint32_t vehicle, uint64_t seq, uint64_t stamp_ns = 0, int* worker = nullptr) {
+  Offer offer(uint32_t vehicle, uint64_t seq, uint64_t stamp_ns = 0, int* worker = nullptr, bool wake = true) {
     if (stamp_ns == 0) stamp_ns = realtime_ns();
     msg::FeatureFrame f = testing::frame_from_table(table_, model_->schema_hash, vehicle, seq, 0, 2);
     f.source_stamp_ns(stamp_ns);
@@ -63,6 +62,7 @@ class DispatcherTest : public ::testing::Test {
     if (!t.slot) return dispatcher_->shed(t, seq, stamp_ns, realtime_ns()) ? Offer::shed : Offer::dropped;
     translate_frame(f, *model_, realtime_ns(), *t.slot);
     dispatcher_->submit(t, seq, stamp_ns);
+    if (wake) dispatcher_->wake_workers();  // as the receive thread does once nothing more is waiting
     return Offer::queued;
   }
   // Runs worker w until its queue is empty; returns the frames answered.
@@ -99,6 +99,23 @@ TEST_F(DispatcherTest, NewVehiclesGoToTheWorkerWithFewestAndStayThere) {
   EXPECT_EQ(workers_[0]->queued(), 3);
   EXPECT_EQ(workers_[1]->queued(), 2);
   EXPECT_EQ(dispatcher_->stats().received.load(), 5u);
+}
+
+// A burst's frames reach their worker together: nothing is seen before wake_workers(), then one
+// batch holds them all; a flood wakes a worker every kMaxUnwokenFrames frames on its own.
+TEST_F(DispatcherTest, QueuedFramesWaitForOneWakeUpAndAFloodWakesTheWorkerItself) {
+  make(1, 32, 8);
+  for (uint32_t v = 1; v <= 3; ++v) ASSERT_EQ(offer(v, 1, 0, nullptr, false), Offer::queued);
+  EXPECT_EQ(workers_[0]->step(0us), 0);  // queued, not woken
+  dispatcher_->wake_workers();
+  EXPECT_EQ(workers_[0]->step(0us), 3);  // one batch
+  for (uint32_t v = 1; v <= static_cast<uint32_t>(kMaxUnwokenFrames); ++v) {
+    ASSERT_EQ(offer(v, 2, 0, nullptr, false), Offer::queued);
+  }
+  EXPECT_EQ(workers_[0]->unwoken(), 0);
+  EXPECT_EQ(workers_[0]->step(0us), kMaxUnwokenFrames);
+  dispatcher_->wake_workers();  // nothing left to wake: harmless
+  EXPECT_EQ(workers_[0]->step(0us), 0);
 }
 
 TEST_F(DispatcherTest, SequenceGapsAreCountedOnceAndLateFramesAreAnswered) {

@@ -38,7 +38,6 @@ TEST(ServiceNoMalloc, FrameToIntentPathAllocatesNothingInTheSteadyState) {
   sink.set_recording(false);
   WorkerOptions o;
   o.max_batch = 128;
-  o.max_delay_us = 50;  // not 0: the gather's sleep for company is on the counted path
   o.queue_capacity = 16;
   o.deadline_ms = 100;
   Worker worker(o, **registry, sink);
@@ -102,7 +101,6 @@ TEST(ServiceNoMalloc, ObservationToIntentPathAllocatesNothingInTheSteadyState) {
   sink.set_recording(false);
   WorkerOptions o;
   o.max_batch = 128;
-  o.max_delay_us = 50;
   o.queue_capacity = 8;
   o.deadline_ms = 0;
   Worker worker(o, **registry, sink);

@@ -137,7 +137,6 @@ TEST(PerceptionWorker, AVehicleWithoutAnnotatorInputIsAnsweredByTheCompanionInTh
   const auto g = (*registry)->current();
   testing::MemorySink sink;
   WorkerOptions o;
-  o.max_delay_us = 0;
   o.queue_capacity = 4;
   o.deadline_ms = 0;
   Worker w(o, **registry, sink);

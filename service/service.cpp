@@ -159,7 +159,6 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
 
   WorkerOptions wo;
   wo.max_batch = config.max_batch;
-  wo.max_delay_us = config.max_delay_us;
   wo.queue_capacity = config.queue_capacity;
   wo.shed_capacity = config.queue_capacity * kShedNoticesPerSlot;
   wo.deadline_ms = config.deadline_ms;
@@ -338,6 +337,8 @@ void Service::receive_loop() {
         }
         if (got && steady_ns() >= next_housekeeping) break;  // a flood must not starve housekeeping
       }
+      // The burst taken: each worker starts on all of its frames at once.
+      dispatcher_->wake_workers();
       more = got;
     }
     const int64_t now = steady_ns();

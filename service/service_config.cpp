@@ -76,8 +76,10 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
       s = read_int(v, where, k, cfg.workers);
     else if (k == "max_batch")
       s = read_int(v, where, k, cfg.max_batch);
-    else if (k == "max_delay_us")
-      s = read_int(v, where, k, cfg.max_delay_us);
+    else if (k == "max_delay_us")  // removed in 0.2: refused by name, so an old config says why it stopped
+      s = invalid_argument(where +
+                           ": max_delay_us: no longer a setting (a worker no longer waits for more frames: "
+                           "batches form under load); delete the key");
     else if (k == "queue_capacity")
       s = read_int(v, where, k, cfg.queue_capacity);
     else if (k == "deadline_ms")
@@ -144,7 +146,6 @@ Status validate(const ServiceConfig& c) {
   CURBSIDE_RETURN_IF_ERROR(check_range("domain", c.domain, 0, 232));
   CURBSIDE_RETURN_IF_ERROR(check_range("workers", c.workers, 1, static_cast<int>(msg::MAX_WORKERS)));
   CURBSIDE_RETURN_IF_ERROR(check_range("max_batch", c.max_batch, static_cast<int>(msg::MAX_PEDESTRIANS), 4096));
-  CURBSIDE_RETURN_IF_ERROR(check_range("max_delay_us", c.max_delay_us, 0, 1000000));
   CURBSIDE_RETURN_IF_ERROR(check_range("queue_capacity", c.queue_capacity, 2, 65536));
   CURBSIDE_RETURN_IF_ERROR(check_range("deadline_ms", c.deadline_ms, 0, 3600000));
   CURBSIDE_RETURN_IF_ERROR(check_range("drain_timeout_ms", c.drain_timeout_ms, 0, 600000));
@@ -203,7 +204,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   // 2. Command line, parsed first so --config is known; its values are applied after the file.
   CLI::App app{"curbsided: pedestrian crossing-intent inference service over DDS (service/README.md)"};
   std::string config_file, model, perception_model, profile, qos, instance_id, features_reader_profile, metrics_listen;
-  int domain = -1, workers = -1, max_batch = -1, max_delay_us = -1, queue_capacity = -1, deadline_ms = -1;
+  int domain = -1, workers = -1, max_batch = -1, queue_capacity = -1, deadline_ms = -1;
   int drain_timeout_ms = -1, status_period_ms = -1, ownership_strength = -1;
   int max_vehicles = -1, max_vehicles_per_writer = -1, vehicle_idle_ms = -1, max_seq_jump = -1;
   int max_observed_vehicles = -1;
@@ -220,7 +221,6 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   app.add_option("--instance-id", instance_id, "service instance id (status key)");
   app.add_option("--workers", workers, "inference worker threads (default: one per core)");
   app.add_option("--max-batch", max_batch, "max pedestrians per engine call (>= 64)");
-  app.add_option("--max-delay-us", max_delay_us, "max wait for more frames before a batch runs");
   app.add_option("--queue-capacity", queue_capacity, "frames queued per worker");
   app.add_option("--deadline-ms", deadline_ms, "frames older than this at dequeue are EXPIRED (0: off)");
   app.add_option("--drain-timeout-ms", drain_timeout_ms, "longest drain on SIGTERM");
@@ -270,7 +270,6 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (domain >= 0) cfg.domain = domain;
   if (workers >= 0) cfg.workers = workers;
   if (max_batch >= 0) cfg.max_batch = max_batch;
-  if (max_delay_us >= 0) cfg.max_delay_us = max_delay_us;
   if (queue_capacity >= 0) cfg.queue_capacity = queue_capacity;
   if (deadline_ms >= 0) cfg.deadline_ms = deadline_ms;
   if (drain_timeout_ms >= 0) cfg.drain_timeout_ms = drain_timeout_ms;

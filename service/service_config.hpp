@@ -35,7 +35,6 @@ struct ServiceConfig {
 
   int workers = 0;              // inference threads; 0 = one per core (clamped to 1..MAX_WORKERS)
   int max_batch = 64;           // pedestrians per engine call; >= MAX_PEDESTRIANS so any frame fits
-  int max_delay_us = 200;       // how long a worker waits for more frames before running a batch
   int queue_capacity = 64;      // frames queued per worker (preallocated slots)
                                 // (+ kShedNoticesPerSlot x this many shed notices: see above)
   int deadline_ms = 100;        // older than this (source stamp) at dequeue -> EXPIRED; 0 = off
@@ -78,7 +77,7 @@ struct LoadOutcome {
 
 // Parses argv (CLI11): --config FILE --model DIR --perception-model DIR --profile FILE --qos FILE --domain N --workers
 // N
-// --max-batch N --max-delay-us N --queue-capacity N --deadline-ms N --drain-timeout-ms N
+// --max-batch N --queue-capacity N --deadline-ms N --drain-timeout-ms N
 // --status-period-ms N --max-vehicles N --max-vehicles-per-writer N --vehicle-idle-ms N --max-seq-jump N
 // --max-stamp-age-ms N --max-stamp-skew-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N
 // --ros2-mirror / --no-ros2-mirror --help. On failure returns the exit code and the message to print.

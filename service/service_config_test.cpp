@@ -99,11 +99,22 @@ TEST(ServiceConfig, UnknownKeyIsRefusedByName) {
 }
 
 TEST(ServiceConfig, WrongTypeIsRefusedByName) {
-  const auto file = write_file("cfg_type.json", R"({"model": "m", "max_delay_us": "fast"})");
+  const auto file = write_file("cfg_type.json", R"({"model": "m", "queue_capacity": "many"})");
   LoadOutcome o;
   auto c = load({"--config", file, "--profile", "p.xml"}, &o);
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(o.message.find("max_delay_us: expected an integer"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("queue_capacity: expected an integer"), std::string::npos) << o.message;
+}
+
+// A setting of an earlier version is refused with what to do, not as an unknown key.
+TEST(ServiceConfig, TheRemovedMaxDelayUsIsRefusedSayingWhy) {
+  const auto file = write_file("cfg_old.json", R"({"model": "m", "max_delay_us": 200})");
+  LoadOutcome o;
+  auto c = load({"--config", file, "--profile", "p.xml"}, &o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.message.find("max_delay_us: no longer a setting"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("delete the key"), std::string::npos) << o.message;
 }
 
 TEST(ServiceConfig, OutOfRangeValueNamesKeyAndRange) {
@@ -177,8 +188,8 @@ TEST(ServiceConfig, HelpExitsWithZeroAndListsTheOverrides) {
   auto c = load({"--help"}, &o);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(o.exit_code, 0);
-  for (const char* opt : {"--model", "--profile", "--domain", "--workers", "--max-batch", "--max-delay-us",
-                          "--queue-capacity", "--deadline-ms"}) {
+  for (const char* opt : {"--model", "--profile", "--domain", "--workers", "--max-batch", "--queue-capacity",
+                          "--deadline-ms", "--perception-model"}) {
     EXPECT_NE(o.message.find(opt), std::string::npos) << opt;
   }
 }

@@ -71,10 +71,21 @@ FrameSlot* Worker::acquire() noexcept {
 }
 
 void Worker::submit(FrameSlot* slot) noexcept {
+  queue(slot);
+  wake();
+}
+
+void Worker::queue(FrameSlot* slot) noexcept {
   // Cannot fail: at most queue_capacity slots and shed_capacity notices exist and the ring has
   // room for all of them.
   (void)work_.push(WorkItem{slot, nullptr});
-  ready_.signal();
+  ++unwoken_;
+}
+
+void Worker::wake() noexcept {
+  if (unwoken_ == 0) return;
+  ready_.signal(unwoken_);
+  unwoken_ = 0;
 }
 
 ShedNotice* Worker::acquire_notice() noexcept {
@@ -86,7 +97,8 @@ ShedNotice* Worker::acquire_notice() noexcept {
 
 void Worker::submit(ShedNotice* notice) noexcept {
   (void)work_.push(WorkItem{nullptr, notice});  // cannot fail, as above
-  ready_.signal();
+  ++unwoken_;
+  wake();
 }
 
 bool Worker::next_frame(WorkItem& out, int64_t wait_us) noexcept {
@@ -226,17 +238,10 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   batch_[static_cast<size_t>(n++)] = item;
   // A notice has no rows; an observation's count is an upper bound.
   if (item.slot && item.slot->error.field == FrameField::none) peds += item.slot->n_pedestrians;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(options_.max_delay_us);
-  // Waiting for company: ONE sleep to the deadline, not a semaphore wait per arriving frame.
-  // While asleep the worker is not blocked on ready_, so submit()'s signal() is an atomic add
-  // with no futex post. Latency: a lone frame waits max_delay_us, as before; a batch that fills
-  // during the sleep no longer closes early but waits out the same bound. No sleep when the
-  // queue already fills the batch, or while stopping (no waiting for company when draining),
-  // or when the first item is a notice (nothing to infer yet: answer it now).
-  if (take_queued(n, peds) && item.slot && options_.max_delay_us > 0 && !stopping_.load(std::memory_order_relaxed)) {
-    std::this_thread::sleep_until(until);
-    (void)take_queued(n, peds);
-  }
+  // No waiting for company: an idle worker starts at once on what is queued. Batches form under
+  // load, from the frames that arrive while it computes, and from a burst, which the receive
+  // thread queues whole before it wakes the worker (queue(), wake()).
+  (void)take_queued(n, peds);
   return n;
 }
 

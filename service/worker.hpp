@@ -1,10 +1,9 @@
 // Worker: one inference thread with its own Workspace and its own pool of preallocated
-// FrameSlots. The receive thread acquire()s a free slot, fills it and submit()s it; the worker
-// takes the first frame and whatever else is queued, and if the batch still has room sleeps ONCE
-// until max_delay_us after the first frame and takes what arrived meanwhile (dynamic batching,
-// up to max_batch pedestrians, without a wake-up per arriving frame); then it runs ONE engine
-// call and publishes one IntentFrame per frame, in queue order (so per-vehicle order holds: a
-// vehicle always maps to the same worker). Both queues are single-producer / single-consumer
+// FrameSlots. The receive thread acquire()s a free slot, fills it and queue()s it, and wake()s
+// the worker once the burst it is taking is queued; the worker takes the first frame and whatever
+// else is queued, up to max_batch pedestrians, without waiting for more (an idle worker starts at
+// once; batches form under load), then runs ONE engine call and publishes one IntentFrame per frame, in queue order (so
+// per-vehicle order holds: a vehicle always maps to the same worker). Both queues are single-producer / single-consumer
 // lock-free rings (SpscRing) preallocated at start-up, and the worker waits for a first frame on
 // moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev), one count per queued frame;
 // the steady state allocates nothing and takes no lock.
@@ -48,8 +47,7 @@ namespace curbside::service {
 
 struct WorkerOptions {
   int index = 0;
-  int max_batch = 64;  // pedestrians per engine call (>= MAX_PEDESTRIANS)
-  int max_delay_us = 200;
+  int max_batch = 64;       // pedestrians per engine call (>= MAX_PEDESTRIANS)
   int queue_capacity = 64;  // slots in this worker's pool
   int shed_capacity = 64;   // ShedNotices in its reserved pool (answers of frames shed at intake)
   int deadline_ms = 100;    // 0 = off
@@ -81,7 +79,13 @@ class Worker {
   // then sheds the frame through acquire_notice(), which returns nullptr when the reserved pool
   // is exhausted too. Neither waits.
   FrameSlot* acquire() noexcept;
-  void submit(FrameSlot* slot) noexcept;
+  void submit(FrameSlot* slot) noexcept;  // queue() then wake()
+  // queue(): hands the slot over without waking the worker; wake() wakes it for everything
+  // queued so far. The receive thread queues a burst's frames and wakes each worker once, so a
+  // worker starts on the whole burst instead of on its first frame.
+  void queue(FrameSlot* slot) noexcept;
+  void wake() noexcept;
+  int unwoken() const noexcept { return unwoken_; }
   ShedNotice* acquire_notice() noexcept;
   void submit(ShedNotice* notice) noexcept;
 
@@ -125,7 +129,8 @@ class Worker {
   SpscRing<WorkItem> work_;                 // receive thread -> worker (slots and notices, in order)
   SpscRing<FrameSlot*> free_;               // worker -> receive thread
   SpscRing<ShedNotice*> free_notices_;      // worker -> receive thread
-  moodycamel::LightweightSemaphore ready_;  // one count per item in work_
+  moodycamel::LightweightSemaphore ready_;  // one count per item in work_ once woken
+  int unwoken_ = 0;                         // producer side: queued, not yet counted in ready_
   std::atomic<int> in_use_{0};              // slots
   std::atomic<int> notices_in_use_{0};
 

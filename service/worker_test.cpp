@@ -1,7 +1,7 @@
 // The worker without DDS: answers equal a direct Model::infer on the same rows, one answer per
 // frame in submission order, EXPIRED past the deadline, INVALID_ARGUMENT from intake, shedding
-// of older frames of a vehicle under overload, reload between batches, the gather's one sleep
-// for company (skipped when the queue fills the batch or the worker is stopping).
+// of older frames of a vehicle under overload, reload between batches, no waiting for company
+// (a lone frame runs at once; what was queued before the wake-up is one batch).
 #include "curbside/service/worker.hpp"
 
 #include <chrono>
@@ -29,10 +29,9 @@ class WorkerTest : public ::testing::Test {
     ASSERT_TRUE(t.ok()) << t.status().to_string();
     table_ = std::move(*t);
   }
-  WorkerOptions options(int capacity = 16, int deadline_ms = 0, int max_delay_us = 0) {
+  WorkerOptions options(int capacity = 16, int deadline_ms = 0) {
     WorkerOptions o;
     o.max_batch = 64;
-    o.max_delay_us = max_delay_us;
     o.queue_capacity = capacity;
     o.deadline_ms = deadline_ms;
     return o;
@@ -109,51 +108,35 @@ TEST_F(WorkerTest, BatchesStopAtMaxBatchPedestriansAndKeepOrder) {
   for (uint64_t seq = 0; seq < 6; ++seq) EXPECT_EQ(got[seq].frame_seq(), seq);
 }
 
-// The gather sleeps once until max_delay_us after the first frame, then takes what arrived.
-TEST_F(WorkerTest, ALoneFrameWaitsMaxDelayForCompanyThenRunsAlone) {
-  Worker w(options(16, 0, 20'000), *registry_, sink_);
+// An idle worker starts on a lone frame at once: no waiting for company.
+TEST_F(WorkerTest, ALoneFrameRunsAtOnce) {
+  Worker w(options(), *registry_, sink_);
   submit(w, frame(1, 0, 0, 1));
-  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(w.step(100ms), 1);
-  EXPECT_GE(std::chrono::steady_clock::now() - t0, 20ms);
   EXPECT_EQ(w.stats().batches.load(), 1u);
 }
 
-TEST_F(WorkerTest, AFrameArrivingDuringTheGatherSleepJoinsTheBatch) {
-  Worker w(options(16, 0, 300'000), *registry_, sink_);
-  submit(w, frame(1, 0, 0, 2));
-  // The producer role moves to this thread (thread creation orders it after the first submit).
-  std::thread late([&] {
-    std::this_thread::sleep_for(30ms);
-    submit(w, frame(2, 0, 2, 3));
-  });
-  const int answered = w.step(100ms);
-  late.join();
-  EXPECT_EQ(answered, 2);
-  EXPECT_EQ(w.stats().batches.load(), 1u);
-  const auto got = sink_.got();
-  ASSERT_EQ(got.size(), 2u);
-  EXPECT_EQ(got[0].vehicle_id(), 1u);
-  EXPECT_EQ(got[1].vehicle_id(), 2u);
-}
-
-TEST_F(WorkerTest, ABatchTheQueueFillsRunsWithoutSleeping) {
-  Worker w(options(16, 0, 10'000'000), *registry_, sink_);                 // a sleep would take 10 s
-  for (uint64_t seq = 0; seq < 3; ++seq) submit(w, frame(9, seq, 0, 30));  // 30 + 30 fill 64; the third is carried
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(w.step(100ms), 2);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
-  // The carried frame alone would wait for company, but not while stopping.
-  w.stop(std::chrono::steady_clock::now() + 5s);
+// Frames queued before the worker is woken are one batch, however they arrived; a frame that
+// does not fit max_batch opens the next one.
+TEST_F(WorkerTest, FramesQueuedBeforeTheWakeUpAreOneBatch) {
+  Worker w(options(), *registry_, sink_);
+  for (uint64_t seq = 0; seq < 3; ++seq) {
+    FrameSlot* s = w.acquire();
+    ASSERT_NE(s, nullptr);
+    translate_frame(frame(9, seq, 0, 30), *model_, realtime_ns(), *s);
+    w.queue(s);
+  }
+  EXPECT_EQ(w.step(0us), 0);  // not woken yet: nothing to see
+  w.wake();
+  EXPECT_EQ(w.step(100ms), 2);  // 30 + 30 of 64; the third is carried
   EXPECT_EQ(w.step(100ms), 1);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  EXPECT_EQ(w.stats().batches.load(), 2u);
   const auto got = sink_.got();
   ASSERT_EQ(got.size(), 3u);
   for (uint64_t seq = 0; seq < 3; ++seq) {
     EXPECT_EQ(got[seq].frame_seq(), seq);
     EXPECT_EQ(got[seq].status(), msg::STATUS_OK) << got[seq].status_message().to_string();
   }
-  EXPECT_EQ(w.stats().ok.load(), 3u);
 }
 
 TEST_F(WorkerTest, InvalidFramesAreAnsweredInOrderWithoutDisturbingOthers) {
@@ -324,7 +307,6 @@ TEST(WorkerObservations, ShortHistoryThenTheSameAnswersAsTheExtractorAndTheEngin
   ASSERT_NE(model->extractor, nullptr) << model->extractor_note;
   testing::MemorySink sink;
   WorkerOptions o;
-  o.max_delay_us = 0;
   o.queue_capacity = 4;
   o.deadline_ms = 0;
   Worker w(o, **registry, sink);
@@ -431,7 +413,6 @@ TEST(WorkerObservations, TrackHistoriesBeyondMaxObservedVehiclesAreRefusedUntilO
   testing::MemorySink sink;
   std::atomic<int> observed{0};
   WorkerOptions o;
-  o.max_delay_us = 0;
   o.queue_capacity = 4;
   o.deadline_ms = 0;
   o.max_observed_vehicles = 1;

@@ -32,8 +32,8 @@ TEST(ServiceOverload, FiveTimesCapacityShedsOldFramesKeepsAnsweringAndBoundsMemo
   // 64, so the plateau is reached and checked within the run. The writer keeps a vehicle's shallow
   // history (curbside_features_writer): a deep one left thousands of unacknowledged samples at
   // teardown, which hung Fast DDS 2.9 (docs/clients.md).
-  ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--max-delay-us", "0",
-                       "--features-reader-profile", "curbside_features_reader_small", "--max-vehicles", "12"},
+  ASSERT_TRUE(h.start({"--workers", "1", "--queue-capacity", "32", "--deadline-ms", "0", "--features-reader-profile",
+                       "curbside_features_reader_small", "--max-vehicles", "12"},
                       "svc-test", "curbside_features_writer"));
   constexpr int kVehicles = 10;
   constexpr auto kDuration = 6s;
