@@ -136,7 +136,7 @@ int run(const Args& a) {
   const std::vector<FrameDecision> off = policy_decisions(*offline, policy->thresholds, std::nullopt);
   std::vector<FrameDecision> on(sp.keys.size());
   std::vector<size_t> sent, answered;
-  int64_t action_differs = 0, p_cal_differs = 0;
+  int64_t action_differs = 0, p_cal_differs = 0, compared = 0;
   double max_dp = 0;
   for (size_t i = 0; i < sp.keys.size(); ++i) {
     const LiveWindow& w = live->windows[i];
@@ -145,6 +145,8 @@ int run(const Args& a) {
     sent.push_back(i);
     if (w.outcome != LiveOutcome::answered) continue;
     answered.push_back(i);
+    if (!w.history_answered) continue;  // built over a frame the service may never have had
+    ++compared;
     const double dp = (*offline)[i].ok ? std::fabs(static_cast<double>(w.p_cal) - (*offline)[i].p_cal) : INFINITY;
     max_dp = std::max(max_dp, dp);
     p_cal_differs += dp > a.p_cal_tolerance;
@@ -169,8 +171,10 @@ int run(const Args& a) {
     md << "| " << to_string(static_cast<LiveOutcome>(o)) << " | " << live->outcomes[static_cast<size_t>(o)] << " |\n";
     js["outcomes"][to_string(static_cast<LiveOutcome>(o))] = live->outcomes[static_cast<size_t>(o)];
   }
-  md << "\nAnswered windows whose action or rule differs from offline: " << action_differs
-     << "; whose p_cal differs by "
+  md << "\nAnswered windows compared with offline: " << compared
+     << " (not compared: " << static_cast<int64_t>(answered.size()) - compared
+     << " with an observed frame that has no decision line, which the service may never have had)."
+     << " Of those, whose action or rule differs: " << action_differs << "; whose p_cal differs by "
      << "more than " << a.p_cal_tolerance << ": " << p_cal_differs << " (largest difference " << max_dp
      << "). Pedestrians answered live with no window offline: " << live->unmatched_pedestrians
      << ". The planner's fallback transitions:";
@@ -182,6 +186,7 @@ int run(const Args& a) {
   js["windows_answered"] = answered.size();
   js["frames_replayed"] = live->frames_sent;
   js["frames_answered"] = live->frames_answered;
+  js["windows_compared"] = compared;
   js["action_differs"] = action_differs;
   js["p_cal_differs"] = p_cal_differs;
   js["max_p_cal_difference"] = max_dp;

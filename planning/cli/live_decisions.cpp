@@ -199,6 +199,11 @@ Result<LiveDecisions> read_live_decisions(const std::string& log_path, const Rep
   std::set<std::string> videos;
   for (const auto& k : split.keys) videos.insert(k.video);
   out.windows.assign(split.keys.size(), LiveWindow{});
+  // The frames sent without a decision line, by (video, frame index).
+  std::set<std::pair<std::string, int64_t>> unanswered;
+  for (const ReplayManifestRow& r : manifest) {
+    if (answers.count({r.vehicle, r.frame_seq}) == 0) unanswered.insert({r.video, r.frame_index});
+  }
   std::map<std::pair<uint32_t, uint64_t>, int> seen;
   for (const ReplayManifestRow& r : manifest) {
     if (!seen.emplace(std::make_pair(r.vehicle, r.frame_seq), 0).second) {
@@ -228,6 +233,10 @@ Result<LiveDecisions> read_live_decisions(const std::string& log_path, const Rep
       if (out.windows[w].outcome != LiveOutcome::not_sent) continue;  // a shared video: the first replay counts
       auto lw = decide(a, track, th, log_path);
       if (!lw) return lw.status();
+      // The window's observed frames: the 15 up to and including this one.
+      for (int64_t f = r.frame_index - 14; f <= r.frame_index && lw->history_answered; ++f) {
+        lw->history_answered = unanswered.count({r.video, f}) == 0;
+      }
       out.windows[w] = *lw;
     }
   }

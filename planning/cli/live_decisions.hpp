@@ -67,6 +67,10 @@ struct LiveWindow {
   LiveOutcome outcome = LiveOutcome::not_sent;
   FrameDecision decision;  // what the planner did at the window's label frame (YIELD unless answered)
   float p_cal = 0;         // the served p_cal (answered, stale and fallback windows)
+  // Every observed frame of the window has a decision line. A frame without one may never have
+  // reached the service (a history that overflowed while it was behind), and then the service
+  // built the window over a gap: its answer need not equal offline's (eval-live's parity).
+  bool history_answered = true;
 };
 
 struct LiveDecisions {

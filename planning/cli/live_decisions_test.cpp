@@ -82,6 +82,23 @@ TEST(LiveDecisions, FramesWithoutALineAreCountedAsNoAnswerAndYielded) {
   EXPECT_EQ(live->outcomes[static_cast<size_t>(LiveOutcome::not_sent)], 1);   // video_b was never replayed
 }
 
+// Frame 16 (seq 2) has no line: the windows that observed it (label frames 18 and 19 end at
+// frames 17 and 18) may have been built over a gap; the one before it was not.
+TEST(LiveDecisions, WindowsThatObservedAFrameWithoutALineAreMarked) {
+  const std::string peds = ped(1, "GO", "clear", 0.1) + "," + ped(2, "GO", "clear", 0.1);
+  auto live = read(decision(1, "OK", "clear", 1000, peds) + decision(3, "OK", "clear", 1000, peds) +
+                   decision(4, "OK", "clear", 1000, ped(1, "GO", "clear", 0.1)));
+  ASSERT_TRUE(live.ok()) << live.status().to_string();
+  EXPECT_EQ(live->windows[0].outcome, LiveOutcome::answered);  // label 16: frames up to 15
+  EXPECT_TRUE(live->windows[0].history_answered);
+  EXPECT_EQ(live->windows[2].outcome, LiveOutcome::answered);  // label 18: frames up to 17
+  EXPECT_FALSE(live->windows[2].history_answered);
+  EXPECT_EQ(live->windows[3].outcome, LiveOutcome::answered);  // label 19: frames up to 18
+  EXPECT_FALSE(live->windows[3].history_answered);
+  EXPECT_EQ(live->windows[4].outcome, LiveOutcome::answered);  // track 2, label 16
+  EXPECT_TRUE(live->windows[4].history_answered);
+}
+
 TEST(LiveDecisions, NonOkStatusesAreExpiredShedOrInvalidUnderFrameStatus) {
   auto live = read(
       decision(1, "EXPIRED", "frame_status", 1000, "") + decision(2, "OVERLOADED", "frame_status", 1000, "") +

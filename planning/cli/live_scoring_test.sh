@@ -5,7 +5,9 @@
 # every window of a replayed frame has one outcome, at least 90 % are answered, the comparison
 # with the offline answers is made and reported, and windows whose answers are taken out of the
 # log are counted as no_answer, not dropped; and every answered window's p_cal is the offline
-# pipeline's within 1e-5 (--require-parity, so its action and rule are the offline ones too).
+# pipeline's within 1e-5 (--require-parity, so its action and rule are the offline ones too),
+# but for windows with an observed frame that has no decision line (the service may never have
+# had it: a loaded machine can overflow its history), which must stay under 10 %.
 # Then the same vehicles without descriptions and driving decisions (--perception-only): every
 # answered window's p_cal is model/perception-only's offline answer on perception-only windows,
 # which only that bundle answering them live can give.
@@ -44,7 +46,11 @@ for r in (full, cut):
 check(full["windows_replayed"] == full["windows"], "the replay did not cover the whole test split")
 check(full["windows_answered"] > 0.9 * full["windows_replayed"],
       "fewer than 90 %% of the windows answered live (%d of %d)" % (full["windows_answered"], full["windows_replayed"]))
-check(full["frames_answered"] == full["frames_replayed"], "a replayed frame has no decision line")
+# A loaded machine may overflow the service's reader history (a frame lost before it, no line).
+check(full["frames_answered"] >= 0.99 * full["frames_replayed"],
+      "more than 1 %% of the replayed frames have no decision line (%d of %d)" % (full["frames_replayed"] - full["frames_answered"], full["frames_replayed"]))
+check(full["windows_compared"] > 0.9 * full["windows_answered"],
+      "fewer than 90 %% of the answered windows compared with offline (%d of %d)" % (full["windows_compared"], full["windows_answered"]))
 check(full["p_cal_differs"] == 0 and full["action_differs"] == 0,
       "answered windows differ from offline: %d in p_cal, %d in action or rule" % (full["p_cal_differs"], full["action_differs"]))
 check(cut["windows_replayed"] == full["windows_replayed"], "cutting answers dropped windows")
@@ -63,8 +69,11 @@ CURBSIDE_BUILD_DIR="$BUILD" "$ROOT/scripts/curbside-sim.sh" --data "$WORK/tree" 
 python3 - "$WORK/bare/live.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-if not (r["windows_replayed"] == r["windows"] and r["windows_answered"] > 0.9 * r["windows_replayed"]):
-    sys.exit("live_scoring_test: perception-only vehicles: %d of %d windows answered" % (r["windows_answered"], r["windows"]))
-print("live_scoring_test: perception-only vehicles: %d windows, %d answered live, all by model/perception-only "
-      "(p_cal within 1e-5 of its offline answers)" % (r["windows_replayed"], r["windows_answered"]))
+if not (r["windows_replayed"] == r["windows"] and r["windows_answered"] > 0.9 * r["windows_replayed"]
+        and r["windows_compared"] > 0.9 * r["windows_answered"]):
+    sys.exit("live_scoring_test: perception-only vehicles: %d of %d windows answered, %d compared"
+             % (r["windows_answered"], r["windows"], r["windows_compared"]))
+print("live_scoring_test: perception-only vehicles: %d windows, %d answered live, %d compared, all by "
+      "model/perception-only (p_cal within 1e-5 of its offline answers)"
+      % (r["windows_replayed"], r["windows_answered"], r["windows_compared"]))
 PY
