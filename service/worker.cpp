@@ -241,26 +241,25 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   // No waiting for company: an idle worker starts at once on what is queued. Batches form under
   // load, from the frames that arrive while it computes, and from a burst, which the receive
   // thread queues whole before it wakes the worker (queue(), wake()).
-  (void)take_queued(n, peds);
+  take_queued(n, peds);
   return n;
 }
 
 // One tryWait per frame (inside next_frame), not one tryWaitMany: a frame that does not fit
 // stays as carry_, and counts taken for frames left in work_ would break "one count per queued frame".
-bool Worker::take_queued(int& n, int& peds) noexcept {
+void Worker::take_queued(int& n, int& peds) noexcept {
   const int max_items = options_.queue_capacity + options_.shed_capacity;
   while (peds < options_.max_batch && n < max_items) {
     WorkItem next;
-    if (!next_frame(next, -1)) return true;  // queue empty, room left
+    if (!next_frame(next, -1)) return;  // queue empty
     const int p = next.slot && next.slot->error.field == FrameField::none ? next.slot->n_pedestrians : 0;
     if (peds + p > options_.max_batch) {
       carry_ = next;  // runs first in the next batch: per-vehicle order holds
-      return false;
+      return;
     }
     batch_[static_cast<size_t>(n++)] = next;
     peds += p;
   }
-  return false;
 }
 
 Worker::Disposition Worker::decide(const FrameSlot& s, uint64_t now_ns, bool past_drain, bool overloaded,

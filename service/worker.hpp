@@ -117,8 +117,9 @@ class Worker {
   // Runs the vehicle's StreamingExtractor on an observation slot and fills its rows (or its error).
   void featurise(FrameSlot& slot);
   bool next_frame(WorkItem& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
-  // Adds queued frames to batch_ without waiting; true while the batch still has room (no carry_).
-  bool take_queued(int& n, int& peds) noexcept;
+  // Adds queued frames to batch_ without waiting, until the queue is empty or the batch is full
+  // (a frame that does not fit becomes carry_).
+  void take_queued(int& n, int& peds) noexcept;
 
   WorkerOptions options_;
   const ModelRegistry& registry_;
