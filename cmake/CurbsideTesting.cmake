@@ -46,10 +46,25 @@ if(CURBSIDE_SANITIZE MATCHES "undefined")
 endif()
 
 # Domain ids are handed out one per DDS test program, in registration order, from
-# CURBSIDE_TEST_DOMAIN_BASE up to 230. Two build trees testing at the same time on one host must
-# use bases far enough apart, or their tests share domains and see each other's samples (seen:
-# a lifecycle test counting 1143 answers for 30 frames).
-set(CURBSIDE_TEST_DOMAIN_BASE 100 CACHE STRING "first DDS domain id of this tree's integration tests")
+# CURBSIDE_TEST_DOMAIN_BASE. Two build trees testing at the same time on one host must use bases
+# far enough apart, or their tests share domains and see each other's samples (seen: a lifecycle
+# test counting 1143 answers for 30 frames).
+# Every id stays below CURBSIDE_TEST_DOMAIN_LIMIT: a domain's well-known ports (7400 + 250 d + 10
+# + 2 p, participant index p up to 31) must lie below the host's ephemeral port range, or any
+# socket the kernel hands a random port (Cyclone reads its own) can sit on another test's port.
+# Fast DDS 2.9 ignores the domain id in discovery, so that socket's owner then talks to the other
+# domain: seen once, the Cyclone producer of domain 117 receiving the domain-116 fuzzer's traffic
+# while that test's curbsided aborted in Fast DDS (docs/notes/dds-domains.md).
+set(CURBSIDE_TEST_DOMAIN_BASE 50 CACHE STRING "first DDS domain id of this tree's integration tests")
+set(_ephemeral_low 32768)  # Linux's default net.ipv4.ip_local_port_range starts here
+if(EXISTS /proc/sys/net/ipv4/ip_local_port_range)
+  file(READ /proc/sys/net/ipv4/ip_local_port_range _range)
+  string(REGEX MATCH "^[0-9]+" _ephemeral_low "${_range}")
+endif()
+math(EXPR CURBSIDE_TEST_DOMAIN_LIMIT "(${_ephemeral_low} - 7400 - 10 - 2 * 31 - 1) / 250")
+if(CURBSIDE_TEST_DOMAIN_LIMIT GREATER 99)
+  set(CURBSIDE_TEST_DOMAIN_LIMIT 99)  # 99 is the unit tests' (curbside_add_test)
+endif()
 set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${CURBSIDE_TEST_DOMAIN_BASE})
 
 # A sanitizer stage runs only some unit/golden programs (./curbside's SANITIZER_TESTS_<kind>);
@@ -115,8 +130,10 @@ endfunction()
 # The next free DDS domain id of this tree's integration tests.
 function(_curbside_next_domain out)
   get_property(domain GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN)
-  if(domain GREATER 230)
-    message(FATAL_ERROR "out of test domain ids")
+  if(NOT domain LESS CURBSIDE_TEST_DOMAIN_LIMIT)
+    message(FATAL_ERROR "test domain ${domain}: ids must stay below ${CURBSIDE_TEST_DOMAIN_LIMIT} (99 is the unit "
+      "tests'; higher ids have ports in this host's ephemeral port range, from ${_ephemeral_low}); lower "
+      "CURBSIDE_TEST_DOMAIN_BASE")
   endif()
   math(EXPR next "${domain} + 1")
   set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${next})
