@@ -25,6 +25,29 @@ TEST(AnswerTally, FramesBelowTheFirstMeasuredSeqStayWarmUpFrames) {
   EXPECT_EQ(t.answers(), 2u);
 }
 
+// The stages split an OK answer's latency at the service's stamps; an answer whose stamps are out
+// of order (another host's clock) or that is not OK adds to none of them.
+TEST(AnswerTally, StagesSplitOkAnswersAtTheServiceStamps) {
+  AnswerTally t(1);
+  t.start_measuring({0});
+  const ServiceStamps stamps{3000, 10000, 11000};
+  t.on_answer(0, 0, 1000, msg::STATUS_OK, 15000, &stamps);
+  const ServiceStamps skewed{500, 10000, 11000};  // taken "before" it was sent
+  t.on_answer(0, 1, 1000, msg::STATUS_OK, 15000, &skewed);
+  t.on_answer(0, 2, 1000, msg::STATUS_OVERLOADED, 15000, &stamps);
+  t.on_answer(0, 3, 1000, msg::STATUS_OK, 15000);  // no stamps: the echo's answers
+  const AnswerSummary s = t.summary();
+  EXPECT_EQ(s.ok, 3u);
+  const double expected[] = {2.0, 7.0, 1.0, 4.0};  // us: 1000->3000->10000->11000->15000 ns
+  for (int i = 0; i < static_cast<int>(Stage::count); ++i) {
+    EXPECT_EQ(s.stages[i].count, 1u) << stage_name(static_cast<Stage>(i));
+    EXPECT_EQ(s.stages[i].p50_us, expected[i]) << stage_name(static_cast<Stage>(i));
+    EXPECT_EQ(s.stages[i].p99_us, expected[i]) << stage_name(static_cast<Stage>(i));
+  }
+  t.clear_step();
+  EXPECT_EQ(t.summary().stages[0].count, 0u);
+}
+
 TEST(AnswerTally, CountsEachFrameOnceAndASecondAnswerAsADuplicate) {
   AnswerTally t(1);
   t.start_measuring({0});

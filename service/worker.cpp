@@ -422,7 +422,10 @@ void Worker::process(int n_frames) {
     if (sink_.publish(intent_)) {
       counter->fetch_add(1, std::memory_order_relaxed);
       if (counter == &stats_.ok) {
-        // Latency quantiles describe answers a planner can use: OK ones only.
+        // Latency quantiles describe answers a planner can use: OK ones only. Queue: taken from
+        // the reader (receive_stamp_ns) to the start of this batch.
+        stats_.queue_latency.record_us(now > s->receive_stamp_ns ? static_cast<double>(now - s->receive_stamp_ns) / 1e3
+                                                                 : 0.0);
         stats_.inference_latency.record_us(infer_us);
         if (publish_stamp >= s->source_stamp_ns) {
           stats_.end_to_end_latency.record_us(static_cast<double>(publish_stamp - s->source_stamp_ns) / 1e3);

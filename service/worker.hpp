@@ -6,7 +6,8 @@
 // per-vehicle order holds: a vehicle always maps to the same worker). Both queues are single-producer / single-consumer
 // lock-free rings (SpscRing) preallocated at start-up, and the worker waits for a first frame on
 // moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev), one count per queued frame;
-// the steady state allocates nothing and takes no lock.
+// the steady state allocates nothing and takes no lock of ours (Fast DDS's write takes the
+// DataWriter's: service/README.md, "What is lock-free, exactly").
 // Reserved path: when every slot is in use the producer takes a ShedNotice (a second, small
 // preallocated pool, shed_capacity of them) and submits it into the same queue; the worker answers
 // it OVERLOADED (or INVALID_ARGUMENT if its header was refused) in queue order, without inference.

@@ -116,6 +116,27 @@ TEST_F(WorkerTest, ALoneFrameRunsAtOnce) {
   EXPECT_EQ(w.stats().batches.load(), 1u);
 }
 
+// The status's queue quantiles time an OK answer from its frame's take (receive_stamp_ns) to the
+// start of its batch: a frame taken 20 ms before the step shows about 20 ms; an invalid one is
+// not counted.
+TEST_F(WorkerTest, QueueLatencyRunsFromTheTakeToTheBatchForOkAnswers) {
+  Worker w(options(), *registry_, sink_);
+  FrameSlot* s = w.acquire();
+  ASSERT_NE(s, nullptr);
+  translate_frame(frame(1, 0, 0, 1), *model_, realtime_ns() - 20'000'000, *s);
+  w.submit(s);
+  auto bad = frame(2, 0, 1, 1);
+  bad.schema_hash(bad.schema_hash() ^ 1);
+  submit(w, bad);
+  EXPECT_EQ(w.step(100ms), 2);
+  LatencyHistogram::Counts counts{};
+  const double max_us = w.stats().queue_latency.add_to(counts);
+  const LatencySummary q = summarize(counts, max_us);
+  EXPECT_EQ(q.count, 1u);
+  EXPECT_GE(q.max_us, 20'000.0f);
+  EXPECT_LT(q.max_us, 20'000.0f + 5e6f);  // the step ran within seconds of the submit
+}
+
 // Frames queued before the worker is woken are one batch, however they arrived; a frame that
 // does not fit max_batch opens the next one.
 TEST_F(WorkerTest, FramesQueuedBeforeTheWakeUpAreOneBatch) {

@@ -219,7 +219,9 @@ class LoadPeer {
       pub_ = std::move(*p);
     }
     auto s = IntentSubscriber::create(participant, [this](const msg::IntentFrame& f) {
-      tally_.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), f.status(), curbside::dds::now_ns());
+      const uint64_t now = curbside::dds::now_ns();
+      const ServiceStamps stamps{f.receive_stamp_ns(), f.infer_stamp_ns(), f.publish_stamp_ns()};
+      tally_.on_answer(f.vehicle_id(), f.frame_seq(), f.source_stamp_ns(), f.status(), now, &stamps);
     });
     if (!s) return s.status();
     intent_sub_ = std::move(*s);
@@ -523,6 +525,13 @@ class StepReporter {
           static_cast<unsigned long long>(r.service.received), static_cast<unsigned long long>(r.service.answered),
           static_cast<unsigned long long>(r.service.expired), static_cast<unsigned long long>(r.service.shed),
           static_cast<unsigned long long>(r.service.skipped));
+      // Where the OK answers' microseconds went (AnswerTally's stages, from the answers' stamps).
+      if (a.stages[0].count > 0) {
+        std::printf("; stages p50/p99 us:");
+        for (int i = 0; i < static_cast<int>(Stage::count); ++i) {
+          std::printf(" %s %.0f/%.0f", stage_name(static_cast<Stage>(i)), a.stages[i].p50_us, a.stages[i].p99_us);
+        }
+      }
     }
     std::printf("\n");
     std::fflush(stdout);
