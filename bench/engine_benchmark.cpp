@@ -70,7 +70,8 @@ void BM_EngineInfer(benchmark::State& state) {
 
 // Single-thread series: rates over this process's CPU time (robust when the shared machine is
 // loaded); the two-thread series uses wall time, the only meaningful clock for scaling.
-BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(8)->Arg(32)->Arg(64)->Arg(128)->Arg(256);
+// 20 and 200: one frame and one 10-vehicle burst of bench/service-end-to-end (issue 27's targets).
+BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(8)->Arg(20)->Arg(32)->Arg(64)->Arg(128)->Arg(200)->Arg(256);
 BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(64)->Arg(128)->Threads(2)->UseRealTime();
 
 }  // namespace

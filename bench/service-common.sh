@@ -2,7 +2,7 @@
 # for the profile only): the pieces they must run identically, so their numbers stay comparable
 # (same profile, same service options, same engine reference, same find-max ramp).
 #   source "$HERE/bench/service-common.sh"
-#   bench_loopback_env "$HERE" 185; bench_engine_alone "$BIN"
+#   bench_loopback_env "$HERE" 85; bench_engine_alone "$BIN"
 #   bench_start_curbsided "$BIN/curbsided" "$MODEL" "$OUT/curbsided.log"   # sets BENCH_SVC_PID
 #   "$BIN/curbside-load" ... "${BENCH_FIND_MAX[@]}" --schedule spread
 
