@@ -9,11 +9,16 @@ AnswerTally::AnswerTally(size_t vehicles)
 
 const char* stage_name(Stage s) noexcept {
   switch (s) {
-    case Stage::to_service: return "to service";
-    case Stage::in_service: return "in service";
-    case Stage::answer: return "answer";
-    case Stage::back: return "back";
-    case Stage::count: break;
+    case Stage::to_service:
+      return "to service";
+    case Stage::in_service:
+      return "in service";
+    case Stage::answer:
+      return "answer";
+    case Stage::back:
+      return "back";
+    case Stage::count:
+      break;
   }
   return "?";
 }
