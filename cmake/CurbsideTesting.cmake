@@ -133,7 +133,8 @@ function(_curbside_next_domain out)
   if(NOT domain LESS CURBSIDE_TEST_DOMAIN_LIMIT)
     message(FATAL_ERROR "test domain ${domain}: ids must stay below ${CURBSIDE_TEST_DOMAIN_LIMIT} (99 is the unit "
       "tests'; higher ids have ports in this host's ephemeral port range, from ${_ephemeral_low}); lower "
-      "CURBSIDE_TEST_DOMAIN_BASE")
+      "CURBSIDE_TEST_DOMAIN_BASE (the default is 50; a tree configured before that keeps 100 in its cache: "
+      "-DCURBSIDE_TEST_DOMAIN_BASE=50)")
   endif()
   math(EXPR next "${domain} + 1")
   set_property(GLOBAL PROPERTY CURBSIDE_NEXT_DOMAIN ${next})
