@@ -2,7 +2,9 @@
 # planning_live_scoring_test (integration): scripts/curbside-sim.sh end to end on a tiny
 # synthetic tree — curbsided with model/default, the planner and 2 replaying vehicles over
 # loopback (the environment CTest sets: the loopback profile and a domain of its own) — then:
-# every window of a replayed frame has one outcome, at least 90 % are answered, the comparison
+# every window of a replayed frame has one outcome, at least 90 % reach the service and are
+# answered (planning/cli/live_scoring_checks.py: a DEGRADED status's fallbacks count only when a
+# frame was lost, shed or expired), the comparison
 # with the offline answers is made and reported, and windows whose answers are taken out of the
 # log are counted as no_answer, not dropped; and every answered window's p_cal is the offline
 # pipeline's within 1e-5 (--require-parity, so its action and rule are the offline ones too),
@@ -32,25 +34,21 @@ grep -Ev '"vehicle":1[,}]' "$WORK/sim/planner.jsonl" >"$WORK/cut.jsonl"
   --model "$ROOT/model/default" --planner-log "$WORK/cut.jsonl" --manifest "$WORK/sim/manifest.csv" \
   --json "$WORK/cut.json" >/dev/null
 
-python3 - "$WORK/sim/live.json" "$WORK/cut.json" <<'PY'
+python3 - "$WORK/sim/live.json" "$WORK/cut.json" "$ROOT/planning/cli" <<'PY'
 import json, sys
 full, cut = (json.load(open(p)) for p in sys.argv[1:3])
 def check(ok, what):
     if not ok:
         sys.exit("live_scoring_test: " + what)
+sys.path.insert(0, sys.argv[3])
+from live_scoring_checks import check_reached
 for r in (full, cut):
     check(sum(r["outcomes"].values()) == r["windows"], "outcomes do not add up to the split's windows")
     check(r["windows"] - r["outcomes"]["not_sent"] == r["windows_replayed"], "a replayed window has no outcome")
     check(r["p_cal_differs"] <= r["windows_answered"] and r["action_differs"] <= r["p_cal_differs"] + r["windows_answered"],
           "the comparison with offline is missing")
 check(full["windows_replayed"] == full["windows"], "the replay did not cover the whole test split")
-check(full["windows_answered"] > 0.9 * full["windows_replayed"],
-      "fewer than 90 %% of the windows answered live (%d of %d)" % (full["windows_answered"], full["windows_replayed"]))
-# A loaded machine may overflow the service's reader history (a frame lost before it, no line).
-check(full["frames_answered"] >= 0.99 * full["frames_replayed"],
-      "more than 1 %% of the replayed frames have no decision line (%d of %d)" % (full["frames_replayed"] - full["frames_answered"], full["frames_replayed"]))
-check(full["windows_compared"] > 0.9 * full["windows_answered"],
-      "fewer than 90 %% of the answered windows compared with offline (%d of %d)" % (full["windows_compared"], full["windows_answered"]))
+check_reached(full, "annotated vehicles")
 check(full["p_cal_differs"] == 0 and full["action_differs"] == 0,
       "answered windows differ from offline: %d in p_cal, %d in action or rule" % (full["p_cal_differs"], full["action_differs"]))
 check(cut["windows_replayed"] == full["windows_replayed"], "cutting answers dropped windows")
@@ -66,13 +64,14 @@ PY
 
 CURBSIDE_BUILD_DIR="$BUILD" "$ROOT/scripts/curbside-sim.sh" --data "$WORK/tree" --vehicles 2 --speed 2 \
   --model "$ROOT/model/default" --perception-only --work "$WORK/bare" --require-parity | tee "$WORK/bare.out"
-python3 - "$WORK/bare/live.json" <<'PY'
+python3 - "$WORK/bare/live.json" "$ROOT/planning/cli" <<'PY'
 import json, sys
+sys.path.insert(0, sys.argv[2])
+from live_scoring_checks import check_reached
 r = json.load(open(sys.argv[1]))
-if not (r["windows_replayed"] == r["windows"] and r["windows_answered"] > 0.9 * r["windows_replayed"]
-        and r["windows_compared"] > 0.9 * r["windows_answered"]):
-    sys.exit("live_scoring_test: perception-only vehicles: %d of %d windows answered, %d compared"
-             % (r["windows_answered"], r["windows"], r["windows_compared"]))
+if r["windows_replayed"] != r["windows"]:
+    sys.exit("live_scoring_test: perception-only vehicles: the replay did not cover the whole test split")
+check_reached(r, "perception-only vehicles")
 print("live_scoring_test: perception-only vehicles: %d windows, %d answered live, %d compared, all by "
       "model/perception-only (p_cal within 1e-5 of its offline answers)"
       % (r["windows_replayed"], r["windows_answered"], r["windows_compared"]))
