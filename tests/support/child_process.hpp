@@ -1,6 +1,6 @@
 // ChildProcess: runs another program of the build as a separate OS process, so integration tests
 // exercise real DDS between processes. The child inherits the environment (loopback profile,
-// test domain). Its stdout/stderr go to a file the test can read.
+// test domain) and no file descriptor but stdin. Its stdout/stderr go to a file the test can read.
 //   auto c = ChildProcess::spawn({bin + "/curbside-dds-probe", "echo", "--count", "10"});
 //   int rc = c->wait_for_exit(std::chrono::seconds(30));   // -1 on timeout (then killed)
 // Thread safety: one owner thread. The destructor kills a child that is still running.
