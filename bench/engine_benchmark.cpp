@@ -8,11 +8,16 @@
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <semaphore.h>
+
 #include "bench_fixture.hpp"
+#include "curbside/base/cpu_affinity.hpp"
 
 namespace {
 
@@ -68,10 +73,87 @@ void BM_EngineInfer(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(ws->bytes()) / 1024.0, benchmark::Counter::kAvgThreads);
 }
 
+// The engine as the service meets it at camera rates: one call every 33 ms (30 Hz), so the
+// 4.3 MB of weights are no longer in the core's caches when a frame arrives. Arg = rows; with
+// split, the rows run as two halves at once, the back half on a second thread woken from a
+// POSIX semaphore, as a sleeping worker is, each thread pinned to its own CPU as the service's
+// workers are (the rows of one frame on both cores). Time per frame, p50/p99.
+void BM_EngineInferPaced(benchmark::State& state) {
+  Fixture& f = fixture();
+  const int rows = static_cast<int>(state.range(0));
+  const bool split = state.range(1) != 0;
+  const int front = split ? rows / 2 : rows;
+  auto ws = Workspace::create(*f.model, rows);
+  auto peer_ws = Workspace::create(*f.model, rows);
+  std::vector<PedestrianOutput> out(static_cast<size_t>(rows));
+  sem_t go, done;
+  sem_init(&go, 0, 0);
+  sem_init(&done, 0, 0);
+  bool stop = false;  // read by the peer only after a count of go: ordered by the semaphore
+  // Each half on its own CPU, as the service pins its workers (base/cpu_affinity.hpp).
+  const std::vector<int> cpus = curbside::allowed_cpus();
+  cpu_set_t mask;
+  const bool pin = split && cpus.size() >= 2 && pthread_getaffinity_np(pthread_self(), sizeof mask, &mask) == 0;
+  if (pin) (void)curbside::pin_this_thread(cpus[0]);
+  std::thread peer;
+  if (split) {
+    peer = std::thread([&] {
+      if (pin) (void)curbside::pin_this_thread(cpus[1]);
+      while (true) {
+        while (sem_wait(&go) != 0) {  // EINTR
+        }
+        if (stop) return;
+        benchmark::DoNotOptimize(f.model->infer(f.samples.data() + front, rows - front, *peer_ws, out.data() + front));
+        sem_post(&done);
+      }
+    });
+  }
+  std::vector<double> us;
+  for (auto _ : state) {
+    std::this_thread::sleep_for(std::chrono::microseconds(33333));
+    const auto t0 = std::chrono::steady_clock::now();
+    if (split) sem_post(&go);
+    benchmark::DoNotOptimize(f.model->infer(f.samples.data(), front, *ws, out.data()));
+    if (split) {
+      while (sem_wait(&done) != 0) {
+      }
+    }
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(t);
+    us.push_back(t * 1e6);
+  }
+  if (split) {
+    stop = true;
+    sem_post(&go);
+    peer.join();
+  }
+  if (pin) (void)pthread_setaffinity_np(pthread_self(), sizeof mask, &mask);
+  sem_destroy(&go);
+  sem_destroy(&done);
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  state.SetItemsProcessed(state.iterations() * rows);
+}
+
 // Single-thread series: rates over this process's CPU time (robust when the shared machine is
 // loaded); the two-thread series uses wall time, the only meaningful clock for scaling.
 // 20 and 200: one frame and one 10-vehicle burst of bench/service-end-to-end (issue 27's targets).
 BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(8)->Arg(20)->Arg(32)->Arg(64)->Arg(128)->Arg(200)->Arg(256);
 BENCHMARK(BM_EngineInfer)->Arg(1)->Arg(64)->Arg(128)->Threads(2)->UseRealTime();
+// 180 frames: 6 s each. Rows 1 and 20 (one frame), 64 (the largest frame), 100 (a worker's half
+// of a 10-vehicle burst) and 200 (the whole burst; split, it is the burst on both cores).
+BENCHMARK(BM_EngineInferPaced)
+    ->ArgNames({"rows", "split"})
+    ->Args({1, 0})
+    ->Args({20, 0})
+    ->Args({20, 1})
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Args({200, 1})
+    ->UseManualTime()
+    ->Iterations(180);
 
 }  // namespace

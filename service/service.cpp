@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "curbside/base/cpu_affinity.hpp"
 #include "curbside/dds/instance_round_robin.hpp"
 #include "curbside/service/intake_checks.hpp"
 
@@ -164,8 +165,14 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   wo.deadline_ms = config.deadline_ms;
   wo.max_observed_vehicles = config.max_observed_vehicles;
   wo.observed_vehicles = &s->observed_vehicles_;
+  // One CPU per worker, in the order of the process's affinity mask (taskset / a cpuset choose
+  // which): base/cpu_affinity.hpp says why.
+  const std::vector<int> cpus = allowed_cpus();
+  std::string pinned;
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
+    wo.cpu = cpus.empty() ? -1 : cpus[static_cast<size_t>(i) % cpus.size()];
+    pinned += (i ? "," : "") + std::to_string(wo.cpu);
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
   }
   s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
@@ -241,14 +248,15 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   const auto g = s->registry_->current();
   const size_t slot_bytes =
       sizeof(FrameSlot) * static_cast<size_t>(config.queue_capacity) * static_cast<size_t>(config.workers);
-  std::fprintf(stderr,
-               "curbsided: instance %s, model %s (sha256 %.12s..., %zu weight bytes), %d workers, max_batch %d, "
-               "queue %d frames/worker (%zu KiB of frame slots), domain %d, intent ownership %s\n",
-               config.instance_id.c_str(), g->name.c_str(), g->weights_sha256.c_str(), g->model->weight_bytes(),
-               config.workers, config.max_batch, config.queue_capacity, slot_bytes / 1024, config.domain,
-               config.ownership_strength < 0
-                   ? "SHARED"
-                   : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
+  std::fprintf(
+      stderr,
+      "curbsided: instance %s, model %s (sha256 %.12s..., %zu weight bytes), %d workers, max_batch %d, "
+      "queue %d frames/worker (%zu KiB of frame slots), workers on CPUs %s, domain %d, intent ownership "
+      "%s\n",
+      config.instance_id.c_str(), g->name.c_str(), g->weights_sha256.c_str(), g->model->weight_bytes(), config.workers,
+      config.max_batch, config.queue_capacity, slot_bytes / 1024, pinned.c_str(), config.domain,
+      config.ownership_strength < 0 ? "SHARED"
+                                    : ("EXCLUSIVE strength " + std::to_string(config.ownership_strength)).c_str());
   if (g->perception) {
     std::fprintf(stderr,
                  "curbsided: observation frames without descriptions or driving decisions: model %s (sha256 "

@@ -1,7 +1,9 @@
 #include "curbside/service/worker.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
+#include "curbside/base/cpu_affinity.hpp"
 #include "curbside/service/perception_routing.hpp"
 
 namespace curbside::service {
@@ -212,6 +214,14 @@ void Worker::join() {
 }
 
 void Worker::run() {
+  if (options_.cpu >= 0) {
+    const Status pinned = pin_this_thread(options_.cpu);
+    if (pinned.ok()) {
+      stats_.cpu.store(options_.cpu, std::memory_order_relaxed);
+    } else {  // it still serves, where the scheduler puts it
+      std::fprintf(stderr, "curbsided: worker %d not pinned: %s\n", options_.index, pinned.message().c_str());
+    }
+  }
   while (true) {
     stats_.heartbeat.fetch_add(1, std::memory_order_relaxed);
     const int n = gather(std::chrono::milliseconds(20));

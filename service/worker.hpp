@@ -56,6 +56,7 @@ struct WorkerOptions {
   // every worker; the table's eviction decrements it). Null: no cap (tests).
   int max_observed_vehicles = 0;
   std::atomic<int>* observed_vehicles = nullptr;
+  int cpu = -1;  // start() pins the worker's thread to this CPU; -1 = not pinned
 };
 
 struct WorkerStats {
@@ -65,6 +66,7 @@ struct WorkerStats {
   std::atomic<uint64_t> ok{0}, invalid{0}, expired{0}, shed{0}, unavailable{0}, internal{0};
   std::atomic<uint64_t> frames{0}, batches{0}, busy_ns{0}, publish_failures{0};
   std::atomic<uint64_t> heartbeat{0};  // advances every loop iteration (idle or busy)
+  std::atomic<int> cpu{-1};            // the CPU its thread is pinned to, once started; -1 = none
   LatencyHistogram queue_latency, inference_latency, end_to_end_latency;
   uint64_t answered() const noexcept { return ok + invalid + expired + shed + unavailable + internal; }
 };

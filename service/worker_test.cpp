@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "curbside/base/cpu_affinity.hpp"
 #include "curbside/service/frame_translation.hpp"
 #include "curbside/service/service_test_util.hpp"
 
@@ -235,6 +236,28 @@ TEST_F(WorkerTest, ABadBundleLeavesTheOldModelServing) {
   EXPECT_NE(s.message().find("corrupt_checksum"), std::string::npos) << s.message();
   EXPECT_EQ(registry_->generation(), 1u);
   EXPECT_EQ(registry_->current()->dir, testing::golden_bundle());
+}
+
+// The worker's thread runs only on the CPU it was given (the service gives each its own).
+TEST_F(WorkerTest, AStartedWorkerIsPinnedToItsCpu) {
+  const std::vector<int> cpus = allowed_cpus();
+  ASSERT_FALSE(cpus.empty());
+  WorkerOptions o = options();
+  o.cpu = cpus.back();
+  Worker pinned(o, *registry_, sink_);
+  Worker free(options(), *registry_, sink_);
+  pinned.start();
+  free.start();
+  submit(pinned, frame(1, 0, 0, 3));
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (pinned.stats().ok.load() < 1 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(1ms);
+  EXPECT_EQ(pinned.stats().cpu.load(), cpus.back());
+  EXPECT_EQ(free.stats().cpu.load(), -1);
+  pinned.stop(std::chrono::steady_clock::now() + 1s);
+  free.stop(std::chrono::steady_clock::now() + 1s);
+  pinned.join();
+  free.join();
+  EXPECT_EQ(pinned.stats().ok.load(), 1u);
 }
 
 TEST_F(WorkerTest, ThreadedWorkerDrainsEverythingOnStop) {
