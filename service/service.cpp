@@ -166,13 +166,17 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   wo.max_observed_vehicles = config.max_observed_vehicles;
   wo.observed_vehicles = &s->observed_vehicles_;
   // One CPU per worker, in the order of the process's affinity mask (taskset / a cpuset choose
-  // which): base/cpu_affinity.hpp says why.
-  const std::vector<int> cpus = allowed_cpus();
-  std::string pinned;
+  // which): base/cpu_affinity.hpp says why. A lone worker, or a mask of one CPU, has no other
+  // worker to keep apart from, and stays where the scheduler puts it.
+  const std::vector<int> cpus = config.pin_workers && config.workers >= 2 ? allowed_cpus() : std::vector<int>{};
+  const bool pin = cpus.size() >= 2;
+  std::string pinned = pin                  ? "on CPUs "
+                       : config.pin_workers ? "not pinned (one worker or one CPU)"
+                                            : "not pinned (pin_workers off)";
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
-    wo.cpu = cpus.empty() ? -1 : cpus[static_cast<size_t>(i) % cpus.size()];
-    pinned += (i ? "," : "") + std::to_string(wo.cpu);
+    wo.cpu = pin ? cpus[static_cast<size_t>(i) % cpus.size()] : -1;
+    if (pin) pinned += (i ? "," : "") + std::to_string(wo.cpu);
     s->workers_.push_back(std::make_unique<Worker>(wo, *s->registry_, *s->sink_));
   }
   s->heartbeat_at_swap_.assign(static_cast<size_t>(config.workers), 0);
@@ -251,7 +255,7 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   std::fprintf(
       stderr,
       "curbsided: instance %s, model %s (sha256 %.12s..., %zu weight bytes), %d workers, max_batch %d, "
-      "queue %d frames/worker (%zu KiB of frame slots), workers on CPUs %s, domain %d, intent ownership "
+      "queue %d frames/worker (%zu KiB of frame slots), workers %s, domain %d, intent ownership "
       "%s\n",
       config.instance_id.c_str(), g->name.c_str(), g->weights_sha256.c_str(), g->model->weight_bytes(), config.workers,
       config.max_batch, config.queue_capacity, slot_bytes / 1024, pinned.c_str(), config.domain,

@@ -123,6 +123,9 @@ Status apply_config_json(const std::string& text, const std::string& where, Serv
     else if (k == "ros2_mirror") {
       if (!v.is_boolean()) return type_error(where, k, "true or false");
       cfg.ros2_mirror = v.get<bool>();
+    } else if (k == "pin_workers") {
+      if (!v.is_boolean()) return type_error(where, k, "true or false");
+      cfg.pin_workers = v.get<bool>();
     } else if (k == "partitions") {
       if (!v.is_array()) return type_error(where, k, "an array of strings");
       cfg.partitions.clear();
@@ -238,6 +241,9 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   // Opt-in (issue 27): the mirror doubles every intent write. --no-ros2-mirror overrides a file's true.
   auto* mirror_opt = app.add_flag("--ros2-mirror,!--no-ros2-mirror", mirror,
                                   "also publish the unkeyed ROS 2 mirror topic (default off)");
+  bool pin = true;
+  auto* pin_opt = app.add_flag("--pin-workers,!--no-pin-workers", pin,
+                               "each worker on its own CPU of the process's affinity mask (default on)");
   app.add_option("--metrics-listen", metrics_listen, "serve /metrics and /healthz on HOST:PORT (port 0: any free)");
   app.add_option("--features-reader-profile", features_reader_profile, "QoS profile of the features reader");
   try {
@@ -283,6 +289,7 @@ Result<ServiceConfig> load_service_config(int argc, const char* const* argv, Loa
   if (max_stamp_skew_ms >= 0) cfg.max_stamp_skew_ms = max_stamp_skew_ms;
   if (strength_opt->count() > 0) cfg.ownership_strength = ownership_strength;
   if (mirror_opt->count() > 0) cfg.ros2_mirror = mirror;
+  if (pin_opt->count() > 0) cfg.pin_workers = pin;
   if (!metrics_listen.empty()) cfg.metrics_listen = metrics_listen;
   if (!features_reader_profile.empty()) cfg.features_reader_profile = features_reader_profile;
 

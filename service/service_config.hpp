@@ -49,6 +49,7 @@ struct ServiceConfig {
   int max_stamp_age_ms = 10000;     // source_stamp_ns older than this: INVALID_ARGUMENT (0 always is)
   int max_stamp_skew_ms = 1000;     // source_stamp_ns further ahead of our clock: INVALID_ARGUMENT
   bool ros2_mirror = false;         // also publish the unkeyed ROS 2 mirror of intent (opt-in: it doubles every write)
+  bool pin_workers = true;          // each worker on its own CPU of the process's mask (with 2+ workers and CPUs)
   // High availability (docs/deploy.md (High availability)): -1 = SHARED ownership of curbside/intent (one instance
   // per shard; every reader matches). >= 0 = EXCLUSIVE ownership with this strength: replicas of
   // a shard (primary high, standby low) all answer, a reader keeps only the strongest live
@@ -80,7 +81,8 @@ struct LoadOutcome {
 // --max-batch N --queue-capacity N --deadline-ms N --drain-timeout-ms N
 // --status-period-ms N --max-vehicles N --max-vehicles-per-writer N --vehicle-idle-ms N --max-seq-jump N
 // --max-stamp-age-ms N --max-stamp-skew-ms N --instance-id S --metrics-listen HOST:PORT --ownership-strength N
-// --ros2-mirror / --no-ros2-mirror --help. On failure returns the exit code and the message to print.
+// --ros2-mirror / --no-ros2-mirror --pin-workers / --no-pin-workers --help. On failure returns the exit code and the
+// message to print.
 [[nodiscard]] Result<ServiceConfig> load_service_config(int argc, const char* const* argv, LoadOutcome* outcome);
 
 // Applies a parsed JSON config file over `cfg` (unknown keys and wrong types are errors naming the

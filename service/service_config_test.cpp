@@ -37,6 +37,23 @@ TEST(ServiceConfig, TheRos2MirrorIsOffUnlessAskedFor) {
   EXPECT_TRUE(from_file->ros2_mirror);
 }
 
+TEST(ServiceConfig, WorkersArePinnedUnlessTurnedOffAndTheCommandLineWins) {
+  LoadOutcome o;
+  auto dflt = load({"--model", "m", "--profile", "p.xml"}, &o);
+  ASSERT_TRUE(dflt.ok()) << o.message;
+  EXPECT_TRUE(dflt->pin_workers);
+  const auto file = write_file("cfg_pin.json", R"({"model": "m", "profile": "p.xml", "pin_workers": false})");
+  auto off = load({"--config", file}, &o);
+  ASSERT_TRUE(off.ok()) << o.message;
+  EXPECT_FALSE(off->pin_workers);
+  auto back_on = load({"--config", file, "--pin-workers"}, &o);
+  ASSERT_TRUE(back_on.ok()) << o.message;
+  EXPECT_TRUE(back_on->pin_workers);
+  const auto bad = write_file("cfg_pin_bad.json", R"({"model": "m", "profile": "p.xml", "pin_workers": "yes"})");
+  EXPECT_FALSE(load({"--config", bad}, &o).ok());
+  EXPECT_NE(o.message.find("pin_workers"), std::string::npos) << o.message;
+}
+
 TEST(ServiceConfig, ThePerceptionModelComesFromFileOrCommandLineAndAnEmptyOneTurnsItOff) {
   LoadOutcome o;
   auto none = load({"--model", "m", "--profile", "p.xml"}, &o);
