@@ -3,6 +3,7 @@
 add_library(curbside_service
   dispatcher.cpp
   frame_translation.cpp
+  help_board.cpp
   intake_checks.cpp
   latency_histogram.cpp
   metrics_endpoint.cpp
@@ -29,7 +30,7 @@ set_target_properties(curbsided PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_B
 if(CURBSIDE_BUILD_TESTS)
   curbside_add_test(NAME service_unit_tests LABEL unit
     SOURCES service_config_test.cpp frame_translation_test.cpp observation_translation_test.cpp intake_checks_test.cpp latency_histogram_test.cpp spsc_ring_test.cpp
-            vehicle_table_test.cpp worker_test.cpp dispatcher_test.cpp perception_routing_test.cpp
+            vehicle_table_test.cpp worker_test.cpp help_board_test.cpp dispatcher_test.cpp perception_routing_test.cpp
             metrics_text_test.cpp metrics_endpoint_test.cpp
     LIBS curbside::service PkgConfig::HTTPLIB)
 endif()

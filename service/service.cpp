@@ -173,6 +173,8 @@ Result<std::unique_ptr<Service>> Service::create(const ServiceConfig& config) {
   std::string pinned = pin                  ? "on CPUs "
                        : config.pin_workers ? "not pinned (one worker or one CPU)"
                                             : "not pinned (pin_workers off)";
+  s->help_board_ = std::make_unique<HelpBoard>(config.workers);
+  wo.help_board = s->help_board_.get();
   for (int i = 0; i < config.workers; ++i) {
     wo.index = i;
     wo.cpu = pin ? cpus[static_cast<size_t>(i) % cpus.size()] : -1;
@@ -649,6 +651,15 @@ void Service::shutdown() {
   const auto drain_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.drain_timeout_ms);
   for (auto& w : workers_) w->stop(drain_until);
   for (auto& w : workers_) w->join();
+  for (auto& w : workers_) {
+    const WorkerStats& st = w->stats();
+    std::fprintf(
+        stderr,
+        "curbsided: worker %d answered %llu frames in %llu batches; engine rows run by a peer %llu, for a "
+        "peer %llu\n",
+        w->index(), static_cast<unsigned long long>(st.answered()), static_cast<unsigned long long>(st.batches.load()),
+        static_cast<unsigned long long>(st.rows_shared.load()), static_cast<unsigned long long>(st.rows_helped.load()));
+  }
   status_running_.store(false, std::memory_order_release);
   if (status_thread_.joinable()) status_thread_.join();
   state_.store(msg::STATE_STOPPED);

@@ -24,6 +24,7 @@
 #include "curbside/idl/curbsidePubSubTypes.h"
 #include "curbside/idl/curbside_ros2PubSubTypes.h"
 #include "curbside/service/dispatcher.hpp"
+#include "curbside/service/help_board.hpp"
 #include "curbside/service/intent_sink.hpp"
 #include "curbside/service/metrics_endpoint.hpp"
 #include "curbside/service/model_registry.hpp"
@@ -92,6 +93,7 @@ class Service {
   dds::GuardedControlRequestType* control_type_ = nullptr;
   std::unique_ptr<DdsIntentSink> sink_;
   std::unique_ptr<MetricsEndpoint> metrics_;  // optional /metrics + /healthz (status thread feeds it)
+  std::unique_ptr<HelpBoard> help_board_;     // shared by workers_, so declared before them (outlives them)
   std::vector<std::unique_ptr<Worker>> workers_;
   std::unique_ptr<Dispatcher> dispatcher_;   // receive thread only (its stats: any thread)
   int intent_instances_ = 0;                 // receive thread only: vehicles admitted on the current writer

@@ -45,6 +45,7 @@ Worker::Worker(const WorkerOptions& options, const ModelRegistry& registry, Inte
   prepare_intent(intent_);
   registry_.refresh(model_);
   make_workspaces();
+  if (options_.help_board) options_.help_board->attach(options_.index, &ready_);
 }
 
 void Worker::make_workspaces() {
@@ -244,7 +245,18 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   int peds = 0;
   WorkItem item = carry_;
   carry_ = WorkItem{};
-  if (!item.slot && !item.notice && !next_frame(item, first_wait.count())) return 0;
+  if (!item.slot && !item.notice && !next_frame(item, -1)) {
+    // Nothing queued: a peer's offered rows first, else sleep. An offer wakes a sleeping worker
+    // (one count of its semaphore with no frame behind it: next_frame() then finds none), and a
+    // peer waiting for its rows goes before this worker's own next frame.
+    if (help_peer()) return 0;
+    HelpBoard* board = options_.help_board;
+    if (board) board->set_idle(options_.index, true);
+    const bool got = next_frame(item, first_wait.count());
+    if (board) board->set_idle(options_.index, false);
+    help_peer();
+    if (!got) return 0;
+  }
   batch_[static_cast<size_t>(n++)] = item;
   // A notice has no rows; an observation's count is an upper bound.
   if (item.slot && item.slot->error.field == FrameField::none) peds += item.slot->n_pedestrians;
@@ -253,6 +265,34 @@ int Worker::gather(std::chrono::microseconds first_wait) {
   // thread queues whole before it wakes the worker (queue(), wake()).
   take_queued(n, peds);
   return n;
+}
+
+bool Worker::help_peer() {
+  if (!options_.help_board) return false;
+  if (registry_.refresh(model_)) make_workspaces();  // between batches, as in process()
+  if (!workspace_) return false;
+  const int64_t t0 = steady_ns();
+  const int rows = options_.help_board->help(options_.index, *model_->model, *workspace_);
+  if (rows == 0) return false;
+  stats_.rows_helped.fetch_add(static_cast<uint64_t>(rows), std::memory_order_relaxed);
+  stats_.busy_ns.fetch_add(static_cast<uint64_t>(steady_ns() - t0), std::memory_order_relaxed);
+  return true;
+}
+
+bool Worker::infer_rows(int rows) {
+  if (!workspace_) return false;
+  const Model& model = *model_->model;
+  HelpBoard* board = options_.help_board;
+  if (!board || !board->worth_offering(options_.index, rows)) {
+    return model.infer(samples_.data(), rows, *workspace_, outputs_.data()) == ErrorCode::ok;
+  }
+  // Rows are independent, so the back half may run anywhere; the answers wait for both halves.
+  const int front = rows / 2;
+  board->offer(options_.index, model, samples_.data() + front, rows - front, outputs_.data() + front);
+  const bool front_ok = model.infer(samples_.data(), front, *workspace_, outputs_.data()) == ErrorCode::ok;
+  const HelpBoard::Finished back = board->finish(options_.index, *workspace_);
+  if (back.by_peer) stats_.rows_shared.fetch_add(static_cast<uint64_t>(rows - front), std::memory_order_relaxed);
+  return front_ok && back.code == ErrorCode::ok;
 }
 
 // One tryWait per frame (inside next_frame), not one tryWaitMany: a frame that does not fit
@@ -355,9 +395,7 @@ void Worker::process(int n_frames) {
   bool infer_ok = true, perception_ok = true;
   double infer_us = 0.0;
   const int64_t t0 = steady_ns();
-  if (rows > 0) {
-    infer_ok = workspace_ && model_->model->infer(samples_.data(), rows, *workspace_, outputs_.data()) == ErrorCode::ok;
-  }
+  if (rows > 0) infer_ok = infer_rows(rows);
   if (perception_from < options_.max_batch) {
     const int n = options_.max_batch - perception_from;
     perception_ok = perception_workspace_ &&

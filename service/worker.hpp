@@ -21,6 +21,9 @@
 // slot. Every observation taken is pushed, even one then shed or expired, so shedding leaves
 // no gap in the tracks. With a perception-only companion, the frames answering_model() routes to
 // it run in a second engine call of the same batch, on its own Workspace.
+// With a HelpBoard (WorkerOptions::help_board), the back half of a large batch's engine rows may
+// run on an idle peer, and between its own batches a worker runs a peer's offered rows; the
+// worker that took a frame always publishes its answer.
 // Thread safety: acquire()/submit() from ONE producer thread; stats readable from any thread.
 #pragma once
 
@@ -39,6 +42,7 @@
 #include "curbside/model/workspace.hpp"
 #include "curbside/service/frame_slot.hpp"
 #include "curbside/service/frame_translation.hpp"
+#include "curbside/service/help_board.hpp"
 #include "curbside/service/intent_sink.hpp"
 #include "curbside/service/latency_histogram.hpp"
 #include "curbside/service/model_registry.hpp"
@@ -57,6 +61,8 @@ struct WorkerOptions {
   int max_observed_vehicles = 0;
   std::atomic<int>* observed_vehicles = nullptr;
   int cpu = -1;  // start() pins the worker's thread to this CPU; -1 = not pinned
+  // Shared by the service's workers: a large batch's back half runs on an idle peer. Null: none.
+  HelpBoard* help_board = nullptr;
 };
 
 struct WorkerStats {
@@ -67,6 +73,8 @@ struct WorkerStats {
   std::atomic<uint64_t> frames{0}, batches{0}, busy_ns{0}, publish_failures{0};
   std::atomic<uint64_t> heartbeat{0};  // advances every loop iteration (idle or busy)
   std::atomic<int> cpu{-1};            // the CPU its thread is pinned to, once started; -1 = none
+  // Engine rows of this worker's batches that a peer ran, and rows it ran for a peer (HelpBoard).
+  std::atomic<uint64_t> rows_shared{0}, rows_helped{0};
   LatencyHistogram queue_latency, inference_latency, end_to_end_latency;
   uint64_t answered() const noexcept { return ok + invalid + expired + shed + unavailable + internal; }
 };
@@ -120,6 +128,11 @@ class Worker {
   // Runs the vehicle's StreamingExtractor on an observation slot and fills its rows (or its error).
   void featurise(FrameSlot& slot);
   bool next_frame(WorkItem& out, int64_t wait_us) noexcept;  // wait_us < 0: do not wait
+  // Runs a peer's offered rows (HelpBoard), between this worker's batches. True if it ran any.
+  bool help_peer();
+  // The served bundle's engine call over rows [0, rows) of samples_, the back half on a peer
+  // when the board says it is worth it.
+  bool infer_rows(int rows);
   // Adds queued frames to batch_ without waiting, until the queue is empty or the batch is full
   // (a frame that does not fit becomes carry_).
   void take_queued(int& n, int& peds) noexcept;
