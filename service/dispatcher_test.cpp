@@ -21,17 +21,8 @@ using namespace std::chrono_literals;
 
 enum class Offer { queued, shed, dropped, refused };
 
-class DispatcherTest : public ::testing::Test {
+class DispatcherTest : public testing::GoldenServiceTest {
  protected:
-  void SetUp() override {
-    auto r = ModelRegistry::create(testing::golden_bundle());
-    ASSERT_TRUE(r.ok()) << r.status().to_string();
-    registry_ = std::move(*r);
-    model_ = registry_->current();
-    auto t = read_sample_csv(testing::golden_inputs(), model_->model->schema());
-    ASSERT_TRUE(t.ok()) << t.status().to_string();
-    table_ = std::move(*t);
-  }
   // n workers of `slots` frame slots and `notices` shed notices each, and a dispatcher over them.
   void make(int n_workers, int slots, int notices, int max_vehicles = 64, int max_slots_per_writer = 0) {
     WorkerOptions o;
@@ -72,9 +63,6 @@ class DispatcherTest : public ::testing::Test {
     return n;
   }
 
-  std::unique_ptr<ModelRegistry> registry_;
-  std::shared_ptr<const ModelGeneration> model_;
-  SampleTable table_;
   testing::MemorySink sink_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::unique_ptr<Dispatcher> dispatcher_;

@@ -18,17 +18,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class HelpBoardTest : public ::testing::Test {
+class HelpBoardTest : public testing::GoldenServiceTest {
  protected:
   static constexpr int kRows = 40;
   void SetUp() override {
-    auto r = ModelRegistry::create(testing::golden_bundle());
-    ASSERT_TRUE(r.ok()) << r.status().to_string();
-    registry_ = std::move(*r);
-    model_ = registry_->current();
-    auto t = read_sample_csv(testing::golden_inputs(), model_->model->schema());
-    ASSERT_TRUE(t.ok()) << t.status().to_string();
-    table_ = std::move(*t);
+    testing::GoldenServiceTest::SetUp();
+    if (HasFatalFailure()) return;
     for (int i = 0; i < kRows; ++i) samples_.push_back(table_.sample(testing::golden_row(table_, i)));
     // The reference: all rows in one engine call.
     auto ws = Workspace::create(*model_->model, kRows);
@@ -52,9 +47,6 @@ class HelpBoardTest : public ::testing::Test {
     }
   }
 
-  std::unique_ptr<ModelRegistry> registry_;
-  std::shared_ptr<const ModelGeneration> model_;
-  SampleTable table_;
   std::vector<RawSample> samples_;
   std::vector<PedestrianOutput> reference_;
   std::atomic<bool> done_{false};

@@ -23,35 +23,36 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-TEST(ServiceConfig, TheRos2MirrorIsOffUnlessAskedFor) {
-  LoadOutcome o;
-  auto off = load({"--model", "m", "--profile", "p.xml"}, &o);
-  ASSERT_TRUE(off.ok()) << o.message;
-  EXPECT_FALSE(off->ros2_mirror);
-  auto on = load({"--model", "m", "--profile", "p.xml", "--ros2-mirror"}, &o);
-  ASSERT_TRUE(on.ok()) << o.message;
-  EXPECT_TRUE(on->ros2_mirror);
-  const auto file = write_file("cfg_mirror.json", R"({"model": "m", "profile": "p.xml", "ros2_mirror": true})");
-  auto from_file = load({"--config", file}, &o);
-  ASSERT_TRUE(from_file.ok()) << o.message;
-  EXPECT_TRUE(from_file->ros2_mirror);
-}
-
-TEST(ServiceConfig, WorkersArePinnedUnlessTurnedOffAndTheCommandLineWins) {
+// A boolean key: its default; the file's value, the opposite of it; the command line's flag over
+// the file; a value that is not a boolean refused by the key's name.
+void expect_boolean_key(const std::string& key, bool ServiceConfig::*field, bool by_default,
+                        const std::string& flag_true, const std::string& flag_false) {
+  SCOPED_TRACE(key);
   LoadOutcome o;
   auto dflt = load({"--model", "m", "--profile", "p.xml"}, &o);
   ASSERT_TRUE(dflt.ok()) << o.message;
-  EXPECT_TRUE(dflt->pin_workers);
-  const auto file = write_file("cfg_pin.json", R"({"model": "m", "profile": "p.xml", "pin_workers": false})");
-  auto off = load({"--config", file}, &o);
-  ASSERT_TRUE(off.ok()) << o.message;
-  EXPECT_FALSE(off->pin_workers);
-  auto back_on = load({"--config", file, "--pin-workers"}, &o);
-  ASSERT_TRUE(back_on.ok()) << o.message;
-  EXPECT_TRUE(back_on->pin_workers);
-  const auto bad = write_file("cfg_pin_bad.json", R"({"model": "m", "profile": "p.xml", "pin_workers": "yes"})");
+  EXPECT_EQ((*dflt).*field, by_default);
+  const std::string other = by_default ? "false" : "true";
+  const auto file =
+      write_file("cfg_" + key + ".json", R"({"model": "m", "profile": "p.xml", ")" + key + "\": " + other + "}");
+  auto from_file = load({"--config", file}, &o);
+  ASSERT_TRUE(from_file.ok()) << o.message;
+  EXPECT_EQ((*from_file).*field, !by_default);
+  auto flag_wins = load({"--config", file, by_default ? flag_true : flag_false}, &o);
+  ASSERT_TRUE(flag_wins.ok()) << o.message;
+  EXPECT_EQ((*flag_wins).*field, by_default);
+  const auto bad =
+      write_file("cfg_" + key + "_bad.json", R"({"model": "m", "profile": "p.xml", ")" + key + R"(": "yes"})");
   EXPECT_FALSE(load({"--config", bad}, &o).ok());
-  EXPECT_NE(o.message.find("pin_workers"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find(key), std::string::npos) << o.message;
+}
+
+TEST(ServiceConfig, TheRos2MirrorIsOffUnlessAskedFor) {
+  expect_boolean_key("ros2_mirror", &ServiceConfig::ros2_mirror, false, "--ros2-mirror", "--no-ros2-mirror");
+}
+
+TEST(ServiceConfig, WorkersArePinnedUnlessTurnedOffAndTheCommandLineWins) {
+  expect_boolean_key("pin_workers", &ServiceConfig::pin_workers, true, "--pin-workers", "--no-pin-workers");
 }
 
 TEST(ServiceConfig, ThePerceptionModelComesFromFileOrCommandLineAndAnEmptyOneTurnsItOff) {

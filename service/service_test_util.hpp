@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -65,6 +66,25 @@ inline msg::FeatureFrame frame_from_table(const SampleTable& t, uint64_t schema_
   }
   return f;
 }
+
+// The golden bundle served by a registry, its current generation and its input rows: where the
+// worker, dispatcher and help-board tests start.
+class GoldenServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto r = ModelRegistry::create(golden_bundle());
+    ASSERT_TRUE(r.ok()) << r.status().to_string();
+    registry_ = std::move(*r);
+    model_ = registry_->current();
+    auto t = read_sample_csv(golden_inputs(), model_->model->schema());
+    ASSERT_TRUE(t.ok()) << t.status().to_string();
+    table_ = std::move(*t);
+  }
+
+  std::unique_ptr<ModelRegistry> registry_;
+  std::shared_ptr<const ModelGeneration> model_;
+  SampleTable table_;
+};
 
 class MemorySink : public IntentSink {
  public:

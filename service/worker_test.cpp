@@ -19,17 +19,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class WorkerTest : public ::testing::Test {
+class WorkerTest : public testing::GoldenServiceTest {
  protected:
-  void SetUp() override {
-    auto r = ModelRegistry::create(testing::golden_bundle());
-    ASSERT_TRUE(r.ok()) << r.status().to_string();
-    registry_ = std::move(*r);
-    model_ = registry_->current();
-    auto t = read_sample_csv(testing::golden_inputs(), model_->model->schema());
-    ASSERT_TRUE(t.ok()) << t.status().to_string();
-    table_ = std::move(*t);
-  }
   WorkerOptions options(int capacity = 16, int deadline_ms = 0) {
     WorkerOptions o;
     o.max_batch = 64;
@@ -48,9 +39,6 @@ class WorkerTest : public ::testing::Test {
     return testing::frame_from_table(table_, model_->schema_hash, vehicle, seq, first_row, n);
   }
 
-  std::unique_ptr<ModelRegistry> registry_;
-  std::shared_ptr<const ModelGeneration> model_;
-  SampleTable table_;
   testing::MemorySink sink_;
 };
 
