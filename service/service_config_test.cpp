@@ -24,7 +24,7 @@ std::string write_file(const std::string& name, const std::string& text) {
 }
 
 // A boolean key: its default; the file's value, the opposite of it; the command line's flag over
-// the file; a value that is not a boolean refused by the key's name.
+// the file; each flag alone; a value that is not a boolean refused by the key's name.
 void expect_boolean_key(const std::string& key, bool ServiceConfig::*field, bool by_default,
                         const std::string& flag_true, const std::string& flag_false) {
   SCOPED_TRACE(key);
@@ -41,6 +41,9 @@ void expect_boolean_key(const std::string& key, bool ServiceConfig::*field, bool
   auto flag_wins = load({"--config", file, by_default ? flag_true : flag_false}, &o);
   ASSERT_TRUE(flag_wins.ok()) << o.message;
   EXPECT_EQ((*flag_wins).*field, by_default);
+  auto flag_alone = load({"--model", "m", "--profile", "p.xml", by_default ? flag_false : flag_true}, &o);
+  ASSERT_TRUE(flag_alone.ok()) << o.message;
+  EXPECT_EQ((*flag_alone).*field, !by_default);
   const auto bad =
       write_file("cfg_" + key + "_bad.json", R"({"model": "m", "profile": "p.xml", ")" + key + R"(": "yes"})");
   EXPECT_FALSE(load({"--config", bad}, &o).ok());
