@@ -23,9 +23,9 @@ namespace curbside::service {
 
 class HelpBoard {
  public:
-  // Below this many rows a second engine call's cold start (the weights come back into the
-  // caches for each call at camera rates) costs about what the split saves: docs/benchmarks.md,
-  // "The engine at camera rates" and "One batch on every idle worker".
+  // A chosen cut: each half pays the engine's cold start at camera rates (about 180 µs even for
+  // one row), so small batches have little to gain; a 20-row split saves 80–145 µs
+  // (docs/benchmarks.md, "Workers pinned one per CPU" and "One batch on every idle worker").
   static constexpr int kMinSharedRows = 16;
   // From this many rows a batch is offered even when no peer is idle: a peer that finishes its
   // own batch first still takes the back half (a burst that reached the workers unevenly).
