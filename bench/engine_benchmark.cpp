@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <pthread.h>
+#include <sched.h>
 #include <semaphore.h>
 
 #include "bench_fixture.hpp"
@@ -76,12 +77,15 @@ void BM_EngineInfer(benchmark::State& state) {
 // The engine as the service meets it at camera rates: one call every 33 ms (30 Hz), so the
 // 4.3 MB of weights are no longer in the core's caches when a frame arrives. Arg = rows; with
 // split, the rows run as two halves at once, the back half on a second thread woken from a
-// POSIX semaphore, as a sleeping worker is, each thread pinned to its own CPU as the service's
-// workers are (the rows of one frame on both cores). Time per frame, p50/p99.
+// POSIX semaphore, as a sleeping worker is: split 1 pins each thread to its own CPU as the
+// service's workers are, split 2 leaves both to the scheduler. Time per frame, p50/p99;
+// same_cpu = the fraction of frames whose two halves ended on one CPU (the scheduler's
+// wake-affine placement, which pinning prevents).
 void BM_EngineInferPaced(benchmark::State& state) {
   Fixture& f = fixture();
   const int rows = static_cast<int>(state.range(0));
   const bool split = state.range(1) != 0;
+  const bool pinned = state.range(1) == 1;
   const int front = split ? rows / 2 : rows;
   auto ws = Workspace::create(*f.model, rows);
   auto peer_ws = Workspace::create(*f.model, rows);
@@ -93,8 +97,10 @@ void BM_EngineInferPaced(benchmark::State& state) {
   // Each half on its own CPU, as the service pins its workers (base/cpu_affinity.hpp).
   const std::vector<int> cpus = curbside::allowed_cpus();
   cpu_set_t mask;
-  const bool pin = split && cpus.size() >= 2 && pthread_getaffinity_np(pthread_self(), sizeof mask, &mask) == 0;
+  const bool pin = pinned && cpus.size() >= 2 && pthread_getaffinity_np(pthread_self(), sizeof mask, &mask) == 0;
   if (pin) (void)curbside::pin_this_thread(cpus[0]);
+  int peer_cpu = -1;  // written before each post of done, read after the wait
+  int same_cpu = 0;
   std::thread peer;
   if (split) {
     peer = std::thread([&] {
@@ -104,6 +110,7 @@ void BM_EngineInferPaced(benchmark::State& state) {
         }
         if (stop) return;
         benchmark::DoNotOptimize(f.model->infer(f.samples.data() + front, rows - front, *peer_ws, out.data() + front));
+        peer_cpu = sched_getcpu();
         sem_post(&done);
       }
     });
@@ -115,8 +122,10 @@ void BM_EngineInferPaced(benchmark::State& state) {
     if (split) sem_post(&go);
     benchmark::DoNotOptimize(f.model->infer(f.samples.data(), front, *ws, out.data()));
     if (split) {
+      const int mine = sched_getcpu();
       while (sem_wait(&done) != 0) {
       }
+      same_cpu += mine == peer_cpu ? 1 : 0;
     }
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(t);
@@ -133,6 +142,7 @@ void BM_EngineInferPaced(benchmark::State& state) {
   std::sort(us.begin(), us.end());
   state.counters["p50_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  if (split) state.counters["same_cpu"] = static_cast<double>(same_cpu) / static_cast<double>(us.size());
   state.SetItemsProcessed(state.iterations() * rows);
 }
 
@@ -148,6 +158,7 @@ BENCHMARK(BM_EngineInferPaced)
     ->Args({1, 0})
     ->Args({20, 0})
     ->Args({20, 1})
+    ->Args({20, 2})
     ->Args({64, 0})
     ->Args({64, 1})
     ->Args({100, 0})
