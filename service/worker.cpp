@@ -106,7 +106,9 @@ void Worker::submit(ShedNotice* notice) noexcept {
 
 bool Worker::next_frame(WorkItem& out, int64_t wait_us) noexcept {
   const bool counted = wait_us < 0 ? ready_.tryWait() : ready_.wait(wait_us);
-  return counted && work_.pop(out);  // a count is only ever signalled after its push
+  // A frame's count is signalled after its push; an offer's (HelpBoard) has no frame behind it,
+  // so a count never promises a frame, but every woken frame in work_ has one.
+  return counted && work_.pop(out);
 }
 
 void Worker::release(FrameSlot* slot) noexcept {
@@ -296,7 +298,8 @@ bool Worker::infer_rows(int rows) {
 }
 
 // One tryWait per frame (inside next_frame), not one tryWaitMany: a frame that does not fit
-// stays as carry_, and counts taken for frames left in work_ would break "one count per queued frame".
+// stays as carry_, and counts taken for frames left in work_ would leave a woken frame without its
+// count, so an idle worker could sleep on it.
 void Worker::take_queued(int& n, int& peds) noexcept {
   const int max_items = options_.queue_capacity + options_.shed_capacity;
   while (peds < options_.max_batch && n < max_items) {

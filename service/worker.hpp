@@ -146,7 +146,7 @@ class Worker {
   SpscRing<WorkItem> work_;                 // receive thread -> worker (slots and notices, in order)
   SpscRing<FrameSlot*> free_;               // worker -> receive thread
   SpscRing<ShedNotice*> free_notices_;      // worker -> receive thread
-  moodycamel::LightweightSemaphore ready_;  // one count per item in work_ once woken
+  moodycamel::LightweightSemaphore ready_;  // a count per woken item in work_, and per HelpBoard offer
   int unwoken_ = 0;                         // producer side: queued, not yet counted in ready_
   std::atomic<int> in_use_{0};              // slots
   std::atomic<int> notices_in_use_{0};
