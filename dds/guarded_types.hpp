@@ -49,6 +49,9 @@ class GuardedKeyedType : public Base {
   // Samples dropped untaken (no trustworthy header), and why the newest one was.
   uint64_t undecodable() const noexcept { return undecodable_.load(std::memory_order_relaxed); }
   const CdrVerdict& last_undecodable() const noexcept { return last_undecodable_; }
+  // The reader's instances, for the taking thread to tell them whom the service admitted or
+  // refused (InstanceSlots::claim(), release()).
+  InstanceSlots& instance_slots() noexcept { return instances_; }
 
  private:
   bool is_key_object(const void* data) const noexcept;

@@ -17,6 +17,7 @@ InstanceSlots::InstanceSlots(uint32_t slots, uint32_t buckets, int64_t idle_ns, 
   seen_ns_.assign(slots_, 0);
   prev_.assign(slots_, kNone);
   next_.assign(slots_, kNone);
+  released_.assign(slots_, 0);
   uint32_t cap = 16;
   while (cap < slots_ * 2) cap <<= 1;
   mask_ = cap - 1;
@@ -80,28 +81,72 @@ void InstanceSlots::lru_push_front(int32_t s) noexcept {
   if (tail_ == kNone) tail_ = s;
 }
 
+void InstanceSlots::lru_push_back(int32_t s) noexcept {
+  const auto u = static_cast<size_t>(s);
+  next_[u] = kNone;
+  prev_[u] = tail_;
+  if (tail_ != kNone) next_[static_cast<size_t>(tail_)] = s;
+  tail_ = s;
+  if (head_ == kNone) head_ = s;
+}
+
+int32_t InstanceSlots::take_slot(uint32_t vehicle_id, int64_t now_ns) noexcept {
+  int32_t s = kNone;
+  if (used_ < slots_) {
+    s = static_cast<int32_t>(used_++);
+  } else if (released_[static_cast<size_t>(tail_)] || now_ns - seen_ns_[static_cast<size_t>(tail_)] > idle_ns_) {
+    s = tail_;  // refused by the service, or the least recently seen vehicle has gone quiet
+    index_erase(vehicle_[static_cast<size_t>(s)]);
+    lru_unlink(s);
+  } else {
+    return kNone;  // every slot is in use by a live vehicle the service has not refused
+  }
+  vehicle_[static_cast<size_t>(s)] = vehicle_id;
+  released_[static_cast<size_t>(s)] = 0;
+  index_insert(vehicle_id, s);
+  seen_ns_[static_cast<size_t>(s)] = now_ns;
+  lru_push_front(s);
+  return s;
+}
+
 uint32_t InstanceSlots::instance_of(uint32_t vehicle_id, int64_t now_ns) {
   if (slots_ == 0) return bucket_of(vehicle_id);
   std::lock_guard<std::mutex> lock(mutex_);
   int32_t s = find(vehicle_id);
   if (s == kNone) {
-    if (used_ < slots_) {
-      s = static_cast<int32_t>(used_++);
-    } else if (now_ns - seen_ns_[static_cast<size_t>(tail_)] > idle_ns_) {
-      s = tail_;  // the least recently seen vehicle has gone quiet: its slot is free
-      index_erase(vehicle_[static_cast<size_t>(s)]);
-      lru_unlink(s);
-    } else {
-      return bucket_of(vehicle_id);  // every slot is in use by a live vehicle
-    }
-    vehicle_[static_cast<size_t>(s)] = vehicle_id;
-    index_insert(vehicle_id, s);
-  } else {
-    lru_unlink(s);
+    s = take_slot(vehicle_id, now_ns);
+    return s == kNone ? bucket_of(vehicle_id) : static_cast<uint32_t>(s);
   }
+  if (released_[static_cast<size_t>(s)]) return static_cast<uint32_t>(s);  // stays at the tail, to be reused
+  lru_unlink(s);
   seen_ns_[static_cast<size_t>(s)] = now_ns;
   lru_push_front(s);
   return static_cast<uint32_t>(s);
+}
+
+void InstanceSlots::release(uint32_t vehicle_id) {
+  if (slots_ == 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int32_t s = find(vehicle_id);
+  if (s == kNone || released_[static_cast<size_t>(s)]) return;
+  released_[static_cast<size_t>(s)] = 1;
+  lru_unlink(s);
+  lru_push_back(s);
+}
+
+void InstanceSlots::claim(uint32_t vehicle_id, int64_t now_ns) {
+  if (slots_ == 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int32_t s = find(vehicle_id);
+  if (s == kNone) {
+    (void)take_slot(vehicle_id, now_ns);
+    return;
+  }
+  if (!released_[static_cast<size_t>(s)]) return;  // its own, live slot: instance_of() keeps it fresh
+  released_[static_cast<size_t>(s)] = 0;
+  lru_unlink(s);
+  seen_ns_[static_cast<size_t>(s)] = now_ns;
+  lru_push_front(s);
 }
 
 }  // namespace curbside::dds

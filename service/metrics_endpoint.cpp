@@ -7,6 +7,7 @@
 
 #include <httplib.h>
 
+#include "curbside/base/thread_name.hpp"
 #include "curbside/dds/enum_names.hpp"
 #include "curbside/service/metrics_text.hpp"
 
@@ -69,6 +70,7 @@ Result<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::start(const std::strin
   m->host_ = address->host;
   m->port_ = port;
   m->thread_ = std::thread([self] {
+    (void)name_this_thread("curbside-metrics");
     self->server_->listen_after_bind();
     self->loop_exited_.store(true);
   });

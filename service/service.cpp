@@ -8,6 +8,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "curbside/base/cpu_affinity.hpp"
+#include "curbside/base/thread_name.hpp"
 #include "curbside/dds/instance_round_robin.hpp"
 #include "curbside/service/intake_checks.hpp"
 
@@ -314,10 +315,16 @@ void Service::start() {
   state_.store(msg::STATE_STARTING);
   publish_status(msg::STATE_STARTING);
   for (auto& w : workers_) w->start();
-  receive_thread_ = std::thread([this] { receive_loop(); });
+  receive_thread_ = std::thread([this] {
+    (void)name_this_thread("curbside-recv");
+    receive_loop();
+  });
   state_.store(msg::STATE_READY);
   publish_status(msg::STATE_READY);
-  status_thread_ = std::thread([this] { status_loop(); });
+  status_thread_ = std::thread([this] {
+    (void)name_this_thread("curbside-status");
+    status_loop();
+  });
 }
 
 void Service::receive_loop() {
@@ -364,9 +371,16 @@ void Service::receive_loop() {
 }
 
 bool Service::admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_stamp_ns,
-                    const eprosima::fastdds::dds::SampleInfo& info, Dispatcher::Ticket& t) {
-  t = dispatcher_->admit(vehicle_id, writer_key(info.publication_handle), steady_ns());
-  if (!t.vehicle) return false;       // refused: not answered
+                    const eprosima::fastdds::dds::SampleInfo& info, dds::InstanceSlots& slots, Dispatcher::Ticket& t) {
+  const int64_t now = steady_ns();
+  t = dispatcher_->admit(vehicle_id, writer_key(info.publication_handle), now);
+  // The reader's instances follow the admission, so ids the service refuses cannot hold every
+  // slot and keep an admitted vehicle's frames in a shared bucket (dds/instance_slots.hpp).
+  if (!t.vehicle) {
+    slots.release(vehicle_id);
+    return false;  // refused: not answered
+  }
+  slots.claim(vehicle_id, now);
   if (t.is_new) ++intent_instances_;  // an upper bound: the writer registers it with its first answer
   if (t.slot) return true;
   // Back-pressure: the worker has no free slot. Shed now (its worker answers OVERLOADED through
@@ -377,7 +391,10 @@ bool Service::admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_sta
 
 void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
   Dispatcher::Ticket t;
-  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, t)) return;
+  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, features_type_->instance_slots(),
+             t)) {
+    return;
+  }
   // The model may have been swapped: validate against the newest one.
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
@@ -389,7 +406,10 @@ void Service::intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dd
 
 void Service::intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info) {
   Dispatcher::Ticket t;
-  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, t)) return;
+  if (!admit(frame.vehicle_id(), frame.frame_seq(), frame.source_stamp_ns(), info, observations_type_->instance_slots(),
+             t)) {
+    return;
+  }
   thread_local std::shared_ptr<const ModelGeneration> model;
   registry_->refresh(model);
   translate_observation_frame(frame, *model, realtime_ns(), *t.slot);

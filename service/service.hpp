@@ -63,10 +63,12 @@ class Service {
   void receive_loop();
   void intake(const msg::FeatureFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
   void intake(const msg::ObservationFrame& frame, const eprosima::fastdds::dds::SampleInfo& info);
-  // Hands the frame's vehicle to the dispatcher; false when it needs no slot filled (refused,
-  // or shed at intake by back-pressure: answered OVERLOADED by its worker).
+  // Hands the frame's vehicle to the dispatcher, and tells the topic's reader instances (`slots`)
+  // whether it was admitted; false when it needs no slot filled (refused, or shed at intake by
+  // back-pressure: answered OVERLOADED by its worker).
   [[nodiscard]] bool admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_stamp_ns,
-                           const eprosima::fastdds::dds::SampleInfo& info, Dispatcher::Ticket& ticket);
+                           const eprosima::fastdds::dds::SampleInfo& info, dds::InstanceSlots& slots,
+                           Dispatcher::Ticket& ticket);
   // Every ~100 ms on the receive thread: departed writers, vehicle eviction, the refusal log.
   void housekeeping(int64_t now_ns);
   void status_loop();

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "curbside/base/cpu_affinity.hpp"
+#include "curbside/base/thread_name.hpp"
 #include "curbside/service/perception_routing.hpp"
 
 namespace curbside::service {
@@ -217,6 +219,7 @@ void Worker::join() {
 }
 
 void Worker::run() {
+  (void)name_this_thread("curbside-w" + std::to_string(options_.index));
   if (options_.cpu >= 0) {
     const Status pinned = pin_this_thread(options_.cpu);
     if (pinned.ok()) {

@@ -5,6 +5,7 @@
 // ground from outside in tests/foreign/.
 #include <signal.h>
 
+#include <algorithm>
 #include <cstring>
 #include <set>
 
@@ -328,30 +329,52 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   EXPECT_EQ(st.publish_failures(), 0u);
   EXPECT_GE(st.intent_writer_rotations(), 1u);  // 10,000 > 8,192 - 2,048
 
-  // A second writer floods 5,000 ids while alive: it gets its quota of 1,024, no more.
-  auto flooder = dds::Writer<msg::FeatureFramePubSubType>::create(h.participant(), "curbside/features",
+  // A second writer floods 2,500 ids while alive: it gets its quota of 1,024, no more. It is a
+  // participant of its own, as an unvetted peer is: a writer of the harness's participant would
+  // share its shared-memory segment with vehicle 7's writer and starve that writer's sends.
+  auto flood_participant = curbside::testing::make_test_participant("curbside-intake-flooder");
+  ASSERT_TRUE(flood_participant);
+  auto flooder = dds::Writer<msg::FeatureFramePubSubType>::create(*flood_participant, "curbside/features",
                                                                   "curbside_features_test_writer");
   ASSERT_TRUE(flooder.ok());
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
   ASSERT_TRUE((*flooder)->wait_for_matched(1, 30s));
-  // The flood runs on its own thread for 3 s (5,000 ids, round and round) while a new vehicle of
-  // the first writer sends a frame every 50 ms: some of its frames must be answered OK meanwhile.
+  // The flood runs on its own thread for 3 s (2,500 ids, more than the reader's 2,048 instance
+  // slots, round and round, each id again within the idle time, so every one stays live) while a new vehicle of the
+  // first writer sends a frame every 50 ms: each of its frames must be answered, and some OK while the flood lasts. The
+  // flood is paced at 10 frames a millisecond, never catching up after a delay: unpaced, this process out-writes the
+  // transport (the service's shared-memory port is full whenever the other writer tries), and no intake can answer
+  // frames that never reach it (docs/idl.md, "Limits"). "While the flood lasts" is the service's publish stamp, not
+  // when the answer reaches this process: on a loaded machine the flood's answers can hold vehicle 7's up in this
+  // reader.
   std::atomic<bool> flooding{true};
   std::thread flood([&] {
-    for (uint32_t i = 0; flooding; ++i) (void)(*flooder)->write(h.frame(200000 + i % 5000, i / 5000, 0, 1));
+    auto tick = std::chrono::steady_clock::now();
+    for (uint32_t i = 0; flooding; ++i) {
+      (void)(*flooder)->write(h.frame(200000 + i % 2500, i / 2500, 0, 1));
+      if (i % 10 == 9) {
+        tick = std::max(tick + 1ms, std::chrono::steady_clock::now());
+        std::this_thread::sleep_until(tick);
+      }
+    }
   });
   const auto t0 = std::chrono::steady_clock::now();
+  size_t sent_during_flood = 0;
   for (uint64_t seq = 0; std::chrono::steady_clock::now() - t0 < 3s; ++seq) {
     ASSERT_TRUE(h.write(h.frame(7, seq, 0, 1)));
+    ++sent_during_flood;
     std::this_thread::sleep_for(50ms);
   }
-  const size_t ok_during_flood = [&] {
-    size_t n = 0;
-    for (const auto& a : answers_of(h, 7)) n += a.status() == msg::STATUS_OK;
-    return n;
-  }();
+  const uint64_t flood_end_ns = now_ns();
   flooding = false;
   flood.join();
+  EXPECT_TRUE(dds::poll_until([&] { return answers_of(h, 7).size() >= sent_during_flood; }, 20s))
+      << answers_of(h, 7).size() << " of " << sent_during_flood << " answered; " << last_status(h) << "\n"
+      << describe(answers_of(h, 7));
+  size_t ok_during_flood = 0;
+  for (const auto& a : answers_of(h, 7)) {
+    ok_during_flood += a.status() == msg::STATUS_OK && a.publish_stamp_ns() <= flood_end_ns;
+  }
   EXPECT_GT(ok_during_flood, 0u) << describe(answers_of(h, 7)) << last_status(h);
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.refused_vehicles() > 0; }, 20s, &st));
   size_t flood_answers = 0;
@@ -363,7 +386,7 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
     }
   }
   EXPECT_GT(flood_answers, 0u);
-  EXPECT_LT(flood_ids.size(), 5000u) << "every invented id was admitted: no quota";
+  EXPECT_LT(flood_ids.size(), 2500u) << "every invented id was admitted: no quota";
   EXPECT_TRUE(dds::poll_until(
       [&] {
         return h.service().output().find("its writer holds max_vehicles_per_writer vehicles") != std::string::npos;
