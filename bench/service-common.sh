@@ -2,7 +2,8 @@
 # for the profile only): the pieces they must run identically, so their numbers stay comparable
 # (same profile, same service options, same engine reference, same find-max ramp).
 #   source "$HERE/bench/service-common.sh"
-#   bench_loopback_env "$HERE" 85; bench_engine_alone "$BIN"
+#   bench_loopback_env "$HERE" 85
+#   engine=$(bench_engine_alone "$BIN"); echo "$engine"; bench_set_find_max "$engine"
 #   bench_start_curbsided "$BIN/curbsided" "$MODEL" "$OUT/curbsided.log"   # sets BENCH_SVC_PID
 #   "$BIN/curbside-load" ... "${BENCH_FIND_MAX[@]}" --schedule spread
 
@@ -20,7 +21,7 @@ bench_engine_alone() {
     grep -E '^BM_' | awk '{
       ips = ""; for (i = 1; i <= NF; ++i) if ($i ~ /^items_per_second=/) ips = $i
       sub(/^items_per_second=/, "", ips); k = (ips ~ /k\/s$/) ? 1e3 : (ips ~ /M\/s$/) ? 1e6 : 1; sub(/[kM]?\/s$/, "", ips)
-      printf "%s per_cpu_second=%.0f\n", $0, ips * k * $2 / $4 }'
+      printf "%s per_cpu_second=%.0f pedestrians_per_second=%.0f\n", $0, ips * k * $2 / $4, ips * k }'
 }
 
 # curbsided as every service benchmark runs it: 2 workers, max_batch 128, no deadline.
@@ -29,10 +30,22 @@ bench_start_curbsided() {
   BENCH_SVC_PID=$!
 }
 
-# Maximum sustainable throughput: 10 x 20 from 100 Hz, +8 % per step, until p99 > 50 ms or a frame
-# is not OK.
-BENCH_FIND_MAX=(--vehicles 10 --pedestrians 20 --rate-hz 100 --duration-s 3 --find-max --ramp 1.08 --max-steps 16 --p99-bound-us 50000)
-# The same for a fleet: 100 x 20 from 10 Hz (20 k pedestrians/s), +8 % per step. At camera rates a
-# vehicle's frame period (>= 25 ms up to 40 Hz) is far above one batch's time, so only the cores
-# limit it, where the 10-vehicle ramp's 5 ms periods are close to one batch.
-BENCH_FIND_MAX_FLEET=(--vehicles 100 --pedestrians 20 --rate-hz 10 --duration-s 3 --find-max --ramp 1.08 --max-steps 20 --p99-bound-us 50000 --wait-match-s 30)
+# Maximum sustainable throughput: 10 x 20, +8 % per step of 3 s, until p99 > 50 ms or a frame is
+# not OK; the same for a fleet, 100 x 20 (at camera rates a vehicle's frame period is far above
+# one batch's time, so only the cores limit it, where the 10-vehicle ramp's short periods are
+# close to one batch). Both start at 30 % of the engine alone on 2 threads (batch 64, from
+# bench_engine_alone's lines), so 16 or 20 steps reach 95 % or 130 % of it on any machine: a fixed
+# start of 100 Hz (20 k pedestrians/s) was 30 % of the engine on the Zen 5 VM and all of it on
+# an AVX2-only one, whose first step then failed.
+#   bench_set_find_max "$engine_lines"     # sets BENCH_FIND_MAX and BENCH_FIND_MAX_FLEET
+bench_set_find_max() {
+  local rate
+  rate=$(grep -E '^BM_EngineInfer/64/' <<<"$1" | grep -o 'pedestrians_per_second=[0-9]*' | cut -d= -f2 || true)
+  [[ -n "$rate" && "$rate" -gt 0 ]] || { echo "bench_set_find_max: no engine rate in: $1" >&2; return 1; }
+  local start start_fleet
+  start=$(awk -v r="$rate" 'BEGIN { printf "%.1f", 0.3 * r / 200 }')
+  start_fleet=$(awk -v r="$rate" 'BEGIN { printf "%.1f", 0.3 * r / 2000 }')
+  BENCH_FIND_MAX=(--vehicles 10 --pedestrians 20 --rate-hz "$start" --duration-s 3 --find-max --ramp 1.08 --max-steps 16 --p99-bound-us 50000)
+  BENCH_FIND_MAX_FLEET=(--vehicles 100 --pedestrians 20 --rate-hz "$start_fleet" --duration-s 3 --find-max --ramp 1.08 --max-steps 20 --p99-bound-us 50000 --wait-match-s 30)
+  echo "find-max starts at $start Hz (10 x 20) and $start_fleet Hz (100 x 20): 30 % of the engine's $rate pedestrians/s"
+}
