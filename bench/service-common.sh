@@ -48,4 +48,21 @@ bench_set_find_max() {
   BENCH_FIND_MAX=(--vehicles 10 --pedestrians 20 --rate-hz "$start" --duration-s 3 --find-max --ramp 1.08 --max-steps 16 --p99-bound-us 50000)
   BENCH_FIND_MAX_FLEET=(--vehicles 100 --pedestrians 20 --rate-hz "$start_fleet" --duration-s 3 --find-max --ramp 1.08 --max-steps 20 --p99-bound-us 50000 --wait-match-s 30)
   echo "find-max starts at $start Hz (10 x 20) and $start_fleet Hz (100 x 20): 30 % of the engine's $rate pedestrians/s"
+  # A steadier throughput reading than the ramp's last good step (one binary's find-max moved
+  # 84.6-115.1 Hz in three rounds): 20 s at a fixed 70 % of the engine, pedestrians answered OK
+  # per service CPU-second (bench_sustained_rate).
+  BENCH_SUSTAINED=(--vehicles 10 --pedestrians 20 --rate-hz "$(awk -v r="$rate" 'BEGIN { printf "%.1f", 0.7 * r / 200 }')" --duration-s 20 --schedule spread)
+}
+
+# Reads a curbside-load log of a BENCH_SUSTAINED run: "<OK pedestrians/s> per CPU-second <n>".
+bench_sustained_rate() {
+  awk '/^service / {
+      for (i = 1; i <= NF; ++i) {
+        if ($i == "OK") ok = $(i + 1)
+        if ($i == "peer") { cpu = $(i + 1); sub(/%;?$/, "", cpu) }
+        if ($i ~ /^ped$/) peds = $(i - 1)
+        if ($i ~ /^s:$/) secs = $(i - 1)
+      }
+      if (cpu > 0 && secs > 0) printf "%.0f pedestrians/s OK, %.0f per service CPU-second\n", ok * peds / secs, ok * peds / secs / (cpu / 100)
+    }' "$1"
 }
