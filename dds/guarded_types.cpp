@@ -25,15 +25,6 @@ void slot_handle(uint32_t bucket, InstanceHandle_t* handle) noexcept {
   handle->value[15] = static_cast<uint8_t>(bucket);
 }
 
-}  // namespace
-
-uint32_t instance_index(const InstanceHandle_t& handle) noexcept {
-  return (uint32_t{handle.value[12]} << 24) | (uint32_t{handle.value[13]} << 16) | (uint32_t{handle.value[14]} << 8) |
-         uint32_t{handle.value[15]};
-}
-
-namespace {
-
 int64_t steady_now_ns() noexcept {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();

@@ -86,10 +86,6 @@ struct ObservationFrameGuard {
   static void keep_header(const Header& h, Sample& f);
 };
 
-// The InstanceSlots instance (slot or bucket) a GuardedKeyedType key names: the taking thread
-// reads it off SampleInfo::instance_handle to tell a vehicle's own slot from a shared bucket.
-uint32_t instance_index(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) noexcept;
-
 using GuardedFeatureFrameType = GuardedKeyedType<msg::FeatureFramePubSubType, FeatureFrameGuard>;
 using GuardedObservationFrameType = GuardedKeyedType<msg::ObservationFramePubSubType, ObservationFrameGuard>;
 // Defined in guarded_types.cpp for these two.

@@ -213,13 +213,6 @@ TEST(GuardedFeatureFrame, KeysAreAVehiclesOwnSlotOrOnceTheSlotsAreTakenANewcomer
   }
   EXPECT_EQ(handles.size(), 16u + 4u);  // 16 slots (vehicles 0..15), then the buckets
   EXPECT_EQ(slot_handle[15], 7);        // vehicle 7 took the 8th slot
-  // instance_index() reads the instance back off a key, as the taking thread does.
-  for (uint32_t v : {3u, 15u, 400u, 9999u}) {
-    f.vehicle_id(v);
-    InstanceHandle_t h;
-    ASSERT_TRUE(type.getKey(&f, &h));
-    EXPECT_EQ(instance_index(h), v < 16 ? v : type.instance_slots().bucket_of(v)) << v;
-  }
 }
 
 TEST(GuardedFeatureFrame, TheKeyObjectGetsOnlyTheVehicleAndRefusedSamplesTheFirstBucket) {

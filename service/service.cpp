@@ -376,14 +376,11 @@ bool Service::admit(uint32_t vehicle_id, uint64_t frame_seq, uint64_t source_sta
   t = dispatcher_->admit(vehicle_id, writer_key(info.publication_handle), now);
   // The reader's instances follow the admission, so ids the service refuses cannot hold every
   // slot and keep an admitted vehicle's frames in a shared bucket (dds/instance_slots.hpp).
-  // Only a frame that came through the other kind of instance needs the slots' lock: an admitted
-  // vehicle in its own slot (the steady state) takes none.
-  const bool own_slot = dds::instance_index(info.instance_handle) < slots.slots();
   if (!t.vehicle) {
-    if (own_slot) slots.release(vehicle_id);
+    slots.release(vehicle_id);
     return false;  // refused: not answered
   }
-  if (!own_slot) slots.claim(vehicle_id, now);
+  slots.claim(vehicle_id, now);
   if (t.is_new) ++intent_instances_;  // an upper bound: the writer registers it with its first answer
   if (t.slot) return true;
   // Back-pressure: the worker has no free slot. Shed now (its worker answers OVERLOADED through
