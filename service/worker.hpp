@@ -2,10 +2,12 @@
 // FrameSlots. The receive thread acquire()s a free slot, fills it and queue()s it, and wake()s
 // the worker once the burst it is taking is queued; the worker takes the first frame and whatever
 // else is queued, up to max_batch pedestrians, without waiting for more (an idle worker starts at
-// once; batches form under load), then runs ONE engine call and publishes one IntentFrame per frame, in queue order (so
+// once; batches form under load), then runs its engine rows (in one call, or two halves shared with
+// a peer through the HelpBoard) and publishes one IntentFrame per frame, in queue order (so
 // per-vehicle order holds: a vehicle always maps to the same worker). Both queues are single-producer / single-consumer
 // lock-free rings (SpscRing) preallocated at start-up, and the worker waits for a first frame on
-// moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev), one count per queued frame;
+// moodycamel's LightweightSemaphore (Debian libconcurrentqueue-dev): one count per queued frame,
+// signalled once per burst (wake()), and one per HelpBoard offer that wakes it, with no frame;
 // the steady state allocates nothing and takes no lock of ours (Fast DDS's write takes the
 // DataWriter's: service/README.md, "What is lock-free, exactly").
 // Reserved path: when every slot is in use the producer takes a ShedNotice (a second, small
