@@ -2,12 +2,14 @@
 """Summarises a scheduler trace of curbsided under load (bench/service-sched).
 
 Input: `perf script -F comm,tid,cpu,time,event,trace` of sched:sched_switch and
-sched:sched_wakeup events. Threads are grouped by name: the workers (curbside-w*), the receive
-thread (curbside-recv), Fast DDS's threads in the service (the process's own name, curbsided*),
-the load generator (curbside-load*, and its status thread), idle (swapper), everything else.
-Prints, for the whole trace and inside the windows where a worker runs (worker runs less than
-5 ms apart are one window: a burst's span), each group's share of the CPUs; then how long
-woken threads waited for a CPU; then which groups preempted which.
+sched:sched_wakeup events. Threads are grouped by the names curbsided gives them
+(base/thread_name.hpp): the workers (curbside-w*), the receive thread (curbside-recv), the status
+and metrics threads (curbside-status, curbside-metrics), Fast DDS's threads in the service (the
+process's own name, curbsided*); the load generator (curbside-load, its Fast DDS threads
+included), idle (swapper), everything else. Prints, for the whole trace and inside the windows
+where a worker runs (worker runs less than 5 ms apart are one window: a burst's span; under a
+spread load the whole trace is one window), each group's share of the CPUs; then how long woken
+threads waited for a CPU; then which groups preempted which.
   python3 bench/sched_summary.py build/bench-results/sched/sched.txt
 """
 import collections
@@ -25,10 +27,12 @@ def group(comm):
         return 'workers'
     if comm == 'curbside-recv':
         return 'receive thread'
+    if comm in ('curbside-status', 'curbside-metrics'):
+        return 'service status'
     if comm.startswith('curbsided'):
         return 'Fast DDS (service)'
-    if comm.startswith('curbside-'):  # curbside-load and its threads, curbside-status
-        return 'load generator' if comm != 'curbside-status' else 'service status'
+    if comm.startswith('curbside-load'):
+        return 'load generator'
     if comm.startswith('swapper'):
         return 'idle'
     return 'other'
