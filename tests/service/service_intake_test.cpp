@@ -280,11 +280,10 @@ TEST(ServiceIntake, ImpossibleStampsAreRefusedAndStayOutOfTheLatencyQuantiles) {
   EXPECT_EQ(h.service().wait_for_exit(30s), 0);
 }
 
-// Findings 4 and 5: vehicles come and go (more over time than the intent writer has instances,
-// far more than the table holds), and one writer invents thousands of ids; every vehicle within
-// the rules is answered, a new vehicle of another writer is served while the flood is alive,
-// and the refusals are counted.
-TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
+// Finding 4: vehicles come and go, more over time than the intent writer has instances and far
+// more than the table holds; every vehicle within the rules is answered and the departures are
+// counted.
+TEST(ServiceIntake, VehiclesComeAndGoBeyondTheTableAndTheIntentWritersInstances) {
   ServiceHarness h;
   // The production profiles and table size (2,048 vehicles, half of them per writer, an intent
   // writer of 8,192 instances); vehicles go quiet after 300 ms.
@@ -328,10 +327,25 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   EXPECT_EQ(st.refused_vehicles(), 0u);
   EXPECT_EQ(st.publish_failures(), 0u);
   EXPECT_GE(st.intent_writer_rotations(), 1u);  // 10,000 > 8,192 - 2,048
+  ASSERT_TRUE(h.service().send_signal(SIGTERM));
+  EXPECT_EQ(h.service().wait_for_exit(30s), 0) << h.service().output();
+}
 
-  // A second writer floods 2,500 ids while alive: it gets its quota of 1,024, no more. It is a
-  // participant of its own, as an unvetted peer is: a writer of the harness's participant would
-  // share its shared-memory segment with vehicle 7's writer and starve that writer's sends.
+// Finding 5: one writer invents thousands of ids while alive. It gets its quota of 1,024, no
+// more, and a new vehicle of another writer is served while the flood lasts. A service of its
+// own: after finding 4's 10,000 visitors on the same service, with their 300 ms idle time and a
+// flood twice as fast, a CI run lost 53 of vehicle 7's 59 frames and let every invented id in
+// as the earlier ones went quiet (2026-12-22).
+TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
+  ServiceHarness h;
+  // Vehicles go quiet after 2 s: every flooded id comes round again well within that, even if
+  // the flood runs at a quarter of its pace (a quiet id leaves the table, and a flood whose ids
+  // come and go may hold every one of them over time within its quota).
+  constexpr auto kIdle = 2000ms;
+  ASSERT_TRUE(h.start({"--workers", "2", "--deadline-ms", "0", "--vehicle-idle-ms", std::to_string(kIdle.count())}));
+  // The flooder is a participant of its own, as an unvetted peer is: a writer of the harness's
+  // participant would share its shared-memory segment with vehicle 7's writer and starve that
+  // writer's sends.
   auto flood_participant = curbside::testing::make_test_participant("curbside-intake-flooder");
   ASSERT_TRUE(flood_participant);
   auto flooder = dds::Writer<msg::FeatureFramePubSubType>::create(*flood_participant, "curbside/features",
@@ -339,20 +353,26 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
   ASSERT_TRUE(flooder.ok());
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.features_publishers() >= 2; }, 30s));
   ASSERT_TRUE((*flooder)->wait_for_matched(1, 30s));
-  // The flood runs on its own thread for 3 s (2,500 ids, more than the reader's 2,048 instance
-  // slots, round and round, each id again within the idle time, so every one stays live) while a new vehicle of the
-  // first writer sends a frame every 50 ms: each of its frames must be answered, and some OK while the flood lasts. The
-  // flood is paced at 10 frames a millisecond, never catching up after a delay: unpaced, this process out-writes the
-  // transport (the service's shared-memory port is full whenever the other writer tries), and no intake can answer
-  // frames that never reach it (docs/idl.md, "Limits"). "While the flood lasts" is the service's publish stamp, not
-  // when the answer reaches this process: on a loaded machine the flood's answers can hold vehicle 7's up in this
-  // reader.
+  // The flood runs on its own thread for 3 s: 2,500 ids, more than the reader's 2,048 instance
+  // slots, round and round, so every one stays live. Meanwhile a new vehicle of the harness's
+  // writer sends a frame every 50 ms: each of its frames must be answered, and some OK while
+  // the flood lasts. The flood is paced at kFloodPerMs frames a millisecond, never catching up
+  // after a delay, well below what the service's DDS receive path drains (at 40 a millisecond,
+  // beside a build, vehicle 7 lost most of its frames): past that, the service's shared-memory
+  // port is full whenever the other writer tries, and no intake can answer frames that never
+  // reach it (docs/idl.md, "Limits"). "While the flood lasts" is the
+  // service's publish stamp, not when the answer reaches this process: on a loaded machine the
+  // flood's answers can hold vehicle 7's up in this reader.
+  constexpr uint32_t kFloodIds = 2500;
+  constexpr uint32_t kFloodPerMs = 5;
   std::atomic<bool> flooding{true};
+  std::atomic<uint32_t> flood_written{0};
   std::thread flood([&] {
     auto tick = std::chrono::steady_clock::now();
     for (uint32_t i = 0; flooding; ++i) {
-      (void)(*flooder)->write(h.frame(200000 + i % 2500, i / 2500, 0, 1));
-      if (i % 10 == 9) {
+      (void)(*flooder)->write(h.frame(200000 + i % kFloodIds, i / kFloodIds, 0, 1));
+      flood_written.store(i + 1, std::memory_order_relaxed);
+      if (i % kFloodPerMs == kFloodPerMs - 1) {
         tick = std::max(tick + 1ms, std::chrono::steady_clock::now());
         std::this_thread::sleep_until(tick);
       }
@@ -366,16 +386,24 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
     std::this_thread::sleep_for(50ms);
   }
   const uint64_t flood_end_ns = now_ns();
+  const auto flood_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   flooding = false;
   flood.join();
+  const std::string flood_rate =
+      "the flood wrote " + std::to_string(flood_written.load()) + " frames in " + std::to_string(flood_seconds) + " s";
+  // The premise of the quota check: each id came round again within the idle time.
+  ASSERT_GE(flood_written.load() / flood_seconds, kFloodIds / std::chrono::duration<double>(kIdle).count())
+      << flood_rate << ": its ids went quiet between rounds";
   EXPECT_TRUE(dds::poll_until([&] { return answers_of(h, 7).size() >= sent_during_flood; }, 20s))
-      << answers_of(h, 7).size() << " of " << sent_during_flood << " answered; " << last_status(h) << "\n"
+      << answers_of(h, 7).size() << " of " << sent_during_flood << " answered; " << flood_rate << "; " << last_status(h)
+      << "\n"
       << describe(answers_of(h, 7));
   size_t ok_during_flood = 0;
   for (const auto& a : answers_of(h, 7)) {
     ok_during_flood += a.status() == msg::STATUS_OK && a.publish_stamp_ns() <= flood_end_ns;
   }
   EXPECT_GT(ok_during_flood, 0u) << describe(answers_of(h, 7)) << last_status(h);
+  msg::ServiceStatus st;
   ASSERT_TRUE(h.wait_for_status([](const msg::ServiceStatus& s) { return s.refused_vehicles() > 0; }, 20s, &st));
   size_t flood_answers = 0;
   std::set<uint32_t> flood_ids;
@@ -386,7 +414,9 @@ TEST(ServiceIntake, VehiclesComeAndGoAndAFloodingWriterCannotLockOthersOut) {
     }
   }
   EXPECT_GT(flood_answers, 0u);
-  EXPECT_LT(flood_ids.size(), 2500u) << "every invented id was admitted: no quota";
+  // The quota, and the vehicle the harness's writer holds (7) beside it in a table of 2,048.
+  EXPECT_LE(flood_ids.size(), 1024u) << "more invented ids admitted than the writer's quota; " << flood_rate << "; "
+                                     << last_status(h);
   EXPECT_TRUE(dds::poll_until(
       [&] {
         return h.service().output().find("its writer holds max_vehicles_per_writer vehicles") != std::string::npos;
