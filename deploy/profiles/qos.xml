@@ -64,7 +64,12 @@
 
     <!-- features, client side: RELIABLE so a healthy link loses nothing; VOLATILE because a
          stale frame replayed to a late-joining service is worthless; KEEP_LAST 4 per vehicle
-         so a slow service makes the client drop its OWN oldest frames instead of blocking. -->
+         so a slow service makes the client drop its OWN oldest frames instead of blocking.
+         A heartbeat every 100 ms: a reliable reader delivers a writer's samples in order, so one
+         sample lost in transport holds back all that follow it until the repair, which comes
+         after the writer's next heartbeat; with Fast DDS's default of 3 s, the writer's vehicles
+         went unanswered for up to 3 s and then only their newest 4 frames were left (docs/idl.md,
+         "Limits"). The same for every writer below that carries a live stream. -->
     <data_writer profile_name="curbside_features_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
@@ -79,6 +84,9 @@
         <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>10000000</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -119,7 +127,9 @@
          detects a hung service as well as a dead one within a lease. max_instances bounds the
          vehicles one writer registers: curbsided replaces the writer when the vehicles admitted
          since it started reach max_instances - max_vehicles (so it must be >= 2 x max_vehicles;
-         docs/idl.md, "Instance lifecycle"). -->
+         docs/idl.md, "Instance lifecycle"). A heartbeat every 100 ms, as for the features
+         writer: an answer lost in transport holds back every later answer to that planner
+         until it is repaired. -->
     <data_writer profile_name="curbside_intent_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
@@ -139,6 +149,9 @@
           <lease_duration><sec>1</sec></lease_duration>
         </liveliness>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
@@ -229,6 +242,9 @@
         <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="curbside_intent_ros2_reader">
@@ -305,6 +321,9 @@
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
     <!-- features, service side, small bounds for the overload test: the same policy as

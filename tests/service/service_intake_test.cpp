@@ -360,7 +360,10 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
   // after a delay, well below what the service's DDS receive path drains (at 40 a millisecond,
   // beside a build, vehicle 7 lost most of its frames): past that, the service's shared-memory
   // port is full whenever the other writer tries, and no intake can answer frames that never
-  // reach it (docs/idl.md, "Limits"). "While the flood lasts" is the
+  // reach it (docs/idl.md, "Limits"). Under ThreadSanitizer this flood still loses a sample now
+  // and then; vehicle 7's later frames then wait for the repair, which the test writer's 100 ms
+  // heartbeat brings in time (with Fast DDS's default 3 s, only its first 3 and last 4 frames
+  // were answered). "While the flood lasts" is the
   // service's publish stamp, not when the answer reaches this process: on a loaded machine the
   // flood's answers can hold vehicle 7's up in this reader.
   constexpr uint32_t kFloodIds = 2500;
