@@ -233,7 +233,8 @@
     </data_reader>
 
     <!-- ROS 2 mirror (unkeyed, one instance): RELIABLE VOLATILE KEEP_LAST 64 is compatible with
-         a ROS 2 subscription's default QoS (reliable, volatile, keep last 10). -->
+         a ROS 2 subscription's default QoS (reliable, volatile, keep last 10). A heartbeat every
+         100 ms, as for the intent writer. -->
     <data_writer profile_name="curbside_intent_ros2_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
