@@ -333,9 +333,9 @@ TEST(ServiceIntake, VehiclesComeAndGoBeyondTheTableAndTheIntentWritersInstances)
 
 // Finding 5: one writer invents thousands of ids while alive. It gets its quota of 1,024, no
 // more, and a new vehicle of another writer is served while the flood lasts. A service of its
-// own: after finding 4's 10,000 visitors on the same service, with their 300 ms idle time and a
-// flood twice as fast, a CI run lost 53 of vehicle 7's 59 frames and let every invented id in
-// as the earlier ones went quiet (2026-12-22).
+// own, with a 2 s idle time: on finding 4's service (300 ms), a CI run's flood came round slower
+// than that, its ids went quiet between rounds and left the table, and every invented id was
+// admitted in turn (2026-12-22).
 TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
   ServiceHarness h;
   // Vehicles go quiet after 2 s: every flooded id comes round again well within that, even if
@@ -363,9 +363,9 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
   // reach it (docs/idl.md, "Limits"). Under ThreadSanitizer this flood still loses a sample now
   // and then; vehicle 7's later frames then wait for the repair, which the test writer's 100 ms
   // heartbeat brings in time (with Fast DDS's default 3 s, only its first 3 and last 4 frames
-  // were answered). "While the flood lasts" is the
-  // service's publish stamp, not when the answer reaches this process: on a loaded machine the
-  // flood's answers can hold vehicle 7's up in this reader.
+  // were answered). "While the flood lasts" is the service's publish stamp, not when the answer
+  // reaches this process: on a loaded machine the flood's answers can hold vehicle 7's up in
+  // this reader.
   constexpr uint32_t kFloodIds = 2500;
   constexpr uint32_t kFloodPerMs = 5;
   std::atomic<bool> flooding{true};
@@ -417,7 +417,7 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
     }
   }
   EXPECT_GT(flood_answers, 0u);
-  // The quota, and the vehicle the harness's writer holds (7) beside it in a table of 2,048.
+  // No flooded id goes quiet within the test, so at most the quota is ever admitted.
   EXPECT_LE(flood_ids.size(), 1024u) << "more invented ids admitted than the writer's quota; " << flood_rate << "; "
                                      << last_status(h);
   EXPECT_TRUE(dds::poll_until(
