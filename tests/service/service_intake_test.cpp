@@ -355,7 +355,7 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
   ASSERT_TRUE((*flooder)->wait_for_matched(1, 30s));
   // The flood runs on its own thread for 3 s: 2,500 ids, more than the reader's 2,048 instance
   // slots, round and round, so every one stays live. Meanwhile a new vehicle of the harness's
-  // writer sends a frame every 50 ms: each of its frames must be answered, and some OK while
+  // writer sends a frame every 50 ms: it must keep being answered, and some answers OK while
   // the flood lasts. The flood is paced at kFloodPerMs frames a millisecond, never catching up
   // after a delay, well below what the service's DDS receive path drains (at 40 a millisecond,
   // beside a build, vehicle 7 lost most of its frames): past that, the service's shared-memory
@@ -397,10 +397,28 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
   // The premise of the quota check: each id came round again within the idle time.
   ASSERT_GE(flood_written.load() / flood_seconds, kFloodIds / std::chrono::duration<double>(kIdle).count())
       << flood_rate << ": its ids went quiet between rounds";
-  EXPECT_TRUE(dds::poll_until([&] { return answers_of(h, 7).size() >= sent_during_flood; }, 20s))
-      << answers_of(h, 7).size() << " of " << sent_during_flood << " answered; " << flood_rate << "; " << last_status(h)
-      << "\n"
-      << describe(answers_of(h, 7));
+  // Vehicle 7 keeps being answered. A frame lost in transport holds its writer's later frames
+  // back until the repair, which the 100 ms heartbeat brings; the service's KEEP_LAST 4 reader
+  // then keeps the newest four of what arrived at once. So a few frames in a row may go
+  // unanswered now and then under ThreadSanitizer; with the 3 s default, 53 in a row were.
+  const uint64_t last_seq = sent_during_flood - 1;
+  const auto answered_seqs = [&] {
+    std::set<uint64_t> seqs;
+    for (const auto& a : answers_of(h, 7)) seqs.insert(a.frame_seq());
+    return seqs;
+  };
+  // Answers come in order, so once the last is in, the rest are too.
+  EXPECT_TRUE(dds::poll_until([&] { return answered_seqs().count(last_seq) > 0; }, 20s));
+  const std::set<uint64_t> seqs = answered_seqs();
+  uint64_t longest_gap = 0;
+  for (uint64_t q = 0, gap = 0; q <= last_seq; ++q) {
+    gap = seqs.count(q) ? 0 : gap + 1;
+    longest_gap = std::max(longest_gap, gap);
+  }
+  const std::string vehicle_7 = std::to_string(seqs.size()) + " of " + std::to_string(sent_during_flood) +
+                                " answered; " + flood_rate + "; " + last_status(h) + "\n" + describe(answers_of(h, 7));
+  EXPECT_LE(longest_gap, 6u) << "frames unanswered in a row (300 ms); " << vehicle_7;
+  EXPECT_GE(seqs.size() * 10, sent_during_flood * 9) << vehicle_7;
   size_t ok_during_flood = 0;
   for (const auto& a : answers_of(h, 7)) {
     ok_during_flood += a.status() == msg::STATUS_OK && a.publish_stamp_ns() <= flood_end_ns;
