@@ -408,7 +408,8 @@ TEST(ServiceIntake, AFloodingWriterGetsItsQuotaAndCannotLockOthersOut) {
     return seqs;
   };
   // Answers come in order, so once the last is in, the rest are too.
-  EXPECT_TRUE(dds::poll_until([&] { return answered_seqs().count(last_seq) > 0; }, 20s));
+  EXPECT_TRUE(dds::poll_until([&] { return answered_seqs().count(last_seq) > 0; }, 20s))
+      << "vehicle 7's last frame (" << last_seq << ") was never answered";
   const std::set<uint64_t> seqs = answered_seqs();
   uint64_t longest_gap = 0;
   for (uint64_t q = 0, gap = 0; q <= last_seq; ++q) {
